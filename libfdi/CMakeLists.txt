@@ -1,0 +1,16 @@
+# libfdi: everything below the DDS layer (model, simulator, scenarios, geometric synthesis,
+# residuals, decision). Never depends on DDS. Each area adds its sources from its own folder.
+add_library(fdi STATIC)
+add_library(fdi::fdi ALIAS fdi)
+target_include_directories(fdi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fdi PUBLIC Eigen3::Eigen PRIVATE fdi_warnings yaml-cpp)
+
+add_subdirectory(src/model)
+add_subdirectory(src/sim)
+add_subdirectory(src/scenario)
+add_subdirectory(src/io)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/geometric/CMakeLists.txt)
+  add_subdirectory(src/geometric)
+endif()
+
+add_subdirectory(cli)

@@ -1,0 +1,14 @@
+# The `fdi` command-line tool: one source file per subcommand.
+set(FDI_CLI_SOURCES main.cpp simulate_command.cpp)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/design_command.cpp)
+  list(APPEND FDI_CLI_SOURCES design_command.cpp)
+  set(FDI_HAVE_DESIGN_COMMAND 1)
+endif()
+add_executable(fdi_cli ${FDI_CLI_SOURCES})
+set_target_properties(fdi_cli PROPERTIES OUTPUT_NAME fdi RUNTIME_OUTPUT_DIRECTORY
+                                         ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(fdi_cli PRIVATE fdi::fdi CLI11::CLI11 nlohmann_json::nlohmann_json
+                                      spdlog::spdlog fdi_warnings)
+if(FDI_HAVE_DESIGN_COMMAND)
+  target_compile_definitions(fdi_cli PRIVATE FDI_HAVE_DESIGN_COMMAND=1)
+endif()

@@ -1,0 +1,23 @@
+// fdi: offline tools of platoon-fdi (simulation, residual-generator design, diagnosis).
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "platoon-fdi offline tools: simulate a platoon, design the residual-generator bank.\n"
+      "Run 'fdi <command> --help' for a command's options."};
+  app.require_subcommand(1);
+  int exit_code = fdi::cli::kExitOk;
+  fdi::cli::AddSimulateCommand(app, &exit_code);
+#ifdef FDI_HAVE_DESIGN_COMMAND
+  fdi::cli::AddDesignCommand(app, &exit_code);
+#endif
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : fdi::cli::kExitBadInput;
+  }
+  return exit_code;
+}

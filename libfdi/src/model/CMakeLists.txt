@@ -1,0 +1,1 @@
+target_sources(fdi PRIVATE platoon_params.cpp monitor_model.cpp)

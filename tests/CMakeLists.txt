@@ -1,0 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# fdi_add_test(<name> <source>...): one GoogleTest executable, linked with libfdi, registered
+# with CTest by gtest_discover_tests. Test data paths are reachable through FDI_SOURCE_DIR.
+function(fdi_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE fdi::fdi GTest::gtest GTest::gtest_main fdi_warnings)
+  target_compile_definitions(${name} PRIVATE FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             FDI_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(model)
+add_subdirectory(sim)
+add_subdirectory(scenario)
+add_subdirectory(cli)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/geometric/CMakeLists.txt)
+  add_subdirectory(geometric)
+endif()
