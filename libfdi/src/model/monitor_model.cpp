@@ -31,7 +31,7 @@ MonitorModel BuildMonitorModel(const PlatoonParams& params, ModelVariant variant
     // a phantom follower (DESIGN §3.2).
     m.A(n - 1, n - 1) -= 1.0;
   }
-  m.B = -m.gains.cwiseInverse().asDiagonal();
+  m.B = Eigen::MatrixXd(m.gains.cwiseInverse().asDiagonal()) * -1.0;
   m.L = Eigen::MatrixXd::Identity(n, n);
   return m;
 }

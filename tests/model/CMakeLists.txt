@@ -1,0 +1,1 @@
+fdi_add_test(monitor_model_test monitor_model_test.cpp)
