@@ -1,1 +1,1 @@
-target_sources(fdi PRIVATE)
+target_sources(fdi PRIVATE run_csv_writer.cpp)

@@ -1,0 +1,52 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "fdi/common/error.hpp"
+#include "fdi/scenario/fdi_params.hpp"
+#include "fdi/sim/simulation_config.hpp"
+
+namespace fdi::scenario {
+
+/// A scenario file, loaded and validated. The schema is documented in README.md.
+struct Scenario {
+  std::string name;
+  std::string source;  ///< The file it came from (or the name given to ParseScenario).
+  sim::SimulationConfig sim;
+  FdiParams fdi;
+};
+
+/// What the command line may override. A per-vehicle list in the file whose length differs
+/// from an overridden vehicle count is an error; scalars stand for any count.
+struct ScenarioOverrides {
+  std::optional<int> vehicles;
+  std::optional<std::uint64_t> seed;
+};
+
+/// A scenario that could not be loaded: names the file, the line and the key.
+/// what() reads "FILE:LINE: KEY: problem" (LINE is omitted when the key has no line).
+class ScenarioError : public InvalidArgument {
+ public:
+  ScenarioError(std::string file, int line, std::string key, const std::string& problem);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }  ///< 1-based; 0 when unknown.
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string key_;
+};
+
+/// Reads and validates a scenario file.
+/// @throws ScenarioError for an unreadable file, malformed YAML, an unknown or duplicated
+///         key, a wrong type, a missing required key or any out-of-range value.
+Scenario LoadScenarioFile(const std::string& path, const ScenarioOverrides& overrides = {});
+
+/// The same from YAML text; `source` names it in error messages.
+Scenario ParseScenario(const std::string& yaml_text, const std::string& source,
+                       const ScenarioOverrides& overrides = {});
+
+}  // namespace fdi::scenario

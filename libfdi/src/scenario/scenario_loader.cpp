@@ -1,0 +1,434 @@
+// Loads scenario files (schema: README.md, "Scenario files"). Every value is read through
+// ScenarioReader, which records the line of each key, so that both parse-time errors and the
+// range checks of SimulationConfig::Validate() can name the file, the line and the key.
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "fdi/scenario/scenario.hpp"
+
+namespace fdi::scenario {
+namespace {
+
+using sim::Component;
+using sim::FaultKind;
+using sim::FaultSpec;
+using sim::SpeedProfileSegment;
+
+std::string FormatError(const std::string& file, int line, const std::string& key,
+                        const std::string& problem) {
+  std::ostringstream os;
+  os << file;
+  if (line > 0) os << ":" << line;
+  os << ": ";
+  if (!key.empty()) os << key << ": ";
+  os << problem;
+  return os.str();
+}
+
+class ScenarioReader {
+ public:
+  ScenarioReader(std::string source, const ScenarioOverrides& overrides)
+      : source_(std::move(source)), overrides_(overrides) {}
+
+  Scenario Read(const YAML::Node& root);
+  /// Re-raises an InvalidArgument of SimulationConfig::Validate() with the key's line.
+  [[noreturn]] void RethrowWithLine(const InvalidArgument& e) const;
+
+ private:
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
+                         const std::string& problem) const {
+    const int line = node.IsDefined() ? node.Mark().line + 1 : 0;
+    throw ScenarioError(source_, line, key, problem);
+  }
+  [[noreturn]] void FailAt(int line, const std::string& key, const std::string& problem) const {
+    throw ScenarioError(source_, line, key, problem);
+  }
+
+  /// Checks that `node` is a map whose keys are all in `allowed`, none twice, and records
+  /// the line of each key under path.key.
+  void CheckMap(const YAML::Node& node, const std::string& path,
+                std::initializer_list<const char*> allowed);
+  YAML::Node Child(const YAML::Node& map, const std::string& path, const char* key,
+                   bool required);
+  static std::string Join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  double Number(const YAML::Node& node, const std::string& key) const;
+  std::int64_t Integer(const YAML::Node& node, const std::string& key) const;
+  std::string String(const YAML::Node& node, const std::string& key) const;
+  void OptionalNumber(const YAML::Node& map, const std::string& path, const char* key,
+                      double* out);
+  /// A scalar stands for every entry; a list must have exactly `count` entries.
+  std::vector<double> PerEntry(const YAML::Node& node, const std::string& key, int count,
+                               const std::string& what) const;
+
+  void ReadPlatoon(const YAML::Node& node, Scenario* s);
+  void ReadNoise(const YAML::Node& node, Scenario* s);
+  void ReadLeader(const YAML::Node& node, Scenario* s);
+  void ReadRoad(const YAML::Node& node, Scenario* s);
+  void ReadInitial(const YAML::Node& node, Scenario* s);
+  void ReadFaults(const YAML::Node& node, Scenario* s);
+  void ReadFdi(const YAML::Node& node, Scenario* s);
+
+  std::string source_;
+  ScenarioOverrides overrides_;
+  std::map<std::string, int> lines_;  // key path → 1-based line
+};
+
+void ScenarioReader::CheckMap(const YAML::Node& node, const std::string& path,
+                              std::initializer_list<const char*> allowed) {
+  if (!node.IsMap()) Fail(node, path, "expected a map of keys");
+  std::set<std::string> seen;
+  for (const auto& entry : node) {
+    const std::string key = entry.first.as<std::string>();
+    const std::string full = Join(path, key);
+    bool known = false;
+    for (const char* a : allowed) known = known || key == a;
+    if (!known) {
+      std::string list;
+      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      Fail(entry.first, full, "unknown key (expected one of: " + list + ")");
+    }
+    if (!seen.insert(key).second) Fail(entry.first, full, "duplicated key");
+    lines_[full] = entry.first.Mark().line + 1;
+  }
+}
+
+YAML::Node ScenarioReader::Child(const YAML::Node& map, const std::string& path, const char* key,
+                                 bool required) {
+  YAML::Node child = map[key];
+  if (required && !child.IsDefined()) Fail(map, Join(path, key), "required key is missing");
+  return child;
+}
+
+double ScenarioReader::Number(const YAML::Node& node, const std::string& key) const {
+  if (!node.IsScalar()) Fail(node, key, "expected a number");
+  double v = 0.0;
+  try {
+    v = node.as<double>();
+  } catch (const YAML::BadConversion&) {
+    Fail(node, key, "expected a number, got '" + node.Scalar() + "'");
+  }
+  if (!std::isfinite(v)) Fail(node, key, "must be finite, got '" + node.Scalar() + "'");
+  return v;
+}
+
+std::int64_t ScenarioReader::Integer(const YAML::Node& node, const std::string& key) const {
+  if (!node.IsScalar()) Fail(node, key, "expected an integer");
+  try {
+    return node.as<std::int64_t>();
+  } catch (const YAML::BadConversion&) {
+    Fail(node, key, "expected an integer, got '" + node.Scalar() + "'");
+  }
+}
+
+std::string ScenarioReader::String(const YAML::Node& node, const std::string& key) const {
+  if (!node.IsScalar()) Fail(node, key, "expected a string");
+  return node.Scalar();
+}
+
+void ScenarioReader::OptionalNumber(const YAML::Node& map, const std::string& path,
+                                    const char* key, double* out) {
+  const YAML::Node n = map[key];
+  if (n.IsDefined()) *out = Number(n, Join(path, key));
+}
+
+std::vector<double> ScenarioReader::PerEntry(const YAML::Node& node, const std::string& key,
+                                             int count, const std::string& what) const {
+  if (node.IsScalar()) return std::vector<double>(count, Number(node, key));
+  if (!node.IsSequence()) Fail(node, key, "expected a number or a list of numbers");
+  if (static_cast<int>(node.size()) != count) {
+    std::ostringstream os;
+    os << "has " << node.size() << " entries but there are " << count << " " << what;
+    if (overrides_.vehicles) os << " (--vehicles " << *overrides_.vehicles << ")";
+    Fail(node, key, os.str());
+  }
+  std::vector<double> out;
+  for (size_t i = 0; i < node.size(); ++i) {
+    out.push_back(Number(node[i], key + "[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
+
+void ScenarioReader::ReadPlatoon(const YAML::Node& node, Scenario* s) {
+  CheckMap(node, "platoon",
+           {"vehicles", "length_m", "gains", "engine_tau_s", "headway_s", "min_gap_m",
+            "cruise_speed_m_s", "wheel_radius_m", "wheelbase_m", "origin"});
+  const YAML::Node vehicles = Child(node, "platoon", "vehicles", true);
+  std::int64_t n = Integer(vehicles, "platoon.vehicles");
+  if (overrides_.vehicles) n = *overrides_.vehicles;
+  if (n < 2 || n > 10000) {
+    std::string from = overrides_.vehicles ? " (--vehicles)" : "";
+    Fail(vehicles, "platoon.vehicles",
+         "must be between 2 and 10000" + from + ", got " + std::to_string(n));
+  }
+  model::PlatoonParams& p = s->sim.platoon;
+  p = model::PlatoonParams::Uniform(static_cast<int>(n));
+  const int count = static_cast<int>(n);
+  if (node["length_m"]) p.length_m = PerEntry(node["length_m"], "platoon.length_m", count, "vehicles");
+  if (node["gains"]) p.gains = PerEntry(node["gains"], "platoon.gains", count, "vehicles");
+  if (node["engine_tau_s"]) {
+    p.engine_tau_s = PerEntry(node["engine_tau_s"], "platoon.engine_tau_s", count, "vehicles");
+  }
+  OptionalNumber(node, "platoon", "headway_s", &p.headway_s);
+  OptionalNumber(node, "platoon", "min_gap_m", &p.min_gap_m);
+  OptionalNumber(node, "platoon", "cruise_speed_m_s", &p.cruise_speed_m_s);
+  OptionalNumber(node, "platoon", "wheel_radius_m", &p.wheel_radius_m);
+  OptionalNumber(node, "platoon", "wheelbase_m", &p.wheelbase_m);
+  if (const YAML::Node o = node["origin"]) {
+    CheckMap(o, "platoon.origin", {"lat_deg", "lon_deg", "heading_deg"});
+    OptionalNumber(o, "platoon.origin", "lat_deg", &p.origin.lat_deg);
+    OptionalNumber(o, "platoon.origin", "lon_deg", &p.origin.lon_deg);
+    OptionalNumber(o, "platoon.origin", "heading_deg", &p.origin.heading_deg);
+  }
+}
+
+void ScenarioReader::ReadNoise(const YAML::Node& node, Scenario* s) {
+  CheckMap(node, "noise",
+           {"ir_m", "wheel_rad_s", "gyro_rad_s", "accel_m_s2", "roadside_m", "gps_speed_m_s",
+            "gps_rate_hz"});
+  sim::NoiseParams& n = s->sim.noise;
+  OptionalNumber(node, "noise", "ir_m", &n.ir_m);
+  OptionalNumber(node, "noise", "wheel_rad_s", &n.wheel_rad_s);
+  OptionalNumber(node, "noise", "gyro_rad_s", &n.gyro_rad_s);
+  OptionalNumber(node, "noise", "accel_m_s2", &n.accel_m_s2);
+  OptionalNumber(node, "noise", "roadside_m", &n.roadside_m);
+  OptionalNumber(node, "noise", "gps_speed_m_s", &n.gps_speed_m_s);
+  OptionalNumber(node, "noise", "gps_rate_hz", &n.gps_rate_hz);
+}
+
+void ScenarioReader::ReadLeader(const YAML::Node& node, Scenario* s) {
+  CheckMap(node, "leader", {"profile"});
+  const YAML::Node profile = node["profile"];
+  if (!profile) return;
+  if (!profile.IsSequence()) Fail(profile, "leader.profile", "expected a list of segments");
+  for (size_t i = 0; i < profile.size(); ++i) {
+    const std::string path = "leader.profile[" + std::to_string(i) + "]";
+    const YAML::Node seg = profile[i];
+    if (!seg.IsMap()) Fail(seg, path, "expected a map with a 'kind'");
+    const std::string kind = String(Child(seg, path, "kind", true), path + ".kind");
+    SpeedProfileSegment out;
+    if (kind == "speed_dip") {
+      CheckMap(seg, path, {"kind", "start_s", "duration_s", "depth_m_s"});
+      out.kind = SpeedProfileSegment::Kind::kSpeedDip;
+      out.duration_s = Number(Child(seg, path, "duration_s", true), path + ".duration_s");
+      out.magnitude = Number(Child(seg, path, "depth_m_s", true), path + ".depth_m_s");
+    } else if (kind == "step") {
+      CheckMap(seg, path, {"kind", "start_s", "delta_m_s"});
+      out.kind = SpeedProfileSegment::Kind::kStep;
+      out.magnitude = Number(Child(seg, path, "delta_m_s", true), path + ".delta_m_s");
+    } else if (kind == "sinusoid") {
+      CheckMap(seg, path, {"kind", "start_s", "duration_s", "amplitude_m_s", "period_s"});
+      out.kind = SpeedProfileSegment::Kind::kSinusoid;
+      out.duration_s = Number(Child(seg, path, "duration_s", true), path + ".duration_s");
+      out.magnitude = Number(Child(seg, path, "amplitude_m_s", true), path + ".amplitude_m_s");
+      out.period_s = Number(Child(seg, path, "period_s", true), path + ".period_s");
+    } else {
+      Fail(seg["kind"], path + ".kind",
+           "unknown profile kind '" + kind + "' (expected speed_dip, step or sinusoid)");
+    }
+    out.start_s = Number(Child(seg, path, "start_s", true), path + ".start_s");
+    s->sim.leader_profile.push_back(out);
+  }
+}
+
+void ScenarioReader::ReadRoad(const YAML::Node& node, Scenario* s) {
+  if (!node.IsSequence()) Fail(node, "road", "expected a list of arcs");
+  for (size_t i = 0; i < node.size(); ++i) {
+    const std::string path = "road[" + std::to_string(i) + "]";
+    CheckMap(node[i], path, {"start_m", "length_m", "curvature_1_m"});
+    sim::RoadArc arc;
+    arc.start_m = Number(Child(node[i], path, "start_m", true), path + ".start_m");
+    arc.length_m = Number(Child(node[i], path, "length_m", true), path + ".length_m");
+    arc.curvature_1_m = Number(Child(node[i], path, "curvature_1_m", true), path + ".curvature_1_m");
+    s->sim.road.push_back(arc);
+  }
+}
+
+void ScenarioReader::ReadInitial(const YAML::Node& node, Scenario* s) {
+  CheckMap(node, "initial", {"gap_error_m", "speed_error_m_s"});
+  const int n = s->sim.platoon.vehicles();
+  if (node["gap_error_m"]) {
+    s->sim.initial_gap_error_m =
+        PerEntry(node["gap_error_m"], "initial.gap_error_m", n - 1, "spacings");
+  }
+  if (node["speed_error_m_s"]) {
+    s->sim.initial_speed_error_m_s =
+        PerEntry(node["speed_error_m_s"], "initial.speed_error_m_s", n, "vehicles");
+  }
+}
+
+void ScenarioReader::ReadFaults(const YAML::Node& node, Scenario* s) {
+  if (!node.IsSequence()) Fail(node, "faults", "expected a list of faults");
+  for (size_t i = 0; i < node.size(); ++i) {
+    const std::string path = "faults[" + std::to_string(i) + "]";
+    const YAML::Node f = node[i];
+    CheckMap(f, path, {"vehicle", "component", "kind", "value", "start_s", "end_s"});
+    FaultSpec spec;
+    spec.vehicle = static_cast<int>(Integer(Child(f, path, "vehicle", true), path + ".vehicle"));
+    const YAML::Node comp = Child(f, path, "component", true);
+    const auto component = sim::ParseComponent(String(comp, path + ".component"));
+    if (!component) {
+      Fail(comp, path + ".component",
+           "unknown component '" + comp.Scalar() + "' (expected one of: " +
+               sim::ComponentNames() + ")");
+    }
+    spec.component = *component;
+    const YAML::Node kind_node = Child(f, path, "kind", true);
+    const auto kind = sim::ParseFaultKind(String(kind_node, path + ".kind"));
+    if (!kind) {
+      Fail(kind_node, path + ".kind",
+           "unknown fault kind '" + kind_node.Scalar() + "' (expected one of: " +
+               sim::FaultKindNames() + ")");
+    }
+    spec.kind = *kind;
+    if (f["value"]) spec.value = Number(f["value"], path + ".value");
+    spec.start_s = Number(Child(f, path, "start_s", true), path + ".start_s");
+    if (f["end_s"]) spec.end_s = Number(f["end_s"], path + ".end_s");
+    s->sim.faults.push_back(spec);
+  }
+}
+
+void ScenarioReader::ReadFdi(const YAML::Node& node, Scenario* s) {
+  CheckMap(node, "fdi",
+           {"pole_s", "residual_filter_s", "epsilon", "theta_m_s", "window_s",
+            "confirm_samples", "warmup_s", "isolation_window_s", "component"});
+  FdiParams& p = s->fdi;
+  OptionalNumber(node, "fdi", "pole_s", &p.pole_s);
+  OptionalNumber(node, "fdi", "residual_filter_s", &p.residual_filter_s);
+  OptionalNumber(node, "fdi", "epsilon", &p.epsilon);
+  OptionalNumber(node, "fdi", "theta_m_s", &p.theta_m_s);
+  OptionalNumber(node, "fdi", "window_s", &p.window_s);
+  if (node["confirm_samples"]) {
+    const std::int64_t c = Integer(node["confirm_samples"], "fdi.confirm_samples");
+    if (c < 1 || c > 100000) Fail(node["confirm_samples"], "fdi.confirm_samples", "must be in [1, 100000]");
+    p.confirm_samples = static_cast<int>(c);
+  }
+  OptionalNumber(node, "fdi", "warmup_s", &p.warmup_s);
+  OptionalNumber(node, "fdi", "isolation_window_s", &p.isolation_window_s);
+  if (const YAML::Node c = node["component"]) {
+    CheckMap(c, "fdi.component",
+             {"filter_s", "ir_m", "wheel_gyro_rad_s", "increment_m_s", "increment_window_s",
+              "gps_m_s"});
+    OptionalNumber(c, "fdi.component", "filter_s", &p.component_filter_s);
+    OptionalNumber(c, "fdi.component", "ir_m", &p.ir_threshold_m);
+    OptionalNumber(c, "fdi.component", "wheel_gyro_rad_s", &p.wheel_gyro_threshold_rad_s);
+    OptionalNumber(c, "fdi.component", "increment_m_s", &p.increment_threshold_m_s);
+    OptionalNumber(c, "fdi.component", "increment_window_s", &p.increment_window_s);
+    OptionalNumber(c, "fdi.component", "gps_m_s", &p.gps_threshold_m_s);
+  }
+  // Rules of the fdi section (the simulator does not use it, so it is checked here).
+  auto require = [&](bool ok, const std::string& key, const std::string& rule) {
+    if (!ok) {
+      const auto it = lines_.find(key);
+      FailAt(it == lines_.end() ? 0 : it->second, key, "must be " + rule);
+    }
+  };
+  require(p.pole_s < 0.0, "fdi.pole_s", "negative (a stable pole)");
+  require(p.residual_filter_s > 0.0, "fdi.residual_filter_s", "positive");
+  require(p.epsilon >= 0.0, "fdi.epsilon", "non-negative");
+  require(p.theta_m_s > 0.0, "fdi.theta_m_s", "positive");
+  require(p.window_s > 0.0, "fdi.window_s", "positive");
+  require(p.warmup_s >= 0.0, "fdi.warmup_s", "non-negative");
+  require(p.isolation_window_s > 0.0, "fdi.isolation_window_s", "positive");
+  require(p.component_filter_s > 0.0, "fdi.component.filter_s", "positive");
+  require(p.ir_threshold_m > 0.0, "fdi.component.ir_m", "positive");
+  require(p.wheel_gyro_threshold_rad_s > 0.0, "fdi.component.wheel_gyro_rad_s", "positive");
+  require(p.increment_threshold_m_s > 0.0, "fdi.component.increment_m_s", "positive");
+  require(p.increment_window_s > 0.0, "fdi.component.increment_window_s", "positive");
+  require(p.gps_threshold_m_s > 0.0, "fdi.component.gps_m_s", "positive");
+}
+
+Scenario ScenarioReader::Read(const YAML::Node& root) {
+  if (!root.IsDefined() || root.IsNull()) FailAt(0, "", "the scenario is empty");
+  CheckMap(root, "",
+           {"name", "duration_s", "period_s", "seed", "platoon", "noise", "leader", "road",
+            "initial", "faults", "fdi"});
+  Scenario s;
+  s.source = source_;
+  s.name = String(Child(root, "", "name", true), "name");
+  s.sim.duration_s = Number(Child(root, "", "duration_s", true), "duration_s");
+  s.sim.period_s = Number(Child(root, "", "period_s", true), "period_s");
+  const YAML::Node seed = Child(root, "", "seed", true);
+  const std::int64_t seed_value = Integer(seed, "seed");
+  if (seed_value < 0) Fail(seed, "seed", "must be non-negative");
+  s.sim.seed = overrides_.seed ? *overrides_.seed : static_cast<std::uint64_t>(seed_value);
+  ReadPlatoon(Child(root, "", "platoon", true), &s);
+  if (root["noise"]) ReadNoise(root["noise"], &s);
+  if (root["leader"]) ReadLeader(root["leader"], &s);
+  if (root["road"]) ReadRoad(root["road"], &s);
+  if (root["initial"]) ReadInitial(root["initial"], &s);
+  if (root["faults"]) ReadFaults(root["faults"], &s);
+  if (root["fdi"]) ReadFdi(root["fdi"], &s);
+  return s;
+}
+
+void ScenarioReader::RethrowWithLine(const InvalidArgument& e) const {
+  // Validate() messages start with the key path: "faults[0].vehicle must be ...". Look up the
+  // longest recorded prefix of that path ("platoon.gains[2]" → "platoon.gains").
+  const std::string message = e.what();
+  const size_t space = message.find_first_of(" :");
+  const std::string key = message.substr(0, space);
+  std::string rest = space == std::string::npos ? "" : message.substr(space);
+  if (!rest.empty() && rest[0] == ':') rest = rest.substr(1);
+  while (!rest.empty() && rest[0] == ' ') rest = rest.substr(1);
+  std::string probe = key;
+  while (!probe.empty()) {
+    const auto it = lines_.find(probe);
+    if (it != lines_.end()) FailAt(it->second, key, rest);
+    const size_t cut = probe.find_last_of(".[");
+    if (cut == std::string::npos) break;
+    probe = probe.substr(0, cut);
+  }
+  FailAt(0, key, rest);
+}
+
+Scenario ParseWith(ScenarioReader& reader, const YAML::Node& root) {
+  Scenario s = reader.Read(root);
+  try {
+    s.sim.Validate();
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const InvalidArgument& e) {
+    reader.RethrowWithLine(e);
+  }
+  return s;
+}
+
+}  // namespace
+
+ScenarioError::ScenarioError(std::string file, int line, std::string key,
+                             const std::string& problem)
+    : InvalidArgument(FormatError(file, line, key, problem)),
+      file_(std::move(file)),
+      line_(line),
+      key_(std::move(key)) {}
+
+Scenario ParseScenario(const std::string& yaml_text, const std::string& source,
+                       const ScenarioOverrides& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(source, e.mark.line + 1, "", "malformed YAML: " + e.msg);
+  }
+  ScenarioReader reader(source, overrides);
+  return ParseWith(reader, root);
+}
+
+Scenario LoadScenarioFile(const std::string& path, const ScenarioOverrides& overrides) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(path, 0, "", "cannot open the scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseScenario(text.str(), path, overrides);
+}
+
+}  // namespace fdi::scenario
