@@ -1,1 +1,7 @@
-
+fdi_add_test(longitudinal_dynamics_test longitudinal_dynamics_test.cpp)
+fdi_add_test(platoon_equilibrium_test platoon_equilibrium_test.cpp)
+fdi_add_test(fault_injection_test fault_injection_test.cpp)
+fdi_add_test(sensor_noise_test sensor_noise_test.cpp)
+fdi_add_test(determinism_test determinism_test.cpp)
+fdi_add_test(scenario_c_physics_test scenario_c_physics_test.cpp)
+fdi_add_test(kinematics_test kinematics_test.cpp)
