@@ -1,1 +1,2 @@
-
+fdi_add_test(simulate_command_test simulate_command_test.cpp)
+add_dependencies(simulate_command_test fdi_cli)

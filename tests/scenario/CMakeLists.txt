@@ -1,1 +1,1 @@
-
+fdi_add_test(scenario_loader_test scenario_loader_test.cpp)

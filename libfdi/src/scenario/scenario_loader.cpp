@@ -85,6 +85,7 @@ class ScenarioReader {
 void ScenarioReader::CheckMap(const YAML::Node& node, const std::string& path,
                               std::initializer_list<const char*> allowed) {
   if (!node.IsMap()) Fail(node, path, "expected a map of keys");
+  if (!path.empty()) lines_.emplace(path, node.Mark().line + 1);
   std::set<std::string> seen;
   for (const auto& entry : node) {
     const std::string key = entry.first.as<std::string>();

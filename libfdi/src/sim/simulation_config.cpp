@@ -87,7 +87,7 @@ void SimulationConfig::Validate() const {
     }
     const bool needs_value = fs.kind != FaultKind::kStuck && fs.kind != FaultKind::kDropout;
     if (needs_value && !fs.value) {
-      throw InvalidArgument(f + ".value is required for a " +
+      throw InvalidArgument(f + ".value: required for a " +
                             std::string(FaultKindName(fs.kind)) + " fault");
     }
     if (fs.value && !std::isfinite(*fs.value)) Fail(f + ".value", "finite", *fs.value);

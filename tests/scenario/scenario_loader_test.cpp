@@ -1,0 +1,175 @@
+#include "fdi/scenario/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace fdi::scenario {
+namespace {
+
+const char* kMinimal = R"(name: t
+duration_s: 10
+period_s: 0.01
+seed: 3
+platoon:
+  vehicles: 3
+)";
+
+std::string With(const std::string& extra) { return std::string(kMinimal) + extra; }
+
+// Parses `text` and returns the error (fails the test if it loads).
+ScenarioError ErrorOf(const std::string& text, const ScenarioOverrides& o = {}) {
+  try {
+    ParseScenario(text, "test.yaml", o);
+  } catch (const ScenarioError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "scenario loaded but should not have:\n" << text;
+  return ScenarioError("", 0, "", "");
+}
+
+TEST(ScenarioLoader, ShippedPaperScenariosLoad) {
+  for (const char* name : {"paper_a", "paper_b", "paper_c"}) {
+    const std::string path = std::string(FDI_SOURCE_DIR) + "/deploy/scenarios/" + name + ".yaml";
+    const Scenario s = LoadScenarioFile(path);
+    EXPECT_EQ(s.name, name);
+    EXPECT_EQ(s.sim.platoon.vehicles(), 3);
+    EXPECT_DOUBLE_EQ(s.sim.duration_s, 100.0);
+    EXPECT_DOUBLE_EQ(s.sim.period_s, 0.01);
+  }
+  const Scenario a = LoadScenarioFile(std::string(FDI_SOURCE_DIR) + "/deploy/scenarios/paper_a.yaml");
+  ASSERT_EQ(a.sim.leader_profile.size(), 1u);
+  EXPECT_DOUBLE_EQ(a.sim.leader_profile[0].start_s, 67.0);
+  EXPECT_DOUBLE_EQ(a.sim.leader_profile[0].magnitude, 0.10);
+  EXPECT_TRUE(a.sim.faults.empty());
+  const Scenario c = LoadScenarioFile(std::string(FDI_SOURCE_DIR) + "/deploy/scenarios/paper_c.yaml");
+  ASSERT_EQ(c.sim.faults.size(), 2u);
+  EXPECT_EQ(c.sim.faults[1].component, sim::Component::kEncoderRight);
+  EXPECT_EQ(c.sim.faults[1].kind, sim::FaultKind::kGain);
+  EXPECT_DOUBLE_EQ(*c.sim.faults[1].value, 0.5);
+}
+
+TEST(ScenarioLoader, DefaultsAreDesignSection7) {
+  const Scenario s = ParseScenario(kMinimal, "test.yaml");
+  EXPECT_DOUBLE_EQ(s.sim.platoon.headway_s, 2.0);
+  EXPECT_DOUBLE_EQ(s.sim.platoon.gains[2], 1.0);
+  EXPECT_DOUBLE_EQ(s.sim.noise.ir_m, 0.005);
+  EXPECT_DOUBLE_EQ(s.fdi.theta_m_s, 0.012);
+  EXPECT_EQ(s.fdi.confirm_samples, 20);
+}
+
+TEST(ScenarioLoader, ScalarsStandForPerVehicleListsAndListsAreKept) {
+  const Scenario s = ParseScenario(R"(name: t
+duration_s: 10
+period_s: 0.01
+seed: 3
+platoon: {vehicles: 4, gains: 2.0, length_m: [0.2, 0.3, 0.4, 0.5]}
+)",
+                                   "test.yaml");
+  EXPECT_EQ(s.sim.platoon.gains, (std::vector<double>{2, 2, 2, 2}));
+  EXPECT_EQ(s.sim.platoon.length_m, (std::vector<double>{0.2, 0.3, 0.4, 0.5}));
+}
+
+TEST(ScenarioLoader, OverridesApply) {
+  ScenarioOverrides o;
+  o.vehicles = 12;
+  o.seed = 77;
+  const Scenario s = ParseScenario(kMinimal, "test.yaml", o);
+  EXPECT_EQ(s.sim.platoon.vehicles(), 12);
+  EXPECT_EQ(s.sim.seed, 77u);
+}
+
+struct BadCase {
+  const char* label;
+  std::string text;
+  int line;
+  const char* key;
+  const char* message_part;
+};
+
+class ScenarioValidation : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(ScenarioValidation, NamesFileLineAndKey) {
+  const BadCase& c = GetParam();
+  const ScenarioError e = ErrorOf(c.text);
+  EXPECT_EQ(e.file(), "test.yaml");
+  EXPECT_EQ(e.line(), c.line) << e.what();
+  EXPECT_EQ(e.key(), c.key) << e.what();
+  EXPECT_NE(std::string(e.what()).find(c.message_part), std::string::npos) << e.what();
+  EXPECT_EQ(std::string(e.what()).rfind("test.yaml:" + std::to_string(c.line) + ": ", 0), 0u)
+      << e.what();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Errors, ScenarioValidation,
+    ::testing::Values(
+        BadCase{"unknown_top_key", With("colour: red\n"), 7, "colour", "unknown key"},
+        BadCase{"unknown_nested_key", With("noise: {ir_mm: 0.1}\n"), 7, "noise.ir_mm",
+                "expected one of: ir_m"},
+        BadCase{"duplicated_key", With("seed: 4\n"), 7, "seed", "duplicated key"},
+        BadCase{"wrong_type", "name: t\nduration_s: long\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 3}\n",
+                2, "duration_s", "expected a number, got 'long'"},
+        BadCase{"not_integer", "name: t\nduration_s: 1\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 2.5}\n",
+                5, "platoon.vehicles", "expected an integer"},
+        BadCase{"missing_required", "name: t\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 3}\n", 1,
+                "duration_s", "required key is missing"},
+        BadCase{"negative_duration", "name: t\nduration_s: -5\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 3}\n",
+                2, "duration_s", "must be positive"},
+        BadCase{"too_few_vehicles", "name: t\nduration_s: 1\nperiod_s: 0.01\nseed: 1\nplatoon:\n  vehicles: 1\n",
+                6, "platoon.vehicles", "between 2 and 10000"},
+        BadCase{"list_length", With("  gains: [1, 2]\n"), 7, "platoon.gains",
+                "has 2 entries but there are 3 vehicles"},
+        BadCase{"non_positive_gain", With("  gains: [1, -2, 1]\n"), 7, "platoon.gains[1]",
+                "must be positive"},
+        BadCase{"nan_value", With("  headway_s: .nan\n"), 7, "platoon.headway_s", "must be finite"},
+        BadCase{"fault_on_missing_vehicle",
+                With("faults:\n  - {vehicle: 3, component: gps, kind: bias, value: 1, start_s: 0}\n"), 8,
+                "faults[0].vehicle", "a vehicle of the platoon, 0..2"},
+        BadCase{"unknown_component",
+                With("faults:\n  - {vehicle: 1, component: lidar, kind: bias, value: 1, start_s: 0}\n"),
+                8, "faults[0].component", "unknown component 'lidar'"},
+        BadCase{"missing_sensor",
+                With("faults:\n  - {vehicle: 0, component: ir_front, kind: bias, value: 1, start_s: 0}\n"),
+                8, "faults[0].component", "the leader (vehicle 0) has no front IR"},
+        BadCase{"unknown_kind",
+                With("faults:\n  - {vehicle: 1, component: gps, kind: wobble, value: 1, start_s: 0}\n"),
+                8, "faults[0].kind", "unknown fault kind 'wobble'"},
+        BadCase{"missing_value",
+                With("faults:\n  - {vehicle: 1, component: gps, kind: bias, start_s: 0}\n"), 8,
+                "faults[0].value", "required for a bias fault"},
+        BadCase{"end_before_start",
+                With("faults:\n  - {vehicle: 1, component: gps, kind: dropout, start_s: 5,\n     end_s: 2}\n"),
+                9, "faults[0].end_s", "after start_s"},
+        BadCase{"unknown_profile",
+                With("leader:\n  profile:\n    - {kind: zigzag, start_s: 1}\n"), 9,
+                "leader.profile[0].kind", "unknown profile kind 'zigzag'"},
+        BadCase{"profile_missing_key",
+                With("leader:\n  profile:\n    - {kind: step, delta_m_s: 0.1}\n"), 9,
+                "leader.profile[0].start_s", "required key is missing"},
+        BadCase{"noise_negative", With("noise:\n  ir_m: -0.1\n"), 8, "noise.ir_m",
+                "non-negative"},
+        BadCase{"gps_rate_too_high", With("noise:\n  gps_rate_hz: 500\n"), 8, "noise.gps_rate_hz",
+                "at most 1/period_s"},
+        BadCase{"fdi_pole", With("fdi:\n  pole_s: 2\n"), 8, "fdi.pole_s", "negative"},
+        BadCase{"malformed_yaml", With("faults: [ {vehicle: 1\n"), 8, "", "malformed YAML"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.label; });
+
+TEST(ScenarioLoader, VehicleOverrideConflictsWithAList) {
+  ScenarioOverrides o;
+  o.vehicles = 5;
+  const ScenarioError e = ErrorOf(With("  gains: [1, 1, 1]\n"), o);
+  EXPECT_EQ(e.key(), "platoon.gains");
+  EXPECT_NE(std::string(e.what()).find("(--vehicles 5)"), std::string::npos) << e.what();
+}
+
+TEST(ScenarioLoader, MissingFileIsAScenarioError) {
+  try {
+    LoadScenarioFile("/nonexistent/x.yaml");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/x.yaml: cannot open the scenario file");
+  }
+}
+
+}  // namespace
+}  // namespace fdi::scenario
