@@ -34,9 +34,9 @@ int RunSimulate(const SimulateOptions& o) {
   overrides.vehicles = o.vehicles;
   const scenario::Scenario sc = scenario::LoadScenarioFile(o.scenario, overrides);
   const sim::SimulationConfig& cfg = sc.sim;
-  std::printf("scenario %s (%s): %d vehicles, %.6g s at T = %.6g s, seed %llu\n",
-              sc.name.c_str(), o.scenario.c_str(), cfg.platoon.vehicles(), cfg.duration_s,
-              cfg.period_s, static_cast<unsigned long long>(cfg.seed));
+  std::printf("scenario %s (%s): %d vehicles, %.6g s at T = %.6g s, seed %llu\n", sc.name.c_str(),
+              o.scenario.c_str(), cfg.platoon.vehicles(), cfg.duration_s, cfg.period_s,
+              static_cast<unsigned long long>(cfg.seed));
   if (cfg.faults.empty()) std::printf("faults: none\n");
   for (const sim::FaultSpec& f : cfg.faults) std::printf("fault: %s\n", Describe(f).c_str());
 

@@ -31,8 +31,8 @@ class SimulateCommand : public ::testing::Test {
 };
 
 TEST_F(SimulateCommand, WritesTheRecordedLogAndASummary) {
-  const CommandResult r =
-      RunCommand(FdiBinary() + " simulate --scenario " + ScenarioPath("paper_c") + " --out " + out_);
+  const CommandResult r = RunCommand(FdiBinary() + " simulate --scenario " +
+                                     ScenarioPath("paper_c") + " --out " + out_);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("fault: vehicle 1 ir_front bias -0.08 from 28 s"), std::string::npos)
       << r.output;
@@ -69,8 +69,9 @@ TEST_F(SimulateCommand, WritesTheRecordedLogAndASummary) {
 }
 
 TEST_F(SimulateCommand, SeedAndVehicleOverrides) {
-  const CommandResult r = RunCommand(FdiBinary() + " simulate --scenario " + ScenarioPath("paper_a") +
-                                     " --vehicles 5 --seed 9 --out " + out_);
+  const CommandResult r =
+      RunCommand(FdiBinary() + " simulate --scenario " + ScenarioPath("paper_a") +
+                 " --vehicles 5 --seed 9 --out " + out_);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("5 vehicles"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("seed 9"), std::string::npos) << r.output;
@@ -82,7 +83,8 @@ TEST_F(SimulateCommand, BadScenarioExitsWithStatus2AndNamesTheLine) {
   std::ofstream(bad) << "name: bad\nduration_s: 10\nperiod_s: 0.01\nseed: 1\nplatoon:\n"
                         "  vehicles: 3\nfaults:\n  - {vehicle: 7, component: gps, kind: bias, "
                         "value: 1, start_s: 0}\n";
-  const CommandResult r = RunCommand(FdiBinary() + " simulate --scenario " + bad + " --out " + out_);
+  const CommandResult r =
+      RunCommand(FdiBinary() + " simulate --scenario " + bad + " --out " + out_);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find(bad + ":8: faults[0].vehicle: must be a vehicle of the platoon"),
             std::string::npos)
@@ -91,15 +93,19 @@ TEST_F(SimulateCommand, BadScenarioExitsWithStatus2AndNamesTheLine) {
 
 TEST_F(SimulateCommand, UsageErrorsExitWithStatus2) {
   EXPECT_EQ(RunCommand(FdiBinary() + " simulate --out " + out_).exit_code, 2);
-  EXPECT_EQ(RunCommand(FdiBinary() + " simulate --scenario /nonexistent.yaml --out " + out_).exit_code, 2);
+  EXPECT_EQ(
+      RunCommand(FdiBinary() + " simulate --scenario /nonexistent.yaml --out " + out_).exit_code,
+      2);
   EXPECT_EQ(RunCommand(FdiBinary() + " frobnicate").exit_code, 2);
   EXPECT_EQ(RunCommand(FdiBinary() + " simulate --scenario " + ScenarioPath("paper_a") +
-                       " --vehicles 1 --out " + out_).exit_code, 2);
+                       " --vehicles 1 --out " + out_)
+                .exit_code,
+            2);
 }
 
 TEST_F(SimulateCommand, UnwritableOutputIsARuntimeFailure) {
-  const CommandResult r = RunCommand(FdiBinary() + " simulate --scenario " + ScenarioPath("paper_a") +
-                                     " --out /nonexistent-dir/run.csv");
+  const CommandResult r = RunCommand(FdiBinary() + " simulate --scenario " +
+                                     ScenarioPath("paper_a") + " --out /nonexistent-dir/run.csv");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("cannot write /nonexistent-dir/run.csv"), std::string::npos) << r.output;
 }

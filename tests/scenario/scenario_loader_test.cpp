@@ -1,8 +1,8 @@
-#include "fdi/scenario/scenario.hpp"
-
 #include <gtest/gtest.h>
 
 #include <string>
+
+#include "fdi/scenario/scenario.hpp"
 
 namespace fdi::scenario {
 namespace {
@@ -37,12 +37,14 @@ TEST(ScenarioLoader, ShippedPaperScenariosLoad) {
     EXPECT_DOUBLE_EQ(s.sim.duration_s, 100.0);
     EXPECT_DOUBLE_EQ(s.sim.period_s, 0.01);
   }
-  const Scenario a = LoadScenarioFile(std::string(FDI_SOURCE_DIR) + "/deploy/scenarios/paper_a.yaml");
+  const Scenario a =
+      LoadScenarioFile(std::string(FDI_SOURCE_DIR) + "/deploy/scenarios/paper_a.yaml");
   ASSERT_EQ(a.sim.leader_profile.size(), 1u);
   EXPECT_DOUBLE_EQ(a.sim.leader_profile[0].start_s, 67.0);
   EXPECT_DOUBLE_EQ(a.sim.leader_profile[0].magnitude, 0.10);
   EXPECT_TRUE(a.sim.faults.empty());
-  const Scenario c = LoadScenarioFile(std::string(FDI_SOURCE_DIR) + "/deploy/scenarios/paper_c.yaml");
+  const Scenario c =
+      LoadScenarioFile(std::string(FDI_SOURCE_DIR) + "/deploy/scenarios/paper_c.yaml");
   ASSERT_EQ(c.sim.faults.size(), 2u);
   EXPECT_EQ(c.sim.faults[1].component, sim::Component::kEncoderRight);
   EXPECT_EQ(c.sim.faults[1].kind, sim::FaultKind::kGain);
@@ -107,47 +109,54 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"unknown_nested_key", With("noise: {ir_mm: 0.1}\n"), 7, "noise.ir_mm",
                 "expected one of: ir_m"},
         BadCase{"duplicated_key", With("seed: 4\n"), 7, "seed", "duplicated key"},
-        BadCase{"wrong_type", "name: t\nduration_s: long\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 3}\n",
-                2, "duration_s", "expected a number, got 'long'"},
-        BadCase{"not_integer", "name: t\nduration_s: 1\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 2.5}\n",
-                5, "platoon.vehicles", "expected an integer"},
+        BadCase{"wrong_type",
+                "name: t\nduration_s: long\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 3}\n", 2,
+                "duration_s", "expected a number, got 'long'"},
+        BadCase{"not_integer",
+                "name: t\nduration_s: 1\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 2.5}\n", 5,
+                "platoon.vehicles", "expected an integer"},
         BadCase{"missing_required", "name: t\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 3}\n", 1,
                 "duration_s", "required key is missing"},
-        BadCase{"negative_duration", "name: t\nduration_s: -5\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 3}\n",
-                2, "duration_s", "must be positive"},
-        BadCase{"too_few_vehicles", "name: t\nduration_s: 1\nperiod_s: 0.01\nseed: 1\nplatoon:\n  vehicles: 1\n",
-                6, "platoon.vehicles", "between 2 and 10000"},
+        BadCase{"negative_duration",
+                "name: t\nduration_s: -5\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 3}\n", 2,
+                "duration_s", "must be positive"},
+        BadCase{"too_few_vehicles",
+                "name: t\nduration_s: 1\nperiod_s: 0.01\nseed: 1\nplatoon:\n  vehicles: 1\n", 6,
+                "platoon.vehicles", "between 2 and 10000"},
         BadCase{"list_length", With("  gains: [1, 2]\n"), 7, "platoon.gains",
                 "has 2 entries but there are 3 vehicles"},
         BadCase{"non_positive_gain", With("  gains: [1, -2, 1]\n"), 7, "platoon.gains[1]",
                 "must be positive"},
         BadCase{"nan_value", With("  headway_s: .nan\n"), 7, "platoon.headway_s", "must be finite"},
-        BadCase{"fault_on_missing_vehicle",
-                With("faults:\n  - {vehicle: 3, component: gps, kind: bias, value: 1, start_s: 0}\n"), 8,
-                "faults[0].vehicle", "a vehicle of the platoon, 0..2"},
-        BadCase{"unknown_component",
-                With("faults:\n  - {vehicle: 1, component: lidar, kind: bias, value: 1, start_s: 0}\n"),
-                8, "faults[0].component", "unknown component 'lidar'"},
+        BadCase{
+            "fault_on_missing_vehicle",
+            With("faults:\n  - {vehicle: 3, component: gps, kind: bias, value: 1, start_s: 0}\n"),
+            8, "faults[0].vehicle", "a vehicle of the platoon, 0..2"},
+        BadCase{
+            "unknown_component",
+            With("faults:\n  - {vehicle: 1, component: lidar, kind: bias, value: 1, start_s: 0}\n"),
+            8, "faults[0].component", "unknown component 'lidar'"},
         BadCase{"missing_sensor",
-                With("faults:\n  - {vehicle: 0, component: ir_front, kind: bias, value: 1, start_s: 0}\n"),
+                With("faults:\n  - {vehicle: 0, component: ir_front, kind: bias, value: 1, "
+                     "start_s: 0}\n"),
                 8, "faults[0].component", "the leader (vehicle 0) has no front IR"},
-        BadCase{"unknown_kind",
-                With("faults:\n  - {vehicle: 1, component: gps, kind: wobble, value: 1, start_s: 0}\n"),
-                8, "faults[0].kind", "unknown fault kind 'wobble'"},
+        BadCase{
+            "unknown_kind",
+            With("faults:\n  - {vehicle: 1, component: gps, kind: wobble, value: 1, start_s: 0}\n"),
+            8, "faults[0].kind", "unknown fault kind 'wobble'"},
         BadCase{"missing_value",
                 With("faults:\n  - {vehicle: 1, component: gps, kind: bias, start_s: 0}\n"), 8,
                 "faults[0].value", "required for a bias fault"},
         BadCase{"end_before_start",
-                With("faults:\n  - {vehicle: 1, component: gps, kind: dropout, start_s: 5,\n     end_s: 2}\n"),
+                With("faults:\n  - {vehicle: 1, component: gps, kind: dropout, start_s: 5,\n     "
+                     "end_s: 2}\n"),
                 9, "faults[0].end_s", "after start_s"},
-        BadCase{"unknown_profile",
-                With("leader:\n  profile:\n    - {kind: zigzag, start_s: 1}\n"), 9,
-                "leader.profile[0].kind", "unknown profile kind 'zigzag'"},
+        BadCase{"unknown_profile", With("leader:\n  profile:\n    - {kind: zigzag, start_s: 1}\n"),
+                9, "leader.profile[0].kind", "unknown profile kind 'zigzag'"},
         BadCase{"profile_missing_key",
                 With("leader:\n  profile:\n    - {kind: step, delta_m_s: 0.1}\n"), 9,
                 "leader.profile[0].start_s", "required key is missing"},
-        BadCase{"noise_negative", With("noise:\n  ir_m: -0.1\n"), 8, "noise.ir_m",
-                "non-negative"},
+        BadCase{"noise_negative", With("noise:\n  ir_m: -0.1\n"), 8, "noise.ir_m", "non-negative"},
         BadCase{"gps_rate_too_high", With("noise:\n  gps_rate_hz: 500\n"), 8, "noise.gps_rate_hz",
                 "at most 1/period_s"},
         BadCase{"fdi_pole", With("fdi:\n  pole_s: 2\n"), 8, "fdi.pole_s", "negative"},

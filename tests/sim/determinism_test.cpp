@@ -14,10 +14,13 @@ void ExpectIdentical(const Frame& a, const Frame& b) {
   ASSERT_EQ(a.tick, b.tick);
   for (size_t i = 0; i < a.samples.size(); ++i) {
     const SensorSample &x = a.samples[i], &y = b.samples[i];
-    for (auto [p, q] : {std::pair{x.ir_front_m, y.ir_front_m}, {x.ir_rear_m, y.ir_rear_m},
+    for (auto [p, q] : {std::pair{x.ir_front_m, y.ir_front_m},
+                        {x.ir_rear_m, y.ir_rear_m},
                         {x.wheel_left_rad_s, y.wheel_left_rad_s},
-                        {x.wheel_right_rad_s, y.wheel_right_rad_s}, {x.gyro_rad_s, y.gyro_rad_s},
-                        {x.accel_m_s2, y.accel_m_s2}, {x.gps_lat_deg, y.gps_lat_deg},
+                        {x.wheel_right_rad_s, y.wheel_right_rad_s},
+                        {x.gyro_rad_s, y.gyro_rad_s},
+                        {x.accel_m_s2, y.accel_m_s2},
+                        {x.gps_lat_deg, y.gps_lat_deg},
                         {x.gps_lon_deg, y.gps_lon_deg}}) {
       ASSERT_TRUE(SameBits(p, q)) << "tick " << a.tick << " vehicle " << i;
     }

@@ -22,40 +22,59 @@ std::vector<Frame> Record(const SimulationConfig& c) {
 // The true value each scalar sensor of vehicle i measures, and its reading.
 double TruthOf(Component c, const Frame& f, int i) {
   switch (c) {
-    case Component::kIrFront: return f.true_gap_m[i - 1];
-    case Component::kIrRear: return f.true_gap_m[i];
-    case Component::kEncoderLeft: return f.truth[i].wheel_left_rad_s;
-    case Component::kEncoderRight: return f.truth[i].wheel_right_rad_s;
-    case Component::kGyro: return f.truth[i].yaw_rate_rad_s;
-    case Component::kAccelerometer: return f.truth[i].accel_m_s2;
-    default: return NAN;
+    case Component::kIrFront:
+      return f.true_gap_m[i - 1];
+    case Component::kIrRear:
+      return f.true_gap_m[i];
+    case Component::kEncoderLeft:
+      return f.truth[i].wheel_left_rad_s;
+    case Component::kEncoderRight:
+      return f.truth[i].wheel_right_rad_s;
+    case Component::kGyro:
+      return f.truth[i].yaw_rate_rad_s;
+    case Component::kAccelerometer:
+      return f.truth[i].accel_m_s2;
+    default:
+      return NAN;
   }
 }
 
 double ReadingOf(Component c, const Frame& f, int i) {
   const SensorSample& s = f.samples[i];
   switch (c) {
-    case Component::kIrFront: return s.ir_front_m;
-    case Component::kIrRear: return s.ir_rear_m;
-    case Component::kEncoderLeft: return s.wheel_left_rad_s;
-    case Component::kEncoderRight: return s.wheel_right_rad_s;
-    case Component::kGyro: return s.gyro_rad_s;
-    case Component::kAccelerometer: return s.accel_m_s2;
-    default: return NAN;
+    case Component::kIrFront:
+      return s.ir_front_m;
+    case Component::kIrRear:
+      return s.ir_rear_m;
+    case Component::kEncoderLeft:
+      return s.wheel_left_rad_s;
+    case Component::kEncoderRight:
+      return s.wheel_right_rad_s;
+    case Component::kGyro:
+      return s.gyro_rad_s;
+    case Component::kAccelerometer:
+      return s.accel_m_s2;
+    default:
+      return NAN;
   }
 }
 
-constexpr Component kScalarSensors[] = {Component::kIrFront,      Component::kIrRear,
-                                        Component::kEncoderLeft,  Component::kEncoderRight,
-                                        Component::kGyro,         Component::kAccelerometer};
+constexpr Component kScalarSensors[] = {Component::kIrFront,     Component::kIrRear,
+                                        Component::kEncoderLeft, Component::kEncoderRight,
+                                        Component::kGyro,        Component::kAccelerometer};
 
 double FaultValue(FaultKind k) {
   switch (k) {
-    case FaultKind::kBias: return -0.08;
-    case FaultKind::kGain: return 0.5;
-    case FaultKind::kDrift: return 0.02;
-    case FaultKind::kNoise: return 0.3;
-    default: return NAN;
+    case FaultKind::kBias:
+      return -0.08;
+    case FaultKind::kGain:
+      return 0.5;
+    case FaultKind::kDrift:
+      return 0.02;
+    case FaultKind::kNoise:
+      return 0.3;
+    default:
+      return NAN;
   }
 }
 
@@ -116,7 +135,8 @@ TEST_P(SensorFault, DoesWhatItSaysOnItsComponentOnly) {
   int extra_count = 0;
   for (size_t k = 0; k < nominal.size(); ++k) {
     const double t = faulty[k].t_s;
-    const double noise = ReadingOf(component, nominal[k], vehicle) - TruthOf(component, nominal[k], vehicle);
+    const double noise =
+        ReadingOf(component, nominal[k], vehicle) - TruthOf(component, nominal[k], vehicle);
     const double healthy = TruthOf(component, faulty[k], vehicle) + noise;
     const double reading = ReadingOf(component, faulty[k], vehicle);
     const bool active = t >= kStart && t < kEnd;
@@ -127,11 +147,21 @@ TEST_P(SensorFault, DoesWhatItSaysOnItsComponentOnly) {
     }
     const double v = FaultValue(kind);
     switch (kind) {
-      case FaultKind::kBias: ASSERT_NEAR(reading, healthy + v, 1e-9) << t; break;
-      case FaultKind::kGain: ASSERT_NEAR(reading, v * healthy, 1e-9) << t; break;
-      case FaultKind::kDrift: ASSERT_NEAR(reading, healthy + v * (t - kStart), 1e-9) << t; break;
-      case FaultKind::kStuck: ASSERT_EQ(reading, frozen) << t; break;
-      case FaultKind::kDropout: ASSERT_TRUE(std::isnan(reading)) << t; break;
+      case FaultKind::kBias:
+        ASSERT_NEAR(reading, healthy + v, 1e-9) << t;
+        break;
+      case FaultKind::kGain:
+        ASSERT_NEAR(reading, v * healthy, 1e-9) << t;
+        break;
+      case FaultKind::kDrift:
+        ASSERT_NEAR(reading, healthy + v * (t - kStart), 1e-9) << t;
+        break;
+      case FaultKind::kStuck:
+        ASSERT_EQ(reading, frozen) << t;
+        break;
+      case FaultKind::kDropout:
+        ASSERT_TRUE(std::isnan(reading)) << t;
+        break;
       case FaultKind::kNoise:
         extra_sum2 += (reading - healthy) * (reading - healthy);
         ++extra_count;
@@ -145,16 +175,16 @@ TEST_P(SensorFault, DoesWhatItSaysOnItsComponentOnly) {
   ExpectOtherSensorsUntouched(nominal, faulty, vehicle, component);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllKindsOnAllScalarSensors, SensorFault,
-    ::testing::Combine(::testing::ValuesIn(kScalarSensors),
-                       ::testing::Values(FaultKind::kBias, FaultKind::kGain, FaultKind::kStuck,
-                                         FaultKind::kDrift, FaultKind::kNoise,
-                                         FaultKind::kDropout)),
-    [](const ::testing::TestParamInfo<SensorFaultCase>& info) {
-      return std::string(ComponentName(std::get<0>(info.param))) + "_" +
-             std::string(FaultKindName(std::get<1>(info.param)));
-    });
+INSTANTIATE_TEST_SUITE_P(AllKindsOnAllScalarSensors, SensorFault,
+                         ::testing::Combine(::testing::ValuesIn(kScalarSensors),
+                                            ::testing::Values(FaultKind::kBias, FaultKind::kGain,
+                                                              FaultKind::kStuck, FaultKind::kDrift,
+                                                              FaultKind::kNoise,
+                                                              FaultKind::kDropout)),
+                         [](const ::testing::TestParamInfo<SensorFaultCase>& info) {
+                           return std::string(ComponentName(std::get<0>(info.param))) + "_" +
+                                  std::string(FaultKindName(std::get<1>(info.param)));
+                         });
 
 class ActuatorFault : public ::testing::TestWithParam<FaultKind> {};
 
@@ -174,12 +204,24 @@ TEST_P(ActuatorFault, ChangesOnlyTheAppliedCommand) {
       continue;
     }
     switch (kind) {
-      case FaultKind::kBias: ASSERT_NEAR(applied, u - 0.08, 1e-12); break;
-      case FaultKind::kGain: ASSERT_NEAR(applied, 0.5 * u, 1e-12); break;
-      case FaultKind::kDrift: ASSERT_NEAR(applied, u + 0.02 * (f.t_s - kStart), 1e-12); break;
-      case FaultKind::kStuck: ASSERT_EQ(applied, frozen); break;
-      case FaultKind::kDropout: ASSERT_EQ(applied, 0.0); break;
-      case FaultKind::kNoise: ASSERT_NE(applied, u); break;
+      case FaultKind::kBias:
+        ASSERT_NEAR(applied, u - 0.08, 1e-12);
+        break;
+      case FaultKind::kGain:
+        ASSERT_NEAR(applied, 0.5 * u, 1e-12);
+        break;
+      case FaultKind::kDrift:
+        ASSERT_NEAR(applied, u + 0.02 * (f.t_s - kStart), 1e-12);
+        break;
+      case FaultKind::kStuck:
+        ASSERT_EQ(applied, frozen);
+        break;
+      case FaultKind::kDropout:
+        ASSERT_EQ(applied, 0.0);
+        break;
+      case FaultKind::kNoise:
+        ASSERT_NE(applied, u);
+        break;
     }
   }
   // The sensors keep their nominal noise (the vehicle moves differently, the sensors do not lie).
@@ -209,7 +251,8 @@ TEST_P(GpsFault, ActsOnTheFixInMetres) {
   SimulationConfig nominal_cfg = faulty_cfg;
   nominal_cfg.faults.clear();
   const std::vector<Frame> nominal = Record(nominal_cfg), faulty = Record(faulty_cfg);
-  const LocalTangentPlane plane(faulty_cfg.platoon.origin.lat_deg, faulty_cfg.platoon.origin.lon_deg);
+  const LocalTangentPlane plane(faulty_cfg.platoon.origin.lat_deg,
+                                faulty_cfg.platoon.origin.lon_deg);
   double frozen_lat = NAN;
   int fixes_in_window = 0;
   for (size_t k = 0; k < faulty.size(); ++k) {

@@ -31,7 +31,8 @@ TEST_P(PlatoonEquilibrium, NoiseFreeSpacingsAndSpeedsConverge) {
   testing::RunSimulation(c, [&](const Frame& f) {
     if (f.tick + 1 == c.ticks()) last = f;
   });
-  for (int j = 0; j < n - 1; ++j) EXPECT_NEAR(last.true_gap_m[j], d_star, 1.6e-3) << "spacing " << j;
+  for (int j = 0; j < n - 1; ++j)
+    EXPECT_NEAR(last.true_gap_m[j], d_star, 1.6e-3) << "spacing " << j;
   for (int i = 0; i < n; ++i) EXPECT_NEAR(last.truth[i].speed_m_s, 0.2, 1e-3) << "vehicle " << i;
 }
 

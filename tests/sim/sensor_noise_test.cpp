@@ -59,7 +59,8 @@ TEST(SensorNoise, EverySensorHasTheConfiguredSigma) {
         last_t[i] = f.t_s;
       }
     }
-    for (size_t j = 0; j < f.true_gap_m.size(); ++j) roadside.Add(f.roadside_gap_m[j] - f.true_gap_m[j]);
+    for (size_t j = 0; j < f.true_gap_m.size(); ++j)
+      roadside.Add(f.roadside_gap_m[j] - f.true_gap_m[j]);
   });
   ExpectNoise(ir_front, np.ir_m, "ir_front");
   ExpectNoise(ir_rear, np.ir_m, "ir_rear");

@@ -9,8 +9,10 @@ namespace fdi::io {
 namespace {
 
 void Put(std::FILE* f, double v) {
-  if (std::isfinite(v)) std::fprintf(f, ",%.17g", v);
-  else std::fputc(',', f);
+  if (std::isfinite(v))
+    std::fprintf(f, ",%.17g", v);
+  else
+    std::fputc(',', f);
 }
 
 }  // namespace

@@ -54,8 +54,7 @@ class ScenarioReader {
   /// the line of each key under path.key.
   void CheckMap(const YAML::Node& node, const std::string& path,
                 std::initializer_list<const char*> allowed);
-  YAML::Node Child(const YAML::Node& map, const std::string& path, const char* key,
-                   bool required);
+  YAML::Node Child(const YAML::Node& map, const std::string& path, const char* key, bool required);
   static std::string Join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
   }
@@ -63,8 +62,7 @@ class ScenarioReader {
   double Number(const YAML::Node& node, const std::string& key) const;
   std::int64_t Integer(const YAML::Node& node, const std::string& key) const;
   std::string String(const YAML::Node& node, const std::string& key) const;
-  void OptionalNumber(const YAML::Node& map, const std::string& path, const char* key,
-                      double* out);
+  void OptionalNumber(const YAML::Node& map, const std::string& path, const char* key, double* out);
   /// A scalar stands for every entry; a list must have exactly `count` entries.
   std::vector<double> PerEntry(const YAML::Node& node, const std::string& key, int count,
                                const std::string& what) const;
@@ -135,8 +133,8 @@ std::string ScenarioReader::String(const YAML::Node& node, const std::string& ke
   return node.Scalar();
 }
 
-void ScenarioReader::OptionalNumber(const YAML::Node& map, const std::string& path,
-                                    const char* key, double* out) {
+void ScenarioReader::OptionalNumber(const YAML::Node& map, const std::string& path, const char* key,
+                                    double* out) {
   const YAML::Node n = map[key];
   if (n.IsDefined()) *out = Number(n, Join(path, key));
 }
@@ -173,7 +171,8 @@ void ScenarioReader::ReadPlatoon(const YAML::Node& node, Scenario* s) {
   model::PlatoonParams& p = s->sim.platoon;
   p = model::PlatoonParams::Uniform(static_cast<int>(n));
   const int count = static_cast<int>(n);
-  if (node["length_m"]) p.length_m = PerEntry(node["length_m"], "platoon.length_m", count, "vehicles");
+  if (node["length_m"])
+    p.length_m = PerEntry(node["length_m"], "platoon.length_m", count, "vehicles");
   if (node["gains"]) p.gains = PerEntry(node["gains"], "platoon.gains", count, "vehicles");
   if (node["engine_tau_s"]) {
     p.engine_tau_s = PerEntry(node["engine_tau_s"], "platoon.engine_tau_s", count, "vehicles");
@@ -248,7 +247,8 @@ void ScenarioReader::ReadRoad(const YAML::Node& node, Scenario* s) {
     sim::RoadArc arc;
     arc.start_m = Number(Child(node[i], path, "start_m", true), path + ".start_m");
     arc.length_m = Number(Child(node[i], path, "length_m", true), path + ".length_m");
-    arc.curvature_1_m = Number(Child(node[i], path, "curvature_1_m", true), path + ".curvature_1_m");
+    arc.curvature_1_m =
+        Number(Child(node[i], path, "curvature_1_m", true), path + ".curvature_1_m");
     s->sim.road.push_back(arc);
   }
 }
@@ -278,16 +278,16 @@ void ScenarioReader::ReadFaults(const YAML::Node& node, Scenario* s) {
     const auto component = sim::ParseComponent(String(comp, path + ".component"));
     if (!component) {
       Fail(comp, path + ".component",
-           "unknown component '" + comp.Scalar() + "' (expected one of: " +
-               sim::ComponentNames() + ")");
+           "unknown component '" + comp.Scalar() + "' (expected one of: " + sim::ComponentNames() +
+               ")");
     }
     spec.component = *component;
     const YAML::Node kind_node = Child(f, path, "kind", true);
     const auto kind = sim::ParseFaultKind(String(kind_node, path + ".kind"));
     if (!kind) {
       Fail(kind_node, path + ".kind",
-           "unknown fault kind '" + kind_node.Scalar() + "' (expected one of: " +
-               sim::FaultKindNames() + ")");
+           "unknown fault kind '" + kind_node.Scalar() +
+               "' (expected one of: " + sim::FaultKindNames() + ")");
     }
     spec.kind = *kind;
     if (f["value"]) spec.value = Number(f["value"], path + ".value");
@@ -299,8 +299,8 @@ void ScenarioReader::ReadFaults(const YAML::Node& node, Scenario* s) {
 
 void ScenarioReader::ReadFdi(const YAML::Node& node, Scenario* s) {
   CheckMap(node, "fdi",
-           {"pole_s", "residual_filter_s", "epsilon", "theta_m_s", "window_s",
-            "confirm_samples", "warmup_s", "isolation_window_s", "component"});
+           {"pole_s", "residual_filter_s", "epsilon", "theta_m_s", "window_s", "confirm_samples",
+            "warmup_s", "isolation_window_s", "component"});
   FdiParams& p = s->fdi;
   OptionalNumber(node, "fdi", "pole_s", &p.pole_s);
   OptionalNumber(node, "fdi", "residual_filter_s", &p.residual_filter_s);
@@ -309,15 +309,16 @@ void ScenarioReader::ReadFdi(const YAML::Node& node, Scenario* s) {
   OptionalNumber(node, "fdi", "window_s", &p.window_s);
   if (node["confirm_samples"]) {
     const std::int64_t c = Integer(node["confirm_samples"], "fdi.confirm_samples");
-    if (c < 1 || c > 100000) Fail(node["confirm_samples"], "fdi.confirm_samples", "must be in [1, 100000]");
+    if (c < 1 || c > 100000)
+      Fail(node["confirm_samples"], "fdi.confirm_samples", "must be in [1, 100000]");
     p.confirm_samples = static_cast<int>(c);
   }
   OptionalNumber(node, "fdi", "warmup_s", &p.warmup_s);
   OptionalNumber(node, "fdi", "isolation_window_s", &p.isolation_window_s);
   if (const YAML::Node c = node["component"]) {
-    CheckMap(c, "fdi.component",
-             {"filter_s", "ir_m", "wheel_gyro_rad_s", "increment_m_s", "increment_window_s",
-              "gps_m_s"});
+    CheckMap(
+        c, "fdi.component",
+        {"filter_s", "ir_m", "wheel_gyro_rad_s", "increment_m_s", "increment_window_s", "gps_m_s"});
     OptionalNumber(c, "fdi.component", "filter_s", &p.component_filter_s);
     OptionalNumber(c, "fdi.component", "ir_m", &p.ir_threshold_m);
     OptionalNumber(c, "fdi.component", "wheel_gyro_rad_s", &p.wheel_gyro_threshold_rad_s);

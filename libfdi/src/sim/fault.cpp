@@ -115,8 +115,8 @@ double ScalarFaultChain::Apply(double healthy, double t_s, double noise_draw,
   return y;
 }
 
-bool PlanarFaultChain::Apply(double t_s, double heading_rad, double noise_east,
-                             double noise_north, double* east_m, double* north_m) {
+bool PlanarFaultChain::Apply(double t_s, double heading_rad, double noise_east, double noise_north,
+                             double* east_m, double* north_m) {
   const double healthy_east = *east_m, healthy_north = *north_m;
   const double along_east = std::cos(heading_rad), along_north = std::sin(heading_rad);
   bool any_active = false;

@@ -8,15 +8,13 @@
 
 namespace fdi::sim {
 
-LongitudinalDynamics::LongitudinalDynamics(double engine_tau_s, double step_s)
-    : step_s_(step_s) {
+LongitudinalDynamics::LongitudinalDynamics(double engine_tau_s, double step_s) : step_s_(step_s) {
   if (!std::isfinite(engine_tau_s) || engine_tau_s <= 0.0) {
     throw InvalidArgument("engine time constant must be positive (got " +
                           std::to_string(engine_tau_s) + ")");
   }
   if (!std::isfinite(step_s) || step_s <= 0.0) {
-    throw InvalidArgument("integration step must be positive (got " + std::to_string(step_s) +
-                          ")");
+    throw InvalidArgument("integration step must be positive (got " + std::to_string(step_s) + ")");
   }
   // exp([[A_c, B_c], [0, 0]] h) = [[Φ, Γ], [0, 1]]: the exact zero-order-hold discretisation.
   Eigen::Matrix4d augmented = Eigen::Matrix4d::Zero();

@@ -24,8 +24,8 @@ const Frame& PlatoonSimulator::Step() {
   frame_.v_ref_m_s = reference_.SpeedAt(t);
   frame_.desired_gap_m = config_.platoon.DesiredGap(frame_.v_ref_m_s);
   for (int j = 0; j < n - 1; ++j) {
-    frame_.true_gap_m[j] = vehicles_[j].truth().position_m -
-                           vehicles_[j + 1].truth().position_m - config_.platoon.length_m[j + 1];
+    frame_.true_gap_m[j] = vehicles_[j].truth().position_m - vehicles_[j + 1].truth().position_m -
+                           config_.platoon.length_m[j + 1];
   }
   roadside_.Measure(frame_.true_gap_m, &frame_.roadside_gap_m);
   for (int i = 0; i < n; ++i) {

@@ -46,7 +46,8 @@ SimulatedVehicle::SimulatedVehicle(const SimulationConfig& config, int index,
                              kFaultStreamBase + kComponents),
       faults_(kComponents) {
   const auto vehicle = static_cast<std::uint32_t>(index);
-  for (std::uint32_t s = 0; s < kStreamCount; ++s) noise_streams_.emplace_back(config.seed, vehicle, s);
+  for (std::uint32_t s = 0; s < kStreamCount; ++s)
+    noise_streams_.emplace_back(config.seed, vehicle, s);
   for (std::uint32_t c = 0; c < kComponents; ++c) {
     fault_noise_.emplace_back(config.seed, vehicle, kFaultStreamBase + c);
   }
@@ -81,18 +82,19 @@ const SensorSample& SimulatedVehicle::Sense(std::int64_t tick, double t_s, doubl
   s.tick = tick;
   s.t_s = t_s;
   s.v_ref_m_s = v_ref_m_s;
-  const double ir_front = Measure(Component::kIrFront, gap_front_m, noise_.ir_m, kIrFrontNoise, t_s);
+  const double ir_front =
+      Measure(Component::kIrFront, gap_front_m, noise_.ir_m, kIrFrontNoise, t_s);
   const double ir_rear = Measure(Component::kIrRear, gap_rear_m, noise_.ir_m, kIrRearNoise, t_s);
   s.ir_front_m = has_front_ ? ir_front : kNoReading;
   s.ir_rear_m = has_rear_ ? ir_rear : kNoReading;
-  s.wheel_left_rad_s = Measure(Component::kEncoderLeft, truth_.wheel_left_rad_s,
-                               noise_.wheel_rad_s, kWheelLeftNoise, t_s);
+  s.wheel_left_rad_s = Measure(Component::kEncoderLeft, truth_.wheel_left_rad_s, noise_.wheel_rad_s,
+                               kWheelLeftNoise, t_s);
   s.wheel_right_rad_s = Measure(Component::kEncoderRight, truth_.wheel_right_rad_s,
                                 noise_.wheel_rad_s, kWheelRightNoise, t_s);
   s.gyro_rad_s =
       Measure(Component::kGyro, truth_.yaw_rate_rad_s, noise_.gyro_rad_s, kGyroNoise, t_s);
-  s.accel_m_s2 = Measure(Component::kAccelerometer, truth_.accel_m_s2, noise_.accel_m_s2,
-                         kAccelNoise, t_s);
+  s.accel_m_s2 =
+      Measure(Component::kAccelerometer, truth_.accel_m_s2, noise_.accel_m_s2, kAccelNoise, t_s);
 
   double east = truth_.x_m + gps_sigma_m_ * noise_streams_[kGpsEastNoise].Next();
   double north = truth_.y_m + gps_sigma_m_ * noise_streams_[kGpsNorthNoise].Next();

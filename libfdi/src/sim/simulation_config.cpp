@@ -63,8 +63,10 @@ void SimulationConfig::Validate() const {
     const std::string f = "leader.profile[" + std::to_string(i) + "]";
     RequireNonNegative(f + ".start_s", s.start_s);
     if (!std::isfinite(s.magnitude)) Fail(f + ".magnitude", "finite", s.magnitude);
-    if (s.kind != SpeedProfileSegment::Kind::kStep) RequirePositive(f + ".duration_s", s.duration_s);
-    if (s.kind == SpeedProfileSegment::Kind::kSinusoid) RequirePositive(f + ".period_s", s.period_s);
+    if (s.kind != SpeedProfileSegment::Kind::kStep)
+      RequirePositive(f + ".duration_s", s.duration_s);
+    if (s.kind == SpeedProfileSegment::Kind::kSinusoid)
+      RequirePositive(f + ".period_s", s.period_s);
   }
   for (size_t i = 0; i < road.size(); ++i) {
     const std::string f = "road[" + std::to_string(i) + "]";
@@ -87,8 +89,8 @@ void SimulationConfig::Validate() const {
     }
     const bool needs_value = fs.kind != FaultKind::kStuck && fs.kind != FaultKind::kDropout;
     if (needs_value && !fs.value) {
-      throw InvalidArgument(f + ".value: required for a " +
-                            std::string(FaultKindName(fs.kind)) + " fault");
+      throw InvalidArgument(f + ".value: required for a " + std::string(FaultKindName(fs.kind)) +
+                            " fault");
     }
     if (fs.value && !std::isfinite(*fs.value)) Fail(f + ".value", "finite", *fs.value);
     if (fs.kind == FaultKind::kNoise) RequireNonNegative(f + ".value", *fs.value);

@@ -4,8 +4,8 @@
 
 namespace fdi::sim {
 
-SpacingController::SpacingController(double gain_ahead, double gain, bool has_front,
-                                     bool has_rear, double wheel_radius_m)
+SpacingController::SpacingController(double gain_ahead, double gain, bool has_front, bool has_rear,
+                                     double wheel_radius_m)
     : gain_ahead_(gain_ahead),
       gain_(gain),
       has_front_(has_front),

@@ -9,7 +9,7 @@ namespace fdi::model {
 /// Which last row of A to build (DESIGN §3.2).
 enum class ModelVariant {
   kCorrected,  ///< Last row [… m_{n−2}, −m_{n−2}]: the identity of the control law.
-  kPaper,      ///< The paper's printed last row [… m_{n−2}, −1 − m_{n−2}]; comparison only.
+  kPaper,  ///< The paper's printed last row [… m_{n−2}, −1 − m_{n−2}]; comparison only.
 };
 
 /// The RSU's linear model of the platoon, the identity form of eq. 33–34 (DESIGN §3.2):

@@ -7,9 +7,9 @@ namespace fdi::model {
 
 /// Where the platoon starts on the globe; GPS readings are produced relative to it.
 struct GeoOrigin {
-  double lat_deg = 45.75;     ///< λ0 of DESIGN §7, degrees north, in [-89, 89].
-  double lon_deg = 21.23;     ///< Degrees east, in [-180, 180].
-  double heading_deg = 0.0;   ///< Initial heading θ0 from the east (x) axis, counter-clockwise.
+  double lat_deg = 45.75;    ///< λ0 of DESIGN §7, degrees north, in [-89, 89].
+  double lon_deg = 21.23;    ///< Degrees east, in [-180, 180].
+  double heading_deg = 0.0;  ///< Initial heading θ0 from the east (x) axis, counter-clockwise.
 };
 
 /// Physical and control parameters of a platoon (DESIGN §3.1, §7). Vehicle 0 is the leader,
@@ -18,7 +18,7 @@ struct GeoOrigin {
 /// Defaults (DESIGN §7): 3 vehicles, L_i = 0.25 m, k_i = 1, τ_i = 0.20 s, t_h = 2.0 s,
 /// Δd = 0.10 m, v_c = 0.20 m/s, wheel radius 0.033 m, wheelbase 0.16 m, origin 45.75° N.
 struct PlatoonParams {
-  std::vector<double> length_m{0.25, 0.25, 0.25};  ///< L_i [m], > 0.
+  std::vector<double> length_m{0.25, 0.25, 0.25};   ///< L_i [m], > 0.
   std::vector<double> gains{1.0, 1.0, 1.0};         ///< k_i [1/s], > 0.
   std::vector<double> engine_tau_s{0.2, 0.2, 0.2};  ///< τ_i [s], > 0.
   double headway_s = 2.0;                           ///< t_h [s], ≥ 0.

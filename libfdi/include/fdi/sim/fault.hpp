@@ -41,7 +41,7 @@ struct FaultSpec {
   FaultKind kind = FaultKind::kBias;
   std::optional<double> value;  ///< Required except for kStuck (optional) and kDropout (unused).
   double start_s = 0.0;
-  double end_s = kForever;      ///< Exclusive; kForever for a permanent fault.
+  double end_s = kForever;  ///< Exclusive; kForever for a permanent fault.
 
   bool ActiveAt(double t_s) const { return t_s >= start_s && t_s < end_s; }
 };
@@ -88,8 +88,8 @@ class PlanarFaultChain {
   /// @param heading_rad the vehicle's heading (for faults acting along it).
   /// @param noise_east, noise_north N(0,1) draws for a `noise` fault.
   /// @return false for a dropout (no fix); otherwise *east_m, *north_m hold the faulty fix.
-  bool Apply(double t_s, double heading_rad, double noise_east, double noise_north,
-             double* east_m, double* north_m);
+  bool Apply(double t_s, double heading_rad, double noise_east, double noise_north, double* east_m,
+             double* north_m);
 
  private:
   std::vector<FaultSpec> faults_;

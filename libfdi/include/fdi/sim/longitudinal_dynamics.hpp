@@ -24,7 +24,7 @@ class LongitudinalDynamics {
   void Advance(double u, LongitudinalState* state) const;
 
   double step_s() const { return step_s_; }
-  const Eigen::Matrix3d& Phi() const { return phi_; }    ///< e^{A_c h}.
+  const Eigen::Matrix3d& Phi() const { return phi_; }      ///< e^{A_c h}.
   const Eigen::Vector3d& Gamma() const { return gamma_; }  ///< ∫₀ʰ e^{A_c s} ds B_c.
 
  private:

@@ -13,9 +13,9 @@ struct SpeedProfileSegment {
   };
   Kind kind = Kind::kStep;
   double start_s = 0.0;
-  double duration_s = 0.0;   ///< kSpeedDip, kSinusoid.
-  double magnitude = 0.0;    ///< depth_m_s (dip), delta_m_s (step), amplitude_m_s (sinusoid).
-  double period_s = 0.0;     ///< kSinusoid.
+  double duration_s = 0.0;  ///< kSpeedDip, kSinusoid.
+  double magnitude = 0.0;   ///< depth_m_s (dip), delta_m_s (step), amplitude_m_s (sinusoid).
+  double period_s = 0.0;    ///< kSinusoid.
 };
 
 /// The broadcast reference speed v_ref(t) (constant when there are no segments).

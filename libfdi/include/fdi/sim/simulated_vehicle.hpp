@@ -74,7 +74,7 @@ class SimulatedVehicle {
   std::vector<GaussianNoise> noise_streams_;  // indexed by Stream
   std::vector<GaussianNoise> fault_noise_;    // indexed by Component; GPS: east
   GaussianNoise gps_fault_noise_north_;
-  std::vector<ScalarFaultChain> faults_;      // indexed by Component (GPS unused)
+  std::vector<ScalarFaultChain> faults_;  // indexed by Component (GPS unused)
   PlanarFaultChain gps_faults_;
   VehicleTruth truth_;
   SensorSample sample_;

@@ -15,15 +15,15 @@ namespace fdi::sim {
 /// 100 s, seed 1, no faults, constant reference speed, straight road, start at equilibrium).
 struct SimulationConfig {
   model::PlatoonParams platoon;
-  double period_s = 0.01;             ///< Control and sample period T.
+  double period_s = 0.01;  ///< Control and sample period T.
   double duration_s = 100.0;
   std::uint64_t seed = 1;
   NoiseParams noise;
   std::vector<SpeedProfileSegment> leader_profile;  ///< Added to the cruise speed.
   std::vector<RoadArc> road;                        ///< Empty: a straight road.
   std::vector<FaultSpec> faults;
-  std::vector<double> initial_gap_error_m;     ///< Empty or n−1 entries: d_j(0) − d*.
-  std::vector<double> initial_speed_error_m_s; ///< Empty or n entries: v_i(0) − v_ref(0).
+  std::vector<double> initial_gap_error_m;      ///< Empty or n−1 entries: d_j(0) − d*.
+  std::vector<double> initial_speed_error_m_s;  ///< Empty or n entries: v_i(0) − v_ref(0).
 
   /// Integration substep: the largest h ≤ 1 ms that divides T.
   int substeps() const;
