@@ -126,6 +126,8 @@ int RunDesign(const DesignOptions& o) {
         jc["pole_error"] = ch.placement.max_pole_error;
         jc["eigenvector_condition"] = ch.placement.eigenvector_condition;
         jc["friend_residual"] = ch.friend_residual;
+        jc["iterations_W"] = ch.W.iterations;
+        jc["iterations_S"] = ch.S.iterations;
         jc["subspace_gap"] = NumberOrNull(std::min(ch.W.SmallestGap(), ch.S.SmallestGap()));
       }
       channels.push_back(jc);

@@ -133,9 +133,10 @@ TEST_P(FollowerBank, DecouplingTheory) {
 
 // Exact samples of the continuous design's step and ramp responses: off-diagonal ≤ 1e-9 of the
 // diagonal. (The discrete design is simulated in residual_generator_test.)
-TEST_P(FollowerBank, ContinuousStepAndRampResponsesAreDecoupled) {
+class ContinuousFollowerBank : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ContinuousFollowerBank, StepAndRampResponsesAreDecoupled) {
   const Case c = GetParam();
-  if (c.discrete) GTEST_SKIP() << "continuous designs only";
   const model::MonitorModel m = Platoon(c.n, c.unequal);
   const ResidualBankDesign d = DesignMonitorBank(m, ChannelSet::kFollowers, Options(false));
   for (bool ramp : {false, true}) {
@@ -166,6 +167,11 @@ INSTANTIATE_TEST_SUITE_P(Platoons, FollowerBank,
                                            Case{6, true, false}, Case{6, true, true},
                                            Case{20, false, false}, Case{20, false, true},
                                            Case{20, true, false}, Case{20, true, true}),
+                         Name);
+INSTANTIATE_TEST_SUITE_P(Platoons, ContinuousFollowerBank,
+                         ::testing::Values(Case{3, false, false}, Case{3, true, false},
+                                           Case{6, false, false}, Case{6, true, false},
+                                           Case{20, false, false}, Case{20, true, false}),
                          Name);
 
 // The same design in rotated coordinates x = T x': the subspaces map by T (principal angles),

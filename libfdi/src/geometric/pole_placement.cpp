@@ -175,6 +175,9 @@ PolePlacementResult PlaceStateFeedbackPoles(const Eigen::MatrixXd& A, const Eige
   if (!(options.tolerance > 0.0 && options.tolerance < 1.0)) {
     throw InvalidArgument("pole placement: tolerance must be in (0, 1)");
   }
+  if (!(options.max_condition > 1.0)) {
+    throw InvalidArgument("pole placement: max_condition must be > 1");
+  }
   const Eigen::Index n = A.rows(), m = B.cols();
   ValidatePoles(poles, n);
 
@@ -222,9 +225,9 @@ PolePlacementResult PlaceStateFeedbackPoles(const Eigen::MatrixXd& A, const Eige
       K1 = a_scale * Eigen::MatrixXd::NullaryExpr(m, n, [&]() { return normal(rng); });
     const Eigen::MatrixXd As = A + B * K1;
     const double rcond = SolveSylvester(As, lambda, units, -B * G, &X);
-    if (!(rcond > 1e-14)) continue;
+    if (!(rcond > 1.0 / options.max_condition)) continue;
     const double cond = Condition(X);
-    if (!(cond < 1e14) || cond >= best_cond) continue;
+    if (!(cond < options.max_condition) || cond >= best_cond) continue;
     best_cond = cond;
     // K = K1 + G X⁻¹, i.e. Xᵀ (K − K1)ᵀ = Gᵀ.
     result.gain = K1 + X.transpose().partialPivLu().solve(G.transpose()).transpose();

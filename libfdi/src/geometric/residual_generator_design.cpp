@@ -136,7 +136,14 @@ void DesignChannel(const ResidualBankDesign& design, const Eigen::MatrixXd& L_un
   ch->D1 = ch->placement.gain;
   ch->F = ch->A0 + ch->D1 * ch->M;
   ch->Kz = ch->Q * ch->D0 + ch->D1 * ch->H;
-  ch->start = ch->M.completeOrthogonalDecomposition().pseudoInverse() * ch->H;
+  {
+    // Consistent start w_0 = pinv(M) H y_0, the pseudo-inverse with the same rank rule.
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(ch->M, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const int r = internal::DecideRank(svd.singularValues(), 0.0, rank.tolerance).rank;
+    ch->start = svd.matrixV().leftCols(r) *
+                svd.singularValues().head(r).cwiseInverse().asDiagonal() *
+                svd.matrixU().leftCols(r).transpose() * ch->H;
+  }
 
   // DC normalisation. Error ε = w − Qx: ε̇ = Fε − Q L_j f gives ρ = M w − H y = M ε →
   // g = M F⁻¹ Q L_j; ε⁺ = Fε − QΨL_j f gives g = −M (I − F)⁻¹ Q Ψ L_j.

@@ -11,7 +11,8 @@ namespace fdi::geometric {
 
 /// Options of PlaceStateFeedbackPoles / PlaceObserverPoles.
 ///
-/// Defaults: attempts = 16, seed = 1, tolerance = 1e-8, rank.tolerance = 1e-9.
+/// Defaults: attempts = 16, seed = 1, tolerance = 1e-8, max_condition = 1e14,
+/// rank.tolerance = 1e-9.
 struct PolePlacementOptions {
   int attempts = 16;  ///< Seeded random parameter matrices tried; the best conditioned wins.
   unsigned seed = 1;  ///< Seed of those matrices (the result is deterministic).
@@ -19,6 +20,9 @@ struct PolePlacementOptions {
   /// inputs the closed loop has a Jordan chain of length ℓ and its eigenvalues are only
   /// determined to ≈ ε^{1/ℓ}; the accepted error is then tolerance^{1/ℓ}.
   double tolerance = 1e-8;
+  /// An attempt is discarded when a Sylvester unit system has reciprocal condition number
+  /// ≤ 1 / max_condition (the open loop shares a pole with Λ) or X has condition ≥ max_condition.
+  double max_condition = 1e14;
   RankOptions rank;  ///< Controllability decision.
 };
 
