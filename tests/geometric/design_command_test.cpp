@@ -1,8 +1,10 @@
 // Runs the built `fdi design` and checks its output.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -24,8 +26,9 @@ std::string Slurp(const std::string& path) {
 }
 
 Result RunFdi(const std::string& args) {
-  const std::string dir = ::testing::TempDir();
-  const std::string out = dir + "/fdi_design_out.txt", err = dir + "/fdi_design_err.txt";
+  // Unique per process: CTest may run these tests in parallel.
+  const std::string stem = ::testing::TempDir() + "/fdi_design_" + std::to_string(getpid());
+  const std::string out = stem + ".out", err = stem + ".err";
   const std::string cmd =
       std::string(FDI_BINARY_DIR) + "/bin/fdi design " + args + " >" + out + " 2>" + err;
   const int raw = std::system(cmd.c_str());
@@ -33,6 +36,8 @@ Result RunFdi(const std::string& args) {
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   r.out = Slurp(out);
   r.err = Slurp(err);
+  std::remove(out.c_str());
+  std::remove(err.c_str());
   return r;
 }
 
