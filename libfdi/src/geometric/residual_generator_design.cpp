@@ -157,7 +157,8 @@ void DesignChannel(const ResidualBankDesign& design, const Eigen::MatrixXd& L_un
   if (ch->raw_dc_gain > options.dc_gain_tolerance * scale) {
     ch->c = g.transpose() / g.squaredNorm();
     ch->status = ChannelStatus::kOk;
-    ch->reason = "isolable";
+    ch->reason = "isolable: Theorem 1 holds (sine of the angle between L_j and S* = " +
+                 Num(ch->theorem1.smallest_kept) + "), (M, A0) observable, poles placed";
     return;
   }
   // Zero DC gain: normalise by the first nonzero Markov parameter h_k = −M F^k Q Γ_f instead,
