@@ -13,5 +13,7 @@ inline constexpr int kExitBadInput = 2;
 /// exit status in `*exit_code`; it never lets an exception escape.
 void AddSimulateCommand(CLI::App& app, int* exit_code);
 void AddDesignCommand(CLI::App& app, int* exit_code);
+void AddDiagnoseCommand(CLI::App& app, int* exit_code);
+void AddEvaluateCommand(CLI::App& app, int* exit_code);
 
 }  // namespace fdi::cli

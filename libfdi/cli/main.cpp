@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = fdi::cli::kExitOk;
   fdi::cli::AddSimulateCommand(app, &exit_code);
+  fdi::cli::AddDiagnoseCommand(app, &exit_code);
 #ifdef FDI_HAVE_DESIGN_COMMAND
   fdi::cli::AddDesignCommand(app, &exit_code);
 #endif

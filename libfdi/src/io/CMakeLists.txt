@@ -1,1 +1,1 @@
-target_sources(fdi PRIVATE run_csv_writer.cpp)
+target_sources(fdi PRIVATE run_csv_writer.cpp run_csv_reader.cpp)

@@ -341,6 +341,7 @@ void ScenarioReader::ReadFdi(const YAML::Node& node, Scenario* s) {
   require(p.warmup_s >= 0.0, "fdi.warmup_s", "non-negative");
   require(p.isolation_window_s > 0.0, "fdi.isolation_window_s", "positive");
   require(p.component_filter_s > 0.0, "fdi.component.filter_s", "positive");
+  require(p.gps_filter_s > 0.0, "fdi.component.gps_filter_s", "positive");
   require(p.ir_threshold_m > 0.0, "fdi.component.ir_m", "positive");
   require(p.wheel_gyro_threshold_rad_s > 0.0, "fdi.component.wheel_gyro_rad_s", "positive");
   require(p.increment_threshold_m_s > 0.0, "fdi.component.increment_m_s", "positive");

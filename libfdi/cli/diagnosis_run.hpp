@@ -1,0 +1,38 @@
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fdi/decision/fdi_event.hpp"
+#include "fdi/pipeline/fdi_pipeline.hpp"
+#include "fdi/scenario/scenario.hpp"
+
+namespace fdi::cli {
+
+/// Where the frames of a diagnosis run come from.
+struct DiagnosisSource {
+  std::optional<std::string> scenario;  ///< Simulate this scenario (or: its parameters for a log).
+  std::optional<std::string> log;       ///< Replay this recorded CSV instead of simulating.
+  std::optional<std::uint64_t> seed;
+  decision::DetectorKind detector = decision::DetectorKind::kAdaptive;
+};
+
+/// Called after every frame with the pipeline's state (for plots and progress).
+using FrameObserver = std::function<void(const pipeline::MonitorFrame&, const pipeline::FdiPipeline&)>;
+
+struct DiagnosisResult {
+  std::string name;                       ///< Scenario name or log path.
+  double duration_s = 0.0;
+  int vehicles = 0;
+  std::vector<decision::FdiEvent> events;
+  std::vector<sim::FaultSpec> faults;     ///< Ground truth, when simulating a scenario.
+};
+
+/// Runs the FDI pipeline over a simulated scenario or a replayed log.
+/// @throws fdi::InvalidArgument / scenario::ScenarioError for bad input, std::runtime_error for
+///         an unreadable or malformed log.
+DiagnosisResult RunDiagnosis(const DiagnosisSource& source, const FrameObserver& observer = {});
+
+}  // namespace fdi::cli

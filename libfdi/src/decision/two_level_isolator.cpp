@@ -1,0 +1,160 @@
+#include "fdi/decision/two_level_isolator.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace fdi::decision {
+
+TwoLevelIsolator::TwoLevelIsolator(int vehicles, std::vector<int> channel_vehicle,
+                                   const IsolatorOptions& options)
+    : vehicles_(vehicles), channel_vehicle_(std::move(channel_vehicle)), o_(options) {
+  flags_.resize(vehicles);
+  for (VehicleFlags& f : flags_) f.last_rise.fill(-1e300);
+  pending_.reserve(channel_vehicle_.size() + 1);
+  raised_at_.assign(channel_vehicle_.size(), -1e300);
+}
+
+ResidualMask TwoLevelIsolator::FlagsRaisedSince(int vehicle, double since) const {
+  const VehicleFlags& f = flags_[vehicle];
+  ResidualMask mask = 0;
+  for (int r = 0; r < residual::kComponentResidualCount; ++r) {
+    if (f.last_rise[r] >= since) mask |= Bit(r);
+  }
+  return mask;
+}
+
+void TwoLevelIsolator::OnComponentFlag(int vehicle, int r, bool active, double t_s) {
+  VehicleFlags& f = flags_[vehicle];
+  if (active) {
+    f.active |= Bit(r);
+    f.last_rise[r] = t_s;
+  } else {
+    f.active &= static_cast<ResidualMask>(~Bit(r));
+  }
+}
+
+void TwoLevelIsolator::OnSystemRaised(int channel, double t_s) {
+  const int vehicle = channel_vehicle_[channel];
+  raised_at_[channel] = t_s;
+  // One channel per follower; the residual of follower j watches spacing d_{j−1}.
+  pending_.push_back({t_s, channel, vehicle - 1, {vehicle, vehicle - 1}});
+}
+
+void TwoLevelIsolator::Diagnose(const Pending& p, int vehicle, const char* component, double t_s,
+                                std::vector<FdiEvent>* events) {
+  FdiEvent e;
+  e.t_s = t_s;
+  e.type = EventType::kDiagnosis;
+  e.level = EventLevel::kSystem;
+  e.vehicle = vehicle;
+  e.component = component;
+  e.onset_s = p.t_alarm;
+  e.spacing = p.spacing;
+  if (p.channel >= 0) e.residual = "r" + std::to_string(channel_vehicle_[p.channel]);
+  const std::string where =
+      p.channel < 0 ? "every residual in alarm" : e.residual + " in alarm (spacing d" +
+                                                      std::to_string(p.spacing) + ")";
+  e.message = where + ": vehicle " + std::to_string(vehicle) + " " + component;
+  if (std::string(component) == "actuator") {
+    e.message += " (no component signature matched: actuator or unmonitored fault)";
+  }
+  events->push_back(std::move(e));
+  flags_[vehicle].reported = true;
+}
+
+void TwoLevelIsolator::Step(double t_s, const std::vector<bool>& system_active,
+                            std::vector<FdiEvent>* events) {
+  // Leader case (DESIGN §3.3): with two or more feasible residuals, all of them in alarm is the
+  // signature of a leader fault; it replaces the per-channel pendings.
+  // A residual that has been in alarm for longer (an earlier fault) does not count.
+  int feasible = 0, active = 0;
+  double first_raise = 1e300, last_raise = -1e300;
+  for (size_t j = 0; j < channel_vehicle_.size(); ++j) {
+    if (channel_vehicle_[j] < 0) continue;
+    ++feasible;
+    active += system_active[j] ? 1 : 0;
+    first_raise = std::min(first_raise, raised_at_[j]);
+    last_raise = std::max(last_raise, raised_at_[j]);
+  }
+  const bool leader_case =
+      feasible >= 2 && active == feasible && last_raise - first_raise <= o_.window_s;
+  if (leader_case) {
+    double first = t_s;
+    bool had_channel_pending = false;
+    for (const Pending& p : pending_) {
+      if (p.channel >= 0) {
+        first = std::min(first, p.t_alarm);
+        had_channel_pending = true;
+      }
+    }
+    if (had_channel_pending) {
+      pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
+                                    [](const Pending& p) { return p.channel >= 0; }),
+                     pending_.end());
+      pending_.push_back({first, -1, -1, {0, -1}});
+    }
+  }
+
+  for (size_t k = 0; k < pending_.size();) {
+    const Pending& p = pending_[k];
+    bool resolved = false;
+    for (int v : p.candidates) {
+      if (v < 0 || v >= vehicles_) continue;
+      const auto match = MatchSignature(FlagsRaisedSince(v, p.t_alarm - o_.window_s));
+      if (match) {
+        Diagnose(p, v, std::string(sim::ComponentName(*match)).c_str(), t_s, events);
+        resolved = true;
+        break;
+      }
+    }
+    if (!resolved && t_s >= p.t_alarm + o_.window_s) {
+      Diagnose(p, p.candidates[0], "actuator", t_s, events);
+      resolved = true;
+    }
+    if (resolved) {
+      pending_.erase(pending_.begin() + static_cast<long>(k));
+    } else {
+      ++k;
+    }
+  }
+
+  // Component-level diagnoses of vehicles that no system alarm covers.
+  for (int v = 0; v < vehicles_; ++v) {
+    VehicleFlags& f = flags_[v];
+    // The episode's flags: those active now and those raised within the last window.
+    const ResidualMask mask = f.active | FlagsRaisedSince(v, t_s - o_.window_s);
+    if (mask != f.last_mask) {
+      f.last_mask = mask;
+      f.last_change = t_s;
+    }
+    if (mask == 0) {
+      f.reported = false;
+      continue;
+    }
+    bool candidate_of_pending = false;
+    for (const Pending& p : pending_) {
+      candidate_of_pending |= p.candidates[0] == v || p.candidates[1] == v;
+    }
+    if (f.reported || candidate_of_pending) continue;
+    const auto match = MatchSignature(mask);
+    if (match && t_s - f.last_change >= o_.component_settle_s) {
+      FdiEvent e;
+      e.t_s = t_s;
+      e.type = EventType::kDiagnosis;
+      e.level = EventLevel::kComponent;
+      e.vehicle = v;
+      e.component = std::string(sim::ComponentName(*match));
+      double onset = t_s;
+      for (int r = 0; r < residual::kComponentResidualCount; ++r) {
+        if (mask & Bit(r)) onset = std::min(onset, f.last_rise[r]);
+      }
+      e.onset_s = onset;
+      e.message = "component flags of vehicle " + std::to_string(v) + " match " + e.component +
+                  " (no system alarm: the control loop has not felt it)";
+      events->push_back(std::move(e));
+      f.reported = true;
+    }
+  }
+}
+
+}  // namespace fdi::decision

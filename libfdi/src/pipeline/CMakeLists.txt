@@ -1,0 +1,1 @@
+target_sources(fdi PRIVATE monitor_frame.cpp fdi_pipeline.cpp)

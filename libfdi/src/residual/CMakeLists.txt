@@ -1,0 +1,1 @@
+target_sources(fdi PRIVATE sensor_validator.cpp vehicle_component_residuals.cpp)
