@@ -29,6 +29,11 @@ target_compile_options(fdi_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${FDI_WARNINGS_AS_ERRORS}>:-Werror>)
 
 add_subdirectory(libfdi)
+# The DDS layer (idl/, services/) is added when present; it needs Fast DDS 2.9 and fastddsgen.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/services/CMakeLists.txt)
+  add_subdirectory(idl)
+  add_subdirectory(services)
+endif()
 
 if(FDI_BUILD_TESTS)
   enable_testing()
