@@ -5,12 +5,14 @@
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "platoon-fdi offline tools: simulate a platoon, design the residual-generator bank.\n"
+      "platoon-fdi offline tools: simulate a platoon, design the residual-generator bank,\n"
+      "diagnose a run and evaluate detectors over many seeds.\n"
       "Run 'fdi <command> --help' for a command's options."};
   app.require_subcommand(1);
   int exit_code = fdi::cli::kExitOk;
   fdi::cli::AddSimulateCommand(app, &exit_code);
   fdi::cli::AddDiagnoseCommand(app, &exit_code);
+  fdi::cli::AddEvaluateCommand(app, &exit_code);
 #ifdef FDI_HAVE_DESIGN_COMMAND
   fdi::cli::AddDesignCommand(app, &exit_code);
 #endif
