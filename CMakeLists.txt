@@ -5,9 +5,11 @@ project(platoon_fdi VERSION 0.1.0 LANGUAGES CXX)
 #   FDI_BUILD_TESTS (ON)       GoogleTest suite under tests/, registered with CTest.
 #   FDI_BUILD_BENCHMARKS (ON)  Google Benchmark harnesses under benchmarks/.
 #   FDI_WARNINGS_AS_ERRORS (OFF) Treat -Wall -Wextra warnings as errors.
+#   FDI_BUILD_SERVICES (ON)    The DDS layer: idl/, services/ (needs Fast DDS 2.9, fastddsgen).
 option(FDI_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FDI_BUILD_BENCHMARKS "Build the Google Benchmark harnesses" ON)
 option(FDI_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(FDI_BUILD_SERVICES "Build the DDS services" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -30,7 +32,7 @@ target_compile_options(fdi_warnings INTERFACE -Wall -Wextra -Wpedantic
 
 add_subdirectory(libfdi)
 # The DDS layer (idl/, services/) is added when present; it needs Fast DDS 2.9 and fastddsgen.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/services/CMakeLists.txt)
+if(FDI_BUILD_SERVICES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/services/CMakeLists.txt)
   add_subdirectory(idl)
   add_subdirectory(services)
 endif()

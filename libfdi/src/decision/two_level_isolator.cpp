@@ -42,6 +42,16 @@ void TwoLevelIsolator::OnSystemRaised(int channel, double t_s) {
 
 void TwoLevelIsolator::Diagnose(const Pending& p, int vehicle, const char* component, double t_s,
                                 std::vector<FdiEvent>* events) {
+  flags_[vehicle].reported = true;
+  // The same conclusion reached again within the window (e.g. r1 first, then every residual
+  // for a leader fault) is not repeated.
+  given_.erase(std::remove_if(given_.begin(), given_.end(),
+                              [&](const Given& g) { return t_s - g.t_s > o_.window_s; }),
+               given_.end());
+  for (const Given& g : given_) {
+    if (g.vehicle == vehicle && g.component == component) return;
+  }
+  given_.push_back({vehicle, component, t_s});
   FdiEvent e;
   e.t_s = t_s;
   e.type = EventType::kDiagnosis;
@@ -59,7 +69,6 @@ void TwoLevelIsolator::Diagnose(const Pending& p, int vehicle, const char* compo
     e.message += " (no component signature matched: actuator or unmonitored fault)";
   }
   events->push_back(std::move(e));
-  flags_[vehicle].reported = true;
 }
 
 void TwoLevelIsolator::Step(double t_s, const std::vector<bool>& system_active,

@@ -96,7 +96,8 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
                            o_.fdi.gps_threshold_m_s,       o_.fdi.ir_threshold_m};
   isolator_ = decision::TwoLevelIsolator(
       n_, channel_vehicle_, {o_.fdi.isolation_window_s, /*component_settle_s=*/1.0});
-  roadside_validators_.assign(n_ - 1, residual::SensorValidator(0.0, kMaxSpacing_m, 0));
+  roadside_validators_.assign(
+      n_ - 1, residual::SensorValidator(0.0, kMaxSpacing_m, residual::ComponentResidualOptions{}.stuck_samples));
   reported_status_.assign(n_, {});
   for (auto& a : reported_status_) a.fill(residual::DataStatus::kValid);
   reported_roadside_.assign(n_ - 1, residual::DataStatus::kValid);

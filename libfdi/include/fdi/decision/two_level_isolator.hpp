@@ -2,6 +2,7 @@
 
 #include <array>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "fdi/decision/component_signature.hpp"
@@ -59,6 +60,12 @@ class TwoLevelIsolator {
   std::vector<Pending> pending_;
   std::vector<VehicleFlags> flags_;
   std::vector<double> raised_at_;  // per channel, the last raise
+  struct Given {
+    int vehicle;
+    std::string component;
+    double t_s;
+  };
+  std::vector<Given> given_;  // system diagnoses of the last window: not repeated
 };
 
 }  // namespace fdi::decision

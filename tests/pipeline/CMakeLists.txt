@@ -1,0 +1,4 @@
+fdi_add_test(paper_scenarios_test paper_scenarios_test.cpp)
+fdi_add_test(fault_isolation_test fault_isolation_test.cpp)
+fdi_add_test(replay_test replay_test.cpp)
+fdi_add_test(invalid_data_test invalid_data_test.cpp)

@@ -1,0 +1,67 @@
+// Replaying the CSV that `fdi simulate` writes gives exactly the events of running the
+// scenario: the log keeps every reading the monitor uses, bit for bit.
+#include <gtest/gtest.h>
+
+#include "fdi/io/run_csv_reader.hpp"
+#include "fdi/io/run_csv_writer.hpp"
+
+#include <fstream>
+#include "pipeline_runner.hpp"
+
+namespace fdi::testing {
+namespace {
+
+TEST(Replay, RecordedLogGivesTheSameEventsAsTheScenario) {
+  const scenario::Scenario sc = PaperScenario("paper_c");
+  const std::string path = ::testing::TempDir() + "/replay_paper_c.csv";
+  std::vector<FdiEvent> live;
+  {
+    sim::PlatoonSimulator simulator(sc.sim);
+    pipeline::FdiPipeline fdi(OptionsFor(sc.sim));
+    io::RunCsvWriter writer(path);
+    pipeline::MonitorFrame frame;
+    while (!simulator.done()) {
+      const sim::Frame& f = simulator.Step();
+      writer.Write(f);
+      pipeline::ToMonitorFrame(f, &frame);
+      fdi.Step(frame, &live);
+    }
+    writer.Close();
+  }
+  std::vector<FdiEvent> replayed;
+  io::RunCsvReader reader(path);
+  pipeline::FdiPipeline fdi(OptionsFor(sc.sim));
+  pipeline::MonitorFrame frame;
+  int frames = 0;
+  while (reader.Next(&frame)) {
+    fdi.Step(frame, &replayed);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 10000);
+  EXPECT_EQ(reader.vehicles(), 3);
+  ASSERT_EQ(Diagnoses(live).size(), 2u);
+  EXPECT_EQ(Describe(replayed), Describe(live));
+}
+
+TEST(Replay, MalformedLogsAreRefusedWithFileAndLine) {
+  const std::string path = ::testing::TempDir() + "/replay_bad.csv";
+  std::ofstream(path) << io::RunCsvWriter::Header() << "\n0,0,0,1,2,3\n";
+  pipeline::MonitorFrame frame;
+  try {
+    io::RunCsvReader reader(path);  // reads ahead: the first row is parsed here
+    reader.Next(&frame);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":2: the row has 6 fields"), std::string::npos) << e.what();
+  }
+  std::ofstream(path) << "tick,t_s\n0,0\n";
+  try {
+    io::RunCsvReader bad_header(path);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no column 'vehicle'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace fdi::testing
