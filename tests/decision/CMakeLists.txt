@@ -1,0 +1,1 @@
+fdi_add_test(decision_test decision_test.cpp)

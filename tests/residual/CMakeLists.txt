@@ -1,0 +1,1 @@
+fdi_add_test(vehicle_component_residuals_test vehicle_component_residuals_test.cpp)
