@@ -47,7 +47,8 @@ int RunDiagnose(DiagnoseOptions& o) {
   for (const decision::FdiEvent& e : result.events) {
     if (events_file) *events_file << decision::ToJsonLine(e) << "\n";
     if (e.type == decision::EventType::kDiagnosis) ++diagnoses;
-    if (!o.quiet || e.type == decision::EventType::kDiagnosis) std::printf("%s\n", FormatEvent(e).c_str());
+    if (!o.quiet || e.type == decision::EventType::kDiagnosis)
+      std::printf("%s\n", FormatEvent(e).c_str());
   }
   std::printf("%zu events, %d diagnoses\n", result.events.size(), diagnoses);
   if (events_file) {
@@ -69,13 +70,15 @@ void AddDiagnoseCommand(CLI::App& app, int* exit_code) {
       "diagnose",
       "Run the two-level FDI (spacing residual bank, component residuals, isolation) over a "
       "simulated scenario or a recorded log, and print what it detected and diagnosed.");
-  auto* scenario = cmd->add_option("--scenario", o->source.scenario,
-                                   "Scenario YAML to simulate; with --log, only its parameters are used")
-                       ->check(CLI::ExistingFile);
-  auto* log = cmd->add_option("--log", o->source.log,
-                              "Replay this recorded CSV (fdi simulate format) instead of simulating; "
-                              "without --scenario the DESIGN §7 parameters are used")
-                  ->check(CLI::ExistingFile);
+  auto* scenario =
+      cmd->add_option("--scenario", o->source.scenario,
+                      "Scenario YAML to simulate; with --log, only its parameters are used")
+          ->check(CLI::ExistingFile);
+  auto* log =
+      cmd->add_option("--log", o->source.log,
+                      "Replay this recorded CSV (fdi simulate format) instead of simulating; "
+                      "without --scenario the DESIGN §7 parameters are used")
+          ->check(CLI::ExistingFile);
   (void)scenario;
   (void)log;
   cmd->add_option("--seed", o->source.seed, "Override the scenario's noise seed");

@@ -31,13 +31,15 @@ DiagnosisResult RunDiagnosis(const DiagnosisSource& source, const FrameObserver&
     const int n = reader.vehicles();
     if (sc && sc->sim.platoon.vehicles() != n) {
       throw InvalidArgument(*source.log + " has " + std::to_string(n) + " vehicles, scenario " +
-                            *source.scenario + " has " + std::to_string(sc->sim.platoon.vehicles()));
+                            *source.scenario + " has " +
+                            std::to_string(sc->sim.platoon.vehicles()));
     }
     if (!sc) options.platoon = model::PlatoonParams::Uniform(n);
     // The first two ticks give the period when no scenario does.
     pipeline::MonitorFrame second;
     const bool has_second = reader.Next(&second);
-    if (!sc && has_second) options.period_s = (second.t_s - frame.t_s) / double(second.tick - frame.tick);
+    if (!sc && has_second)
+      options.period_s = (second.t_s - frame.t_s) / double(second.tick - frame.tick);
     result.name = *source.log;
     result.vehicles = n;
     pipeline::FdiPipeline fdi(options);

@@ -20,14 +20,15 @@ struct DiagnosisSource {
 };
 
 /// Called after every frame with the pipeline's state (for plots and progress).
-using FrameObserver = std::function<void(const pipeline::MonitorFrame&, const pipeline::FdiPipeline&)>;
+using FrameObserver =
+    std::function<void(const pipeline::MonitorFrame&, const pipeline::FdiPipeline&)>;
 
 struct DiagnosisResult {
-  std::string name;                       ///< Scenario name or log path.
+  std::string name;  ///< Scenario name or log path.
   double duration_s = 0.0;
   int vehicles = 0;
   std::vector<decision::FdiEvent> events;
-  std::vector<sim::FaultSpec> faults;     ///< Ground truth, when simulating a scenario.
+  std::vector<sim::FaultSpec> faults;  ///< Ground truth, when simulating a scenario.
 };
 
 /// Runs the FDI pipeline over a simulated scenario or a replayed log.

@@ -27,8 +27,9 @@ void Progress(const std::string& detector, int done, int total) {
   const bool tty = isatty(STDERR_FILENO) != 0;
   const int width = 30, filled = width * done / total;
   if (tty) {
-    std::fprintf(stderr, "\r%-8s [%s%s] %d/%d seeds", detector.c_str(), std::string(filled, '#').c_str(),
-                 std::string(width - filled, '.').c_str(), done, total);
+    std::fprintf(stderr, "\r%-8s [%s%s] %d/%d seeds", detector.c_str(),
+                 std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done,
+                 total);
     if (done == total) std::fprintf(stderr, "\n");
   } else if (done == total || done % std::max(1, total / 10) == 0) {
     std::fprintf(stderr, "%s: %d/%d seeds\n", detector.c_str(), done, total);
@@ -36,7 +37,9 @@ void Progress(const std::string& detector, int done, int total) {
 }
 
 nlohmann::ordered_json ToJson(const EvaluationMetrics& m) {
-  auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  auto number = [](double x) {
+    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+  };
   nlohmann::ordered_json j;
   j["detector"] = m.detector;
   j["seeds"] = m.seeds;
@@ -61,8 +64,10 @@ void PrintTable(const std::string& scenario, const std::vector<EvaluationMetrics
               "missed", "detect p50", "detect p95", "isolated", "isol. p50", "isol. p95");
   auto seconds = [](double s) {
     char buf[32];
-    if (std::isfinite(s)) std::snprintf(buf, sizeof buf, "%.2fs", s);
-    else std::snprintf(buf, sizeof buf, "-");
+    if (std::isfinite(s))
+      std::snprintf(buf, sizeof buf, "%.2fs", s);
+    else
+      std::snprintf(buf, sizeof buf, "-");
     return std::string(buf);
   };
   for (const EvaluationMetrics& m : all) {
@@ -86,8 +91,10 @@ void PrintTable(const std::string& scenario, const std::vector<EvaluationMetrics
 
 int RunEvaluate(const EvaluateOptions& o) {
   std::vector<std::string> detectors;
-  if (o.detector == "all") detectors = {"adaptive", "fixed", "cusum", "glr"};
-  else detectors = {o.detector};
+  if (o.detector == "all")
+    detectors = {"adaptive", "fixed", "cusum", "glr"};
+  else
+    detectors = {o.detector};
   // Seeds 1..N (the scenario's own seed is replaced).
   std::vector<EvaluationMetrics> all;
   std::string name;
@@ -130,7 +137,9 @@ void AddEvaluateCommand(CLI::App& app, int* exit_code) {
       "time, missed detections, detection delay (median, p95), isolation accuracy and the "
       "confusion matrix of true vs diagnosed (vehicle, component).");
   cmd->add_option("--scenario", o->scenario, "Scenario YAML")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--seeds", o->seeds, "Number of seeds (1..N)")->required()->check(CLI::Range(1, 100000));
+  cmd->add_option("--seeds", o->seeds, "Number of seeds (1..N)")
+      ->required()
+      ->check(CLI::Range(1, 100000));
   cmd->add_option("--detector", o->detector, "Residual evaluation, or 'all' to compare the four")
       ->check(CLI::IsMember({"adaptive", "fixed", "cusum", "glr", "all"}))
       ->capture_default_str();

@@ -31,19 +31,23 @@ void ScoreRun(const DiagnosisResult& run, double horizon_s, double settle_s, Eva
             [](const sim::FaultSpec& a, const sim::FaultSpec& b) { return a.start_s < b.start_s; });
 
   // Fault-free intervals: before the first onset, and after the last fault ended + settle.
-  const double first_onset = faults.empty() ? run.duration_s : std::min(faults.front().start_s, run.duration_s);
+  const double first_onset =
+      faults.empty() ? run.duration_s : std::min(faults.front().start_s, run.duration_s);
   double all_clear = -1.0;  // time from which no fault is active or settling any more
   bool permanent = false;
   for (const sim::FaultSpec& f : faults) {
-    if (std::isfinite(f.end_s)) all_clear = std::max(all_clear, f.end_s + settle_s);
-    else permanent = true;
+    if (std::isfinite(f.end_s))
+      all_clear = std::max(all_clear, f.end_s + settle_s);
+    else
+      permanent = true;
   }
   auto fault_free = [&](double t) {
     if (t < first_onset) return true;
     return !permanent && all_clear >= 0 && t >= all_clear;
   };
   double free_s = first_onset;
-  if (!permanent && all_clear >= 0 && all_clear < run.duration_s) free_s += run.duration_s - all_clear;
+  if (!permanent && all_clear >= 0 && all_clear < run.duration_s)
+    free_s += run.duration_s - all_clear;
   m->fault_free_hours += free_s / 3600.0;
 
   for (const decision::FdiEvent& e : run.events) {

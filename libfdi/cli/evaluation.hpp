@@ -12,12 +12,12 @@ namespace fdi::cli {
 struct EvaluationMetrics {
   std::string detector;
   int seeds = 0;
-  int faults = 0;                  ///< Injected faults over all seeds.
-  int false_alarms = 0;            ///< alarm_raised (system or component) in fault-free time.
+  int faults = 0;        ///< Injected faults over all seeds.
+  int false_alarms = 0;  ///< alarm_raised (system or component) in fault-free time.
   double fault_free_hours = 0.0;
-  int missed = 0;                  ///< Faults with no alarm within the detection horizon.
+  int missed = 0;                          ///< Faults with no alarm within the detection horizon.
   std::vector<double> detection_delays_s;  ///< First alarm after onset, per detected fault.
-  int correctly_isolated = 0;      ///< First diagnosis after onset names vehicle and component.
+  int correctly_isolated = 0;  ///< First diagnosis after onset names vehicle and component.
   std::vector<double> isolation_delays_s;  ///< Onset to that correct diagnosis.
   /// Confusion counts: true "vehicle/component" (or "none") → diagnosed (or "none").
   std::map<std::string, std::map<std::string, int>> confusion;
@@ -25,7 +25,9 @@ struct EvaluationMetrics {
   double false_alarms_per_hour() const {
     return fault_free_hours > 0 ? false_alarms / fault_free_hours : 0.0;
   }
-  double isolation_accuracy() const { return faults > 0 ? double(correctly_isolated) / faults : 1.0; }
+  double isolation_accuracy() const {
+    return faults > 0 ? double(correctly_isolated) / faults : 1.0;
+  }
   /// Nearest-rank percentile p of `delays`; NaN when empty.
   static double DelayPercentile(const std::vector<double>& delays, double p);
 };

@@ -24,7 +24,8 @@ void PlotWriter::Record(const pipeline::MonitorFrame& frame, const pipeline::Fdi
   if (channels_ == 0) {
     vehicles_ = fdi.vehicles();
     channels_ = static_cast<int>(s.residual.size());
-    for (int v : fdi.channel_vehicle()) channel_names_.push_back(v >= 0 ? "r" + std::to_string(v) : "");
+    for (int v : fdi.channel_vehicle())
+      channel_names_.push_back(v >= 0 ? "r" + std::to_string(v) : "");
   }
   std::vector<double> row{frame.t_s, s.desired_gap_m};
   for (Eigen::Index j = 0; j < s.spacing_m.size(); ++j) row.push_back(s.spacing_m(j));
@@ -63,10 +64,12 @@ std::vector<std::string> PlotWriter::Write() const {
   };
 
   // Spacings with their desired band (Fig. 6–7).
-  std::string body = "set title 'Spacings (roadside sensor)'\nset xlabel 'time [s]'\n"
-                     "set ylabel 'spacing [m]'\nplot '" + data +
-                     "' using 1:($2-0.05):($2+0.05) with filledcurves fc rgb '#dde8f5' title "
-                     "'d* ± 0.05 m', '' using 1:2 with lines dt 2 lc rgb 'black' title 'd*'";
+  std::string body =
+      "set title 'Spacings (roadside sensor)'\nset xlabel 'time [s]'\n"
+      "set ylabel 'spacing [m]'\nplot '" +
+      data +
+      "' using 1:($2-0.05):($2+0.05) with filledcurves fc rgb '#dde8f5' title "
+      "'d* ± 0.05 m', '' using 1:2 with lines dt 2 lc rgb 'black' title 'd*'";
   for (int j = 0; j < vehicles_ - 1; ++j) {
     body += ", '' using 1:" + std::to_string(spacing_col + j) + " with lines title 'd" +
             std::to_string(j) + "'";
@@ -77,10 +80,12 @@ std::vector<std::string> PlotWriter::Write() const {
   body = "set multiplot layout " + std::to_string(channels_) + ",1\nset xlabel 'time [s]'\n";
   for (int j = 0; j < channels_; ++j) {
     const std::string r = std::to_string(residual_col + j), ta = std::to_string(threshold_col + j);
-    body += "set title 'Residual " + channel_names_[j] + " (filtered) and its threshold'\n"
-            "set ylabel '[m/s]'\nplot '" + data + "' using 1:" + r + " with lines lw 1.5 title '" +
-            channel_names_[j] + "', '' using 1:" + ta + " with lines lc rgb 'red' title '+TA', '' using 1:(-$" +
-            ta + ") with lines lc rgb 'red' dt 2 title '-TA'\n";
+    body += "set title 'Residual " + channel_names_[j] +
+            " (filtered) and its threshold'\n"
+            "set ylabel '[m/s]'\nplot '" +
+            data + "' using 1:" + r + " with lines lw 1.5 title '" + channel_names_[j] +
+            "', '' using 1:" + ta + " with lines lc rgb 'red' title '+TA', '' using 1:(-$" + ta +
+            ") with lines lc rgb 'red' dt 2 title '-TA'\n";
   }
   add("residuals.png", 320 * std::max(1, channels_), body);
 
@@ -88,16 +93,19 @@ std::vector<std::string> PlotWriter::Write() const {
   for (int i = 0; i < vehicles_; ++i) {
     body = "set title 'Vehicle " + std::to_string(i) +
            ": component residuals |R|/threshold'\nset xlabel 'time [s]'\nset ylabel 'ratio [-]'\n"
-           "set logscale y\nset yrange [0.01:*]\nplot 1 with lines lc rgb 'red' lw 2 title 'threshold'";
+           "set logscale y\nset yrange [0.01:*]\nplot 1 with lines lc rgb 'red' lw 2 title "
+           "'threshold'";
     for (int r = 0; r < 6; ++r) {
       body += ", '" + data + "' using 1:" + std::to_string(ratio_col + 6 * i + r) +
               " with lines title 'R" + std::to_string(r + 1) + "'";
     }
-    add("components_vehicle" + std::to_string(i) + ".png", 400, body + "\nunset logscale y\nset yrange [*:*]\n");
+    add("components_vehicle" + std::to_string(i) + ".png", 400,
+        body + "\nunset logscale y\nset yrange [*:*]\n");
   }
   const std::string script_path = dir_ + "/plots.gp";
   std::ofstream(script_path) << script;
-  const int status = std::system(("gnuplot '" + script_path + "' 2>" + dir_ + "/gnuplot.log").c_str());
+  const int status =
+      std::system(("gnuplot '" + script_path + "' 2>" + dir_ + "/gnuplot.log").c_str());
   if (status != 0) {
     throw std::runtime_error("gnuplot failed (is gnuplot installed? see " + dir_ + "/gnuplot.log)");
   }

@@ -75,19 +75,21 @@ TEST(AdaptiveThreshold, FollowsTheInputAndForgetsAfterTheWindow) {
   // Another follower's acceleration does not reach r1's threshold.
   SystemResidualEvaluator other(bank.channels[0], o);
   O(2) = -0.05;
-  for (int k = 0; k < 100; ++k) EXPECT_DOUBLE_EQ(other.Step(0.0, O, true, false).threshold, o.theta);
+  for (int k = 0; k < 100; ++k)
+    EXPECT_DOUBLE_EQ(other.Step(0.0, O, true, false).threshold, o.theta);
 }
 
 TEST(Detectors, EachRaisesOnAStepAndStaysQuietOnZero) {
   const auto bank = FollowerBank(3);
-  for (DetectorKind kind : {DetectorKind::kAdaptive, DetectorKind::kFixed, DetectorKind::kCusum,
-                            DetectorKind::kGlr}) {
+  for (DetectorKind kind :
+       {DetectorKind::kAdaptive, DetectorKind::kFixed, DetectorKind::kCusum, DetectorKind::kGlr}) {
     DetectorOptions o;
     o.kind = kind;
     o.glr_sigma = 0.005;
     SystemResidualEvaluator ev(bank.channels[0], o);
     const Eigen::VectorXd O = Eigen::VectorXd::Zero(3);
-    for (int k = 0; k < 500; ++k) EXPECT_FALSE(ev.Step(0.0, O, true, false).alarm) << ToString(kind);
+    for (int k = 0; k < 500; ++k)
+      EXPECT_FALSE(ev.Step(0.0, O, true, false).alarm) << ToString(kind);
     int raised_after = -1;
     for (int k = 0; k < 300 && raised_after < 0; ++k) {
       if (ev.Step(0.08, O, true, false).alarm) raised_after = k;

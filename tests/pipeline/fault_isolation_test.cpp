@@ -25,14 +25,35 @@ sim::FaultSpec FaultFor(const FaultCase& c) {
   f.component = c.component;
   f.start_s = kOnset;
   switch (c.component) {
-    case Component::kIrFront: f.kind = FaultKind::kBias; f.value = -0.08; break;
-    case Component::kIrRear: f.kind = FaultKind::kBias; f.value = 0.08; break;
+    case Component::kIrFront:
+      f.kind = FaultKind::kBias;
+      f.value = -0.08;
+      break;
+    case Component::kIrRear:
+      f.kind = FaultKind::kBias;
+      f.value = 0.08;
+      break;
     case Component::kEncoderLeft:
-    case Component::kEncoderRight: f.kind = FaultKind::kGain; f.value = 0.5; break;
-    case Component::kGps: f.kind = FaultKind::kDrift; f.value = 0.1; break;  // 0.1 m/s
-    case Component::kGyro: f.kind = FaultKind::kBias; f.value = 0.5; break;
-    case Component::kAccelerometer: f.kind = FaultKind::kBias; f.value = 0.1; break;
-    case Component::kActuator: f.kind = FaultKind::kBias; f.value = -0.1; break;
+    case Component::kEncoderRight:
+      f.kind = FaultKind::kGain;
+      f.value = 0.5;
+      break;
+    case Component::kGps:
+      f.kind = FaultKind::kDrift;
+      f.value = 0.1;
+      break;  // 0.1 m/s
+    case Component::kGyro:
+      f.kind = FaultKind::kBias;
+      f.value = 0.5;
+      break;
+    case Component::kAccelerometer:
+      f.kind = FaultKind::kBias;
+      f.value = 0.1;
+      break;
+    case Component::kActuator:
+      f.kind = FaultKind::kBias;
+      f.value = -0.1;
+      break;
   }
   return f;
 }
@@ -73,7 +94,8 @@ std::vector<FaultCase> AllCases() {
   return cases;
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryVehicleEveryComponent, FaultIsolation, ::testing::ValuesIn(AllCases()),
+INSTANTIATE_TEST_SUITE_P(EveryVehicleEveryComponent, FaultIsolation,
+                         ::testing::ValuesIn(AllCases()),
                          [](const ::testing::TestParamInfo<FaultCase>& info) {
                            return "n" + std::to_string(info.param.vehicles) + "_vehicle" +
                                   std::to_string(info.param.vehicle) + "_" +

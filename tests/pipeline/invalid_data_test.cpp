@@ -10,7 +10,17 @@
 namespace fdi::testing {
 namespace {
 
-enum class Field { kIrFront, kIrRear, kWheelLeft, kWheelRight, kGyro, kAccel, kGps, kRoadside, kVRef };
+enum class Field {
+  kIrFront,
+  kIrRear,
+  kWheelLeft,
+  kWheelRight,
+  kGyro,
+  kAccel,
+  kGps,
+  kRoadside,
+  kVRef
+};
 enum class Corruption { kNaN, kInf, kAbsurd, kStuck };
 
 struct Case {
@@ -20,25 +30,38 @@ struct Case {
 
 const char* FieldName(Field f) {
   switch (f) {
-    case Field::kIrFront: return "ir_front";
-    case Field::kIrRear: return "ir_rear";
-    case Field::kWheelLeft: return "encoder_left";
-    case Field::kWheelRight: return "encoder_right";
-    case Field::kGyro: return "gyro";
-    case Field::kAccel: return "accelerometer";
-    case Field::kGps: return "gps";
-    case Field::kRoadside: return "roadside";
-    case Field::kVRef: return "v_ref";
+    case Field::kIrFront:
+      return "ir_front";
+    case Field::kIrRear:
+      return "ir_rear";
+    case Field::kWheelLeft:
+      return "encoder_left";
+    case Field::kWheelRight:
+      return "encoder_right";
+    case Field::kGyro:
+      return "gyro";
+    case Field::kAccel:
+      return "accelerometer";
+    case Field::kGps:
+      return "gps";
+    case Field::kRoadside:
+      return "roadside";
+    case Field::kVRef:
+      return "v_ref";
   }
   return "";
 }
 
 const char* CorruptionName(Corruption c) {
   switch (c) {
-    case Corruption::kNaN: return "nan";
-    case Corruption::kInf: return "inf";
-    case Corruption::kAbsurd: return "absurd";
-    case Corruption::kStuck: return "stuck";
+    case Corruption::kNaN:
+      return "nan";
+    case Corruption::kInf:
+      return "inf";
+    case Corruption::kAbsurd:
+      return "absurd";
+    case Corruption::kStuck:
+      return "stuck";
   }
   return "";
 }
@@ -58,9 +81,15 @@ TEST_P(InvalidData, IsReportedAndBlamesNoOtherVehicle) {
   auto corrupt = [&](double* x, int slot) {
     if (static_cast<int>(frozen.size()) <= slot) frozen.resize(slot + 1, NAN);
     switch (c.corruption) {
-      case Corruption::kNaN: *x = std::numeric_limits<double>::quiet_NaN(); break;
-      case Corruption::kInf: *x = slot % 2 ? -INFINITY : INFINITY; break;
-      case Corruption::kAbsurd: *x = 1e9; break;
+      case Corruption::kNaN:
+        *x = std::numeric_limits<double>::quiet_NaN();
+        break;
+      case Corruption::kInf:
+        *x = slot % 2 ? -INFINITY : INFINITY;
+        break;
+      case Corruption::kAbsurd:
+        *x = 1e9;
+        break;
       case Corruption::kStuck:
         if (std::isnan(frozen[slot])) frozen[slot] = *x;
         *x = frozen[slot];
@@ -71,19 +100,33 @@ TEST_P(InvalidData, IsReportedAndBlamesNoOtherVehicle) {
     if (f->t_s < kFrom || f->t_s >= kTo) return;
     sim::SensorSample& s = f->samples[kVehicle];
     switch (c.field) {
-      case Field::kIrFront: corrupt(&s.ir_front_m, 0); break;
-      case Field::kIrRear: corrupt(&s.ir_rear_m, 0); break;
-      case Field::kWheelLeft: corrupt(&s.wheel_left_rad_s, 0); break;
-      case Field::kWheelRight: corrupt(&s.wheel_right_rad_s, 0); break;
-      case Field::kGyro: corrupt(&s.gyro_rad_s, 0); break;
-      case Field::kAccel: corrupt(&s.accel_m_s2, 0); break;
+      case Field::kIrFront:
+        corrupt(&s.ir_front_m, 0);
+        break;
+      case Field::kIrRear:
+        corrupt(&s.ir_rear_m, 0);
+        break;
+      case Field::kWheelLeft:
+        corrupt(&s.wheel_left_rad_s, 0);
+        break;
+      case Field::kWheelRight:
+        corrupt(&s.wheel_right_rad_s, 0);
+        break;
+      case Field::kGyro:
+        corrupt(&s.gyro_rad_s, 0);
+        break;
+      case Field::kAccel:
+        corrupt(&s.accel_m_s2, 0);
+        break;
       case Field::kGps:
         if (s.gps_fresh || c.corruption != Corruption::kStuck) {
           corrupt(&s.gps_lat_deg, 0);
           corrupt(&s.gps_lon_deg, 1);
         }
         break;
-      case Field::kRoadside: corrupt(&f->roadside_gap_m[kVehicle - 1], 0); break;
+      case Field::kRoadside:
+        corrupt(&f->roadside_gap_m[kVehicle - 1], 0);
+        break;
       case Field::kVRef:
         for (sim::SensorSample& each : f->samples) corrupt(&each.v_ref_m_s, 0);
         break;
@@ -91,8 +134,9 @@ TEST_P(InvalidData, IsReportedAndBlamesNoOtherVehicle) {
   });
   bool reported = false, restored = false;
   for (const FdiEvent& e : events) {
-    const bool about_field = e.component == FieldName(c.field) &&
-                             (c.field == Field::kRoadside ? e.spacing == kVehicle - 1 : e.vehicle == kVehicle);
+    const bool about_field =
+        e.component == FieldName(c.field) &&
+        (c.field == Field::kRoadside ? e.spacing == kVehicle - 1 : e.vehicle == kVehicle);
     if (e.type == EventType::kInvalidData && about_field) {
       reported = true;
       EXPECT_GE(e.t_s, kFrom);
@@ -115,9 +159,10 @@ TEST_P(InvalidData, IsReportedAndBlamesNoOtherVehicle) {
 
 std::vector<Case> AllCases() {
   std::vector<Case> cases;
-  for (Field f : {Field::kIrFront, Field::kIrRear, Field::kWheelLeft, Field::kWheelRight, Field::kGyro,
-                  Field::kAccel, Field::kGps, Field::kRoadside, Field::kVRef}) {
-    for (Corruption c : {Corruption::kNaN, Corruption::kInf, Corruption::kAbsurd, Corruption::kStuck}) {
+  for (Field f : {Field::kIrFront, Field::kIrRear, Field::kWheelLeft, Field::kWheelRight,
+                  Field::kGyro, Field::kAccel, Field::kGps, Field::kRoadside, Field::kVRef}) {
+    for (Corruption c :
+         {Corruption::kNaN, Corruption::kInf, Corruption::kAbsurd, Corruption::kStuck}) {
       cases.push_back({f, c});
     }
   }
@@ -142,7 +187,8 @@ TEST(InvalidData, WrongFrameShapeIsRejectedWithAMessage) {
     fdi.Step(frame, &events);
     FAIL();
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("the platoon has 3 vehicles"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the platoon has 3 vehicles"), std::string::npos)
+        << e.what();
   }
 }
 

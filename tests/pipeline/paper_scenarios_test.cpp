@@ -16,10 +16,13 @@ TEST(PaperScenarios, AFaultFreeWithDisturbanceRaisesNoAlarm) {
     sc.sim.seed = seed;
     const auto events = RunPipeline(sc.sim, OptionsFor(sc.sim));
     int alarms = 0;
-    for (const FdiEvent& e : events) alarms += e.type == EventType::kAlarmRaised || e.type == EventType::kDiagnosis;
+    for (const FdiEvent& e : events)
+      alarms += e.type == EventType::kAlarmRaised || e.type == EventType::kDiagnosis;
     EXPECT_EQ(alarms, 0) << "seed " << seed << "\n" << Describe(events);
-    const auto fixed = SystemAlarms(RunPipeline(sc.sim, OptionsFor(sc.sim, decision::DetectorKind::kFixed)));
-    if (!fixed.empty() && fixed.front().t_s > 66.0 && fixed.front().t_s < 76.0) ++fixed_false_alarm_seeds;
+    const auto fixed =
+        SystemAlarms(RunPipeline(sc.sim, OptionsFor(sc.sim, decision::DetectorKind::kFixed)));
+    if (!fixed.empty() && fixed.front().t_s > 66.0 && fixed.front().t_s < 76.0)
+      ++fixed_false_alarm_seeds;
   }
   // DESIGN §7: a fixed threshold θ alone false-alarms at ≈ 70 s (the speed dip) in 20/20 seeds.
   EXPECT_EQ(fixed_false_alarm_seeds, kSeeds);

@@ -14,8 +14,9 @@ using decision::EventLevel;
 using decision::EventType;
 using decision::FdiEvent;
 
-inline pipeline::PipelineOptions OptionsFor(const sim::SimulationConfig& c,
-                                            decision::DetectorKind kind = decision::DetectorKind::kAdaptive) {
+inline pipeline::PipelineOptions OptionsFor(
+    const sim::SimulationConfig& c,
+    decision::DetectorKind kind = decision::DetectorKind::kAdaptive) {
   pipeline::PipelineOptions o;
   o.platoon = c.platoon;
   o.period_s = c.period_s;
@@ -41,7 +42,8 @@ inline std::vector<FdiEvent> RunPipeline(
 }
 
 inline scenario::Scenario PaperScenario(const std::string& name) {
-  return scenario::LoadScenarioFile(std::string(FDI_SOURCE_DIR) + "/deploy/scenarios/" + name + ".yaml");
+  return scenario::LoadScenarioFile(std::string(FDI_SOURCE_DIR) + "/deploy/scenarios/" + name +
+                                    ".yaml");
 }
 
 inline std::vector<FdiEvent> Diagnoses(const std::vector<FdiEvent>& events) {

@@ -2,10 +2,10 @@
 // scenario: the log keeps every reading the monitor uses, bit for bit.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "fdi/io/run_csv_reader.hpp"
 #include "fdi/io/run_csv_writer.hpp"
-
-#include <fstream>
 #include "pipeline_runner.hpp"
 
 namespace fdi::testing {
@@ -52,7 +52,8 @@ TEST(Replay, MalformedLogsAreRefusedWithFileAndLine) {
     reader.Next(&frame);
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ":2: the row has 6 fields"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path + ":2: the row has 6 fields"), std::string::npos)
+        << e.what();
   }
   std::ofstream(path) << "tick,t_s\n0,0\n";
   try {

@@ -38,7 +38,8 @@ Peaks RunVehicle1(std::optional<sim::FaultSpec> fault, double noise_scale = 1.0)
   while (!s.done()) {
     const sim::Frame& f = s.Step();
     for (int i = 0; i < 3; ++i) {
-      v[i].Step(f.samples[i], i > 0 ? f.roadside_gap_m[i - 1] : NAN, i < 2 ? f.roadside_gap_m[i] : NAN);
+      v[i].Step(f.samples[i], i > 0 ? f.roadside_gap_m[i - 1] : NAN,
+                i < 2 ? f.roadside_gap_m[i] : NAN);
     }
     if (f.t_s < 5.0) continue;  // filters and windows filling
     for (int r = 0; r < kComponentResidualCount; ++r) {
@@ -55,7 +56,8 @@ TEST(ComponentResiduals, HealthySensorsStayFarBelowTheThresholds) {
   const Peaks p = RunVehicle1(std::nullopt);
   for (int r = 0; r < kComponentResidualCount; ++r) {
     EXPECT_LT(std::max(p.before[r], p.after[r]), 0.5) << ComponentResidualName(r);
-    EXPECT_GT(std::max(p.before[r], p.after[r]), 0.0) << ComponentResidualName(r) << " never updated";
+    EXPECT_GT(std::max(p.before[r], p.after[r]), 0.0)
+        << ComponentResidualName(r) << " never updated";
   }
 }
 
@@ -77,7 +79,8 @@ TEST(ComponentResiduals, AreIdenticallyZeroWithoutNoise) {
     const sim::Frame& f = s.Step();
     v.Step(f.samples[1], f.roadside_gap_m[0], f.roadside_gap_m[1]);
     for (int r = 0; r < kComponentResidualCount; ++r) {
-      if (v.residuals()[r].updated && f.t_s > 3.0) peak[r] = std::max(peak[r], std::abs(v.residuals()[r].raw));
+      if (v.residuals()[r].updated && f.t_s > 3.0)
+        peak[r] = std::max(peak[r], std::abs(v.residuals()[r].raw));
     }
   }
   EXPECT_LT(peak[kR1IrFront], 1e-12);
@@ -134,7 +137,8 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(ComponentSignature, EveryRowDiffersFromEveryOther) {
   for (size_t a = 0; a < decision::kComponentSignatures.size(); ++a) {
     for (size_t b = a + 1; b < decision::kComponentSignatures.size(); ++b) {
-      EXPECT_NE(decision::kComponentSignatures[a].residuals, decision::kComponentSignatures[b].residuals);
+      EXPECT_NE(decision::kComponentSignatures[a].residuals,
+                decision::kComponentSignatures[b].residuals);
     }
   }
 }

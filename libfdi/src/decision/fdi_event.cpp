@@ -7,16 +7,23 @@ namespace fdi::decision {
 
 std::string_view ToString(EventType t) {
   switch (t) {
-    case EventType::kAlarmRaised: return "alarm_raised";
-    case EventType::kAlarmCleared: return "alarm_cleared";
-    case EventType::kDiagnosis: return "diagnosis";
-    case EventType::kInvalidData: return "invalid_data";
-    case EventType::kDataRestored: return "data_restored";
+    case EventType::kAlarmRaised:
+      return "alarm_raised";
+    case EventType::kAlarmCleared:
+      return "alarm_cleared";
+    case EventType::kDiagnosis:
+      return "diagnosis";
+    case EventType::kInvalidData:
+      return "invalid_data";
+    case EventType::kDataRestored:
+      return "data_restored";
   }
   return "unknown";
 }
 
-std::string_view ToString(EventLevel l) { return l == EventLevel::kSystem ? "system" : "component"; }
+std::string_view ToString(EventLevel l) {
+  return l == EventLevel::kSystem ? "system" : "component";
+}
 
 std::string ToJsonLine(const FdiEvent& e) {
   nlohmann::ordered_json j;

@@ -6,10 +6,14 @@ namespace fdi::decision {
 
 std::string_view ToString(DetectorKind k) {
   switch (k) {
-    case DetectorKind::kAdaptive: return "adaptive";
-    case DetectorKind::kFixed: return "fixed";
-    case DetectorKind::kCusum: return "cusum";
-    case DetectorKind::kGlr: return "glr";
+    case DetectorKind::kAdaptive:
+      return "adaptive";
+    case DetectorKind::kFixed:
+      return "fixed";
+    case DetectorKind::kCusum:
+      return "cusum";
+    case DetectorKind::kGlr:
+      return "glr";
   }
   return "unknown";
 }
@@ -26,10 +30,9 @@ SystemResidualEvaluator::SystemResidualEvaluator(const geometric::ChannelDesign&
                                                  const DetectorOptions& o)
     : o_(o),
       filter_(o.filter_s, o.period_s),
-      persistence_(o.kind == DetectorKind::kCusum || o.kind == DetectorKind::kGlr
-                       ? 1
-                       : o.confirm_samples,
-                   o.confirm_samples),
+      persistence_(
+          o.kind == DetectorKind::kCusum || o.kind == DetectorKind::kGlr ? 1 : o.confirm_samples,
+          o.confirm_samples),
       F_(ch.F),
       cM_(ch.c * ch.M),
       window_max_(std::max(1, static_cast<int>(std::lround(o.window_s / o.period_s)))),
@@ -67,8 +70,9 @@ double SystemResidualEvaluator::Glr(double r) {
   glr_ring_[glr_head_] = r;
   glr_filled_ = std::min(glr_filled_ + 1, size);
   const double sigma2 =
-      o_.glr_sigma > 0.0 ? o_.glr_sigma * o_.glr_sigma
-                         : (noise_count_ > 1 ? noise_sum2_ / static_cast<double>(noise_count_) : 0.0);
+      o_.glr_sigma > 0.0
+          ? o_.glr_sigma * o_.glr_sigma
+          : (noise_count_ > 1 ? noise_sum2_ / static_cast<double>(noise_count_) : 0.0);
   if (sigma2 <= 0.0) return 0.0;
   // max over change ages m of (Σ of the last m samples)² / (2σ²m): the log-likelihood ratio of
   // a mean change of unknown size m samples ago against no change.

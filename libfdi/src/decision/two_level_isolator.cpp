@@ -62,8 +62,8 @@ void TwoLevelIsolator::Diagnose(const Pending& p, int vehicle, const char* compo
   e.spacing = p.spacing;
   if (p.channel >= 0) e.residual = "r" + std::to_string(channel_vehicle_[p.channel]);
   const std::string where =
-      p.channel < 0 ? "every residual in alarm" : e.residual + " in alarm (spacing d" +
-                                                      std::to_string(p.spacing) + ")";
+      p.channel < 0 ? "every residual in alarm"
+                    : e.residual + " in alarm (spacing d" + std::to_string(p.spacing) + ")";
   e.message = where + ": vehicle " + std::to_string(vehicle) + " " + component;
   if (std::string(component) == "actuator") {
     e.message += " (no component signature matched: actuator or unmonitored fault)";

@@ -27,10 +27,20 @@ enum Field {
   kRoadside,
   kFieldCount
 };
-constexpr const char* kFieldNames[kFieldCount] = {
-    "tick",       "t_s",        "vehicle",           "ir_front_m",  "ir_rear_m",
-    "wheel_left_rad_s", "wheel_right_rad_s", "gyro_rad_s", "accel_meas_m_s2", "gps_lat_deg",
-    "gps_lon_deg", "gps_fresh", "v_ref_m_s",         "roadside_gap_front_m"};
+constexpr const char* kFieldNames[kFieldCount] = {"tick",
+                                                  "t_s",
+                                                  "vehicle",
+                                                  "ir_front_m",
+                                                  "ir_rear_m",
+                                                  "wheel_left_rad_s",
+                                                  "wheel_right_rad_s",
+                                                  "gyro_rad_s",
+                                                  "accel_meas_m_s2",
+                                                  "gps_lat_deg",
+                                                  "gps_lon_deg",
+                                                  "gps_fresh",
+                                                  "v_ref_m_s",
+                                                  "roadside_gap_front_m"};
 
 bool ReadLine(std::FILE* f, std::string* line) {
   line->clear();
@@ -43,8 +53,10 @@ bool ReadLine(std::FILE* f, std::string* line) {
 std::vector<std::string> SplitFields(const std::string& line) {
   std::vector<std::string> out(1);
   for (char ch : line) {
-    if (ch == ',') out.emplace_back();
-    else out.back().push_back(ch);
+    if (ch == ',')
+      out.emplace_back();
+    else
+      out.back().push_back(ch);
   }
   return out;
 }
@@ -95,7 +107,8 @@ bool RunCsvReader::ReadRow() {
       Fail(std::string("column '") + kFieldNames[f] + "' holds '" + text + "', not a number");
     }
   }
-  if (!std::isfinite(row_[kTick]) || !std::isfinite(row_[kVehicle]) || !std::isfinite(row_[kTime])) {
+  if (!std::isfinite(row_[kTick]) || !std::isfinite(row_[kVehicle]) ||
+      !std::isfinite(row_[kTime])) {
     Fail("tick, t_s and vehicle must be present");
   }
   return true;
@@ -104,7 +117,8 @@ bool RunCsvReader::ReadRow() {
 bool RunCsvReader::Next(pipeline::MonitorFrame* frame) {
   if (!have_pending_) return false;
   const auto tick = static_cast<std::int64_t>(row_[kTick]);
-  if (frame->tick >= tick && vehicles_ > 0) Fail("tick " + std::to_string(tick) + " goes backwards");
+  if (frame->tick >= tick && vehicles_ > 0)
+    Fail("tick " + std::to_string(tick) + " goes backwards");
   frame->tick = tick;
   frame->t_s = row_[kTime];
   frame->samples.clear();

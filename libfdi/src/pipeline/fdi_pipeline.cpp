@@ -70,10 +70,12 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
   const int channels = static_cast<int>(design_.channels.size());
   for (int j = 0; j < channels; ++j) {
     const bool feasible = design_.channels[j].feasible();
-    channel_vehicle_.push_back(feasible ? geometric::ChannelVehicle(geometric::ChannelSet::kFollowers, j) : -1);
+    channel_vehicle_.push_back(
+        feasible ? geometric::ChannelVehicle(geometric::ChannelSet::kFollowers, j) : -1);
   }
   if (design_.feasible_channels() == 0) {
-    throw InvalidArgument("the residual bank has no feasible channel: " + design_.channels[0].reason);
+    throw InvalidArgument("the residual bank has no feasible channel: " +
+                          design_.channels[0].reason);
   }
   const decision::DetectorOptions detector = DetectorFrom(o_);
   evaluators_.resize(channels);
@@ -81,8 +83,10 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
     if (channel_vehicle_[j] >= 0) evaluators_[j].emplace(design_.channels[j], detector);
   }
   const residual::ComponentResidualOptions component = ComponentOptions(o_);
-  const int confirm = std::max(1, static_cast<int>(std::lround(o_.component_confirm_s / o_.period_s)));
-  const int confirm_fixes = std::max(1, static_cast<int>(std::lround(o_.component_confirm_s * o_.gps_rate_hz)));
+  const int confirm =
+      std::max(1, static_cast<int>(std::lround(o_.component_confirm_s / o_.period_s)));
+  const int confirm_fixes =
+      std::max(1, static_cast<int>(std::lround(o_.component_confirm_s * o_.gps_rate_hz)));
   for (int i = 0; i < n_; ++i) {
     components_.emplace_back(component, i > 0, i < n_ - 1);
     flaggers_.emplace_back();
@@ -94,10 +98,11 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
   component_thresholds_ = {o_.fdi.ir_threshold_m,          o_.fdi.wheel_gyro_threshold_rad_s,
                            o_.fdi.increment_threshold_m_s, o_.fdi.increment_threshold_m_s,
                            o_.fdi.gps_threshold_m_s,       o_.fdi.ir_threshold_m};
-  isolator_ = decision::TwoLevelIsolator(
-      n_, channel_vehicle_, {o_.fdi.isolation_window_s, /*component_settle_s=*/1.0});
+  isolator_ = decision::TwoLevelIsolator(n_, channel_vehicle_,
+                                         {o_.fdi.isolation_window_s, /*component_settle_s=*/1.0});
   roadside_validators_.assign(
-      n_ - 1, residual::SensorValidator(0.0, kMaxSpacing_m, residual::ComponentResidualOptions{}.stuck_samples));
+      n_ - 1, residual::SensorValidator(0.0, kMaxSpacing_m,
+                                        residual::ComponentResidualOptions{}.stuck_samples));
   reported_status_.assign(n_, {});
   for (auto& a : reported_status_) a.fill(residual::DataStatus::kValid);
   reported_roadside_.assign(n_ - 1, residual::DataStatus::kValid);
@@ -130,11 +135,13 @@ void FdiPipeline::EmitDataEvents(int vehicle, double t_s, std::vector<FdiEvent>*
     e.component = std::string(sim::ComponentName(c));
     if (now == residual::DataStatus::kValid) {
       e.type = EventType::kDataRestored;
-      e.message = e.component + " of vehicle " + std::to_string(vehicle) + " gives valid readings again";
+      e.message =
+          e.component + " of vehicle " + std::to_string(vehicle) + " gives valid readings again";
     } else {
       e.type = EventType::kInvalidData;
       e.reason = std::string(residual::ToString(now));
-      e.message = e.component + " of vehicle " + std::to_string(vehicle) + " readings refused: " + e.reason;
+      e.message =
+          e.component + " of vehicle " + std::to_string(vehicle) + " readings refused: " + e.reason;
     }
     before = now;
     events->push_back(std::move(e));
@@ -166,7 +173,8 @@ void FdiPipeline::Step(const MonitorFrame& frame, std::vector<FdiEvent>* events)
       e.level = EventLevel::kSystem;
       e.spacing = j;
       e.component = "roadside";
-      e.type = s == residual::DataStatus::kValid ? EventType::kDataRestored : EventType::kInvalidData;
+      e.type =
+          s == residual::DataStatus::kValid ? EventType::kDataRestored : EventType::kInvalidData;
       if (s != residual::DataStatus::kValid) e.reason = std::string(residual::ToString(s));
       e.message = "roadside spacing d" + std::to_string(j) +
                   (s == residual::DataStatus::kValid ? " valid again" : " refused: " + e.reason);
@@ -181,7 +189,8 @@ void FdiPipeline::Step(const MonitorFrame& frame, std::vector<FdiEvent>* events)
     const bool rear_ok = i < n_ - 1 && reported_roadside_[i] == residual::DataStatus::kValid;
     components_[i].Step(frame.samples[i], front_ok ? z_(i - 1) : NAN, rear_ok ? z_(i) : NAN);
     EmitDataEvents(i, t, events);
-    if (components_[i].data_status(sim::Component::kAccelerometer) == residual::DataStatus::kValid) {
+    if (components_[i].data_status(sim::Component::kAccelerometer) ==
+        residual::DataStatus::kValid) {
       O_(i) = frame.samples[i].accel_m_s2;
     } else {
       o_refused_at_[i] = t;
@@ -223,7 +232,8 @@ void FdiPipeline::Step(const MonitorFrame& frame, std::vector<FdiEvent>* events)
     e.threshold = out.threshold;
     if (out.transition == Transition::kRaised) {
       e.type = EventType::kAlarmRaised;
-      e.message = e.residual + " above its threshold (spacing d" + std::to_string(vehicle - 1) + ")";
+      e.message =
+          e.residual + " above its threshold (spacing d" + std::to_string(vehicle - 1) + ")";
       isolator_.OnSystemRaised(static_cast<int>(j), t);
     } else {
       e.type = EventType::kAlarmCleared;

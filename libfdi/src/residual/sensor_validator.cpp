@@ -6,11 +6,16 @@ namespace fdi::residual {
 
 std::string_view ToString(DataStatus s) {
   switch (s) {
-    case DataStatus::kValid: return "valid";
-    case DataStatus::kMissing: return "missing";
-    case DataStatus::kNonFinite: return "non_finite";
-    case DataStatus::kOutOfRange: return "out_of_range";
-    case DataStatus::kStuck: return "stuck";
+    case DataStatus::kValid:
+      return "valid";
+    case DataStatus::kMissing:
+      return "missing";
+    case DataStatus::kNonFinite:
+      return "non_finite";
+    case DataStatus::kOutOfRange:
+      return "out_of_range";
+    case DataStatus::kStuck:
+      return "stuck";
   }
   return "unknown";
 }
@@ -27,7 +32,7 @@ DataStatus SensorValidator::Check(double x) {
     last_ = x;
     have_last_ = true;
     status_ = (stuck_samples_ > 0 && repeats_ + 1 >= stuck_samples_) ? DataStatus::kStuck
-                                                                      : DataStatus::kValid;
+                                                                     : DataStatus::kValid;
   }
   return status_;
 }

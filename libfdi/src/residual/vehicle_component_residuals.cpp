@@ -29,8 +29,8 @@ VehicleComponentResiduals::VehicleComponentResiduals(const ComponentResidualOpti
       has_front_(has_front),
       has_rear_(has_rear),
       plane_(options.origin_lat_deg, options.origin_lon_deg),
-      window_samples_(std::max(1, static_cast<int>(std::lround(options.increment_window_s /
-                                                               options.period_s)))),
+      window_samples_(std::max(
+          1, static_cast<int>(std::lround(options.increment_window_s / options.period_s)))),
       v_right_ring_(window_samples_ + 1, 0.0),
       v_left_ring_(window_samples_ + 1, 0.0),
       accel_ring_(window_samples_ + 1, 0.0),
@@ -59,7 +59,8 @@ VehicleComponentResiduals::VehicleComponentResiduals(const ComponentResidualOpti
 
 DataStatus VehicleComponentResiduals::data_status(sim::Component c) const {
   if (c == sim::Component::kGps) return gps_status_;
-  if ((c == sim::Component::kIrFront && !has_front_) || (c == sim::Component::kIrRear && !has_rear_)) {
+  if ((c == sim::Component::kIrFront && !has_front_) ||
+      (c == sim::Component::kIrRear && !has_rear_)) {
     return DataStatus::kValid;
   }
   const int i = SensorIndex(c);
@@ -101,8 +102,8 @@ void VehicleComponentResiduals::Step(const sim::SensorSample& s, double z_front,
   StepGps(s, v_hat, left_ok && right_ok);
 }
 
-void VehicleComponentResiduals::StepIncrements(double omega_left, double omega_right,
-                                               double gyro, double accel, bool inputs_valid) {
+void VehicleComponentResiduals::StepIncrements(double omega_left, double omega_right, double gyro,
+                                               double accel, bool inputs_valid) {
   // R3/R4 (eq. 42 corrected): the change of each wheel's speed estimate over the window W
   // minus the integral of the accelerometer over it; the window removes drift.
   const int size = window_samples_ + 1;

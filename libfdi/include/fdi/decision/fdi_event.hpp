@@ -26,15 +26,15 @@ struct FdiEvent {
   double t_s = 0.0;
   EventType type = EventType::kAlarmRaised;
   EventLevel level = EventLevel::kSystem;
-  std::string residual;   ///< "r1" … (system), "R1" … "R6" (component), "" for a diagnosis.
-  int spacing = -1;       ///< d_j of a system alarm or diagnosis.
+  std::string residual;  ///< "r1" … (system), "R1" … "R6" (component), "" for a diagnosis.
+  int spacing = -1;      ///< d_j of a system alarm or diagnosis.
   int vehicle = -1;
   std::string component;  ///< ir_front, …, actuator; the sensor of a data event.
-  double value = std::numeric_limits<double>::quiet_NaN();      ///< Residual or statistic.
+  double value = std::numeric_limits<double>::quiet_NaN();  ///< Residual or statistic.
   double threshold = std::numeric_limits<double>::quiet_NaN();
-  double onset_s = std::numeric_limits<double>::quiet_NaN();    ///< Diagnosis: the first alarm.
-  std::string reason;     ///< Data events: missing, non_finite, out_of_range, stuck.
-  std::string message;    ///< A readable sentence.
+  double onset_s = std::numeric_limits<double>::quiet_NaN();  ///< Diagnosis: the first alarm.
+  std::string reason;   ///< Data events: missing, non_finite, out_of_range, stuck.
+  std::string message;  ///< A readable sentence.
 };
 
 /// One JSON object on one line (no trailing newline), e.g.

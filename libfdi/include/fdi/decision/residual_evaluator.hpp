@@ -29,12 +29,12 @@ std::optional<DetectorKind> ParseDetectorKind(std::string_view name);
 struct DetectorOptions {
   DetectorKind kind = DetectorKind::kAdaptive;
   double period_s = 0.01;
-  double filter_s = 0.5;        ///< Low-pass τ of r̄ [s].
-  double theta = 0.012;         ///< θ [m/s].
-  double epsilon = 0.6;         ///< ε.
-  double window_s = 3.0;        ///< N_W·T of the max-hold [s].
-  int confirm_samples = 20;     ///< N_c: consecutive samples above the threshold to raise.
-  double clear_fraction = 0.8;  ///< Clear below this fraction of the threshold, N_c samples.
+  double filter_s = 0.5;           ///< Low-pass τ of r̄ [s].
+  double theta = 0.012;            ///< θ [m/s].
+  double epsilon = 0.6;            ///< ε.
+  double window_s = 3.0;           ///< N_W·T of the max-hold [s].
+  int confirm_samples = 20;        ///< N_c: consecutive samples above the threshold to raise.
+  double clear_fraction = 0.8;     ///< Clear below this fraction of the threshold, N_c samples.
   double input_gain_floor = 1e-8;  ///< i ∈ I_j when |c M (I − F)⁻¹ QΓ_O e_i| exceeds it.
   double cusum_drift = 0.006;      ///< ν [m/s], half the smallest change of interest θ.
   double cusum_threshold = 0.5;    ///< h [m/s · samples].

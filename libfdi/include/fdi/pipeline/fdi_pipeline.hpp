@@ -35,10 +35,10 @@ struct PipelineOptions {
 struct PipelineSnapshot {
   double t_s = 0.0;
   double desired_gap_m = 0.0;
-  Eigen::VectorXd spacing_m;     ///< n−1, the roadside spacings used.
-  Eigen::VectorXd residual;      ///< Per channel, r̄_j (NaN for an infeasible channel).
-  Eigen::VectorXd statistic;     ///< Per channel, what the detector compares.
-  Eigen::VectorXd threshold;     ///< Per channel, TA_j (or θ, h).
+  Eigen::VectorXd spacing_m;  ///< n−1, the roadside spacings used.
+  Eigen::VectorXd residual;   ///< Per channel, r̄_j (NaN for an infeasible channel).
+  Eigen::VectorXd statistic;  ///< Per channel, what the detector compares.
+  Eigen::VectorXd threshold;  ///< Per channel, TA_j (or θ, h).
   std::vector<bool> system_alarm;
   /// Per vehicle and component residual, |R̄| / threshold (NaN if absent or not yet valid).
   std::vector<std::array<double, residual::kComponentResidualCount>> component_ratio;

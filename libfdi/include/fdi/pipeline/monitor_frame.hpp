@@ -13,8 +13,8 @@ namespace fdi::pipeline {
 struct MonitorFrame {
   std::int64_t tick = 0;
   double t_s = 0.0;
-  std::vector<double> roadside_gap_m;       ///< n−1, z_j (NaN where the sensor gave nothing).
-  std::vector<sim::SensorSample> samples;   ///< n, in vehicle order.
+  std::vector<double> roadside_gap_m;      ///< n−1, z_j (NaN where the sensor gave nothing).
+  std::vector<sim::SensorSample> samples;  ///< n, in vehicle order.
 };
 
 /// The monitor's view of a simulation frame (drops the truth).

@@ -14,9 +14,9 @@ namespace fdi::residual {
 
 /// The analytical-redundancy residuals of one vehicle (DESIGN §5, Section IV-A corrected).
 enum ComponentResidual : int {
-  kR1IrFront = 0,    ///< d̂^F_i − z_{i−1}
-  kR2WheelGyro,      ///< ω_L − ω_R + (d/r) ω_gyro (eq. 41)
-  kR3RightIncrement, ///< [v̂_R(t) − v̂_R(t−W)] − ∫_{t−W}^{t} a_acc, v̂_R = r ω_R − (d/2) ω_gyro
+  kR1IrFront = 0,  ///< d̂^F_i − z_{i−1}
+  kR2WheelGyro,    ///< ω_L − ω_R + (d/r) ω_gyro (eq. 41)
+  kR3RightIncrement,  ///< [v̂_R(t) − v̂_R(t−W)] − ∫_{t−W}^{t} a_acc, v̂_R = r ω_R − (d/2) ω_gyro
   kR4LeftIncrement,  ///< the same with v̂_L = r ω_L + (d/2) ω_gyro
   kR5Gps,            ///< ẋ_G cos θ̂ + ẏ_G sin θ̂ − v̂ (eq. 37–38)
   kR6IrRear,         ///< d̂^R_i − z_i
@@ -28,8 +28,8 @@ std::string_view ComponentResidualName(int r);
 
 /// The sensors whose readings the residuals use, with their validity.
 inline constexpr std::array<sim::Component, 7> kMonitoredSensors = {
-    sim::Component::kIrFront, sim::Component::kIrRear,  sim::Component::kEncoderLeft,
-    sim::Component::kEncoderRight, sim::Component::kGyro, sim::Component::kAccelerometer,
+    sim::Component::kIrFront,      sim::Component::kIrRear, sim::Component::kEncoderLeft,
+    sim::Component::kEncoderRight, sim::Component::kGyro,   sim::Component::kAccelerometer,
     sim::Component::kGps};
 
 /// Options of VehicleComponentResiduals. Defaults: DESIGN §5/§7 and a 3-vehicle platoon of §7.
@@ -38,10 +38,10 @@ struct ComponentResidualOptions {
   double wheel_radius_m = 0.033;
   double wheelbase_m = 0.16;
   double origin_lat_deg = 45.75, origin_lon_deg = 21.23;
-  double filter_s = 0.5;            ///< Low-pass τ of R1–R4, R6 [s].
-  double gps_filter_s = 1.0;        ///< Low-pass τ of R5, in fix time [s].
-  double increment_window_s = 2.0;  ///< W of R3, R4 [s].
-  double course_baseline_s = 1.0;   ///< Fixes this far apart give the course θ̂ of R5 [s].
+  double filter_s = 0.5;               ///< Low-pass τ of R1–R4, R6 [s].
+  double gps_filter_s = 1.0;           ///< Low-pass τ of R5, in fix time [s].
+  double increment_window_s = 2.0;     ///< W of R3, R4 [s].
+  double course_baseline_s = 1.0;      ///< Fixes this far apart give the course θ̂ of R5 [s].
   double min_course_speed_m_s = 0.05;  ///< Below it the course is undefined: R5 not updated.
   /// A reading bit-identical this many samples in a row is stuck (0: never). GPS: fixes.
   int stuck_samples = 50;
@@ -67,8 +67,7 @@ class VehicleComponentResiduals {
     double raw = 0.0;      ///< Unfiltered value of this sample.
   };
 
-  VehicleComponentResiduals(const ComponentResidualOptions& options, bool has_front,
-                            bool has_rear);
+  VehicleComponentResiduals(const ComponentResidualOptions& options, bool has_front, bool has_rear);
 
   /// @param z_front roadside spacing to the vehicle ahead (NaN if none or refused).
   /// @param z_rear roadside spacing to the vehicle behind (NaN if none or refused).

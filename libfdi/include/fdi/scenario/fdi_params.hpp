@@ -14,8 +14,8 @@ struct FdiParams {
   double warmup_s = 5.0;            ///< No decision before this time [s].
   double isolation_window_s = 5.0;  ///< ± window matching component flags [s].
   // Component level (DESIGN §5).
-  double component_filter_s = 0.5;  ///< Low-pass τ of R1–R4, R6 [s].
-  double gps_filter_s = 1.0;        ///< Low-pass τ of R5, in fix time [s].
+  double component_filter_s = 0.5;          ///< Low-pass τ of R1–R4, R6 [s].
+  double gps_filter_s = 1.0;                ///< Low-pass τ of R5, in fix time [s].
   double ir_threshold_m = 0.03;             ///< R1, R6.
   double wheel_gyro_threshold_rad_s = 0.3;  ///< R2.
   double increment_threshold_m_s = 0.02;    ///< R3, R4.
