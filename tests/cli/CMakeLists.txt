@@ -1,2 +1,5 @@
 fdi_add_test(simulate_command_test simulate_command_test.cpp)
 add_dependencies(simulate_command_test fdi_cli)
+fdi_add_test(diagnose_command_test diagnose_command_test.cpp)
+add_dependencies(diagnose_command_test fdi_cli)
+target_link_libraries(diagnose_command_test PRIVATE nlohmann_json::nlohmann_json)

@@ -13,10 +13,11 @@ struct CommandResult {
   std::string output;  ///< stdout and stderr together
 };
 
-/// Runs `command` through the shell and captures its output and exit status.
-inline CommandResult RunCommand(const std::string& command) {
+/// Runs `command` through the shell and captures its output (stdout, and stderr unless
+/// `merge_stderr` is false) and exit status.
+inline CommandResult RunCommand(const std::string& command, bool merge_stderr = true) {
   CommandResult r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  FILE* pipe = popen((command + (merge_stderr ? " 2>&1" : " 2>/dev/null")).c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buffer;
   size_t n;

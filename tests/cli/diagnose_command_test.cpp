@@ -1,0 +1,114 @@
+// `fdi diagnose` and `fdi evaluate` as a user runs them.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "run_command.hpp"
+
+namespace fdi::testing {
+namespace {
+
+std::string Temp(const std::string& name) {
+  return ::testing::TempDir() + "/" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(DiagnoseCommand, ScenarioCPrintsBothDiagnosesAndWritesEventsAndPlots) {
+  const std::string events = Temp("events.jsonl"), plots = Temp("plots");
+  const CommandResult r =
+      RunCommand(FdiBinary() + " diagnose --scenario " + ScenarioPath("paper_c") + " --events " +
+                 events + " --plots " + plots);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("vehicle 1 ir_front"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("vehicle 2 encoder_right"), std::string::npos) << r.output;
+  std::ifstream in(events);
+  std::string line;
+  int diagnoses = 0;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line);
+    for (const char* key : {"t_s", "event", "level"}) EXPECT_TRUE(j.contains(key)) << line;
+    if (j["event"] == "diagnosis") {
+      ++diagnoses;
+      EXPECT_TRUE(j.contains("vehicle") && j.contains("component")) << line;
+    }
+    if (j["event"] == "alarm_raised" && j["level"] == "system") {
+      EXPECT_TRUE(j.contains("residual") && j.contains("spacing") && j.contains("value") &&
+                  j.contains("threshold"))
+          << line;
+    }
+  }
+  EXPECT_EQ(diagnoses, 2);
+  for (const char* png : {"spacings.png", "residuals.png", "components_vehicle2.png"}) {
+    const std::string bytes = ReadFile(plots + "/" + png);
+    ASSERT_GT(bytes.size(), 1000u) << png;
+    EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
+  }
+}
+
+// The recorded log of `fdi simulate`, replayed, gives the events of running the scenario.
+TEST(DiagnoseCommand, ReplayingTheSimulateLogGivesTheSameEvents) {
+  const std::string csv = Temp("run.csv"), live = Temp("live.jsonl"), replay = Temp("replay.jsonl");
+  ASSERT_EQ(
+      RunCommand(FdiBinary() + " simulate --scenario " + ScenarioPath("paper_c") + " --out " + csv)
+          .exit_code,
+      0);
+  ASSERT_EQ(RunCommand(FdiBinary() + " diagnose --scenario " + ScenarioPath("paper_c") +
+                       " --events " + live)
+                .exit_code,
+            0);
+  const CommandResult r = RunCommand(FdiBinary() + " diagnose --log " + csv + " --scenario " +
+                                     ScenarioPath("paper_c") + " --events " + replay);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(ReadFile(live).empty());
+  EXPECT_EQ(ReadFile(replay), ReadFile(live));
+  // Without a scenario the DESIGN §7 parameters (which paper_c uses) give the same result.
+  const std::string bare = Temp("bare.jsonl");
+  ASSERT_EQ(RunCommand(FdiBinary() + " diagnose --log " + csv + " --events " + bare).exit_code, 0);
+  EXPECT_EQ(ReadFile(bare), ReadFile(live));
+}
+
+TEST(DiagnoseCommand, BadInputExitsWithStatus2) {
+  EXPECT_EQ(RunCommand(FdiBinary() + " diagnose").exit_code, 2);
+  EXPECT_EQ(RunCommand(FdiBinary() + " diagnose --scenario " + ScenarioPath("paper_a") +
+                       " --detector bayes")
+                .exit_code,
+            2);
+  const std::string bad = Temp("bad.csv");
+  std::ofstream(bad) << "tick,t_s,vehicle\n0,0,0\n";
+  const CommandResult r = RunCommand(FdiBinary() + " diagnose --log " + bad);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("no column 'ir_front_m'"), std::string::npos) << r.output;
+}
+
+TEST(EvaluateCommand, JsonHasTheMetricsOfEveryDetector) {
+  const CommandResult r =
+      RunCommand(FdiBinary() + " evaluate --scenario " + ScenarioPath("paper_b") +
+                     " --seeds 3 --detector all --json",
+                 /*merge_stderr=*/false);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  ASSERT_EQ(j["results"].size(), 4u);
+  for (const auto& m : j["results"]) {
+    EXPECT_EQ(m["seeds"], 3);
+    EXPECT_EQ(m["faults"], 3);
+    EXPECT_EQ(m["missed_detections"], 0);
+    EXPECT_DOUBLE_EQ(m["isolation_accuracy"].get<double>(), 1.0);
+    EXPECT_EQ(m["confusion"]["vehicle 1 ir_front"]["vehicle 1 ir_front"], 3);
+  }
+  EXPECT_EQ(
+      RunCommand(FdiBinary() + " evaluate --scenario " + ScenarioPath("paper_b") + " --seeds 0")
+          .exit_code,
+      2);
+}
+
+}  // namespace
+}  // namespace fdi::testing
