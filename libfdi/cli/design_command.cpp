@@ -244,15 +244,7 @@ void AddDesignCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_flag("--json", options->json, "Print one JSON object instead of the table");
   cmd->callback([options, exit_code] {
-    try {
-      *exit_code = RunDesign(*options);
-    } catch (const InvalidArgument& e) {
-      std::cerr << "fdi design: " << e.what() << "\n";
-      *exit_code = kExitBadInput;
-    } catch (const std::exception& e) {
-      std::cerr << "fdi design: " << e.what() << "\n";
-      *exit_code = kExitFailure;
-    }
+    RunGuarded("design", exit_code, [&] { return RunDesign(*options); });
   });
 }
 

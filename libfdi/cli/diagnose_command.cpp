@@ -90,18 +90,12 @@ void AddDiagnoseCommand(CLI::App& app, int* exit_code) {
                   "Write PNG plots (spacings, r_j with ±TA_j, component residual ratios) here");
   cmd->add_flag("--quiet", o->quiet, "Print only the diagnoses and the summary");
   cmd->callback([o, exit_code] {
-    try {
+    RunGuarded("diagnose", exit_code, [&] {
       if (!o->source.scenario && !o->source.log) {
         throw InvalidArgument("give --scenario FILE or --log run.csv");
       }
-      *exit_code = RunDiagnose(*o);
-    } catch (const InvalidArgument& e) {
-      std::cerr << "fdi diagnose: " << e.what() << "\n";
-      *exit_code = kExitBadInput;
-    } catch (const std::exception& e) {
-      std::cerr << "fdi diagnose: " << e.what() << "\n";
-      *exit_code = kExitFailure;
-    }
+      return RunDiagnose(*o);
+    });
   });
 }
 

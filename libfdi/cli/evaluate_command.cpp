@@ -148,17 +148,8 @@ void AddEvaluateCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print one JSON object instead of the tables");
-  cmd->callback([o, exit_code] {
-    try {
-      *exit_code = RunEvaluate(*o);
-    } catch (const InvalidArgument& e) {
-      std::cerr << "fdi evaluate: " << e.what() << "\n";
-      *exit_code = kExitBadInput;
-    } catch (const std::exception& e) {
-      std::cerr << "fdi evaluate: " << e.what() << "\n";
-      *exit_code = kExitFailure;
-    }
-  });
+  cmd->callback(
+      [o, exit_code] { RunGuarded("evaluate", exit_code, [&] { return RunEvaluate(*o); }); });
 }
 
 }  // namespace fdi::cli

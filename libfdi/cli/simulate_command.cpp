@@ -104,15 +104,7 @@ void AddSimulateCommand(CLI::App& app, int* exit_code) {
                   "Override the number of vehicles (per-vehicle lists must then match)")
       ->check(CLI::Range(2, 10000));
   cmd->callback([options, exit_code] {
-    try {
-      *exit_code = RunSimulate(*options);
-    } catch (const InvalidArgument& e) {
-      std::cerr << "fdi simulate: " << e.what() << "\n";
-      *exit_code = kExitBadInput;
-    } catch (const std::exception& e) {
-      std::cerr << "fdi simulate: " << e.what() << "\n";
-      *exit_code = kExitFailure;
-    }
+    RunGuarded("simulate", exit_code, [&] { return RunSimulate(*options); });
   });
 }
 
