@@ -55,6 +55,23 @@ TEST(Replay, MalformedLogsAreRefusedWithFileAndLine) {
     EXPECT_NE(std::string(e.what()).find(path + ":2: the row has 6 fields"), std::string::npos)
         << e.what();
   }
+  // A tick repeated after another one (rows out of order).
+  {
+    std::ofstream out(path);
+    out << io::RunCsvWriter::Header() << "\n";
+    const std::string rest(21, ',');
+    out << "1,0.01,0" << rest << "\n"
+        << "0,0,0" << rest << "\n";
+  }
+  try {
+    io::RunCsvReader reader(path);
+    reader.Next(&frame);
+    reader.Next(&frame);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(":3: tick 0 does not follow tick 1"), std::string::npos)
+        << e.what();
+  }
   std::ofstream(path) << "tick,t_s\n0,0\n";
   try {
     io::RunCsvReader bad_header(path);

@@ -117,8 +117,10 @@ bool RunCsvReader::ReadRow() {
 bool RunCsvReader::Next(pipeline::MonitorFrame* frame) {
   if (!have_pending_) return false;
   const auto tick = static_cast<std::int64_t>(row_[kTick]);
-  if (frame->tick >= tick && vehicles_ > 0)
-    Fail("tick " + std::to_string(tick) + " goes backwards");
+  if (vehicles_ > 0 && tick <= last_tick_) {
+    Fail("tick " + std::to_string(tick) + " does not follow tick " + std::to_string(last_tick_));
+  }
+  last_tick_ = tick;
   frame->tick = tick;
   frame->t_s = row_[kTime];
   frame->samples.clear();

@@ -20,12 +20,12 @@ class RunCsvReader {
 
   /// Reads the next tick's rows into *frame. Returns false at the end of the file.
   /// @throws std::runtime_error naming the file and line for a malformed row (wrong field
-  ///         count, a non-number, a tick that goes backwards, a vehicle id out of order).
+  ///         count, a non-number, a tick that does not increase, a vehicle id out of order,
+  ///         a tick with another number of vehicles than the first).
   bool Next(pipeline::MonitorFrame* frame);
 
   /// Number of vehicles (the rows of the first tick).
   int vehicles() const { return vehicles_; }
-  /// Sample period, from the first two ticks (0 until two ticks were read).
   const std::string& path() const { return path_; }
 
  private:
@@ -36,6 +36,7 @@ class RunCsvReader {
   std::FILE* file_ = nullptr;
   long line_number_ = 0;
   int vehicles_ = 0;
+  std::int64_t last_tick_ = 0;
   std::vector<int> column_;  // index of each needed field in a row
   std::string line_;
   std::vector<double> row_;  // parsed needed fields of the pending row
