@@ -1,0 +1,37 @@
+# The distributed services (issue #5): vehicle_agent, rsu_monitor, host_console, over the
+# fdi::idl types. Needs Fast DDS 2.9 (idl/ decides) and SQLite 3 (the console's history).
+if(NOT FDI_HAVE_DDS)
+  return()
+endif()
+find_package(SQLite3 REQUIRED)
+
+add_library(fdi_services_common STATIC
+  common/src/dds_node.cpp
+  common/src/listeners.cpp
+  common/src/runtime.cpp
+  common/src/topics.cpp
+  common/src/conversions.cpp)
+add_library(fdi::services_common ALIAS fdi_services_common)
+target_include_directories(fdi_services_common PUBLIC common/include)
+target_link_libraries(fdi_services_common PUBLIC fdi::idl fdi::fdi spdlog::spdlog CLI11::CLI11
+                      PRIVATE fdi_warnings)
+target_compile_definitions(fdi_services_common PRIVATE
+  FDI_DEFAULT_PROFILES_FILE="${PROJECT_SOURCE_DIR}/deploy/profiles/fdi_profiles.xml")
+
+function(fdi_add_service name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE fdi::services_common fdi_warnings)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endfunction()
+
+fdi_add_service(vehicle_agent vehicle_agent/main.cpp vehicle_agent/vehicle_agent_app.cpp)
+fdi_add_service(rsu_monitor rsu_monitor/main.cpp rsu_monitor/rsu_monitor_app.cpp)
+fdi_add_service(host_console host_console/main.cpp host_console/host_console_app.cpp
+                host_console/alarm_store.cpp)
+target_link_libraries(host_console PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json)
+# Test tool: a rogue participant that publishes garbage samples (tests/integration).
+fdi_add_service(rogue_publisher tools/rogue_publisher.cpp)
+
+if(FDI_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/benchmarks/latency_harness.cpp)
+  fdi_add_service(latency_harness ${PROJECT_SOURCE_DIR}/benchmarks/latency_harness.cpp)
+endif()

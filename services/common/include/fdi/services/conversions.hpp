@@ -1,0 +1,29 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "fdi/decision/fdi_event.hpp"
+#include "fdi/sim/sensor_sample.hpp"
+#include "fdiPubSubTypes.h"
+
+namespace fdi::services {
+
+/// The wire form of one vehicle's readings (NaN stays NaN).
+void ToMessage(const sim::SensorSample& s, std::uint32_t platoon, std::uint64_t seq,
+               std::int64_t stamp_ns, msg::SensorSample* out);
+/// The in-process form; the vehicle index comes from the key.
+sim::SensorSample FromMessage(const msg::SensorSample& m);
+
+/// "system", "component", "communication", "data".
+std::string LevelName(msg::AlarmLevel level);
+/// "raised", "cleared".
+std::string StateName(msg::AlarmState state);
+
+/// Fills the alarm's descriptive fields from a pipeline event (not its id, run or seq).
+void FillAlarm(const decision::FdiEvent& e, std::uint32_t platoon, msg::Alarm* out);
+/// The pipeline event an alarm change stands for (communication changes map to
+/// alarm_raised / alarm_cleared; the JSON writer restores their event and level names).
+decision::FdiEvent ToFdiEvent(const msg::Alarm& a);
+
+}  // namespace fdi::services

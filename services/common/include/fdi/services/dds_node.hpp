@@ -1,0 +1,83 @@
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace fdi::services {
+
+/// A DDS entity could not be created (bad profile, unknown domain, incompatible QoS, ...).
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// What every service needs to join the DDS data space. Defaults:
+///   domain 0; profile "default"; profiles_file = $FDI_PROFILES_FILE if set, else
+///   <source>/deploy/profiles/fdi_profiles.xml (compiled in); name "fdi".
+struct NodeConfig {
+  int domain = 0;
+  std::string profile = "default";
+  std::string profiles_file;  ///< Empty: DefaultProfilesFile().
+  std::string name = "fdi";   ///< Participant name (shows in discovery tools).
+};
+
+/// $FDI_PROFILES_FILE, else the deploy/profiles/fdi_profiles.xml of the source tree.
+std::string DefaultProfilesFile();
+
+/// Names of the participant profiles the shipped XML defines.
+/// "default" (shared memory + UDPv4), "udp_only" (UDPv4 only, every interface),
+/// "udp_loopback" (UDPv4 on 127.0.0.1 only: network tests on one host),
+/// "discovery_client" (client of a Discovery Server at 127.0.0.1:11811).
+
+/// One participant with one publisher and one subscriber, created from an XML profile
+/// (transports, discovery) with the domain given on the command line. Owns every entity it
+/// creates and deletes them in order on destruction (which also removes its shared-memory
+/// segments). Creation failures throw DdsError.
+class DdsNode {
+ public:
+  explicit DdsNode(const NodeConfig& config);
+  ~DdsNode();
+  DdsNode(const DdsNode&) = delete;
+  DdsNode& operator=(const DdsNode&) = delete;
+
+  /// The topic `name` of type T (a fastddsgen PubSubType), registered on first use.
+  template <class PubSubType>
+  eprosima::fastdds::dds::Topic* topic(const std::string& name) {
+    eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+    return Topic(name, type);
+  }
+
+  eprosima::fastdds::dds::DataWriter* CreateWriter(
+      eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataWriterQos& qos,
+      eprosima::fastdds::dds::DataWriterListener* listener = nullptr);
+  eprosima::fastdds::dds::DataReader* CreateReader(
+      eprosima::fastdds::dds::TopicDescription* topic,
+      const eprosima::fastdds::dds::DataReaderQos& qos,
+      eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
+
+  eprosima::fastdds::dds::DomainParticipant* participant() const { return participant_; }
+  const NodeConfig& config() const { return config_; }
+
+ private:
+  eprosima::fastdds::dds::Topic* Topic(const std::string& name,
+                                       eprosima::fastdds::dds::TypeSupport type);
+
+  NodeConfig config_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+}  // namespace fdi::services

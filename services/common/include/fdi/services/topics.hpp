@@ -1,0 +1,37 @@
+#pragma once
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+namespace fdi::services {
+
+// Topic names (DESIGN §2; the table with keys, units and QoS is in services/README.md).
+inline constexpr const char* kSensorSampleTopic = "fdi/sensor_sample";
+inline constexpr const char* kVehicleTruthTopic = "fdi/vehicle_truth";
+inline constexpr const char* kAlarmTopic = "fdi/alarm";
+inline constexpr const char* kFleetStatusTopic = "fdi/fleet_status";
+inline constexpr const char* kAlarmAckTopic = "fdi/alarm_ack";
+inline constexpr const char* kFaultCommandTopic = "fdi/fault_command";
+
+/// Resource limits: Fast DDS keeps at most 10 instances per reader by default, which breaks an
+/// 11-vehicle platoon silently (DESIGN §8). Every keyed topic is sized for this many keys.
+inline constexpr int kMaxInstances = 10000;
+/// Changes of one alarm kept for late joiners (TRANSIENT_LOCAL, KEEP_LAST per key).
+inline constexpr int kAlarmDepth = 32;
+
+// One function per topic and side, so that writers and readers always match. Every policy is
+// explained in services/README.md.
+eprosima::fastdds::dds::DataWriterQos SensorSampleWriterQos();
+eprosima::fastdds::dds::DataReaderQos SensorSampleReaderQos();
+eprosima::fastdds::dds::DataWriterQos VehicleTruthWriterQos();
+eprosima::fastdds::dds::DataReaderQos VehicleTruthReaderQos();
+eprosima::fastdds::dds::DataWriterQos AlarmWriterQos();
+eprosima::fastdds::dds::DataReaderQos AlarmReaderQos();
+eprosima::fastdds::dds::DataWriterQos FleetStatusWriterQos();
+eprosima::fastdds::dds::DataReaderQos FleetStatusReaderQos();
+eprosima::fastdds::dds::DataWriterQos AlarmAckWriterQos();
+eprosima::fastdds::dds::DataReaderQos AlarmAckReaderQos();
+eprosima::fastdds::dds::DataWriterQos FaultCommandWriterQos();
+eprosima::fastdds::dds::DataReaderQos FaultCommandReaderQos();
+
+}  // namespace fdi::services

@@ -1,0 +1,241 @@
+#include "host_console_app.hpp"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "fdi/services/conversions.hpp"
+#include "fdi/services/runtime.hpp"
+#include "fdi/services/topics.hpp"
+
+namespace fdi::services {
+
+using namespace eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::string Describe(const msg::Alarm& a) {
+  char t[32];
+  std::snprintf(t, sizeof t, "t=%8.2f s", a.t_s());
+  std::ostringstream o;
+  if (a.event() == "diagnosis") {
+    o << "DIAGNOSIS  " << t << "  vehicle " << a.vehicle() << " "
+      << (a.component_name().empty() ? "(unmonitored)" : a.component_name()) << "  — "
+      << a.message();
+    return o.str();
+  }
+  o << (a.state() == msg::STATE_RAISED ? "RAISED     " : "CLEARED    ") << t << "  " << std::left;
+  o.width(36);
+  o << a.alarm_id() << " " << LevelName(a.level()) << "  " << a.message();
+  return o.str();
+}
+
+std::optional<std::int64_t> ParseSince(const std::string& s) {
+  char* end = nullptr;
+  const double secs = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() && *end == '\0') return static_cast<std::int64_t>(secs * 1000.0);
+  std::tm tm{};
+  std::istringstream in(s);
+  in >> std::get_time(&tm, "%Y-%m-%dT%H:%M:%S");
+  if (in.fail()) return std::nullopt;
+  return static_cast<std::int64_t>(timegm(&tm)) * 1000;
+}
+
+}  // namespace
+
+std::string ChangeJsonLine(const StoredChange& c) {
+  const msg::Alarm& a = c.alarm;
+  // The fields of `fdi diagnose --events` (decision::ToJsonLine), then the console's own.
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(decision::ToJsonLine(ToFdiEvent(a)));
+  j["event"] = a.event();
+  if (a.level() == msg::LEVEL_COMMUNICATION || a.level() == msg::LEVEL_DATA) {
+    j["level"] = LevelName(a.level());
+  }
+  if (a.level() == msg::LEVEL_COMMUNICATION && a.vehicle() >= 0) j["vehicle"] = a.vehicle();
+  j["alarm_id"] = a.alarm_id();
+  j["state"] = StateName(a.state());
+  j["seq"] = a.seq();
+  j["platoon"] = a.platoon_id();
+  j["id"] = c.row;
+  j["received_unix_ms"] = c.received_unix_ms;
+  j["acknowledged"] = c.acknowledged;
+  return j.dump();
+}
+
+HostConsoleApp::HostConsoleApp(HostConsoleConfig config)
+    : config_(std::move(config)), store_(config_.db) {
+  tty_ = isatty(STDOUT_FILENO) != 0;
+  config_.node.name = "host_console";
+  node_ = std::make_unique<DdsNode>(config_.node);
+  alarm_reader_ = node_->CreateReader(node_->topic<msg::AlarmPubSubType>(kAlarmTopic),
+                                      AlarmReaderQos(), &alarm_events_);
+  status_reader_ = node_->CreateReader(node_->topic<msg::FleetStatusPubSubType>(kFleetStatusTopic),
+                                       FleetStatusReaderQos(), &status_events_);
+  ack_reader_ = node_->CreateReader(node_->topic<msg::AlarmAckPubSubType>(kAlarmAckTopic),
+                                    AlarmAckReaderQos(), &ack_events_);
+}
+
+HostConsoleApp::~HostConsoleApp() = default;
+
+void HostConsoleApp::DrainAlarms() {
+  msg::Alarm a;
+  SampleInfo info;
+  while (alarm_reader_->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    ++received_;
+    if (!store_.Insert(a, UnixMs())) continue;  // redelivered: already stored and shown
+    ++stored_;
+    if (a.event() != "diagnosis") active_ += a.state() == msg::STATE_RAISED ? 1 : -1;
+    if (!config_.quiet) {
+      if (tty_) std::fputs("\r\033[K", stdout);
+      std::printf("%s\n", Describe(a).c_str());
+      std::fflush(stdout);
+    }
+  }
+}
+
+void HostConsoleApp::DrainStatus() {
+  SampleInfo info;
+  msg::FleetStatus s;
+  while (status_reader_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    status_ = s;
+    have_status_ = true;
+  }
+}
+
+void HostConsoleApp::DrainAcks() {
+  SampleInfo info;
+  msg::AlarmAck k;
+  while (ack_reader_->take_next_sample(&k, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    store_.InsertAck(k.alarm_id(), k.operator_name(), k.unix_ms());
+    if (!config_.quiet)
+      std::printf("ACK        %s by %s\n", k.alarm_id().c_str(), k.operator_name().c_str());
+  }
+}
+
+void HostConsoleApp::PrintStatus(bool final_line) {
+  if (config_.quiet || !have_status_) return;
+  std::ostringstream o;
+  char t[32];
+  std::snprintf(t, sizeof t, "t=%7.2f s", status_.t_s());
+  o << "status platoon " << status_.platoon_id() << " " << t << " |";
+  for (const msg::VehicleStatus& v : status_.vehicles())
+    o << " v" << v.vehicle_id() << ":" << v.state();
+  o << " | r/TA";
+  for (std::size_t j = 0; j < status_.residual().size() && j < status_.threshold().size(); ++j) {
+    char b[24];
+    std::snprintf(b, sizeof b, " %.2f", std::abs(status_.residual()[j]) / status_.threshold()[j]);
+    o << b;
+  }
+  o << " | frames " << status_.frames() << " (" << status_.incomplete_frames() << " incomplete)";
+  const auto bad = status_.late_samples() + status_.duplicate_samples() +
+                   status_.unknown_samples() + status_.foreign_writer_samples() +
+                   status_.invalid_samples();
+  if (bad) o << " rejected " << bad;
+  o << " | stored " << stored_;
+  if (tty_ && !final_line) {
+    std::printf("\r\033[K%s", o.str().c_str());
+  } else {
+    std::printf("%s\n", o.str().c_str());
+  }
+  std::fflush(stdout);
+}
+
+int HostConsoleApp::Run() {
+  const double every = config_.status_every_s.value_or(tty_ ? 1.0 : 5.0);
+  spdlog::info("host console: history in {} ({} changes stored)", config_.db, store_.Count());
+  const auto start = Clock::now();
+  auto next_status = start + std::chrono::milliseconds(500);
+  while (!ShutdownRequested()) {
+    waker_.WaitUntil(Clock::now() + std::chrono::milliseconds(100));
+    DrainAlarms();
+    DrainAcks();
+    DrainStatus();
+    const auto now = Clock::now();
+    if (now >= next_status) {
+      PrintStatus(false);
+      next_status =
+          now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(every));
+    }
+    if (config_.exit_after_s &&
+        now - start > std::chrono::duration<double>(*config_.exit_after_s)) {
+      break;
+    }
+  }
+  DrainAlarms();
+  if (tty_) PrintStatus(true);
+  spdlog::info("host console: {} changes received, {} new stored", received_, stored_);
+  return kExitOk;
+}
+
+int PrintHistory(const std::string& db, const std::optional<std::string>& since, bool json) {
+  if (!std::ifstream(db).good()) {
+    spdlog::error("{}: no alarm history there", db);
+    return kExitFailure;
+  }
+  std::optional<std::int64_t> since_ms;
+  if (since) {
+    since_ms = ParseSince(*since);
+    if (!since_ms) {
+      spdlog::error("--since {}: expected Unix seconds or YYYY-MM-DDTHH:MM:SS (UTC)", *since);
+      return kExitBadInput;
+    }
+  }
+  AlarmStore store(db);
+  for (const StoredChange& c : store.History(since_ms)) {
+    if (json) {
+      std::printf("%s\n", ChangeJsonLine(c).c_str());
+    } else {
+      const std::time_t secs = static_cast<std::time_t>(c.received_unix_ms / 1000);
+      std::tm tm{};
+      gmtime_r(&secs, &tm);
+      char when[32];
+      std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
+      std::printf("%5lld %s %s%s\n", static_cast<long long>(c.row), when, Describe(c.alarm).c_str(),
+                  c.acknowledged ? "  [ack]" : "");
+    }
+  }
+  return kExitOk;
+}
+
+int Acknowledge(const NodeConfig& node_config, const std::string& db, const std::string& id,
+                const std::string& operator_name) {
+  AlarmStore store(db);
+  const std::optional<std::string> alarm = store.ResolveAlarm(id);
+  if (!alarm) {
+    spdlog::error("{}: no alarm {} in the history", db, id);
+    return kExitBadInput;
+  }
+  const std::int64_t now = UnixMs();
+  store.InsertAck(*alarm, operator_name, now);
+  NodeConfig nc = node_config;
+  nc.name = "host_console_ack";
+  DdsNode node(nc);
+  WriterEvents events;
+  DataWriter* w = node.CreateWriter(node.topic<msg::AlarmAckPubSubType>(kAlarmAckTopic),
+                                    AlarmAckWriterQos(), &events);
+  // Volatile topic: give the running consoles a moment to match, then publish.
+  WaitForMatch(events, 1, std::chrono::seconds(2));
+  msg::AlarmAck k;
+  k.alarm_id(*alarm);
+  k.operator_name(operator_name);
+  k.unix_ms(now);
+  w->write(&k);
+  w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  std::printf("acknowledged %s (%d console(s) told)\n", alarm->c_str(), events.matched());
+  return kExitOk;
+}
+
+}  // namespace fdi::services

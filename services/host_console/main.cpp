@@ -1,0 +1,50 @@
+// host_console: live alarms and status over DDS, durable history in SQLite. See README.md.
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
+#include "fdi/services/runtime.hpp"
+#include "host_console_app.hpp"
+
+int main(int argc, char** argv) {
+  using namespace fdi::services;
+  HostConsoleConfig config;
+  std::string log_level = "info";
+  CLI::App app{"host_console: operators' view of the platoon alarms"};
+  app.add_option("--db", config.db, "alarm history, SQLite (default alarms.sqlite)");
+  app.add_option("--status-every", config.status_every_s,
+                 "status line period [s] (default 1 on a terminal, else 5)");
+  app.add_flag("--quiet", config.quiet, "store only, print nothing");
+  app.add_option("--exit-after", config.exit_after_s, "stop after this many seconds");
+  AddCommonOptions(app, &config.node, &log_level);
+  app.fallthrough();
+
+  std::optional<std::string> since;
+  bool json = false;
+  CLI::App* history = app.add_subcommand("history", "list the stored alarm changes");
+  history->add_option("--since", since, "from this time: Unix seconds or YYYY-MM-DDTHH:MM:SS UTC");
+  history->add_flag("--json", json, "one JSON line per change (fields of fdi diagnose --events)");
+
+  std::string ack_id, operator_name = getlogin() != nullptr ? getlogin() : "operator";
+  CLI::App* ack = app.add_subcommand("ack", "acknowledge an alarm (alarm id or history row)");
+  ack->add_option("ID", ack_id, "alarm id (p0/system/r1) or history row")->required();
+  ack->add_option("--operator", operator_name, "who acknowledges (default: the login name)");
+  app.require_subcommand(0, 1);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  SetupLogging("host_console", log_level);
+  try {
+    if (*history) return PrintHistory(config.db, since, json);
+    if (*ack) return Acknowledge(config.node, config.db, ack_id, operator_name);
+    InstallShutdownHandlers();
+    HostConsoleApp console(config);
+    return console.Run();
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitFailure;
+  }
+}

@@ -1,0 +1,48 @@
+// rsu_monitor: the roadside unit; frames, the libfdi pipeline, Alarm and FleetStatus over DDS.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+
+#include "fdi/common/error.hpp"
+#include "fdi/services/runtime.hpp"
+#include "rsu_monitor_app.hpp"
+
+int main(int argc, char** argv) {
+  using namespace fdi::services;
+  RsuMonitorConfig config;
+  std::string log_level = "info";
+  bool run_forever = false;
+  CLI::App app{"rsu_monitor: assembles frames, runs the FDI pipeline, publishes alarms"};
+  app.add_option("--scenario", config.scenario, "scenario file (YAML)")->required();
+  app.add_option("--platoon", config.platoon, "platoon id (default 0)");
+  app.add_option("--seed", config.seed, "replace the scenario's noise seed");
+  app.add_option("--vehicles", config.vehicles, "replace the scenario's vehicle count");
+  app.add_option("--duration", config.duration_s, "stop after this simulated time [s]");
+  app.add_option("--frame-wait", config.frame_wait_s,
+                 "wall-clock wait for the rest of a frame [s] (default 0.1)");
+  app.add_option("--silence-timeout", config.silence_timeout_s,
+                 "a vehicle silent this long is lost [s] (default 0.3)");
+  app.add_option("--startup-grace", config.startup_grace_s,
+                 "a vehicle never heard is lost this long after the first traffic [s] (default 5)");
+  app.add_option("--replay", config.replay, "take the roadside spacings from this recorded log");
+  app.add_flag("--forever", run_forever, "keep running after the last tick of the scenario");
+  AddCommonOptions(app, &config.node, &log_level);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  config.exit_at_end = !run_forever;
+  SetupLogging("rsu_monitor", log_level);
+  InstallShutdownHandlers();
+  try {
+    RsuMonitorApp monitor(config);
+    return monitor.Run();
+  } catch (const fdi::InvalidArgument& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitFailure;
+  }
+}

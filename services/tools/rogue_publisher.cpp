@@ -1,0 +1,86 @@
+// rogue_publisher: a misbehaving participant for the integration tests. It publishes, with the
+// services' own QoS, SensorSamples that claim a real vehicle id, samples of a vehicle outside
+// the roster, samples full of NaN and absurd values, impossible ticks, and VehicleTruth
+// garbage — as fast as it can for --duration seconds.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "fdi/services/conversions.hpp"
+#include "fdi/services/dds_node.hpp"
+#include "fdi/services/listeners.hpp"
+#include "fdi/services/runtime.hpp"
+#include "fdi/services/topics.hpp"
+
+int main(int argc, char** argv) {
+  using namespace fdi::services;
+  NodeConfig node_config;
+  std::string log_level = "info";
+  double duration_s = 3.0;
+  int claim = 1;
+  int platoon = 0;
+  CLI::App app{"rogue_publisher: garbage on fdi/sensor_sample and fdi/vehicle_truth (tests)"};
+  app.add_option("--duration", duration_s, "seconds of garbage (default 3)");
+  app.add_option("--claim", claim, "real vehicle id to impersonate (default 1)");
+  app.add_option("--platoon", platoon, "platoon id (default 0)");
+  AddCommonOptions(app, &node_config, &log_level);
+  CLI11_PARSE(app, argc, argv);
+  SetupLogging("rogue_publisher", log_level);
+  InstallShutdownHandlers();
+  try {
+    node_config.name = "rogue_publisher";
+    DdsNode node(node_config);
+    WriterEvents sample_events, truth_events;
+    auto* samples =
+        node.CreateWriter(node.topic<fdi::msg::SensorSamplePubSubType>(kSensorSampleTopic),
+                          SensorSampleWriterQos(), &sample_events);
+    auto* truth =
+        node.CreateWriter(node.topic<fdi::msg::VehicleTruthPubSubType>(kVehicleTruthTopic),
+                          VehicleTruthWriterQos(), &truth_events);
+    WaitForMatch(sample_events, 1, std::chrono::seconds(10));
+    std::mt19937_64 rng(42);
+    std::uniform_real_distribution<double> wild(-1e9, 1e9);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double inf = std::numeric_limits<double>::infinity();
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);
+    std::uint64_t sent = 0;
+    fdi::msg::SensorSample m;
+    fdi::msg::VehicleTruth t;
+    for (std::int64_t k = 0; std::chrono::steady_clock::now() < end && !ShutdownRequested(); ++k) {
+      fdi::sim::SensorSample s;
+      const int kind = static_cast<int>(k % 5);
+      s.vehicle = kind == 1 ? 99 : kind == 2 ? 1000000 : claim;
+      s.tick = kind == 3 ? -5 : kind == 4 ? (std::int64_t{1} << 60) : k % 10000;
+      s.t_s = kind == 3 ? nan : static_cast<double>(s.tick) * 0.01;
+      s.ir_front_m = kind == 0 ? nan : wild(rng);
+      s.ir_rear_m = inf;
+      s.wheel_left_rad_s = wild(rng);
+      s.wheel_right_rad_s = -inf;
+      s.gyro_rad_s = wild(rng);
+      s.accel_m_s2 = nan;
+      s.gps_lat_deg = 1e300;
+      s.gps_lon_deg = wild(rng);
+      s.gps_fresh = true;
+      s.v_ref_m_s = wild(rng);
+      ToMessage(s, static_cast<std::uint32_t>(platoon), sent, MonotonicNs(), &m);
+      samples->write(&m);
+      t.platoon_id(static_cast<std::uint32_t>(platoon));
+      t.vehicle_id(static_cast<std::uint32_t>(kind == 1 ? 99 : claim));
+      t.tick(k % 10000);
+      t.position_m(kind == 0 ? nan : wild(rng));
+      t.speed_m_s(wild(rng));
+      truth->write(&t);
+      ++sent;
+      if (k % 50 == 0) SleepUntil(std::chrono::steady_clock::now() + std::chrono::milliseconds(1));
+    }
+    spdlog::info("rogue: {} garbage samples sent", sent);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return 0;
+}

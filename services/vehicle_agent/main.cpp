@@ -1,0 +1,48 @@
+// vehicle_agent: one simulated (or replayed) vehicle of a platoon over DDS. See README.md.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+
+#include "fdi/common/error.hpp"
+#include "fdi/services/runtime.hpp"
+#include "vehicle_agent_app.hpp"
+
+int main(int argc, char** argv) {
+  using namespace fdi::services;
+  VehicleAgentConfig config;
+  std::string log_level = "info";
+  CLI::App app{"vehicle_agent: simulates or replays one vehicle and publishes its samples"};
+  app.add_option("--scenario", config.scenario, "scenario file (YAML)")->required();
+  app.add_option("--vehicle", config.vehicle, "vehicle index, 0 = leader (default 0)");
+  app.add_option("--platoon", config.platoon, "platoon id (default 0)");
+  app.add_option("--time-scale", config.time_scale,
+                 "simulated seconds per wall-clock second (default 1)");
+  app.add_option("--replay", config.replay, "replay this recorded log (fdi simulate --out)");
+  app.add_option("--epoch", config.epoch_unix_ms,
+                 "common start time of tick 0, Unix ms (default: after discovery)");
+  app.add_option("--duration", config.duration_s, "stop after this simulated time [s]");
+  app.add_option("--seed", config.seed, "replace the scenario's noise seed");
+  app.add_option("--vehicles", config.vehicles, "replace the scenario's vehicle count");
+  app.add_option("--neighbour-wait", config.neighbour_wait_s,
+                 "wall-clock wait for a neighbour's truth [s] (default 0.1)");
+  app.add_option("--discovery-timeout", config.discovery_timeout_s,
+                 "wait for the monitor and neighbours [s] (default 10)");
+  AddCommonOptions(app, &config.node, &log_level);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  SetupLogging("vehicle_agent", log_level);
+  InstallShutdownHandlers();
+  try {
+    VehicleAgentApp agent(config);
+    return agent.Run();
+  } catch (const fdi::InvalidArgument& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitFailure;
+  }
+}

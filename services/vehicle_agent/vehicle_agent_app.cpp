@@ -1,0 +1,359 @@
+#include "vehicle_agent_app.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+
+#include "fdi/common/error.hpp"
+#include "fdi/io/run_csv_reader.hpp"
+#include "fdi/services/conversions.hpp"
+#include "fdi/services/runtime.hpp"
+#include "fdi/services/topics.hpp"
+#include "fdi/sim/simulated_vehicle.hpp"
+
+namespace fdi::services {
+
+using namespace eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+Clock::duration Seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+}  // namespace
+
+VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config)
+    : config_(std::move(config)), fault_rng_(0x5eed0000u + static_cast<unsigned>(config_.vehicle)) {
+  if (!(config_.time_scale > 0.0) || !std::isfinite(config_.time_scale)) {
+    throw InvalidArgument("--time-scale must be a positive number");
+  }
+  scenario::ScenarioOverrides overrides;
+  overrides.seed = config_.seed;
+  overrides.vehicles = config_.vehicles;
+  scenario_ = scenario::LoadScenarioFile(config_.scenario, overrides);
+  n_ = scenario_.sim.platoon.vehicles();
+  if (config_.vehicle < 0 || config_.vehicle >= n_) {
+    throw InvalidArgument("--vehicle " + std::to_string(config_.vehicle) + " is not in 0.." +
+                          std::to_string(n_ - 1) + " (scenario " + config_.scenario + ")");
+  }
+  if (config_.platoon < 0) throw InvalidArgument("--platoon must be ≥ 0");
+  ticks_ = scenario_.sim.ticks();
+  if (config_.duration_s) {
+    if (!(*config_.duration_s > 0.0)) throw InvalidArgument("--duration must be > 0");
+    ticks_ = std::min<std::int64_t>(
+        ticks_, static_cast<std::int64_t>(std::ceil(*config_.duration_s / scenario_.sim.period_s)));
+  }
+  own_length_m_ = scenario_.sim.platoon.length_m[config_.vehicle];
+
+  config_.node.name =
+      "vehicle_agent_" + std::to_string(config_.platoon) + "_" + std::to_string(config_.vehicle);
+  node_ = std::make_unique<DdsNode>(config_.node);
+  sample_writer_ =
+      node_->CreateWriter(node_->topic<msg::SensorSamplePubSubType>(kSensorSampleTopic),
+                          SensorSampleWriterQos(), &sample_events_);
+  fault_reader_ = node_->CreateReader(node_->topic<msg::FaultCommandPubSubType>(kFaultCommandTopic),
+                                      FaultCommandReaderQos(), &fault_reader_events_);
+  if (config_.replay) return;
+
+  auto* truth_topic = node_->topic<msg::VehicleTruthPubSubType>(kVehicleTruthTopic);
+  truth_writer_ = node_->CreateWriter(truth_topic, VehicleTruthWriterQos(), &truth_events_);
+  const std::vector<sim::LongitudinalState> initial = sim::InitialStates(scenario_.sim);
+  for (int v : {config_.vehicle - 1, config_.vehicle + 1}) {
+    if (v < 0 || v >= n_) continue;
+    Neighbour nb;
+    nb.vehicle = v;
+    nb.length_m = scenario_.sim.platoon.length_m[v];
+    // The state at t_0 is known to everybody: seed the ring with it.
+    nb.latest = {0, 0.0, initial[v].position_m, initial[v].speed_m_s};
+    nb.ring.assign(static_cast<std::size_t>(kRing), TruthEntry{});
+    nb.ring[0] = nb.latest;
+    neighbours_.push_back(nb);
+  }
+  // Only the neighbours' truth matters to this agent: filter the rest out (a 12-vehicle
+  // platoon would otherwise deliver every truth to every agent).
+  std::vector<std::string> params{std::to_string(config_.platoon)};
+  std::string expr = "platoon_id = %0 AND (";
+  for (std::size_t i = 0; i < neighbours_.size(); ++i) {
+    params.push_back(std::to_string(neighbours_[i].vehicle));
+    expr += (i ? " OR vehicle_id = %" : "vehicle_id = %") + std::to_string(i + 1);
+  }
+  expr += ")";
+  truth_filter_ = node_->participant()->create_contentfilteredtopic(
+      "fdi_truth_filter_" + std::to_string(config_.vehicle), truth_topic, expr, params);
+  TopicDescription* source = truth_filter_ != nullptr
+                                 ? static_cast<TopicDescription*>(truth_filter_)
+                                 : static_cast<TopicDescription*>(truth_topic);
+  if (truth_filter_ == nullptr) spdlog::warn("content filter refused; reading every truth");
+  truth_reader_ = node_->CreateReader(source, VehicleTruthReaderQos(), &truth_reader_events_);
+}
+
+VehicleAgentApp::~VehicleAgentApp() = default;
+
+void VehicleAgentApp::WaitForDiscovery(int neighbours) {
+  const auto timeout = Seconds(config_.discovery_timeout_s);
+  const auto start = Clock::now();
+  if (!WaitForMatch(sample_events_, 1, timeout)) {
+    spdlog::warn("no monitor matched within {} s; starting anyway", config_.discovery_timeout_s);
+  }
+  if (truth_writer_ != nullptr && neighbours > 0) {
+    if (!WaitForMatch(truth_reader_events_, neighbours, timeout) ||
+        !WaitForMatch(truth_events_, neighbours, timeout)) {
+      spdlog::warn("not every neighbour matched within {} s; starting anyway",
+                   config_.discovery_timeout_s);
+    }
+  }
+  spdlog::info("discovery took {:.2f} s",
+               std::chrono::duration<double>(Clock::now() - start).count());
+}
+
+int VehicleAgentApp::Run() { return config_.replay ? RunReplay() : RunSimulation(); }
+
+void VehicleAgentApp::DrainTruth() {
+  msg::VehicleTruth t;
+  SampleInfo info;
+  while (truth_reader_->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data || static_cast<int>(t.platoon_id()) != config_.platoon) continue;
+    for (Neighbour& nb : neighbours_) {
+      if (static_cast<int>(t.vehicle_id()) != nb.vehicle) continue;
+      const auto now = Clock::now();
+      if (nb.has_owner && !(info.publication_handle == nb.owner) &&
+          now - nb.owner_last < std::chrono::seconds(1)) {
+        break;  // a second writer claims this vehicle: ignore it
+      }
+      nb.has_owner = true;
+      nb.owner = info.publication_handle;
+      nb.owner_last = now;
+      if (!std::isfinite(t.position_m()) || !std::isfinite(t.speed_m_s()) || t.tick() < 0 ||
+          t.tick() > ticks_) {
+        break;
+      }
+      TruthEntry e{t.tick(), t.t_s(), t.position_m(), t.speed_m_s()};
+      nb.ring[static_cast<std::size_t>(t.tick() % kRing)] = e;
+      if (e.tick >= nb.latest.tick) nb.latest = e;
+      break;
+    }
+  }
+}
+
+void VehicleAgentApp::WaitForNeighbours(std::int64_t tick) {
+  const auto deadline = Clock::now() + Seconds(config_.neighbour_wait_s);
+  for (;;) {
+    DrainTruth();
+    bool waiting = false;
+    for (Neighbour& nb : neighbours_) {
+      if (nb.latest.tick >= tick) {
+        if (nb.lagging) spdlog::info("vehicle {} caught up at tick {}", nb.vehicle, tick);
+        nb.lagging = false;
+      } else if (!nb.lagging) {
+        waiting = true;
+      }
+    }
+    if (!waiting) return;
+    if (Clock::now() >= deadline || ShutdownRequested()) {
+      for (Neighbour& nb : neighbours_) {
+        if (nb.latest.tick < tick && !nb.lagging) {
+          nb.lagging = true;
+          spdlog::warn("no truth of vehicle {} for tick {} within {} s: extrapolating it",
+                       nb.vehicle, tick, config_.neighbour_wait_s);
+        }
+      }
+      return;
+    }
+    waker_.WaitUntil(deadline);
+  }
+}
+
+double VehicleAgentApp::NeighbourPosition(const Neighbour& nb, std::int64_t tick,
+                                          double t_s) const {
+  const TruthEntry& e = nb.ring[static_cast<std::size_t>(tick % kRing)];
+  if (e.tick == tick) return e.position_m;
+  // Missing: extrapolate the nearest earlier state at constant speed (the newest one if the
+  // neighbour is behind), never backwards from a state far ahead.
+  const TruthEntry* from = &nb.latest;
+  if (nb.latest.tick > tick) {
+    for (std::int64_t back = 1; back < kRing && tick - back >= 0; ++back) {
+      const TruthEntry& b = nb.ring[static_cast<std::size_t>((tick - back) % kRing)];
+      if (b.tick == tick - back) {
+        from = &b;
+        break;
+      }
+    }
+  }
+  return from->position_m + from->speed_m_s * (t_s - from->t_s);
+}
+
+void VehicleAgentApp::DrainFaultCommands(double t_s) {
+  msg::FaultCommand c;
+  SampleInfo info;
+  while (fault_reader_->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data || static_cast<int>(c.platoon_id()) != config_.platoon ||
+        static_cast<int>(c.vehicle_id()) != config_.vehicle) {
+      continue;
+    }
+    std::optional<sim::Component> comp;
+    if (!c.component_name().empty()) comp = sim::ParseComponent(c.component_name());
+    const sim::Component which = comp.value_or(sim::Component::kIrFront);
+    if (c.clear()) {
+      const std::size_t before = faults_.size();
+      faults_.erase(
+          std::remove_if(faults_.begin(), faults_.end(),
+                         [&](const RuntimeFault& f) { return !comp || f.component == which; }),
+          faults_.end());
+      spdlog::info("fault command: cleared {} run-time fault(s)", before - faults_.size());
+      continue;
+    }
+    const std::optional<sim::FaultKind> kind = sim::ParseFaultKind(c.kind());
+    if (!comp || !kind || *comp == sim::Component::kGps || *comp == sim::Component::kActuator) {
+      spdlog::warn(
+          "fault command refused: component '{}' kind '{}' (run-time faults act on "
+          "ir_front, ir_rear, encoder_*, gyro, accelerometer; kinds: {})",
+          c.component_name(), c.kind(), sim::FaultKindNames());
+      continue;
+    }
+    sim::FaultSpec f;
+    f.vehicle = config_.vehicle;
+    f.component = *comp;
+    f.kind = *kind;
+    if (std::isfinite(c.value())) f.value = c.value();
+    if ((f.kind != sim::FaultKind::kStuck && f.kind != sim::FaultKind::kDropout) && !f.value) {
+      spdlog::warn("fault command refused: kind {} needs a value", c.kind());
+      continue;
+    }
+    f.start_s = std::isfinite(c.start_s()) ? c.start_s() : t_s;
+    f.end_s = std::isfinite(c.end_s()) ? c.end_s() : sim::kForever;
+    RuntimeFault rf{*comp, {}};
+    rf.chain.Add(f);
+    faults_.push_back(std::move(rf));
+    spdlog::info("fault command: {}", sim::Describe(f));
+  }
+}
+
+void VehicleAgentApp::ApplyRuntimeFaults(sim::SensorSample* s, double t_s) {
+  for (RuntimeFault& f : faults_) {
+    double* y = nullptr;
+    switch (f.component) {
+      case sim::Component::kIrFront:
+        y = &s->ir_front_m;
+        break;
+      case sim::Component::kIrRear:
+        y = &s->ir_rear_m;
+        break;
+      case sim::Component::kEncoderLeft:
+        y = &s->wheel_left_rad_s;
+        break;
+      case sim::Component::kEncoderRight:
+        y = &s->wheel_right_rad_s;
+        break;
+      case sim::Component::kGyro:
+        y = &s->gyro_rad_s;
+        break;
+      case sim::Component::kAccelerometer:
+        y = &s->accel_m_s2;
+        break;
+      default:
+        continue;
+    }
+    *y = f.chain.Apply(*y, t_s, normal_(fault_rng_), sim::kNoReading);
+  }
+}
+
+void VehicleAgentApp::PublishTruth(std::int64_t tick, double t_s) {
+  truth_msg_.platoon_id(static_cast<std::uint32_t>(config_.platoon));
+  truth_msg_.vehicle_id(static_cast<std::uint32_t>(config_.vehicle));
+  truth_msg_.tick(tick);
+  truth_msg_.t_s(t_s);
+  truth_msg_.length_m(own_length_m_);
+  truth_writer_->write(&truth_msg_);
+}
+
+void VehicleAgentApp::PublishSample(const sim::SensorSample& s) {
+  ToMessage(s, static_cast<std::uint32_t>(config_.platoon), seq_++, MonotonicNs(), &sample_msg_);
+  sample_writer_->write(&sample_msg_);
+}
+
+int VehicleAgentApp::RunSimulation() {
+  const sim::SimulationConfig& sc = scenario_.sim;
+  sim::SimulatedVehicle vehicle(sc, config_.vehicle, sim::InitialStates(sc)[config_.vehicle]);
+  const sim::ReferenceProfile reference = sc.Reference();
+  const sim::RoadProfile road(sc.road);
+  WaitForDiscovery(static_cast<int>(neighbours_.size()));
+
+  Clock::time_point epoch = Clock::now();
+  if (config_.epoch_unix_ms) {
+    epoch += std::chrono::milliseconds(*config_.epoch_unix_ms - UnixMs());
+  }
+  const double wall_period_s = sc.period_s / config_.time_scale;
+  spdlog::info("vehicle {} of platoon {} ({} vehicles): {} ticks of {} s at time-scale {}",
+               config_.vehicle, config_.platoon, n_, ticks_, sc.period_s, config_.time_scale);
+  for (std::int64_t k = 0; k < ticks_; ++k) {
+    if (!SleepUntil(epoch + Seconds(static_cast<double>(k) * wall_period_s))) break;
+    const double t = static_cast<double>(k) * sc.period_s;
+    const sim::VehicleTruth& truth = vehicle.truth();
+    own_position_m_ = truth.position_m;
+    truth_msg_.position_m(truth.position_m);
+    truth_msg_.speed_m_s(truth.speed_m_s);
+    truth_msg_.accel_m_s2(truth.accel_m_s2);
+    truth_msg_.x_m(truth.x_m);
+    truth_msg_.y_m(truth.y_m);
+    truth_msg_.heading_rad(truth.heading_rad);
+    truth_msg_.u_applied_m_s2(truth.u_applied_m_s2);
+    PublishTruth(k, t);
+    WaitForNeighbours(k);
+    DrainFaultCommands(t);
+
+    double front = sim::kNoReading, rear = sim::kNoReading;
+    for (const Neighbour& nb : neighbours_) {
+      const double p = NeighbourPosition(nb, k, t);
+      if (nb.vehicle < config_.vehicle) {
+        front = p - own_position_m_ - own_length_m_;  // d_{i-1} = P_{i-1} − P_i − L_i
+      } else {
+        rear = own_position_m_ - p - nb.length_m;  // d_i = P_i − P_{i+1} − L_{i+1}
+      }
+    }
+    const double v_ref = reference.SpeedAt(t);
+    sim::SensorSample s = vehicle.Sense(k, t, v_ref, front, rear);
+    if (!faults_.empty()) ApplyRuntimeFaults(&s, t);
+    PublishSample(s);
+    vehicle.Control(sc.platoon.DesiredGap(v_ref));
+    vehicle.Advance(road);
+  }
+  const bool interrupted = ShutdownRequested();
+  // Let reliable readers receive the last samples before the entities go.
+  sample_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(config_.linger_s));
+  truth_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(config_.linger_s));
+  spdlog::info("vehicle {} {} after {} samples", config_.vehicle,
+               interrupted ? "stopped" : "finished", seq_);
+  return kExitOk;
+}
+
+int VehicleAgentApp::RunReplay() {
+  io::RunCsvReader reader(*config_.replay);
+  pipeline::MonitorFrame frame;
+  WaitForDiscovery(0);
+  Clock::time_point epoch = Clock::now();
+  if (config_.epoch_unix_ms) epoch += std::chrono::milliseconds(*config_.epoch_unix_ms - UnixMs());
+  const double wall_period_s = scenario_.sim.period_s / config_.time_scale;
+  while (reader.Next(&frame)) {
+    if (frame.tick >= ticks_) break;
+    if (reader.vehicles() != n_) {
+      throw InvalidArgument(*config_.replay + " has " + std::to_string(reader.vehicles()) +
+                            " vehicles, the scenario " + std::to_string(n_));
+    }
+    if (!SleepUntil(epoch + Seconds(static_cast<double>(frame.tick) * wall_period_s))) break;
+    DrainFaultCommands(frame.t_s);
+    sim::SensorSample s = frame.samples[static_cast<std::size_t>(config_.vehicle)];
+    s.vehicle = config_.vehicle;
+    if (!faults_.empty()) ApplyRuntimeFaults(&s, frame.t_s);
+    PublishSample(s);
+  }
+  sample_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(config_.linger_s));
+  spdlog::info("vehicle {} replayed {} samples", config_.vehicle, seq_);
+  return kExitOk;
+}
+
+}  // namespace fdi::services

@@ -1,0 +1,120 @@
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "fdi/scenario/scenario.hpp"
+#include "fdi/services/dds_node.hpp"
+#include "fdi/services/listeners.hpp"
+#include "fdi/sim/fault.hpp"
+#include "fdi/sim/sensor_sample.hpp"
+#include "fdiPubSubTypes.h"
+
+namespace fdi::services {
+
+/// Everything `vehicle_agent` takes. Defaults:
+///   scenario (required); vehicle 0; platoon 0; time_scale 1 (simulated seconds per wall
+///   second); replay none (simulate); epoch_unix_ms none (start once discovery is done);
+///   duration_s none (the scenario's); seed and vehicles: the scenario's;
+///   neighbour_wait_s 0.1 (wall-clock wait for a neighbour's truth of this tick, after which
+///   the neighbour is extrapolated until it catches up); discovery_timeout_s 10 (wait for the
+///   monitor and the neighbours before the first tick); linger_s 1 (time left to deliver the
+///   last samples).
+struct VehicleAgentConfig {
+  NodeConfig node;
+  std::string scenario;
+  int vehicle = 0;
+  int platoon = 0;
+  double time_scale = 1.0;
+  std::optional<std::string> replay;
+  std::optional<std::int64_t> epoch_unix_ms;
+  std::optional<double> duration_s;
+  std::optional<std::uint64_t> seed;
+  std::optional<int> vehicles;
+  double neighbour_wait_s = 0.1;
+  double discovery_timeout_s = 10.0;
+  double linger_s = 1.0;
+};
+
+/// One vehicle of the platoon as its own process (DESIGN §1). Each tick k, in the order of
+/// PlatoonSimulator::Step: publish its truth at t_k, read its neighbours' truth at t_k for the
+/// true gaps, Sense → publish the SensorSample → Control → Advance. Neighbours thereby step in
+/// lock (bounded wait), and the agents of one platoon are paced by a common epoch.
+class VehicleAgentApp {
+ public:
+  /// @throws scenario::ScenarioError, fdi::InvalidArgument for bad input; DdsError.
+  explicit VehicleAgentApp(VehicleAgentConfig config);
+  ~VehicleAgentApp();
+  /// Runs until the last tick or a shutdown request. Returns the exit status.
+  int Run();
+
+ private:
+  static constexpr std::int64_t kRing = 2048;
+  struct TruthEntry {
+    std::int64_t tick = -1;
+    double t_s = 0.0;
+    double position_m = 0.0;
+    double speed_m_s = 0.0;
+  };
+  struct Neighbour {
+    int vehicle = -1;
+    double length_m = 0.0;
+    // The neighbour's recent truth by tick % kRing: an agent that fell behind (stopped,
+    // overloaded) replays its ticks against the neighbour's real past, not an extrapolation.
+    std::vector<TruthEntry> ring;
+    TruthEntry latest;
+    bool lagging = false;
+    // The writer this neighbour's truth is taken from: the first one heard; another writer
+    // claiming the same vehicle is ignored unless the first was silent for 1 s.
+    bool has_owner = false;
+    eprosima::fastdds::dds::InstanceHandle_t owner{};
+    std::chrono::steady_clock::time_point owner_last{};
+  };
+  struct RuntimeFault {
+    sim::Component component;
+    sim::ScalarFaultChain chain;
+  };
+
+  void DrainTruth();
+  void DrainFaultCommands(double t_s);
+  void WaitForNeighbours(std::int64_t tick);
+  double NeighbourPosition(const Neighbour& n, std::int64_t tick, double t_s) const;
+  void ApplyRuntimeFaults(sim::SensorSample* s, double t_s);
+  void PublishTruth(std::int64_t tick, double t_s);
+  void PublishSample(const sim::SensorSample& s);
+  int RunSimulation();
+  int RunReplay();
+  void WaitForDiscovery(int neighbours);
+
+  VehicleAgentConfig config_;
+  scenario::Scenario scenario_;
+  int n_ = 0;
+  std::int64_t ticks_ = 0;
+  std::unique_ptr<DdsNode> node_;
+  Waker waker_;
+  WriterEvents sample_events_, truth_events_;
+  ReaderEvents truth_reader_events_{&waker_}, fault_reader_events_;
+  eprosima::fastdds::dds::DataWriter* sample_writer_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* truth_writer_ = nullptr;
+  eprosima::fastdds::dds::DataReader* truth_reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* fault_reader_ = nullptr;
+  eprosima::fastdds::dds::ContentFilteredTopic* truth_filter_ = nullptr;
+  std::vector<Neighbour> neighbours_;  // front first, then rear
+  std::vector<RuntimeFault> faults_;
+  std::mt19937_64 fault_rng_;
+  std::normal_distribution<double> normal_;
+  std::uint64_t seq_ = 0;
+  msg::SensorSample sample_msg_;
+  msg::VehicleTruth truth_msg_;
+  double own_length_m_ = 0.0;
+  double own_position_m_ = 0.0;
+};
+
+}  // namespace fdi::services

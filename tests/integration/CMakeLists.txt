@@ -1,0 +1,29 @@
+# Multi-process tests over real Fast DDS transports (issue #5): each script starts real
+# vehicle_agent / rsu_monitor / host_console processes on a DDS domain of its own.
+if(NOT FDI_HAVE_DDS)
+  return()
+endif()
+
+# fdi_add_dds_test(<name> <script> [PROFILE <profile>]): one CTest test running a script of
+# this folder with the services' folder and the source tree in its environment.
+function(fdi_add_dds_test name script)
+  cmake_parse_arguments(arg "" "PROFILE" "" ${ARGN})
+  if(NOT arg_PROFILE)
+    set(arg_PROFILE default)
+  endif()
+  add_test(NAME integration.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script})
+  set_tests_properties(integration.${name} PROPERTIES
+    TIMEOUT 150
+    LABELS integration
+    ENVIRONMENT "FDI_BIN=${PROJECT_BINARY_DIR}/bin;FDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};FDI_TEST_PROFILE=${arg_PROFILE};TEST_NAME=${name}")
+endfunction()
+
+fdi_add_dds_test(scenario_c scenario_c_test.sh)
+fdi_add_dds_test(scenario_a scenario_a_test.sh)
+fdi_add_dds_test(agent_silence agent_silence_test.sh)
+fdi_add_dds_test(twelve_vehicles twelve_vehicles_test.sh)
+fdi_add_dds_test(rogue_participant rogue_participant_test.sh)
+fdi_add_dds_test(console_restart console_restart_test.sh)
+# The same over UDPv4 only (no shared memory), on the loopback interface.
+fdi_add_dds_test(scenario_c_udp scenario_c_test.sh PROFILE udp_loopback)
+fdi_add_dds_test(agent_silence_udp agent_silence_test.sh PROFILE udp_loopback)

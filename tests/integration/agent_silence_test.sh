@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# A vehicle that goes silent: agent 2 is stopped (SIGSTOP) for 1 s, resumed, then killed
+# (SIGKILL). The monitor raises a communication alarm for vehicle 2 each time (within 0.5 s of
+# wall time), clears it when the agent is heard again, and raises nothing for vehicles 0 and 1.
+source "$(dirname "$0")/lib.sh"
+
+scenario=$SRC/deploy/scenarios/paper_a.yaml
+start_console console
+start_platoon "$scenario" 5 40
+wait_until 20 "the monitor hears vehicle 2" grep -q "vehicle 2 heard from" "$WORK/monitor.log"
+sleep 2
+kill -STOP "$PID_agent2"
+t_stop=$(date +%s%3N)
+wait_until 5 "communication_lost for vehicle 2" grep -q "communication/v2 #1 communication_lost" "$WORK/monitor.log"
+t_alarm=$(date +%s%3N)
+sleep 1
+kill -CONT "$PID_agent2"
+wait_until 10 "communication_restored for vehicle 2" \
+  grep -q "communication/v2 #2 communication_restored" "$WORK/monitor.log"
+sleep 1
+kill -KILL "$PID_agent2"
+wait_until 5 "communication_lost again for vehicle 2" \
+  grep -q "communication/v2 #3 communication_lost" "$WORK/monitor.log"
+wait_exit monitor 60
+wait_exit agent0 20
+wait_exit agent1 20
+sleep 1
+kill -INT "$PID_console"
+wait_exit console 10
+log "$(monitor_summary); alarm $((t_alarm - t_stop)) ms after SIGSTOP (0.1 s polling)"
+history_json >"$WORK/history.jsonl"
+cat "$WORK/history.jsonl"
+[ "$(grep -c '"alarm_id":"p0/communication/v2"' "$WORK/history.jsonl")" -eq 3 ] ||
+  fail "expected 3 changes of p0/communication/v2 in the history"
+if grep -v '"vehicle":2' "$WORK/history.jsonl" | grep -q .; then
+  fail "an alarm for another vehicle than 2"
+fi
+[ "$(grep -c '"event":"diagnosis"' "$WORK/history.jsonl")" -eq 0 ] || fail "unexpected diagnosis"
+STATUS=0
+log "ok"

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Restarting the console loses no alarm and duplicates none: during paper C (time-scaled), the
+# console is stopped before the first fault, a second one is started on the same SQLite file
+# while the first diagnosis happens, and it is killed hard (SIGKILL) and started again before
+# the end. The file then holds every change the monitor published, each once.
+source "$(dirname "$0")/lib.sh"
+
+db=$WORK/alarms.sqlite
+start_console console1 "$db"
+start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 10 58
+wait_until 20 "the monitor hears vehicle 0" grep -q "vehicle 0 heard from" "$WORK/monitor.log"
+kill -INT "$PID_console1"
+wait_exit console1 10
+# Down while r1 and its diagnosis are published (≈28.9 s).
+wait_until 30 "the r1 diagnosis" grep -q "diagnosis/v1/ir_front #1" "$WORK/monitor.log"
+start_console console2 "$db"
+wait_until 20 "the late console receives the r1 diagnosis" \
+  has_changes 1 '"alarm_id":"p0/diagnosis/v1/ir_front"'
+sleep 0.5
+kill -KILL "$PID_console2"
+wait "$PID_console2" 2>/dev/null || true
+start_console console3 "$db"
+wait_exit monitor 60
+for i in 0 1 2; do wait_exit "agent$i" 20; done
+summary=$(monitor_summary)
+[[ $summary =~ alarms=([0-9]+) ]] || fail "no monitor summary"
+published=${BASH_REMATCH[1]}
+wait_until 15 "all $published changes in the history" has_changes "$published"
+kill -INT "$PID_console3"
+wait_exit console3 10
+log "$summary"
+history_json >"$WORK/history.jsonl"
+stored=$(wc -l <"$WORK/history.jsonl")
+unique=$(grep -oE '"alarm_id":"[^"]*","state":"[a-z]*","seq":[0-9]+' "$WORK/history.jsonl" | sort -u | wc -l)
+log "published $published, stored $stored, unique $unique"
+[ "$stored" -eq "$published" ] || fail "stored $stored changes, the monitor published $published"
+[ "$unique" -eq "$stored" ] || fail "duplicated changes in the history"
+[ "$(grep -c '"event":"diagnosis"' "$WORK/history.jsonl")" -eq 2 ] || fail "expected 2 diagnoses"
+"$BIN/host_console" history --db "$db" | head -3 >/dev/null || fail "text history failed"
+STATUS=0
+log "ok"

@@ -1,0 +1,145 @@
+# Shared helpers of the multi-process DDS tests (sourced by each *_test.sh).
+# Environment (set by CTest): FDI_BIN (the services), FDI_SOURCE_DIR.
+# Every test: its own DDS domain (allocated under a lock, so concurrent suites cannot hear each
+# other), its own work folder, every process it starts killed at exit even on failure, and the
+# shared-memory segments of killed processes removed.
+set -euo pipefail
+
+BIN=${FDI_BIN:?FDI_BIN is not set}
+SRC=${FDI_SOURCE_DIR:?FDI_SOURCE_DIR is not set}
+TEST_NAME=${TEST_NAME:-$(basename "$0" .sh)}
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/fdi_${TEST_NAME}.XXXXXX")
+PROFILE=${FDI_TEST_PROFILE:-default}
+PIDS=()
+DOMAIN=""
+LOCK_DIR=/tmp/fdi-test-domains
+STATUS=1
+
+log() { echo "[$TEST_NAME $(date +%H:%M:%S)] $*"; }
+
+dump_logs() {
+  for f in "$WORK"/*.log; do
+    [ -f "$f" ] || continue
+    echo "----- $(basename "$f") (last 40 lines)"
+    tail -n 40 "$f"
+  done
+}
+
+fail() {
+  echo "FAIL [$TEST_NAME]: $*" >&2
+  dump_logs >&2
+  exit 1
+}
+
+alloc_domain() {
+  mkdir -p "$LOCK_DIR"
+  local d f p
+  for d in $(seq 100 230); do
+    f=$LOCK_DIR/$d
+    if mkdir "$f" 2>/dev/null; then
+      echo $$ >"$f/pid"
+      DOMAIN=$d
+      return
+    fi
+    p=$(cat "$f/pid" 2>/dev/null || true)
+    if [ -n "$p" ] && ! kill -0 "$p" 2>/dev/null; then
+      rm -rf "$f"
+      if mkdir "$f" 2>/dev/null; then
+        echo $$ >"$f/pid"
+        DOMAIN=$d
+        return
+      fi
+    fi
+  done
+  fail "no free DDS domain in 100..230"
+}
+
+cleanup() {
+  local rc=$?
+  local p
+  for p in "${PIDS[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+  for _ in $(seq 50); do
+    local alive=0
+    for p in "${PIDS[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [ $alive -eq 0 ] && break
+    sleep 0.1
+  done
+  for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  fastdds shm clean >/dev/null 2>&1 || true
+  [ -n "$DOMAIN" ] && rm -rf "${LOCK_DIR:?}/$DOMAIN"
+  if [ $rc -eq 0 ]; then
+    rm -rf "$WORK"
+  else
+    echo "logs kept in $WORK" >&2
+  fi
+  exit $rc
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+alloc_domain
+DDS_ARGS=(--domain "$DOMAIN" --profile "$PROFILE")
+log "domain $DOMAIN, profile $PROFILE, work $WORK"
+
+# start NAME CMD...: runs CMD in the background, output in $WORK/NAME.log; sets PID_NAME.
+start() {
+  local name=$1
+  shift
+  "$@" >"$WORK/$name.log" 2>&1 &
+  PIDS+=($!)
+  printf -v "PID_$name" '%s' $!
+}
+
+# wait_until SECONDS DESCRIPTION CMD...: polls CMD every 0.1 s; fails with DESCRIPTION.
+wait_until() {
+  local timeout=$1 what=$2
+  shift 2
+  local end=$((SECONDS + timeout))
+  until "$@"; do
+    [ $SECONDS -ge $end ] && fail "timed out after ${timeout} s waiting for $what"
+    sleep 0.1
+  done
+}
+
+# wait_exit NAME SECONDS: waits for a started process to end; fails on timeout or non-zero.
+wait_exit() {
+  local name=$1 timeout=$2 pid_var="PID_$1"
+  local pid=${!pid_var}
+  local end=$((SECONDS + timeout))
+  while kill -0 "$pid" 2>/dev/null; do
+    [ $SECONDS -ge $end ] && fail "$name did not finish within ${timeout} s"
+    sleep 0.1
+  done
+  local rc=0
+  wait "$pid" || rc=$?
+  [ $rc -eq 0 ] || fail "$name exited with status $rc"
+}
+
+# start_console NAME [DB]: a host console storing into $WORK/alarms.sqlite.
+start_console() {
+  start "$1" "$BIN/host_console" --db "${2:-$WORK/alarms.sqlite}" --status-every 1 "${DDS_ARGS[@]}"
+}
+
+# start_platoon SCENARIO TIME_SCALE DURATION [N]: the monitor, then N agents on a common epoch.
+start_platoon() {
+  local scenario=$1 scale=$2 duration=$3 n=${4:-3} lead_ms=${EPOCH_LEAD_MS:-3000}
+  start monitor "$BIN/rsu_monitor" --scenario "$scenario" --duration "$duration" "${DDS_ARGS[@]}"
+  local epoch=$(($(date +%s%3N) + lead_ms))
+  local i
+  for ((i = 0; i < n; ++i)); do
+    start "agent$i" "$BIN/vehicle_agent" --scenario "$scenario" --vehicle "$i" \
+      --time-scale "$scale" --duration "$duration" --epoch "$epoch" "${DDS_ARGS[@]}"
+  done
+}
+
+# history_json [DB]: the stored changes, one JSON line each.
+history_json() { "$BIN/host_console" history --db "${1:-$WORK/alarms.sqlite}" --json; }
+
+# count_json PATTERN: stored changes whose JSON line matches the extended regex.
+count_json() { history_json | grep -cE "$1" || true; }
+
+monitor_summary() { grep -o 'summary: .*' "$WORK/monitor.log" || true; }
+
+# has_changes N [PATTERN]: at least N stored changes match PATTERN (for wait_until).
+has_changes() { [ "$(count_json "${2:-.}")" -ge "$1" ]; }

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Paper scenario C over DDS (time-scaled, cut after the second fault's diagnosis): the console's
+# SQLite history ends with exactly the two diagnoses of DESIGN §7.
+source "$(dirname "$0")/lib.sh"
+
+start_console console
+start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 10 58
+wait_exit monitor 60
+for i in 0 1 2; do wait_exit "agent$i" 20; done
+# The console has the changes once the monitor's reliable writer was acknowledged; allow a moment.
+wait_until 10 "both diagnoses in the console's history" \
+  has_changes 2 '"event":"diagnosis"'
+kill -INT "$PID_console"
+wait_exit console 10
+
+log "$(monitor_summary)"
+history_json | grep '"event":"diagnosis"' >"$WORK/diagnoses.jsonl"
+cat "$WORK/diagnoses.jsonl"
+[ "$(wc -l <"$WORK/diagnoses.jsonl")" -eq 2 ] || fail "expected 2 diagnoses"
+grep -qE '"vehicle":1,"component":"ir_front"' "$WORK/diagnoses.jsonl" || fail "no vehicle 1 ir_front diagnosis"
+grep -qE '"vehicle":2,"component":"encoder_right"' "$WORK/diagnoses.jsonl" ||
+  fail "no vehicle 2 encoder_right diagnosis"
+# r1 at ≈28.7 s (DESIGN §7: within a second of the 28 s onset), r2 at ≈54 s.
+grep -E '"vehicle":1,' "$WORK/diagnoses.jsonl" | grep -qE '"t_s":(28|29)\.' || fail "r1 diagnosis time"
+grep -E '"vehicle":2,' "$WORK/diagnoses.jsonl" | grep -qE '"t_s":(53|54|55)\.' || fail "r2 diagnosis time"
+[ "$(count_json '"level":"communication"')" -eq 0 ] || fail "unexpected communication alarm"
+STATUS=0
+log "ok"
