@@ -2,8 +2,10 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 
 #include "fdi/common/error.hpp"
+#include "fdi/scenario/scenario.hpp"
 #include "fdi/services/runtime.hpp"
 #include "vehicle_agent_app.hpp"
 
@@ -27,6 +29,9 @@ int main(int argc, char** argv) {
                  "wall-clock wait for a neighbour's truth [s] (default 0.1)");
   app.add_option("--discovery-timeout", config.discovery_timeout_s,
                  "wait for the monitor and neighbours [s] (default 10)");
+  bool count_vehicles = false;
+  app.add_flag("--count-vehicles", count_vehicles,
+               "print the scenario's vehicle count and exit (for launchers)");
   AddCommonOptions(app, &config.node, &log_level);
   try {
     app.parse(argc, argv);
@@ -34,6 +39,18 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
   SetupLogging("vehicle_agent", log_level);
+  if (count_vehicles) {
+    try {
+      fdi::scenario::ScenarioOverrides o;
+      o.vehicles = config.vehicles;
+      std::printf("%d\n",
+                  fdi::scenario::LoadScenarioFile(config.scenario, o).sim.platoon.vehicles());
+      return kExitOk;
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return kExitBadInput;
+    }
+  }
   InstallShutdownHandlers();
   try {
     VehicleAgentApp agent(config);

@@ -67,7 +67,15 @@ cleanup() {
   for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
   fastdds shm clean >/dev/null 2>&1 || true
-  [ -n "$DOMAIN" ] && rm -rf "${LOCK_DIR:?}/$DOMAIN"
+  if [ -n "$DOMAIN" ]; then
+    # `fastdds shm clean` keeps the port files of a SIGKILLed participant; the domain is this
+    # test's alone, so every port file of its range (7400 + 250·domain + 0..249) is ours.
+    local port
+    for ((port = 7400 + 250 * DOMAIN; port < 7650 + 250 * DOMAIN; ++port)); do
+      rm -f "/dev/shm/fastrtps_port$port" "/dev/shm/sem.fastrtps_port${port}_mutex"
+    done
+    rm -rf "${LOCK_DIR:?}/$DOMAIN"
+  fi
   if [ $rc -eq 0 ]; then
     rm -rf "$WORK"
   else

@@ -1,0 +1,112 @@
+#!/usr/bin/env bash
+# The distributed main job: builds what is needed, then launches on this machine, over Fast DDS,
+# one vehicle_agent per vehicle of a scenario, the rsu_monitor and the host_console, and shows
+# the alarms as the console prints them. Ctrl-C stops every process it started and removes
+# their shared-memory files.
+#
+#   deploy/launch_platoon.sh [SCENARIO] [--time-scale X] [--duration S] [--profile NAME]
+#                            [--domain N] [--db FILE] [--build-dir DIR]
+#
+# Defaults: SCENARIO deploy/scenarios/paper_c.yaml; time-scale 1 (real time; 10 runs paper C
+# in 10 s); duration the scenario's; profile default (shared memory + UDP); domain 0;
+# db out/alarms.sqlite (kept across runs); build dir build/. Logs go to out/launch/.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+scenario=$root/deploy/scenarios/paper_c.yaml
+time_scale=1
+duration=""
+profile=default
+domain=0
+db=$root/out/alarms.sqlite
+build=$root/build
+
+usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; }
+while [ $# -gt 0 ]; do
+  case $1 in
+    --time-scale) time_scale=$2; shift 2 ;;
+    --duration) duration=$2; shift 2 ;;
+    --profile) profile=$2; shift 2 ;;
+    --domain) domain=$2; shift 2 ;;
+    --db) db=$2; shift 2 ;;
+    --build-dir) build=$2; shift 2 ;;
+    -h|--help) usage; exit 0 ;;
+    -*) echo "launch_platoon: unknown option $1" >&2; usage >&2; exit 2 ;;
+    *) scenario=$1; shift ;;
+  esac
+done
+[ -f "$scenario" ] || { echo "launch_platoon: no scenario file $scenario" >&2; exit 2; }
+scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
+
+# Build if needed (incremental: a no-op when everything is up to date).
+[ -x "$root/deploy/setup.sh" ] && "$root/deploy/setup.sh"
+if [ ! -f "$build/build.ninja" ]; then
+  echo "launch_platoon: configuring $build"
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+fi
+echo "launch_platoon: building the services in $build"
+cmake --build "$build" -j"$(nproc)" --target vehicle_agent rsu_monitor host_console >/dev/null
+bin=$build/bin
+
+n=$("$bin/vehicle_agent" --scenario "$scenario" --count-vehicles)
+logs=$root/out/launch
+mkdir -p "$logs" "$(dirname "$db")"
+dds=(--domain "$domain" --profile "$profile")
+run_args=(--scenario "$scenario")
+[ -n "$duration" ] && run_args+=(--duration "$duration")
+
+pids=()
+stop_all() {
+  trap - INT TERM EXIT
+  local p
+  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+  for _ in $(seq 50); do
+    local alive=0
+    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [ $alive -eq 0 ] && break
+    sleep 0.1
+  done
+  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  # Segments of a process that had to be killed; live ones are kept.
+  fastdds shm clean >/dev/null 2>&1 || true
+  # Port files of this domain that no process maps any more (shm clean leaves those of a
+  # killed participant).
+  local port f
+  for ((port = 7400 + 250 * domain; port < 7650 + 250 * domain; ++port)); do
+    f=/dev/shm/fastrtps_port$port
+    [ -e "$f" ] || continue
+    if ! grep -qs "$f" /proc/[0-9]*/maps; then
+      rm -f "$f" "/dev/shm/sem.fastrtps_port${port}_mutex"
+    fi
+  done
+}
+trap 'echo; echo "launch_platoon: stopping"; stop_all; exit 130' INT TERM
+trap stop_all EXIT
+
+echo "launch_platoon: $(basename "$scenario"), $n vehicles, time-scale $time_scale, domain $domain," \
+  "profile $profile; logs in $logs, history in $db"
+"$bin/host_console" --db "$db" "${dds[@]}" &
+pids+=($!)
+"$bin/rsu_monitor" "${run_args[@]}" "${dds[@]}" >"$logs/rsu_monitor.log" 2>&1 &
+monitor=$!
+pids+=($monitor)
+# A common epoch for tick 0, far enough ahead for every process to start and discover the others.
+epoch=$(($(date +%s%3N) + 3000 + 150 * n))
+for ((i = 0; i < n; ++i)); do
+  "$bin/vehicle_agent" "${run_args[@]}" --vehicle "$i" --time-scale "$time_scale" --epoch "$epoch" \
+    "${dds[@]}" >"$logs/vehicle_agent_$i.log" 2>&1 &
+  pids+=($!)
+done
+
+rc=0
+wait "$monitor" || rc=$?
+sleep 1
+stop_all
+echo
+if [ $rc -ne 0 ]; then
+  echo "launch_platoon: rsu_monitor failed (status $rc); see $logs/rsu_monitor.log" >&2
+  tail -5 "$logs/rsu_monitor.log" >&2
+  exit 1
+fi
+grep -o 'summary: .*' "$logs/rsu_monitor.log" | sed 's/^/rsu_monitor /' || true
+echo "launch_platoon: done. The history: $bin/host_console history --db $db [--json]"
