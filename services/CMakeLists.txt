@@ -32,6 +32,7 @@ target_link_libraries(host_console PRIVATE SQLite::SQLite3 nlohmann_json::nlohma
 # Test tool: a rogue participant that publishes garbage samples (tests/integration).
 fdi_add_service(rogue_publisher tools/rogue_publisher.cpp)
 
-if(FDI_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/benchmarks/latency_harness.cpp)
+if(FDI_BUILD_BENCHMARKS)
+  # Not a test: benchmarks/latency_harness.sh runs it (docs/PERFORMANCE.md).
   fdi_add_service(latency_harness ${PROJECT_SOURCE_DIR}/benchmarks/latency_harness.cpp)
 endif()

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Latency harness (not a test): runs the latency_harness scenario at time-scale 1 (40 s) with
+# the monitor and three agents, the raw two-hop relay beside it, and prints the sample → alarm
+# latency at a console-like subscriber next to the relay's, plus the monitor's CPU per sample.
+#   benchmarks/latency_harness.sh [BUILD_DIR] [PROFILE]   (default build/ and profile default)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$root/build}
+profile=${2:-default}
+bin=$build/bin
+cmake --build "$build" --target vehicle_agent rsu_monitor latency_harness >/dev/null
+scenario=$root/benchmarks/latency_harness_scenario.yaml
+domain=$((150 + $$ % 50))
+dds=(--domain "$domain" --profile "$profile")
+out=$(mktemp -d)
+pids=()
+trap 'for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done; wait; rm -rf "$out"' EXIT
+"$bin/latency_harness" relay "${dds[@]}" &
+pids+=($!)
+"$bin/rsu_monitor" --scenario "$scenario" "${dds[@]}" >"$out/monitor.log" 2>&1 &
+monitor=$!
+pids+=($monitor)
+epoch=$(($(date +%s%3N) + 3000))
+for i in 0 1 2; do
+  "$bin/vehicle_agent" --scenario "$scenario" --vehicle "$i" --epoch "$epoch" "${dds[@]}" \
+    >"$out/agent$i.log" 2>&1 &
+  pids+=($!)
+done
+echo "latency_harness: domain $domain, profile $profile, $(nproc) cores, 40 s at time-scale 1"
+${FDI_HARNESS_WRAPPER:-} "$bin/latency_harness" measure --duration 44 --rate 300 "${dds[@]}"
+wait "$monitor" || true
+grep -o 'summary: .*' "$out/monitor.log" | sed 's/^/rsu_monitor /'
