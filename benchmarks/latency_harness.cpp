@@ -25,8 +25,8 @@
 namespace {
 
 using namespace fdi::services;
-using eprosima::fastrtps::types::ReturnCode_t;
 using eprosima::fastdds::dds::SampleInfo;
+using eprosima::fastrtps::types::ReturnCode_t;
 constexpr const char* kRelayIn = "bench/relay_in";
 constexpr const char* kRelayOut = "bench/relay_out";
 
@@ -45,9 +45,9 @@ void Report(const char* name, std::vector<double> us) {
 }
 
 int Relay(const NodeConfig& nc) {
-  DdsNode node(nc);
-  Waker waker;
+  Waker waker;  // the listeners outlive the node, whose readers point at them
   ReaderEvents events(&waker);
+  DdsNode node(nc);
   auto* in = node.CreateReader(node.topic<fdi::msg::SensorSamplePubSubType>(kRelayIn),
                                SensorSampleReaderQos(), &events);
   auto* out = node.CreateWriter(node.topic<fdi::msg::SensorSamplePubSubType>(kRelayOut),
@@ -64,10 +64,10 @@ int Relay(const NodeConfig& nc) {
 }
 
 int Measure(const NodeConfig& nc, double duration_s, double rate_hz) {
-  DdsNode node(nc);
-  Waker waker;
+  Waker waker;  // the listeners outlive the node, whose readers point at them
   ReaderEvents relay_events(&waker), alarm_events(&waker);
   WriterEvents in_events;
+  DdsNode node(nc);
   auto* in = node.CreateWriter(node.topic<fdi::msg::SensorSamplePubSubType>(kRelayIn),
                                SensorSampleWriterQos(), &in_events);
   auto* back = node.CreateReader(node.topic<fdi::msg::SensorSamplePubSubType>(kRelayOut),
@@ -113,6 +113,7 @@ int Measure(const NodeConfig& nc, double duration_s, double rate_hz) {
   }
   Report("raw two-hop relay", relay_us);
   Report("sample -> alarm at console", alarm_us);
+  std::fflush(stdout);
   return 0;
 }
 

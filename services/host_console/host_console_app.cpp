@@ -85,7 +85,8 @@ HostConsoleApp::HostConsoleApp(HostConsoleConfig config)
                                     AlarmAckReaderQos(), &ack_events_);
 }
 
-HostConsoleApp::~HostConsoleApp() = default;
+// The node goes first: its readers and writers still point at the listener members.
+HostConsoleApp::~HostConsoleApp() { node_.reset(); }
 
 void HostConsoleApp::DrainAlarms() {
   msg::Alarm a;
@@ -222,8 +223,8 @@ int Acknowledge(const NodeConfig& node_config, const std::string& db, const std:
   store.InsertAck(*alarm, operator_name, now);
   NodeConfig nc = node_config;
   nc.name = "host_console_ack";
+  WriterEvents events;  // outlives the node, whose writer points at it
   DdsNode node(nc);
-  WriterEvents events;
   DataWriter* w = node.CreateWriter(node.topic<msg::AlarmAckPubSubType>(kAlarmAckTopic),
                                     AlarmAckWriterQos(), &events);
   // Volatile topic: give the running consoles a moment to match, then publish.

@@ -100,7 +100,8 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
                                        FleetStatusWriterQos(), &status_events_);
 }
 
-RsuMonitorApp::~RsuMonitorApp() = default;
+// The node goes first: its readers and writers still point at the listener members.
+RsuMonitorApp::~RsuMonitorApp() { node_.reset(); }
 
 bool RsuMonitorApp::AcceptWriter(Handle writer, bool* has_owner, Handle* owner,
                                  Clock::time_point* last, Clock::time_point now) const {
@@ -235,6 +236,18 @@ void RsuMonitorApp::DrainTruth(Clock::time_point now) {
 void RsuMonitorApp::CheckSilence(Clock::time_point now) {
   if (!traffic_) return;
   const auto timeout = Seconds(config_.silence_timeout_s);
+  if (rate_tick_ < 0) {
+    rate_tick_ = max_tick_seen_;
+    rate_time_ = now;
+  } else if (now - rate_time_ >= Seconds(1.0)) {
+    const double dt = std::chrono::duration<double>(now - rate_time_).count();
+    const double rate = static_cast<double>(max_tick_seen_ - rate_tick_) / dt;
+    tick_rate_ = tick_rate_ > 0.0 ? 0.5 * (tick_rate_ + rate) : rate;
+    rate_tick_ = max_tick_seen_;
+    rate_time_ = now;
+  }
+  const auto progressed = std::max<std::int64_t>(
+      2, static_cast<std::int64_t>(0.5 * tick_rate_ * config_.silence_timeout_s));
   for (int v = 0; v < n_; ++v) {
     Slot& s = slots_[static_cast<std::size_t>(v)];
     if (s.duplicate_alarm && now - s.foreign_last > Seconds(1.0)) {
@@ -250,7 +263,8 @@ void RsuMonitorApp::CheckSilence(Clock::time_point now) {
     if (s.heard) {
       // Silent while the others go on (or for long): a machine-wide stall is not a vehicle loss.
       const auto silent = now - s.last_heard;
-      lost = silent > timeout && (max_tick_seen_ - s.last_tick >= 2 || silent > 4 * timeout);
+      lost =
+          silent > timeout && (max_tick_seen_ - s.last_tick >= progressed || silent > 4 * timeout);
     } else {
       lost = now - first_traffic_ > Seconds(config_.startup_grace_s);
     }

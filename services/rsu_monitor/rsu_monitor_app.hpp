@@ -139,6 +139,11 @@ class RsuMonitorApp {
   std::int64_t last_emitted_ = -1;
   std::int64_t max_tick_seen_ = -1;
   std::int64_t last_processed_tick_ = -1;
+  // Ticks per wall-clock second the platoon advances (measured): a vehicle is lost only if the
+  // others went on by a good part of what the silence timeout allows, not in a global stall.
+  double tick_rate_ = 0.0;
+  std::int64_t rate_tick_ = -1;
+  Clock::time_point rate_time_{};
   bool traffic_ = false;
   Clock::time_point first_traffic_{};
   std::set<std::int64_t> unknown_ids_;

@@ -33,8 +33,8 @@ int main(int argc, char** argv) {
   InstallShutdownHandlers();
   try {
     node_config.name = "rogue_publisher";
+    WriterEvents sample_events, truth_events;  // outlive the node, whose writers point at them
     DdsNode node(node_config);
-    WriterEvents sample_events, truth_events;
     auto* samples =
         node.CreateWriter(node.topic<fdi::msg::SensorSamplePubSubType>(kSensorSampleTopic),
                           SensorSampleWriterQos(), &sample_events);

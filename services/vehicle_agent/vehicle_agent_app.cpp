@@ -92,7 +92,8 @@ VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config)
   truth_reader_ = node_->CreateReader(source, VehicleTruthReaderQos(), &truth_reader_events_);
 }
 
-VehicleAgentApp::~VehicleAgentApp() = default;
+// The node goes first: its readers and writers still point at the listener members.
+VehicleAgentApp::~VehicleAgentApp() { node_.reset(); }
 
 void VehicleAgentApp::WaitForDiscovery(int neighbours) {
   const auto timeout = Seconds(config_.discovery_timeout_s);
