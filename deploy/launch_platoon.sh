@@ -43,8 +43,8 @@ if [ ! -f "$build/build.ninja" ]; then
   echo "launch_platoon: configuring $build"
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 fi
-echo "launch_platoon: building the services in $build"
-cmake --build "$build" -j"$(nproc)" --target vehicle_agent rsu_monitor host_console >/dev/null
+echo "launch_platoon: building the services in $build (minutes the first time)"
+cmake --build "$build" -j"$(nproc)" --target vehicle_agent rsu_monitor host_console
 bin=$build/bin
 
 n=$("$bin/vehicle_agent" --scenario "$scenario" --count-vehicles)

@@ -1,7 +1,9 @@
 # The DDS wire contract: fdi.idl → fastddsgen → one library, fdi::idl. The generated sources
 # live only in the build tree (${CMAKE_CURRENT_BINARY_DIR}/generated); fastddsgen writes into
-# an existing directory only, so the custom command creates it first. -typeobject: the SQL
-# content filters (an agent reads only its neighbours' truth) need the type objects.
+# an existing directory only, so the custom command creates it first. No -typeobject: type
+# objects are needed only by SQL content filters, and Fast DDS 2.9's writer-side content
+# filtering and remote type-object registration both crash intermittently (eProsima/Fast-DDS
+# #4878, #2926), so agents filter their neighbours' truth in code instead.
 find_package(fastcdr QUIET)
 find_package(fastrtps QUIET)
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen)
@@ -16,11 +18,11 @@ set(FDI_HAVE_DDS ON CACHE INTERNAL "Fast DDS available")
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(idl_file ${CMAKE_CURRENT_SOURCE_DIR}/fdi.idl)
 set(gen_sources ${gen_dir}/fdi.cxx ${gen_dir}/fdi.h ${gen_dir}/fdiPubSubTypes.cxx
-                ${gen_dir}/fdiPubSubTypes.h ${gen_dir}/fdiTypeObject.cxx ${gen_dir}/fdiTypeObject.h)
+                ${gen_dir}/fdiPubSubTypes.h)
 add_custom_command(
   OUTPUT ${gen_sources}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
-  COMMAND ${FASTDDSGEN_EXECUTABLE} -typeobject -replace -d ${gen_dir} ${idl_file}
+  COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -d ${gen_dir} ${idl_file}
   DEPENDS ${idl_file}
   COMMENT "fastddsgen fdi.idl"
   VERBATIM)

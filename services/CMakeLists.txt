@@ -26,9 +26,14 @@ endfunction()
 
 fdi_add_service(vehicle_agent vehicle_agent/main.cpp vehicle_agent/vehicle_agent_app.cpp)
 fdi_add_service(rsu_monitor rsu_monitor/main.cpp rsu_monitor/rsu_monitor_app.cpp)
-fdi_add_service(host_console host_console/main.cpp host_console/host_console_app.cpp
-                host_console/alarm_store.cpp)
-target_link_libraries(host_console PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json)
+# The console's store and JSON form are a library so that tests can use them.
+add_library(fdi_host_console_lib STATIC host_console/host_console_app.cpp
+                                        host_console/alarm_store.cpp)
+target_include_directories(fdi_host_console_lib PUBLIC host_console)
+target_link_libraries(fdi_host_console_lib PUBLIC fdi::services_common SQLite::SQLite3
+                      PRIVATE nlohmann_json::nlohmann_json fdi_warnings)
+fdi_add_service(host_console host_console/main.cpp)
+target_link_libraries(host_console PRIVATE fdi_host_console_lib)
 # Test tool: a rogue participant that publishes garbage samples (tests/integration).
 fdi_add_service(rogue_publisher tools/rogue_publisher.cpp)
 

@@ -159,8 +159,13 @@ int HostConsoleApp::Run() {
   spdlog::info("host console: history in {} ({} changes stored)", config_.db, store_.Count());
   const auto start = Clock::now();
   auto next_status = start + std::chrono::milliseconds(500);
+  int matched = 0;
   while (!ShutdownRequested()) {
     waker_.WaitUntil(Clock::now() + std::chrono::milliseconds(100));
+    if (alarm_events_.matched() != matched) {
+      matched = alarm_events_.matched();
+      spdlog::info("host console: {} alarm writer(s) matched", matched);
+    }
     DrainAlarms();
     DrainAcks();
     DrainStatus();

@@ -23,6 +23,8 @@ std::chrono::steady_clock::duration Seconds(double s) {
       std::chrono::duration<double>(s));
 }
 
+constexpr double kOwnerTimeoutS = 5.0;
+
 sim::SensorSample MissingSample(int vehicle, std::int64_t tick, double t_s) {
   sim::SensorSample s;
   s.vehicle = vehicle;
@@ -105,13 +107,14 @@ RsuMonitorApp::~RsuMonitorApp() { node_.reset(); }
 
 bool RsuMonitorApp::AcceptWriter(Handle writer, bool* has_owner, Handle* owner,
                                  Clock::time_point* last, Clock::time_point now) const {
-  // The first writer of a vehicle owns it; another one is accepted only after the owner was
-  // silent for the silence timeout (an agent restarted), never while both talk.
+  // The first writer of a vehicle owns it; another one takes over only after the owner was
+  // silent for kOwnerTimeout (an agent restarted), never while both talk: a flood of garbage
+  // can delay the owner's samples past the silence timeout, and must not win the vehicle.
   if (*has_owner && *owner == writer) {
     *last = now;
     return true;
   }
-  if (!*has_owner || now - *last > Seconds(config_.silence_timeout_s)) {
+  if (!*has_owner || now - *last > Seconds(kOwnerTimeoutS)) {
     if (*has_owner) spdlog::info("a new writer took over a vehicle after the old one went silent");
     *has_owner = true;
     *owner = writer;

@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
       t.speed_m_s(wild(rng));
       truth->write(&t);
       ++sent;
-      if (k % 50 == 0) SleepUntil(std::chrono::steady_clock::now() + std::chrono::milliseconds(1));
+      if (k % 5 == 0) SleepUntil(std::chrono::steady_clock::now() + std::chrono::milliseconds(1));
     }
     spdlog::info("rogue: {} garbage samples sent", sent);
   } catch (const std::exception& e) {

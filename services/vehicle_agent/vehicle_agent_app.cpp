@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 
 #include "fdi/common/error.hpp"
 #include "fdi/io/run_csv_reader.hpp"
@@ -74,22 +73,9 @@ VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config)
     nb.ring[0] = nb.latest;
     neighbours_.push_back(nb);
   }
-  // Only the neighbours' truth matters to this agent: filter the rest out (a 12-vehicle
-  // platoon would otherwise deliver every truth to every agent).
-  std::vector<std::string> params{std::to_string(config_.platoon)};
-  std::string expr = "platoon_id = %0 AND (";
-  for (std::size_t i = 0; i < neighbours_.size(); ++i) {
-    params.push_back(std::to_string(neighbours_[i].vehicle));
-    expr += (i ? " OR vehicle_id = %" : "vehicle_id = %") + std::to_string(i + 1);
-  }
-  expr += ")";
-  truth_filter_ = node_->participant()->create_contentfilteredtopic(
-      "fdi_truth_filter_" + std::to_string(config_.vehicle), truth_topic, expr, params);
-  TopicDescription* source = truth_filter_ != nullptr
-                                 ? static_cast<TopicDescription*>(truth_filter_)
-                                 : static_cast<TopicDescription*>(truth_topic);
-  if (truth_filter_ == nullptr) spdlog::warn("content filter refused; reading every truth");
-  truth_reader_ = node_->CreateReader(source, VehicleTruthReaderQos(), &truth_reader_events_);
+  // Every truth arrives; DrainTruth keeps the neighbours'. (A ContentFilteredTopic would save
+  // the traffic, but writer-side filtering crashes intermittently in Fast DDS 2.9.)
+  truth_reader_ = node_->CreateReader(truth_topic, VehicleTruthReaderQos(), &truth_reader_events_);
 }
 
 // The node goes first: its readers and writers still point at the listener members.

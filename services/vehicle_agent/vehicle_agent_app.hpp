@@ -105,7 +105,6 @@ class VehicleAgentApp {
   eprosima::fastdds::dds::DataWriter* truth_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* truth_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* fault_reader_ = nullptr;
-  eprosima::fastdds::dds::ContentFilteredTopic* truth_filter_ = nullptr;
   std::vector<Neighbour> neighbours_;  // front first, then rear
   std::vector<RuntimeFault> faults_;
   std::mt19937_64 fault_rng_;

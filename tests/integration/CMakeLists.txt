@@ -24,6 +24,11 @@ fdi_add_dds_test(agent_silence agent_silence_test.sh)
 fdi_add_dds_test(twelve_vehicles twelve_vehicles_test.sh)
 fdi_add_dds_test(rogue_participant rogue_participant_test.sh)
 fdi_add_dds_test(console_restart console_restart_test.sh)
+fdi_add_dds_test(replay replay_test.sh)
 # The same over UDPv4 only (no shared memory), on the loopback interface.
 fdi_add_dds_test(scenario_c_udp scenario_c_test.sh PROFILE udp_loopback)
 fdi_add_dds_test(agent_silence_udp agent_silence_test.sh PROFILE udp_loopback)
+
+# The console's store, in process.
+fdi_add_test(alarm_store_test alarm_store_test.cpp)
+target_link_libraries(alarm_store_test PRIVATE fdi_host_console_lib nlohmann_json::nlohmann_json)

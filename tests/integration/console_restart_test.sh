@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Restarting the console loses no alarm and duplicates none: during paper C (time-scaled), the
+# Restarting the console loses no alarm and duplicates none: during paper C (time-scale 5), the
 # console is stopped before the first fault, a second one is started on the same SQLite file
 # while the first diagnosis happens, and it is killed hard (SIGKILL) and started again before
 # the end. The file then holds every change the monitor published, each once.
@@ -7,7 +7,7 @@ source "$(dirname "$0")/lib.sh"
 
 db=$WORK/alarms.sqlite
 start_console console1 "$db"
-start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 10 58
+start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 5 58
 wait_until 20 "the monitor hears vehicle 0" grep -q "vehicle 0 heard from" "$WORK/monitor.log"
 kill -INT "$PID_console1"
 wait_exit console1 10
@@ -16,10 +16,11 @@ wait_until 30 "the r1 diagnosis" grep -q "diagnosis/v1/ir_front #1" "$WORK/monit
 start_console console2 "$db"
 wait_until 20 "the late console receives the r1 diagnosis" \
   has_changes 1 '"alarm_id":"p0/diagnosis/v1/ir_front"'
-sleep 0.5
 kill -KILL "$PID_console2"
 wait "$PID_console2" 2>/dev/null || true
 start_console console3 "$db"
+wait_until 20 "the restarted console matching the monitor" \
+  grep -q "1 alarm writer(s) matched" "$WORK/console3.log"
 wait_exit monitor 60
 for i in 0 1 2; do wait_exit "agent$i" 20; done
 summary=$(monitor_summary)

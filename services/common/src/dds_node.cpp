@@ -72,9 +72,6 @@ DdsNode::~DdsNode() {
 Topic* DdsNode::Topic(const std::string& name, TypeSupport type) {
   auto it = topics_.find(name);
   if (it != topics_.end()) return it->second;
-  // Constructing one sample registers the type objects (fastddsgen -typeobject), which the
-  // SQL content filters of remote readers need on this writer's side.
-  type.delete_data(type.create_data());
   if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
     throw DdsError("cannot register the type of " + name);
   }

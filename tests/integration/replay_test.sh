@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Replay: a recorded log of paper C (fdi simulate --out) replayed by three agents, the monitor
+# taking its roadside spacings from the same log, gives the same two diagnoses.
+source "$(dirname "$0")/lib.sh"
+
+scenario=$SRC/deploy/scenarios/paper_c.yaml
+"$BIN/fdi" simulate --scenario "$scenario" --out "$WORK/run.csv" >/dev/null 2>&1 ||
+  fail "fdi simulate failed"
+start_console console
+start monitor "$BIN/rsu_monitor" --scenario "$scenario" --duration 58 --replay "$WORK/run.csv" \
+  "${DDS_ARGS[@]}"
+epoch=$(($(date +%s%3N) + 3000))
+for i in 0 1 2; do
+  start "agent$i" "$BIN/vehicle_agent" --scenario "$scenario" --vehicle "$i" --time-scale 10 \
+    --duration 58 --epoch "$epoch" --replay "$WORK/run.csv" "${DDS_ARGS[@]}"
+done
+wait_exit monitor 60
+for i in 0 1 2; do wait_exit "agent$i" 20; done
+wait_until 10 "both diagnoses in the history" has_changes 2 '"event":"diagnosis"'
+kill -INT "$PID_console"
+wait_exit console 10
+log "$(monitor_summary)"
+history_json | grep '"event":"diagnosis"' >"$WORK/diagnoses.jsonl"
+[ "$(wc -l <"$WORK/diagnoses.jsonl")" -eq 2 ] || fail "expected 2 diagnoses"
+grep -qE '"vehicle":1,"component":"ir_front"' "$WORK/diagnoses.jsonl" || fail "no vehicle 1 ir_front"
+grep -qE '"vehicle":2,"component":"encoder_right"' "$WORK/diagnoses.jsonl" || fail "no vehicle 2 encoder_right"
+STATUS=0
+log "ok"
