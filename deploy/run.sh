@@ -1,15 +1,11 @@
 #!/usr/bin/env bash
-# The README's main-job command: installs what is missing, builds the fdi tool and runs the
-# paper's scenario C (or the scenario given as the first argument) offline, in one process:
-# the platoon simulation, the spacing residual bank, the component residuals and the
-# two-level isolation. It prints every alarm and diagnosis, writes the events as JSON lines
-# and the plots (spacings, residuals with thresholds, component residuals) under out/.
+# The README's main-job command: installs what is missing, builds, and launches on this
+# machine, over Fast DDS, one vehicle_agent per vehicle of a scenario (default: the paper's
+# scenario C), the rsu_monitor and the host_console, showing the alarms and diagnoses as the
+# console receives them. Options are those of deploy/launch_platoon.sh:
+#   deploy/run.sh [SCENARIO] [--time-scale X] [--duration S] [--profile NAME] [--domain N]
+#                 [--db FILE] [--build-dir DIR]
+# Ctrl-C stops every process it started and removes their shared-memory files.
+# The same FDI offline, in one process: build/bin/fdi diagnose --scenario FILE.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-scenario=${1:-deploy/scenarios/paper_c.yaml}
-./deploy/setup.sh
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-cmake --build build -j"$(nproc)" --target fdi_cli >/dev/null
-name=$(basename "$scenario" .yaml)
-mkdir -p "out/$name"
-./build/bin/fdi diagnose --scenario "$scenario" --events "out/$name/events.jsonl" --plots "out/$name"
+exec "$(dirname "$0")/launch_platoon.sh" "$@"
