@@ -18,6 +18,9 @@ wait_until 20 "the late console receives the r1 diagnosis" \
   has_changes 1 '"alarm_id":"p0/diagnosis/v1/ir_front"'
 kill -KILL "$PID_console2"
 wait "$PID_console2" 2>/dev/null || true
+# A SIGKILLed participant leaves its shared-memory port locked (DESIGN §8); the restarted
+# console could reuse it and hear nothing.
+fastdds shm clean >/dev/null 2>&1 || true
 start_console console3 "$db"
 wait_until 20 "the restarted console matching the monitor" \
   grep -q "1 alarm writer(s) matched" "$WORK/console3.log"

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # A 12-vehicle platoon (over Fast DDS's default max_instances of 10): 12 agents, the monitor
-# and the console; the fault on the last follower is diagnosed, and nothing else.
+# and the console, in real time (16 processes on the test machine's cores); the fault on the
+# last follower is diagnosed, and nothing else.
 source "$(dirname "$0")/lib.sh"
 
 scenario=$(dirname "$0")/scenarios/platoon12.yaml
 start_console console
-EPOCH_LEAD_MS=6000 start_platoon "$scenario" 2 14 12
+EPOCH_LEAD_MS=6000 start_platoon "$scenario" 1 14 12
 wait_exit monitor 90
 for i in $(seq 0 11); do wait_exit "agent$i" 20; done
 wait_until 10 "the diagnosis in the history" has_changes 1 '"event":"diagnosis"'
