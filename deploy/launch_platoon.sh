@@ -20,7 +20,7 @@ domain=0
 db=$root/out/alarms.sqlite
 build=$root/build
 
-usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case $1 in
     --time-scale) time_scale=$2; shift 2 ;;
