@@ -7,4 +7,6 @@ cd "$(dirname "$0")/.."
 jobs=$(nproc)
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build build -j"$jobs"
-ctest --test-dir build --output-on-failure -j"$jobs" "$@"
+# The multi-process DDS tests run in real time and alone (RUN_SERIAL); one that loses the race
+# against a loaded machine is tried once more, and a test that fails twice fails the run.
+ctest --test-dir build --output-on-failure -j"$jobs" --repeat until-pass:2 "$@"

@@ -185,6 +185,12 @@ void VehicleAgentApp::DrainFaultCommands(double t_s) {
     std::optional<sim::Component> comp;
     if (!c.component_name().empty()) comp = sim::ParseComponent(c.component_name());
     const sim::Component which = comp.value_or(sim::Component::kIrFront);
+    if (c.clear() && simulated_) {
+      simulated_->ClearFaults(comp);
+      spdlog::info("fault command: cleared the faults of {}",
+                   comp ? std::string(sim::ComponentName(*comp)) : "every component");
+      continue;
+    }
     if (c.clear()) {
       const std::size_t before = faults_.size();
       faults_.erase(
@@ -195,11 +201,14 @@ void VehicleAgentApp::DrainFaultCommands(double t_s) {
       continue;
     }
     const std::optional<sim::FaultKind> kind = sim::ParseFaultKind(c.kind());
-    if (!comp || !kind || *comp == sim::Component::kGps || *comp == sim::Component::kActuator) {
+    const bool replay_only_unsupported =
+        !simulated_ && comp &&
+        (*comp == sim::Component::kGps || *comp == sim::Component::kActuator);
+    if (!comp || !kind || replay_only_unsupported) {
       spdlog::warn(
-          "fault command refused: component '{}' kind '{}' (run-time faults act on "
-          "ir_front, ir_rear, encoder_*, gyro, accelerometer; kinds: {})",
-          c.component_name(), c.kind(), sim::FaultKindNames());
+          "fault command refused: component '{}' kind '{}' (components: {}; a replayed vehicle "
+          "takes no gps or actuator fault; kinds: {})",
+          c.component_name(), c.kind(), sim::ComponentNames(), sim::FaultKindNames());
       continue;
     }
     sim::FaultSpec f;
@@ -213,6 +222,15 @@ void VehicleAgentApp::DrainFaultCommands(double t_s) {
     }
     f.start_s = std::isfinite(c.start_s()) ? c.start_s() : t_s;
     f.end_s = std::isfinite(c.end_s()) ? c.end_s() : sim::kForever;
+    if (simulated_) {
+      try {
+        simulated_->AddFault(f);
+        spdlog::info("fault command: {}", sim::Describe(f));
+      } catch (const InvalidArgument& e) {
+        spdlog::warn("fault command refused: {}", e.what());
+      }
+      continue;
+    }
     RuntimeFault rf{*comp, {}};
     rf.chain.Add(f);
     faults_.push_back(std::move(rf));
@@ -266,6 +284,7 @@ void VehicleAgentApp::PublishSample(const sim::SensorSample& s) {
 int VehicleAgentApp::RunSimulation() {
   const sim::SimulationConfig& sc = scenario_.sim;
   sim::SimulatedVehicle vehicle(sc, config_.vehicle, sim::InitialStates(sc)[config_.vehicle]);
+  simulated_ = &vehicle;
   const sim::ReferenceProfile reference = sc.Reference();
   const sim::RoadProfile road(sc.road);
   WaitForDiscovery(static_cast<int>(neighbours_.size()));
@@ -309,6 +328,7 @@ int VehicleAgentApp::RunSimulation() {
     vehicle.Control(sc.platoon.DesiredGap(v_ref));
     vehicle.Advance(road);
   }
+  simulated_ = nullptr;
   const bool interrupted = ShutdownRequested();
   // Let reliable readers receive the last samples before the entities go.
   sample_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(config_.linger_s));

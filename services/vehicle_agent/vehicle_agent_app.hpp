@@ -15,6 +15,7 @@
 #include "fdi/services/listeners.hpp"
 #include "fdi/sim/fault.hpp"
 #include "fdi/sim/sensor_sample.hpp"
+#include "fdi/sim/simulated_vehicle.hpp"
 #include "fdiPubSubTypes.h"
 
 namespace fdi::services {
@@ -77,6 +78,8 @@ class VehicleAgentApp {
     eprosima::fastdds::dds::InstanceHandle_t owner{};
     std::chrono::steady_clock::time_point owner_last{};
   };
+  // Run-time faults of a replayed vehicle, applied to the recorded readings (a simulated
+  // vehicle takes them itself: SimulatedVehicle::AddFault, so its controller sees them too).
   struct RuntimeFault {
     sim::Component component;
     sim::ScalarFaultChain chain;
@@ -95,6 +98,7 @@ class VehicleAgentApp {
 
   VehicleAgentConfig config_;
   scenario::Scenario scenario_;
+  sim::SimulatedVehicle* simulated_ = nullptr;  // the running simulation, if not replaying
   int n_ = 0;
   std::int64_t ticks_ = 0;
   std::unique_ptr<DdsNode> node_;

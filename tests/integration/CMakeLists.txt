@@ -15,6 +15,9 @@ function(fdi_add_dds_test name script)
   set_tests_properties(integration.${name} PROPERTIES
     TIMEOUT 150
     LABELS integration
+    # Each test runs five or more real-time processes: on a 2-core machine two of them at once
+    # (or one beside the unit tests) starve each other, so they run alone.
+    RUN_SERIAL TRUE
     ENVIRONMENT "FDI_BIN=${PROJECT_BINARY_DIR}/bin;FDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};FDI_TEST_PROFILE=${arg_PROFILE};TEST_NAME=${name}")
 endfunction()
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "fdi/common/error.hpp"
 #include "fdi/sim/local_tangent_plane.hpp"
 #include "test_scenarios.hpp"
 
@@ -307,6 +308,42 @@ INSTANTIATE_TEST_SUITE_P(AllKinds, GpsFault,
                          ::testing::Values(FaultKind::kBias, FaultKind::kGain, FaultKind::kStuck,
                                            FaultKind::kDrift, FaultKind::kNoise,
                                            FaultKind::kDropout));
+
+// A fault added at run time acts like a scenario fault: on the readings and, through them, on
+// the controller; ClearFaults removes it.
+TEST(RunTimeFault, AddFaultEqualsAScenarioFaultAndClearRemovesIt) {
+  const SimulationConfig scenario_fault = WithFault(Component::kIrFront, FaultKind::kBias);
+  SimulationConfig clean = scenario_fault;
+  clean.faults.clear();
+  const auto initial = InitialStates(clean);
+  SimulatedVehicle with(scenario_fault, 1, initial[1]), added(clean, 1, initial[1]);
+  added.AddFault(scenario_fault.faults[0]);
+  const RoadProfile road(clean.road);
+  for (int k = 0; k < 500; ++k) {
+    const double t = k * 0.01;
+    const SensorSample& a = with.Sense(k, t, 0.2, 0.5, 0.5);
+    const SensorSample& b = added.Sense(k, t, 0.2, 0.5, 0.5);
+    ASSERT_EQ(a.ir_front_m, b.ir_front_m) << t;
+    ASSERT_EQ(with.Control(0.5), added.Control(0.5)) << t;  // the controller sees the fault
+    with.Advance(road);
+    added.Advance(road);
+  }
+  added.ClearFaults(Component::kIrFront);
+  SimulatedVehicle none(clean, 1, initial[1]);
+  for (int k = 0; k < 10; ++k) {
+    const double t = 3.0 + k * 0.01;  // inside the fault's window [2, 4)
+    EXPECT_NEAR(
+        added.Sense(k, t, 0.2, 0.5, 0.5).ir_front_m - none.Sense(k, t, 0.2, 0.5, 0.5).ir_front_m,
+        0.0, 0.05);
+  }
+  FaultSpec wrong = scenario_fault.faults[0];
+  wrong.vehicle = 2;
+  EXPECT_THROW(added.AddFault(wrong), InvalidArgument);
+  SimulatedVehicle leader(clean, 0, initial[0]);
+  FaultSpec front_of_leader = scenario_fault.faults[0];
+  front_of_leader.vehicle = 0;  // the leader has no front IR
+  EXPECT_THROW(leader.AddFault(front_of_leader), InvalidArgument);
+}
 
 TEST(FaultSpec, StuckWithAValueHoldsThatValue) {
   ScalarFaultChain chain;

@@ -52,12 +52,7 @@ SimulatedVehicle::SimulatedVehicle(const SimulationConfig& config, int index,
     fault_noise_.emplace_back(config.seed, vehicle, kFaultStreamBase + c);
   }
   for (const FaultSpec& f : config.faults) {
-    if (f.vehicle != index) continue;
-    if (f.component == Component::kGps) {
-      gps_faults_.Add(f);
-    } else {
-      faults_[static_cast<int>(f.component)].Add(f);
-    }
+    if (f.vehicle == index) AddFault(f);
   }
   truth_.vehicle = index;
   sample_.vehicle = index;
@@ -66,6 +61,32 @@ SimulatedVehicle::SimulatedVehicle(const SimulationConfig& config, int index,
   truth_.x_m = state_.position_m * std::cos(heading);
   truth_.y_m = state_.position_m * std::sin(heading);
   UpdateKinematicTruth(RoadProfile(config.road));
+}
+
+void SimulatedVehicle::AddFault(const FaultSpec& f) {
+  const std::string what = "fault " + Describe(f) + ": ";
+  if (f.vehicle != index_)
+    throw InvalidArgument(what + "not for vehicle " + std::to_string(index_));
+  if ((f.component == Component::kIrFront && !has_front_) ||
+      (f.component == Component::kIrRear && !has_rear_)) {
+    throw InvalidArgument(what + "this vehicle has no such sensor");
+  }
+  const bool needs_value = f.kind != FaultKind::kStuck && f.kind != FaultKind::kDropout;
+  if ((needs_value && !f.value) || (f.value && !std::isfinite(*f.value))) {
+    throw InvalidArgument(what + "needs a finite value");
+  }
+  if (f.component == Component::kGps) {
+    gps_faults_.Add(f);
+  } else {
+    faults_[static_cast<int>(f.component)].Add(f);
+  }
+}
+
+void SimulatedVehicle::ClearFaults(std::optional<Component> component) {
+  for (int c = 0; c < kComponents; ++c) {
+    if (!component || static_cast<int>(*component) == c) faults_[c].Clear();
+  }
+  if (!component || *component == Component::kGps) gps_faults_.Clear();
 }
 
 double SimulatedVehicle::Measure(Component c, double truth, double sigma, Stream stream,

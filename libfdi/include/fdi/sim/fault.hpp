@@ -66,6 +66,7 @@ class ScalarFaultChain {
   explicit ScalarFaultChain(std::vector<FaultSpec> faults) : faults_(std::move(faults)) {}
 
   void Add(const FaultSpec& f) { faults_.push_back(f); }
+  void Clear() { faults_.clear(); }
   bool empty() const { return faults_.empty(); }
 
   /// @param healthy the sensor's output without faults (noise included).
@@ -84,6 +85,7 @@ class PlanarFaultChain {
  public:
   PlanarFaultChain() = default;
   void Add(const FaultSpec& f) { faults_.push_back(f); }
+  void Clear() { faults_.clear(); }
 
   /// @param heading_rad the vehicle's heading (for faults acting along it).
   /// @param noise_east, noise_north N(0,1) draws for a `noise` fault.

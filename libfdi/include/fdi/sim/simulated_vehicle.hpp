@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "fdi/sim/fault.hpp"
@@ -38,6 +39,14 @@ class SimulatedVehicle {
 
   /// Integrates over one period T with the last applied command.
   void Advance(const RoadProfile& road);
+
+  /// Injects a fault at run time (a FaultCommand): from its start_s on, the readings and the
+  /// controller see it exactly as a fault of the scenario would.
+  /// @throws fdi::InvalidArgument if the fault names another vehicle or a sensor this vehicle
+  ///         lacks, or its value is missing or not finite.
+  void AddFault(const FaultSpec& fault);
+  /// Removes the faults of one component (every component when `component` is empty).
+  void ClearFaults(std::optional<Component> component = std::nullopt);
 
   const VehicleTruth& truth() const { return truth_; }
   const SensorSample& sample() const { return sample_; }
