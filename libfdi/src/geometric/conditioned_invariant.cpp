@@ -46,21 +46,18 @@ SubspaceIterationResult ConditionedInvariantGivenKernel(const Eigen::MatrixXd& A
   const Eigen::MatrixXd W0 = Orth(Gamma, options.rank, &d);
   result.basis = W0;
   result.steps.push_back({static_cast<int>(W0.cols()), d});
-  while (result.iterations < limit) {
-    // Eq. (55): W_{k+1} = Im Γ + A (W_k ∩ Ker C). The sequence grows, so it has settled as soon
-    // as the dimension repeats.
-    RankDecision d_int, d_sum;
-    const Eigen::MatrixXd WK = Intersection(result.basis, K0, options.rank, &d_int);
-    Eigen::MatrixXd next = Sum(W0, A * WK, options.rank, &d_sum);
-    ++result.iterations;
-    result.steps.push_back({static_cast<int>(next.cols()), internal::LessDecisive(d_int, d_sum)});
-    const bool settled = next.cols() == result.basis.cols();
-    result.basis = std::move(next);
-    if (settled) {
-      result.converged = true;
-      break;
-    }
-  }
+  // Eq. (55): W_{k+1} = Im Γ + A (W_k ∩ Ker C). The sequence grows, so it has settled as soon
+  // as the dimension repeats.
+  internal::IterateUntilDimensionRepeats(
+      limit,
+      [&](const Eigen::MatrixXd& Wk, RankDecision* decisive) {
+        RankDecision d_int, d_sum;
+        const Eigen::MatrixXd WK = Intersection(Wk, K0, options.rank, &d_int);
+        Eigen::MatrixXd next = Sum(W0, A * WK, options.rank, &d_sum);
+        *decisive = internal::LessDecisive(d_int, d_sum);
+        return next;
+      },
+      &result);
   return result;
 }
 

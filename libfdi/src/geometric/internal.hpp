@@ -2,6 +2,7 @@
 
 // Private helpers of fdi::geometric, shared by its source files; not installed.
 #include <Eigen/Dense>
+#include <functional>
 
 #include "fdi/geometric/subspace.hpp"
 
@@ -30,6 +31,14 @@ RankDecision LessDecisive(const RankDecision& a, const RankDecision& b);
 
 /// options.max_iterations, or n + 1 when it is 0.
 int IterationLimit(const SubspaceIterationOptions& options, Eigen::Index n);
+
+/// The fixed-point loop shared by Alg. 1 and Alg. 2: basis ← step(basis) until the dimension
+/// repeats (both sequences are monotone, so that is convergence) or `limit` iterations. Each
+/// step reports the least decisive rank decision it took; every iteration is recorded in
+/// result->steps.
+void IterateUntilDimensionRepeats(
+    int limit, const std::function<Eigen::MatrixXd(const Eigen::MatrixXd&, RankDecision*)>& step,
+    SubspaceIterationResult* result);
 
 /// @throws fdi::InvalidArgument unless A is n×n, C has n columns and X has n rows.
 void RequireSystem(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, const Eigen::MatrixXd& X,

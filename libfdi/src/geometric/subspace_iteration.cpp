@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "internal.hpp"
+
 namespace fdi::geometric {
 
 double SubspaceIterationResult::SmallestGap() const {
@@ -18,6 +20,23 @@ RankDecision LessDecisive(const RankDecision& a, const RankDecision& b) {
 
 int IterationLimit(const SubspaceIterationOptions& options, Eigen::Index n) {
   return options.max_iterations > 0 ? options.max_iterations : static_cast<int>(n) + 1;
+}
+
+void IterateUntilDimensionRepeats(
+    int limit, const std::function<Eigen::MatrixXd(const Eigen::MatrixXd&, RankDecision*)>& step,
+    SubspaceIterationResult* result) {
+  while (result->iterations < limit) {
+    RankDecision decisive;
+    Eigen::MatrixXd next = step(result->basis, &decisive);
+    ++result->iterations;
+    result->steps.push_back({static_cast<int>(next.cols()), decisive});
+    const bool settled = next.cols() == result->basis.cols();
+    result->basis = std::move(next);
+    if (settled) {
+      result->converged = true;
+      return;
+    }
+  }
 }
 
 }  // namespace internal

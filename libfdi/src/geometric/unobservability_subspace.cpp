@@ -22,23 +22,19 @@ SubspaceIterationResult UnobservabilitySubspaceGivenKernel(
   // Eq. (56): S_0 = Rⁿ.
   result.basis = Eigen::MatrixXd::Identity(n, n);
   result.steps.push_back({static_cast<int>(n), RankDecision{}});
-  while (result.iterations < limit) {
-    // Eq. (57): S_{k+1} = W* + (A⁻¹(S_k) ∩ Ker C). The sequence shrinks, so it has settled as
-    // soon as the dimension repeats.
-    RankDecision d_pre, d_int, d_sum;
-    const Eigen::MatrixXd pre = Preimage(A, result.basis, options.rank, &d_pre);
-    const Eigen::MatrixXd pk = Intersection(pre, K0, options.rank, &d_int);
-    Eigen::MatrixXd next = Sum(W, pk, options.rank, &d_sum);
-    ++result.iterations;
-    result.steps.push_back({static_cast<int>(next.cols()),
-                            internal::LessDecisive(d_pre, internal::LessDecisive(d_int, d_sum))});
-    const bool settled = next.cols() == result.basis.cols();
-    result.basis = std::move(next);
-    if (settled) {
-      result.converged = true;
-      break;
-    }
-  }
+  // Eq. (57): S_{k+1} = W* + (A⁻¹(S_k) ∩ Ker C). The sequence shrinks, so it has settled as
+  // soon as the dimension repeats.
+  internal::IterateUntilDimensionRepeats(
+      limit,
+      [&](const Eigen::MatrixXd& Sk, RankDecision* decisive) {
+        RankDecision d_pre, d_int, d_sum;
+        const Eigen::MatrixXd pre = Preimage(A, Sk, options.rank, &d_pre);
+        const Eigen::MatrixXd pk = Intersection(pre, K0, options.rank, &d_int);
+        Eigen::MatrixXd next = Sum(W, pk, options.rank, &d_sum);
+        *decisive = internal::LessDecisive(d_pre, internal::LessDecisive(d_int, d_sum));
+        return next;
+      },
+      &result);
   return result;
 }
 
