@@ -35,14 +35,8 @@ int main(int argc, char** argv) {
   config.exit_at_end = !run_forever;
   SetupLogging("rsu_monitor", log_level);
   InstallShutdownHandlers();
-  try {
+  return RunLogged([&] {
     RsuMonitorApp monitor(config);
     return monitor.Run();
-  } catch (const fdi::InvalidArgument& e) {
-    spdlog::error("{}", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitFailure;
-  }
+  });
 }

@@ -52,14 +52,8 @@ int main(int argc, char** argv) {
     }
   }
   InstallShutdownHandlers();
-  try {
+  return RunLogged([&] {
     VehicleAgentApp agent(config);
     return agent.Run();
-  } catch (const fdi::InvalidArgument& e) {
-    spdlog::error("{}", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitFailure;
-  }
+  });
 }

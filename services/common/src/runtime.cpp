@@ -9,6 +9,7 @@
 #include <ctime>
 #include <thread>
 
+#include "fdi/common/error.hpp"
 #include "fdi/services/dds_node.hpp"
 
 namespace fdi::services {
@@ -66,6 +67,18 @@ void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level) {
   app.add_option("--profiles-file", node->profiles_file,
                  "XML profiles (default: $FDI_PROFILES_FILE or deploy/profiles/fdi_profiles.xml)");
   app.add_option("--log-level", *log_level, "trace, debug, info, warn, error (default info)");
+}
+
+int RunLogged(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InvalidArgument& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitFailure;
+  }
 }
 
 }  // namespace fdi::services

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 namespace CLI {
@@ -36,5 +37,10 @@ void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level);
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
+
+/// Runs a service's body and turns what escapes it into an exit status, logged with spdlog:
+/// fdi::InvalidArgument (bad input, scenario errors) → kExitBadInput, any other
+/// std::exception → kExitFailure.
+int RunLogged(const std::function<int()>& body);
 
 }  // namespace fdi::services
