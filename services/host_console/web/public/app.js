@@ -1,0 +1,597 @@
+// platoon-fdi web console: live alarms, vehicle tiles, uPlot trends and the stored history.
+// Talks to host_console's API (services/host_console/web/API.md). No bundler, no dependencies
+// besides uPlot (window.uPlot, loaded by a classic <script> in index.html).
+
+const $ = (sel, root = document) => root.querySelector(sel);
+const $$ = (sel, root = document) => Array.from(root.querySelectorAll(sel));
+
+// ---------------------------------------------------------------------------------------------
+// State
+
+const RETAIN_S = 330;  // kept history: the widest window (300 s) plus a margin
+const RATIO_NAMES = ['R1 front IR', 'R2 wheel/gyro', 'R3 right incr.', 'R4 left incr.', 'R5 GPS', 'R6 rear IR'];
+const RATIO_COLORS = ['#1f77b4', '#ff7f0e', '#2ca02c', '#9467bd', '#8c564b', '#e377c2'];
+const ISA_LABELS = {
+  unacknowledged: 'Unacknowledged',
+  acknowledged: 'Acknowledged',
+  cleared_unacknowledged: 'Cleared (unacknowledged)',
+  cleared: 'Cleared',
+};
+
+const state = {
+  alarms: new Map(),      // alarm_id -> AlarmEntry
+  pendingAcks: new Set(), // alarm ids with a POST in flight
+  status: null,           // the latest StatusPoint
+  monitorLive: true,
+  statusCount: 0,         // status events received (not counting snapshot trends)
+  lastSnapshotAt: null,   // performance.now() of the latest snapshot
+  vehicleFilter: null,    // vehicle id from a tile click, or null
+  windowS: 120,
+};
+
+// Rolling columnar buffers behind the plots; one entry per StatusPoint.
+const buf = {
+  shape: null,   // "n|r1,r2,..": rebuild plots when it changes
+  x: [], dStar: [], dHi: [], dLo: [], ones: [],
+  spacing: [],   // [j][i]
+  res: [],       // [c][i]
+  thr: [],       // [c][i]
+  negThr: [],    // [c][i]
+  ratio: [],     // [v][k][i]
+  vehicleIds: [],
+  residualNames: [],
+};
+
+const plots = {};  // name -> uPlot
+const dirty = { plots: false, alarms: false, tiles: false, header: false };
+let frameRequested = false;
+
+// ---------------------------------------------------------------------------------------------
+// Small helpers
+
+const isNum = v => typeof v === 'number' && Number.isFinite(v);
+const fmt = (v, digits = 3) => (isNum(v) ? v.toFixed(digits) : '—');
+const numOrNull = v => (isNum(v) ? v : null);
+
+/** Creates an element with text content (never HTML) and optional class/attributes. */
+function el(tag, { text, cls, attrs } = {}) {
+  const e = document.createElement(tag);
+  if (cls) e.className = cls;
+  if (text !== undefined && text !== null) e.textContent = String(text);
+  if (attrs) for (const [k, v] of Object.entries(attrs)) if (v !== undefined && v !== null) e.setAttribute(k, String(v));
+  return e;
+}
+
+let toastTimer = null;
+/** Shows a short message in the #toast status line. */
+function toast(message, kind = 'error') {
+  const t = $('#toast');
+  t.textContent = message;
+  t.dataset.kind = kind;
+  t.hidden = false;
+  clearTimeout(toastTimer);
+  toastTimer = setTimeout(() => { t.hidden = true; }, 6000);
+}
+
+/** Coalesces every redraw into one animation frame. */
+function schedule(part) {
+  dirty[part] = true;
+  if (frameRequested) return;
+  frameRequested = true;
+  requestAnimationFrame(render);
+}
+
+function render() {
+  frameRequested = false;
+  if (dirty.header) { dirty.header = false; renderHeader(); }
+  if (dirty.tiles) { dirty.tiles = false; renderTiles(); }
+  if (dirty.alarms) { dirty.alarms = false; renderAlarms(); }
+  if (dirty.plots && !$('#live').hidden) { dirty.plots = false; renderPlots(); }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Header, connection and monitor badges
+
+function setConnection(s) {
+  const b = $('#connection');
+  if (b.dataset.state === s) return;
+  b.dataset.state = s;
+  b.textContent = { connecting: 'connecting…', live: 'live', reconnecting: 'reconnecting…' }[s];
+}
+
+function setMonitor(live) {
+  state.monitorLive = live !== false;
+  const b = $('#monitor');
+  b.dataset.state = state.monitorLive ? 'live' : 'silent';
+  b.textContent = state.monitorLive ? 'monitor live' : 'monitor silent';
+  $('#banner-monitor').hidden = state.monitorLive;
+  $('#tiles').classList.toggle('monitor-silent', !state.monitorLive);
+}
+
+function renderHeader() {
+  const s = state.status;
+  $('#platoon-id').textContent = s && isNum(s.platoon) ? String(s.platoon) : '—';
+  $('#sim-time').textContent = s && isNum(s.t_s) ? `${s.t_s.toFixed(1)} s` : '—';
+  $('#frames').textContent = s && isNum(s.frames)
+    ? (s.incomplete_frames ? `${s.frames} (${s.incomplete_frames} incomplete)` : String(s.frames)) : '—';
+  $('#rejected').textContent = s && isNum(s.rejected_samples) ? String(s.rejected_samples) : '—';
+}
+
+// ---------------------------------------------------------------------------------------------
+// Vehicle tiles
+
+/** Largest valid ratio of a vehicle and which residual it is, or null. */
+function worstRatio(vehicle) {
+  let best = null;
+  (vehicle.ratio ?? []).forEach((r, k) => {
+    if (isNum(r) && (best === null || r > best.value)) best = { value: r, k };
+  });
+  return best;
+}
+
+function renderTiles() {
+  const box = $('#tiles');
+  const vehicles = state.status?.vehicles ?? [];
+  // Reuse tiles by vehicle id, so a click target survives a refresh.
+  const existing = new Map($$('.vehicle-tile', box).map(t => [t.dataset.vehicle, t]));
+  const keep = new Set();
+  vehicles.forEach((v, i) => {
+    const id = String(v?.id ?? i);
+    keep.add(id);
+    let tile = existing.get(id);
+    if (!tile) {
+      tile = el('div', { cls: 'vehicle-tile', attrs: { role: 'button', tabindex: '0', 'data-vehicle': id } });
+      tile.append(el('span', { cls: 'name' }), el('span', { cls: 'worst' }), el('span', { cls: 'state' }));
+      tile.addEventListener('click', () => toggleVehicleFilter(Number(id)));
+      tile.addEventListener('keydown', ev => {
+        if (ev.key === 'Enter' || ev.key === ' ') { ev.preventDefault(); toggleVehicleFilter(Number(id)); }
+      });
+      box.append(tile);
+    }
+    const st = ['OK', 'WARN', 'ERROR', 'STALE'].includes(v?.state) ? v.state : 'STALE';
+    tile.dataset.state = st;
+    tile.classList.toggle('selected', state.vehicleFilter === Number(id));
+    tile.children[0].textContent = `v${id}${Number(id) === 0 ? ' · leader' : ''}`;
+    const w = worstRatio(v ?? {});
+    tile.children[1].textContent = w ? `${w.value.toFixed(2)} (R${w.k + 1})` : '—';
+    tile.children[2].textContent = st;
+    tile.title = w ? `worst component ratio ${RATIO_NAMES[w.k]}: ${w.value.toFixed(3)}` : 'no valid ratio';
+  });
+  for (const [id, tile] of existing) if (!keep.has(id)) tile.remove();
+  // Keep DOM order = status order.
+  vehicles.forEach((v, i) => { const t = box.querySelector(`[data-vehicle="${CSS.escape(String(v?.id ?? i))}"]`); if (t) box.append(t); });
+}
+
+function toggleVehicleFilter(id) {
+  state.vehicleFilter = state.vehicleFilter === id ? null : id;
+  const chip = $('#filter-vehicle');
+  chip.hidden = state.vehicleFilter === null;
+  chip.textContent = state.vehicleFilter === null ? '' : `vehicle v${state.vehicleFilter} ✕`;
+  schedule('tiles');
+  schedule('alarms');
+}
+
+// ---------------------------------------------------------------------------------------------
+// Alarm list
+
+const notAcked = a => a.isa_state === 'unacknowledged' || a.isa_state === 'cleared_unacknowledged';
+
+/** Whether an alarm concerns a vehicle: its own alarms, or a spacing it borders (d_j: j, j+1). */
+function concernsVehicle(a, v) {
+  if (a.vehicle === v) return true;
+  return !(a.vehicle >= 0) && isNum(a.spacing) && a.spacing >= 0 && (a.spacing === v || a.spacing + 1 === v);
+}
+
+function alarmFilter() {
+  const mode = $('#filter-state').value;
+  const levels = new Set($$('input.filter-level:checked').map(c => c.value));
+  const text = $('#filter-text').value.trim().toLowerCase();
+  return a => {
+    if (mode === 'attention' && a.isa_state === 'cleared') return false;
+    if (mode === 'active' && !(a.active ?? (a.isa_state === 'unacknowledged' || a.isa_state === 'acknowledged'))) return false;
+    if (!levels.has(a.level)) return false;
+    if (state.vehicleFilter !== null && !concernsVehicle(a, state.vehicleFilter)) return false;
+    if (text) {
+      const hay = `${a.alarm_id ?? ''} ${a.component ?? ''} ${a.message ?? ''}`.toLowerCase();
+      if (!hay.includes(text)) return false;
+    }
+    return true;
+  };
+}
+
+/** Unacknowledged first, then newest (t_s, then wall clock) first. */
+function compareAlarms(a, b) {
+  const u = Number(notAcked(b)) - Number(notAcked(a));
+  if (u) return u;
+  const t = (numOrNull(b.t_s) ?? -Infinity) - (numOrNull(a.t_s) ?? -Infinity);
+  if (t) return t;
+  return (numOrNull(b.changed_unix_ms) ?? 0) - (numOrNull(a.changed_unix_ms) ?? 0);
+}
+
+function alarmRow(a) {
+  const tr = el('tr', { cls: 'alarm-row', attrs: {
+    'data-alarm-id': a.alarm_id, 'data-isa-state': a.isa_state, 'data-severity': a.severity, 'data-level': a.level } });
+  tr.append(
+    el('td', { cls: 'sev', attrs: { title: a.severity ?? '' } }),
+    el('td', { cls: 'isa', text: ISA_LABELS[a.isa_state] ?? a.isa_state ?? '—' }),
+    el('td', { cls: 'num', text: fmt(a.t_s, 2) }),
+    el('td', { text: a.level ?? '—' }),
+    el('td', { cls: 'mono', text: a.alarm_id }),
+    el('td', { text: isNum(a.spacing) && a.spacing >= 0 ? `d${a.spacing}` : '—' }),
+    el('td', { text: isNum(a.vehicle) && a.vehicle >= 0 ? `v${a.vehicle}` : '—' }),
+    el('td', { text: a.component || '—' }),
+    el('td', { cls: 'msg', text: a.message || '', attrs: { title: a.ack_operator ? `acknowledged by ${a.ack_operator}` : null } }),
+  );
+  const td = el('td');
+  if (!a.acknowledged && notAcked(a)) {
+    const btn = el('button', { cls: 'ack', text: 'Acknowledge', attrs: { type: 'button', 'data-alarm-id': a.alarm_id } });
+    btn.disabled = state.pendingAcks.has(a.alarm_id);
+    td.append(btn);
+  } else if (a.ack_operator) {
+    td.append(el('span', { cls: 'hint', text: `✓ ${a.ack_operator}` }));
+  }
+  tr.append(td);
+  return tr;
+}
+
+function renderAlarms() {
+  const all = Array.from(state.alarms.values());
+  const shown = all.filter(alarmFilter()).sort(compareAlarms);
+  const frag = document.createDocumentFragment();
+  for (const a of shown) frag.append(alarmRow(a));
+  $('#alarms tbody').replaceChildren(frag);
+  $('#alarms-empty').hidden = shown.length > 0;
+  const open = all.filter(notAcked).length;
+  $('#alarm-count').textContent = `${shown.length} shown of ${all.length} · ${open} unacknowledged`;
+}
+
+function putAlarm(a) {
+  if (!a || typeof a.alarm_id !== 'string') return;
+  state.alarms.set(a.alarm_id, a);
+  schedule('alarms');
+}
+
+async function acknowledge(id) {
+  if (state.pendingAcks.has(id)) return;
+  state.pendingAcks.add(id);
+  schedule('alarms');
+  const operator = $('#operator').value.trim() || 'operator';
+  try {
+    const res = await fetch(`/api/alarms/${encodeURIComponent(id)}/ack`, {
+      method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ operator }),
+    });
+    const body = await res.json().catch(() => null);
+    if (!res.ok) throw new Error(body?.error ?? `HTTP ${res.status}`);
+    putAlarm(body);
+    toast(`acknowledged ${id}`, 'info');
+  } catch (e) {
+    toast(`acknowledge ${id}: ${e.message}`);
+  } finally {
+    state.pendingAcks.delete(id);
+    schedule('alarms');
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Plots (uPlot)
+
+const hasUPlot = () => typeof window.uPlot === 'function';
+const palette = (i, n) => `hsl(${Math.round((360 * i) / Math.max(n, 1))} 65% 42%)`;
+
+function resetBuffers(names, vehicleIds) {
+  const n = vehicleIds.length;
+  const m = Math.max(n - 1, 0);
+  Object.assign(buf, {
+    shape: `${vehicleIds.join(',')}|${names.join(',')}`,
+    x: [], dStar: [], dHi: [], dLo: [], ones: [],
+    spacing: Array.from({ length: m }, () => []),
+    res: names.map(() => []), thr: names.map(() => []), negThr: names.map(() => []),
+    ratio: vehicleIds.map(() => Array.from({ length: 6 }, () => [])),
+    vehicleIds, residualNames: names,
+  });
+}
+
+const shapeOf = s => `${(s.vehicles ?? []).map((v, i) => v?.id ?? i).join(',')}|${(s.residual_names ?? []).join(',')}`;
+
+/** Appends one StatusPoint to the buffers; rebuilds the plots when n or the residuals changed. */
+function appendPoint(s) {
+  if (!s || !isNum(s.t_s)) return;
+  if (buf.shape !== shapeOf(s)) {
+    resetBuffers((s.residual_names ?? []).map(String), (s.vehicles ?? []).map((v, i) => v?.id ?? i));
+    buildPlots();
+  }
+  const last = buf.x.length ? buf.x[buf.x.length - 1] : -Infinity;
+  if (s.t_s < last) { resetBuffers(buf.residualNames, buf.vehicleIds); }  // clock went back: new run
+  else if (s.t_s === last) return;                                      // same point twice
+  buf.x.push(s.t_s);
+  const d = numOrNull(s.desired_spacing_m);
+  const band = numOrNull(s.spacing_band_m);
+  buf.dStar.push(d);
+  buf.dHi.push(d !== null && band !== null ? d + band : null);
+  buf.dLo.push(d !== null && band !== null ? d - band : null);
+  buf.ones.push(1);
+  buf.spacing.forEach((a, j) => a.push(numOrNull(s.spacing_m?.[j])));
+  buf.res.forEach((a, c) => {
+    const th = numOrNull(s.threshold?.[c]);
+    a.push(numOrNull(s.residual?.[c]));
+    buf.thr[c].push(th);
+    buf.negThr[c].push(th === null ? null : -th);
+  });
+  buf.ratio.forEach((rows, v) => rows.forEach((a, k) => a.push(numOrNull(s.vehicles?.[v]?.ratio?.[k]))));
+  trimBuffers();
+  schedule('plots');
+}
+
+/** Drops points older than RETAIN_S, in chunks so that the cost is amortised. */
+function trimBuffers() {
+  const cut = buf.x[buf.x.length - 1] - RETAIN_S;
+  let k = 0;
+  while (k < buf.x.length && buf.x[k] < cut) k++;
+  if (k < 64 && k < buf.x.length / 4) return;
+  const drop = a => a.splice(0, k);
+  [buf.x, buf.dStar, buf.dHi, buf.dLo, buf.ones].forEach(drop);
+  [buf.spacing, buf.res, buf.thr, buf.negThr].forEach(g => g.forEach(drop));
+  buf.ratio.forEach(rows => rows.forEach(drop));
+}
+
+/** First index with x >= t (binary search). */
+function firstIndexFrom(t) {
+  let lo = 0; let hi = buf.x.length;
+  while (lo < hi) { const mid = (lo + hi) >> 1; if (buf.x[mid] < t) lo = mid + 1; else hi = mid; }
+  return lo;
+}
+
+function plotWidth(container) {
+  return Math.max(200, Math.floor(container.clientWidth || container.parentElement?.clientWidth || 300));
+}
+
+function makePlot(name, container, title, series, height, yRange) {
+  const opts = {
+    title, width: plotWidth(container), height,
+    legend: { show: name === 'spacings' },
+    cursor: { drag: { x: false, y: false } },
+    scales: {
+      // Fixed window that ends at the newest point.
+      x: { time: false, range: (u, min, max) => [Math.max(min, max - state.windowS), max] },
+      y: yRange ? { range: yRange } : {},
+    },
+    axes: [{ label: name === 'spacings' ? 't [s]' : undefined, size: 30 }, { size: 50 }],
+    series: [{ label: 't [s]' }, ...series],
+  };
+  const empty = [[], ...series.map(() => [])];
+  const u = new window.uPlot(opts, empty, container);
+  plots[name] = u;
+  return u;
+}
+
+/** Ratio y range: at least [0, 1.2] so the threshold line is always in view. */
+const ratioRange = (u, min, max) => [0, Math.max(1.2, isNum(max) ? Math.ceil(max * 1.1 * 2) / 2 : 1.2)];
+
+function buildPlots() {
+  for (const [name, u] of Object.entries(plots)) { u.destroy(); delete plots[name]; }
+  const wide = $('#plot-spacings');
+  const resBox = $('#plots-residuals');
+  const ratioBox = $('#plots-ratios');
+  wide.replaceChildren(); resBox.replaceChildren(); ratioBox.replaceChildren();
+  $('#plots-empty').hidden = buf.vehicleIds.length > 0;
+  if (!hasUPlot()) return;
+  const m = buf.spacing.length;
+  const band = { stroke: '#6b7280', width: 1, dash: [6, 4], points: { show: false } };
+  makePlot('spacings', wide, null, [
+    ...buf.spacing.map((_, j) => ({ label: `d${j}`, stroke: palette(j, m), width: 1.5, points: { show: false } })),
+    { label: 'd*', stroke: '#374151', width: 1, points: { show: false } },
+    { label: 'd*+band', ...band }, { label: 'd*−band', ...band },
+  ], 260);
+  buf.residualNames.forEach(name => {
+    const box = el('div', { cls: 'plot-cell' });
+    resBox.append(box);
+    makePlot(`residual:${name}`, box, name, [
+      { label: name, stroke: '#1d4ed8', width: 1.5, points: { show: false } },
+      { label: '+TA', stroke: '#dc2626', width: 1, dash: [5, 3], points: { show: false } },
+      { label: '−TA', stroke: '#dc2626', width: 1, dash: [5, 3], points: { show: false } },
+    ], 150);
+  });
+  buf.vehicleIds.forEach(id => {
+    const box = el('div', { cls: 'plot-cell' });
+    ratioBox.append(box);
+    makePlot(`ratios:v${id}`, box, `v${id}${id === 0 ? ' (leader)' : ''}`, [
+      ...RATIO_NAMES.map((label, k) => ({ label, stroke: RATIO_COLORS[k], width: 1.25, points: { show: false } })),
+      { label: 'threshold', stroke: '#dc2626', width: 1, dash: [5, 3], points: { show: false } },
+    ], 150, ratioRange);
+  });
+  schedule('plots');
+}
+
+/** Pushes the window's slice of the buffers into every plot (once per frame at most). */
+function renderPlots() {
+  if (!hasUPlot() || !buf.x.length) return;
+  const i0 = firstIndexFrom(buf.x[buf.x.length - 1] - state.windowS);
+  const sl = a => a.slice(i0);
+  const x = sl(buf.x);
+  plots.spacings?.setData([x, ...buf.spacing.map(sl), sl(buf.dStar), sl(buf.dHi), sl(buf.dLo)]);
+  buf.residualNames.forEach((name, c) =>
+    plots[`residual:${name}`]?.setData([x, sl(buf.res[c]), sl(buf.thr[c]), sl(buf.negThr[c])]));
+  buf.vehicleIds.forEach((id, v) => plots[`ratios:v${id}`]?.setData([x, ...buf.ratio[v].map(sl), sl(buf.ones)]));
+}
+
+function resizePlots() {
+  for (const u of Object.values(plots)) {
+    const w = plotWidth(u.root.parentElement);
+    if (Math.abs(w - u.width) > 1) u.setSize({ width: w, height: u.height });
+  }
+}
+
+function renderRatioKey() {
+  const key = $('#ratio-key');
+  key.replaceChildren(...RATIO_NAMES.map((n, k) => {
+    const s = el('span', { cls: 'key', text: n });
+    s.style.setProperty('--c', RATIO_COLORS[k]);
+    return s;
+  }));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Live data (SSE)
+
+function onSnapshot(snap) {
+  state.lastSnapshotAt = performance.now();
+  state.alarms = new Map();
+  for (const a of snap?.alarms ?? []) if (a && typeof a.alarm_id === 'string') state.alarms.set(a.alarm_id, a);
+  buf.shape = null;  // rebuild from the trend
+  for (const s of snap?.trend ?? []) appendPoint(s);
+  if (snap?.status) appendPoint(snap.status);
+  state.status = snap?.status ?? (snap?.trend?.length ? snap.trend[snap.trend.length - 1] : null);
+  if (!state.status) { resetBuffers([], []); buildPlots(); }
+  setMonitor(snap?.monitor?.live ?? true);
+  setConnection('live');
+  ['alarms', 'tiles', 'header', 'plots'].forEach(schedule);
+}
+
+function onStatus(s) {
+  if (!s) return;
+  state.statusCount++;
+  state.status = s;
+  appendPoint(s);
+  schedule('tiles');
+  schedule('header');
+}
+
+/** Parses an SSE message; a malformed one is reported once instead of throwing. */
+function parse(ev) {
+  try { return JSON.parse(ev.data); } catch (e) { console.warn('bad SSE data', ev.type, e); return null; }
+}
+
+function connect() {
+  const es = new EventSource('/api/events');
+  es.addEventListener('snapshot', ev => onSnapshot(parse(ev)));
+  es.addEventListener('status', ev => onStatus(parse(ev)));
+  es.addEventListener('alarm', ev => putAlarm(parse(ev)));
+  es.addEventListener('monitor', ev => setMonitor(parse(ev)?.live));
+  es.addEventListener('error', () => {
+    setConnection('reconnecting');
+    // EventSource retries by itself unless the answer was not an event stream (e.g. 503).
+    if (es.readyState === EventSource.CLOSED) setTimeout(connect, 2000);
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+// History view
+
+/** datetime-local value (local time) -> Unix seconds, or null when empty. */
+function localToUnix(value) {
+  if (!value) return null;
+  const ms = new Date(value).getTime();
+  return Number.isFinite(ms) ? Math.floor(ms / 1000) : NaN;
+}
+
+async function loadHistory() {
+  const err = $('#history-error');
+  err.hidden = true;
+  const q = new URLSearchParams();
+  const since = localToUnix($('#history-since').value);
+  const until = localToUnix($('#history-until').value);
+  if (Number.isNaN(since) || Number.isNaN(until)) { err.textContent = 'invalid date'; err.hidden = false; return; }
+  if (since !== null) q.set('since', String(since));
+  if (until !== null) q.set('until', String(until));
+  const level = $('#history-level').value;
+  if (level !== 'all') q.set('level', level);
+  const limit = $('#history-limit').value.trim();
+  if (limit) q.set('limit', limit);
+  const btn = $('#history-apply');
+  btn.disabled = true;
+  $('#history-count').textContent = 'loading…';
+  try {
+    const res = await fetch(`/api/history?${q}`);
+    const body = await res.json().catch(() => null);
+    if (!res.ok) throw new Error(body?.error ?? `HTTP ${res.status}`);
+    renderHistory(body?.rows ?? [], body?.truncated === true);
+  } catch (e) {
+    err.textContent = `history: ${e.message}`;
+    err.hidden = false;
+    $('#history-count').textContent = '';
+  } finally {
+    btn.disabled = false;
+  }
+}
+
+function renderHistory(rows, truncated) {
+  const frag = document.createDocumentFragment();
+  for (const r of rows) {
+    const tr = el('tr', { cls: 'history-row', attrs: { 'data-level': r?.level, 'data-alarm-id': r?.alarm_id } });
+    const when = isNum(r?.received_unix_ms) ? new Date(r.received_unix_ms).toLocaleString() : '—';
+    tr.append(
+      el('td', { text: when }),
+      el('td', { cls: 'num', text: fmt(r?.t_s, 2) }),
+      el('td', { text: r?.event ?? '—' }),
+      el('td', { text: r?.level ?? '—' }),
+      el('td', { cls: 'mono', text: r?.alarm_id ?? '—' }),
+      el('td', { text: isNum(r?.vehicle) && r.vehicle >= 0 ? `v${r.vehicle}` : '—' }),
+      el('td', { text: r?.component || '—' }),
+      el('td', { cls: 'msg', text: r?.message ?? '' }),
+      el('td', { text: r?.acknowledged ? 'yes' : 'no' }),
+    );
+    frag.append(tr);
+  }
+  $('#history-table tbody').replaceChildren(frag);
+  $('#history-count').textContent = `${rows.length} row${rows.length === 1 ? '' : 's'}${truncated ? ' (truncated)' : ''}`;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Wiring
+
+function showTab(name) {
+  for (const b of $$('.tab')) b.setAttribute('aria-selected', String(b.dataset.tab === name));
+  $('#live').hidden = name !== 'live';
+  $('#history').hidden = name !== 'history';
+  if (name === 'live') { resizePlots(); schedule('plots'); }
+}
+
+function wire() {
+  const op = $('#operator');
+  op.value = localStorage.getItem('fdi.operator') || 'operator';
+  op.addEventListener('change', () => localStorage.setItem('fdi.operator', op.value.trim() || 'operator'));
+
+  $('#alarms').addEventListener('click', ev => {
+    const btn = ev.target.closest('button.ack');
+    if (btn) acknowledge(btn.dataset.alarmId);
+  });
+  ['#filter-state', '#filter-text'].forEach(s => $(s).addEventListener('input', () => schedule('alarms')));
+  $$('input.filter-level').forEach(c => c.addEventListener('change', () => schedule('alarms')));
+  $('#filter-vehicle').addEventListener('click', () => toggleVehicleFilter(state.vehicleFilter));
+  $('#window').addEventListener('change', ev => { state.windowS = Number(ev.target.value) || 120; schedule('plots'); });
+  $$('.tab').forEach(b => b.addEventListener('click', () => showTab(b.dataset.tab)));
+  $('#history-apply').addEventListener('click', loadHistory);
+
+  let resizeQueued = false;
+  window.addEventListener('resize', () => {
+    if (resizeQueued) return;
+    resizeQueued = true;
+    requestAnimationFrame(() => { resizeQueued = false; resizePlots(); });
+  });
+}
+
+/** Read-only hook for tests and debugging. */
+function exposeHook() {
+  const hook = {};
+  const getters = {
+    plots: () => ({ ...plots }),
+    statusCount: () => state.statusCount,
+    alarms: () => new Map(state.alarms),
+    lastSnapshotAt: () => state.lastSnapshotAt,
+    status: () => state.status,
+    monitorLive: () => state.monitorLive,
+  };
+  for (const [k, get] of Object.entries(getters)) Object.defineProperty(hook, k, { get, enumerable: true });
+  Object.defineProperty(window, 'fdiConsole', { value: Object.freeze(hook), writable: false });
+}
+
+function main() {
+  exposeHook();
+  wire();
+  renderRatioKey();
+  if (!hasUPlot()) $('#banner-uplot').hidden = false;
+  setConnection('connecting');
+  connect();
+}
+
+main();

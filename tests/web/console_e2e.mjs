@@ -1,0 +1,290 @@
+#!/usr/bin/env node
+// End-to-end check of host_console's web console in headless Chromium (playwright-core).
+//
+//   node tests/web/console_e2e.mjs --url http://127.0.0.1:8080/ --db out/alarms.sqlite \
+//        --host-console build/bin/host_console --artifacts out/web [--restart CMD] [--timeout S]
+//
+// Expects a running platoon (scenario C: v1 front IR fault) and a fresh alarm database.
+// Prints one line per step, then a JSON summary; exits 0 on success, 1 naming the failed check.
+
+import { createRequire } from 'node:module';
+import { execFileSync, spawn } from 'node:child_process';
+import fs from 'node:fs';
+import path from 'node:path';
+
+const require = createRequire(new URL('../../services/host_console/web/package.json', import.meta.url));
+
+const CHROMIUM_ARGS = ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync',
+  '--disable-background-timer-throttling', '--disable-renderer-backgrounding'];
+
+function parseArgs(argv) {
+  const opts = { timeout: 90 };
+  for (let i = 0; i < argv.length; i++) {
+    const key = argv[i];
+    if (!key.startsWith('--')) usage(`unexpected argument ${key}`);
+    const value = argv[++i];
+    if (value === undefined) usage(`${key} needs a value`);
+    opts[key.slice(2).replace(/-([a-z])/g, (_, c) => c.toUpperCase())] = value;
+  }
+  for (const k of ['url', 'db', 'hostConsole', 'artifacts']) if (!opts[k]) usage(`missing --${k.replace(/[A-Z]/g, c => `-${c.toLowerCase()}`)}`);
+  opts.timeout = Number(opts.timeout);
+  if (!(opts.timeout > 0)) usage('--timeout: expected seconds > 0');
+  return opts;
+}
+
+function usage(msg) {
+  console.error(`console_e2e: ${msg}\nusage: node console_e2e.mjs --url URL --db DB --host-console BIN --artifacts DIR [--restart CMD] [--timeout S]`);
+  process.exit(2);
+}
+
+const opts = parseArgs(process.argv.slice(2));
+const timeoutMs = opts.timeout * 1000;
+const started = Date.now();
+const summary = { ok: false, url: opts.url, alarm_acked: null, steps_ms: {}, plot_points: {}, ignored_console_errors: 0 };
+const pageErrors = [];
+let restarting = false;  // network errors are expected while the server restarts
+let browser = null;
+let page = null;
+
+class CheckFailed extends Error {}
+const fail = msg => { throw new CheckFailed(msg); };
+
+/** Runs one numbered step; prints it and fails fast on its error or on a page error. */
+async function step(name, fn) {
+  const t0 = Date.now();
+  try {
+    await fn();
+  } catch (e) {
+    await abort(`step "${name}" failed: ${e instanceof CheckFailed ? e.message : e.stack ?? e}`);
+  }
+  if (pageErrors.length) await abort(`step "${name}": the page logged errors:\n  ${pageErrors.join('\n  ')}`);
+  summary.steps_ms[name] = Date.now() - started;
+  console.log(`ok   ${name} (${Date.now() - t0} ms)`);
+}
+
+async function abort(msg) {
+  console.error(`FAIL ${msg}`);
+  if (page) await page.screenshot({ path: path.join(opts.artifacts, 'web_console_failure.png'), fullPage: true }).catch(() => {});
+  summary.error = msg;
+  console.log(JSON.stringify(summary, null, 2));
+  if (browser) await browser.close().catch(() => {});
+  process.exit(1);
+}
+
+/** Console messages that are expected while the server is down. */
+const isNetworkNoise = text => /Failed to load resource|net::ERR_|EventSource|ERR_CONNECTION|ERR_INCOMPLETE/i.test(text);
+
+function watchPage(p) {
+  p.on('pageerror', e => pageErrors.push(`pageerror: ${e.message}`));
+  p.on('console', m => {
+    if (m.type() !== 'error') return;
+    if (restarting && isNetworkNoise(m.text())) { summary.ignored_console_errors++; return; }
+    pageErrors.push(`console.error: ${m.text()}`);
+  });
+}
+
+const rowSel = id => `tr.alarm-row[data-alarm-id="${id}"]`;  // ids are [A-Za-z0-9_/] only
+
+/** The history lines of `host_console history --json` for one alarm, oldest first. */
+function historyLines(alarmId) {
+  const out = execFileSync(opts.hostConsole, ['history', '--db', opts.db, '--json'], { encoding: 'utf8', maxBuffer: 64 << 20 });
+  const lines = [];
+  for (const line of out.split('\n')) {
+    if (!line.trim().startsWith('{')) continue;
+    try { const j = JSON.parse(line); if (j.alarm_id === alarmId) lines.push(j); } catch { /* not a JSON line */ }
+  }
+  return lines.sort((a, b) => (a.id ?? 0) - (b.id ?? 0));
+}
+
+async function checkApiError(method, route, expect) {
+  const res = await fetch(new URL(route, opts.url), { method, headers: method === 'POST' ? { 'Content-Type': 'application/json' } : {}, body: method === 'POST' ? '{}' : undefined });
+  const okStatus = typeof expect === 'function' ? expect(res.status) : res.status === expect;
+  if (!okStatus) fail(`${method} ${route}: status ${res.status}, expected ${typeof expect === 'function' ? '4xx' : expect}`);
+  const text = await res.text();
+  let body;
+  try { body = JSON.parse(text); } catch { fail(`${method} ${route}: answer is not JSON: ${text.slice(0, 200)}`); }
+  if (typeof body?.error !== 'string' || !body.error) fail(`${method} ${route}: JSON without an "error" string: ${text.slice(0, 200)}`);
+  return `${method} ${route} -> ${res.status} "${body.error}"`;
+}
+
+async function main() {
+  fs.mkdirSync(opts.artifacts, { recursive: true });
+  const { chromium } = require('playwright-core');
+  browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: CHROMIUM_ARGS });
+  page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+  watchPage(page);
+  let alarmId = null;
+
+  await step('1 page opens and goes live', async () => {
+    await page.goto(opts.url, { waitUntil: 'domcontentloaded', timeout: 30000 });
+    await page.waitForSelector('#connection[data-state=live]', { timeout: 30000 })
+      .catch(() => fail('#connection never reached data-state=live within 30 s'));
+  });
+
+  await step('2 first alarm row appears, not acknowledged', async () => {
+    await page.waitForSelector('tr.alarm-row', { timeout: timeoutMs })
+      .catch(() => fail(`no tr.alarm-row within ${opts.timeout} s`));
+    const first = page.locator('tr.alarm-row').first();
+    alarmId = await first.getAttribute('data-alarm-id');
+    const isa = await first.getAttribute('data-isa-state');
+    if (!alarmId) fail('the first alarm row has no data-alarm-id');
+    if (!['unacknowledged', 'cleared_unacknowledged'].includes(isa)) fail(`first alarm ${alarmId} is ${isa}, expected unacknowledged or cleared_unacknowledged (is the database fresh?)`);
+    summary.alarm_acked = alarmId;
+    console.log(`     alarm ${alarmId} (${isa})`);
+  });
+
+  await step('3 acknowledge from the page', async () => {
+    await page.locator(`${rowSel(alarmId)} button.ack`).click({ timeout: 10000 });
+    // The row may leave the default view once cleared: then the page's own state must say so.
+    await page.waitForFunction(([id, sel]) => {
+      const row = document.querySelector(sel);
+      const isa = row ? row.dataset.isaState : window.fdiConsole.alarms.get(id)?.isa_state;
+      return isa === 'acknowledged' || isa === 'cleared';
+    }, [alarmId, rowSel(alarmId)], { timeout: 15000 })
+      .catch(async () => fail(`alarm ${alarmId} not acknowledged 15 s after the click (toast: "${await page.locator('#toast').textContent()}")`));
+  });
+
+  await step('4 acknowledgement stored in SQLite', async () => {
+    const deadline = Date.now() + 10000;
+    let last = null;
+    for (;;) {
+      const lines = historyLines(alarmId);
+      last = lines[lines.length - 1] ?? null;
+      if (last?.acknowledged === true) break;
+      if (Date.now() > deadline) fail(`host_console history --json: latest line of ${alarmId} is ${JSON.stringify(last)}, expected "acknowledged": true`);
+      await new Promise(r => setTimeout(r, 500));
+    }
+  });
+
+  await step('5 scenario C diagnosis p0/diagnosis/v1/ir_front shown', async () => {
+    await page.waitForSelector('tr.alarm-row[data-alarm-id^="p0/diagnosis/v1/ir_front"]', { timeout: timeoutMs })
+      .catch(() => fail(`no alarm row p0/diagnosis/v1/ir_front* within ${opts.timeout} s`));
+  });
+
+  await step('6 plots have data', async () => {
+    // Give the plots up to 20 s to hold 10 points each.
+    await page.waitForFunction(() => {
+      const p = Object.values(window.fdiConsole.plots);
+      return p.length > 0 && p.every(u => u.data[0].length >= 10);
+    }, null, { timeout: 20000 }).catch(() => {});
+    const r = await page.evaluate(() => {
+      const st = window.fdiConsole.status;
+      const plots = {};
+      for (const [name, u] of Object.entries(window.fdiConsole.plots)) {
+        plots[name] = { points: u.data[0].length, nonNull: u.data.slice(1).map(s => s.filter(v => v !== null && v !== undefined).length) };
+      }
+      return {
+        vehicles: (st?.vehicles ?? []).map((v, i) => v?.id ?? i),
+        lastRatios: (st?.vehicles ?? []).map(v => v?.ratio ?? []),
+        residuals: st?.residual_names ?? [],
+        tiles: document.querySelectorAll('.vehicle-tile').length,
+        plots,
+      };
+    });
+    for (const [name, p] of Object.entries(r.plots)) summary.plot_points[name] = p.points;
+    if (!r.vehicles.length) fail('window.fdiConsole.status has no vehicles');
+    const want = ['spacings', ...r.residuals.map(n => `residual:${n}`), ...r.vehicles.map(v => `ratios:v${v}`)];
+    const missing = want.filter(n => !r.plots[n]);
+    if (missing.length) fail(`missing plots: ${missing.join(', ')} (have ${Object.keys(r.plots).join(', ')})`);
+    for (const [name, p] of Object.entries(r.plots)) {
+      if (p.points < 10) fail(`plot ${name} has ${p.points} points, expected >= 10`);
+      p.nonNull.forEach((count, s) => {
+        if (count > 0) return;
+        // A ratio the server never computes (leader R1, last vehicle R6) is null throughout.
+        const m = name.match(/^ratios:v(.+)$/);
+        const v = m ? r.vehicles.findIndex(id => String(id) === m[1]) : -1;
+        if (m && s < 6 && (r.lastRatios[v]?.[s] ?? null) === null) return;
+        fail(`plot ${name}: series ${s + 1} has no non-null value`);
+      });
+    }
+    if (r.tiles !== r.vehicles.length) fail(`${r.tiles} vehicle tiles, the last status has ${r.vehicles.length} vehicles`);
+    summary.vehicles = r.vehicles.length;
+    summary.residuals = r.residuals.length;
+  });
+
+  await step('7 screenshot', async () => {
+    await page.screenshot({ path: path.join(opts.artifacts, 'web_console.png'), fullPage: true });
+  });
+
+  await step('8 API errors answer 4xx with a JSON error', async () => {
+    const lines = [
+      await checkApiError('GET', '/api/no-such-route', 404),
+      await checkApiError('POST', '/api/alarms/bad%20id!/ack', 400),
+      await checkApiError('POST', '/api/alarms/p0%2Fsystem%2Fr99/ack', 404),
+      await checkApiError('GET', '/api/history?limit=abc', 400),
+      await checkApiError('GET', '/api/alarms', s => s >= 400 && s < 500),
+    ];
+    for (const l of lines) console.log(`     ${l}`);
+  });
+
+  await step('9 history view, level system', async () => {
+    await page.click('#tab-history');
+    await page.selectOption('#history-level', 'system');
+    await page.click('#history-apply');
+    await page.waitForFunction(() => document.querySelector('tr.history-row') || !document.querySelector('#history-error').hidden, null, { timeout: 15000 })
+      .catch(() => fail('history: neither rows nor an error within 15 s'));
+    const err = await page.locator('#history-error').evaluate(e => (e.hidden ? null : e.textContent));
+    if (err) fail(`history view shows an error: ${err}`);
+    const levels = await page.locator('tr.history-row').evaluateAll(rows => rows.map(r => r.dataset.level));
+    if (!levels.length) fail('history: no tr.history-row for level system');
+    const other = levels.filter(l => l !== 'system');
+    if (other.length) fail(`history: ${other.length} of ${levels.length} rows are not level system (${[...new Set(other)].join(', ')})`);
+    console.log(`     ${levels.length} rows, ${await page.locator('#history-count').textContent()}`);
+    await page.click('#tab-live');
+  });
+
+  if (opts.restart) {
+    await step('10 server restart: reconnects, acknowledgement kept', async () => {
+      const before = await page.evaluate(() => window.fdiConsole.lastSnapshotAt);
+      // Record every state #connection goes through, so a quick reconnect is not missed.
+      await page.evaluate(() => {
+        const badge = document.querySelector('#connection');
+        window.__connStates = [badge.dataset.state];
+        new MutationObserver(() => window.__connStates.push(badge.dataset.state))
+          .observe(badge, { attributes: true, attributeFilter: ['data-state'] });
+      });
+      restarting = true;
+      const code = await runShell(opts.restart, 30000);
+      if (code !== null && code !== 0) fail(`--restart command exited with ${code}`);
+      await page.waitForFunction(() => {
+        const s = window.__connStates;
+        const i = s.indexOf('reconnecting');
+        return i >= 0 && s.slice(i).includes('live') && document.querySelector('#connection').dataset.state === 'live';
+      }, null, { timeout: 30000 })
+        .catch(async () => fail(`#connection did not go reconnecting -> live within 30 s (states: ${JSON.stringify(await page.evaluate(() => window.__connStates))})`));
+      const after = await page.evaluate(([id, sel]) => ({
+        snapshotAt: window.fdiConsole.lastSnapshotAt,
+        isa: window.fdiConsole.alarms.get(id)?.isa_state ?? null,
+        row: document.querySelector(sel)?.dataset.isaState ?? null,
+      }), [alarmId, rowSel(alarmId)]);
+      if (!(after.snapshotAt > before)) fail('no new snapshot after the restart');
+      if (!['acknowledged', 'cleared'].includes(after.isa)) fail(`after the restart alarm ${alarmId} is ${after.isa}, expected acknowledged or cleared`);
+      if (after.row && !['acknowledged', 'cleared'].includes(after.row)) fail(`after the restart the row of ${alarmId} shows ${after.row}`);
+      // Let late network noise from the outage arrive while it is still excused.
+      await page.waitForTimeout(1500);
+      restarting = false;
+    });
+
+    await step('11 screenshot after restart', async () => {
+      await page.screenshot({ path: path.join(opts.artifacts, 'web_console_after_restart.png'), fullPage: true });
+    });
+  }
+
+  summary.ok = true;
+  summary.total_ms = Date.now() - started;
+  await browser.close();
+  console.log(JSON.stringify(summary, null, 2));
+}
+
+/** Runs a shell command; resolves its exit code, or null if it still runs after limitMs (left running). */
+function runShell(cmd, limitMs) {
+  return new Promise(resolve => {
+    const child = spawn(cmd, { shell: true, stdio: ['ignore', 'inherit', 'inherit'] });
+    const timer = setTimeout(() => { console.log('     (restart command still running; going on)'); child.unref(); resolve(null); }, limitMs);
+    child.on('exit', code => { clearTimeout(timer); resolve(code); });
+    child.on('error', e => { clearTimeout(timer); console.error(`     restart command: ${e.message}`); resolve(127); });
+  });
+}
+
+main().catch(e => abort(`unexpected: ${e.stack ?? e}`));
