@@ -4,6 +4,9 @@ if(NOT FDI_HAVE_DDS)
   return()
 endif()
 find_package(SQLite3 REQUIRED)
+# The web console's HTTP server: Debian's libcpp-httplib-dev (compiled, with its defines).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_library(fdi_services_common STATIC
   common/src/dds_node.cpp
@@ -27,13 +30,21 @@ endfunction()
 fdi_add_service(vehicle_agent vehicle_agent/main.cpp vehicle_agent/vehicle_agent_app.cpp)
 fdi_add_service(rsu_monitor rsu_monitor/main.cpp rsu_monitor/rsu_monitor_app.cpp)
 # The console's store and JSON form are a library so that tests can use them.
-add_library(fdi_host_console_lib STATIC host_console/host_console_app.cpp
-                                        host_console/alarm_store.cpp)
+add_library(fdi_host_console_lib STATIC
+  host_console/host_console_app.cpp
+  host_console/alarm_store.cpp
+  host_console/alarm_board.cpp
+  host_console/web_hub.cpp
+  host_console/web_json.cpp
+  host_console/web_server.cpp)
 target_include_directories(fdi_host_console_lib PUBLIC host_console)
 target_link_libraries(fdi_host_console_lib PUBLIC fdi::services_common SQLite::SQLite3
-                      PRIVATE nlohmann_json::nlohmann_json fdi_warnings)
+                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB fdi_warnings)
 fdi_add_service(host_console host_console/main.cpp)
 target_link_libraries(host_console PRIVATE fdi_host_console_lib)
+# The page and uPlot (npm, installed by deploy/setup.sh) are served from the source tree.
+target_compile_definitions(host_console PRIVATE
+  FDI_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/host_console/web")
 # Test tool: a rogue participant that publishes garbage samples (tests/integration).
 fdi_add_service(rogue_publisher tools/rogue_publisher.cpp)
 

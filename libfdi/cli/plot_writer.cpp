@@ -64,12 +64,15 @@ std::vector<std::string> PlotWriter::Write() const {
   };
 
   // Spacings with their desired band (Fig. 6–7).
+  char band[16];
+  std::snprintf(band, sizeof band, "%g", pipeline::kSpacingPlotBand_m);
+  const std::string b = band;
   std::string body =
       "set title 'Spacings (roadside sensor)'\nset xlabel 'time [s]'\n"
       "set ylabel 'spacing [m]'\nplot '" +
-      data +
-      "' using 1:($2-0.05):($2+0.05) with filledcurves fc rgb '#dde8f5' title "
-      "'d* ± 0.05 m', '' using 1:2 with lines dt 2 lc rgb 'black' title 'd*'";
+      data + "' using 1:($2-" + b + "):($2+" + b +
+      ") with filledcurves fc rgb '#dde8f5' title 'd* ± " + b +
+      " m', '' using 1:2 with lines dt 2 lc rgb 'black' title 'd*'";
   for (int j = 0; j < vehicles_ - 1; ++j) {
     body += ", '' using 1:" + std::to_string(spacing_col + j) + " with lines title 'd" +
             std::to_string(j) + "'";

@@ -2,8 +2,14 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <ctime>
+#include <iomanip>
 #include <memory>
+#include <sstream>
+#include <stdexcept>
 
 namespace fdi::services {
 
@@ -113,7 +119,7 @@ void AlarmStore::Exec(const std::string& sql) const {
   }
 }
 
-bool AlarmStore::Insert(const msg::Alarm& a, std::int64_t received_unix_ms) {
+std::optional<std::int64_t> AlarmStore::Insert(const msg::Alarm& a, std::int64_t received_unix_ms) {
   static const char* kSql =
       "INSERT OR IGNORE INTO alarm_change (monitor_run, alarm_id, seq, event, level, state, "
       "platoon, spacing, vehicle, component, residual, value, threshold, onset_s, t_s, reason, "
@@ -144,10 +150,11 @@ bool AlarmStore::Insert(const msg::Alarm& a, std::int64_t received_unix_ms) {
   sqlite3_bind_int64(raw, 18, a.source_stamp_ns());
   sqlite3_bind_int64(raw, 19, received_unix_ms);
   if (sqlite3_step(raw) != SQLITE_DONE) throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
-  return sqlite3_changes(db_) > 0;
+  if (sqlite3_changes(db_) == 0) return std::nullopt;
+  return sqlite3_last_insert_rowid(db_);
 }
 
-void AlarmStore::InsertAck(const std::string& alarm_id, const std::string& operator_name,
+bool AlarmStore::InsertAck(const std::string& alarm_id, const std::string& operator_name,
                            std::int64_t unix_ms) {
   sqlite3_stmt* raw = nullptr;
   if (sqlite3_prepare_v2(db_,
@@ -161,21 +168,25 @@ void AlarmStore::InsertAck(const std::string& alarm_id, const std::string& opera
   sqlite3_bind_text(raw, 2, operator_name.c_str(), -1, SQLITE_TRANSIENT);
   sqlite3_bind_int64(raw, 3, unix_ms);
   if (sqlite3_step(raw) != SQLITE_DONE) throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
+  return sqlite3_changes(db_) > 0;
 }
 
-std::vector<StoredChange> AlarmStore::History(std::optional<std::int64_t> since_unix_ms) const {
-  static const char* kSql =
+std::vector<StoredChange> AlarmStore::Select(const std::string& where_and_order,
+                                             const std::vector<std::int64_t>& params) const {
+  const std::string sql =
       "SELECT row, monitor_run, alarm_id, seq, event, level, state, platoon, spacing, vehicle, "
       "component, residual, value, threshold, onset_s, t_s, reason, message, source_stamp_ns, "
       "received_unix_ms, EXISTS (SELECT 1 FROM alarm_ack k WHERE k.alarm_id = c.alarm_id AND "
-      "k.unix_ms >= c.received_unix_ms) FROM alarm_change c WHERE received_unix_ms >= ?1 "
-      "ORDER BY row";
+      "k.unix_ms >= c.received_unix_ms) FROM alarm_change c " +
+      where_and_order;
   sqlite3_stmt* raw = nullptr;
-  if (sqlite3_prepare_v2(db_, kSql, -1, &raw, nullptr) != SQLITE_OK) {
+  if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &raw, nullptr) != SQLITE_OK) {
     throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
   }
   Stmt s(raw);
-  sqlite3_bind_int64(raw, 1, since_unix_ms.value_or(0));
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    sqlite3_bind_int64(raw, static_cast<int>(i + 1), params[i]);
+  }
   std::vector<StoredChange> out;
   int rc;
   while ((rc = sqlite3_step(raw)) == SQLITE_ROW) {
@@ -208,6 +219,52 @@ std::vector<StoredChange> AlarmStore::History(std::optional<std::int64_t> since_
   return out;
 }
 
+std::vector<StoredChange> AlarmStore::History(const HistoryQuery& q) const {
+  std::string where = "WHERE received_unix_ms >= ?1 AND received_unix_ms <= ?2";
+  std::vector<std::int64_t> params{q.since_unix_ms.value_or(0),
+                                   q.until_unix_ms.value_or(INT64_MAX)};
+  if (!q.levels.empty()) {
+    where += " AND level IN (";
+    for (std::size_t i = 0; i < q.levels.size(); ++i) {
+      params.push_back(static_cast<std::int64_t>(q.levels[i]));
+      where += (i ? ", ?" : "?") + std::to_string(params.size());
+    }
+    where += ")";
+  }
+  where += q.newest_first ? " ORDER BY row DESC" : " ORDER BY row";
+  if (q.limit) {
+    params.push_back(*q.limit);
+    where += " LIMIT ?" + std::to_string(params.size());
+  }
+  return Select(where, params);
+}
+
+std::vector<StoredChange> AlarmStore::LatestRunChanges() const {
+  return Select(
+      "WHERE monitor_run = (SELECT n.monitor_run FROM alarm_change n WHERE n.platoon = c.platoon "
+      "ORDER BY n.row DESC LIMIT 1) ORDER BY row",
+      {});
+}
+
+std::vector<StoredAck> AlarmStore::Acks(std::int64_t since_unix_ms) const {
+  sqlite3_stmt* raw = nullptr;
+  if (sqlite3_prepare_v2(db_,
+                         "SELECT alarm_id, operator, unix_ms FROM alarm_ack WHERE unix_ms >= ?1 "
+                         "ORDER BY unix_ms",
+                         -1, &raw, nullptr) != SQLITE_OK) {
+    throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
+  }
+  Stmt s(raw);
+  sqlite3_bind_int64(raw, 1, since_unix_ms);
+  std::vector<StoredAck> out;
+  int rc;
+  while ((rc = sqlite3_step(raw)) == SQLITE_ROW) {
+    out.push_back({ColumnText(raw, 0), ColumnText(raw, 1), sqlite3_column_int64(raw, 2)});
+  }
+  if (rc != SQLITE_DONE) throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
+  return out;
+}
+
 std::optional<std::string> AlarmStore::ResolveAlarm(const std::string& id_or_row) const {
   sqlite3_stmt* raw = nullptr;
   if (sqlite3_prepare_v2(db_,
@@ -231,6 +288,65 @@ std::int64_t AlarmStore::Count() const {
   Stmt s(raw);
   sqlite3_step(raw);
   return sqlite3_column_int64(raw, 0);
+}
+
+HistoryQuery MakeHistoryQuery(const std::optional<std::string>& since,
+                              const std::optional<std::string>& until,
+                              const std::optional<std::string>& levels,
+                              const std::optional<std::string>& limit) {
+  HistoryQuery q;
+  auto time = [](const char* name, const std::string& v) {
+    const std::optional<std::int64_t> ms = ParseTimeMs(v);
+    if (!ms) {
+      throw std::invalid_argument(std::string(name) + " '" + v +
+                                  "': expected Unix seconds or YYYY-MM-DDTHH:MM:SS (UTC)");
+    }
+    return *ms;
+  };
+  if (since) q.since_unix_ms = time("since", *since);
+  if (until) q.until_unix_ms = time("until", *until);
+  if (q.since_unix_ms && q.until_unix_ms && *q.until_unix_ms < *q.since_unix_ms) {
+    throw std::invalid_argument("until is before since");
+  }
+  if (levels) {
+    static const char* kNames[] = {"system", "component", "communication", "data"};
+    std::istringstream in(*levels);
+    std::string name;
+    while (std::getline(in, name, ',')) {
+      if (name.empty()) continue;
+      const auto* it = std::find(std::begin(kNames), std::end(kNames), name);
+      if (it == std::end(kNames)) {
+        throw std::invalid_argument("level '" + name +
+                                    "': expected system, component, communication or data");
+      }
+      q.levels.push_back(static_cast<msg::AlarmLevel>(it - std::begin(kNames)));
+    }
+  }
+  if (limit) {
+    char* end = nullptr;
+    const long long n = std::strtoll(limit->c_str(), &end, 10);
+    if (limit->empty() || *end != '\0' || n < 1 || n > 10000) {
+      throw std::invalid_argument("limit '" + *limit + "': expected an integer in 1..10000");
+    }
+    q.limit = n;
+  }
+  return q;
+}
+
+std::optional<std::int64_t> ParseTimeMs(const std::string& s) {
+  char* end = nullptr;
+  const double secs = std::strtod(s.c_str(), &end);
+  if (!s.empty() && end != s.c_str() && *end == '\0' && std::isfinite(secs)) {
+    return static_cast<std::int64_t>(std::llround(secs * 1000.0));
+  }
+  std::tm tm{};
+  std::istringstream in(s);
+  in >> std::get_time(&tm, "%Y-%m-%dT%H:%M:%S");
+  if (in.fail()) return std::nullopt;
+  in >> std::ws;
+  if (in.peek() == 'Z') in.get();
+  if (in.peek() != std::char_traits<char>::eof()) return std::nullopt;
+  return static_cast<std::int64_t>(timegm(&tm)) * 1000;
 }
 
 }  // namespace fdi::services

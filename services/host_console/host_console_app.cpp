@@ -16,6 +16,7 @@
 #include "fdi/services/conversions.hpp"
 #include "fdi/services/runtime.hpp"
 #include "fdi/services/topics.hpp"
+#include "web_json.hpp"
 
 namespace fdi::services {
 
@@ -38,17 +39,6 @@ std::string Describe(const msg::Alarm& a) {
   o.width(36);
   o << a.alarm_id() << " " << LevelName(a.level()) << "  " << a.message();
   return o.str();
-}
-
-std::optional<std::int64_t> ParseSince(const std::string& s) {
-  char* end = nullptr;
-  const double secs = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() && *end == '\0') return static_cast<std::int64_t>(secs * 1000.0);
-  std::tm tm{};
-  std::istringstream in(s);
-  in >> std::get_time(&tm, "%Y-%m-%dT%H:%M:%S");
-  if (in.fail()) return std::nullopt;
-  return static_cast<std::int64_t>(timegm(&tm)) * 1000;
 }
 
 }  // namespace
@@ -75,6 +65,7 @@ std::string ChangeJsonLine(const StoredChange& c) {
 HostConsoleApp::HostConsoleApp(HostConsoleConfig config)
     : config_(std::move(config)), store_(config_.db) {
   tty_ = isatty(STDOUT_FILENO) != 0;
+  board_.Load(store_);
   config_.node.name = "host_console";
   node_ = std::make_unique<DdsNode>(config_.node);
   alarm_reader_ = node_->CreateReader(node_->topic<msg::AlarmPubSubType>(kAlarmTopic),
@@ -83,10 +74,27 @@ HostConsoleApp::HostConsoleApp(HostConsoleConfig config)
                                        FleetStatusReaderQos(), &status_events_);
   ack_reader_ = node_->CreateReader(node_->topic<msg::AlarmAckPubSubType>(kAlarmAckTopic),
                                     AlarmAckReaderQos(), &ack_events_);
+  ack_writer_ = node_->CreateWriter(node_->topic<msg::AlarmAckPubSubType>(kAlarmAckTopic),
+                                    AlarmAckWriterQos(), &ack_writer_events_);
+  if (config_.web) {
+    WebHubOptions hub;
+    hub.status_rate_hz = config_.web_status_rate_hz;
+    hub.db = config_.db;
+    hub.wake_console = [this] { waker_.Notify(); };
+    hub_ = std::make_unique<WebHub>(hub);
+    hub_->SetBoard(board_);
+    config_.http.db = config_.db;
+    web_ = std::make_unique<WebServer>(config_.http, hub_.get());
+    spdlog::info("web console: {}", web_->url());
+  }
 }
 
-// The node goes first: its readers and writers still point at the listener members.
-HostConsoleApp::~HostConsoleApp() { node_.reset(); }
+// The web server goes first (its threads call the hub, which wakes this object's loop); then
+// the node: its readers and writers still point at the listener members.
+HostConsoleApp::~HostConsoleApp() {
+  web_.reset();
+  node_.reset();
+}
 
 void HostConsoleApp::DrainAlarms() {
   msg::Alarm a;
@@ -94,9 +102,17 @@ void HostConsoleApp::DrainAlarms() {
   while (alarm_reader_->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
     ++received_;
-    if (!store_.Insert(a, UnixMs())) continue;  // redelivered: already stored and shown
+    const std::int64_t now = UnixMs();
+    const std::optional<std::int64_t> row = store_.Insert(a, now);
+    if (!row) continue;  // redelivered: already stored and shown
     ++stored_;
     if (a.event() != "diagnosis") active_ += a.state() == msg::STATE_RAISED ? 1 : -1;
+    bool new_run = false;
+    const BoardEntry& entry = board_.Apply({*row, a, now, false}, &new_run);
+    if (hub_) {
+      if (new_run) hub_->SetBoard(board_);
+      hub_->UpdateAlarm(entry);
+    }
     if (!config_.quiet) {
       if (tty_) std::fputs("\r\033[K", stdout);
       std::printf("%s\n", Describe(a).c_str());
@@ -112,7 +128,16 @@ void HostConsoleApp::DrainStatus() {
     if (!info.valid_data) continue;
     status_ = s;
     have_status_ = true;
+    if (hub_) hub_->UpdateStatus(status_, UnixMs(), Clock::now());
   }
+  if (hub_) hub_->CheckMonitor(Clock::now());
+}
+
+bool HostConsoleApp::ApplyAck(const StoredAck& ack) {
+  const bool stored = store_.InsertAck(ack.alarm_id, ack.operator_name, ack.unix_ms);
+  const BoardEntry* entry = board_.Acknowledge(ack);
+  if (entry && hub_) hub_->UpdateAlarm(*entry);
+  return stored;
 }
 
 void HostConsoleApp::DrainAcks() {
@@ -120,9 +145,34 @@ void HostConsoleApp::DrainAcks() {
   msg::AlarmAck k;
   while (ack_reader_->take_next_sample(&k, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
-    store_.InsertAck(k.alarm_id(), k.operator_name(), k.unix_ms());
-    if (!config_.quiet)
+    // Our own web acknowledgements come back here too: stored already, so not printed twice.
+    if (ApplyAck({k.alarm_id(), k.operator_name(), k.unix_ms()}) && !config_.quiet)
       std::printf("ACK        %s by %s\n", k.alarm_id().c_str(), k.operator_name().c_str());
+  }
+}
+
+void HostConsoleApp::DrainWebAcks() {
+  if (!hub_) return;
+  for (AckRequest& r : hub_->TakeAckRequests()) {
+    const BoardEntry* entry = board_.Find(r.alarm_id);
+    if (entry == nullptr) {
+      r.reply.set_value({404, ErrorJson(404, "no alarm " + r.alarm_id + " on the board")});
+      continue;
+    }
+    if (!entry->acknowledged()) {
+      const StoredAck ack{r.alarm_id, r.operator_name, UnixMs()};
+      ApplyAck(ack);
+      msg::AlarmAck k;
+      k.alarm_id(ack.alarm_id);
+      k.operator_name(ack.operator_name);
+      k.unix_ms(ack.unix_ms);
+      ack_writer_->write(&k);
+      if (!config_.quiet) {
+        if (tty_) std::fputs("\r\033[K", stdout);
+        std::printf("ACK        %s by %s (web)\n", ack.alarm_id.c_str(), ack.operator_name.c_str());
+      }
+    }
+    r.reply.set_value({200, AlarmEntryJson(*board_.Find(r.alarm_id))});
   }
 }
 
@@ -168,6 +218,7 @@ int HostConsoleApp::Run() {
     }
     DrainAlarms();
     DrainAcks();
+    DrainWebAcks();
     DrainStatus();
     const auto now = Clock::now();
     if (now >= next_status) {
@@ -186,21 +237,21 @@ int HostConsoleApp::Run() {
   return kExitOk;
 }
 
-int PrintHistory(const std::string& db, const std::optional<std::string>& since, bool json) {
+int PrintHistory(const std::string& db, const HistoryOptions& options) {
   if (!std::ifstream(db).good()) {
     spdlog::error("{}: no alarm history there", db);
     return kExitFailure;
   }
-  std::optional<std::int64_t> since_ms;
-  if (since) {
-    since_ms = ParseSince(*since);
-    if (!since_ms) {
-      spdlog::error("--since {}: expected Unix seconds or YYYY-MM-DDTHH:MM:SS (UTC)", *since);
-      return kExitBadInput;
-    }
+  HistoryQuery query;
+  try {
+    query = MakeHistoryQuery(options.since, options.until, options.levels, std::nullopt);
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("history: {}", e.what());
+    return kExitBadInput;
   }
+  const bool json = options.json;
   AlarmStore store(db);
-  for (const StoredChange& c : store.History(since_ms)) {
+  for (const StoredChange& c : store.History(query)) {
     if (json) {
       std::printf("%s\n", ChangeJsonLine(c).c_str());
     } else {

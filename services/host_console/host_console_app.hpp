@@ -5,31 +5,40 @@
 #include <optional>
 #include <string>
 
+#include "alarm_board.hpp"
 #include "alarm_store.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/listeners.hpp"
 #include "fdiPubSubTypes.h"
+#include "web_hub.hpp"
+#include "web_server.hpp"
 
 namespace fdi::services {
 
 /// Everything `host_console` takes. Defaults: db "alarms.sqlite"; status_every_s 1 on a
 /// terminal (one line redrawn in place), 5 otherwise (one line each); quiet false;
-/// exit_after_s none (run until SIGINT/SIGTERM).
+/// exit_after_s none (run until SIGINT/SIGTERM); the web console on 127.0.0.1:8080, fed
+/// statuses at ≤ 5 Hz.
 struct HostConsoleConfig {
   NodeConfig node;
   std::string db = "alarms.sqlite";
   std::optional<double> status_every_s;
   bool quiet = false;
   std::optional<double> exit_after_s;
+  bool web = true;
+  WebServerOptions http;  ///< http.db is set from db.
+  double web_status_rate_hz = 5.0;
 };
 
-/// The operators' terminal (DESIGN §1): prints every alarm change and diagnosis as it arrives
-/// and a compact live status line, and stores each change in the AlarmStore. Alarm is
-/// TRANSIENT_LOCAL, so a console started late still receives the active alarms (and the recent
-/// changes of every alarm); the store makes redelivery harmless.
+/// The operators' console (DESIGN §1): prints every alarm change and diagnosis as it arrives
+/// and a compact live status line, stores each change in the AlarmStore, keeps the alarm board
+/// (ISA-18.2 states), and serves the web console (WebServer, fed through a WebHub), whose
+/// acknowledgements it stores and publishes on fdi/alarm_ack. Alarm is TRANSIENT_LOCAL, so a
+/// console started late still receives the active alarms (and the recent changes of every
+/// alarm); the store makes redelivery harmless.
 class HostConsoleApp {
  public:
-  /// @throws StoreError, DdsError.
+  /// @throws StoreError, DdsError, WebError.
   explicit HostConsoleApp(HostConsoleConfig config);
   ~HostConsoleApp();
   int Run();
@@ -38,6 +47,9 @@ class HostConsoleApp {
   void DrainAlarms();
   void DrainStatus();
   void DrainAcks();
+  void DrainWebAcks();
+  /// Stores and applies an acknowledgement; true if it was new to the store.
+  bool ApplyAck(const StoredAck& ack);
   void PrintStatus(bool final_line);
 
   HostConsoleConfig config_;
@@ -48,16 +60,28 @@ class HostConsoleApp {
   eprosima::fastdds::dds::DataReader* alarm_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* status_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* ack_reader_ = nullptr;
+  WriterEvents ack_writer_events_;
+  eprosima::fastdds::dds::DataWriter* ack_writer_ = nullptr;
+  AlarmBoard board_;
+  std::unique_ptr<WebHub> hub_;
+  std::unique_ptr<WebServer> web_;
   bool tty_ = false;
   bool have_status_ = false;
   msg::FleetStatus status_;
   std::int64_t received_ = 0, stored_ = 0, active_ = 0;
 };
 
+/// What `host_console history` prints: the changes received since / until (Unix seconds or an
+/// ISO-8601 UTC time, 2026-01-31T12:00:00) of the given levels (comma-separated).
+struct HistoryOptions {
+  std::optional<std::string> since, until, levels;
+  bool json = false;
+};
+
 /// `host_console history`: prints the stored changes (text, or one JSON line per change with
 /// the fields of `fdi diagnose --events` plus alarm_id, state, seq, platoon, received_unix_ms,
-/// acknowledged). `since` is Unix seconds or an ISO-8601 UTC time (2026-01-31T12:00:00).
-int PrintHistory(const std::string& db, const std::optional<std::string>& since, bool json);
+/// acknowledged).
+int PrintHistory(const std::string& db, const HistoryOptions& options);
 
 /// `host_console ack ID`: stores the acknowledgement and publishes it on fdi/alarm_ack.
 int Acknowledge(const NodeConfig& node, const std::string& db, const std::string& id,

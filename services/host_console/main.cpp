@@ -17,14 +17,31 @@ int main(int argc, char** argv) {
                  "status line period [s] (default 1 on a terminal, else 5)");
   app.add_flag("--quiet", config.quiet, "store only, print nothing");
   app.add_option("--exit-after", config.exit_after_s, "stop after this many seconds");
+  config.http.web_root = FDI_WEB_ROOT;
+  app.add_flag("!--no-web", config.web, "no web console, the terminal only");
+  app.add_option("--http-address", config.http.address,
+                 "web console address (default 127.0.0.1: loopback only)");
+  app.add_option("--http-port", config.http.port,
+                 "web console port (default 8080; 0 takes a free port, logged at start)")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--web-root", config.http.web_root,
+                 "folder with the page (public/) and uPlot (node_modules/) (default: the source "
+                 "tree's services/host_console/web)");
+  app.add_option("--web-rate", config.web_status_rate_hz,
+                 "most statuses sent to each page per second (default 5)")
+      ->check(CLI::Range(0.1, 100.0));
   AddCommonOptions(app, &config.node, &log_level);
   app.fallthrough();
 
-  std::optional<std::string> since;
-  bool json = false;
+  HistoryOptions history_options;
   CLI::App* history = app.add_subcommand("history", "list the stored alarm changes");
-  history->add_option("--since", since, "from this time: Unix seconds or YYYY-MM-DDTHH:MM:SS UTC");
-  history->add_flag("--json", json, "one JSON line per change (fields of fdi diagnose --events)");
+  history->add_option("--since", history_options.since,
+                      "received at or after: Unix seconds or YYYY-MM-DDTHH:MM:SS UTC");
+  history->add_option("--until", history_options.until, "received at or before (same forms)");
+  history->add_option("--level", history_options.levels,
+                      "only these levels, comma-separated: system,component,communication,data");
+  history->add_flag("--json", history_options.json,
+                    "one JSON line per change (fields of fdi diagnose --events)");
 
   std::string ack_id, operator_name = getlogin() != nullptr ? getlogin() : "operator";
   CLI::App* ack = app.add_subcommand("ack", "acknowledge an alarm (alarm id or history row)");
@@ -38,7 +55,7 @@ int main(int argc, char** argv) {
   }
   SetupLogging("host_console", log_level);
   try {
-    if (*history) return PrintHistory(config.db, since, json);
+    if (*history) return PrintHistory(config.db, history_options);
     if (*ack) return Acknowledge(config.node, config.db, ack_id, operator_name);
     InstallShutdownHandlers();
     HostConsoleApp console(config);

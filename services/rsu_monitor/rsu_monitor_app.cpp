@@ -443,11 +443,16 @@ void RsuMonitorApp::PublishStatus() {
   status_msg_.platoon_id(static_cast<std::uint32_t>(config_.platoon));
   status_msg_.tick(last_processed_tick_);
   status_msg_.t_s(s.t_s);
+  status_msg_.desired_spacing_m(s.desired_gap_m);
+  status_msg_.spacing_band_m(pipeline::kSpacingPlotBand_m);
   auto copy = [](const Eigen::VectorXd& v, std::vector<double>* out) {
     out->assign(v.data(), v.data() + v.size());
   };
   copy(s.spacing_m, &status_msg_.spacing_m());
   copy(s.residual, &status_msg_.residual());
+  std::vector<std::string>& names = status_msg_.residual_name();
+  names.clear();
+  for (int v : pipeline_->channel_vehicle()) names.push_back(v >= 0 ? "r" + std::to_string(v) : "");
   copy(s.threshold, &status_msg_.threshold());
   std::vector<msg::VehicleStatus>& vs = status_msg_.vehicles();
   vs.resize(static_cast<std::size_t>(n_));

@@ -62,12 +62,14 @@ TEST(AlarmStore, SurvivesReopeningAndKeepsNaNAsAbsent) {
     ASSERT_TRUE(store.Insert(SystemAlarm(1), 1000));
   }
   AlarmStore store(db);
-  const auto history = store.History(std::nullopt);
+  const auto history = store.History({});
   ASSERT_EQ(history.size(), 1u);
   EXPECT_EQ(history[0].alarm.alarm_id(), "p0/system/r1");
   EXPECT_DOUBLE_EQ(history[0].alarm.value(), 0.0374);
   EXPECT_TRUE(std::isnan(history[0].alarm.onset_s()));
-  EXPECT_TRUE(store.History(2000).empty());
+  HistoryQuery late;
+  late.since_unix_ms = 2000;
+  EXPECT_TRUE(store.History(late).empty());
 }
 
 TEST(AlarmStore, JsonLineHasTheFieldsOfFdiDiagnoseEvents) {
@@ -75,7 +77,7 @@ TEST(AlarmStore, JsonLineHasTheFieldsOfFdiDiagnoseEvents) {
   AlarmStore store(db);
   const msg::Alarm a = SystemAlarm(1);
   ASSERT_TRUE(store.Insert(a, 1000));
-  const StoredChange c = store.History(std::nullopt).at(0);
+  const StoredChange c = store.History({}).at(0);
   const auto line = nlohmann::json::parse(ChangeJsonLine(c));
   const auto offline = nlohmann::json::parse(decision::ToJsonLine(ToFdiEvent(a)));
   for (const auto& [key, value] : offline.items()) {
@@ -96,7 +98,7 @@ TEST(AlarmStore, AcknowledgementMarksTheAlarm) {
   EXPECT_FALSE(store.ResolveAlarm("p0/nothing"));
   store.InsertAck("p0/system/r1", "alice", 1500);
   store.InsertAck("p0/system/r1", "alice", 1500);  // idempotent
-  EXPECT_TRUE(store.History(std::nullopt).at(0).acknowledged);
+  EXPECT_TRUE(store.History({}).at(0).acknowledged);
 }
 
 TEST(AlarmStore, ACorruptFileIsRefusedWithItsName) {

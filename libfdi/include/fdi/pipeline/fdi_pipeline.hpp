@@ -31,6 +31,9 @@ struct PipelineOptions {
   double gps_rate_hz = 10.0;  ///< Fix rate: R5 counts its confirmation in fixes.
 };
 
+/// Half-width of the band drawn around the desired spacing d* in plots (Fig. 6–7) [m].
+inline constexpr double kSpacingPlotBand_m = 0.05;
+
 /// The monitor's state after the last frame, for status lines and plots.
 struct PipelineSnapshot {
   double t_s = 0.0;

@@ -1,0 +1,85 @@
+#include "web_json.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "fdi/services/conversions.hpp"
+
+namespace fdi::services {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// nlohmann writes NaN and ±Inf as null; said here so that the API's promise is visible.
+Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+// Text from the wire or a URL may be any bytes: invalid UTF-8 is replaced, never thrown on.
+std::string Dump(const Json& j) { return j.dump(-1, ' ', false, Json::error_handler_t::replace); }
+
+}  // namespace
+
+std::string AlarmEntryJson(const BoardEntry& e) {
+  const msg::Alarm& a = e.latest.alarm;
+  Json j;
+  j["alarm_id"] = a.alarm_id();
+  j["platoon"] = a.platoon_id();
+  j["event"] = a.event();
+  j["level"] = LevelName(a.level());
+  j["severity"] = SeverityName(a);
+  j["isa_state"] = IsaStateName(e.state());
+  j["active"] = e.active();
+  j["acknowledged"] = e.acknowledged();
+  j["ack_operator"] = e.ack ? Json(e.ack->operator_name) : Json(nullptr);
+  j["ack_unix_ms"] = e.ack ? Json(e.ack->unix_ms) : Json(nullptr);
+  j["spacing"] = a.spacing();
+  j["vehicle"] = a.vehicle();
+  j["component"] = a.component_name();
+  j["residual"] = a.residual();
+  j["value"] = Number(a.value());
+  j["threshold"] = Number(a.threshold());
+  j["t_s"] = Number(a.t_s());
+  j["onset_s"] = Number(a.onset_s());
+  j["message"] = a.message();
+  j["raised_unix_ms"] = e.raised_unix_ms;
+  j["changed_unix_ms"] = e.latest.received_unix_ms;
+  j["seq"] = a.seq();
+  j["row"] = e.latest.row;
+  return Dump(j);
+}
+
+std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_unix_ms) {
+  auto numbers = [](const std::vector<double>& v) {
+    Json a = Json::array();
+    for (double x : v) a.push_back(Number(x));
+    return a;
+  };
+  Json j;
+  j["platoon"] = s.platoon_id();
+  j["tick"] = s.tick();
+  j["t_s"] = Number(s.t_s());
+  j["desired_spacing_m"] = Number(s.desired_spacing_m());
+  j["spacing_band_m"] = Number(s.spacing_band_m());
+  j["spacing_m"] = numbers(s.spacing_m());
+  j["residual_names"] = s.residual_name();
+  j["residual"] = numbers(s.residual());
+  j["threshold"] = numbers(s.threshold());
+  Json vehicles = Json::array();
+  for (const msg::VehicleStatus& v : s.vehicles()) {
+    vehicles.push_back(Json{
+        {"id", v.vehicle_id()}, {"state", v.state()}, {"ratio", numbers(v.component_ratio())}});
+  }
+  j["vehicles"] = std::move(vehicles);
+  j["frames"] = s.frames();
+  j["incomplete_frames"] = s.incomplete_frames();
+  j["rejected_samples"] = s.late_samples() + s.duplicate_samples() + s.unknown_samples() +
+                          s.foreign_writer_samples() + s.invalid_samples();
+  j["received_unix_ms"] = received_unix_ms;
+  return Dump(j);
+}
+
+std::string ErrorJson(int status, const std::string& message) {
+  return Dump(Json{{"error", message}, {"status", status}});
+}
+
+}  // namespace fdi::services

@@ -1,0 +1,288 @@
+#include "web_server.hpp"
+
+#include <httplib.h>
+#include <spdlog/spdlog.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <thread>
+
+#include "host_console_app.hpp"
+#include "web_json.hpp"
+
+namespace fdi::services {
+
+namespace {
+
+constexpr char kJson[] = "application/json";
+constexpr std::size_t kMaxBodyBytes = 64 * 1024;
+constexpr auto kAckTimeout = std::chrono::milliseconds(3000);
+constexpr int kDefaultHistoryLimit = 500;
+
+// The API's routes and their one method each (a known path with another method is a 405).
+struct Route {
+  const char* method;
+  std::regex pattern;
+};
+const std::vector<Route>& Routes() {
+  static const std::vector<Route> routes{{"GET", std::regex("/api/state")},
+                                         {"GET", std::regex("/api/events")},
+                                         {"GET", std::regex("/api/history")},
+                                         {"POST", std::regex("/api/alarms/(.+)/ack")}};
+  return routes;
+}
+
+void SetError(httplib::Response& res, int status, const std::string& message) {
+  res.status = status;
+  res.set_content(ErrorJson(status, message), kJson);
+}
+
+bool IsLoopback(const std::string& address) {
+  return address == "127.0.0.1" || address == "localhost" || address == "::1";
+}
+
+// The operator named in an acknowledgement's body ({"operator": "..."}, optional).
+std::string OperatorOf(const std::string& body) {
+  if (body.empty()) return "web";
+  const nlohmann::json j = nlohmann::json::parse(body, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    throw std::invalid_argument(
+        "the body is not a JSON object (expected {\"operator\": \"name\"})");
+  }
+  if (!j.contains("operator")) return "web";
+  if (!j["operator"].is_string()) throw std::invalid_argument("\"operator\" is not a string");
+  const std::string name = j["operator"].get<std::string>();
+  if (name.empty() || name.size() > 64) {
+    throw std::invalid_argument("\"operator\" must have 1 to 64 characters");
+  }
+  for (unsigned char ch : name) {
+    if (ch < 0x20 || ch == 0x7f) throw std::invalid_argument("\"operator\" has control characters");
+  }
+  return name;
+}
+
+}  // namespace
+
+bool IsWellFormedAlarmId(const std::string& id) {
+  static const std::regex kAlarmId("p[0-9]+(/[A-Za-z0-9_]+)+");
+  return !id.empty() && id.size() <= 200 && std::regex_match(id, kAlarmId);
+}
+
+struct WebServer::Impl {
+  WebServerOptions options;
+  WebHub* hub;
+  httplib::Server server;
+  AlarmStore history;
+  std::mutex history_mutex;
+  std::thread thread;
+  int port = 0;
+
+  Impl(const WebServerOptions& o, WebHub* h)
+      : options(o), hub(h), history(o.db, /*read_only=*/true) {}
+  void AddRoutes();
+  void ServeEvents(httplib::Response& res);
+  void ServeHistory(const httplib::Request& req, httplib::Response& res);
+  void ServeAck(const httplib::Request& req, httplib::Response& res);
+};
+
+void WebServer::Impl::ServeEvents(httplib::Response& res) {
+  std::shared_ptr<EventStream> stream = hub->OpenStream();
+  if (!stream) {
+    SetError(res, 503, "too many live streams are open; close a console tab");
+    return;
+  }
+  res.set_header("Cache-Control", "no-cache");
+  res.set_chunked_content_provider(
+      "text/event-stream",
+      [stream](std::size_t, httplib::DataSink& sink) {
+        std::string frame;
+        // Wakes every second to notice a closed connection; a comment every 10 s keeps
+        // proxies and the browser from timing the stream out.
+        for (int idle = 1;; ++idle) {
+          switch (stream->Wait(&frame, std::chrono::milliseconds(1000))) {
+            case EventStream::Next::kFrame:
+              return sink.write(frame.data(), frame.size());
+            case EventStream::Next::kClosed:
+              sink.done();
+              return true;
+            case EventStream::Next::kIdle:
+              if (!sink.is_writable()) return false;
+              if (idle % 10 == 0) {
+                static const std::string kPing = ": ping\n\n";
+                return sink.write(kPing.data(), kPing.size());
+              }
+              break;
+          }
+        }
+      },
+      [stream](bool) { stream->Close(); });
+}
+
+void WebServer::Impl::ServeHistory(const httplib::Request& req, httplib::Response& res) {
+  static const std::set<std::string> kParams{"since", "until", "level", "limit"};
+  for (const auto& [name, value] : req.params) {
+    if (kParams.count(name) == 0) {
+      SetError(res, 400, "unknown query parameter '" + name + "' (since, until, level, limit)");
+      return;
+    }
+  }
+  auto param = [&](const char* name) -> std::optional<std::string> {
+    if (!req.has_param(name)) return std::nullopt;
+    return req.get_param_value(name);
+  };
+  HistoryQuery q;
+  try {
+    q = MakeHistoryQuery(param("since"), param("until"), param("level"), param("limit"));
+  } catch (const std::invalid_argument& e) {
+    SetError(res, 400, e.what());
+    return;
+  }
+  const std::int64_t limit = q.limit.value_or(kDefaultHistoryLimit);
+  q.limit = limit + 1;  // one more tells whether there are more
+  q.newest_first = true;
+  std::vector<StoredChange> rows;
+  {
+    std::lock_guard<std::mutex> lock(history_mutex);
+    rows = history.History(q);
+  }
+  const bool truncated = static_cast<std::int64_t>(rows.size()) > limit;
+  if (truncated) rows.pop_back();
+  std::string body = R"({"rows":[)";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (i) body += ',';
+    body += ChangeJsonLine(rows[i]);
+  }
+  body += std::string(R"(],"truncated":)") + (truncated ? "true" : "false") + "}";
+  res.set_content(body, kJson);
+}
+
+void WebServer::Impl::ServeAck(const httplib::Request& req, httplib::Response& res) {
+  const std::string id = req.matches[1];
+  if (!IsWellFormedAlarmId(id)) {
+    SetError(res, 400,
+             "malformed alarm id '" + id +
+                 "': expected p<platoon>/<segment>[/<segment>...] of letters, digits and _ "
+                 "(at most 200 characters), e.g. p0/system/r1");
+    return;
+  }
+  std::string operator_name;
+  try {
+    operator_name = OperatorOf(req.body);
+  } catch (const std::invalid_argument& e) {
+    SetError(res, 400, e.what());
+    return;
+  }
+  const HttpReply reply = hub->RequestAck(id, operator_name, kAckTimeout);
+  res.status = reply.status;
+  res.set_content(reply.body, kJson);
+}
+
+void WebServer::Impl::AddRoutes() {
+  server.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_content(hub->StateJson(), kJson);
+  });
+  server.Get("/api/events",
+             [this](const httplib::Request&, httplib::Response& res) { ServeEvents(res); });
+  server.Get("/api/history", [this](const httplib::Request& req, httplib::Response& res) {
+    ServeHistory(req, res);
+  });
+  server.Post("/api/alarms/(.+)/ack",
+              [this](const httplib::Request& req, httplib::Response& res) { ServeAck(req, res); });
+  // Anything unrouted: a JSON error, 405 where the path is known but not the method.
+  server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty()) return;  // a handler's own error
+    for (const Route& r : Routes()) {
+      if (std::regex_match(req.path, r.pattern) && req.method != r.method) {
+        res.set_header("Allow", r.method);
+        SetError(res, 405, req.method + " " + req.path + ": this path takes " + r.method);
+        return;
+      }
+    }
+    if (res.status == 404) {
+      SetError(res, 404, "no such page or route: " + req.method + " " + req.path);
+    } else {
+      SetError(res, res.status, "malformed HTTP request (HTTP " + std::to_string(res.status) + ")");
+    }
+  });
+  server.set_exception_handler(
+      [](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
+        std::string what = "unknown error";
+        try {
+          std::rethrow_exception(ep);
+        } catch (const std::exception& e) {
+          what = e.what();
+        } catch (...) {
+        }
+        spdlog::error("web: {} {}: {}", req.method, req.path, what);
+        SetError(res, 500, what);
+      });
+  server.set_logger([](const httplib::Request& req, const httplib::Response& res) {
+    spdlog::debug("web: {} {} -> {}", req.method, req.path, res.status);
+  });
+}
+
+WebServer::WebServer(const WebServerOptions& options, WebHub* hub)
+    : impl_(std::make_unique<Impl>(options, hub)) {
+  namespace fs = std::filesystem;
+  const fs::path root(options.web_root);
+  if (!fs::is_regular_file(root / "public" / "index.html")) {
+    throw WebError("the web console's page is not at " + (root / "public/index.html").string() +
+                   " (--web-root names the folder that holds public/; --no-web runs without it)");
+  }
+  const fs::path uplot = root / "node_modules" / "uplot" / "dist";
+  if (!fs::is_regular_file(uplot / "uPlot.iife.min.js")) {
+    spdlog::warn(
+        "web: uPlot is not installed at {}: the page will have no plots (run "
+        "deploy/setup.sh, which runs npm ci in {})",
+        uplot.string(), root.string());
+  }
+  httplib::Server& s = impl_->server;
+  // Room for every live stream and a few ordinary requests beside them.
+  const int threads = WebHubOptions{}.max_streams + 8;
+  s.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  s.set_payload_max_length(kMaxBodyBytes);
+  s.set_mount_point("/", (root / "public").string(), {{"Cache-Control", "no-cache"}});
+  s.set_mount_point("/vendor/uplot", uplot.string());
+  impl_->AddRoutes();
+  if (!IsLoopback(options.address)) {
+    spdlog::warn(
+        "web: listening on {} (beyond loopback): anyone who reaches this host can "
+        "acknowledge alarms",
+        options.address);
+  }
+  errno = 0;
+  int port = options.port;
+  if (port == 0) {
+    port = s.bind_to_any_port(options.address);
+  } else if (!s.bind_to_port(options.address, port)) {
+    port = -1;
+  }
+  if (port <= 0) {
+    const std::string why = errno != 0 ? std::strerror(errno) : "bind failed";
+    throw WebError("web: cannot listen on " + options.address + ":" + std::to_string(options.port) +
+                   " (" + why + "); choose another --http-port or --http-address, or --no-web");
+  }
+  impl_->port = port;
+  impl_->thread = std::thread([this] { impl_->server.listen_after_bind(); });
+}
+
+WebServer::~WebServer() {
+  impl_->hub->CloseAll();
+  impl_->server.stop();
+  if (impl_->thread.joinable()) impl_->thread.join();
+}
+
+int WebServer::port() const { return impl_->port; }
+
+std::string WebServer::url() const {
+  const std::string& a = impl_->options.address;
+  const std::string host = a.find(':') != std::string::npos ? "[" + a + "]" : a;
+  return "http://" + host + ":" + std::to_string(impl_->port) + "/";
+}
+
+}  // namespace fdi::services
