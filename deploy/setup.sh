@@ -1,14 +1,22 @@
 #!/usr/bin/env bash
-# Installs every system package platoon-fdi needs (Debian 12). Idempotent: packages that are
-# already installed are skipped, and nothing is printed beyond one line when all are present.
+# Installs everything platoon-fdi needs (Debian 12): the system packages, then the web
+# console's front-end packages from npm (services/host_console/web, from its package-lock.json).
+# Idempotent: what is already installed is skipped, with one line per part when all is present.
 set -euo pipefail
+
+top=$(cd "$(dirname "$0")/.." && pwd)
 
 packages=(
   build-essential cmake ninja-build pkg-config clang-format
   libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libsqlite3-dev
+  libcpp-httplib-dev chromium
 )
+# Node.js and npm for the front end: Debian's, unless the machine already has them (a
+# NodeSource nodejs bundles npm and conflicts with Debian's npm package).
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -17,13 +25,22 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=()
+  [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  echo "setup: packages done"
 fi
 
-echo "setup: installing ${missing[*]}"
-sudo_cmd=()
-[ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-echo "setup: done"
+# npm ci when node_modules is missing or older than the lock file.
+web=$top/services/host_console/web
+stamp=$web/node_modules/.package-lock.json
+if [ -f "$stamp" ] && [ ! "$web/package-lock.json" -nt "$stamp" ]; then
+  echo "setup: web console packages present"
+else
+  echo "setup: npm ci in services/host_console/web"
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
+fi

@@ -47,6 +47,8 @@ target_compile_definitions(host_console PRIVATE
   FDI_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/host_console/web")
 # Test tool: a rogue participant that publishes garbage samples (tests/integration).
 fdi_add_service(rogue_publisher tools/rogue_publisher.cpp)
+# A whole simulated platoon from one process (the web console's load test, demos).
+fdi_add_service(platoon_publisher tools/platoon_publisher.cpp)
 
 if(FDI_BUILD_BENCHMARKS)
   # Not a test: benchmarks/latency_harness.sh runs it (docs/PERFORMANCE.md).

@@ -28,6 +28,10 @@ fdi_add_dds_test(twelve_vehicles twelve_vehicles_test.sh)
 fdi_add_dds_test(rogue_participant rogue_participant_test.sh)
 fdi_add_dds_test(console_restart console_restart_test.sh)
 fdi_add_dds_test(replay replay_test.sh)
+# The web console in headless chromium (Playwright): scenario C end to end, and 20 vehicles at
+# 100 Hz. Screenshots in build/artifacts/web_console.
+fdi_add_dds_test(web_console web_console_test.sh)
+fdi_add_dds_test(web_console_load web_console_load_test.sh)
 # The same over UDPv4 only (no shared memory), on the loopback interface.
 fdi_add_dds_test(scenario_c_udp scenario_c_test.sh PROFILE udp_loopback)
 fdi_add_dds_test(agent_silence_udp agent_silence_test.sh PROFILE udp_loopback)

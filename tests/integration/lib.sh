@@ -56,7 +56,9 @@ alloc_domain() {
 
 cleanup() {
   local rc=$?
-  local p
+  local p f
+  # Processes a test's helper started on its own (a restarted console) leave NAME.pid files.
+  for f in "$WORK"/*.pid; do [ -f "$f" ] && PIDS+=("$(cat "$f")"); done
   for p in "${PIDS[@]}"; do kill -INT "$p" 2>/dev/null || true; done
   for _ in $(seq 50); do
     local alive=0
@@ -124,9 +126,17 @@ wait_exit() {
   [ $rc -eq 0 ] || fail "$name exited with status $rc"
 }
 
-# start_console NAME [DB]: a host console storing into $WORK/alarms.sqlite.
+# start_console NAME [DB [HTTP_PORT]]: a host console storing into $WORK/alarms.sqlite, its web
+# console on a free port (or HTTP_PORT) of the loopback.
 start_console() {
-  start "$1" "$BIN/host_console" --db "${2:-$WORK/alarms.sqlite}" --status-every 1 "${DDS_ARGS[@]}"
+  start "$1" "$BIN/host_console" --db "${2:-$WORK/alarms.sqlite}" --status-every 1 \
+    --http-port "${3:-0}" "${DDS_ARGS[@]}"
+}
+
+# web_url NAME: the web console's URL from the log of console NAME (waits for it).
+web_url() {
+  wait_until 20 "the web console of $1" grep -q "web console: http://" "$WORK/$1.log"
+  grep -o "web console: http://[^ ]*" "$WORK/$1.log" | head -n 1 | cut -d' ' -f3
 }
 
 # start_platoon SCENARIO TIME_SCALE DURATION [N]: the monitor, then N agents on a common epoch.

@@ -1,0 +1,104 @@
+// platoon_publisher: a whole simulated platoon from one process, for load tests and demos on
+// small machines. It runs libfdi's PlatoonSimulator for a scenario and publishes, every tick at
+// the scenario's rate (× --time-scale), each vehicle's SensorSample and VehicleTruth with the
+// services' own QoS — what n vehicle_agent processes publish, from one participant instead of
+// n (the monitor cannot tell the difference, and 20 vehicles fit on two cores beside a browser).
+// Run-time faults (fdi/fault_command) are not supported: use vehicle_agent for those.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <vector>
+
+#include "fdi/scenario/scenario.hpp"
+#include "fdi/services/conversions.hpp"
+#include "fdi/services/dds_node.hpp"
+#include "fdi/services/listeners.hpp"
+#include "fdi/services/runtime.hpp"
+#include "fdi/services/topics.hpp"
+#include "fdi/sim/platoon_simulator.hpp"
+
+int main(int argc, char** argv) {
+  using namespace fdi::services;
+  using Clock = std::chrono::steady_clock;
+  NodeConfig node_config;
+  std::string log_level = "info", scenario_path;
+  double time_scale = 1.0;
+  std::optional<double> duration_s;
+  std::optional<std::int64_t> epoch_unix_ms;
+  int platoon = 0;
+  CLI::App app{"platoon_publisher: every vehicle of a simulated platoon from one process"};
+  app.add_option("--scenario", scenario_path, "scenario YAML (deploy/scenarios/...)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--time-scale", time_scale, "wall-clock speed-up (default 1: real time)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--duration", duration_s, "simulated seconds (default: the scenario's)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--epoch", epoch_unix_ms, "Unix ms of tick 0 (default: now)");
+  app.add_option("--platoon", platoon, "platoon id (default 0)");
+  AddCommonOptions(app, &node_config, &log_level);
+  CLI11_PARSE(app, argc, argv);
+  SetupLogging("platoon_publisher", log_level);
+  InstallShutdownHandlers();
+  return RunLogged([&] {
+    fdi::scenario::Scenario scenario = fdi::scenario::LoadScenarioFile(scenario_path);
+    if (duration_s) scenario.sim.duration_s = *duration_s;
+    fdi::sim::PlatoonSimulator simulator(scenario.sim);
+    const int n = scenario.sim.platoon.vehicles();
+    const auto& length = scenario.sim.platoon.length_m;
+
+    node_config.name = "platoon_publisher";
+    WriterEvents sample_events, truth_events;  // outlive the node, whose writers point at them
+    DdsNode node(node_config);
+    auto* samples =
+        node.CreateWriter(node.topic<fdi::msg::SensorSamplePubSubType>(kSensorSampleTopic),
+                          SensorSampleWriterQos(), &sample_events);
+    auto* truth =
+        node.CreateWriter(node.topic<fdi::msg::VehicleTruthPubSubType>(kVehicleTruthTopic),
+                          VehicleTruthWriterQos(), &truth_events);
+    if (!WaitForMatch(sample_events, 1, std::chrono::seconds(10))) {
+      spdlog::warn("no monitor matched within 10 s; publishing anyway");
+    }
+    Clock::time_point epoch = Clock::now();
+    if (epoch_unix_ms) epoch += std::chrono::milliseconds(*epoch_unix_ms - UnixMs());
+    const double wall_period_s = scenario.sim.period_s / time_scale;
+    spdlog::info("platoon {} ({} vehicles): {} ticks of {} s at time-scale {}", platoon, n,
+                 scenario.sim.ticks(), scenario.sim.period_s, time_scale);
+    std::vector<std::uint64_t> seq(static_cast<std::size_t>(n), 0);
+    fdi::msg::SensorSample m;
+    fdi::msg::VehicleTruth t;
+    std::int64_t late_ticks = 0;
+    while (!simulator.done() && !ShutdownRequested()) {
+      const std::int64_t k = simulator.tick();
+      const Clock::time_point due =
+          epoch + std::chrono::duration_cast<Clock::duration>(
+                      std::chrono::duration<double>(static_cast<double>(k) * wall_period_s));
+      if (Clock::now() > due + std::chrono::milliseconds(50)) ++late_ticks;
+      if (!SleepUntil(due)) break;
+      const fdi::sim::Frame& f = simulator.Step();
+      for (int i = 0; i < n; ++i) {
+        const auto v = static_cast<std::size_t>(i);
+        const fdi::sim::VehicleTruth& x = f.truth[v];
+        t.platoon_id(static_cast<std::uint32_t>(platoon));
+        t.vehicle_id(static_cast<std::uint32_t>(i));
+        t.tick(f.tick);
+        t.t_s(f.t_s);
+        t.position_m(x.position_m);
+        t.length_m(length[v]);
+        t.speed_m_s(x.speed_m_s);
+        t.accel_m_s2(x.accel_m_s2);
+        t.x_m(x.x_m);
+        t.y_m(x.y_m);
+        t.heading_rad(x.heading_rad);
+        t.u_applied_m_s2(x.u_applied_m_s2);
+        truth->write(&t);
+        ToMessage(f.samples[v], static_cast<std::uint32_t>(platoon), seq[v]++, MonotonicNs(), &m);
+        samples->write(&m);
+      }
+    }
+    spdlog::info("published {} ticks of {} vehicles ({} more than 50 ms late)", simulator.tick(),
+                 n, late_ticks);
+    return kExitOk;
+  });
+}
