@@ -2,6 +2,7 @@
 
 #include <httplib.h>
 #include <spdlog/spdlog.h>
+#include <sys/socket.h>
 
 #include <cerrno>
 #include <cstring>
@@ -246,6 +247,12 @@ WebServer::WebServer(const WebServerOptions& options, WebHub* hub)
   const int threads = WebHubOptions{}.max_streams + 8;
   s.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   s.set_payload_max_length(kMaxBodyBytes);
+  // SO_REUSEADDR (a restarted console gets its port back at once) but not httplib's default
+  // SO_REUSEPORT, with which a second console would silently share the port with the first.
+  s.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   s.set_mount_point("/", (root / "public").string(), {{"Cache-Control", "no-cache"}});
   s.set_mount_point("/vendor/uplot", uplot.string());
   impl_->AddRoutes();

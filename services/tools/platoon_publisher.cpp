@@ -97,8 +97,8 @@ int main(int argc, char** argv) {
         samples->write(&m);
       }
     }
-    spdlog::info("published {} ticks of {} vehicles ({} more than 50 ms late)", simulator.tick(),
-                 n, late_ticks);
+    spdlog::info("published {} ticks of {} vehicles ({} more than 50 ms late)", simulator.tick(), n,
+                 late_ticks);
     return kExitOk;
   });
 }

@@ -1,0 +1,362 @@
+// The web console's server in process (services/host_console/web_server.hpp, web_hub.hpp):
+// the JSON API and its errors, the event stream (snapshot first, then changes; statuses
+// decimated), acknowledgements through the console's loop, history filters, and refusals to
+// start. The page itself is tested in a real browser (web_console_test.sh).
+#include "web_server.hpp"
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "web_json.hpp"
+
+namespace fdi::services {
+namespace {
+
+using Json = nlohmann::json;
+using namespace std::chrono_literals;
+
+std::string TempDb(const std::string& name) {
+  std::string path = ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid()) + ".sqlite";
+  for (const char* suffix : {"", "-wal", "-shm"}) std::remove((path + suffix).c_str());
+  return path;
+}
+
+msg::Alarm Change(const std::string& id, msg::AlarmLevel level, bool raised, std::uint64_t seq) {
+  msg::Alarm a;
+  a.alarm_id(id);
+  a.monitor_run("run1");
+  a.seq(seq);
+  a.level(level);
+  a.event(raised ? "alarm_raised" : "alarm_cleared");
+  a.state(raised ? msg::STATE_RAISED : msg::STATE_CLEARED);
+  a.spacing(-1);
+  a.vehicle(1);
+  a.value(std::nan(""));
+  a.threshold(std::nan(""));
+  a.onset_s(std::nan(""));
+  a.t_s(12.5);
+  a.message("test alarm " + id);
+  return a;
+}
+
+msg::FleetStatus Status(double t_s, int vehicles) {
+  msg::FleetStatus s;
+  s.platoon_id(0);
+  s.t_s(t_s);
+  s.tick(static_cast<std::int64_t>(t_s * 100));
+  s.desired_spacing_m(0.5);
+  s.spacing_band_m(0.05);
+  for (int j = 0; j + 1 < vehicles; ++j) {
+    s.spacing_m().push_back(0.5);
+    s.residual_name().push_back("r" + std::to_string(j + 1));
+    s.residual().push_back(std::nan(""));
+    s.threshold().push_back(0.012);
+  }
+  for (int v = 0; v < vehicles; ++v) {
+    msg::VehicleStatus x;
+    x.vehicle_id(static_cast<std::uint32_t>(v));
+    x.state("OK");
+    x.component_ratio({0.1, 0.2, 0.3, 0.4, 0.5, std::nan("")});
+    s.vehicles().push_back(x);
+  }
+  return s;
+}
+
+// The server with a store, a hub and a stand-in for the console's loop that answers
+// acknowledgements from a board (what HostConsoleApp::DrainWebAcks does, without DDS).
+class WebServerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    db_ = TempDb("web_server");
+    store_ = std::make_unique<AlarmStore>(db_);
+    Insert(Change("p0/system/r1", msg::LEVEL_SYSTEM, true, 1), 1000);
+    Insert(Change("p0/component/v1/R1", msg::LEVEL_COMPONENT, true, 1), 2000);
+    Insert(Change("p0/component/v1/R1", msg::LEVEL_COMPONENT, false, 2), 3000);
+    WebHubOptions o;
+    o.db = db_;
+    hub_ = std::make_unique<WebHub>(o);
+    hub_->SetBoard(board_);
+    WebServerOptions w;
+    w.port = 0;
+    w.web_root = FDI_WEB_ROOT;
+    w.db = db_;
+    server_ = std::make_unique<WebServer>(w, hub_.get());
+    loop_ = std::thread([this] {
+      while (!stop_) {
+        for (AckRequest& r : hub_->TakeAckRequests()) {
+          const BoardEntry* e = board_.Find(r.alarm_id);
+          if (e == nullptr) {
+            r.reply.set_value({404, ErrorJson(404, "no alarm " + r.alarm_id + " on the board")});
+            continue;
+          }
+          if (const BoardEntry* changed = board_.Acknowledge({r.alarm_id, r.operator_name, 5000}))
+            hub_->UpdateAlarm(*changed);
+          r.reply.set_value({200, AlarmEntryJson(*board_.Find(r.alarm_id))});
+        }
+        std::this_thread::sleep_for(5ms);
+      }
+    });
+  }
+  void TearDown() override {
+    stop_ = true;
+    loop_.join();
+    server_.reset();
+  }
+  void Insert(const msg::Alarm& a, std::int64_t ms) {
+    board_.Apply({*store_->Insert(a, ms), a, ms, false});
+  }
+  httplib::Client Client() {
+    httplib::Client c("127.0.0.1", server_->port());
+    c.set_read_timeout(5, 0);
+    return c;
+  }
+  // The body of an error answer, checked to be the API's JSON error with that status.
+  static std::string ErrorOf(const httplib::Result& r, int status) {
+    EXPECT_TRUE(r) << "no answer";
+    if (!r) return "";
+    EXPECT_EQ(r->status, status) << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+    const Json j = Json::parse(r->body, nullptr, false);
+    EXPECT_TRUE(j.is_object() && j["error"].is_string() && j["status"] == status) << r->body;
+    return j.value("error", "");
+  }
+
+  std::string db_;
+  std::unique_ptr<AlarmStore> store_;
+  AlarmBoard board_;
+  std::unique_ptr<WebHub> hub_;
+  std::unique_ptr<WebServer> server_;
+  std::thread loop_;
+  std::atomic<bool> stop_{false};
+};
+
+TEST_F(WebServerTest, ServesThePageOnLoopback) {
+  EXPECT_EQ(server_->url(), "http://127.0.0.1:" + std::to_string(server_->port()) + "/");
+  auto c = Client();
+  auto r = c.Get("/");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_NE(r->body.find("platoon-fdi console"), std::string::npos);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "text/html");
+  auto js = c.Get("/app.js");
+  ASSERT_TRUE(js);
+  EXPECT_EQ(js->status, 200);
+  EXPECT_EQ(js->get_header_value("Content-Type"), "text/javascript");
+}
+
+TEST_F(WebServerTest, StateHasTheBoardWithIsaStates) {
+  auto r = Client().Get("/api/state");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  const Json j = Json::parse(r->body);
+  ASSERT_EQ(j["alarms"].size(), 2u);
+  for (const Json& a : j["alarms"]) {
+    if (a["alarm_id"] == "p0/system/r1") {
+      EXPECT_EQ(a["isa_state"], "unacknowledged");
+      EXPECT_EQ(a["severity"], "high");
+      EXPECT_TRUE(a["value"].is_null());  // NaN on the wire is null
+    } else {
+      EXPECT_EQ(a["alarm_id"], "p0/component/v1/R1");
+      EXPECT_EQ(a["isa_state"], "cleared_unacknowledged");
+    }
+  }
+  EXPECT_TRUE(j["status"].is_null());
+  EXPECT_FALSE(j["monitor"]["live"].get<bool>());
+}
+
+TEST_F(WebServerTest, UnknownRoutesAndWrongMethodsAreJsonErrors) {
+  auto c = Client();
+  EXPECT_NE(ErrorOf(c.Get("/api/nope"), 404).find("/api/nope"), std::string::npos);
+  EXPECT_NE(ErrorOf(c.Get("/no/such/page.html"), 404).find("/no/such/page.html"),
+            std::string::npos);
+  auto r = c.Post("/api/state", "", "application/json");
+  EXPECT_NE(ErrorOf(r, 405).find("GET"), std::string::npos);
+  EXPECT_EQ(r->get_header_value("Allow"), "GET");
+  ErrorOf(c.Get("/api/alarms/p0/system/r1/ack"), 405);
+}
+
+TEST_F(WebServerTest, MalformedAlarmIdsAre400) {
+  auto c = Client();
+  const std::vector<std::string> ids{"bad%20id!",           "p0",
+                                     "x0%2Fsystem%2Fr1",    "p0%2F..%2Fetc",
+                                     "p0%2Fsystem%2Fr1%00", "p0/" + std::string(250, 'a')};
+  for (const std::string& id : ids) {
+    auto r = c.Post(("/api/alarms/" + id + "/ack").c_str(), "", "application/json");
+    EXPECT_NE(ErrorOf(r, 400).find("malformed alarm id"), std::string::npos) << id;
+  }
+  EXPECT_FALSE(IsWellFormedAlarmId(""));
+  EXPECT_TRUE(IsWellFormedAlarmId("p0/diagnosis/v1/ir_front"));
+  EXPECT_TRUE(IsWellFormedAlarmId("p12/communication/v3"));
+}
+
+TEST_F(WebServerTest, AnAckForAnAlarmNotOnTheBoardIs404) {
+  auto r = Client().Post("/api/alarms/p0%2Fsystem%2Fr99/ack", "", "application/json");
+  EXPECT_NE(ErrorOf(r, 404).find("p0/system/r99"), std::string::npos);
+}
+
+TEST_F(WebServerTest, BadAckBodiesAre400) {
+  auto c = Client();
+  ErrorOf(c.Post("/api/alarms/p0/system/r1/ack", "{bad", "application/json"), 400);
+  ErrorOf(c.Post("/api/alarms/p0/system/r1/ack", "[1]", "application/json"), 400);
+  ErrorOf(c.Post("/api/alarms/p0/system/r1/ack", R"({"operator": 5})", "application/json"), 400);
+  ErrorOf(c.Post("/api/alarms/p0/system/r1/ack", Json{{"operator", std::string(65, 'x')}}.dump(),
+                 "application/json"),
+          400);
+  EXPECT_EQ(board_.Find("p0/system/r1")->state(), IsaState::kUnacknowledged);
+}
+
+TEST_F(WebServerTest, AcknowledgingChangesTheStateOnceAndTellsTheStreams) {
+  httplib::Client events("127.0.0.1", server_->port());
+  std::string received;
+  std::atomic<bool> got_ack{false};
+  std::thread reader([&] {
+    events.Get("/api/events", [&](const char* data, std::size_t n) {
+      received.append(data, n);
+      if (received.find("event: alarm\n") != std::string::npos) got_ack = true;
+      return !got_ack;
+    });
+  });
+  while (hub_->open_streams() == 0) std::this_thread::sleep_for(5ms);
+  auto c = Client();
+  auto r =
+      c.Post("/api/alarms/p0%2Fsystem%2Fr1/ack", R"({"operator": "alice"})", "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  Json j = Json::parse(r->body);
+  EXPECT_EQ(j["isa_state"], "acknowledged");
+  EXPECT_EQ(j["ack_operator"], "alice");
+  // Again: idempotent, still alice's.
+  r = c.Post("/api/alarms/p0/system/r1/ack", R"({"operator": "bob"})", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(Json::parse(r->body)["ack_operator"], "alice");
+  reader.join();
+  // The stream began with retry and the snapshot, then told the acknowledgement.
+  EXPECT_EQ(received.rfind("retry: 1000\n\nevent: snapshot\ndata: {", 0), 0u) << received;
+  const auto alarm = received.find("event: alarm\ndata: ");
+  ASSERT_NE(alarm, std::string::npos);
+  const auto line_end = received.find('\n', alarm + 13);
+  const Json event = Json::parse(received.substr(alarm + 19, line_end - alarm - 19));
+  EXPECT_EQ(event["alarm_id"], "p0/system/r1");
+  EXPECT_EQ(event["isa_state"], "acknowledged");
+}
+
+TEST_F(WebServerTest, StatusesAreDecimatedAndKeptAsTrend) {
+  // 100 FleetStatus a second for 2 s of the hub's clock: at 5 Hz, 10 (or 11) are sent on.
+  const auto t0 = WebHub::Clock::now();
+  for (int k = 0; k < 200; ++k) {
+    hub_->UpdateStatus(Status(k * 0.01, 20), 0, t0 + k * 10ms);
+  }
+  const Json j = Json::parse(Client().Get("/api/state")->body);
+  const std::size_t sent = j["trend"].size();
+  EXPECT_GE(sent, 10u);
+  EXPECT_LE(sent, 11u);
+  EXPECT_TRUE(j["monitor"]["live"].get<bool>());
+  const Json& s = j["status"];
+  EXPECT_EQ(s["vehicles"].size(), 20u);
+  EXPECT_EQ(s["residual_names"][0], "r1");
+  EXPECT_TRUE(s["residual"][0].is_null());
+  EXPECT_TRUE(s["vehicles"][0]["ratio"][5].is_null());
+  EXPECT_DOUBLE_EQ(s["desired_spacing_m"].get<double>(), 0.5);
+  // Silent for longer than the timeout: the monitor is reported silent.
+  hub_->CheckMonitor(t0 + 5s);
+  EXPECT_FALSE(Json::parse(Client().Get("/api/state")->body)["monitor"]["live"].get<bool>());
+}
+
+TEST_F(WebServerTest, HistoryFiltersByTimeLevelAndLimit) {
+  auto c = Client();
+  auto rows = [&](const std::string& query) {
+    auto r = c.Get(("/api/history" + query).c_str());
+    EXPECT_TRUE(r);
+    EXPECT_EQ(r->status, 200) << r->body;
+    return Json::parse(r->body);
+  };
+  EXPECT_EQ(rows("")["rows"].size(), 3u);
+  Json j = rows("?level=system");
+  ASSERT_EQ(j["rows"].size(), 1u);
+  EXPECT_EQ(j["rows"][0]["alarm_id"], "p0/system/r1");
+  EXPECT_EQ(rows("?level=component,system")["rows"].size(), 3u);
+  EXPECT_EQ(rows("?since=2&until=2.5")["rows"].size(), 1u);  // Unix seconds: 2000 ms only
+  j = rows("?limit=2");
+  ASSERT_EQ(j["rows"].size(), 2u);
+  EXPECT_TRUE(j["truncated"].get<bool>());
+  EXPECT_EQ(j["rows"][0]["received_unix_ms"], 3000);  // newest first
+  EXPECT_FALSE(rows("?limit=3")["truncated"].get<bool>());
+  EXPECT_NE(ErrorOf(c.Get("/api/history?limit=abc"), 400).find("limit"), std::string::npos);
+  EXPECT_NE(ErrorOf(c.Get("/api/history?limit=0"), 400).find("limit"), std::string::npos);
+  EXPECT_NE(ErrorOf(c.Get("/api/history?level=bogus"), 400).find("bogus"), std::string::npos);
+  EXPECT_NE(ErrorOf(c.Get("/api/history?since=yesterday"), 400).find("since"), std::string::npos);
+  ErrorOf(c.Get("/api/history?since=10&until=5"), 400);
+  EXPECT_NE(ErrorOf(c.Get("/api/history?levle=system"), 400).find("levle"), std::string::npos);
+}
+
+TEST_F(WebServerTest, ASecondServerOnTheSamePortIsRefusedClearly) {
+  WebServerOptions w;
+  w.port = server_->port();
+  w.web_root = FDI_WEB_ROOT;
+  w.db = db_;
+  try {
+    WebServer second(w, hub_.get());
+    FAIL() << "a second server bound the same port";
+  } catch (const WebError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot listen on 127.0.0.1:" + std::to_string(w.port)),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(WebServer, AMissingPageIsRefusedClearly) {
+  const std::string db = TempDb("web_root");
+  AlarmStore store(db);
+  WebHub hub({});
+  WebServerOptions w;
+  w.port = 0;
+  w.web_root = "/nonexistent/web";
+  w.db = db;
+  EXPECT_THROW(
+      {
+        try {
+          WebServer s(w, &hub);
+        } catch (const WebError& e) {
+          EXPECT_NE(std::string(e.what()).find("/nonexistent/web/public/index.html"),
+                    std::string::npos);
+          throw;
+        }
+      },
+      WebError);
+}
+
+TEST(EventStream, ASlowReaderIsClosedRatherThanLosingEvents) {
+  WebHubOptions o;
+  o.stream_backlog = 8;
+  WebHub hub(o);
+  std::shared_ptr<EventStream> s = hub.OpenStream();
+  ASSERT_TRUE(s);
+  AlarmBoard board;
+  const auto& e = board.Apply({1, Change("p0/system/r1", msg::LEVEL_SYSTEM, true, 1), 1, false});
+  for (int i = 0; i < 20; ++i) hub.UpdateAlarm(e);
+  std::string frame;
+  // Closed, with nothing half-delivered: its page reconnects and gets a snapshot.
+  EXPECT_EQ(s->Wait(&frame, 10ms), EventStream::Next::kClosed);
+}
+
+TEST(EventStream, NoMoreThanMaxStreams) {
+  WebHubOptions o;
+  o.max_streams = 2;
+  WebHub hub(o);
+  auto a = hub.OpenStream(), b = hub.OpenStream();
+  EXPECT_TRUE(a && b);
+  EXPECT_FALSE(hub.OpenStream());
+  a.reset();  // a closed stream frees its place
+  EXPECT_TRUE(hub.OpenStream());
+}
+
+}  // namespace
+}  // namespace fdi::services
