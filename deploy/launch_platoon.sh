@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
 # The distributed main job: builds what is needed, then launches on this machine, over Fast DDS,
 # one vehicle_agent per vehicle of a scenario, the rsu_monitor and the host_console, and shows
-# the alarms as the console prints them. Ctrl-C stops every process it started and removes
-# their shared-memory files.
+# the alarms as the console prints them; the web console is at http://127.0.0.1:8080/. Ctrl-C
+# stops every process it started and removes their shared-memory files.
 #
 #   deploy/launch_platoon.sh [SCENARIO] [--time-scale X] [--duration S] [--profile NAME]
 #                            [--domain N] [--db FILE] [--build-dir DIR]
+#                            [--http-port P | --no-web] [--keep-console]
 #
 # Defaults: SCENARIO deploy/scenarios/paper_c.yaml; time-scale 1 (real time; 10 runs paper C
 # in 10 s); duration the scenario's; profile default (shared memory + UDP); domain 0;
-# db out/alarms.sqlite (kept across runs); build dir build/. Logs go to out/launch/.
+# db out/alarms.sqlite (kept across runs); build dir build/; web console on port 8080 of the
+# loopback. --keep-console leaves the console (and its page) running after the run, until
+# Ctrl-C. Logs go to out/launch/.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 scenario=$root/deploy/scenarios/paper_c.yaml
@@ -19,8 +22,10 @@ profile=default
 domain=0
 db=$root/out/alarms.sqlite
 build=$root/build
+web_args=(--http-port 8080)
+keep_console=0
 
-usage() { sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case $1 in
     --time-scale) time_scale=$2; shift 2 ;;
@@ -29,6 +34,9 @@ while [ $# -gt 0 ]; do
     --domain) domain=$2; shift 2 ;;
     --db) db=$2; shift 2 ;;
     --build-dir) build=$2; shift 2 ;;
+    --http-port) web_args=(--http-port "$2"); shift 2 ;;
+    --no-web) web_args=(--no-web); shift ;;
+    --keep-console) keep_console=1; shift ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "launch_platoon: unknown option $1" >&2; usage >&2; exit 2 ;;
     *) scenario=$1; shift ;;
@@ -85,8 +93,17 @@ trap stop_all EXIT
 
 echo "launch_platoon: $(basename "$scenario"), $n vehicles, time-scale $time_scale, domain $domain," \
   "profile $profile; logs in $logs, history in $db"
-"$bin/host_console" --db "$db" "${dds[@]}" &
-pids+=($!)
+"$bin/host_console" --db "$db" "${web_args[@]}" "${dds[@]}" &
+console=$!
+pids+=($console)
+# The console refuses to start on a busy port (or a bad database): stop here if it did.
+for _ in $(seq 20); do
+  kill -0 "$console" 2>/dev/null || {
+    echo "launch_platoon: host_console did not start (see its message above)" >&2
+    exit 1
+  }
+  sleep 0.1
+done
 "$bin/rsu_monitor" "${run_args[@]}" "${dds[@]}" >"$logs/rsu_monitor.log" 2>&1 &
 monitor=$!
 pids+=($monitor)
@@ -101,6 +118,10 @@ done
 rc=0
 wait "$monitor" || rc=$?
 sleep 1
+if [ $keep_console -eq 1 ] && [ $rc -eq 0 ] && kill -0 "$console" 2>/dev/null; then
+  echo "launch_platoon: the run is over; the console stays up (Ctrl-C to stop)"
+  wait "$console" || true
+fi
 stop_all
 echo
 if [ $rc -ne 0 ]; then
