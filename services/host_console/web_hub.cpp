@@ -165,8 +165,9 @@ HttpReply WebHub::RequestAck(const std::string& alarm_id, const std::string& ope
   }
   if (options_.wake_console) options_.wake_console();
   if (reply.wait_for(timeout) != std::future_status::ready) {
-    return {503, ErrorJson(503, "the console did not answer within " +
-                                    std::to_string(timeout.count()) + " ms; try again")};
+    return {503,
+            ErrorJson(503, "the console did not answer within " + std::to_string(timeout.count()) +
+                               " ms (it may still apply it: reload to see)")};
   }
   return reply.get();
 }
