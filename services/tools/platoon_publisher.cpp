@@ -97,6 +97,10 @@ int main(int argc, char** argv) {
         samples->write(&m);
       }
     }
+    // The last tick's samples are still on their way: let the readers have them before the
+    // participant goes.
+    samples->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+    truth->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
     spdlog::info("published {} ticks of {} vehicles ({} more than 50 ms late)", simulator.tick(), n,
                  late_ticks);
     return kExitOk;

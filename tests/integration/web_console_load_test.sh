@@ -22,7 +22,9 @@ start browser node "$SRC/tests/web/console_load.mjs" --url "$url" --vehicles 20 
 wait_until 30 "the page to open" grep -q "^open " "$WORK/browser.log"
 scenario=$(dirname "$0")/scenarios/platoon20.yaml
 start monitor "$BIN/rsu_monitor" --scenario "$scenario" "${DDS_ARGS[@]}"
-start publisher "$BIN/platoon_publisher" --scenario "$scenario" "${DDS_ARGS[@]}"
+# Tick 0 three seconds ahead: the monitor has discovered the publisher by then.
+start publisher "$BIN/platoon_publisher" --scenario "$scenario" \
+  --epoch $(($(date +%s%3N) + 3000)) "${DDS_ARGS[@]}"
 wait_exit browser 90 || true
 wait_exit publisher 60
 cat "$WORK/browser.log"
@@ -31,6 +33,7 @@ wait_exit monitor 60
 summary=$(monitor_summary)
 log "$summary"
 # The monitor ran at 100 Hz: all 3000 frames of the 30 s.
-[[ $summary =~ frames=3000\  ]] || fail "the monitor did not assemble all 3000 frames"
+[[ $summary =~ frames=3000\ incomplete=0\  ]] ||
+  fail "the monitor did not assemble all 3000 frames complete"
 STATUS=0
 log "ok"
