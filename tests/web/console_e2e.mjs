@@ -203,6 +203,34 @@ async function main() {
     summary.residuals = r.residuals.length;
   });
 
+  await step('6b a page opened mid-run shows the same alarms and its plots at once', async () => {
+    const board = pg => pg.evaluate(() => JSON.stringify(
+      [...window.fdiConsole.alarms.values()].map(a => [a.alarm_id, a.isa_state]).sort()));
+    const late = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+    watchPage(late);
+    await late.goto(opts.url, { waitUntil: 'domcontentloaded', timeout: 30000 });
+    await late.waitForSelector('#connection[data-state=live]', { timeout: 15000 })
+      .catch(() => fail('the second page did not go live within 15 s'));
+    const r = await late.evaluate(() => ({
+      points: window.fdiConsole.plots.spacings?.data[0].length ?? 0,
+      statuses: window.fdiConsole.statusCount,
+    }));
+    const early = await page.evaluate(() => window.fdiConsole.plots.spacings.data[0].length);
+    // Its history came with the snapshot: far more points than the live statuses it has had.
+    if (r.points < 0.8 * early || r.points <= r.statuses + 5) {
+      fail(`the late page has ${r.points} spacing points (${r.statuses} live statuses), the first ${early}`);
+    }
+    // The same board (an alarm may change between the two reads: a few tries).
+    let same = false;
+    for (let i = 0; i < 5 && !same; i++) {
+      same = (await board(page)) === (await board(late));
+      if (!same) await late.waitForTimeout(300);
+    }
+    if (!same) fail(`the late page's alarms differ: ${await board(late)} vs ${await board(page)}`);
+    console.log(`     late page: ${r.points} points at once (first page ${early}), same ${JSON.parse(await board(late)).length} alarms`);
+    await late.close();
+  });
+
   await step('7 screenshot', async () => {
     await page.screenshot({ path: path.join(opts.artifacts, 'web_console.png'), fullPage: true });
   });
@@ -237,6 +265,7 @@ async function main() {
   if (opts.restart) {
     await step('10 server restart: reconnects, acknowledgement kept', async () => {
       const before = await page.evaluate(() => window.fdiConsole.lastSnapshotAt);
+      const pointsBefore = await page.evaluate(() => window.fdiConsole.plots.spacings.data[0].length);
       // Record every state #connection goes through, so a quick reconnect is not missed.
       await page.evaluate(() => {
         const badge = document.querySelector('#connection');
@@ -261,6 +290,9 @@ async function main() {
       if (!(after.snapshotAt > before)) fail('no new snapshot after the restart');
       if (!['acknowledged', 'cleared'].includes(after.isa)) fail(`after the restart alarm ${alarmId} is ${after.isa}, expected acknowledged or cleared`);
       if (after.row && !['acknowledged', 'cleared'].includes(after.row)) fail(`after the restart the row of ${alarmId} shows ${after.row}`);
+      // The restarted console has no trend yet: the page keeps the plots it had.
+      const pointsAfter = await page.evaluate(() => window.fdiConsole.plots.spacings.data[0].length);
+      if (pointsAfter < pointsBefore) fail(`the plots lost points over the restart: ${pointsBefore} -> ${pointsAfter}`);
       // Let late network noise from the outage arrive while it is still excused.
       await page.waitForTimeout(1500);
       restarting = false;

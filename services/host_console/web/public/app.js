@@ -437,11 +437,19 @@ function onSnapshot(snap) {
   state.lastSnapshotAt = performance.now();
   state.alarms = new Map();
   for (const a of snap?.alarms ?? []) if (a && typeof a.alarm_id === 'string') state.alarms.set(a.alarm_id, a);
-  buf.shape = null;  // rebuild from the trend
-  for (const s of snap?.trend ?? []) appendPoint(s);
-  if (snap?.status) appendPoint(snap.status);
-  state.status = snap?.status ?? (snap?.trend?.length ? snap.trend[snap.trend.length - 1] : null);
-  if (!state.status) { resetBuffers([], []); buildPlots(); }
+  // The plots: a snapshot that continues what the page has (a reconnection, or a restarted
+  // console whose trend is short or empty) only appends; otherwise (a new run, a fresh page)
+  // the plots start again from the snapshot's trend.
+  const points = [...(snap?.trend ?? []), snap?.status].filter(s => s && isNum(s.t_s));
+  const haveData = buf.x.length > 0;
+  const lastX = haveData ? buf.x[buf.x.length - 1] : -Infinity;
+  const continues = haveData && (points.length === 0 ||
+    (points[0].t_s >= buf.x[0] && points[0].t_s <= lastX + 5));
+  if (!continues) buf.shape = null;
+  for (const s of points) if (!continues || s.t_s > lastX) appendPoint(s);
+  if (points.length) state.status = points[points.length - 1];
+  else if (!continues) state.status = null;
+  if (!state.status && !haveData) { resetBuffers([], []); buildPlots(); }
   setMonitor(snap?.monitor?.live ?? true);
   setConnection('live');
   ['alarms', 'tiles', 'header', 'plots'].forEach(schedule);
