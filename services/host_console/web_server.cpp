@@ -89,6 +89,8 @@ struct WebServer::Impl {
   void ServeEvents(httplib::Response& res);
   void ServeHistory(const httplib::Request& req, httplib::Response& res);
   void ServeAck(const httplib::Request& req, httplib::Response& res);
+  /// Answers 403 (and returns true) for a request another site's page may have sent.
+  bool RefuseForeignRequest(const httplib::Request& req, httplib::Response& res);
 };
 
 void WebServer::Impl::ServeEvents(httplib::Response& res) {
@@ -163,6 +165,14 @@ void WebServer::Impl::ServeHistory(const httplib::Request& req, httplib::Respons
 }
 
 void WebServer::Impl::ServeAck(const httplib::Request& req, httplib::Response& res) {
+  // A JSON content type makes a cross-site form or script post need a CORS preflight, which
+  // this server never grants: another web page cannot acknowledge alarms behind the operator.
+  const std::string type = req.get_header_value("Content-Type");
+  if (type.rfind("application/json", 0) != 0) {
+    SetError(res, 415,
+             "an acknowledgement takes Content-Type: application/json (got '" + type + "')");
+    return;
+  }
   const std::string id = req.matches[1];
   if (!IsWellFormedAlarmId(id)) {
     SetError(res, 400,
@@ -183,7 +193,33 @@ void WebServer::Impl::ServeAck(const httplib::Request& req, httplib::Response& r
   res.set_content(reply.body, kJson);
 }
 
+bool WebServer::Impl::RefuseForeignRequest(const httplib::Request& req, httplib::Response& res) {
+  // On loopback only this host's own names are served (a DNS-rebinding page names another),
+  // and a request sent by another origin's page is refused.
+  const std::string port = std::to_string(this->port);
+  const std::set<std::string> hosts{"127.0.0.1:" + port, "localhost:" + port, "[::1]:" + port,
+                                    options.address + ":" + port};
+  if (IsLoopback(options.address) && req.has_header("Host") &&
+      hosts.count(req.get_header_value("Host")) == 0) {
+    SetError(res, 403, "Host '" + req.get_header_value("Host") + "' is not this console");
+    return true;
+  }
+  if (req.has_header("Origin")) {
+    const std::string origin = req.get_header_value("Origin");
+    const std::string host = req.get_header_value("Host");
+    if (origin != "http://" + host) {
+      SetError(res, 403, "requests from the page of " + origin + " are refused");
+      return true;
+    }
+  }
+  return false;
+}
+
 void WebServer::Impl::AddRoutes() {
+  server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    return RefuseForeignRequest(req, res) ? httplib::Server::HandlerResponse::Handled
+                                          : httplib::Server::HandlerResponse::Unhandled;
+  });
   server.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
     res.set_content(hub->StateJson(), kJson);
   });

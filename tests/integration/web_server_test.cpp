@@ -196,6 +196,26 @@ TEST_F(WebServerTest, MalformedAlarmIdsAre400) {
   EXPECT_TRUE(IsWellFormedAlarmId("p12/communication/v3"));
 }
 
+TEST_F(WebServerTest, AcksFromOtherSitesArePrevented) {
+  auto c = Client();
+  // A form post (no JSON) needs no CORS preflight: refused.
+  auto r = c.Post("/api/alarms/p0/system/r1/ack", "operator=x", "text/plain");
+  EXPECT_NE(ErrorOf(r, 415).find("application/json"), std::string::npos);
+  // A request from another origin's page.
+  r = c.Post("/api/alarms/p0/system/r1/ack", {{"Origin", "http://evil.example"}}, "{}",
+             "application/json");
+  EXPECT_NE(ErrorOf(r, 403).find("evil.example"), std::string::npos);
+  // A DNS-rebinding page reaches the loopback under another name.
+  r = c.Get("/api/state", {{"Host", "evil.example:" + std::to_string(server_->port())}});
+  EXPECT_NE(ErrorOf(r, 403).find("evil.example"), std::string::npos);
+  EXPECT_EQ(board_.Find("p0/system/r1")->state(), IsaState::kUnacknowledged);
+  // The page's own requests pass.
+  const std::string self = "http://127.0.0.1:" + std::to_string(server_->port());
+  r = c.Get("/api/state", {{"Origin", self}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+}
+
 TEST_F(WebServerTest, AnAckForAnAlarmNotOnTheBoardIs404) {
   auto r = Client().Post("/api/alarms/p0%2Fsystem%2Fr99/ack", "", "application/json");
   EXPECT_NE(ErrorOf(r, 404).find("p0/system/r99"), std::string::npos);

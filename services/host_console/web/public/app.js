@@ -438,13 +438,12 @@ function onSnapshot(snap) {
   state.alarms = new Map();
   for (const a of snap?.alarms ?? []) if (a && typeof a.alarm_id === 'string') state.alarms.set(a.alarm_id, a);
   // The plots: a snapshot that continues what the page has (a reconnection, or a restarted
-  // console whose trend is short or empty) only appends; otherwise (a new run, a fresh page)
-  // the plots start again from the snapshot's trend.
+  // console whose trend is short or empty) only appends; one whose clock ends before the
+  // page's (a new run), or a fresh page, starts the plots again from the snapshot's trend.
   const points = [...(snap?.trend ?? []), snap?.status].filter(s => s && isNum(s.t_s));
   const haveData = buf.x.length > 0;
   const lastX = haveData ? buf.x[buf.x.length - 1] : -Infinity;
-  const continues = haveData && (points.length === 0 ||
-    (points[0].t_s >= buf.x[0] && points[0].t_s <= lastX + 5));
+  const continues = haveData && (points.length === 0 || points[points.length - 1].t_s >= lastX);
   if (!continues) buf.shape = null;
   for (const s of points) if (!continues || s.t_s > lastX) appendPoint(s);
   if (points.length) state.status = points[points.length - 1];
