@@ -79,19 +79,12 @@ int main(int argc, char** argv) {
       const fdi::sim::Frame& f = simulator.Step();
       for (int i = 0; i < n; ++i) {
         const auto v = static_cast<std::size_t>(i);
-        const fdi::sim::VehicleTruth& x = f.truth[v];
         t.platoon_id(static_cast<std::uint32_t>(platoon));
         t.vehicle_id(static_cast<std::uint32_t>(i));
         t.tick(f.tick);
         t.t_s(f.t_s);
-        t.position_m(x.position_m);
         t.length_m(length[v]);
-        t.speed_m_s(x.speed_m_s);
-        t.accel_m_s2(x.accel_m_s2);
-        t.x_m(x.x_m);
-        t.y_m(x.y_m);
-        t.heading_rad(x.heading_rad);
-        t.u_applied_m_s2(x.u_applied_m_s2);
+        FillTruthState(f.truth[v], &t);
         truth->write(&t);
         ToMessage(f.samples[v], static_cast<std::uint32_t>(platoon), seq[v]++, MonotonicNs(), &m);
         samples->write(&m);

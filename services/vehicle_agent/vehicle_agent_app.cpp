@@ -301,13 +301,7 @@ int VehicleAgentApp::RunSimulation() {
     const double t = static_cast<double>(k) * sc.period_s;
     const sim::VehicleTruth& truth = vehicle.truth();
     own_position_m_ = truth.position_m;
-    truth_msg_.position_m(truth.position_m);
-    truth_msg_.speed_m_s(truth.speed_m_s);
-    truth_msg_.accel_m_s2(truth.accel_m_s2);
-    truth_msg_.x_m(truth.x_m);
-    truth_msg_.y_m(truth.y_m);
-    truth_msg_.heading_rad(truth.heading_rad);
-    truth_msg_.u_applied_m_s2(truth.u_applied_m_s2);
+    FillTruthState(truth, &truth_msg_);
     PublishTruth(k, t);
     WaitForNeighbours(k);
     DrainFaultCommands(t);

@@ -25,6 +25,16 @@ void ToMessage(const sim::SensorSample& s, std::uint32_t platoon, std::uint64_t 
   out->v_ref_m_s(s.v_ref_m_s);
 }
 
+void FillTruthState(const sim::VehicleTruth& x, msg::VehicleTruth* out) {
+  out->position_m(x.position_m);
+  out->speed_m_s(x.speed_m_s);
+  out->accel_m_s2(x.accel_m_s2);
+  out->x_m(x.x_m);
+  out->y_m(x.y_m);
+  out->heading_rad(x.heading_rad);
+  out->u_applied_m_s2(x.u_applied_m_s2);
+}
+
 sim::SensorSample FromMessage(const msg::SensorSample& m) {
   sim::SensorSample s;
   s.vehicle = static_cast<int>(m.vehicle_id());

@@ -15,6 +15,10 @@ void ToMessage(const sim::SensorSample& s, std::uint32_t platoon, std::uint64_t 
 /// The in-process form; the vehicle index comes from the key.
 sim::SensorSample FromMessage(const msg::SensorSample& m);
 
+/// The simulated state of one vehicle into its wire truth: position, speed, acceleration,
+/// x, y, heading and applied input (not the ids, tick, time or length).
+void FillTruthState(const sim::VehicleTruth& x, msg::VehicleTruth* out);
+
 /// "system", "component", "communication", "data".
 std::string LevelName(msg::AlarmLevel level);
 /// "raised", "cleared".
