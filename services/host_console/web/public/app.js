@@ -9,6 +9,7 @@ const $$ = (sel, root = document) => Array.from(root.querySelectorAll(sel));
 // State
 
 const RETAIN_S = 330;  // kept history: the widest window (300 s) plus a margin
+const GAP_MS = 1000;   // the least wall-clock silence drawn as a gap in the plots
 const RATIO_NAMES = ['R1 front IR', 'R2 wheel/gyro', 'R3 right incr.', 'R4 left incr.', 'R5 GPS', 'R6 rear IR'];
 const RATIO_COLORS = ['#1f77b4', '#ff7f0e', '#2ca02c', '#9467bd', '#8c564b', '#e377c2'];
 const ISA_LABELS = {
@@ -276,6 +277,9 @@ async function acknowledge(id) {
 // Plots (uPlot)
 
 const hasUPlot = () => typeof window.uPlot === 'function';
+// The y axis as wide as its longest tick label (a fixed width clips "-0.025").
+const yAxisWidth = (u, values) =>
+  Math.max(40, 14 + 7 * Math.max(0, ...(values ?? []).map(v => String(v ?? '').length)));
 const palette = (i, n) => `hsl(${Math.round((360 * i) / Math.max(n, 1))} 65% 42%)`;
 
 function resetBuffers(names, vehicleIds) {
@@ -287,7 +291,7 @@ function resetBuffers(names, vehicleIds) {
     spacing: Array.from({ length: m }, () => []),
     res: names.map(() => []), thr: names.map(() => []), negThr: names.map(() => []),
     ratio: vehicleIds.map(() => Array.from({ length: 6 }, () => [])),
-    vehicleIds, residualNames: names,
+    vehicleIds, residualNames: names, lastReceived: null, dtUsual: null,
   });
 }
 
@@ -303,23 +307,40 @@ function appendPoint(s) {
   const last = buf.x.length ? buf.x[buf.x.length - 1] : -Infinity;
   if (s.t_s < last) { resetBuffers(buf.residualNames, buf.vehicleIds); }  // clock went back: new run
   else if (s.t_s === last) return;                                      // same point twice
-  buf.x.push(s.t_s);
-  const d = numOrNull(s.desired_spacing_m);
-  const band = numOrNull(s.spacing_band_m);
+  // A wall-clock silence of over 1 s and 4 usual intervals (a console restart, a silent
+  // monitor): a row of nulls between the two points, so that the plots show the gap instead of
+  // a line across it.
+  if (isNum(s.received_unix_ms) && isNum(buf.lastReceived) && buf.x.length) {
+    const dt = s.received_unix_ms - buf.lastReceived;
+    if (dt > Math.max(GAP_MS, 4 * (buf.dtUsual ?? dt))) {
+      pushRow((buf.x[buf.x.length - 1] + s.t_s) / 2, null);
+    } else {
+      buf.dtUsual = buf.dtUsual === null ? dt : 0.9 * buf.dtUsual + 0.1 * dt;
+    }
+  }
+  buf.lastReceived = s.received_unix_ms;
+  pushRow(s.t_s, s);
+  trimBuffers();
+  schedule('plots');
+}
+
+/** Appends one row to every buffer: the values of StatusPoint `s`, or nulls (a gap). */
+function pushRow(t, s) {
+  buf.x.push(t);
+  const d = s ? numOrNull(s.desired_spacing_m) : null;
+  const band = s ? numOrNull(s.spacing_band_m) : null;
   buf.dStar.push(d);
   buf.dHi.push(d !== null && band !== null ? d + band : null);
   buf.dLo.push(d !== null && band !== null ? d - band : null);
   buf.ones.push(1);
-  buf.spacing.forEach((a, j) => a.push(numOrNull(s.spacing_m?.[j])));
+  buf.spacing.forEach((a, j) => a.push(s ? numOrNull(s.spacing_m?.[j]) : null));
   buf.res.forEach((a, c) => {
-    const th = numOrNull(s.threshold?.[c]);
-    a.push(numOrNull(s.residual?.[c]));
+    const th = s ? numOrNull(s.threshold?.[c]) : null;
+    a.push(s ? numOrNull(s.residual?.[c]) : null);
     buf.thr[c].push(th);
     buf.negThr[c].push(th === null ? null : -th);
   });
-  buf.ratio.forEach((rows, v) => rows.forEach((a, k) => a.push(numOrNull(s.vehicles?.[v]?.ratio?.[k]))));
-  trimBuffers();
-  schedule('plots');
+  buf.ratio.forEach((rows, v) => rows.forEach((a, k) => a.push(s ? numOrNull(s.vehicles?.[v]?.ratio?.[k]) : null)));
 }
 
 /** Drops points older than RETAIN_S, in chunks so that the cost is amortised. */
@@ -355,7 +376,7 @@ function makePlot(name, container, title, series, height, yRange) {
       x: { time: false, range: (u, min, max) => [Math.max(min, max - state.windowS), max] },
       y: yRange ? { range: yRange } : {},
     },
-    axes: [{ label: name === 'spacings' ? 't [s]' : undefined, size: 30 }, { size: 50 }],
+    axes: [{ label: name === 'spacings' ? 't [s]' : undefined, size: 30 }, { size: yAxisWidth }],
     series: [{ label: 't [s]' }, ...series],
   };
   const empty = [[], ...series.map(() => [])];
