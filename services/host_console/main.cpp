@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fault_command.hpp"
 #include "fdi/services/runtime.hpp"
 #include "host_console_app.hpp"
 
@@ -47,6 +48,21 @@ int main(int argc, char** argv) {
   CLI::App* ack = app.add_subcommand("ack", "acknowledge an alarm (alarm id or history row)");
   ack->add_option("ID", ack_id, "alarm id (p0/system/r1) or history row")->required();
   ack->add_option("--operator", operator_name, "who acknowledges (default: the login name)");
+  FaultOptions fault;
+  CLI::App* fault_cmd = app.add_subcommand(
+      "fault", "inject a fault into a running simulated vehicle (or --clear its faults)");
+  fault_cmd->add_option("VEHICLE", fault.vehicle, "vehicle id (0 = leader)")->required();
+  fault_cmd->add_option("COMPONENT", fault.component,
+                        "ir_front, ir_rear, encoder_left, encoder_right, gps, gyro, "
+                        "accelerometer, actuator (with --clear: only this one)");
+  fault_cmd->add_option("KIND", fault.kind, "bias, gain, stuck, drift, noise, dropout");
+  fault_cmd->add_option("--value", fault.value,
+                        "bias [unit of the reading], gain factor, "
+                        "drift rate [/s], noise sigma");
+  fault_cmd->add_option("--start", fault.start_s, "simulated time it starts [s] (default now)");
+  fault_cmd->add_option("--end", fault.end_s, "simulated time it ends [s] (default never)");
+  fault_cmd->add_option("--platoon", fault.platoon, "platoon id (default 0)");
+  fault_cmd->add_flag("--clear", fault.clear, "clear the run-time faults instead");
   app.require_subcommand(0, 1);
   try {
     app.parse(argc, argv);
@@ -57,6 +73,7 @@ int main(int argc, char** argv) {
   try {
     if (*history) return PrintHistory(config.db, history_options);
     if (*ack) return Acknowledge(config.node, config.db, ack_id, operator_name);
+    if (*fault_cmd) return SendFaultCommand(config.node, fault);
     InstallShutdownHandlers();
     HostConsoleApp console(config);
     return console.Run();

@@ -1,0 +1,84 @@
+#include "fault_command.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "fdi/services/listeners.hpp"
+#include "fdi/services/runtime.hpp"
+#include "fdi/services/topics.hpp"
+#include "fdi/sim/fault.hpp"
+#include "fdiPubSubTypes.h"
+
+namespace fdi::services {
+
+namespace {
+
+// What is wrong with the options, or "" if nothing.
+std::string Problem(const FaultOptions& o) {
+  if (o.vehicle < 0) return "the vehicle must be 0 or more";
+  if (o.platoon < 0) return "--platoon must be 0 or more";
+  if (!o.component.empty() && !sim::ParseComponent(o.component)) {
+    return "unknown component '" + o.component + "' (" + sim::ComponentNames() + ")";
+  }
+  if (o.clear) return "";
+  if (o.component.empty()) return "a fault needs a component (" + sim::ComponentNames() + ")";
+  const std::optional<sim::FaultKind> kind = sim::ParseFaultKind(o.kind);
+  if (!kind) return "unknown fault kind '" + o.kind + "' (" + sim::FaultKindNames() + ")";
+  const bool needs_value = *kind != sim::FaultKind::kStuck && *kind != sim::FaultKind::kDropout;
+  if (needs_value && !o.value) return "a " + o.kind + " fault needs --value";
+  for (const auto& [name, v] :
+       {std::pair{"--value", o.value}, {"--start", o.start_s}, {"--end", o.end_s}}) {
+    if (v && !std::isfinite(*v)) return std::string(name) + " must be a finite number";
+  }
+  if (o.start_s && o.end_s && *o.end_s <= *o.start_s) return "--end must be after --start";
+  return "";
+}
+
+}  // namespace
+
+int SendFaultCommand(const NodeConfig& node_config, const FaultOptions& o) {
+  if (const std::string why = Problem(o); !why.empty()) {
+    spdlog::error("fault: {}", why);
+    return kExitBadInput;
+  }
+  NodeConfig nc = node_config;
+  nc.name = "host_console_fault";
+  WriterEvents events;  // outlives the node, whose writer points at it
+  DdsNode node(nc);
+  eprosima::fastdds::dds::DataWriter* w =
+      node.CreateWriter(node.topic<msg::FaultCommandPubSubType>(kFaultCommandTopic),
+                        FaultCommandWriterQos(), &events);
+  // Volatile topic: the command reaches only the agents matched when it is written.
+  const auto timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(o.match_timeout_s));
+  if (!WaitForMatch(events, 1, timeout)) {
+    spdlog::error("fault: no vehicle agent is listening on domain {} (waited {} s)",
+                  node_config.domain, o.match_timeout_s);
+    return kExitFailure;
+  }
+  msg::FaultCommand c;
+  c.platoon_id(static_cast<std::uint32_t>(o.platoon));
+  c.vehicle_id(static_cast<std::uint32_t>(o.vehicle));
+  c.clear(o.clear);
+  c.component_name(o.component);
+  c.kind(o.kind);
+  const double nan = std::nan("");
+  c.value(o.value.value_or(nan));
+  c.start_s(o.start_s.value_or(nan));
+  c.end_s(o.end_s.value_or(nan));
+  w->write(&c);
+  w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  if (o.clear) {
+    std::printf("cleared the run-time faults of vehicle %d (%s); %d agent(s) told\n", o.vehicle,
+                o.component.empty() ? "every component" : o.component.c_str(), events.matched());
+  } else {
+    std::printf("fault sent to vehicle %d: %s %s%s; %d agent(s) told\n", o.vehicle,
+                o.component.c_str(), o.kind.c_str(),
+                o.value ? (" " + std::to_string(*o.value)).c_str() : "", events.matched());
+  }
+  return kExitOk;
+}
+
+}  // namespace fdi::services
