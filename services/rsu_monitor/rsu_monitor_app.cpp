@@ -383,10 +383,12 @@ std::string RsuMonitorApp::AlarmId(const decision::FdiEvent& e) const {
 void RsuMonitorApp::HandleEvent(const decision::FdiEvent& e, const Pending& p) {
   using decision::EventType;
   // A silent vehicle is its own (communication) alarm and suppresses its other alarms; so does
-  // a vehicle missing from this frame (its readings are absent, not wrong).
+  // a vehicle missing from this frame (its readings are absent, not wrong), and in simulation
+  // one whose truth is missing (the emulated roadside spacings beside it are then absent).
   auto silent = [&](int v) {
-    return v >= 0 && v < n_ &&
-           (slots_[static_cast<std::size_t>(v)].stale || !p.have[static_cast<std::size_t>(v)]);
+    if (v < 0 || v >= n_) return false;
+    const auto i = static_cast<std::size_t>(v);
+    return slots_[i].stale || !p.have[i] || (truth_reader_ != nullptr && !p.have_truth[i]);
   };
   bool suppress = silent(e.vehicle);
   if (e.spacing >= 0 && (silent(e.spacing) || silent(e.spacing + 1))) suppress = true;
