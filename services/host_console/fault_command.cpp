@@ -53,9 +53,21 @@ int SendFaultCommand(const NodeConfig& node_config, const FaultOptions& o) {
   // Volatile topic: the command reaches only the agents matched when it is written.
   const auto timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(o.match_timeout_s));
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
   if (!WaitForMatch(events, 1, timeout)) {
     spdlog::error("fault: no vehicle agent is listening on domain {} (waited {} s)",
                   node_config.domain, o.match_timeout_s);
+    return kExitFailure;
+  }
+  // The agents are discovered one by one: wait until no new one has matched for a second (the
+  // target may not be the first), within the same timeout.
+  for (int matched = events.matched(); std::chrono::steady_clock::now() < deadline;) {
+    SleepUntil(std::chrono::steady_clock::now() + std::chrono::seconds(1));
+    if (events.matched() == matched || ShutdownRequested()) break;
+    matched = events.matched();
+  }
+  if (events.matched() == 0) {
+    spdlog::error("fault: the vehicle agents of domain {} went away", node_config.domain);
     return kExitFailure;
   }
   msg::FaultCommand c;

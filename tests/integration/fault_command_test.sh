@@ -2,7 +2,7 @@
 # A fault injected at run time (fdi/fault_command, `host_console fault`) into a running
 # fault-free platoon (paper A at time-scale 5) is detected and isolated like a scripted one, and
 # clearing it returns the component residual to normal: vehicle 1's front IR reads 0.08 m short
-# from ≈12 s → diagnosis vehicle 1 ir_front, nothing else; cleared → R1 back below its threshold.
+# from ≈15 s → diagnosis vehicle 1 ir_front, nothing else; cleared → R1 back below its threshold.
 # Bad commands are refused with a message before anything is sent.
 source "$(dirname "$0")/lib.sh"
 
@@ -15,7 +15,7 @@ out=$(fault 1 ir_front bias 2>&1) && fail "a bias without --value was accepted"
 grep -q "needs --value" <<<"$out" || fail "unclear message: $out"
 
 start_console console
-start_platoon "$SRC/deploy/scenarios/paper_a.yaml" 5 40
+start_platoon "$SRC/deploy/scenarios/paper_a.yaml" 5 60
 # The console's status line carries the simulated time: inject after the 5 s warm-up.
 sim_time_past() {
   local t
