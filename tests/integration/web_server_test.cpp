@@ -353,6 +353,21 @@ TEST(WebServer, AMissingPageIsRefusedClearly) {
       WebError);
 }
 
+TEST(StatusPointJson, PlottedValuesKeepSixSignificantDigits) {
+  msg::FleetStatus s = Status(12.34, 20);
+  for (std::size_t j = 0; j < s.spacing_m().size(); ++j) {
+    s.spacing_m()[j] = 0.49752411366631877 + 1e-3 * static_cast<double>(j);
+    s.residual()[j] = -0.0123456789;
+  }
+  const std::string text = StatusPointJson(s, 0);
+  const Json j = Json::parse(text);
+  EXPECT_DOUBLE_EQ(j["spacing_m"][0].get<double>(), 0.497524);
+  EXPECT_DOUBLE_EQ(j["residual"][0].get<double>(), -0.0123457);
+  EXPECT_DOUBLE_EQ(j["t_s"].get<double>(), 12.34);
+  EXPECT_TRUE(j["vehicles"][0]["ratio"][5].is_null());
+  EXPECT_LT(text.size(), 2500u) << "a 20-vehicle StatusPoint";
+}
+
 TEST(EventStream, ASlowReaderIsClosedRatherThanLosingEvents) {
   WebHubOptions o;
   o.stream_backlog = 8;
