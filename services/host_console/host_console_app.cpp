@@ -106,7 +106,6 @@ void HostConsoleApp::DrainAlarms() {
     const std::optional<std::int64_t> row = store_.Insert(a, now);
     if (!row) continue;  // redelivered: already stored and shown
     ++stored_;
-    if (a.event() != "diagnosis") active_ += a.state() == msg::STATE_RAISED ? 1 : -1;
     bool new_run = false;
     const BoardEntry& entry = board_.Apply({*row, a, now, false}, &new_run);
     if (hub_) {

@@ -68,7 +68,7 @@ class HostConsoleApp {
   bool tty_ = false;
   bool have_status_ = false;
   msg::FleetStatus status_;
-  std::int64_t received_ = 0, stored_ = 0, active_ = 0;
+  std::int64_t received_ = 0, stored_ = 0;
 };
 
 /// What `host_console history` prints: the changes received since / until (Unix seconds or an
