@@ -290,6 +290,14 @@ std::int64_t AlarmStore::Count() const {
   return sqlite3_column_int64(raw, 0);
 }
 
+msg::AlarmAck ToMessage(const StoredAck& ack) {
+  msg::AlarmAck k;
+  k.alarm_id(ack.alarm_id);
+  k.operator_name(ack.operator_name);
+  k.unix_ms(ack.unix_ms);
+  return k;
+}
+
 HistoryQuery MakeHistoryQuery(const std::optional<std::string>& since,
                               const std::optional<std::string>& until,
                               const std::optional<std::string>& levels,

@@ -44,6 +44,9 @@ struct StoredAck {
   std::int64_t unix_ms = 0;
 };
 
+/// The wire form of an acknowledgement (fdi/alarm_ack).
+msg::AlarmAck ToMessage(const StoredAck& ack);
+
 /// The console's durable alarm history: one SQLite file in WAL mode, one row per alarm state
 /// change, unique on (monitor run, alarm id, seq) so that a redelivered change (a restarted
 /// console gets the TRANSIENT_LOCAL history again) is stored once. Checked with

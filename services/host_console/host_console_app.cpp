@@ -161,10 +161,7 @@ void HostConsoleApp::DrainWebAcks() {
     if (!entry->acknowledged()) {
       const StoredAck ack{r.alarm_id, r.operator_name, UnixMs()};
       ApplyAck(ack);
-      msg::AlarmAck k;
-      k.alarm_id(ack.alarm_id);
-      k.operator_name(ack.operator_name);
-      k.unix_ms(ack.unix_ms);
+      msg::AlarmAck k = ToMessage(ack);
       ack_writer_->write(&k);
       if (!config_.quiet) {
         if (tty_) std::fputs("\r\033[K", stdout);
@@ -274,8 +271,8 @@ int Acknowledge(const NodeConfig& node_config, const std::string& db, const std:
     spdlog::error("{}: no alarm {} in the history", db, id);
     return kExitBadInput;
   }
-  const std::int64_t now = UnixMs();
-  store.InsertAck(*alarm, operator_name, now);
+  const StoredAck ack{*alarm, operator_name, UnixMs()};
+  store.InsertAck(ack.alarm_id, ack.operator_name, ack.unix_ms);
   NodeConfig nc = node_config;
   nc.name = "host_console_ack";
   WriterEvents events;  // outlives the node, whose writer points at it
@@ -284,10 +281,7 @@ int Acknowledge(const NodeConfig& node_config, const std::string& db, const std:
                                     AlarmAckWriterQos(), &events);
   // Volatile topic: give the running consoles a moment to match, then publish.
   WaitForMatch(events, 1, std::chrono::seconds(2));
-  msg::AlarmAck k;
-  k.alarm_id(*alarm);
-  k.operator_name(operator_name);
-  k.unix_ms(now);
+  msg::AlarmAck k = ToMessage(ack);
   w->write(&k);
   w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   std::printf("acknowledged %s (%d console(s) told)\n", alarm->c_str(), events.matched());

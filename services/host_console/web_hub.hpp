@@ -99,6 +99,7 @@ class WebHub {
   /// Closes every stream (at shutdown).
   void CloseAll();
   int open_streams() const;
+  int max_streams() const { return options_.max_streams; }
 
  private:
   std::string StateJsonLocked() const;

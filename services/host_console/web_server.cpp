@@ -280,7 +280,7 @@ WebServer::WebServer(const WebServerOptions& options, WebHub* hub)
   }
   httplib::Server& s = impl_->server;
   // Room for every live stream and a few ordinary requests beside them.
-  const int threads = WebHubOptions{}.max_streams + 8;
+  const int threads = hub->max_streams() + 8;
   s.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   s.set_payload_max_length(kMaxBodyBytes);
   // SO_REUSEADDR (a restarted console gets its port back at once) but not httplib's default
