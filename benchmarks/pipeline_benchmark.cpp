@@ -15,9 +15,7 @@ void BM_FdiPipelineStep(benchmark::State& state) {
   fdi::sim::PlatoonSimulator sim(c);
   std::vector<fdi::pipeline::MonitorFrame> frames;
   while (!sim.done()) frames.push_back(fdi::pipeline::ToMonitorFrame(sim.Step()));
-  fdi::pipeline::PipelineOptions o;
-  o.platoon = c.platoon;
-  fdi::pipeline::FdiPipeline fdi(o);
+  fdi::pipeline::FdiPipeline fdi(fdi::pipeline::OptionsFor(c));
   std::vector<fdi::decision::FdiEvent> events;
   events.reserve(1024);
   size_t k = 0;

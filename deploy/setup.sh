@@ -10,7 +10,7 @@ packages=(
   build-essential cmake ninja-build pkg-config clang-format
   libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
-  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libsqlite3-dev
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libsqlite3-dev libsqlitecpp-dev
   libcpp-httplib-dev chromium
 )
 # Node.js and npm for the front end: Debian's, unless the machine already has them (a

@@ -3,7 +3,7 @@
 add_library(fdi STATIC)
 add_library(fdi::fdi ALIAS fdi)
 target_include_directories(fdi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(fdi PUBLIC Eigen3::Eigen PRIVATE fdi_warnings yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(fdi PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE fdi_warnings yaml-cpp)
 
 add_subdirectory(src/model)
 add_subdirectory(src/sim)

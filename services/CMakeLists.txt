@@ -4,11 +4,13 @@ if(NOT FDI_HAVE_DDS)
   return()
 endif()
 find_package(SQLite3 REQUIRED)
+find_package(SQLiteCpp REQUIRED)
 # The web console's HTTP server: Debian's libcpp-httplib-dev (compiled, with its defines).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 
 add_library(fdi_services_common STATIC
+  common/src/alarm_id.cpp
   common/src/dds_node.cpp
   common/src/listeners.cpp
   common/src/runtime.cpp
@@ -28,7 +30,17 @@ function(fdi_add_service name)
 endfunction()
 
 fdi_add_service(vehicle_agent vehicle_agent/main.cpp vehicle_agent/vehicle_agent_app.cpp)
+# The monitor's parts are a library so that tests can use them without DDS.
+add_library(fdi_rsu_monitor_lib STATIC
+  rsu_monitor/alarm_publisher.cpp
+  rsu_monitor/fleet_status_builder.cpp
+  rsu_monitor/frame_assembler.cpp
+  rsu_monitor/roadside_source.cpp
+  rsu_monitor/vehicle_liveness.cpp)
+target_include_directories(fdi_rsu_monitor_lib PUBLIC rsu_monitor)
+target_link_libraries(fdi_rsu_monitor_lib PUBLIC fdi::services_common PRIVATE fdi_warnings)
 fdi_add_service(rsu_monitor rsu_monitor/main.cpp rsu_monitor/rsu_monitor_app.cpp)
+target_link_libraries(rsu_monitor PRIVATE fdi_rsu_monitor_lib)
 # The console's store and JSON form are a library so that tests can use them.
 add_library(fdi_host_console_lib STATIC
   host_console/host_console_app.cpp
@@ -39,7 +51,7 @@ add_library(fdi_host_console_lib STATIC
   host_console/web_json.cpp
   host_console/web_server.cpp)
 target_include_directories(fdi_host_console_lib PUBLIC host_console)
-target_link_libraries(fdi_host_console_lib PUBLIC fdi::services_common SQLite::SQLite3
+target_link_libraries(fdi_host_console_lib PUBLIC fdi::services_common SQLiteCpp
                       PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB fdi_warnings)
 fdi_add_service(host_console host_console/main.cpp)
 target_link_libraries(host_console PRIVATE fdi_host_console_lib)

@@ -46,9 +46,8 @@ int RunDiagnose(DiagnoseOptions& o) {
   int diagnoses = 0;
   for (const decision::FdiEvent& e : result.events) {
     if (events_file) *events_file << decision::ToJsonLine(e) << "\n";
-    if (e.type == decision::EventType::kDiagnosis) ++diagnoses;
-    if (!o.quiet || e.type == decision::EventType::kDiagnosis)
-      std::printf("%s\n", FormatEvent(e).c_str());
+    if (decision::IsDiagnosis(e.type)) ++diagnoses;
+    if (!o.quiet || decision::IsDiagnosis(e.type)) std::printf("%s\n", FormatEvent(e).c_str());
   }
   std::printf("%zu events, %d diagnoses\n", result.events.size(), diagnoses);
   if (events_file) {

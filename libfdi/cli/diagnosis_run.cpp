@@ -16,10 +16,7 @@ DiagnosisResult RunDiagnosis(const DiagnosisSource& source, const FrameObserver&
     scenario::ScenarioOverrides overrides;
     overrides.seed = source.seed;
     sc = scenario::LoadScenarioFile(*source.scenario, overrides);
-    options.platoon = sc->sim.platoon;
-    options.period_s = sc->sim.period_s;
-    options.fdi = sc->fdi;
-    options.gps_rate_hz = sc->sim.noise.gps_rate_hz;
+    options = pipeline::OptionsFor(*sc, source.detector);
     result.name = sc->name;
   }
   std::vector<decision::FdiEvent>& events = result.events;

@@ -53,6 +53,9 @@ nlohmann::ordered_json ToJson(const EvaluationMetrics& m) {
   j["isolation_accuracy"] = m.isolation_accuracy();
   j["isolation_delay_median_s"] = number(m.DelayPercentile(m.isolation_delays_s, 50));
   j["isolation_delay_p95_s"] = number(m.DelayPercentile(m.isolation_delays_s, 95));
+  j["isolation_after_alarm_median_s"] = number(m.DelayPercentile(m.after_alarm_delays_s, 50));
+  j["isolation_after_alarm_p95_s"] = number(m.DelayPercentile(m.after_alarm_delays_s, 95));
+  j["corrections"] = m.corrections;
   j["confusion"] = nlohmann::ordered_json::object();
   for (const auto& [row, cells] : m.confusion) j["confusion"][row] = cells;
   return j;
@@ -60,8 +63,9 @@ nlohmann::ordered_json ToJson(const EvaluationMetrics& m) {
 
 void PrintTable(const std::string& scenario, const std::vector<EvaluationMetrics>& all) {
   std::printf("scenario %s, %d seeds\n", scenario.c_str(), all.front().seeds);
-  std::printf("%-9s %8s %10s %7s %10s %10s %9s %10s %10s\n", "detector", "FA/hour", "false al.",
-              "missed", "detect p50", "detect p95", "isolated", "isol. p50", "isol. p95");
+  std::printf("%-9s %8s %10s %7s %10s %10s %9s %10s %10s %10s %10s %6s\n", "detector", "FA/hour",
+              "false al.", "missed", "detect p50", "detect p95", "isolated", "isol. p50",
+              "isol. p95", "alarm→p50", "alarm→p95", "corr.");
   auto seconds = [](double s) {
     char buf[32];
     if (std::isfinite(s))
@@ -71,12 +75,14 @@ void PrintTable(const std::string& scenario, const std::vector<EvaluationMetrics
     return std::string(buf);
   };
   for (const EvaluationMetrics& m : all) {
-    std::printf("%-9s %8.1f %10d %4d/%-2d %10s %10s %4d/%-4d %10s %10s\n", m.detector.c_str(),
-                m.false_alarms_per_hour(), m.false_alarms, m.missed, m.faults,
+    std::printf("%-9s %8.1f %10d %4d/%-2d %10s %10s %4d/%-4d %10s %10s %10s %10s %6d\n",
+                m.detector.c_str(), m.false_alarms_per_hour(), m.false_alarms, m.missed, m.faults,
                 seconds(m.DelayPercentile(m.detection_delays_s, 50)).c_str(),
                 seconds(m.DelayPercentile(m.detection_delays_s, 95)).c_str(), m.correctly_isolated,
                 m.faults, seconds(m.DelayPercentile(m.isolation_delays_s, 50)).c_str(),
-                seconds(m.DelayPercentile(m.isolation_delays_s, 95)).c_str());
+                seconds(m.DelayPercentile(m.isolation_delays_s, 95)).c_str(),
+                seconds(m.DelayPercentile(m.after_alarm_delays_s, 50)).c_str(),
+                seconds(m.DelayPercentile(m.after_alarm_delays_s, 95)).c_str(), m.corrections);
   }
   for (const EvaluationMetrics& m : all) {
     std::printf("\nconfusion (%s): true → diagnosed [count]\n", m.detector.c_str());

@@ -52,7 +52,8 @@ void ScoreRun(const DiagnosisResult& run, double horizon_s, double settle_s, Eva
 
   for (const decision::FdiEvent& e : run.events) {
     if (IsAlarm(e) && fault_free(e.t_s)) ++m->false_alarms;
-    if (e.type == decision::EventType::kDiagnosis && fault_free(e.t_s)) {
+    if (e.type == decision::EventType::kDiagnosisCorrected) ++m->corrections;
+    if (decision::IsDiagnosis(e.type) && fault_free(e.t_s)) {
       ++m->confusion["none"][Label(e.vehicle, e.component)];
     }
   }
@@ -70,13 +71,14 @@ void ScoreRun(const DiagnosisResult& run, double horizon_s, double settle_s, Eva
         detected = true;
         m->detection_delays_s.push_back(e.t_s - f.start_s);
       }
-      if (!diagnosed && e.type == decision::EventType::kDiagnosis) {
+      if (!diagnosed && decision::IsDiagnosis(e.type)) {
         diagnosed = true;
         const std::string said = Label(e.vehicle, e.component);
         ++m->confusion[truth][said];
         if (said == truth) {
           ++m->correctly_isolated;
           m->isolation_delays_s.push_back(e.t_s - f.start_s);
+          if (std::isfinite(e.onset_s)) m->after_alarm_delays_s.push_back(e.t_s - e.onset_s);
         }
       }
     }

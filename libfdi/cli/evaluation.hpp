@@ -19,6 +19,10 @@ struct EvaluationMetrics {
   std::vector<double> detection_delays_s;  ///< First alarm after onset, per detected fault.
   int correctly_isolated = 0;  ///< First diagnosis after onset names vehicle and component.
   std::vector<double> isolation_delays_s;  ///< Onset to that correct diagnosis.
+  /// The first alarm that led to a correct diagnosis (its onset_s) to the diagnosis: how long
+  /// the isolation itself took once the fault was seen.
+  std::vector<double> after_alarm_delays_s;
+  int corrections = 0;  ///< diagnosis_corrected events (a provisional conclusion replaced).
   /// Confusion counts: true "vehicle/component" (or "none") → diagnosed (or "none").
   std::map<std::string, std::map<std::string, int>> confusion;
 

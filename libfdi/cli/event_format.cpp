@@ -7,11 +7,11 @@ namespace fdi::cli {
 
 std::string FormatEvent(const decision::FdiEvent& e) {
   char head[96];
-  std::snprintf(head, sizeof head, "%8.2f s  %-9s  %-13s ", e.t_s,
+  std::snprintf(head, sizeof head, "%8.2f s  %-9s  %-19s ", e.t_s,
                 std::string(decision::ToString(e.level)).c_str(),
                 std::string(decision::ToString(e.type)).c_str());
   std::string line = head;
-  if (e.type == decision::EventType::kDiagnosis) {
+  if (decision::IsDiagnosis(e.type)) {
     line += ">> " + e.message;
     if (std::isfinite(e.onset_s)) {
       char onset[48];

@@ -1,5 +1,7 @@
 #include "alarm_board.hpp"
 
+#include "fdi/services/conversions.hpp"
+
 namespace fdi::services {
 
 const char* IsaStateName(IsaState s) {
@@ -17,7 +19,9 @@ const char* IsaStateName(IsaState s) {
 }
 
 const char* SeverityName(const msg::Alarm& a) {
-  if (a.event() == "diagnosis" || a.level() == msg::LEVEL_COMMUNICATION) return "critical";
+  if (decision::IsDiagnosis(ToEventType(a.event())) || a.level() == msg::LEVEL_COMMUNICATION) {
+    return "critical";
+  }
   switch (a.level()) {
     case msg::LEVEL_SYSTEM:
       return "high";
@@ -29,7 +33,8 @@ const char* SeverityName(const msg::Alarm& a) {
 }
 
 bool BoardEntry::active() const {
-  return latest.alarm.event() == "diagnosis" || latest.alarm.state() == msg::STATE_RAISED;
+  return decision::IsDiagnosis(ToEventType(latest.alarm.event())) ||
+         latest.alarm.state() == msg::STATE_RAISED;
 }
 
 IsaState BoardEntry::state() const {

@@ -1,24 +1,20 @@
 #include "alarm_store.hpp"
 
-#include <sqlite3.h>
+#include <SQLiteCpp/SQLiteCpp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <ctime>
 #include <iomanip>
-#include <memory>
 #include <sstream>
 #include <stdexcept>
+
+#include "fdi/services/conversions.hpp"
 
 namespace fdi::services {
 
 namespace {
-
-struct StmtDeleter {
-  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
-};
-using Stmt = std::unique_ptr<sqlite3_stmt, StmtDeleter>;
 
 const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS alarm_change (
@@ -42,6 +38,8 @@ CREATE TABLE IF NOT EXISTS alarm_change (
   message TEXT NOT NULL,
   source_stamp_ns INTEGER NOT NULL,
   received_unix_ms INTEGER NOT NULL,
+  corrects_vehicle INTEGER NOT NULL DEFAULT -1,
+  corrects_component TEXT NOT NULL DEFAULT '',
   UNIQUE (monitor_run, alarm_id, seq)
 );
 CREATE TABLE IF NOT EXISTS alarm_ack (
@@ -53,170 +51,172 @@ CREATE TABLE IF NOT EXISTS alarm_ack (
 CREATE INDEX IF NOT EXISTS alarm_change_received ON alarm_change (received_unix_ms);
 )sql";
 
-double ColumnDouble(sqlite3_stmt* s, int i) {
-  return sqlite3_column_type(s, i) == SQLITE_NULL ? std::nan("") : sqlite3_column_double(s, i);
-}
+// Columns added after the first schema: (name, definition) for ALTER TABLE on an older file.
+const std::pair<const char*, const char*> kAddedColumns[] = {
+    {"corrects_vehicle", "INTEGER NOT NULL DEFAULT -1"},
+    {"corrects_component", "TEXT NOT NULL DEFAULT ''"},
+};
 
-std::string ColumnText(sqlite3_stmt* s, int i) {
-  const unsigned char* t = sqlite3_column_text(s, i);
-  return t != nullptr ? reinterpret_cast<const char*>(t) : "";
-}
+const char* kColumns =
+    "row, monitor_run, alarm_id, seq, event, level, state, platoon, spacing, vehicle, "
+    "component, residual, value, threshold, onset_s, t_s, reason, message, source_stamp_ns, "
+    "received_unix_ms, corrects_vehicle, corrects_component";
 
-void BindDouble(sqlite3_stmt* s, int i, double v) {
+double ColumnDouble(const SQLite::Column& c) { return c.isNull() ? std::nan("") : c.getDouble(); }
+
+void BindDouble(SQLite::Statement& s, int i, double v) {
   if (std::isfinite(v)) {
-    sqlite3_bind_double(s, i, v);
+    s.bind(i, v);
   } else {
-    sqlite3_bind_null(s, i);
+    s.bind(i);  // NULL
   }
 }
 
 }  // namespace
 
-AlarmStore::AlarmStore(const std::string& path, bool read_only) : path_(path) {
-  const int flags = read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
-  if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
-    const std::string why = db_ != nullptr ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw StoreError(path + ": cannot open the alarm history: " + why);
-  }
-  sqlite3_busy_timeout(db_, 5000);
+template <class Body>
+auto AlarmStore::Guarded(Body&& body) const -> decltype(body()) {
   try {
-    {
-      sqlite3_stmt* raw = nullptr;
-      if (sqlite3_prepare_v2(db_, "PRAGMA integrity_check", -1, &raw, nullptr) != SQLITE_OK) {
-        throw StoreError(path + ": not an SQLite database: " + sqlite3_errmsg(db_));
-      }
-      Stmt s(raw);
-      std::string result;
-      while (sqlite3_step(raw) == SQLITE_ROW) {
-        if (!result.empty()) result += "; ";
-        result += ColumnText(raw, 0);
-      }
-      if (result != "ok")
-        throw StoreError(path + ": the alarm history fails its integrity check: " + result);
-    }
-    if (!read_only) {
-      Exec("PRAGMA journal_mode=WAL");
-      Exec("PRAGMA synchronous=NORMAL");
-      Exec(kSchema);
-    }
-  } catch (...) {
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw;
+    return body();
+  } catch (const SQLite::Exception& e) {
+    throw StoreError(path_ + ": " + e.what());
   }
 }
 
-AlarmStore::~AlarmStore() { sqlite3_close(db_); }
-
-void AlarmStore::Exec(const std::string& sql) const {
-  char* err = nullptr;
-  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-    const std::string why = err != nullptr ? err : "unknown error";
-    sqlite3_free(err);
-    throw StoreError(path_ + ": " + why);
+AlarmStore::AlarmStore(const std::string& path, bool read_only) : path_(path) {
+  const int flags =
+      read_only ? SQLite::OPEN_READONLY : SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE;
+  try {
+    db_ = std::make_unique<SQLite::Database>(path, flags, /*busy_timeout_ms=*/5000);
+  } catch (const SQLite::Exception& e) {
+    throw StoreError(path + ": cannot open the alarm history: " + e.what());
   }
+  std::string result;
+  try {
+    SQLite::Statement check(*db_, "PRAGMA integrity_check");
+    while (check.executeStep()) {
+      if (!result.empty()) result += "; ";
+      result += check.getColumn(0).getString();
+    }
+  } catch (const SQLite::Exception& e) {
+    throw StoreError(path + ": not an SQLite database: " + e.what());
+  }
+  if (result != "ok") {
+    throw StoreError(path + ": the alarm history fails its integrity check: " + result);
+  }
+  if (read_only) return;
+  Guarded([&] {
+    db_->exec("PRAGMA journal_mode=WAL");
+    db_->exec("PRAGMA synchronous=NORMAL");
+    db_->exec(kSchema);
+    for (const auto& [name, definition] : kAddedColumns) {
+      SQLite::Statement has(*db_,
+                            "SELECT COUNT(*) FROM pragma_table_info('alarm_change') "
+                            "WHERE name = ?1");
+      has.bind(1, name);
+      has.executeStep();
+      if (has.getColumn(0).getInt() == 0) {
+        db_->exec(std::string("ALTER TABLE alarm_change ADD COLUMN ") + name + " " + definition);
+      }
+    }
+  });
 }
+
+AlarmStore::~AlarmStore() = default;
 
 std::optional<std::int64_t> AlarmStore::Insert(const msg::Alarm& a, std::int64_t received_unix_ms) {
-  static const char* kSql =
-      "INSERT OR IGNORE INTO alarm_change (monitor_run, alarm_id, seq, event, level, state, "
-      "platoon, spacing, vehicle, component, residual, value, threshold, onset_s, t_s, reason, "
-      "message, source_stamp_ns, received_unix_ms) VALUES "
-      "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19)";
-  sqlite3_stmt* raw = nullptr;
-  if (sqlite3_prepare_v2(db_, kSql, -1, &raw, nullptr) != SQLITE_OK) {
-    throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
-  }
-  Stmt s(raw);
-  sqlite3_bind_text(raw, 1, a.monitor_run().c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_text(raw, 2, a.alarm_id().c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_int64(raw, 3, static_cast<sqlite3_int64>(a.seq()));
-  sqlite3_bind_text(raw, 4, a.event().c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_int(raw, 5, static_cast<int>(a.level()));
-  sqlite3_bind_int(raw, 6, static_cast<int>(a.state()));
-  sqlite3_bind_int64(raw, 7, a.platoon_id());
-  sqlite3_bind_int(raw, 8, a.spacing());
-  sqlite3_bind_int(raw, 9, a.vehicle());
-  sqlite3_bind_text(raw, 10, a.component_name().c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_text(raw, 11, a.residual().c_str(), -1, SQLITE_TRANSIENT);
-  BindDouble(raw, 12, a.value());
-  BindDouble(raw, 13, a.threshold());
-  BindDouble(raw, 14, a.onset_s());
-  BindDouble(raw, 15, a.t_s());
-  sqlite3_bind_text(raw, 16, a.reason().c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_text(raw, 17, a.message().c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_int64(raw, 18, a.source_stamp_ns());
-  sqlite3_bind_int64(raw, 19, received_unix_ms);
-  if (sqlite3_step(raw) != SQLITE_DONE) throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
-  if (sqlite3_changes(db_) == 0) return std::nullopt;
-  return sqlite3_last_insert_rowid(db_);
+  return Guarded([&]() -> std::optional<std::int64_t> {
+    SQLite::Statement s(
+        *db_,
+        "INSERT OR IGNORE INTO alarm_change (monitor_run, alarm_id, seq, event, level, state, "
+        "platoon, spacing, vehicle, component, residual, value, threshold, onset_s, t_s, reason, "
+        "message, source_stamp_ns, received_unix_ms, corrects_vehicle, corrects_component) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, "
+        "?18, ?19, ?20, ?21)");
+    s.bind(1, a.monitor_run());
+    s.bind(2, a.alarm_id());
+    s.bind(3, static_cast<std::int64_t>(a.seq()));
+    s.bind(4, EventName(a.event()));
+    s.bind(5, static_cast<int>(a.level()));
+    s.bind(6, static_cast<int>(a.state()));
+    s.bind(7, static_cast<std::int64_t>(a.platoon_id()));
+    s.bind(8, a.spacing());
+    s.bind(9, a.vehicle());
+    s.bind(10, a.component_name());
+    s.bind(11, a.residual());
+    BindDouble(s, 12, a.value());
+    BindDouble(s, 13, a.threshold());
+    BindDouble(s, 14, a.onset_s());
+    BindDouble(s, 15, a.t_s());
+    s.bind(16, a.reason());
+    s.bind(17, a.message());
+    s.bind(18, static_cast<std::int64_t>(a.source_stamp_ns()));
+    s.bind(19, received_unix_ms);
+    s.bind(20, a.corrects_vehicle());
+    s.bind(21, a.corrects_component());
+    if (s.exec() == 0) return std::nullopt;
+    return db_->getLastInsertRowid();
+  });
 }
 
 bool AlarmStore::InsertAck(const std::string& alarm_id, const std::string& operator_name,
                            std::int64_t unix_ms) {
-  sqlite3_stmt* raw = nullptr;
-  if (sqlite3_prepare_v2(db_,
-                         "INSERT OR IGNORE INTO alarm_ack (alarm_id, operator, unix_ms) "
-                         "VALUES (?1, ?2, ?3)",
-                         -1, &raw, nullptr) != SQLITE_OK) {
-    throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
-  }
-  Stmt s(raw);
-  sqlite3_bind_text(raw, 1, alarm_id.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_text(raw, 2, operator_name.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_int64(raw, 3, unix_ms);
-  if (sqlite3_step(raw) != SQLITE_DONE) throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
-  return sqlite3_changes(db_) > 0;
+  return Guarded([&] {
+    SQLite::Statement s(*db_,
+                        "INSERT OR IGNORE INTO alarm_ack (alarm_id, operator, unix_ms) "
+                        "VALUES (?1, ?2, ?3)");
+    s.bind(1, alarm_id);
+    s.bind(2, operator_name);
+    s.bind(3, unix_ms);
+    return s.exec() > 0;
+  });
 }
 
 std::vector<StoredChange> AlarmStore::Select(const std::string& where_and_order,
                                              const std::vector<std::int64_t>& params) const {
-  const std::string sql =
-      "SELECT row, monitor_run, alarm_id, seq, event, level, state, platoon, spacing, vehicle, "
-      "component, residual, value, threshold, onset_s, t_s, reason, message, source_stamp_ns, "
-      "received_unix_ms, EXISTS (SELECT 1 FROM alarm_ack k WHERE k.alarm_id = c.alarm_id AND "
-      "k.unix_ms >= c.received_unix_ms) FROM alarm_change c " +
-      where_and_order;
-  sqlite3_stmt* raw = nullptr;
-  if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &raw, nullptr) != SQLITE_OK) {
-    throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
-  }
-  Stmt s(raw);
-  for (std::size_t i = 0; i < params.size(); ++i) {
-    sqlite3_bind_int64(raw, static_cast<int>(i + 1), params[i]);
-  }
-  std::vector<StoredChange> out;
-  int rc;
-  while ((rc = sqlite3_step(raw)) == SQLITE_ROW) {
-    StoredChange c;
-    c.row = sqlite3_column_int64(raw, 0);
-    msg::Alarm& a = c.alarm;
-    a.monitor_run(ColumnText(raw, 1));
-    a.alarm_id(ColumnText(raw, 2));
-    a.seq(static_cast<std::uint64_t>(sqlite3_column_int64(raw, 3)));
-    a.event(ColumnText(raw, 4));
-    a.level(static_cast<msg::AlarmLevel>(sqlite3_column_int(raw, 5)));
-    a.state(static_cast<msg::AlarmState>(sqlite3_column_int(raw, 6)));
-    a.platoon_id(static_cast<std::uint32_t>(sqlite3_column_int64(raw, 7)));
-    a.spacing(sqlite3_column_int(raw, 8));
-    a.vehicle(sqlite3_column_int(raw, 9));
-    a.component_name(ColumnText(raw, 10));
-    a.residual(ColumnText(raw, 11));
-    a.value(ColumnDouble(raw, 12));
-    a.threshold(ColumnDouble(raw, 13));
-    a.onset_s(ColumnDouble(raw, 14));
-    a.t_s(ColumnDouble(raw, 15));
-    a.reason(ColumnText(raw, 16));
-    a.message(ColumnText(raw, 17));
-    a.source_stamp_ns(sqlite3_column_int64(raw, 18));
-    c.received_unix_ms = sqlite3_column_int64(raw, 19);
-    c.acknowledged = sqlite3_column_int(raw, 20) != 0;
-    out.push_back(std::move(c));
-  }
-  if (rc != SQLITE_DONE) throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
-  return out;
+  return Guarded([&] {
+    SQLite::Statement s(*db_, std::string("SELECT ") + kColumns +
+                                  ", EXISTS (SELECT 1 FROM alarm_ack k WHERE k.alarm_id = "
+                                  "c.alarm_id AND k.unix_ms >= c.received_unix_ms) "
+                                  "FROM alarm_change c " +
+                                  where_and_order);
+    for (std::size_t i = 0; i < params.size(); ++i) s.bind(static_cast<int>(i + 1), params[i]);
+    std::vector<StoredChange> out;
+    while (s.executeStep()) {
+      StoredChange c;
+      c.row = s.getColumn(0).getInt64();
+      msg::Alarm& a = c.alarm;
+      a.monitor_run(s.getColumn(1).getString());
+      a.alarm_id(s.getColumn(2).getString());
+      a.seq(static_cast<std::uint64_t>(s.getColumn(3).getInt64()));
+      const std::string event = s.getColumn(4).getString();
+      const std::optional<decision::EventType> type = decision::ParseEventType(event);
+      if (!type)
+        throw StoreError(path_ + ": row " + std::to_string(c.row) + " has an unknown event '" +
+                         event + "'");
+      a.event(ToAlarmEvent(*type));
+      a.level(static_cast<msg::AlarmLevel>(s.getColumn(5).getInt()));
+      a.state(static_cast<msg::AlarmState>(s.getColumn(6).getInt()));
+      a.platoon_id(static_cast<std::uint32_t>(s.getColumn(7).getInt64()));
+      a.spacing(s.getColumn(8).getInt());
+      a.vehicle(s.getColumn(9).getInt());
+      a.component_name(s.getColumn(10).getString());
+      a.residual(s.getColumn(11).getString());
+      a.value(ColumnDouble(s.getColumn(12)));
+      a.threshold(ColumnDouble(s.getColumn(13)));
+      a.onset_s(ColumnDouble(s.getColumn(14)));
+      a.t_s(ColumnDouble(s.getColumn(15)));
+      a.reason(s.getColumn(16).getString());
+      a.message(s.getColumn(17).getString());
+      a.source_stamp_ns(s.getColumn(18).getInt64());
+      c.received_unix_ms = s.getColumn(19).getInt64();
+      a.corrects_vehicle(s.getColumn(20).getInt());
+      a.corrects_component(s.getColumn(21).getString());
+      c.acknowledged = s.getColumn(22).getInt() != 0;
+      out.push_back(std::move(c));
+    }
+    return out;
+  });
 }
 
 std::vector<StoredChange> AlarmStore::History(const HistoryQuery& q) const {
@@ -247,47 +247,33 @@ std::vector<StoredChange> AlarmStore::LatestRunChanges() const {
 }
 
 std::vector<StoredAck> AlarmStore::Acks(std::int64_t since_unix_ms) const {
-  sqlite3_stmt* raw = nullptr;
-  if (sqlite3_prepare_v2(db_,
-                         "SELECT alarm_id, operator, unix_ms FROM alarm_ack WHERE unix_ms >= ?1 "
-                         "ORDER BY unix_ms",
-                         -1, &raw, nullptr) != SQLITE_OK) {
-    throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
-  }
-  Stmt s(raw);
-  sqlite3_bind_int64(raw, 1, since_unix_ms);
-  std::vector<StoredAck> out;
-  int rc;
-  while ((rc = sqlite3_step(raw)) == SQLITE_ROW) {
-    out.push_back({ColumnText(raw, 0), ColumnText(raw, 1), sqlite3_column_int64(raw, 2)});
-  }
-  if (rc != SQLITE_DONE) throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
-  return out;
+  return Guarded([&] {
+    SQLite::Statement s(*db_,
+                        "SELECT alarm_id, operator, unix_ms FROM alarm_ack WHERE unix_ms >= ?1 "
+                        "ORDER BY unix_ms");
+    s.bind(1, since_unix_ms);
+    std::vector<StoredAck> out;
+    while (s.executeStep()) {
+      out.push_back(
+          {s.getColumn(0).getString(), s.getColumn(1).getString(), s.getColumn(2).getInt64()});
+    }
+    return out;
+  });
 }
 
 std::optional<std::string> AlarmStore::ResolveAlarm(const std::string& id_or_row) const {
-  sqlite3_stmt* raw = nullptr;
-  if (sqlite3_prepare_v2(db_,
-                         "SELECT alarm_id FROM alarm_change WHERE alarm_id = ?1 OR "
-                         "CAST(row AS TEXT) = ?1 ORDER BY alarm_id = ?1 DESC LIMIT 1",
-                         -1, &raw, nullptr) != SQLITE_OK) {
-    throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
-  }
-  Stmt s(raw);
-  sqlite3_bind_text(raw, 1, id_or_row.c_str(), -1, SQLITE_TRANSIENT);
-  if (sqlite3_step(raw) == SQLITE_ROW) return ColumnText(raw, 0);
-  return std::nullopt;
+  return Guarded([&]() -> std::optional<std::string> {
+    SQLite::Statement s(*db_,
+                        "SELECT alarm_id FROM alarm_change WHERE alarm_id = ?1 OR "
+                        "CAST(row AS TEXT) = ?1 ORDER BY alarm_id = ?1 DESC LIMIT 1");
+    s.bind(1, id_or_row);
+    if (s.executeStep()) return s.getColumn(0).getString();
+    return std::nullopt;
+  });
 }
 
 std::int64_t AlarmStore::Count() const {
-  sqlite3_stmt* raw = nullptr;
-  if (sqlite3_prepare_v2(db_, "SELECT COUNT(*) FROM alarm_change", -1, &raw, nullptr) !=
-      SQLITE_OK) {
-    throw StoreError(path_ + ": " + sqlite3_errmsg(db_));
-  }
-  Stmt s(raw);
-  sqlite3_step(raw);
-  return sqlite3_column_int64(raw, 0);
+  return Guarded([&] { return db_->execAndGet("SELECT COUNT(*) FROM alarm_change").getInt64(); });
 }
 
 msg::AlarmAck ToMessage(const StoredAck& ack) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -8,7 +9,10 @@
 
 #include "fdiPubSubTypes.h"
 
-struct sqlite3;
+namespace SQLite {
+class Database;
+class Statement;
+}  // namespace SQLite
 
 namespace fdi::services {
 
@@ -50,7 +54,9 @@ msg::AlarmAck ToMessage(const StoredAck& ack);
 /// The console's durable alarm history: one SQLite file in WAL mode, one row per alarm state
 /// change, unique on (monitor run, alarm id, seq) so that a redelivered change (a restarted
 /// console gets the TRANSIENT_LOCAL history again) is stored once. Checked with
-/// PRAGMA integrity_check when opened.
+/// PRAGMA integrity_check when opened; a history written before a column existed gets it
+/// added. Events are stored by name (decision::ToString), so the file reads the same
+/// whatever the wire enum's numbering.
 class AlarmStore {
  public:
   /// @throws StoreError if the file cannot be opened or created, or fails the check.
@@ -76,11 +82,13 @@ class AlarmStore {
   std::int64_t Count() const;
 
  private:
-  void Exec(const std::string& sql) const;
+  /// Runs `body`, turning an SQLite failure into a StoreError naming the file.
+  template <class Body>
+  auto Guarded(Body&& body) const -> decltype(body());
   std::vector<StoredChange> Select(const std::string& where_and_order,
                                    const std::vector<std::int64_t>& params) const;
   std::string path_;
-  sqlite3* db_ = nullptr;
+  std::unique_ptr<SQLite::Database> db_;
 };
 
 /// The query of text options (`--since`, `--until`, `--level`, `?limit=`): times as

@@ -29,10 +29,10 @@ std::string Describe(const msg::Alarm& a) {
   char t[32];
   std::snprintf(t, sizeof t, "t=%8.2f s", a.t_s());
   std::ostringstream o;
-  if (a.event() == "diagnosis") {
-    o << "DIAGNOSIS  " << t << "  vehicle " << a.vehicle() << " "
-      << (a.component_name().empty() ? "(unmonitored)" : a.component_name()) << "  — "
-      << a.message();
+  if (decision::IsDiagnosis(ToEventType(a.event()))) {
+    o << (a.event() == msg::EVENT_DIAGNOSIS ? "DIAGNOSIS  " : "CORRECTED  ") << t << "  vehicle "
+      << a.vehicle() << " " << (a.component_name().empty() ? "(unmonitored)" : a.component_name())
+      << "  — " << a.message();
     return o.str();
   }
   o << (a.state() == msg::STATE_RAISED ? "RAISED     " : "CLEARED    ") << t << "  " << std::left;
@@ -45,13 +45,8 @@ std::string Describe(const msg::Alarm& a) {
 
 std::string ChangeJsonLine(const StoredChange& c) {
   const msg::Alarm& a = c.alarm;
-  // The fields of `fdi diagnose --events` (decision::ToJsonLine), then the console's own.
-  nlohmann::ordered_json j = nlohmann::ordered_json::parse(decision::ToJsonLine(ToFdiEvent(a)));
-  j["event"] = a.event();
-  if (a.level() == msg::LEVEL_COMMUNICATION || a.level() == msg::LEVEL_DATA) {
-    j["level"] = LevelName(a.level());
-  }
-  if (a.level() == msg::LEVEL_COMMUNICATION && a.vehicle() >= 0) j["vehicle"] = a.vehicle();
+  // The event's own JSON (the fields of `fdi diagnose --events`), then the console's.
+  nlohmann::ordered_json j = decision::ToJson(ToFdiEvent(a));
   j["alarm_id"] = a.alarm_id();
   j["state"] = StateName(a.state());
   j["seq"] = a.seq();
@@ -59,7 +54,7 @@ std::string ChangeJsonLine(const StoredChange& c) {
   j["id"] = c.row;
   j["received_unix_ms"] = c.received_unix_ms;
   j["acknowledged"] = c.acknowledged;
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 HostConsoleApp::HostConsoleApp(HostConsoleConfig config)

@@ -33,7 +33,7 @@ std::string AlarmEntryJson(const BoardEntry& e) {
   Json j;
   j["alarm_id"] = a.alarm_id();
   j["platoon"] = a.platoon_id();
-  j["event"] = a.event();
+  j["event"] = EventName(a.event());
   j["level"] = LevelName(a.level());
   j["severity"] = SeverityName(a);
   j["isa_state"] = IsaStateName(e.state());
@@ -73,6 +73,14 @@ std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_uni
   j["residual_names"] = s.residual_name();
   j["residual"] = numbers(s.residual());
   j["threshold"] = numbers(s.threshold());
+  Json components = Json::array();
+  for (std::size_t k = 0; k < s.component_residual_name().size(); ++k) {
+    components.push_back(
+        Json{{"name", s.component_residual_name()[k]},
+             {"label", k < s.component_residual_label().size() ? s.component_residual_label()[k]
+                                                               : std::string()}});
+  }
+  j["component_residuals"] = std::move(components);
   Json vehicles = Json::array();
   for (const msg::VehicleStatus& v : s.vehicles()) {
     vehicles.push_back(Json{

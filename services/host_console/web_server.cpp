@@ -7,12 +7,14 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 #include <thread>
 
+#include "fdi/services/alarm_id.hpp"
 #include "host_console_app.hpp"
 #include "web_json.hpp"
 
@@ -24,6 +26,7 @@ constexpr char kJson[] = "application/json";
 constexpr std::size_t kMaxBodyBytes = 64 * 1024;
 constexpr auto kAckTimeout = std::chrono::milliseconds(3000);
 constexpr int kDefaultHistoryLimit = 500;
+constexpr std::chrono::milliseconds kStartTimeout(5000);
 
 // The API's routes and their one method each (a known path with another method is a 405).
 struct Route {
@@ -69,11 +72,6 @@ std::string OperatorOf(const std::string& body) {
 
 }  // namespace
 
-bool IsWellFormedAlarmId(const std::string& id) {
-  static const std::regex kAlarmId("p[0-9]+(/[A-Za-z0-9_]+)+");
-  return !id.empty() && id.size() <= 200 && std::regex_match(id, kAlarmId);
-}
-
 struct WebServer::Impl {
   WebServerOptions options;
   WebHub* hub;
@@ -81,6 +79,9 @@ struct WebServer::Impl {
   AlarmStore history;
   std::mutex history_mutex;
   std::thread thread;
+  // Set by the listening thread once listen_after_bind() has returned.
+  std::promise<void> listener_done;
+  std::future<void> listener_finished = listener_done.get_future();
   int port = 0;
 
   Impl(const WebServerOptions& o, WebHub* h)
@@ -311,13 +312,42 @@ WebServer::WebServer(const WebServerOptions& options, WebHub* hub)
                    " (" + why + "); choose another --http-port or --http-address, or --no-web");
   }
   impl_->port = port;
-  impl_->thread = std::thread([this] { impl_->server.listen_after_bind(); });
+  impl_->thread = std::thread([impl = impl_.get()] {
+    impl->server.listen_after_bind();
+    impl->listener_done.set_value();
+  });
+  // httplib's stop() does nothing until the listening thread has entered its accept loop
+  // (is_running()): a server destroyed before that would block in accept() for ever. Return
+  // only once it runs, so that the destructor's stop() always reaches it.
+  const auto deadline = std::chrono::steady_clock::now() + kStartTimeout;
+  while (!impl_->server.is_running()) {
+    if (impl_->listener_finished.wait_for(std::chrono::milliseconds(1)) ==
+        std::future_status::ready) {
+      impl_->thread.join();
+      throw WebError("web: the server on " + url() + " stopped as soon as it started");
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      // Not running after kStartTimeout: stop it the way the destructor would, then fail.
+      StopListener();
+      throw WebError("web: the server on " + url() + " did not start within " +
+                     std::to_string(kStartTimeout.count()) + " ms");
+    }
+  }
+}
+
+void WebServer::StopListener() {
+  // stop() again until the thread is out: harmless once stopped, and it closes the race with
+  // a listener that was only about to run.
+  do {
+    impl_->server.stop();
+  } while (impl_->listener_finished.wait_for(std::chrono::milliseconds(10)) !=
+           std::future_status::ready);
+  impl_->thread.join();
 }
 
 WebServer::~WebServer() {
   impl_->hub->CloseAll();
-  impl_->server.stop();
-  if (impl_->thread.joinable()) impl_->thread.join();
+  StopListener();
 }
 
 int WebServer::port() const { return impl_->port; }

@@ -30,7 +30,7 @@ class WebServer {
  public:
   /// Binds and starts serving. @throws WebError.
   WebServer(const WebServerOptions& options, WebHub* hub);
-  /// Closes the streams and stops.
+  /// Closes the streams and stops; returns once the listening thread has ended.
   ~WebServer();
   WebServer(const WebServer&) = delete;
   WebServer& operator=(const WebServer&) = delete;
@@ -40,12 +40,10 @@ class WebServer {
   std::string url() const;
 
  private:
+  /// Stops the listening thread and joins it.
+  void StopListener();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-/// Whether `id` is a well-formed alarm id: p<platoon>/<segment>[/<segment>...] of letters,
-/// digits and '_', at most 200 characters.
-bool IsWellFormedAlarmId(const std::string& id);
 
 }  // namespace fdi::services

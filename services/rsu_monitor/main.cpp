@@ -20,9 +20,9 @@ int main(int argc, char** argv) {
   app.add_option("--duration", config.duration_s, "stop after this simulated time [s]");
   app.add_option("--frame-wait", config.frame_wait_s,
                  "wall-clock wait for the rest of a frame [s] (default 0.1)");
-  app.add_option("--silence-timeout", config.silence_timeout_s,
+  app.add_option("--silence-timeout", config.liveness.silence_timeout_s,
                  "a vehicle silent this long is lost [s] (default 0.3)");
-  app.add_option("--startup-grace", config.startup_grace_s,
+  app.add_option("--startup-grace", config.liveness.startup_grace_s,
                  "a vehicle never heard is lost this long after the first traffic [s] (default 5)");
   app.add_option("--replay", config.replay, "take the roadside spacings from this recorded log");
   app.add_flag("--forever", run_forever, "keep running after the last tick of the scenario");

@@ -26,8 +26,7 @@ Clock::duration Seconds(double s) {
 
 }  // namespace
 
-VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config)
-    : config_(std::move(config)), fault_rng_(0x5eed0000u + static_cast<unsigned>(config_.vehicle)) {
+VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config) : config_(std::move(config)) {
   if (!(config_.time_scale > 0.0) || !std::isfinite(config_.time_scale)) {
     throw InvalidArgument("--time-scale must be a positive number");
   }
@@ -48,6 +47,7 @@ VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config)
         ticks_, static_cast<std::int64_t>(std::ceil(*config_.duration_s / scenario_.sim.period_s)));
   }
   own_length_m_ = scenario_.sim.platoon.length_m[config_.vehicle];
+  replay_faults_ = std::make_unique<sim::SensorFaultInjector>(scenario_.sim.seed, config_.vehicle);
 
   config_.node.name =
       "vehicle_agent_" + std::to_string(config_.platoon) + "_" + std::to_string(config_.vehicle);
@@ -107,14 +107,10 @@ void VehicleAgentApp::DrainTruth() {
     if (!info.valid_data || static_cast<int>(t.platoon_id()) != config_.platoon) continue;
     for (Neighbour& nb : neighbours_) {
       if (static_cast<int>(t.vehicle_id()) != nb.vehicle) continue;
-      const auto now = Clock::now();
-      if (nb.has_owner && !(info.publication_handle == nb.owner) &&
-          now - nb.owner_last < std::chrono::seconds(1)) {
+      if (nb.owner.Accept(info.publication_handle, Clock::now()) ==
+          WriterOwnership::Verdict::kForeign) {
         break;  // a second writer claims this vehicle: ignore it
       }
-      nb.has_owner = true;
-      nb.owner = info.publication_handle;
-      nb.owner_last = now;
       if (!std::isfinite(t.position_m()) || !std::isfinite(t.speed_m_s()) || t.tick() < 0 ||
           t.tick() > ticks_) {
         break;
@@ -184,7 +180,6 @@ void VehicleAgentApp::DrainFaultCommands(double t_s) {
     }
     std::optional<sim::Component> comp;
     if (!c.component_name().empty()) comp = sim::ParseComponent(c.component_name());
-    const sim::Component which = comp.value_or(sim::Component::kIrFront);
     if (c.clear() && simulated_) {
       simulated_->ClearFaults(comp);
       spdlog::info("fault command: cleared the faults of {}",
@@ -192,12 +187,9 @@ void VehicleAgentApp::DrainFaultCommands(double t_s) {
       continue;
     }
     if (c.clear()) {
-      const std::size_t before = faults_.size();
-      faults_.erase(
-          std::remove_if(faults_.begin(), faults_.end(),
-                         [&](const RuntimeFault& f) { return !comp || f.component == which; }),
-          faults_.end());
-      spdlog::info("fault command: cleared {} run-time fault(s)", before - faults_.size());
+      replay_faults_->Clear(comp);
+      spdlog::info("fault command: cleared the run-time faults of {}",
+                   comp ? std::string(sim::ComponentName(*comp)) : "every component");
       continue;
     }
     const std::optional<sim::FaultKind> kind = sim::ParseFaultKind(c.kind());
@@ -231,39 +223,8 @@ void VehicleAgentApp::DrainFaultCommands(double t_s) {
       }
       continue;
     }
-    RuntimeFault rf{*comp, {}};
-    rf.chain.Add(f);
-    faults_.push_back(std::move(rf));
+    replay_faults_->Add(f);
     spdlog::info("fault command: {}", sim::Describe(f));
-  }
-}
-
-void VehicleAgentApp::ApplyRuntimeFaults(sim::SensorSample* s, double t_s) {
-  for (RuntimeFault& f : faults_) {
-    double* y = nullptr;
-    switch (f.component) {
-      case sim::Component::kIrFront:
-        y = &s->ir_front_m;
-        break;
-      case sim::Component::kIrRear:
-        y = &s->ir_rear_m;
-        break;
-      case sim::Component::kEncoderLeft:
-        y = &s->wheel_left_rad_s;
-        break;
-      case sim::Component::kEncoderRight:
-        y = &s->wheel_right_rad_s;
-        break;
-      case sim::Component::kGyro:
-        y = &s->gyro_rad_s;
-        break;
-      case sim::Component::kAccelerometer:
-        y = &s->accel_m_s2;
-        break;
-      default:
-        continue;
-    }
-    *y = f.chain.Apply(*y, t_s, normal_(fault_rng_), sim::kNoReading);
   }
 }
 
@@ -317,7 +278,6 @@ int VehicleAgentApp::RunSimulation() {
     }
     const double v_ref = reference.SpeedAt(t);
     sim::SensorSample s = vehicle.Sense(k, t, v_ref, front, rear);
-    if (!faults_.empty()) ApplyRuntimeFaults(&s, t);
     PublishSample(s);
     vehicle.Control(sc.platoon.DesiredGap(v_ref));
     vehicle.Advance(road);
@@ -349,7 +309,7 @@ int VehicleAgentApp::RunReplay() {
     DrainFaultCommands(frame.t_s);
     sim::SensorSample s = frame.samples[static_cast<std::size_t>(config_.vehicle)];
     s.vehicle = config_.vehicle;
-    if (!faults_.empty()) ApplyRuntimeFaults(&s, frame.t_s);
+    replay_faults_->ApplyTo(&s, frame.t_s);
     PublishSample(s);
   }
   sample_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(config_.linger_s));

@@ -6,14 +6,15 @@
 #include <limits>
 #include <memory>
 #include <optional>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/listeners.hpp"
+#include "fdi/services/writer_ownership.hpp"
 #include "fdi/sim/fault.hpp"
+#include "fdi/sim/sensor_fault_injector.hpp"
 #include "fdi/sim/sensor_sample.hpp"
 #include "fdi/sim/simulated_vehicle.hpp"
 #include "fdiPubSubTypes.h"
@@ -72,24 +73,15 @@ class VehicleAgentApp {
     std::vector<TruthEntry> ring;
     TruthEntry latest;
     bool lagging = false;
-    // The writer this neighbour's truth is taken from: the first one heard; another writer
-    // claiming the same vehicle is ignored unless the first was silent for 1 s.
-    bool has_owner = false;
-    eprosima::fastdds::dds::InstanceHandle_t owner{};
-    std::chrono::steady_clock::time_point owner_last{};
-  };
-  // Run-time faults of a replayed vehicle, applied to the recorded readings (a simulated
-  // vehicle takes them itself: SimulatedVehicle::AddFault, so its controller sees them too).
-  struct RuntimeFault {
-    sim::Component component;
-    sim::ScalarFaultChain chain;
+    // The writer this neighbour's truth is taken from (another one claiming the vehicle is
+    // ignored while it talks).
+    WriterOwnership owner;
   };
 
   void DrainTruth();
   void DrainFaultCommands(double t_s);
   void WaitForNeighbours(std::int64_t tick);
   double NeighbourPosition(const Neighbour& n, std::int64_t tick, double t_s) const;
-  void ApplyRuntimeFaults(sim::SensorSample* s, double t_s);
   void PublishTruth(std::int64_t tick, double t_s);
   void PublishSample(const sim::SensorSample& s);
   int RunSimulation();
@@ -110,9 +102,9 @@ class VehicleAgentApp {
   eprosima::fastdds::dds::DataReader* truth_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* fault_reader_ = nullptr;
   std::vector<Neighbour> neighbours_;  // front first, then rear
-  std::vector<RuntimeFault> faults_;
-  std::mt19937_64 fault_rng_;
-  std::normal_distribution<double> normal_;
+  // Run-time faults of a replayed vehicle, applied to the recorded readings (a simulated
+  // vehicle takes them itself: SimulatedVehicle::AddFault, so its controller sees them too).
+  std::unique_ptr<sim::SensorFaultInjector> replay_faults_;
   std::uint64_t seq_ = 0;
   msg::SensorSample sample_msg_;
   msg::VehicleTruth truth_msg_;

@@ -1,1 +1,5 @@
-fdi_add_test(decision_test decision_test.cpp)
+fdi_add_test(sliding_max_test sliding_max_test.cpp)
+fdi_add_test(persistence_check_test persistence_check_test.cpp)
+fdi_add_test(residual_evaluator_test residual_evaluator_test.cpp)
+fdi_add_test(two_level_isolator_test two_level_isolator_test.cpp)
+fdi_add_test(fdi_event_test fdi_event_test.cpp)

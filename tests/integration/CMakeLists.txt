@@ -36,15 +36,3 @@ fdi_add_dds_test(web_console_load web_console_load_test.sh)
 # The same over UDPv4 only (no shared memory), on the loopback interface.
 fdi_add_dds_test(scenario_c_udp scenario_c_test.sh PROFILE udp_loopback)
 fdi_add_dds_test(agent_silence_udp agent_silence_test.sh PROFILE udp_loopback)
-
-# The console's store, in process.
-fdi_add_test(alarm_store_test alarm_store_test.cpp)
-target_link_libraries(alarm_store_test PRIVATE fdi_host_console_lib nlohmann_json::nlohmann_json)
-# The console's alarm board and web server, in process (an HTTP client on loopback).
-fdi_add_test(alarm_board_test alarm_board_test.cpp)
-target_link_libraries(alarm_board_test PRIVATE fdi_host_console_lib)
-fdi_add_test(web_server_test web_server_test.cpp)
-target_link_libraries(web_server_test PRIVATE fdi_host_console_lib nlohmann_json::nlohmann_json
-                      PkgConfig::HTTPLIB)
-target_compile_definitions(web_server_test PRIVATE
-  FDI_WEB_ROOT="${PROJECT_SOURCE_DIR}/services/host_console/web")

@@ -73,8 +73,14 @@ TEST_P(FaultIsolation, NamesTheRightVehicleAndComponent) {
   EXPECT_GE(d[0].t_s, kOnset) << Describe(events);
   EXPECT_EQ(d[0].vehicle, c.vehicle) << Describe(events);
   EXPECT_EQ(d[0].component, std::string(sim::ComponentName(c.component))) << Describe(events);
-  // One conclusion per fault, and nothing blamed on another vehicle.
+  // One conclusion per fault (no correction either), and nothing blamed on another vehicle.
   EXPECT_EQ(d.size(), 1u) << Describe(events);
+  EXPECT_EQ(d[0].type, EventType::kDiagnosis) << Describe(events);
+  if (c.component == Component::kActuator) {
+    // Issue #10: an actuator (or leader) fault is concluded within 1.5 s of its system alarm,
+    // the component residuals' response bound, not after the whole ±5 s window.
+    EXPECT_LE(d[0].t_s - d[0].onset_s, 1.5) << Describe(events);
+  }
   for (const FdiEvent& e : d) EXPECT_EQ(e.vehicle, c.vehicle) << Describe(events);
 }
 
@@ -116,6 +122,7 @@ TEST(FaultIsolation, LeaderActuatorFaultRaisesEveryResidual) {
   EXPECT_EQ(d[0].vehicle, 0);
   EXPECT_EQ(d[0].component, "actuator");
   EXPECT_NE(d[0].message.find("every residual"), std::string::npos) << d[0].message;
+  EXPECT_LE(d[0].t_s - d[0].onset_s, 1.5) << Describe(events);
 }
 
 }  // namespace

@@ -17,12 +17,7 @@ using decision::FdiEvent;
 inline pipeline::PipelineOptions OptionsFor(
     const sim::SimulationConfig& c,
     decision::DetectorKind kind = decision::DetectorKind::kAdaptive) {
-  pipeline::PipelineOptions o;
-  o.platoon = c.platoon;
-  o.period_s = c.period_s;
-  o.detector = kind;
-  o.gps_rate_hz = c.noise.gps_rate_hz;
-  return o;
+  return pipeline::OptionsFor(c, {}, kind);
 }
 
 /// Simulates `c` and runs the pipeline; `tamper` may alter each monitor frame first.
@@ -49,7 +44,7 @@ inline scenario::Scenario PaperScenario(const std::string& name) {
 inline std::vector<FdiEvent> Diagnoses(const std::vector<FdiEvent>& events) {
   std::vector<FdiEvent> out;
   for (const FdiEvent& e : events) {
-    if (e.type == EventType::kDiagnosis) out.push_back(e);
+    if (decision::IsDiagnosis(e.type)) out.push_back(e);
   }
   return out;
 }

@@ -135,10 +135,9 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 TEST(ComponentSignature, EveryRowDiffersFromEveryOther) {
-  for (size_t a = 0; a < decision::kComponentSignatures.size(); ++a) {
-    for (size_t b = a + 1; b < decision::kComponentSignatures.size(); ++b) {
-      EXPECT_NE(decision::kComponentSignatures[a].residuals,
-                decision::kComponentSignatures[b].residuals);
+  for (size_t a = 0; a < kMonitoredSensorTable.size(); ++a) {
+    for (size_t b = a + 1; b < kMonitoredSensorTable.size(); ++b) {
+      EXPECT_NE(kMonitoredSensorTable[a].signature, kMonitoredSensorTable[b].signature);
     }
   }
 }

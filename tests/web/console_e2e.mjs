@@ -172,9 +172,15 @@ async function main() {
       const st = window.fdiConsole.status;
       const plots = {};
       for (const [name, u] of Object.entries(window.fdiConsole.plots)) {
-        plots[name] = { points: u.data[0].length, nonNull: u.data.slice(1).map(s => s.filter(v => v !== null && v !== undefined).length) };
+        plots[name] = {
+          points: u.data[0].length,
+          nonNull: u.data.slice(1).map(s => s.filter(v => v !== null && v !== undefined).length),
+          labels: u.series.slice(1).map(s => s.label),
+        };
       }
       return {
+        components: (st?.component_residuals ?? []).map(c => `${c.name} ${c.label}`),
+        key: Array.from(document.querySelectorAll('#ratio-key .key')).map(k => k.textContent),
         vehicles: (st?.vehicles ?? []).map((v, i) => v?.id ?? i),
         lastRatios: (st?.vehicles ?? []).map(v => v?.ratio ?? []),
         residuals: st?.residual_names ?? [],
@@ -199,6 +205,13 @@ async function main() {
       });
     }
     if (r.tiles !== r.vehicles.length) fail(`${r.tiles} vehicle tiles, the last status has ${r.vehicles.length} vehicles`);
+    // The component residuals are named by the stream (libfdi's table), not by the page.
+    if (r.components.length !== 6 || r.components[0] !== 'R1 front IR') fail(`status names the component residuals ${JSON.stringify(r.components)}`);
+    for (const v of r.vehicles) {
+      const labels = r.plots[`ratios:v${v}`].labels.slice(0, r.components.length);
+      if (JSON.stringify(labels) !== JSON.stringify(r.components)) fail(`ratios:v${v} legends ${JSON.stringify(labels)}, the stream names ${JSON.stringify(r.components)}`);
+    }
+    if (JSON.stringify(r.key) !== JSON.stringify(r.components)) fail(`the ratio key shows ${JSON.stringify(r.key)}`);
     summary.vehicles = r.vehicles.length;
     summary.residuals = r.residuals.length;
   });

@@ -5,9 +5,18 @@
 
 namespace fdi::decision {
 
+namespace {
+constexpr const char* kActuator = "actuator";
+}
+
 TwoLevelIsolator::TwoLevelIsolator(int vehicles, std::vector<int> channel_vehicle,
+                                   std::vector<std::string> channel_name,
                                    const IsolatorOptions& options)
-    : vehicles_(vehicles), channel_vehicle_(std::move(channel_vehicle)), o_(options) {
+    : vehicles_(vehicles),
+      channel_vehicle_(std::move(channel_vehicle)),
+      channel_name_(std::move(channel_name)),
+      o_(options) {
+  channel_name_.resize(channel_vehicle_.size());
   flags_.resize(vehicles);
   for (VehicleFlags& f : flags_) f.last_rise.fill(-1e300);
   pending_.reserve(channel_vehicle_.size() + 1);
@@ -37,21 +46,16 @@ void TwoLevelIsolator::OnSystemRaised(int channel, double t_s) {
   const int vehicle = channel_vehicle_[channel];
   raised_at_[channel] = t_s;
   // One channel per follower; the residual of follower j watches spacing d_{j−1}.
-  pending_.push_back({t_s, channel, vehicle - 1, {vehicle, vehicle - 1}});
+  Pending p;
+  p.t_alarm = t_s;
+  p.channel = channel;
+  p.spacing = vehicle - 1;
+  p.candidates = {vehicle, vehicle - 1};
+  pending_.push_back(p);
 }
 
-void TwoLevelIsolator::Diagnose(const Pending& p, int vehicle, const char* component, double t_s,
-                                std::vector<FdiEvent>* events) {
-  flags_[vehicle].reported = true;
-  // The same conclusion reached again within the window (e.g. r1 first, then every residual
-  // for a leader fault) is not repeated.
-  given_.erase(std::remove_if(given_.begin(), given_.end(),
-                              [&](const Given& g) { return t_s - g.t_s > o_.window_s; }),
-               given_.end());
-  for (const Given& g : given_) {
-    if (g.vehicle == vehicle && g.component == component) return;
-  }
-  given_.push_back({vehicle, component, t_s});
+FdiEvent TwoLevelIsolator::Conclusion(const Pending& p, int vehicle, const std::string& component,
+                                      double t_s) const {
   FdiEvent e;
   e.t_s = t_s;
   e.type = EventType::kDiagnosis;
@@ -60,19 +64,46 @@ void TwoLevelIsolator::Diagnose(const Pending& p, int vehicle, const char* compo
   e.component = component;
   e.onset_s = p.t_alarm;
   e.spacing = p.spacing;
-  if (p.channel >= 0) e.residual = "r" + std::to_string(channel_vehicle_[p.channel]);
+  if (p.channel >= 0) e.residual = channel_name_[p.channel];
   const std::string where =
       p.channel < 0 ? "every residual in alarm"
                     : e.residual + " in alarm (spacing d" + std::to_string(p.spacing) + ")";
   e.message = where + ": vehicle " + std::to_string(vehicle) + " " + component;
-  if (std::string(component) == "actuator") {
+  if (component == kActuator) {
     e.message += " (no component signature matched: actuator or unmonitored fault)";
   }
+  // A conclusion that replaces an earlier provisional one is an event of its own.
+  int old_vehicle = p.corrects_vehicle;
+  std::string old_component = p.corrects_component;
+  if (p.provisional) {
+    old_vehicle = p.candidates[0];
+    old_component = kActuator;
+  }
+  if (old_vehicle >= 0 && !(old_vehicle == vehicle && old_component == component)) {
+    e.type = EventType::kDiagnosisCorrected;
+    e.corrects_vehicle = old_vehicle;
+    e.corrects_component = old_component;
+    e.message += "; corrects the earlier diagnosis vehicle " + std::to_string(old_vehicle) + " " +
+                 old_component;
+  }
+  return e;
+}
+
+void TwoLevelIsolator::Emit(FdiEvent e, std::vector<FdiEvent>* events) {
+  flags_[e.vehicle].reported = true;
+  // The same conclusion reached again within the window (e.g. r1 first, then every residual
+  // for a leader fault) is not repeated.
+  given_.erase(std::remove_if(given_.begin(), given_.end(),
+                              [&](const Given& g) { return e.t_s - g.t_s > o_.window_s; }),
+               given_.end());
+  for (const Given& g : given_) {
+    if (g.vehicle == e.vehicle && g.component == e.component) return;
+  }
+  given_.push_back({e.vehicle, e.component, e.t_s});
   events->push_back(std::move(e));
 }
 
-void TwoLevelIsolator::Step(double t_s, const std::vector<bool>& system_active,
-                            std::vector<FdiEvent>* events) {
+void TwoLevelIsolator::DetectLeaderCase(double t_s, const std::vector<bool>& system_active) {
   // Leader case (DESIGN §3.3): with two or more feasible residuals, all of them in alarm is the
   // signature of a leader fault; it replaces the per-channel pendings.
   // A residual that has been in alarm for longer (an earlier fault) does not count.
@@ -85,49 +116,60 @@ void TwoLevelIsolator::Step(double t_s, const std::vector<bool>& system_active,
     first_raise = std::min(first_raise, raised_at_[j]);
     last_raise = std::max(last_raise, raised_at_[j]);
   }
-  const bool leader_case =
-      feasible >= 2 && active == feasible && last_raise - first_raise <= o_.window_s;
-  if (leader_case) {
-    double first = t_s;
-    bool had_channel_pending = false;
-    for (const Pending& p : pending_) {
-      if (p.channel >= 0) {
-        first = std::min(first, p.t_alarm);
-        had_channel_pending = true;
-      }
-    }
-    if (had_channel_pending) {
-      pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
-                                    [](const Pending& p) { return p.channel >= 0; }),
-                     pending_.end());
-      pending_.push_back({first, -1, -1, {0, -1}});
+  if (feasible < 2 || active != feasible || last_raise - first_raise > o_.window_s) return;
+  Pending leader;
+  leader.t_alarm = t_s;  // the earliest channel alarm, below
+  leader.channel = -1;
+  leader.spacing = -1;
+  leader.candidates = {0, -1};
+  bool had_channel_pending = false;
+  for (const Pending& p : pending_) {
+    if (p.channel < 0) continue;
+    leader.t_alarm = std::min(leader.t_alarm, p.t_alarm);
+    had_channel_pending = true;
+    if (p.provisional) {
+      // A channel already concluded "actuator of its follower": the leader's conclusion
+      // corrects it.
+      leader.corrects_vehicle = p.candidates[0];
+      leader.corrects_component = kActuator;
     }
   }
+  if (!had_channel_pending) return;
+  pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
+                                [](const Pending& p) { return p.channel >= 0; }),
+                 pending_.end());
+  pending_.push_back(leader);
+}
 
+void TwoLevelIsolator::ResolvePendings(double t_s, std::vector<FdiEvent>* events) {
   for (size_t k = 0; k < pending_.size();) {
-    const Pending& p = pending_[k];
-    bool resolved = false;
+    Pending& p = pending_[k];
+    bool done = false;
     for (int v : p.candidates) {
       if (v < 0 || v >= vehicles_) continue;
       const auto match = MatchSignature(FlagsRaisedSince(v, p.t_alarm - o_.window_s));
       if (match) {
-        Diagnose(p, v, std::string(sim::ComponentName(*match)).c_str(), t_s, events);
-        resolved = true;
+        Emit(Conclusion(p, v, std::string(sim::ComponentName(*match)), t_s), events);
+        done = true;
         break;
       }
     }
-    if (!resolved && t_s >= p.t_alarm + o_.window_s) {
-      Diagnose(p, p.candidates[0], "actuator", t_s, events);
-      resolved = true;
+    if (!done && !p.provisional && t_s >= p.t_alarm + o_.decision_wait_s) {
+      // Every component residual has had time to respond (decision_wait_s covers the slowest):
+      // no signature means an actuator or unmonitored fault, until a later one corrects it.
+      Emit(Conclusion(p, p.candidates[0], kActuator, t_s), events);
+      p.provisional = true;
     }
-    if (resolved) {
+    if (!done && p.provisional && t_s >= p.t_alarm + o_.window_s) done = true;
+    if (done) {
       pending_.erase(pending_.begin() + static_cast<long>(k));
     } else {
       ++k;
     }
   }
+}
 
-  // Component-level diagnoses of vehicles that no system alarm covers.
+void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* events) {
   for (int v = 0; v < vehicles_; ++v) {
     VehicleFlags& f = flags_[v];
     // The episode's flags: those active now and those raised within the last window.
@@ -146,24 +188,30 @@ void TwoLevelIsolator::Step(double t_s, const std::vector<bool>& system_active,
     }
     if (f.reported || candidate_of_pending) continue;
     const auto match = MatchSignature(mask);
-    if (match && t_s - f.last_change >= o_.component_settle_s) {
-      FdiEvent e;
-      e.t_s = t_s;
-      e.type = EventType::kDiagnosis;
-      e.level = EventLevel::kComponent;
-      e.vehicle = v;
-      e.component = std::string(sim::ComponentName(*match));
-      double onset = t_s;
-      for (int r = 0; r < residual::kComponentResidualCount; ++r) {
-        if (mask & Bit(r)) onset = std::min(onset, f.last_rise[r]);
-      }
-      e.onset_s = onset;
-      e.message = "component flags of vehicle " + std::to_string(v) + " match " + e.component +
-                  " (no system alarm: the control loop has not felt it)";
-      events->push_back(std::move(e));
-      f.reported = true;
+    if (!match || t_s - f.last_change < o_.component_settle_s) continue;
+    FdiEvent e;
+    e.t_s = t_s;
+    e.type = EventType::kDiagnosis;
+    e.level = EventLevel::kComponent;
+    e.vehicle = v;
+    e.component = std::string(sim::ComponentName(*match));
+    double onset = t_s;
+    for (int r = 0; r < residual::kComponentResidualCount; ++r) {
+      if (mask & Bit(r)) onset = std::min(onset, f.last_rise[r]);
     }
+    e.onset_s = onset;
+    e.message = "component flags of vehicle " + std::to_string(v) + " match " + e.component +
+                " (no system alarm: the control loop has not felt it)";
+    events->push_back(std::move(e));
+    f.reported = true;
   }
+}
+
+void TwoLevelIsolator::Step(double t_s, const std::vector<bool>& system_active,
+                            std::vector<FdiEvent>* events) {
+  DetectLeaderCase(t_s, system_active);
+  ResolvePendings(t_s, events);
+  DiagnoseComponentOnly(t_s, events);
 }
 
 }  // namespace fdi::decision

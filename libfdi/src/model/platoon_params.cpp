@@ -10,8 +10,8 @@ namespace {
 
 [[noreturn]] void Fail(const std::string& field, const std::string& rule, double value) {
   std::ostringstream os;
-  os << "platoon." << field << " must be " << rule << " (got " << value << ")";
-  throw InvalidArgument(os.str());
+  os << "must be " << rule << " (got " << value << ")";
+  throw FieldError("platoon." + field, os.str());
 }
 
 void RequirePositive(const std::string& field, double value) {
@@ -25,9 +25,8 @@ void RequireNonNegative(const std::string& field, double value) {
 void RequirePerVehicle(const std::string& field, const std::vector<double>& values, size_t n) {
   if (values.size() != n) {
     std::ostringstream os;
-    os << "platoon." << field << " must have one entry per vehicle (" << n << "), got "
-       << values.size();
-    throw InvalidArgument(os.str());
+    os << "must have one entry per vehicle (" << n << "), got " << values.size();
+    throw FieldError("platoon." + field, os.str());
   }
   for (size_t i = 0; i < n; ++i) RequirePositive(field + "[" + std::to_string(i) + "]", values[i]);
 }

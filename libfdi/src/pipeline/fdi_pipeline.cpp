@@ -9,14 +9,12 @@
 namespace fdi::pipeline {
 namespace {
 
-using decision::EventLevel;
-using decision::EventType;
 using decision::FdiEvent;
 using Transition = decision::PersistenceCheck::Transition;
 
+// Physical ranges of the monitor's own inputs: a reading outside is refused.
 constexpr double kMaxSpacing_m = 50.0;
 constexpr double kMaxSpeed_m_s = 100.0;
-constexpr double kNoiseEstimationStart_s = 2.5;  // the bank's start transient is < 1 % by then
 
 geometric::ResidualBankDesign DesignBank(const model::MonitorModel& m, const PipelineOptions& o) {
   geometric::ResidualDesignOptions d;
@@ -50,11 +48,29 @@ decision::DetectorOptions DetectorFrom(const PipelineOptions& o) {
   return d;
 }
 
-int SensorSlot(sim::Component c) {
-  for (size_t i = 0; i < residual::kMonitoredSensors.size(); ++i) {
-    if (residual::kMonitoredSensors[i] == c) return static_cast<int>(i);
-  }
-  return 7;
+decision::IsolatorOptions IsolatorFrom(const PipelineOptions& o) {
+  decision::IsolatorOptions i;
+  i.window_s = o.fdi.isolation_window_s;
+  i.decision_wait_s = ComponentResponseBound(o);
+  i.component_settle_s = o.component_settle_s;
+  return i;
+}
+
+/// The threshold of each component residual (DESIGN §7), indexed like ComponentResidual.
+std::array<double, residual::kComponentResidualCount> ComponentThresholds(
+    const scenario::FdiParams& p) {
+  std::array<double, residual::kComponentResidualCount> t{};
+  t[residual::kR1IrFront] = p.ir_threshold_m;
+  t[residual::kR2WheelGyro] = p.wheel_gyro_threshold_rad_s;
+  t[residual::kR3RightIncrement] = p.increment_threshold_m_s;
+  t[residual::kR4LeftIncrement] = p.increment_threshold_m_s;
+  t[residual::kR5Gps] = p.gps_threshold_m_s;
+  t[residual::kR6IrRear] = p.ir_threshold_m;
+  return t;
+}
+
+std::string_view ReasonOf(residual::DataStatus s) {
+  return s == residual::DataStatus::kValid ? std::string_view() : residual::ToString(s);
 }
 
 }  // namespace
@@ -65,13 +81,14 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
       model_(model::BuildMonitorModel(options.platoon)),
       design_(DesignBank(model_, options)),
       bank_(design_),
-      isolator_(n_, {}, {}) {
+      isolator_(n_, {}, {}, {}) {
   if (!(o_.period_s > 0.0)) throw InvalidArgument("period_s must be positive");
   const int channels = static_cast<int>(design_.channels.size());
   for (int j = 0; j < channels; ++j) {
     const bool feasible = design_.channels[j].feasible();
     channel_vehicle_.push_back(
         feasible ? geometric::ChannelVehicle(geometric::ChannelSet::kFollowers, j) : -1);
+    channel_name_.push_back(feasible ? design_.channels[j].name : std::string());
   }
   if (design_.feasible_channels() == 0) {
     throw InvalidArgument("the residual bank has no feasible channel: " +
@@ -95,11 +112,8 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
       flaggers_.back()[r] = decision::PersistenceCheck(samples, samples);
     }
   }
-  component_thresholds_ = {o_.fdi.ir_threshold_m,          o_.fdi.wheel_gyro_threshold_rad_s,
-                           o_.fdi.increment_threshold_m_s, o_.fdi.increment_threshold_m_s,
-                           o_.fdi.gps_threshold_m_s,       o_.fdi.ir_threshold_m};
-  isolator_ = decision::TwoLevelIsolator(n_, channel_vehicle_,
-                                         {o_.fdi.isolation_window_s, /*component_settle_s=*/1.0});
+  component_thresholds_ = ComponentThresholds(o_.fdi);
+  isolator_ = decision::TwoLevelIsolator(n_, channel_vehicle_, channel_name_, IsolatorFrom(o_));
   roadside_validators_.assign(
       n_ - 1, residual::SensorValidator(0.0, kMaxSpacing_m,
                                         residual::ComponentResidualOptions{}.stuck_samples));
@@ -124,31 +138,18 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
 }
 
 void FdiPipeline::EmitDataEvents(int vehicle, double t_s, std::vector<FdiEvent>* events) {
-  for (sim::Component c : residual::kMonitoredSensors) {
+  for (int k = 0; k < residual::kMonitoredSensorCount; ++k) {
+    const sim::Component c = residual::kMonitoredSensorTable[k].component;
     const residual::DataStatus now = components_[vehicle].data_status(c);
-    residual::DataStatus& before = reported_status_[vehicle][SensorSlot(c)];
+    residual::DataStatus& before = reported_status_[vehicle][k];
     if (now == before) continue;
-    FdiEvent e;
-    e.t_s = t_s;
-    e.level = EventLevel::kComponent;
-    e.vehicle = vehicle;
-    e.component = std::string(sim::ComponentName(c));
-    if (now == residual::DataStatus::kValid) {
-      e.type = EventType::kDataRestored;
-      e.message =
-          e.component + " of vehicle " + std::to_string(vehicle) + " gives valid readings again";
-    } else {
-      e.type = EventType::kInvalidData;
-      e.reason = std::string(residual::ToString(now));
-      e.message =
-          e.component + " of vehicle " + std::to_string(vehicle) + " readings refused: " + e.reason;
-    }
+    events->push_back(
+        decision::SensorDataChange(t_s, vehicle, sim::ComponentName(c), ReasonOf(now)));
     before = now;
-    events->push_back(std::move(e));
   }
 }
 
-void FdiPipeline::Step(const MonitorFrame& frame, std::vector<FdiEvent>* events) {
+void FdiPipeline::CheckFrame(const MonitorFrame& frame) const {
   if (static_cast<int>(frame.samples.size()) != n_ ||
       static_cast<int>(frame.roadside_gap_m.size()) != n_ - 1) {
     throw InvalidArgument("frame at t = " + std::to_string(frame.t_s) + " s has " +
@@ -156,46 +157,40 @@ void FdiPipeline::Step(const MonitorFrame& frame, std::vector<FdiEvent>* events)
                           std::to_string(frame.roadside_gap_m.size()) +
                           " spacings; the platoon has " + std::to_string(n_) + " vehicles");
   }
-  const double t = frame.t_s;
-  const bool warm = t >= o_.fdi.warmup_s;
+}
 
-  // Roadside spacings: a refused reading is replaced by the last valid one.
+void FdiPipeline::StepRoadside(const MonitorFrame& frame, std::vector<FdiEvent>* events) {
   for (int j = 0; j < n_ - 1; ++j) {
     const residual::DataStatus s = roadside_validators_[j].Check(frame.roadside_gap_m[j]);
     if (s == residual::DataStatus::kValid) {
       z_(j) = frame.roadside_gap_m[j];
     } else {
-      z_refused_at_[j] = t;
+      z_refused_at_[j] = frame.t_s;
     }
     if (s != reported_roadside_[j]) {
-      FdiEvent e;
-      e.t_s = t;
-      e.level = EventLevel::kSystem;
-      e.spacing = j;
-      e.component = "roadside";
-      e.type =
-          s == residual::DataStatus::kValid ? EventType::kDataRestored : EventType::kInvalidData;
-      if (s != residual::DataStatus::kValid) e.reason = std::string(residual::ToString(s));
-      e.message = "roadside spacing d" + std::to_string(j) +
-                  (s == residual::DataStatus::kValid ? " valid again" : " refused: " + e.reason);
-      events->push_back(std::move(e));
+      events->push_back(decision::RoadsideDataChange(frame.t_s, j, ReasonOf(s)));
       reported_roadside_[j] = s;
     }
   }
+}
 
-  // Component residuals of every vehicle, and the accelerations O of the bank.
+void FdiPipeline::StepComponentResiduals(const MonitorFrame& frame, std::vector<FdiEvent>* events) {
   for (int i = 0; i < n_; ++i) {
+    // R1/R6 compare with the roadside spacing only while it is valid (DESIGN §5).
     const bool front_ok = i > 0 && reported_roadside_[i - 1] == residual::DataStatus::kValid;
     const bool rear_ok = i < n_ - 1 && reported_roadside_[i] == residual::DataStatus::kValid;
     components_[i].Step(frame.samples[i], front_ok ? z_(i - 1) : NAN, rear_ok ? z_(i) : NAN);
-    EmitDataEvents(i, t, events);
+    EmitDataEvents(i, frame.t_s, events);
     if (components_[i].data_status(sim::Component::kAccelerometer) ==
         residual::DataStatus::kValid) {
       O_(i) = frame.samples[i].accel_m_s2;
     } else {
-      o_refused_at_[i] = t;
+      o_refused_at_[i] = frame.t_s;
     }
   }
+}
+
+double FdiPipeline::StepBank(const MonitorFrame& frame) {
   // The broadcast reference speed: the leader's, else any vehicle's, else the last one.
   for (const sim::SensorSample& s : frame.samples) {
     if (std::isfinite(s.v_ref_m_s) && s.v_ref_m_s >= 0.0 && s.v_ref_m_s <= kMaxSpeed_m_s) {
@@ -203,84 +198,71 @@ void FdiPipeline::Step(const MonitorFrame& frame, std::vector<FdiEvent>* events)
       break;
     }
   }
-  const double d_star = o_.platoon.DesiredGap(v_ref_);
+  const double d_star = o_.platoon.DesiredGap(v_ref_);  // eq. 13
   model_.Exogenous(v_ref_, d_star, e_);
   bank_.Step(z_, O_, e_, r_);
+  return d_star;
+}
 
-  // System level.
+void FdiPipeline::StepSystemLevel(double t_s, bool warm, std::vector<FdiEvent>* events) {
   double last_z_refusal = -1e300;
   for (double tz : z_refused_at_) last_z_refusal = std::max(last_z_refusal, tz);
+  const bool estimate = t_s >= o_.noise_estimation_start_s && !warm;
   for (size_t j = 0; j < evaluators_.size(); ++j) {
     if (!evaluators_[j]) continue;
     decision::SystemResidualEvaluator& ev = *evaluators_[j];
-    bool inputs_ok = t - last_z_refusal > o_.input_hold_s;
-    for (int i : ev.inputs()) inputs_ok = inputs_ok && t - o_refused_at_[i] > o_.input_hold_s;
-    const bool estimate = t >= kNoiseEstimationStart_s && !warm;
+    // No decision while an input of this residual was refused recently.
+    bool inputs_ok = t_s - last_z_refusal > o_.input_hold_s;
+    for (int i : ev.inputs()) inputs_ok = inputs_ok && t_s - o_refused_at_[i] > o_.input_hold_s;
     const auto& out = ev.Step(r_(j), O_, warm && inputs_ok, estimate);
     snapshot_.residual(j) = out.filtered;
     snapshot_.statistic(j) = out.statistic;
     snapshot_.threshold(j) = out.threshold;
     snapshot_.system_alarm[j] = out.alarm;
     if (out.transition == Transition::kNone) continue;
-    const int vehicle = channel_vehicle_[j];
-    FdiEvent e;
-    e.t_s = t;
-    e.level = EventLevel::kSystem;
-    e.residual = "r" + std::to_string(vehicle);
-    e.spacing = vehicle - 1;
-    e.value = out.statistic;
-    e.threshold = out.threshold;
-    if (out.transition == Transition::kRaised) {
-      e.type = EventType::kAlarmRaised;
-      e.message =
-          e.residual + " above its threshold (spacing d" + std::to_string(vehicle - 1) + ")";
-      isolator_.OnSystemRaised(static_cast<int>(j), t);
-    } else {
-      e.type = EventType::kAlarmCleared;
-      e.message = e.residual + " back below its threshold";
-    }
-    events->push_back(std::move(e));
+    const bool raised = out.transition == Transition::kRaised;
+    // r_j, the residual of follower j, watches spacing d_{j−1}.
+    events->push_back(decision::SystemAlarmChange(
+        t_s, raised, channel_name_[j], channel_vehicle_[j] - 1, out.statistic, out.threshold));
+    if (raised) isolator_.OnSystemRaised(static_cast<int>(j), t_s);
   }
+}
 
-  // Component level.
+void FdiPipeline::StepComponentFlags(double t_s, bool warm, std::vector<FdiEvent>* events) {
   for (int i = 0; i < n_; ++i) {
     const auto& residuals = components_[i].residuals();
+    decision::ResidualMask mask = 0;
     for (int r = 0; r < residual::kComponentResidualCount; ++r) {
       const auto& res = residuals[r];
       double& ratio = snapshot_.component_ratio[i][r];
-      if (!res.present) {
-        ratio = NAN;
-        continue;
+      decision::PersistenceCheck& flag = flaggers_[i][r];
+      ratio = res.present ? std::abs(res.value) / component_thresholds_[r] : NAN;
+      if (res.present && res.updated && !warm) flag.Hold();
+      if (res.present && res.updated && warm) {
+        const Transition tr = flag.Update(ratio > 1.0, ratio < o_.component_clear_fraction);
+        if (tr != Transition::kNone) {
+          const bool raised = tr == Transition::kRaised;
+          isolator_.OnComponentFlag(i, r, raised, t_s);
+          events->push_back(decision::ComponentAlarmChange(t_s, raised, i,
+                                                           residual::ComponentResidualName(r),
+                                                           res.value, component_thresholds_[r]));
+        }
       }
-      ratio = std::abs(res.value) / component_thresholds_[r];
-      if (!res.updated) continue;
-      if (!warm) {
-        flaggers_[i][r].Hold();
-        continue;
-      }
-      const Transition tr = flaggers_[i][r].Update(ratio > 1.0, ratio < 0.8);
-      if (tr == Transition::kNone) continue;
-      const bool raised = tr == Transition::kRaised;
-      isolator_.OnComponentFlag(i, r, raised, t);
-      FdiEvent e;
-      e.t_s = t;
-      e.type = raised ? EventType::kAlarmRaised : EventType::kAlarmCleared;
-      e.level = EventLevel::kComponent;
-      e.residual = std::string(residual::ComponentResidualName(r));
-      e.vehicle = i;
-      e.value = res.value;
-      e.threshold = component_thresholds_[r];
-      e.message = e.residual + " of vehicle " + std::to_string(i) +
-                  (raised ? " above its threshold" : " back below its threshold");
-      events->push_back(std::move(e));
-    }
-    decision::ResidualMask mask = 0;
-    for (int r = 0; r < residual::kComponentResidualCount; ++r) {
-      if (flaggers_[i][r].active()) mask |= decision::Bit(r);
+      if (flag.active()) mask |= decision::Bit(r);
     }
     snapshot_.component_flags[i] = mask;
   }
+}
 
+void FdiPipeline::Step(const MonitorFrame& frame, std::vector<FdiEvent>* events) {
+  CheckFrame(frame);
+  const double t = frame.t_s;
+  const bool warm = t >= o_.fdi.warmup_s;
+  StepRoadside(frame, events);
+  StepComponentResiduals(frame, events);
+  const double d_star = StepBank(frame);
+  StepSystemLevel(t, warm, events);
+  StepComponentFlags(t, warm, events);
   isolator_.Step(t, snapshot_.system_alarm, events);
   snapshot_.t_s = t;
   snapshot_.desired_gap_m = d_star;

@@ -8,20 +8,7 @@ namespace {
 
 constexpr int kFixRing = 64;
 
-int SensorIndex(sim::Component c) {
-  for (size_t i = 0; i < kMonitoredSensors.size(); ++i) {
-    if (kMonitoredSensors[i] == c) return static_cast<int>(i);
-  }
-  return -1;
-}
-
 }  // namespace
-
-std::string_view ComponentResidualName(int r) {
-  static constexpr std::string_view kNames[kComponentResidualCount] = {"R1", "R2", "R3",
-                                                                       "R4", "R5", "R6"};
-  return r >= 0 && r < kComponentResidualCount ? kNames[r] : "R?";
-}
 
 VehicleComponentResiduals::VehicleComponentResiduals(const ComponentResidualOptions& options,
                                                      bool has_front, bool has_rear)
@@ -44,14 +31,17 @@ VehicleComponentResiduals::VehicleComponentResiduals(const ComponentResidualOpti
     filters_[r] = LowPassFilter(r == kR5Gps ? o_.gps_filter_s : o_.filter_s, o_.period_s);
   }
   const int stuck = o_.stuck_samples;
-  validators_[SensorIndex(sim::Component::kIrFront)] = SensorValidator(0.0, o_.ir_max_m, stuck);
-  validators_[SensorIndex(sim::Component::kIrRear)] = SensorValidator(0.0, o_.ir_max_m, stuck);
+  validators_[MonitoredSensorIndex(sim::Component::kIrFront)] =
+      SensorValidator(0.0, o_.ir_max_m, stuck);
+  validators_[MonitoredSensorIndex(sim::Component::kIrRear)] =
+      SensorValidator(0.0, o_.ir_max_m, stuck);
   for (sim::Component c : {sim::Component::kEncoderLeft, sim::Component::kEncoderRight}) {
-    validators_[SensorIndex(c)] = SensorValidator(-o_.wheel_max_rad_s, o_.wheel_max_rad_s, stuck);
+    validators_[MonitoredSensorIndex(c)] =
+        SensorValidator(-o_.wheel_max_rad_s, o_.wheel_max_rad_s, stuck);
   }
-  validators_[SensorIndex(sim::Component::kGyro)] =
+  validators_[MonitoredSensorIndex(sim::Component::kGyro)] =
       SensorValidator(-o_.gyro_max_rad_s, o_.gyro_max_rad_s, stuck);
-  validators_[SensorIndex(sim::Component::kAccelerometer)] =
+  validators_[MonitoredSensorIndex(sim::Component::kAccelerometer)] =
       SensorValidator(-o_.accel_max_m_s2, o_.accel_max_m_s2, stuck);
   gps_lat_validator_ = SensorValidator(-90.0, 90.0, o_.gps_stuck_fixes);
   gps_lon_validator_ = SensorValidator(-180.0, 180.0, o_.gps_stuck_fixes);
@@ -63,14 +53,14 @@ DataStatus VehicleComponentResiduals::data_status(sim::Component c) const {
       (c == sim::Component::kIrRear && !has_rear_)) {
     return DataStatus::kValid;
   }
-  const int i = SensorIndex(c);
+  const int i = MonitoredSensorIndex(c);
   return i < 0 ? DataStatus::kValid : validators_[i].status();
 }
 
 void VehicleComponentResiduals::Step(const sim::SensorSample& s, double z_front, double z_rear) {
   for (Residual& r : residuals_) r.updated = false;
   auto valid = [&](sim::Component c, double x) {
-    return validators_[SensorIndex(c)].Check(x) == DataStatus::kValid;
+    return validators_[MonitoredSensorIndex(c)].Check(x) == DataStatus::kValid;
   };
   auto update = [&](int r, double raw) {
     residuals_[r].raw = raw;

@@ -1,1 +1,1 @@
-target_sources(fdi PRIVATE scenario_loader.cpp)
+target_sources(fdi PRIVATE fdi_params.cpp scenario_loader.cpp)

@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <initializer_list>
 #include <map>
 #include <set>
 #include <sstream>
@@ -19,6 +18,58 @@ using sim::Component;
 using sim::FaultKind;
 using sim::FaultSpec;
 using sim::SpeedProfileSegment;
+
+// The plain numeric keys of each section, with the field each sets: read from these tables
+// and nowhere else (the allowed keys of a section are these plus the ones read on their own).
+template <class T>
+struct NumberKey {
+  const char* name;
+  double T::*field;
+};
+constexpr NumberKey<model::PlatoonParams> kPlatoonNumbers[] = {
+    {"headway_s", &model::PlatoonParams::headway_s},
+    {"min_gap_m", &model::PlatoonParams::min_gap_m},
+    {"cruise_speed_m_s", &model::PlatoonParams::cruise_speed_m_s},
+    {"wheel_radius_m", &model::PlatoonParams::wheel_radius_m},
+    {"wheelbase_m", &model::PlatoonParams::wheelbase_m},
+};
+// Per-vehicle lists: a scalar stands for every vehicle.
+constexpr struct {
+  const char* name;
+  std::vector<double> model::PlatoonParams::*field;
+} kPlatoonLists[] = {
+    {"length_m", &model::PlatoonParams::length_m},
+    {"gains", &model::PlatoonParams::gains},
+    {"engine_tau_s", &model::PlatoonParams::engine_tau_s},
+};
+constexpr NumberKey<model::GeoOrigin> kOriginNumbers[] = {
+    {"lat_deg", &model::GeoOrigin::lat_deg},
+    {"lon_deg", &model::GeoOrigin::lon_deg},
+    {"heading_deg", &model::GeoOrigin::heading_deg},
+};
+constexpr NumberKey<sim::NoiseParams> kNoiseNumbers[] = {
+    {"ir_m", &sim::NoiseParams::ir_m},
+    {"wheel_rad_s", &sim::NoiseParams::wheel_rad_s},
+    {"gyro_rad_s", &sim::NoiseParams::gyro_rad_s},
+    {"accel_m_s2", &sim::NoiseParams::accel_m_s2},
+    {"roadside_m", &sim::NoiseParams::roadside_m},
+    {"gps_speed_m_s", &sim::NoiseParams::gps_speed_m_s},
+    {"gps_rate_hz", &sim::NoiseParams::gps_rate_hz},
+};
+
+template <class Table>
+std::vector<std::string> NamesOf(const Table& table, std::vector<std::string> more = {}) {
+  for (const auto& k : table) more.emplace_back(k.name);
+  return more;
+}
+
+// The keys of one section of kFdiKeys.
+std::vector<std::string> FdiNames(const std::string& section, std::vector<std::string> more) {
+  for (const FdiKey& k : kFdiKeys) {
+    if (section == k.section) more.emplace_back(k.name);
+  }
+  return more;
+}
 
 std::string FormatError(const std::string& file, int line, const std::string& key,
                         const std::string& problem) {
@@ -37,8 +88,8 @@ class ScenarioReader {
       : source_(std::move(source)), overrides_(overrides) {}
 
   Scenario Read(const YAML::Node& root);
-  /// Re-raises an InvalidArgument of SimulationConfig::Validate() with the key's line.
-  [[noreturn]] void RethrowWithLine(const InvalidArgument& e) const;
+  /// Re-raises a FieldError of a Validate() as a ScenarioError with the key's line.
+  [[noreturn]] void RethrowWithLine(const FieldError& e) const;
 
  private:
   [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
@@ -53,7 +104,10 @@ class ScenarioReader {
   /// Checks that `node` is a map whose keys are all in `allowed`, none twice, and records
   /// the line of each key under path.key.
   void CheckMap(const YAML::Node& node, const std::string& path,
-                std::initializer_list<const char*> allowed);
+                const std::vector<std::string>& allowed);
+  /// Reads the keys of `table` present in `map` into `target`.
+  template <class T, class Table>
+  void ReadNumbers(const YAML::Node& map, const std::string& path, const Table& table, T* target);
   YAML::Node Child(const YAML::Node& map, const std::string& path, const char* key, bool required);
   static std::string Join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
@@ -81,7 +135,7 @@ class ScenarioReader {
 };
 
 void ScenarioReader::CheckMap(const YAML::Node& node, const std::string& path,
-                              std::initializer_list<const char*> allowed) {
+                              const std::vector<std::string>& allowed) {
   if (!node.IsMap()) Fail(node, path, "expected a map of keys");
   if (!path.empty()) lines_.emplace(path, node.Mark().line + 1);
   std::set<std::string> seen;
@@ -89,15 +143,21 @@ void ScenarioReader::CheckMap(const YAML::Node& node, const std::string& path,
     const std::string key = entry.first.as<std::string>();
     const std::string full = Join(path, key);
     bool known = false;
-    for (const char* a : allowed) known = known || key == a;
+    for (const std::string& a : allowed) known = known || key == a;
     if (!known) {
       std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
       Fail(entry.first, full, "unknown key (expected one of: " + list + ")");
     }
     if (!seen.insert(key).second) Fail(entry.first, full, "duplicated key");
     lines_[full] = entry.first.Mark().line + 1;
   }
+}
+
+template <class T, class Table>
+void ScenarioReader::ReadNumbers(const YAML::Node& map, const std::string& path, const Table& table,
+                                 T* target) {
+  for (const auto& k : table) OptionalNumber(map, path, k.name, &(target->*k.field));
 }
 
 YAML::Node ScenarioReader::Child(const YAML::Node& map, const std::string& path, const char* key,
@@ -158,8 +218,7 @@ std::vector<double> ScenarioReader::PerEntry(const YAML::Node& node, const std::
 
 void ScenarioReader::ReadPlatoon(const YAML::Node& node, Scenario* s) {
   CheckMap(node, "platoon",
-           {"vehicles", "length_m", "gains", "engine_tau_s", "headway_s", "min_gap_m",
-            "cruise_speed_m_s", "wheel_radius_m", "wheelbase_m", "origin"});
+           NamesOf(kPlatoonNumbers, NamesOf(kPlatoonLists, {"vehicles", "origin"})));
   const YAML::Node vehicles = Child(node, "platoon", "vehicles", true);
   std::int64_t n = Integer(vehicles, "platoon.vehicles");
   if (overrides_.vehicles) n = *overrides_.vehicles;
@@ -171,37 +230,21 @@ void ScenarioReader::ReadPlatoon(const YAML::Node& node, Scenario* s) {
   model::PlatoonParams& p = s->sim.platoon;
   p = model::PlatoonParams::Uniform(static_cast<int>(n));
   const int count = static_cast<int>(n);
-  if (node["length_m"])
-    p.length_m = PerEntry(node["length_m"], "platoon.length_m", count, "vehicles");
-  if (node["gains"]) p.gains = PerEntry(node["gains"], "platoon.gains", count, "vehicles");
-  if (node["engine_tau_s"]) {
-    p.engine_tau_s = PerEntry(node["engine_tau_s"], "platoon.engine_tau_s", count, "vehicles");
+  for (const auto& list : kPlatoonLists) {
+    if (const YAML::Node v = node[list.name]) {
+      p.*list.field = PerEntry(v, Join("platoon", list.name), count, "vehicles");
+    }
   }
-  OptionalNumber(node, "platoon", "headway_s", &p.headway_s);
-  OptionalNumber(node, "platoon", "min_gap_m", &p.min_gap_m);
-  OptionalNumber(node, "platoon", "cruise_speed_m_s", &p.cruise_speed_m_s);
-  OptionalNumber(node, "platoon", "wheel_radius_m", &p.wheel_radius_m);
-  OptionalNumber(node, "platoon", "wheelbase_m", &p.wheelbase_m);
+  ReadNumbers(node, "platoon", kPlatoonNumbers, &p);
   if (const YAML::Node o = node["origin"]) {
-    CheckMap(o, "platoon.origin", {"lat_deg", "lon_deg", "heading_deg"});
-    OptionalNumber(o, "platoon.origin", "lat_deg", &p.origin.lat_deg);
-    OptionalNumber(o, "platoon.origin", "lon_deg", &p.origin.lon_deg);
-    OptionalNumber(o, "platoon.origin", "heading_deg", &p.origin.heading_deg);
+    CheckMap(o, "platoon.origin", NamesOf(kOriginNumbers));
+    ReadNumbers(o, "platoon.origin", kOriginNumbers, &p.origin);
   }
 }
 
 void ScenarioReader::ReadNoise(const YAML::Node& node, Scenario* s) {
-  CheckMap(node, "noise",
-           {"ir_m", "wheel_rad_s", "gyro_rad_s", "accel_m_s2", "roadside_m", "gps_speed_m_s",
-            "gps_rate_hz"});
-  sim::NoiseParams& n = s->sim.noise;
-  OptionalNumber(node, "noise", "ir_m", &n.ir_m);
-  OptionalNumber(node, "noise", "wheel_rad_s", &n.wheel_rad_s);
-  OptionalNumber(node, "noise", "gyro_rad_s", &n.gyro_rad_s);
-  OptionalNumber(node, "noise", "accel_m_s2", &n.accel_m_s2);
-  OptionalNumber(node, "noise", "roadside_m", &n.roadside_m);
-  OptionalNumber(node, "noise", "gps_speed_m_s", &n.gps_speed_m_s);
-  OptionalNumber(node, "noise", "gps_rate_hz", &n.gps_rate_hz);
+  CheckMap(node, "noise", NamesOf(kNoiseNumbers));
+  ReadNumbers(node, "noise", kNoiseNumbers, &s->sim.noise);
 }
 
 void ScenarioReader::ReadLeader(const YAML::Node& node, Scenario* s) {
@@ -298,55 +341,22 @@ void ScenarioReader::ReadFaults(const YAML::Node& node, Scenario* s) {
 }
 
 void ScenarioReader::ReadFdi(const YAML::Node& node, Scenario* s) {
-  CheckMap(node, "fdi",
-           {"pole_s", "residual_filter_s", "epsilon", "theta_m_s", "window_s", "confirm_samples",
-            "warmup_s", "isolation_window_s", "component"});
+  CheckMap(node, "fdi", FdiNames("fdi", {"component"}));
   FdiParams& p = s->fdi;
-  OptionalNumber(node, "fdi", "pole_s", &p.pole_s);
-  OptionalNumber(node, "fdi", "residual_filter_s", &p.residual_filter_s);
-  OptionalNumber(node, "fdi", "epsilon", &p.epsilon);
-  OptionalNumber(node, "fdi", "theta_m_s", &p.theta_m_s);
-  OptionalNumber(node, "fdi", "window_s", &p.window_s);
-  if (node["confirm_samples"]) {
-    const std::int64_t c = Integer(node["confirm_samples"], "fdi.confirm_samples");
-    if (c < 1 || c > 100000)
-      Fail(node["confirm_samples"], "fdi.confirm_samples", "must be in [1, 100000]");
-    p.confirm_samples = static_cast<int>(c);
-  }
-  OptionalNumber(node, "fdi", "warmup_s", &p.warmup_s);
-  OptionalNumber(node, "fdi", "isolation_window_s", &p.isolation_window_s);
-  if (const YAML::Node c = node["component"]) {
-    CheckMap(
-        c, "fdi.component",
-        {"filter_s", "ir_m", "wheel_gyro_rad_s", "increment_m_s", "increment_window_s", "gps_m_s"});
-    OptionalNumber(c, "fdi.component", "filter_s", &p.component_filter_s);
-    OptionalNumber(c, "fdi.component", "ir_m", &p.ir_threshold_m);
-    OptionalNumber(c, "fdi.component", "wheel_gyro_rad_s", &p.wheel_gyro_threshold_rad_s);
-    OptionalNumber(c, "fdi.component", "increment_m_s", &p.increment_threshold_m_s);
-    OptionalNumber(c, "fdi.component", "increment_window_s", &p.increment_window_s);
-    OptionalNumber(c, "fdi.component", "gps_m_s", &p.gps_threshold_m_s);
-  }
-  // Rules of the fdi section (the simulator does not use it, so it is checked here).
-  auto require = [&](bool ok, const std::string& key, const std::string& rule) {
-    if (!ok) {
-      const auto it = lines_.find(key);
-      FailAt(it == lines_.end() ? 0 : it->second, key, "must be " + rule);
+  const YAML::Node component = node["component"];
+  if (component) CheckMap(component, "fdi.component", FdiNames("fdi.component", {}));
+  for (const FdiKey& k : kFdiKeys) {
+    const YAML::Node map = std::string(k.section) == "fdi" ? node : component;
+    if (!map || !map[k.name]) continue;
+    const std::string key = Join(k.section, k.name);
+    if (k.field != nullptr) {
+      p.*k.field = Number(map[k.name], key);
+    } else {  // confirm_samples, the one integer
+      const std::int64_t c = Integer(map[k.name], key);
+      if (c < 1 || c > 100000) Fail(map[k.name], key, "must be in [1, 100000]");
+      p.confirm_samples = static_cast<int>(c);
     }
-  };
-  require(p.pole_s < 0.0, "fdi.pole_s", "negative (a stable pole)");
-  require(p.residual_filter_s > 0.0, "fdi.residual_filter_s", "positive");
-  require(p.epsilon >= 0.0, "fdi.epsilon", "non-negative");
-  require(p.theta_m_s > 0.0, "fdi.theta_m_s", "positive");
-  require(p.window_s > 0.0, "fdi.window_s", "positive");
-  require(p.warmup_s >= 0.0, "fdi.warmup_s", "non-negative");
-  require(p.isolation_window_s > 0.0, "fdi.isolation_window_s", "positive");
-  require(p.component_filter_s > 0.0, "fdi.component.filter_s", "positive");
-  require(p.gps_filter_s > 0.0, "fdi.component.gps_filter_s", "positive");
-  require(p.ir_threshold_m > 0.0, "fdi.component.ir_m", "positive");
-  require(p.wheel_gyro_threshold_rad_s > 0.0, "fdi.component.wheel_gyro_rad_s", "positive");
-  require(p.increment_threshold_m_s > 0.0, "fdi.component.increment_m_s", "positive");
-  require(p.increment_window_s > 0.0, "fdi.component.increment_window_s", "positive");
-  require(p.gps_threshold_m_s > 0.0, "fdi.component.gps_m_s", "positive");
+  }
 }
 
 Scenario ScenarioReader::Read(const YAML::Node& root) {
@@ -373,15 +383,11 @@ Scenario ScenarioReader::Read(const YAML::Node& root) {
   return s;
 }
 
-void ScenarioReader::RethrowWithLine(const InvalidArgument& e) const {
-  // Validate() messages start with the key path: "faults[0].vehicle must be ...". Look up the
-  // longest recorded prefix of that path ("platoon.gains[2]" → "platoon.gains").
-  const std::string message = e.what();
-  const size_t space = message.find_first_of(" :");
-  const std::string key = message.substr(0, space);
-  std::string rest = space == std::string::npos ? "" : message.substr(space);
-  if (!rest.empty() && rest[0] == ':') rest = rest.substr(1);
-  while (!rest.empty() && rest[0] == ' ') rest = rest.substr(1);
+void ScenarioReader::RethrowWithLine(const FieldError& e) const {
+  // The line of the longest recorded prefix of the field's path ("platoon.gains[2]" →
+  // "platoon.gains").
+  const std::string& key = e.field();
+  const std::string& rest = e.problem();
   std::string probe = key;
   while (!probe.empty()) {
     const auto it = lines_.find(probe);
@@ -397,9 +403,8 @@ Scenario ParseWith(ScenarioReader& reader, const YAML::Node& root) {
   Scenario s = reader.Read(root);
   try {
     s.sim.Validate();
-  } catch (const ScenarioError&) {
-    throw;
-  } catch (const InvalidArgument& e) {
+    s.fdi.Validate();
+  } catch (const FieldError& e) {
     reader.RethrowWithLine(e);
   }
   return s;

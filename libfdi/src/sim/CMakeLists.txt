@@ -5,6 +5,8 @@ target_sources(fdi PRIVATE
   longitudinal_dynamics.cpp
   platoon_simulator.cpp
   reference_profile.cpp
+  roadside_sensor.cpp
+  sensor_fault_injector.cpp
   simulated_vehicle.cpp
   simulation_config.cpp
   spacing_controller.cpp)

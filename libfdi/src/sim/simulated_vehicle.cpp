@@ -9,8 +9,6 @@ namespace fdi::sim {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
-// Fault-noise streams are numbered after the sensor-noise streams so that they never overlap.
-constexpr std::uint32_t kFaultStreamBase = 100;
 
 int CheckedIndex(const SimulationConfig& config, int index) {
   config.Validate();
@@ -42,15 +40,10 @@ SimulatedVehicle::SimulatedVehicle(const SimulationConfig& config, int index,
       controller_(index > 0 ? config.platoon.gains[index - 1] : 0.0, config.platoon.gains[index],
                   index > 0, index < config.platoon.vehicles() - 1, config.platoon.wheel_radius_m),
       plane_(config.platoon.origin.lat_deg, config.platoon.origin.lon_deg),
-      gps_fault_noise_north_(config.seed, static_cast<std::uint32_t>(index),
-                             kFaultStreamBase + kComponents),
-      faults_(kComponents) {
+      faults_(config.seed, index) {
   const auto vehicle = static_cast<std::uint32_t>(index);
   for (std::uint32_t s = 0; s < kStreamCount; ++s)
     noise_streams_.emplace_back(config.seed, vehicle, s);
-  for (std::uint32_t c = 0; c < kComponents; ++c) {
-    fault_noise_.emplace_back(config.seed, vehicle, kFaultStreamBase + c);
-  }
   for (const FaultSpec& f : config.faults) {
     if (f.vehicle == index) AddFault(f);
   }
@@ -78,14 +71,12 @@ void SimulatedVehicle::AddFault(const FaultSpec& f) {
   if (f.component == Component::kGps) {
     gps_faults_.Add(f);
   } else {
-    faults_[static_cast<int>(f.component)].Add(f);
+    faults_.Add(f);
   }
 }
 
 void SimulatedVehicle::ClearFaults(std::optional<Component> component) {
-  for (int c = 0; c < kComponents; ++c) {
-    if (!component || static_cast<int>(*component) == c) faults_[c].Clear();
-  }
+  faults_.Clear(component);
   if (!component || *component == Component::kGps) gps_faults_.Clear();
 }
 
@@ -93,8 +84,7 @@ double SimulatedVehicle::Measure(Component c, double truth, double sigma, Stream
                                  double t_s) {
   // Every stream is drawn every tick, used or not, so that the streams stay aligned.
   const double healthy = truth + sigma * noise_streams_[stream].Next();
-  const double fault_draw = fault_noise_[static_cast<int>(c)].Next();
-  return faults_[static_cast<int>(c)].Apply(healthy, t_s, fault_draw, kNoReading);
+  return faults_.Apply(c, healthy, t_s, kNoReading);
 }
 
 const SensorSample& SimulatedVehicle::Sense(std::int64_t tick, double t_s, double v_ref_m_s,
@@ -119,8 +109,8 @@ const SensorSample& SimulatedVehicle::Sense(std::int64_t tick, double t_s, doubl
 
   double east = truth_.x_m + gps_sigma_m_ * noise_streams_[kGpsEastNoise].Next();
   double north = truth_.y_m + gps_sigma_m_ * noise_streams_[kGpsNorthNoise].Next();
-  const double fault_east = fault_noise_[static_cast<int>(Component::kGps)].Next();
-  const double fault_north = gps_fault_noise_north_.Next();
+  const double fault_east = faults_.Draw(Component::kGps);
+  const double fault_north = faults_.DrawGpsNorth();
   s.gps_fresh = tick % gps_every_ticks_ == 0;
   if (s.gps_fresh) {
     if (gps_faults_.Apply(t_s, truth_.heading_rad, fault_east, fault_north, &east, &north)) {
@@ -136,10 +126,8 @@ const SensorSample& SimulatedVehicle::Sense(std::int64_t tick, double t_s, doubl
 double SimulatedVehicle::Control(double desired_gap_m) {
   const double t_s = sample_.t_s;
   truth_.u_command_m_s2 = controller_.Command(sample_, desired_gap_m);
-  const int actuator = static_cast<int>(Component::kActuator);
-  const double draw = fault_noise_[actuator].Next();
   // A dropped-out actuator passes no command: the engine sees u = 0.
-  truth_.u_applied_m_s2 = faults_[actuator].Apply(truth_.u_command_m_s2, t_s, draw, 0.0);
+  truth_.u_applied_m_s2 = faults_.Apply(Component::kActuator, truth_.u_command_m_s2, t_s, 0.0);
   return truth_.u_applied_m_s2;
 }
 
@@ -169,20 +157,6 @@ void SimulatedVehicle::UpdateKinematicTruth(const RoadProfile& road) {
   const double half_track = 0.5 * wheelbase_m_ * truth_.yaw_rate_rad_s;
   truth_.wheel_left_rad_s = (state_.speed_m_s - half_track) / wheel_radius_m_;
   truth_.wheel_right_rad_s = (state_.speed_m_s + half_track) / wheel_radius_m_;
-}
-
-RoadsideSensor::RoadsideSensor(std::uint64_t seed, int spacings, double sigma_m)
-    : sigma_m_(sigma_m) {
-  // The roadside unit's streams use vehicle ids above any platoon's.
-  for (int j = 0; j < spacings; ++j) {
-    streams_.emplace_back(seed, 0x80000000u + static_cast<std::uint32_t>(j), 0);
-  }
-}
-
-void RoadsideSensor::Measure(const std::vector<double>& true_gaps, std::vector<double>* out) {
-  for (size_t j = 0; j < true_gaps.size(); ++j) {
-    (*out)[j] = true_gaps[j] + sigma_m_ * streams_[j].Next();
-  }
 }
 
 }  // namespace fdi::sim

@@ -11,8 +11,8 @@ namespace {
 
 [[noreturn]] void Fail(const std::string& field, const std::string& rule, double value) {
   std::ostringstream os;
-  os << field << " must be " << rule << " (got " << value << ")";
-  throw InvalidArgument(os.str());
+  os << "must be " << rule << " (got " << value << ")";
+  throw FieldError(field, os.str());
 }
 
 void RequireNonNegative(const std::string& field, double v) {
@@ -81,16 +81,17 @@ void SimulationConfig::Validate() const {
       Fail(f + ".vehicle", "a vehicle of the platoon, 0.." + std::to_string(n - 1), fs.vehicle);
     }
     if (fs.component == Component::kIrFront && fs.vehicle == 0) {
-      throw InvalidArgument(f + ".component: the leader (vehicle 0) has no front IR sensor");
+      throw FieldError(f + ".component",
+                       "is ir_front, but the leader (vehicle 0) has no front IR sensor");
     }
     if (fs.component == Component::kIrRear && fs.vehicle == n - 1) {
-      throw InvalidArgument(f + ".component: the last vehicle (" + std::to_string(n - 1) +
-                            ") has no rear IR sensor");
+      throw FieldError(f + ".component", "is ir_rear, but the last vehicle (" +
+                                             std::to_string(n - 1) + ") has no rear IR sensor");
     }
     const bool needs_value = fs.kind != FaultKind::kStuck && fs.kind != FaultKind::kDropout;
     if (needs_value && !fs.value) {
-      throw InvalidArgument(f + ".value: required for a " + std::string(FaultKindName(fs.kind)) +
-                            " fault");
+      throw FieldError(f + ".value",
+                       "is required for a " + std::string(FaultKindName(fs.kind)) + " fault");
     }
     if (fs.value && !std::isfinite(*fs.value)) Fail(f + ".value", "finite", *fs.value);
     if (fs.kind == FaultKind::kNoise) RequireNonNegative(f + ".value", *fs.value);

@@ -53,18 +53,25 @@ sim::SensorSample FromMessage(const msg::SensorSample& m) {
   return s;
 }
 
+// The wire enums list libfdi's event kinds and levels in the same order (idl/fdi.idl).
+static_assert(static_cast<int>(msg::EVENT_UNKNOWN_VEHICLE) + 1 == decision::kEventTypeCount);
+static_assert(static_cast<int>(msg::EVENT_DIAGNOSIS_CORRECTED) ==
+              static_cast<int>(decision::EventType::kDiagnosisCorrected));
+static_assert(static_cast<int>(msg::EVENT_COMMUNICATION_LOST) ==
+              static_cast<int>(decision::EventType::kCommunicationLost));
+static_assert(static_cast<int>(msg::LEVEL_DATA) + 1 == decision::kEventLevelCount);
+static_assert(static_cast<int>(msg::LEVEL_COMMUNICATION) ==
+              static_cast<int>(decision::EventLevel::kCommunication));
+
+decision::EventType ToEventType(msg::AlarmEvent e) { return static_cast<decision::EventType>(e); }
+msg::AlarmEvent ToAlarmEvent(decision::EventType t) { return static_cast<msg::AlarmEvent>(t); }
+
 std::string LevelName(msg::AlarmLevel level) {
-  switch (level) {
-    case msg::LEVEL_SYSTEM:
-      return "system";
-    case msg::LEVEL_COMPONENT:
-      return "component";
-    case msg::LEVEL_COMMUNICATION:
-      return "communication";
-    case msg::LEVEL_DATA:
-      return "data";
-  }
-  return "unknown";
+  return std::string(decision::ToString(static_cast<decision::EventLevel>(level)));
+}
+
+std::string EventName(msg::AlarmEvent event) {
+  return std::string(decision::ToString(ToEventType(event)));
 }
 
 std::string StateName(msg::AlarmState state) {
@@ -72,15 +79,9 @@ std::string StateName(msg::AlarmState state) {
 }
 
 void FillAlarm(const decision::FdiEvent& e, std::uint32_t platoon, msg::Alarm* out) {
-  using decision::EventType;
-  out->event(std::string(decision::ToString(e.type)));
-  const bool data = e.type == EventType::kInvalidData || e.type == EventType::kDataRestored;
-  out->level(data                                       ? msg::LEVEL_DATA
-             : e.level == decision::EventLevel::kSystem ? msg::LEVEL_SYSTEM
-                                                        : msg::LEVEL_COMPONENT);
-  out->state(e.type == EventType::kAlarmCleared || e.type == EventType::kDataRestored
-                 ? msg::STATE_CLEARED
-                 : msg::STATE_RAISED);
+  out->event(ToAlarmEvent(e.type));
+  out->level(static_cast<msg::AlarmLevel>(e.level));
+  out->state(decision::Raises(e.type) ? msg::STATE_RAISED : msg::STATE_CLEARED);
   out->platoon_id(platoon);
   out->spacing(e.spacing);
   out->vehicle(e.vehicle);
@@ -91,27 +92,16 @@ void FillAlarm(const decision::FdiEvent& e, std::uint32_t platoon, msg::Alarm* o
   out->onset_s(e.onset_s);
   out->t_s(e.t_s);
   out->reason(e.reason);
+  out->corrects_vehicle(e.corrects_vehicle);
+  out->corrects_component(e.corrects_component);
   out->message(e.message);
 }
 
 decision::FdiEvent ToFdiEvent(const msg::Alarm& a) {
-  using decision::EventType;
   decision::FdiEvent e;
   e.t_s = a.t_s();
-  const std::string& ev = a.event();
-  if (ev == "alarm_cleared" || ev == "communication_restored") {
-    e.type = EventType::kAlarmCleared;
-  } else if (ev == "diagnosis") {
-    e.type = EventType::kDiagnosis;
-  } else if (ev == "invalid_data") {
-    e.type = EventType::kInvalidData;
-  } else if (ev == "data_restored") {
-    e.type = EventType::kDataRestored;
-  } else {
-    e.type = EventType::kAlarmRaised;
-  }
-  e.level = a.level() == msg::LEVEL_SYSTEM ? decision::EventLevel::kSystem
-                                           : decision::EventLevel::kComponent;
+  e.type = ToEventType(a.event());
+  e.level = static_cast<decision::EventLevel>(a.level());
   e.residual = a.residual();
   e.spacing = a.spacing();
   e.vehicle = a.vehicle();
@@ -120,6 +110,8 @@ decision::FdiEvent ToFdiEvent(const msg::Alarm& a) {
   e.threshold = a.threshold();
   e.onset_s = a.onset_s();
   e.reason = a.reason();
+  e.corrects_vehicle = a.corrects_vehicle();
+  e.corrects_component = a.corrects_component();
   e.message = a.message();
   return e;
 }

@@ -10,36 +10,57 @@
 
 namespace fdi::decision {
 
-/// Options of TwoLevelIsolator (DESIGN §6).
+/// Options of TwoLevelIsolator (DESIGN §6). Defaults: window 5 s (DESIGN §7), decision wait
+/// 1.3 s (ComponentResponseBound of the DESIGN §7 component parameters), settle 1 s.
 struct IsolatorOptions {
-  double window_s = 5.0;            ///< Component flags within ± this of a system alarm count.
-  double component_settle_s = 1.0;  ///< A component-only signature must hold this long.
+  /// Component flags raised within ± this of a system alarm belong to it; a provisional
+  /// (actuator) diagnosis may be corrected until this long after the alarm [s].
+  double window_s = 5.0;
+  /// How long after a system alarm the isolator waits for a component signature before it
+  /// concludes "actuator or unmonitored" (or the leader, when every residual is in alarm).
+  /// It must cover the slowest component residual's response, not the whole window: see
+  /// pipeline::ComponentResponseBound [s].
+  double decision_wait_s = 1.3;
+  /// A component-only signature (no system alarm) must hold this long before it is diagnosed,
+  /// so that a signature still being completed (R5 after R2) is not reported half-way [s].
+  double component_settle_s = 1.0;
 };
 
 /// The two-level decision of DESIGN §6. A system alarm on r_j (the residual of follower j,
 /// spacing d_{j−1}) makes vehicles j and j−1 candidates (j first); every residual raised
 /// within one window makes the leader the candidate. The candidates' component flags raised
 /// within ± window of the alarm are matched exactly against the signature rows: a match names
-/// vehicle and component; no match by the end of the window means an actuator or unmonitored
-/// fault of vehicle j. Flags raised long before (a fault already diagnosed) do not count.
-/// Component flags of a vehicle that no system diagnosis covers are diagnosed on their own
-/// once their signature matches and holds (a sensor fault the loop has not felt).
+/// vehicle and component. With no match by decision_wait_s after the alarm, the conclusion is
+/// an actuator or unmonitored fault of vehicle j (the leader's in the leader case); that
+/// conclusion is provisional until the window ends: a signature that completes later is
+/// reported as a kDiagnosisCorrected event naming what it replaces. Flags raised long before
+/// (a fault already diagnosed) do not count. Component flags of a vehicle that no system
+/// diagnosis covers are diagnosed on their own once their signature matches and holds.
 class TwoLevelIsolator {
  public:
   /// @param channel_vehicle for each system channel, the vehicle it isolates (−1: infeasible).
-  TwoLevelIsolator(int vehicles, std::vector<int> channel_vehicle, const IsolatorOptions& options);
+  /// @param channel_name for each system channel, its residual's name (r1, r2, ...).
+  TwoLevelIsolator(int vehicles, std::vector<int> channel_vehicle,
+                   std::vector<std::string> channel_name, const IsolatorOptions& options);
 
   void OnSystemRaised(int channel, double t_s);
   void OnComponentFlag(int vehicle, int residual, bool active, double t_s);
   /// Resolves what can be resolved at t_s; appends diagnoses to `events`.
   void Step(double t_s, const std::vector<bool>& system_active, std::vector<FdiEvent>* events);
 
+  const IsolatorOptions& options() const { return o_; }
+
  private:
   struct Pending {
-    double t_alarm;
-    int channel;  // −1 for the leader case
-    int spacing;
-    std::array<int, 2> candidates;  // −1 where absent; the channel's own vehicle first
+    double t_alarm = 0.0;
+    int channel = -1;  // −1 for the leader case
+    int spacing = -1;
+    std::array<int, 2> candidates{-1, -1};  // −1 where absent; the channel's own vehicle first
+    bool provisional = false;  // the actuator conclusion was given; a match corrects it
+    // The earlier conclusion this pending's conclusion replaces (a leader pending that took
+    // over a channel's provisional one), or −1 / "".
+    int corrects_vehicle = -1;
+    std::string corrects_component;
   };
   struct VehicleFlags {
     ResidualMask active = 0;
@@ -51,11 +72,22 @@ class TwoLevelIsolator {
 
   /// Flags raised at or after `since` (the window of DESIGN §6), active or not.
   ResidualMask FlagsRaisedSince(int vehicle, double since) const;
-  void Diagnose(const Pending& p, int vehicle, const char* component, double t_s,
-                std::vector<FdiEvent>* events);
+  /// Replaces the channel pendings by one leader pending when every residual is in alarm.
+  void DetectLeaderCase(double t_s, const std::vector<bool>& system_active);
+  /// Resolves the pendings: a signature match, the provisional actuator conclusion, the end
+  /// of the correction window.
+  void ResolvePendings(double t_s, std::vector<FdiEvent>* events);
+  /// Component-level diagnoses of vehicles that no system alarm covers.
+  void DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* events);
+  /// The system-level diagnosis (or correction) event of pending `p`.
+  FdiEvent Conclusion(const Pending& p, int vehicle, const std::string& component,
+                      double t_s) const;
+  /// Appends `e` unless the same conclusion was given within the window.
+  void Emit(FdiEvent e, std::vector<FdiEvent>* events);
 
   int vehicles_;
   std::vector<int> channel_vehicle_;
+  std::vector<std::string> channel_name_;
   IsolatorOptions o_;
   std::vector<Pending> pending_;
   std::vector<VehicleFlags> flags_;

@@ -11,25 +11,11 @@
 #include "fdi/geometric/residual_generator.hpp"
 #include "fdi/model/monitor_model.hpp"
 #include "fdi/pipeline/monitor_frame.hpp"
+#include "fdi/pipeline/pipeline_options.hpp"
 #include "fdi/residual/sensor_validator.hpp"
 #include "fdi/residual/vehicle_component_residuals.hpp"
-#include "fdi/scenario/fdi_params.hpp"
 
 namespace fdi::pipeline {
-
-/// Everything the pipeline needs besides the frames.
-struct PipelineOptions {
-  model::PlatoonParams platoon;
-  double period_s = 0.01;
-  scenario::FdiParams fdi;
-  decision::DetectorKind detector = decision::DetectorKind::kAdaptive;
-  /// After a refused roadside spacing or accelerometer reading, the system residuals that use
-  /// it make no decision for this long [s].
-  double input_hold_s = 1.0;
-  /// Raise a component flag after |R̄| stays above its threshold this long [s].
-  double component_confirm_s = 0.2;
-  double gps_rate_hz = 10.0;  ///< Fix rate: R5 counts its confirmation in fixes.
-};
 
 /// Half-width of the band drawn around the desired spacing d* in plots (Fig. 6–7) [m].
 inline constexpr double kSpacingPlotBand_m = 0.05;
@@ -65,10 +51,25 @@ class FdiPipeline {
   const PipelineSnapshot& snapshot() const { return snapshot_; }
   const geometric::ResidualBankDesign& design() const { return design_; }
   int vehicles() const { return n_; }
-  /// The vehicle each channel isolates (r<vehicle>).
+  /// The vehicle each channel isolates (−1: infeasible channel).
   const std::vector<int>& channel_vehicle() const { return channel_vehicle_; }
+  /// The name of each channel's residual (r<vehicle>; "" for an infeasible channel).
+  const std::vector<std::string>& channel_name() const { return channel_name_; }
+  const decision::TwoLevelIsolator& isolator() const { return isolator_; }
 
  private:
+  // The sub-steps of Step(), in their order.
+  void CheckFrame(const MonitorFrame& frame) const;
+  /// The roadside spacings z: a refused reading is replaced by the last valid one.
+  void StepRoadside(const MonitorFrame& frame, std::vector<decision::FdiEvent>* events);
+  /// Every vehicle's component residuals and the accelerations O of the bank.
+  void StepComponentResiduals(const MonitorFrame& frame, std::vector<decision::FdiEvent>* events);
+  /// The spacing bank with the broadcast reference speed; returns d*.
+  double StepBank(const MonitorFrame& frame);
+  /// The residual evaluation of every channel (system-level alarms).
+  void StepSystemLevel(double t_s, bool warm, std::vector<decision::FdiEvent>* events);
+  /// The component flags of every vehicle (component-level alarms).
+  void StepComponentFlags(double t_s, bool warm, std::vector<decision::FdiEvent>* events);
   void EmitDataEvents(int vehicle, double t_s, std::vector<decision::FdiEvent>* events);
 
   PipelineOptions o_;
@@ -77,13 +78,15 @@ class FdiPipeline {
   geometric::ResidualBankDesign design_;
   geometric::ResidualBank bank_;
   std::vector<int> channel_vehicle_;
+  std::vector<std::string> channel_name_;
   std::vector<std::optional<decision::SystemResidualEvaluator>> evaluators_;
   std::vector<residual::VehicleComponentResiduals> components_;
   std::vector<std::array<decision::PersistenceCheck, residual::kComponentResidualCount>> flaggers_;
   std::array<double, residual::kComponentResidualCount> component_thresholds_;
   decision::TwoLevelIsolator isolator_;
   std::vector<residual::SensorValidator> roadside_validators_;
-  std::vector<std::array<residual::DataStatus, 8>> reported_status_;  // per vehicle, sensor
+  // Per vehicle and monitored sensor (kMonitoredSensorTable), the status last reported.
+  std::vector<std::array<residual::DataStatus, residual::kMonitoredSensorCount>> reported_status_;
   std::vector<residual::DataStatus> reported_roadside_;
   // Inputs of the bank, with the last valid value substituted for a refused one.
   Eigen::VectorXd z_, O_, e_, r_;

@@ -4,6 +4,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fdi/residual/component_table.hpp"
 #include "fdi/residual/low_pass_filter.hpp"
 #include "fdi/residual/sensor_validator.hpp"
 #include "fdi/sim/fault.hpp"
@@ -11,26 +12,6 @@
 #include "fdi/sim/sensor_sample.hpp"
 
 namespace fdi::residual {
-
-/// The analytical-redundancy residuals of one vehicle (DESIGN §5, Section IV-A corrected).
-enum ComponentResidual : int {
-  kR1IrFront = 0,  ///< d̂^F_i − z_{i−1}
-  kR2WheelGyro,    ///< ω_L − ω_R + (d/r) ω_gyro (eq. 41)
-  kR3RightIncrement,  ///< [v̂_R(t) − v̂_R(t−W)] − ∫_{t−W}^{t} a_acc, v̂_R = r ω_R − (d/2) ω_gyro
-  kR4LeftIncrement,  ///< the same with v̂_L = r ω_L + (d/2) ω_gyro
-  kR5Gps,            ///< ẋ_G cos θ̂ + ẏ_G sin θ̂ − v̂ (eq. 37–38)
-  kR6IrRear,         ///< d̂^R_i − z_i
-  kComponentResidualCount
-};
-
-/// "R1" … "R6".
-std::string_view ComponentResidualName(int r);
-
-/// The sensors whose readings the residuals use, with their validity.
-inline constexpr std::array<sim::Component, 7> kMonitoredSensors = {
-    sim::Component::kIrFront,      sim::Component::kIrRear, sim::Component::kEncoderLeft,
-    sim::Component::kEncoderRight, sim::Component::kGyro,   sim::Component::kAccelerometer,
-    sim::Component::kGps};
 
 /// Options of VehicleComponentResiduals. Defaults: DESIGN §5/§7 and a 3-vehicle platoon of §7.
 struct ComponentResidualOptions {
@@ -86,7 +67,7 @@ class VehicleComponentResiduals {
   bool has_front_, has_rear_;
   std::array<Residual, kComponentResidualCount> residuals_;
   std::array<LowPassFilter, kComponentResidualCount> filters_;
-  std::array<SensorValidator, 7> validators_;  // indexed like kMonitoredSensors
+  std::array<SensorValidator, kMonitoredSensorCount> validators_;  // as kMonitoredSensorTable
   SensorValidator gps_lat_validator_, gps_lon_validator_;
   DataStatus gps_status_ = DataStatus::kValid;
   sim::LocalTangentPlane plane_;

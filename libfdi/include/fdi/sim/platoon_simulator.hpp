@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "fdi/sim/reference_profile.hpp"
+#include "fdi/sim/roadside_sensor.hpp"
 #include "fdi/sim/sensor_sample.hpp"
 #include "fdi/sim/simulated_vehicle.hpp"
 #include "fdi/sim/simulation_config.hpp"

@@ -8,6 +8,7 @@
 #include "fdi/sim/gaussian_noise.hpp"
 #include "fdi/sim/local_tangent_plane.hpp"
 #include "fdi/sim/longitudinal_dynamics.hpp"
+#include "fdi/sim/sensor_fault_injector.hpp"
 #include "fdi/sim/sensor_sample.hpp"
 #include "fdi/sim/simulation_config.hpp"
 #include "fdi/sim/spacing_controller.hpp"
@@ -64,7 +65,6 @@ class SimulatedVehicle {
     kGpsNorthNoise,
     kStreamCount
   };
-  static constexpr int kComponents = 8;
 
   double Measure(Component c, double truth, double sigma, Stream stream, double t_s);
   void UpdateKinematicTruth(const RoadProfile& road);
@@ -81,24 +81,10 @@ class SimulatedVehicle {
   SpacingController controller_;
   LocalTangentPlane plane_;
   std::vector<GaussianNoise> noise_streams_;  // indexed by Stream
-  std::vector<GaussianNoise> fault_noise_;    // indexed by Component; GPS: east
-  GaussianNoise gps_fault_noise_north_;
-  std::vector<ScalarFaultChain> faults_;  // indexed by Component (GPS unused)
+  SensorFaultInjector faults_;                // the scalar sensors and the actuator
   PlanarFaultChain gps_faults_;
   VehicleTruth truth_;
   SensorSample sample_;
-};
-
-/// The RSU's roadside spacing sensor (DESIGN §1): z_j = d_j + noise, one stream per spacing.
-class RoadsideSensor {
- public:
-  RoadsideSensor(std::uint64_t seed, int spacings, double sigma_m);
-  /// Writes the measured spacings of `true_gaps` (size n−1) into `out` (same size).
-  void Measure(const std::vector<double>& true_gaps, std::vector<double>* out);
-
- private:
-  double sigma_m_;
-  std::vector<GaussianNoise> streams_;
 };
 
 }  // namespace fdi::sim

@@ -10,8 +10,10 @@ const $$ = (sel, root = document) => Array.from(root.querySelectorAll(sel));
 
 const RETAIN_S = 330;  // kept history: the widest window (300 s) plus a margin
 const GAP_MS = 1000;   // the least wall-clock silence drawn as a gap in the plots
-const RATIO_NAMES = ['R1 front IR', 'R2 wheel/gyro', 'R3 right incr.', 'R4 left incr.', 'R5 GPS', 'R6 rear IR'];
-const RATIO_COLORS = ['#1f77b4', '#ff7f0e', '#2ca02c', '#9467bd', '#8c564b', '#e377c2'];
+// Colours of the component ratio curves, by position; their names come with every status
+// (StatusPoint.component_residuals, from libfdi's component table).
+const RATIO_COLORS = ['#1f77b4', '#ff7f0e', '#2ca02c', '#9467bd', '#8c564b', '#e377c2', '#17becf', '#bcbd22'];
+const ratioColor = k => RATIO_COLORS[k % RATIO_COLORS.length];
 const ISA_LABELS = {
   unacknowledged: 'Unacknowledged',
   acknowledged: 'Acknowledged',
@@ -32,7 +34,7 @@ const state = {
 
 // Rolling columnar buffers behind the plots; one entry per StatusPoint.
 const buf = {
-  shape: null,   // "n|r1,r2,..": rebuild plots when it changes
+  shape: null,   // "vehicles|r1,r2,..|R1 front IR,..": rebuild plots when it changes
   x: [], dStar: [], dHi: [], dLo: [], ones: [],
   spacing: [],   // [j][i]
   res: [],       // [c][i]
@@ -41,6 +43,7 @@ const buf = {
   ratio: [],     // [v][k][i]
   vehicleIds: [],
   residualNames: [],
+  ratioNames: [], // [k], "R1 front IR", ... (from the status)
 };
 
 const plots = {};  // name -> uPlot
@@ -130,6 +133,11 @@ function worstRatio(vehicle) {
   return best;
 }
 
+/** The component residuals a status names ({name, label}), in the order of its ratios. */
+function componentResiduals(s) {
+  return (s?.component_residuals ?? []).map(r => ({ name: String(r?.name ?? '?'), label: String(r?.label ?? '') }));
+}
+
 function renderTiles() {
   const box = $('#tiles');
   const vehicles = state.status?.vehicles ?? [];
@@ -154,9 +162,10 @@ function renderTiles() {
     tile.classList.toggle('selected', state.vehicleFilter === Number(id));
     tile.children[0].textContent = `v${id}${Number(id) === 0 ? ' · leader' : ''}`;
     const w = worstRatio(v ?? {});
-    tile.children[1].textContent = w ? `${w.value.toFixed(2)} (R${w.k + 1})` : '—';
+    const r = componentResiduals(state.status)[w?.k];
+    tile.children[1].textContent = w ? `${w.value.toFixed(2)} (${r?.name ?? '?'})` : '—';
     tile.children[2].textContent = st;
-    tile.title = w ? `worst component ratio ${RATIO_NAMES[w.k]}: ${w.value.toFixed(3)}` : 'no valid ratio';
+    tile.title = w ? `worst component ratio ${r ? `${r.name} ${r.label}` : '?'}: ${w.value.toFixed(3)}` : 'no valid ratio';
   });
   for (const [id, tile] of existing) if (!keep.has(id)) tile.remove();
   // Keep DOM order = status order.
@@ -282,30 +291,31 @@ const yAxisWidth = (u, values) =>
   Math.max(40, 14 + 7 * Math.max(0, ...(values ?? []).map(v => String(v ?? '').length)));
 const palette = (i, n) => `hsl(${Math.round((360 * i) / Math.max(n, 1))} 65% 42%)`;
 
-function resetBuffers(names, vehicleIds) {
+function resetBuffers(names, vehicleIds, ratioNames) {
   const n = vehicleIds.length;
   const m = Math.max(n - 1, 0);
   Object.assign(buf, {
-    shape: `${vehicleIds.join(',')}|${names.join(',')}`,
+    shape: `${vehicleIds.join(',')}|${names.join(',')}|${ratioNames.join(',')}`,
     x: [], dStar: [], dHi: [], dLo: [], ones: [],
     spacing: Array.from({ length: m }, () => []),
     res: names.map(() => []), thr: names.map(() => []), negThr: names.map(() => []),
-    ratio: vehicleIds.map(() => Array.from({ length: 6 }, () => [])),
-    vehicleIds, residualNames: names, lastReceived: null, dtUsual: null,
+    ratio: vehicleIds.map(() => ratioNames.map(() => [])),
+    vehicleIds, residualNames: names, ratioNames, lastReceived: null, dtUsual: null,
   });
 }
 
-const shapeOf = s => `${(s.vehicles ?? []).map((v, i) => v?.id ?? i).join(',')}|${(s.residual_names ?? []).join(',')}`;
+const ratioNamesOf = s => componentResiduals(s).map(r => `${r.name} ${r.label}`.trim());
+const shapeOf = s => `${(s.vehicles ?? []).map((v, i) => v?.id ?? i).join(',')}|${(s.residual_names ?? []).join(',')}|${ratioNamesOf(s).join(',')}`;
 
 /** Appends one StatusPoint to the buffers; rebuilds the plots when n or the residuals changed. */
 function appendPoint(s) {
   if (!s || !isNum(s.t_s)) return;
   if (buf.shape !== shapeOf(s)) {
-    resetBuffers((s.residual_names ?? []).map(String), (s.vehicles ?? []).map((v, i) => v?.id ?? i));
+    resetBuffers((s.residual_names ?? []).map(String), (s.vehicles ?? []).map((v, i) => v?.id ?? i), ratioNamesOf(s));
     buildPlots();
   }
   const last = buf.x.length ? buf.x[buf.x.length - 1] : -Infinity;
-  if (s.t_s < last) { resetBuffers(buf.residualNames, buf.vehicleIds); }  // clock went back: new run
+  if (s.t_s < last) { resetBuffers(buf.residualNames, buf.vehicleIds, buf.ratioNames); }  // clock went back: new run
   else if (s.t_s === last) return;                                      // same point twice
   // A wall-clock silence of over 1 s and 4 usual intervals (a console restart, a silent
   // monitor): a row of nulls between the two points, so that the plots show the gap instead of
@@ -390,6 +400,7 @@ const ratioRange = (u, min, max) => [0, Math.max(1.2, isNum(max) ? Math.ceil(max
 
 function buildPlots() {
   for (const [name, u] of Object.entries(plots)) { u.destroy(); delete plots[name]; }
+  renderRatioKey();
   const wide = $('#plot-spacings');
   const resBox = $('#plots-residuals');
   const ratioBox = $('#plots-ratios');
@@ -416,7 +427,7 @@ function buildPlots() {
     const box = el('div', { cls: 'plot-cell' });
     ratioBox.append(box);
     makePlot(`ratios:v${id}`, box, `v${id}${id === 0 ? ' (leader)' : ''}`, [
-      ...RATIO_NAMES.map((label, k) => ({ label, stroke: RATIO_COLORS[k], width: 1.25, points: { show: false } })),
+      ...buf.ratioNames.map((label, k) => ({ label, stroke: ratioColor(k), width: 1.25, points: { show: false } })),
       { label: 'threshold', stroke: '#dc2626', width: 1, dash: [5, 3], points: { show: false } },
     ], 150, ratioRange);
   });
@@ -444,9 +455,9 @@ function resizePlots() {
 
 function renderRatioKey() {
   const key = $('#ratio-key');
-  key.replaceChildren(...RATIO_NAMES.map((n, k) => {
+  key.replaceChildren(...(buf.ratioNames ?? []).map((n, k) => {
     const s = el('span', { cls: 'key', text: n });
-    s.style.setProperty('--c', RATIO_COLORS[k]);
+    s.style.setProperty('--c', ratioColor(k));
     return s;
   }));
 }
@@ -469,7 +480,7 @@ function onSnapshot(snap) {
   for (const s of points) if (!continues || s.t_s > lastX) appendPoint(s);
   if (points.length) state.status = points[points.length - 1];
   else if (!continues) state.status = null;
-  if (!state.status && !haveData) { resetBuffers([], []); buildPlots(); }
+  if (!state.status && !haveData) { resetBuffers([], [], []); buildPlots(); }
   setMonitor(snap?.monitor?.live ?? true);
   setConnection('live');
   ['alarms', 'tiles', 'header', 'plots'].forEach(schedule);
@@ -616,7 +627,6 @@ function exposeHook() {
 function main() {
   exposeHook();
   wire();
-  renderRatioKey();
   if (!hasUPlot()) $('#banner-uplot').hidden = false;
   setConnection('connecting');
   connect();

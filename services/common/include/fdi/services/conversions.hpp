@@ -19,15 +19,21 @@ sim::SensorSample FromMessage(const msg::SensorSample& m);
 /// x, y, heading and applied input (not the ids, tick, time or length).
 void FillTruthState(const sim::VehicleTruth& x, msg::VehicleTruth* out);
 
+/// The wire event kind of a libfdi event type and back (the same kinds in the same order).
+msg::AlarmEvent ToAlarmEvent(decision::EventType t);
+decision::EventType ToEventType(msg::AlarmEvent e);
+
 /// "system", "component", "communication", "data".
 std::string LevelName(msg::AlarmLevel level);
+/// "alarm_raised", ... (decision::ToString of the same kind).
+std::string EventName(msg::AlarmEvent event);
 /// "raised", "cleared".
 std::string StateName(msg::AlarmState state);
 
-/// Fills the alarm's descriptive fields from a pipeline event (not its id, run or seq).
+/// Fills the alarm's descriptive fields from an event (not its id, run or seq); the state is
+/// raised for the kinds that raise (decision::Raises).
 void FillAlarm(const decision::FdiEvent& e, std::uint32_t platoon, msg::Alarm* out);
-/// The pipeline event an alarm change stands for (communication changes map to
-/// alarm_raised / alarm_cleared; the JSON writer restores their event and level names).
+/// The event an alarm change stands for: FillAlarm's inverse (nothing is lost).
 decision::FdiEvent ToFdiEvent(const msg::Alarm& a);
 
 }  // namespace fdi::services

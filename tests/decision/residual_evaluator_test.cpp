@@ -1,47 +1,15 @@
-// Building blocks of the residual evaluation (DESIGN §6).
+// SystemResidualEvaluator: the adaptive threshold's inputs and memory, and every detector (DESIGN
+// §6).
+#include "fdi/decision/residual_evaluator.hpp"
+
 #include <gtest/gtest.h>
 
-#include <deque>
-#include <random>
+#include <algorithm>
 
-#include "fdi/decision/persistence_check.hpp"
-#include "fdi/decision/residual_evaluator.hpp"
-#include "fdi/decision/sliding_max.hpp"
 #include "fdi/geometric/monitor_bank.hpp"
 
 namespace fdi::decision {
 namespace {
-
-TEST(SlidingMax, MatchesBruteForceOnRandomData) {
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int window : {1, 2, 7, 50}) {
-    SlidingMax m(window);
-    std::deque<double> last;
-    for (int k = 0; k < 2000; ++k) {
-      const double x = u(rng);
-      last.push_back(x);
-      if (static_cast<int>(last.size()) > window) last.pop_front();
-      EXPECT_EQ(m.Push(x), *std::max_element(last.begin(), last.end())) << "window " << window;
-    }
-  }
-}
-
-TEST(PersistenceCheck, RaisesAfterNAndClearsWithHysteresis) {
-  PersistenceCheck p(3, 2);
-  using T = PersistenceCheck::Transition;
-  EXPECT_EQ(p.Update(true, false), T::kNone);
-  EXPECT_EQ(p.Update(true, false), T::kNone);
-  EXPECT_EQ(p.Update(false, false), T::kNone);  // the count restarts
-  EXPECT_EQ(p.Update(true, false), T::kNone);
-  EXPECT_EQ(p.Update(true, false), T::kNone);
-  EXPECT_EQ(p.Update(true, false), T::kRaised);
-  EXPECT_TRUE(p.active());
-  EXPECT_EQ(p.Update(false, false), T::kNone);  // below the threshold, above the clear level
-  EXPECT_EQ(p.Update(false, true), T::kNone);
-  EXPECT_EQ(p.Update(false, true), T::kCleared);
-  EXPECT_FALSE(p.active());
-}
 
 geometric::ResidualBankDesign FollowerBank(int n) {
   model::PlatoonParams p = model::PlatoonParams::Uniform(n);

@@ -25,14 +25,14 @@ msg::Alarm Change(const std::string& id, bool raised, std::uint64_t seq,
   a.seq(seq);
   a.platoon_id(platoon);
   a.level(msg::LEVEL_SYSTEM);
-  a.event(raised ? "alarm_raised" : "alarm_cleared");
+  a.event(raised ? msg::EVENT_ALARM_RAISED : msg::EVENT_ALARM_CLEARED);
   a.state(raised ? msg::STATE_RAISED : msg::STATE_CLEARED);
   return a;
 }
 
 msg::Alarm Diagnosis(const std::string& id) {
   msg::Alarm a = Change(id, true, 1);
-  a.event("diagnosis");
+  a.event(msg::EVENT_DIAGNOSIS);
   return a;
 }
 

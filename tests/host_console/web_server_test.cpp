@@ -34,7 +34,7 @@ msg::Alarm Change(const std::string& id, msg::AlarmLevel level, bool raised, std
   a.monitor_run("run1");
   a.seq(seq);
   a.level(level);
-  a.event(raised ? "alarm_raised" : "alarm_cleared");
+  a.event(raised ? msg::EVENT_ALARM_RAISED : msg::EVENT_ALARM_CLEARED);
   a.state(raised ? msg::STATE_RAISED : msg::STATE_CLEARED);
   a.spacing(-1);
   a.vehicle(1);
@@ -59,6 +59,9 @@ msg::FleetStatus Status(double t_s, int vehicles) {
     s.residual().push_back(std::nan(""));
     s.threshold().push_back(0.012);
   }
+  s.component_residual_name({"R1", "R2", "R3", "R4", "R5", "R6"});
+  s.component_residual_label(
+      {"front IR", "wheel/gyro", "right incr.", "left incr.", "GPS", "rear IR"});
   for (int v = 0; v < vehicles; ++v) {
     msg::VehicleStatus x;
     x.vehicle_id(static_cast<std::uint32_t>(v));
@@ -191,9 +194,6 @@ TEST_F(WebServerTest, MalformedAlarmIdsAre400) {
     auto r = c.Post(("/api/alarms/" + id + "/ack").c_str(), "", "application/json");
     EXPECT_NE(ErrorOf(r, 400).find("malformed alarm id"), std::string::npos) << id;
   }
-  EXPECT_FALSE(IsWellFormedAlarmId(""));
-  EXPECT_TRUE(IsWellFormedAlarmId("p0/diagnosis/v1/ir_front"));
-  EXPECT_TRUE(IsWellFormedAlarmId("p12/communication/v3"));
 }
 
 TEST_F(WebServerTest, AcksFromOtherSitesArePrevented) {
@@ -317,6 +317,25 @@ TEST_F(WebServerTest, HistoryFiltersByTimeLevelAndLimit) {
   EXPECT_NE(ErrorOf(c.Get("/api/history?levle=system"), 400).find("levle"), std::string::npos);
 }
 
+// A server destroyed right after it was made must stop: httplib's stop() is a no-op until the
+// listening thread runs, which once left a destructor waiting in join() for ever (the ctest
+// timeout bounds this test if it comes back).
+TEST_F(WebServerTest, StartedAndDestroyedAtOnceManyTimesItAlwaysStops) {
+  WebServerOptions w;
+  w.port = 0;
+  w.web_root = FDI_WEB_ROOT;
+  w.db = db_;
+  int last_port = 0;
+  for (int i = 0; i < 200; ++i) {
+    WebServer s(w, hub_.get());
+    last_port = s.port();
+  }
+  // The last one is gone: its port no longer answers.
+  httplib::Client c("127.0.0.1", last_port);
+  c.set_connection_timeout(1, 0);
+  EXPECT_FALSE(c.Get("/api/state"));
+}
+
 TEST_F(WebServerTest, ASecondServerOnTheSamePortIsRefusedClearly) {
   WebServerOptions w;
   w.port = server_->port();
@@ -365,7 +384,10 @@ TEST(StatusPointJson, PlottedValuesKeepSixSignificantDigits) {
   EXPECT_DOUBLE_EQ(j["residual"][0].get<double>(), -0.0123457);
   EXPECT_DOUBLE_EQ(j["t_s"].get<double>(), 12.34);
   EXPECT_TRUE(j["vehicles"][0]["ratio"][5].is_null());
-  EXPECT_LT(text.size(), 2500u) << "a 20-vehicle StatusPoint";
+  ASSERT_EQ(j["component_residuals"].size(), 6u);
+  EXPECT_EQ(j["component_residuals"][4]["name"], "R5");
+  EXPECT_EQ(j["component_residuals"][4]["label"], "GPS");
+  EXPECT_LT(text.size(), 2800u) << "a 20-vehicle StatusPoint";
 }
 
 TEST(EventStream, ASlowReaderIsClosedRatherThanLosingEvents) {

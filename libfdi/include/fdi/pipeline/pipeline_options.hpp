@@ -1,0 +1,51 @@
+#pragma once
+
+#include "fdi/decision/residual_evaluator.hpp"
+#include "fdi/model/platoon_params.hpp"
+#include "fdi/scenario/fdi_params.hpp"
+#include "fdi/scenario/scenario.hpp"
+#include "fdi/sim/simulation_config.hpp"
+
+namespace fdi::pipeline {
+
+/// Everything the FDI pipeline needs besides the frames. Defaults: a DESIGN §7 platoon of 3,
+/// T = 0.01 s, the FdiParams defaults (DESIGN §7), the adaptive threshold, and the policy
+/// numbers below.
+struct PipelineOptions {
+  model::PlatoonParams platoon;
+  double period_s = 0.01;
+  scenario::FdiParams fdi;
+  decision::DetectorKind detector = decision::DetectorKind::kAdaptive;
+  double gps_rate_hz = 10.0;  ///< Fix rate: R5 counts its confirmation in fixes.
+  /// After a refused roadside spacing or accelerometer reading, the system residuals that use
+  /// it make no decision for this long [s].
+  double input_hold_s = 1.0;
+  /// Raise a component flag after |R̄| stays above its threshold this long [s].
+  double component_confirm_s = 0.2;
+  /// Clear a component flag once |R̄| stays below this fraction of its threshold as long
+  /// (hysteresis, as the system level's DetectorOptions::clear_fraction).
+  double component_clear_fraction = 0.8;
+  /// A component-only signature must hold this long before it is diagnosed [s].
+  double component_settle_s = 1.0;
+  /// The GLR learns the residuals' noise from here to the end of the warm-up: the bank's start
+  /// transient has decayed below 1 % by then (ln(100)/2 s for λ = −2 s⁻¹, DESIGN §4) [s].
+  double noise_estimation_start_s = 2.5;
+};
+
+/// The options of a scenario: its platoon, period, fix rate and `fdi:` section.
+PipelineOptions OptionsFor(const scenario::Scenario& s,
+                           decision::DetectorKind detector = decision::DetectorKind::kAdaptive);
+/// The same from a simulation config and detector parameters (defaults: DESIGN §7).
+PipelineOptions OptionsFor(const sim::SimulationConfig& sim, const scenario::FdiParams& fdi = {},
+                           decision::DetectorKind detector = decision::DetectorKind::kAdaptive);
+
+/// How long after a fault's onset the slowest component residual has confirmed a flag, for a
+/// fault whose raw residual is at least 1.6 times its threshold: one time constant of its
+/// low-pass (63 % of a step) plus its confirmation, and for R5 one fix period before the
+/// first faulty fix arrives. With DESIGN §7's parameters R5 decides it: 1.0 s + 0.2 s + 0.1 s
+/// = 1.3 s (R1–R4, R6: 0.5 s + 0.2 s). A system alarm comes after the onset, so this long
+/// after the alarm every component flag of the fault has been seen: it is the isolator's
+/// decision wait (decision::IsolatorOptions::decision_wait_s) [s].
+double ComponentResponseBound(const PipelineOptions& o);
+
+}  // namespace fdi::pipeline

@@ -1,0 +1,55 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+
+#include "fdi/decision/fdi_event.hpp"
+#include "fdiPubSubTypes.h"
+
+namespace fdi::services {
+
+/// Turns events into alarm changes on fdi/alarm (DESIGN §2, §6): the alarm id (AlarmIdOf),
+/// the monitor run, a sequence number per alarm id, and the suppression rules:
+///  - an event about a vehicle whose data is absent from its frame (silent, its sample missing,
+///    or in simulation its truth missing so that the emulated roadside spacings beside it are
+///    absent) is not published: its readings are absent, not wrong, and a silent vehicle is its
+///    own communication alarm; a system event is suppressed when either vehicle of its spacing
+///    is absent;
+///  - a clearing change whose raise was not published is not published either.
+/// Diagnoses are latched: published once, never cleared. Communication changes are never
+/// suppressed. No DDS: the changes go to a sink (the monitor's alarm writer).
+class AlarmPublisher {
+ public:
+  using Sink = std::function<void(msg::Alarm&)>;
+  AlarmPublisher(int platoon, std::string monitor_run, Sink sink);
+
+  /// A pipeline event of one frame. `absent(v)`: vehicle v's data is absent from the frame.
+  /// `source_stamp_ns`: publication stamp of the frame's newest sample (latency).
+  /// @return whether it was published.
+  bool PublishEvent(const decision::FdiEvent& e, const std::function<bool(int)>& absent,
+                    std::int64_t source_stamp_ns);
+  /// A communication change (VehicleLiveness): always published.
+  void PublishCommunication(const decision::FdiEvent& e);
+
+  /// Whether `alarm_id` is raised and published, not yet cleared.
+  bool active(const std::string& alarm_id) const { return active_.count(alarm_id) != 0; }
+  std::uint64_t published() const { return published_; }
+  std::uint64_t suppressed() const { return suppressed_; }
+  const std::string& monitor_run() const { return run_; }
+
+ private:
+  void Publish(const decision::FdiEvent& e, std::int64_t source_stamp_ns);
+
+  int platoon_;
+  std::string run_;
+  Sink sink_;
+  std::map<std::string, std::uint64_t> seq_;
+  std::set<std::string> active_;
+  std::uint64_t published_ = 0, suppressed_ = 0;
+  msg::Alarm alarm_;
+};
+
+}  // namespace fdi::services

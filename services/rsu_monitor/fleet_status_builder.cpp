@@ -1,0 +1,65 @@
+#include "fleet_status_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "fdi/residual/component_table.hpp"
+
+namespace fdi::services {
+
+FleetStatusBuilder::FleetStatusBuilder(int platoon, const pipeline::FdiPipeline& pipeline)
+    : pipeline_(pipeline) {
+  status_.platoon_id(static_cast<std::uint32_t>(platoon));
+  status_.spacing_band_m(pipeline::kSpacingPlotBand_m);
+  status_.residual_name(pipeline.channel_name());
+  for (const residual::ComponentResidualInfo& r : residual::kComponentResidualTable) {
+    status_.component_residual_name().emplace_back(r.name);
+    status_.component_residual_label().emplace_back(r.label);
+  }
+  status_.vehicles().resize(static_cast<std::size_t>(pipeline.vehicles()));
+  for (std::size_t i = 0; i < status_.vehicles().size(); ++i) {
+    status_.vehicles()[i].vehicle_id(static_cast<std::uint32_t>(i));
+  }
+}
+
+msg::FleetStatus& FleetStatusBuilder::Build(std::int64_t tick,
+                                            const std::function<bool(int)>& stale,
+                                            const MonitorCounters& c) {
+  const pipeline::PipelineSnapshot& s = pipeline_.snapshot();
+  status_.tick(tick);
+  status_.t_s(s.t_s);
+  status_.desired_spacing_m(s.desired_gap_m);
+  auto copy = [](const Eigen::VectorXd& v, std::vector<double>* out) {
+    out->assign(v.data(), v.data() + v.size());
+  };
+  copy(s.spacing_m, &status_.spacing_m());
+  copy(s.residual, &status_.residual());
+  copy(s.threshold, &status_.threshold());
+  for (std::size_t i = 0; i < status_.vehicles().size(); ++i) {
+    msg::VehicleStatus& x = status_.vehicles()[i];
+    double worst = 0.0;
+    x.component_ratio().clear();
+    if (i < s.component_ratio.size()) {
+      for (double r : s.component_ratio[i]) {
+        x.component_ratio().push_back(r);
+        if (std::isfinite(r)) worst = std::max(worst, r);
+      }
+    }
+    const bool flagged = i < s.component_flags.size() && s.component_flags[i] != 0;
+    x.state(stale(static_cast<int>(i)) ? "STALE"
+            : flagged                  ? "ERROR"
+            : worst > kWarnRatio       ? "WARN"
+                                       : "OK");
+  }
+  status_.frames(c.frames);
+  status_.incomplete_frames(c.incomplete_frames);
+  status_.late_samples(c.late);
+  status_.duplicate_samples(c.duplicate);
+  status_.unknown_samples(c.unknown);
+  status_.foreign_writer_samples(c.foreign_writer);
+  status_.invalid_samples(c.invalid);
+  return status_;
+}
+
+}  // namespace fdi::services

@@ -1,0 +1,33 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+
+#include "fdi/pipeline/fdi_pipeline.hpp"
+#include "fdiPubSubTypes.h"
+#include "monitor_counters.hpp"
+
+namespace fdi::services {
+
+/// A vehicle whose worst component ratio |R̄|/threshold exceeds this is WARN: the margin
+/// DESIGN §6 keeps fault-free residuals under.
+inline constexpr double kWarnRatio = 0.7;
+
+/// The monitor's FleetStatus (fdi/fleet_status, ~10 Hz) from the pipeline's snapshot: the
+/// spacings with d* and its plot band, every r_j with TA_j and its name, every vehicle's
+/// component ratios (named after libfdi's component table) and state, and the monitor's
+/// counters. Vehicle state: STALE if silent, ERROR if a component flag is up, WARN above
+/// kWarnRatio, else OK. No DDS.
+class FleetStatusBuilder {
+ public:
+  FleetStatusBuilder(int platoon, const pipeline::FdiPipeline& pipeline);
+  /// The status after frame `tick`. `stale(v)`: vehicle v is silent.
+  msg::FleetStatus& Build(std::int64_t tick, const std::function<bool(int)>& stale,
+                          const MonitorCounters& counters);
+
+ private:
+  const pipeline::FdiPipeline& pipeline_;
+  msg::FleetStatus status_;
+};
+
+}  // namespace fdi::services

@@ -1,0 +1,94 @@
+#include "frame_assembler.hpp"
+
+#include <cmath>
+
+namespace fdi::services {
+
+std::string PendingFrame::MissingList() const {
+  std::string missing;
+  for (std::size_t v = 0; v < have.size(); ++v) {
+    if (!have[v]) missing += " " + std::to_string(v);
+  }
+  return missing;
+}
+
+FrameAssembler::FrameAssembler(int vehicles, bool with_truth, Clock::duration frame_wait)
+    : n_(vehicles), with_truth_(with_truth), frame_wait_(frame_wait) {}
+
+PendingFrame& FrameAssembler::PendingFor(std::int64_t tick, Clock::time_point now) {
+  auto [it, inserted] = pending_.try_emplace(tick);
+  PendingFrame& p = it->second;
+  if (inserted) {
+    const auto n = static_cast<std::size_t>(n_);
+    p.tick = tick;
+    p.first_arrival = now;
+    p.samples.resize(n);
+    p.have.assign(n, 0);
+    p.position_m.assign(n, std::nan(""));
+    p.have_truth.assign(n, 0);
+  }
+  return p;
+}
+
+FrameAssembler::Added FrameAssembler::AddSample(const sim::SensorSample& s, std::int64_t stamp_ns,
+                                                Clock::time_point now) {
+  if (s.tick <= last_released_) return Added::kLate;
+  PendingFrame& p = PendingFor(s.tick, now);
+  const auto v = static_cast<std::size_t>(s.vehicle);
+  if (p.have[v]) return Added::kDuplicate;
+  p.have[v] = 1;
+  p.samples[v] = s;
+  p.newest_stamp_ns = std::max(p.newest_stamp_ns, stamp_ns);
+  return Added::kAccepted;
+}
+
+bool FrameAssembler::AddTruth(int vehicle, std::int64_t tick, double position_m,
+                              Clock::time_point now) {
+  if (tick <= last_released_) return false;
+  PendingFrame& p = PendingFor(tick, now);
+  p.position_m[static_cast<std::size_t>(vehicle)] = position_m;
+  p.have_truth[static_cast<std::size_t>(vehicle)] = 1;
+  return true;
+}
+
+bool FrameAssembler::PopReady(Clock::time_point now, const std::function<bool(int)>& not_expected,
+                              PendingFrame* out) {
+  if (pending_.empty()) return false;
+  auto it = pending_.begin();
+  const PendingFrame& p = it->second;
+  bool complete = true;
+  for (int v = 0; v < n_ && complete; ++v) {
+    if (not_expected && not_expected(v)) continue;
+    const auto i = static_cast<std::size_t>(v);
+    complete = p.have[i] && (!with_truth_ || p.have_truth[i]);
+  }
+  if (!complete && now - p.first_arrival < frame_wait_) return false;
+  *out = std::move(it->second);
+  last_released_ = it->first;
+  pending_.erase(it);
+  return true;
+}
+
+bool FillSamples(const PendingFrame& p, double period_s, pipeline::MonitorFrame* frame) {
+  const double t = static_cast<double>(p.tick) * period_s;
+  const std::size_t n = p.samples.size();
+  frame->tick = p.tick;
+  frame->t_s = t;
+  frame->samples.resize(n);
+  bool complete = true;
+  for (std::size_t v = 0; v < n; ++v) {
+    sim::SensorSample& s = frame->samples[v];
+    if (p.have[v]) {
+      s = p.samples[v];
+    } else {
+      s = sim::SensorSample{};  // every reading NaN
+      complete = false;
+    }
+    s.vehicle = static_cast<int>(v);
+    s.tick = p.tick;
+    s.t_s = t;
+  }
+  return complete;
+}
+
+}  // namespace fdi::services

@@ -1,0 +1,73 @@
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "fdi/pipeline/monitor_frame.hpp"
+#include "fdi/sim/sensor_sample.hpp"
+
+namespace fdi::services {
+
+/// The pieces of one tick's frame gathered so far.
+struct PendingFrame {
+  std::int64_t tick = 0;
+  std::chrono::steady_clock::time_point first_arrival{};
+  std::vector<sim::SensorSample> samples;  ///< n; meaningful where `have`.
+  std::vector<char> have;
+  std::vector<double> position_m;  ///< n; simulation truth, meaningful where `have_truth`.
+  std::vector<char> have_truth;
+  std::int64_t newest_stamp_ns = 0;  ///< Publication stamp of the newest sample.
+
+  /// The vehicles whose sample is missing, " 1 3" (for logs).
+  std::string MissingList() const;
+};
+
+/// Assembles one frame per tick from the vehicles' samples (and, in simulation, their truth)
+/// with a bounded wait (DESIGN §1): the oldest pending tick is released once every expected
+/// vehicle's pieces are there, or `frame_wait` after its first piece arrived, whichever comes
+/// first. Ticks are released in order; a sample for a tick already released is late, a second
+/// sample of one vehicle and tick a duplicate (both refused and counted by the caller). No DDS:
+/// time is given.
+class FrameAssembler {
+ public:
+  using Clock = std::chrono::steady_clock;
+  enum class Added { kAccepted, kLate, kDuplicate };
+
+  /// @param with_truth wait for each vehicle's truth too (simulation: the emulated roadside
+  ///        sensor needs it).
+  FrameAssembler(int vehicles, bool with_truth, Clock::duration frame_wait);
+
+  /// A sample `s` (s.vehicle in the roster, s.tick) published at `stamp_ns`.
+  Added AddSample(const sim::SensorSample& s, std::int64_t stamp_ns, Clock::time_point now);
+  /// A vehicle's true position at `tick`; false (ignored) if that tick was released.
+  bool AddTruth(int vehicle, std::int64_t tick, double position_m, Clock::time_point now);
+
+  /// Releases the oldest pending frame into `*out` if it is ready at `now`. A vehicle for
+  /// which `not_expected(v)` holds (a silent one) is not waited for.
+  bool PopReady(Clock::time_point now, const std::function<bool(int)>& not_expected,
+                PendingFrame* out);
+
+  /// The newest tick released (−1 before any).
+  std::int64_t last_released() const { return last_released_; }
+  bool with_truth() const { return with_truth_; }
+
+ private:
+  PendingFrame& PendingFor(std::int64_t tick, Clock::time_point now);
+
+  int n_;
+  bool with_truth_;
+  Clock::duration frame_wait_;
+  std::map<std::int64_t, PendingFrame> pending_;
+  std::int64_t last_released_ = -1;
+};
+
+/// The pipeline's frame of a released tick: each vehicle's sample (every reading NaN where it
+/// is missing), stamped with the tick and t = tick·T; the roadside spacings are the caller's.
+/// Returns whether every sample was there.
+bool FillSamples(const PendingFrame& p, double period_s, pipeline::MonitorFrame* frame);
+
+}  // namespace fdi::services

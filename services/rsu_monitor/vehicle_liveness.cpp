@@ -1,0 +1,108 @@
+#include "vehicle_liveness.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace fdi::services {
+
+using decision::CommunicationChange;
+using decision::EventType;
+
+namespace {
+std::chrono::steady_clock::duration Seconds(double s) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(s));
+}
+}  // namespace
+
+VehicleLiveness::VehicleLiveness(int vehicles, const LivenessOptions& options)
+    : o_(options), vehicles_(static_cast<std::size_t>(vehicles)) {}
+
+void VehicleLiveness::Heard(int v, std::int64_t tick, Clock::time_point now,
+                            std::vector<decision::FdiEvent>* changes) {
+  Vehicle& x = vehicles_[static_cast<std::size_t>(v)];
+  x.last_heard = now;
+  x.heard = true;
+  x.last_tick = std::max(x.last_tick, tick);
+  max_tick_seen_ = std::max(max_tick_seen_, tick);
+  if (!traffic_) {
+    traffic_ = true;
+    first_traffic_ = now;
+  }
+  if (x.stale) {
+    x.stale = false;
+    changes->push_back(
+        CommunicationChange(0.0, EventType::kCommunicationRestored, v,
+                            "vehicle " + std::to_string(v) + " is heard from again"));
+  }
+}
+
+void VehicleLiveness::ForeignWriter(int v, Clock::time_point now,
+                                    std::vector<decision::FdiEvent>* changes) {
+  Vehicle& x = vehicles_[static_cast<std::size_t>(v)];
+  x.foreign_last = now;
+  if (x.duplicate) return;
+  x.duplicate = true;
+  changes->push_back(CommunicationChange(0.0, EventType::kDuplicateSource, v,
+                                         "two writers claim vehicle " + std::to_string(v)));
+}
+
+bool VehicleLiveness::UnknownVehicle(std::int64_t id, std::vector<decision::FdiEvent>* changes) {
+  if (unknown_ids_.empty()) {
+    changes->push_back(CommunicationChange(
+        0.0, EventType::kUnknownVehicle, -1,
+        "samples of vehicle id " + std::to_string(id) + " which is not in the roster"));
+  }
+  return unknown_ids_.insert(id).second;
+}
+
+void VehicleLiveness::MeasureTickRate(Clock::time_point now) {
+  if (rate_tick_ < 0) {
+    rate_tick_ = max_tick_seen_;
+    rate_time_ = now;
+  } else if (now - rate_time_ >= std::chrono::seconds(1)) {
+    const double dt = std::chrono::duration<double>(now - rate_time_).count();
+    const double rate = static_cast<double>(max_tick_seen_ - rate_tick_) / dt;
+    tick_rate_ = tick_rate_ > 0.0 ? 0.5 * (tick_rate_ + rate) : rate;
+    rate_tick_ = max_tick_seen_;
+    rate_time_ = now;
+  }
+}
+
+void VehicleLiveness::Check(Clock::time_point now, std::vector<decision::FdiEvent>* changes) {
+  if (!traffic_) return;
+  MeasureTickRate(now);
+  const auto timeout = Seconds(o_.silence_timeout_s);
+  // The ticks the others must have gone on by while a vehicle was silent: a good part of what
+  // the timeout allows at the measured pace.
+  const auto progressed =
+      std::max<std::int64_t>(2, static_cast<std::int64_t>(0.5 * tick_rate_ * o_.silence_timeout_s));
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    Vehicle& x = vehicles_[i];
+    const int v = static_cast<int>(i);
+    if (x.duplicate && now - x.foreign_last > Seconds(o_.duplicate_clear_s)) {
+      x.duplicate = false;
+      changes->push_back(
+          CommunicationChange(0.0, EventType::kDuplicateSourceCleared, v,
+                              "only one writer claims vehicle " + std::to_string(v) + " again"));
+    }
+    if (x.stale) continue;
+    bool lost = false;
+    if (x.heard) {
+      const auto silent = now - x.last_heard;
+      lost =
+          silent > timeout && (max_tick_seen_ - x.last_tick >= progressed || silent > 4 * timeout);
+    } else {
+      lost = now - first_traffic_ > Seconds(o_.startup_grace_s);
+    }
+    if (!lost) continue;
+    x.stale = true;
+    changes->push_back(
+        CommunicationChange(0.0, EventType::kCommunicationLost, v,
+                            x.heard ? "vehicle " + std::to_string(v) + " went silent after tick " +
+                                          std::to_string(x.last_tick)
+                                    : "vehicle " + std::to_string(v) + " was never heard from"));
+  }
+}
+
+}  // namespace fdi::services

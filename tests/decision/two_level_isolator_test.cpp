@@ -1,0 +1,174 @@
+// TwoLevelIsolator (DESIGN §6): a system alarm and its candidates' component flags give one
+// diagnosis; no signature within the decision wait is an actuator (provisional: a signature
+// completed later in the window is a correction of its own); every residual in alarm is the
+// leader; flags without a system alarm are diagnosed once their signature holds.
+#include "fdi/decision/two_level_isolator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace fdi::decision {
+namespace {
+
+using residual::kR1IrFront;
+using residual::kR2WheelGyro;
+using residual::kR3RightIncrement;
+using residual::kR5Gps;
+
+constexpr double kT = 0.01;
+
+class IsolatorTest : public ::testing::Test {
+ protected:
+  // Three vehicles; r1 isolates follower 1, r2 follower 2.
+  IsolatorTest() : iso_(3, {1, 2}, {"r1", "r2"}, IsolatorOptions{}) {}
+
+  // Steps from t_ to `until` (exclusive), with `active` system alarms.
+  void StepUntil(double until) {
+    for (; t_ < until - 1e-9; t_ += kT) iso_.Step(t_, active_, &events_);
+  }
+  void RaiseSystem(int channel) {
+    active_[channel] = true;
+    iso_.OnSystemRaised(channel, t_);
+  }
+  std::vector<FdiEvent> Conclusions() const {
+    std::vector<FdiEvent> d;
+    for (const FdiEvent& e : events_) {
+      if (IsDiagnosis(e.type)) d.push_back(e);
+    }
+    return d;
+  }
+
+  TwoLevelIsolator iso_;
+  std::vector<bool> active_{false, false};
+  double t_ = 10.0;
+  std::vector<FdiEvent> events_;
+};
+
+TEST_F(IsolatorTest, FlagsBeforeTheAlarmNameTheSensorAtOnce) {
+  iso_.OnComponentFlag(1, kR1IrFront, true, t_);
+  StepUntil(10.3);
+  RaiseSystem(0);
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].type, EventType::kDiagnosis);
+  EXPECT_EQ(d[0].vehicle, 1);
+  EXPECT_EQ(d[0].component, "ir_front");
+  EXPECT_EQ(d[0].residual, "r1");
+  EXPECT_EQ(d[0].spacing, 0);
+  EXPECT_NEAR(d[0].t_s, 10.3, 1e-9) << "diagnosed on the alarm's step";
+  EXPECT_NEAR(d[0].onset_s, 10.3, 1e-9);
+}
+
+TEST_F(IsolatorTest, NoSignatureWithinTheDecisionWaitIsTheFollowersActuator) {
+  RaiseSystem(1);
+  const double alarm = t_;
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].vehicle, 2);
+  EXPECT_EQ(d[0].component, "actuator");
+  const double wait = iso_.options().decision_wait_s;
+  EXPECT_GE(d[0].t_s, alarm + wait - 1e-9);
+  EXPECT_LT(d[0].t_s, alarm + wait + kT + 1e-9);
+  EXPECT_LE(d[0].t_s - d[0].onset_s, 1.5) << "issue #10: within 1.5 s of the system alarm";
+}
+
+TEST_F(IsolatorTest, ASignatureCompletedWithinTheWaitIsNoActuator) {
+  RaiseSystem(1);
+  StepUntil(10.5);
+  iso_.OnComponentFlag(2, kR2WheelGyro, true, t_);
+  iso_.OnComponentFlag(2, kR3RightIncrement, true, t_);
+  StepUntil(11.0);
+  EXPECT_TRUE(Conclusions().empty()) << "R2 and R3 alone match no row";
+  iso_.OnComponentFlag(2, kR5Gps, true, t_);
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].type, EventType::kDiagnosis);
+  EXPECT_EQ(d[0].component, "encoder_right");
+}
+
+TEST_F(IsolatorTest, ALaterSignatureCorrectsTheProvisionalActuatorDiagnosis) {
+  RaiseSystem(1);
+  const double alarm = t_;
+  StepUntil(alarm + 2.0);
+  ASSERT_EQ(Conclusions().size(), 1u);
+  iso_.OnComponentFlag(1, kR1IrFront, true, t_);  // the other candidate's front IR
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0].component, "actuator");
+  EXPECT_EQ(d[1].type, EventType::kDiagnosisCorrected);
+  EXPECT_EQ(d[1].vehicle, 1);
+  EXPECT_EQ(d[1].component, "ir_front");
+  EXPECT_EQ(d[1].corrects_vehicle, 2);
+  EXPECT_EQ(d[1].corrects_component, "actuator");
+  EXPECT_NE(d[1].message.find("corrects"), std::string::npos) << d[1].message;
+}
+
+TEST_F(IsolatorTest, NoCorrectionAfterTheWindow) {
+  RaiseSystem(1);
+  const double alarm = t_;
+  StepUntil(alarm + iso_.options().window_s + 0.5);
+  iso_.OnComponentFlag(2, kR1IrFront, true, t_);
+  StepUntil(alarm + 8.0);
+  const auto d = Conclusions();
+  ASSERT_FALSE(d.empty());
+  EXPECT_EQ(d[0].component, "actuator");
+  for (const FdiEvent& e : d) EXPECT_NE(e.type, EventType::kDiagnosisCorrected);
+}
+
+TEST_F(IsolatorTest, EveryResidualInAlarmIsTheLeader) {
+  RaiseSystem(0);
+  StepUntil(10.2);
+  RaiseSystem(1);
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].type, EventType::kDiagnosis);
+  EXPECT_EQ(d[0].vehicle, 0);
+  EXPECT_EQ(d[0].component, "actuator");
+  EXPECT_NEAR(d[0].onset_s, 10.0, 1e-9) << "the first alarm";
+  EXPECT_NE(d[0].message.find("every residual"), std::string::npos);
+}
+
+TEST_F(IsolatorTest, TheLeaderCaseAfterAProvisionalFollowerActuatorIsACorrection) {
+  RaiseSystem(0);
+  StepUntil(12.0);  // r1 alone for longer than the wait: vehicle 1 actuator, provisionally
+  RaiseSystem(1);
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0].vehicle, 1);
+  EXPECT_EQ(d[1].type, EventType::kDiagnosisCorrected);
+  EXPECT_EQ(d[1].vehicle, 0);
+  EXPECT_EQ(d[1].corrects_vehicle, 1);
+}
+
+TEST_F(IsolatorTest, FlagsWithoutASystemAlarmAreDiagnosedOnceTheyHold) {
+  iso_.OnComponentFlag(2, kR5Gps, true, t_);
+  StepUntil(10.9);
+  EXPECT_TRUE(Conclusions().empty()) << "before component_settle_s";
+  StepUntil(15.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].level, EventLevel::kComponent);
+  EXPECT_EQ(d[0].vehicle, 2);
+  EXPECT_EQ(d[0].component, "gps");
+}
+
+TEST_F(IsolatorTest, TheSameConclusionIsNotRepeatedWithinTheWindow) {
+  iso_.OnComponentFlag(1, kR1IrFront, true, t_);
+  RaiseSystem(0);
+  StepUntil(10.5);
+  active_[0] = false;
+  StepUntil(11.0);
+  RaiseSystem(0);  // r1 again, same flags
+  StepUntil(13.0);
+  EXPECT_EQ(Conclusions().size(), 1u);
+}
+
+}  // namespace
+}  // namespace fdi::decision

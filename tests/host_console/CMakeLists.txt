@@ -1,0 +1,15 @@
+# The host console's parts in process (no DDS): the alarm store, the alarm board, the web server.
+if(NOT FDI_HAVE_DDS)
+  return()
+endif()
+# The console's store, in process.
+fdi_add_test(alarm_store_test alarm_store_test.cpp)
+target_link_libraries(alarm_store_test PRIVATE fdi_host_console_lib nlohmann_json::nlohmann_json)
+# The console's alarm board and web server, in process (an HTTP client on loopback).
+fdi_add_test(alarm_board_test alarm_board_test.cpp)
+target_link_libraries(alarm_board_test PRIVATE fdi_host_console_lib)
+fdi_add_test(web_server_test web_server_test.cpp)
+target_link_libraries(web_server_test PRIVATE fdi_host_console_lib nlohmann_json::nlohmann_json
+                      PkgConfig::HTTPLIB)
+target_compile_definitions(web_server_test PRIVATE
+  FDI_WEB_ROOT="${PROJECT_SOURCE_DIR}/services/host_console/web")

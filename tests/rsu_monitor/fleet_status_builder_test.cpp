@@ -1,0 +1,57 @@
+// FleetStatusBuilder: names from the pipeline's channels and libfdi's component table, one
+// status per vehicle with its ratios, STALE for a silent vehicle, the counters.
+#include "fleet_status_builder.hpp"
+
+#include <gtest/gtest.h>
+
+#include "fdi/residual/component_table.hpp"
+#include "fdi/sim/platoon_simulator.hpp"
+
+namespace fdi::services {
+namespace {
+
+TEST(FleetStatusBuilder, CarriesTheNamesTheRatiosAndTheStates) {
+  sim::SimulationConfig c;
+  c.platoon = model::PlatoonParams::Uniform(4);
+  c.duration_s = 1.0;
+  pipeline::FdiPipeline fdi(pipeline::OptionsFor(c));
+  sim::PlatoonSimulator simulator(c);
+  std::vector<decision::FdiEvent> events;
+  std::int64_t tick = 0;
+  while (!simulator.done()) {
+    const pipeline::MonitorFrame f = pipeline::ToMonitorFrame(simulator.Step());
+    fdi.Step(f, &events);
+    tick = f.tick;
+  }
+  FleetStatusBuilder b(2, fdi);
+  MonitorCounters counters;
+  counters.frames = 100;
+  counters.late = 3;
+  const msg::FleetStatus& s = b.Build(
+      tick, [](int v) { return v == 3; }, counters);
+  EXPECT_EQ(s.platoon_id(), 2u);
+  EXPECT_EQ(s.tick(), tick);
+  EXPECT_EQ(s.residual_name(), (std::vector<std::string>{"r1", "r2", "r3"}));
+  EXPECT_EQ(s.spacing_m().size(), 3u);
+  EXPECT_EQ(s.threshold().size(), 3u);
+  ASSERT_EQ(s.component_residual_name().size(), residual::kComponentResidualTable.size());
+  for (std::size_t r = 0; r < residual::kComponentResidualTable.size(); ++r) {
+    EXPECT_EQ(s.component_residual_name()[r], residual::kComponentResidualTable[r].name);
+    EXPECT_EQ(s.component_residual_label()[r], residual::kComponentResidualTable[r].label);
+  }
+  ASSERT_EQ(s.vehicles().size(), 4u);
+  for (std::uint32_t v = 0; v < 4; ++v) {
+    EXPECT_EQ(s.vehicles()[v].vehicle_id(), v);
+    EXPECT_EQ(s.vehicles()[v].component_ratio().size(), s.component_residual_name().size());
+  }
+  // The leader has no front IR (R1) and the last vehicle no rear IR (R6): NaN.
+  EXPECT_TRUE(std::isnan(s.vehicles()[0].component_ratio()[residual::kR1IrFront]));
+  EXPECT_TRUE(std::isnan(s.vehicles()[3].component_ratio()[residual::kR6IrRear]));
+  EXPECT_EQ(s.vehicles()[0].state(), "OK");
+  EXPECT_EQ(s.vehicles()[3].state(), "STALE");
+  EXPECT_EQ(s.frames(), 100u);
+  EXPECT_EQ(s.late_samples(), 3u);
+}
+
+}  // namespace
+}  // namespace fdi::services

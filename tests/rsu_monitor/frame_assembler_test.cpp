@@ -1,0 +1,121 @@
+// FrameAssembler: a frame is released once complete or after the frame wait, in tick order;
+// late and duplicate samples are refused; a silent vehicle is not waited for; truth counts
+// towards completeness only in simulation.
+#include "frame_assembler.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace fdi::services {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = FrameAssembler::Clock;
+using Added = FrameAssembler::Added;
+
+sim::SensorSample Sample(int vehicle, std::int64_t tick) {
+  sim::SensorSample s;
+  s.vehicle = vehicle;
+  s.tick = tick;
+  s.t_s = 0.01 * static_cast<double>(tick);
+  s.accel_m_s2 = 0.1 * vehicle;
+  return s;
+}
+
+const auto kNobodySilent = [](int) { return false; };
+
+TEST(FrameAssembler, ACompleteFrameIsReleasedAtOnce) {
+  FrameAssembler a(3, false, 100ms);
+  const auto t0 = Clock::now();
+  PendingFrame f;
+  for (int v = 0; v < 3; ++v) {
+    EXPECT_FALSE(a.PopReady(t0, kNobodySilent, &f)) << "released before vehicle " << v;
+    EXPECT_EQ(a.AddSample(Sample(v, 7), 100 + v, t0), Added::kAccepted);
+  }
+  ASSERT_TRUE(a.PopReady(t0, kNobodySilent, &f));
+  EXPECT_EQ(f.tick, 7);
+  EXPECT_EQ(f.newest_stamp_ns, 102);
+  EXPECT_EQ(f.MissingList(), "");
+  EXPECT_EQ(a.last_released(), 7);
+}
+
+TEST(FrameAssembler, AnIncompleteFrameWaitsForTheFrameWaitThenGoesWithoutTheMissing) {
+  FrameAssembler a(3, false, 100ms);
+  const auto t0 = Clock::now();
+  a.AddSample(Sample(0, 1), 0, t0);
+  a.AddSample(Sample(2, 1), 0, t0 + 10ms);
+  PendingFrame f;
+  EXPECT_FALSE(a.PopReady(t0 + 99ms, kNobodySilent, &f));
+  ASSERT_TRUE(a.PopReady(t0 + 100ms, kNobodySilent, &f));
+  EXPECT_EQ(f.MissingList(), " 1");
+  pipeline::MonitorFrame m;
+  EXPECT_FALSE(FillSamples(f, 0.01, &m));
+  ASSERT_EQ(m.samples.size(), 3u);
+  EXPECT_TRUE(std::isnan(m.samples[1].accel_m_s2));
+  EXPECT_EQ(m.samples[1].vehicle, 1);
+  EXPECT_EQ(m.samples[1].tick, 1);
+  EXPECT_DOUBLE_EQ(m.samples[2].accel_m_s2, 0.2);
+  EXPECT_DOUBLE_EQ(m.t_s, 0.01);
+}
+
+TEST(FrameAssembler, OutOfOrderSamplesAreReleasedInTickOrderAndLateOnesRefused) {
+  FrameAssembler a(2, false, 100ms);
+  const auto t0 = Clock::now();
+  // Tick 2 arrives whole before tick 1.
+  a.AddSample(Sample(0, 2), 0, t0);
+  a.AddSample(Sample(1, 2), 0, t0);
+  a.AddSample(Sample(1, 1), 0, t0);
+  PendingFrame f;
+  EXPECT_FALSE(a.PopReady(t0, kNobodySilent, &f)) << "tick 1 is older and incomplete";
+  a.AddSample(Sample(0, 1), 0, t0 + 5ms);
+  ASSERT_TRUE(a.PopReady(t0 + 5ms, kNobodySilent, &f));
+  EXPECT_EQ(f.tick, 1);
+  ASSERT_TRUE(a.PopReady(t0 + 5ms, kNobodySilent, &f));
+  EXPECT_EQ(f.tick, 2);
+  EXPECT_EQ(a.AddSample(Sample(0, 2), 0, t0 + 6ms), Added::kLate);
+  EXPECT_EQ(a.AddSample(Sample(0, 1), 0, t0 + 6ms), Added::kLate);
+  EXPECT_FALSE(a.AddTruth(0, 2, 1.0, t0 + 6ms));
+}
+
+TEST(FrameAssembler, ASecondSampleOfOneVehicleAndTickIsADuplicate) {
+  FrameAssembler a(2, false, 100ms);
+  const auto t0 = Clock::now();
+  EXPECT_EQ(a.AddSample(Sample(0, 3), 0, t0), Added::kAccepted);
+  sim::SensorSample other = Sample(0, 3);
+  other.accel_m_s2 = 99.0;
+  EXPECT_EQ(a.AddSample(other, 0, t0), Added::kDuplicate);
+  a.AddSample(Sample(1, 3), 0, t0);
+  PendingFrame f;
+  ASSERT_TRUE(a.PopReady(t0, kNobodySilent, &f));
+  EXPECT_DOUBLE_EQ(f.samples[0].accel_m_s2, 0.0) << "the first sample is kept";
+}
+
+TEST(FrameAssembler, ASilentVehicleIsNotWaitedFor) {
+  FrameAssembler a(3, false, 100ms);
+  const auto t0 = Clock::now();
+  a.AddSample(Sample(0, 4), 0, t0);
+  a.AddSample(Sample(1, 4), 0, t0);
+  PendingFrame f;
+  EXPECT_FALSE(a.PopReady(t0, kNobodySilent, &f));
+  ASSERT_TRUE(a.PopReady(
+      t0, [](int v) { return v == 2; }, &f));
+  EXPECT_EQ(f.MissingList(), " 2");
+}
+
+TEST(FrameAssembler, InSimulationAFrameWaitsForEveryTruthToo) {
+  FrameAssembler a(2, true, 100ms);
+  const auto t0 = Clock::now();
+  a.AddSample(Sample(0, 5), 0, t0);
+  a.AddSample(Sample(1, 5), 0, t0);
+  a.AddTruth(0, 5, 10.0, t0);
+  PendingFrame f;
+  EXPECT_FALSE(a.PopReady(t0, kNobodySilent, &f)) << "vehicle 1's truth is missing";
+  EXPECT_TRUE(a.AddTruth(1, 5, 9.25, t0));
+  ASSERT_TRUE(a.PopReady(t0, kNobodySilent, &f));
+  EXPECT_DOUBLE_EQ(f.position_m[1], 9.25);
+  EXPECT_TRUE(f.have_truth[0] && f.have_truth[1]);
+}
+
+}  // namespace
+}  // namespace fdi::services

@@ -1,0 +1,103 @@
+// VehicleLiveness: a vehicle that goes silent while the others go on is lost (one
+// communication_lost), heard again it is restored; a global stall is no loss; a vehicle never
+// heard is lost after the startup grace; duplicate sources and unknown ids are alarms.
+#include "vehicle_liveness.hpp"
+
+#include <gtest/gtest.h>
+
+namespace fdi::services {
+namespace {
+
+using namespace std::chrono_literals;
+using decision::EventType;
+using Clock = VehicleLiveness::Clock;
+
+class VehicleLivenessTest : public ::testing::Test {
+ protected:
+  // Every vehicle but `silent` publishes ticks at 100 Hz from `from` for `duration`.
+  void Run(int silent, Clock::duration duration) {
+    const auto end = now_ + duration;
+    for (; now_ < end; now_ += 10ms, ++tick_) {
+      for (int v = 0; v < 3; ++v) {
+        if (v != silent) l_.Heard(v, tick_, now_, &changes_);
+      }
+      l_.Check(now_, &changes_);
+    }
+  }
+  std::vector<EventType> Types() const {
+    std::vector<EventType> t;
+    for (const auto& e : changes_) t.push_back(e.type);
+    return t;
+  }
+  VehicleLiveness l_{3, LivenessOptions{}};
+  Clock::time_point now_ = Clock::now();
+  std::int64_t tick_ = 0;
+  std::vector<decision::FdiEvent> changes_;
+};
+
+TEST_F(VehicleLivenessTest, AVehicleSilentWhileTheOthersGoOnIsLostOnceAndRestoredOnReturn) {
+  Run(-1, 2s);
+  EXPECT_TRUE(changes_.empty());
+  Run(1, 250ms);
+  EXPECT_TRUE(changes_.empty()) << "lost before the 0.3 s silence timeout";
+  Run(1, 200ms);
+  ASSERT_EQ(changes_.size(), 1u);
+  EXPECT_EQ(changes_[0].type, EventType::kCommunicationLost);
+  EXPECT_EQ(changes_[0].vehicle, 1);
+  EXPECT_EQ(changes_[0].level, decision::EventLevel::kCommunication);
+  EXPECT_TRUE(l_.stale(1));
+  EXPECT_FALSE(l_.stale(0));
+  Run(1, 2s);
+  EXPECT_EQ(changes_.size(), 1u) << "lost only once";
+  Run(-1, 20ms);
+  ASSERT_EQ(changes_.size(), 2u);
+  EXPECT_EQ(changes_[1].type, EventType::kCommunicationRestored);
+  EXPECT_EQ(changes_[1].vehicle, 1);
+  EXPECT_FALSE(l_.stale(1));
+}
+
+TEST_F(VehicleLivenessTest, AStallOfTheWholeMachineIsNoVehicleLoss) {
+  Run(-1, 2s);
+  // Nobody publishes for 1 s (< 4 timeouts): nobody went on, so nobody is lost.
+  for (int k = 0; k < 100; ++k) {
+    now_ += 10ms;
+    l_.Check(now_, &changes_);
+  }
+  EXPECT_TRUE(changes_.empty());
+  // Silent for more than four timeouts after that: lost, every one.
+  now_ += 300ms;
+  l_.Check(now_, &changes_);
+  EXPECT_EQ(changes_.size(), 3u);
+}
+
+TEST_F(VehicleLivenessTest, AVehicleNeverHeardIsLostAfterTheStartupGrace) {
+  Run(2, 4900ms);
+  EXPECT_TRUE(changes_.empty());
+  Run(2, 200ms);
+  ASSERT_EQ(changes_.size(), 1u);
+  EXPECT_EQ(changes_[0].vehicle, 2);
+  EXPECT_NE(changes_[0].message.find("never heard"), std::string::npos) << changes_[0].message;
+}
+
+TEST_F(VehicleLivenessTest, ASecondWriterIsADuplicateSourceUntilItStops) {
+  Run(-1, 100ms);
+  l_.ForeignWriter(0, now_, &changes_);
+  l_.ForeignWriter(0, now_ + 10ms, &changes_);
+  ASSERT_EQ(Types(), std::vector<EventType>{EventType::kDuplicateSource});
+  Run(-1, 900ms);
+  EXPECT_EQ(changes_.size(), 1u) << "cleared before 1 s without the second writer";
+  Run(-1, 200ms);
+  EXPECT_EQ(Types(), (std::vector<EventType>{EventType::kDuplicateSource,
+                                             EventType::kDuplicateSourceCleared}));
+}
+
+TEST_F(VehicleLivenessTest, UnknownVehicleIdsRaiseOneAlarmAndAreEachReportedOnce) {
+  EXPECT_TRUE(l_.UnknownVehicle(7, &changes_));
+  EXPECT_FALSE(l_.UnknownVehicle(7, &changes_));
+  EXPECT_TRUE(l_.UnknownVehicle(8, &changes_));
+  ASSERT_EQ(changes_.size(), 1u);
+  EXPECT_EQ(changes_[0].type, EventType::kUnknownVehicle);
+}
+
+}  // namespace
+}  // namespace fdi::services

@@ -1,0 +1,7 @@
+# services/common in process (no participant is created).
+fdi_add_test(writer_ownership_test writer_ownership_test.cpp)
+target_link_libraries(writer_ownership_test PRIVATE fdi::services_common)
+fdi_add_test(alarm_id_test alarm_id_test.cpp)
+target_link_libraries(alarm_id_test PRIVATE fdi::services_common)
+fdi_add_test(conversions_test conversions_test.cpp)
+target_link_libraries(conversions_test PRIVATE fdi::services_common)
