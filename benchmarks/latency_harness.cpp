@@ -46,7 +46,7 @@ void Report(const char* name, std::vector<double> us) {
 
 int Relay(const NodeConfig& nc) {
   Waker waker;  // the listeners outlive the node, whose readers point at them
-  ReaderEvents events(&waker);
+  DataWaker events(&waker);
   DdsNode node(nc);
   auto* in = node.CreateReader(node.topic<fdi::msg::SensorSamplePubSubType>(kRelayIn),
                                SensorSampleReaderQos(), &events);
@@ -65,17 +65,16 @@ int Relay(const NodeConfig& nc) {
 
 int Measure(const NodeConfig& nc, double duration_s, double rate_hz) {
   Waker waker;  // the listeners outlive the node, whose readers point at them
-  ReaderEvents relay_events(&waker), alarm_events(&waker);
-  WriterEvents in_events;
+  DataWaker relay_events(&waker), alarm_events(&waker);
   DdsNode node(nc);
   auto* in = node.CreateWriter(node.topic<fdi::msg::SensorSamplePubSubType>(kRelayIn),
-                               SensorSampleWriterQos(), &in_events);
+                               SensorSampleWriterQos());
   auto* back = node.CreateReader(node.topic<fdi::msg::SensorSamplePubSubType>(kRelayOut),
                                  SensorSampleReaderQos(), &relay_events);
   auto* alarms = node.CreateReader(node.topic<fdi::msg::AlarmPubSubType>(kAlarmTopic),
                                    AlarmReaderQos(), &alarm_events);
-  WaitForMatch(in_events, 1, std::chrono::seconds(10));
-  WaitForMatch(relay_events, 1, std::chrono::seconds(10));
+  WaitForMatch(in, 1, std::chrono::seconds(10));
+  WaitForMatch(back, 1, std::chrono::seconds(10));
   const std::int64_t start_ns = MonotonicNs();
   std::vector<double> relay_us, alarm_us;
   fdi::msg::SensorSample m, r;

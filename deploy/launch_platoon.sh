@@ -62,31 +62,14 @@ dds=(--domain "$domain" --profile "$profile")
 run_args=(--scenario "$scenario")
 [ -n "$duration" ] && run_args+=(--duration "$duration")
 
+# shellcheck source=lib/processes.sh
+. "$root/deploy/lib/processes.sh"
 pids=()
 stop_all() {
   trap - INT TERM EXIT
-  local p
-  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
-  for _ in $(seq 50); do
-    local alive=0
-    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
-    [ $alive -eq 0 ] && break
-    sleep 0.1
-  done
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
-  wait 2>/dev/null || true
-  # Segments of a process that had to be killed; live ones are kept.
-  fastdds shm clean >/dev/null 2>&1 || true
-  # Port files of this domain that no process maps any more (shm clean leaves those of a
-  # killed participant).
-  local port f
-  for ((port = 7400 + 250 * domain; port < 7650 + 250 * domain; ++port)); do
-    f=/dev/shm/fastrtps_port$port
-    [ -e "$f" ] || continue
-    if ! grep -qs "$f" /proc/[0-9]*/maps; then
-      rm -f "$f" "/dev/shm/sem.fastrtps_port${port}_mutex"
-    fi
-  done
+  stop_processes "${pids[@]}"
+  # What a killed process left; the domain may be shared, so live participants' files stay.
+  clean_dds_shm "$domain" unmapped
 }
 trap 'echo; echo "launch_platoon: stopping"; stop_all; exit 130' INT TERM
 trap stop_all EXIT

@@ -4,28 +4,19 @@
 #include <functional>
 #include <iostream>
 
-#include "fdi/common/error.hpp"
+#include "fdi/common/exit_status.hpp"
 
 namespace fdi::cli {
 
-/// Exit status of a subcommand: 0 success, 1 runtime failure, 2 bad input (usage, config).
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitBadInput = 2;
+using fdi::kExitBadInput;
+using fdi::kExitFailure;
+using fdi::kExitOk;
 
-/// Runs a subcommand's body and turns what it throws into the exit status and one line on
-/// stderr ("fdi <name>: <message>"): fdi::InvalidArgument (bad input, scenario errors) gives
-/// kExitBadInput, any other std::exception kExitFailure.
+/// Runs a subcommand's body (fdi::RunReportingErrors): the exit status goes to *exit_code,
+/// an error to one line on stderr, "fdi <name>: <message>".
 inline void RunGuarded(const char* name, int* exit_code, const std::function<int()>& body) {
-  try {
-    *exit_code = body();
-  } catch (const InvalidArgument& e) {
-    std::cerr << "fdi " << name << ": " << e.what() << "\n";
-    *exit_code = kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "fdi " << name << ": " << e.what() << "\n";
-    *exit_code = kExitFailure;
-  }
+  *exit_code = RunReportingErrors(
+      body, [name](const std::string& m) { std::cerr << "fdi " << name << ": " << m << "\n"; });
 }
 
 /// Each Add*Command registers one subcommand on `app`. Its callback stores the subcommand's

@@ -24,7 +24,7 @@ DiagnosisResult RunDiagnosis(const DiagnosisSource& source, const FrameObserver&
 
   if (source.log) {
     io::RunCsvReader reader(*source.log);
-    if (!reader.Next(&frame)) throw std::runtime_error(*source.log + ": the log has no rows");
+    if (!reader.Next(&frame)) throw InputError(*source.log + ": the log has no rows");
     const int n = reader.vehicles();
     if (sc && sc->sim.platoon.vehicles() != n) {
       throw InvalidArgument(*source.log + " has " + std::to_string(n) + " vehicles, scenario " +

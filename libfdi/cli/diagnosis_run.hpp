@@ -32,8 +32,8 @@ struct DiagnosisResult {
 };
 
 /// Runs the FDI pipeline over a simulated scenario or a replayed log.
-/// @throws fdi::InvalidArgument / scenario::ScenarioError for bad input, std::runtime_error for
-///         an unreadable or malformed log.
+/// @throws fdi::InvalidArgument for bad input: scenario::ScenarioError, fdi::InputError for an
+///         unreadable or malformed log.
 DiagnosisResult RunDiagnosis(const DiagnosisSource& source, const FrameObserver& observer = {});
 
 }  // namespace fdi::cli

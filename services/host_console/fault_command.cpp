@@ -45,28 +45,26 @@ int SendFaultCommand(const NodeConfig& node_config, const FaultOptions& o) {
   }
   NodeConfig nc = node_config;
   nc.name = "host_console_fault";
-  WriterEvents events;  // outlives the node, whose writer points at it
   DdsNode node(nc);
-  eprosima::fastdds::dds::DataWriter* w =
-      node.CreateWriter(node.topic<msg::FaultCommandPubSubType>(kFaultCommandTopic),
-                        FaultCommandWriterQos(), &events);
+  eprosima::fastdds::dds::DataWriter* w = node.CreateWriter(
+      node.topic<msg::FaultCommandPubSubType>(kFaultCommandTopic), FaultCommandWriterQos());
   // Volatile topic: the command reaches only the agents matched when it is written.
   const auto timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(o.match_timeout_s));
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  if (!WaitForMatch(events, 1, timeout)) {
+  if (!WaitForMatch(w, 1, timeout)) {
     spdlog::error("fault: no vehicle agent is listening on domain {} (waited {} s)",
                   node_config.domain, o.match_timeout_s);
     return kExitFailure;
   }
   // The agents are discovered one by one: wait until no new one has matched for a second (the
   // target may not be the first), within the same timeout.
-  for (int matched = events.matched(); std::chrono::steady_clock::now() < deadline;) {
+  for (int matched = MatchedReaders(w); std::chrono::steady_clock::now() < deadline;) {
     SleepUntil(std::chrono::steady_clock::now() + std::chrono::seconds(1));
-    if (events.matched() == matched || ShutdownRequested()) break;
-    matched = events.matched();
+    if (MatchedReaders(w) == matched || ShutdownRequested()) break;
+    matched = MatchedReaders(w);
   }
-  if (events.matched() == 0) {
+  if (MatchedReaders(w) == 0) {
     spdlog::error("fault: the vehicle agents of domain {} went away", node_config.domain);
     return kExitFailure;
   }
@@ -81,14 +79,19 @@ int SendFaultCommand(const NodeConfig& node_config, const FaultOptions& o) {
   c.start_s(o.start_s.value_or(nan));
   c.end_s(o.end_s.value_or(nan));
   w->write(&c);
-  w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  if (w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0)) !=
+      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    spdlog::error("fault: not every vehicle agent acknowledged the command within 5 s ({} matched)",
+                  MatchedReaders(w));
+    return kExitFailure;
+  }
   if (o.clear) {
     std::printf("cleared the run-time faults of vehicle %d (%s); %d agent(s) told\n", o.vehicle,
-                o.component.empty() ? "every component" : o.component.c_str(), events.matched());
+                o.component.empty() ? "every component" : o.component.c_str(), MatchedReaders(w));
   } else {
     std::printf("fault sent to vehicle %d: %s %s%s; %d agent(s) told\n", o.vehicle,
                 o.component.c_str(), o.kind.c_str(),
-                o.value ? (" " + std::to_string(*o.value)).c_str() : "", events.matched());
+                o.value ? (" " + std::to_string(*o.value)).c_str() : "", MatchedReaders(w));
   }
   return kExitOk;
 }

@@ -70,7 +70,7 @@ HostConsoleApp::HostConsoleApp(HostConsoleConfig config)
   ack_reader_ = node_->CreateReader(node_->topic<msg::AlarmAckPubSubType>(kAlarmAckTopic),
                                     AlarmAckReaderQos(), &ack_events_);
   ack_writer_ = node_->CreateWriter(node_->topic<msg::AlarmAckPubSubType>(kAlarmAckTopic),
-                                    AlarmAckWriterQos(), &ack_writer_events_);
+                                    AlarmAckWriterQos());
   if (config_.web) {
     WebHubOptions hub;
     hub.status_rate_hz = config_.web_status_rate_hz;
@@ -203,8 +203,8 @@ int HostConsoleApp::Run() {
   int matched = 0;
   while (!ShutdownRequested()) {
     waker_.WaitUntil(Clock::now() + std::chrono::milliseconds(100));
-    if (alarm_events_.matched() != matched) {
-      matched = alarm_events_.matched();
+    if (MatchedWriters(alarm_reader_) != matched) {
+      matched = MatchedWriters(alarm_reader_);
       spdlog::info("host console: {} alarm writer(s) matched", matched);
     }
     DrainAlarms();
@@ -230,8 +230,8 @@ int HostConsoleApp::Run() {
 
 int PrintHistory(const std::string& db, const HistoryOptions& options) {
   if (!std::ifstream(db).good()) {
-    spdlog::error("{}: no alarm history there", db);
-    return kExitFailure;
+    spdlog::error("{}: no alarm history there (--db names the console's SQLite file)", db);
+    return kExitBadInput;
   }
   HistoryQuery query;
   try {
@@ -270,16 +270,15 @@ int Acknowledge(const NodeConfig& node_config, const std::string& db, const std:
   store.InsertAck(ack.alarm_id, ack.operator_name, ack.unix_ms);
   NodeConfig nc = node_config;
   nc.name = "host_console_ack";
-  WriterEvents events;  // outlives the node, whose writer points at it
   DdsNode node(nc);
-  DataWriter* w = node.CreateWriter(node.topic<msg::AlarmAckPubSubType>(kAlarmAckTopic),
-                                    AlarmAckWriterQos(), &events);
+  DataWriter* w =
+      node.CreateWriter(node.topic<msg::AlarmAckPubSubType>(kAlarmAckTopic), AlarmAckWriterQos());
   // Volatile topic: give the running consoles a moment to match, then publish.
-  WaitForMatch(events, 1, std::chrono::seconds(2));
+  WaitForMatch(w, 1, std::chrono::seconds(2));
   msg::AlarmAck k = ToMessage(ack);
   w->write(&k);
   w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-  std::printf("acknowledged %s (%d console(s) told)\n", alarm->c_str(), events.matched());
+  std::printf("acknowledged %s (%d console(s) told)\n", alarm->c_str(), MatchedReaders(w));
   return kExitOk;
 }
 

@@ -56,11 +56,10 @@ class HostConsoleApp {
   AlarmStore store_;
   std::unique_ptr<DdsNode> node_;
   Waker waker_;
-  ReaderEvents alarm_events_{&waker_}, status_events_{&waker_}, ack_events_{&waker_};
+  DataWaker alarm_events_{&waker_}, status_events_{&waker_}, ack_events_{&waker_};
   eprosima::fastdds::dds::DataReader* alarm_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* status_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* ack_reader_ = nullptr;
-  WriterEvents ack_writer_events_;
   eprosima::fastdds::dds::DataWriter* ack_writer_ = nullptr;
   AlarmBoard board_;
   std::unique_ptr<WebHub> hub_;

@@ -70,15 +70,12 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
   SetupLogging("host_console", log_level);
-  try {
+  return RunLogged([&] {
     if (*history) return PrintHistory(config.db, history_options);
     if (*ack) return Acknowledge(config.node, config.db, ack_id, operator_name);
     if (*fault_cmd) return SendFaultCommand(config.node, fault);
     InstallShutdownHandlers();
     HostConsoleApp console(config);
     return console.Run();
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitFailure;
-  }
+  });
 }

@@ -13,11 +13,7 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   bool run_forever = false;
   CLI::App app{"rsu_monitor: assembles frames, runs the FDI pipeline, publishes alarms"};
-  app.add_option("--scenario", config.scenario, "scenario file (YAML)")->required();
-  app.add_option("--platoon", config.platoon, "platoon id (default 0)");
-  app.add_option("--seed", config.seed, "replace the scenario's noise seed");
-  app.add_option("--vehicles", config.vehicles, "replace the scenario's vehicle count");
-  app.add_option("--duration", config.duration_s, "stop after this simulated time [s]");
+  AddRunOptions(app, &config.run);
   app.add_option("--frame-wait", config.frame_wait_s,
                  "wall-clock wait for the rest of a frame [s] (default 0.1)");
   app.add_option("--silence-timeout", config.liveness.silence_timeout_s,

@@ -42,33 +42,25 @@ std::string NewRunId() {
 }  // namespace
 
 RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config)) {
-  scenario::ScenarioOverrides overrides;
-  overrides.seed = config_.seed;
-  overrides.vehicles = config_.vehicles;
-  scenario_ = scenario::LoadScenarioFile(config_.scenario, overrides);
-  if (config_.platoon < 0) throw InvalidArgument("--platoon must be ≥ 0");
+  SelectedRun run = LoadRun(config_.run);
+  scenario_ = std::move(run.scenario);
+  ticks_ = run.ticks;
   if (!(config_.frame_wait_s > 0) || !(config_.liveness.silence_timeout_s > 0)) {
     throw InvalidArgument("--frame-wait and --silence-timeout must be > 0");
   }
   n_ = scenario_.sim.platoon.vehicles();
   period_s_ = scenario_.sim.period_s;
-  ticks_ = scenario_.sim.ticks();
-  if (config_.duration_s) {
-    if (!(*config_.duration_s > 0.0)) throw InvalidArgument("--duration must be > 0");
-    ticks_ = std::min<std::int64_t>(
-        ticks_, static_cast<std::int64_t>(std::ceil(*config_.duration_s / period_s_)));
-  }
   pipeline_ = std::make_unique<pipeline::FdiPipeline>(pipeline::OptionsFor(scenario_));
   roadside_ = std::make_unique<RoadsideSource>(scenario_, config_.replay);
   assembler_ =
       std::make_unique<FrameAssembler>(n_, roadside_->needs_truth(), Seconds(config_.frame_wait_s));
   liveness_ = std::make_unique<VehicleLiveness>(n_, config_.liveness);
-  status_ = std::make_unique<FleetStatusBuilder>(config_.platoon, *pipeline_);
+  status_ = std::make_unique<FleetStatusBuilder>(config_.run.platoon, *pipeline_);
   sample_owner_.assign(static_cast<std::size_t>(n_), WriterOwnership());
   truth_owner_ = sample_owner_;
   events_.reserve(64);
 
-  config_.node.name = "rsu_monitor_" + std::to_string(config_.platoon);
+  config_.node.name = "rsu_monitor_" + std::to_string(config_.run.platoon);
   node_ = std::make_unique<DdsNode>(config_.node);
   sample_reader_ =
       node_->CreateReader(node_->topic<msg::SensorSamplePubSubType>(kSensorSampleTopic),
@@ -83,7 +75,7 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
   status_writer_ = node_->CreateWriter(node_->topic<msg::FleetStatusPubSubType>(kFleetStatusTopic),
                                        FleetStatusWriterQos());
   publisher_ = std::make_unique<AlarmPublisher>(
-      config_.platoon, NewRunId(), [this](msg::Alarm& a) { alarm_writer_->write(&a); });
+      config_.run.platoon, NewRunId(), [this](msg::Alarm& a) { alarm_writer_->write(&a); });
 }
 
 // The node goes first: its readers still point at the listener members.
@@ -94,7 +86,7 @@ void RsuMonitorApp::DrainSamples(Clock::time_point now) {
   SampleInfo info;
   while (sample_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
-    if (static_cast<int>(m.platoon_id()) != config_.platoon) continue;  // another platoon
+    if (static_cast<int>(m.platoon_id()) != config_.run.platoon) continue;  // another platoon
     const std::int64_t id = m.vehicle_id();
     if (id >= n_) {
       ++counters_.unknown;
@@ -147,7 +139,7 @@ void RsuMonitorApp::DrainTruth(Clock::time_point now) {
   msg::VehicleTruth t;
   SampleInfo info;
   while (truth_reader_->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data || static_cast<int>(t.platoon_id()) != config_.platoon) continue;
+    if (!info.valid_data || static_cast<int>(t.platoon_id()) != config_.run.platoon) continue;
     const std::int64_t id = t.vehicle_id();
     if (id >= n_ || t.tick() < 0 || t.tick() >= ticks_ + kTickSlack) continue;
     if (truth_owner_[static_cast<std::size_t>(id)].Accept(info.publication_handle, now) ==
@@ -206,8 +198,8 @@ void RsuMonitorApp::PublishStatus() {
 }
 
 int RsuMonitorApp::Run() {
-  spdlog::info("monitor of platoon {} ({} vehicles, {} ticks), run {}", config_.platoon, n_, ticks_,
-               publisher_->monitor_run());
+  spdlog::info("monitor of platoon {} ({} vehicles, {} ticks), run {}", config_.run.platoon, n_,
+               ticks_, publisher_->monitor_run());
   const double cpu0 = CpuSeconds();
   auto next_status = Clock::now();
   auto not_expected = [&](int v) { return liveness_->stale(v); };

@@ -12,6 +12,7 @@
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/listeners.hpp"
+#include "fdi/services/runtime.hpp"
 #include "fdi/services/writer_ownership.hpp"
 #include "fdiPubSubTypes.h"
 #include "fleet_status_builder.hpp"
@@ -23,8 +24,8 @@
 namespace fdi::services {
 
 /// Everything `rsu_monitor` takes. Defaults:
-///   scenario (required: roster, parameters, roadside sensor noise); platoon 0;
-///   seed and vehicles: the scenario's; duration_s: the scenario's;
+///   run (RunSelection: the scenario is required, it gives the roster, parameters and roadside
+///   sensor noise; platoon 0; seed, vehicles and duration: the scenario's);
 ///   frame_wait_s 0.1 (wall-clock wait for the rest of a frame once its first piece arrived);
 ///   liveness: LivenessOptions (silence 0.3 s, startup grace 5 s); status_period_s 0.1
 ///   (FleetStatus, ~10 Hz); replay none (roadside spacings from the vehicle truth; with a log:
@@ -32,11 +33,7 @@ namespace fdi::services {
 ///   linger_s 2 (time left to deliver the last alarms).
 struct RsuMonitorConfig {
   NodeConfig node;
-  std::string scenario;
-  int platoon = 0;
-  std::optional<std::uint64_t> seed;
-  std::optional<int> vehicles;
-  std::optional<double> duration_s;
+  RunSelection run;
   double frame_wait_s = 0.1;
   LivenessOptions liveness;
   double status_period_s = 0.1;
@@ -83,7 +80,7 @@ class RsuMonitorApp {
 
   std::unique_ptr<DdsNode> node_;
   Waker waker_;
-  ReaderEvents sample_events_{&waker_}, truth_events_{&waker_};
+  DataWaker sample_events_{&waker_}, truth_events_{&waker_};
   eprosima::fastdds::dds::DataReader* sample_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* truth_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* alarm_writer_ = nullptr;

@@ -12,11 +12,9 @@
 
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/conversions.hpp"
-#include "fdi/services/dds_node.hpp"
-#include "fdi/services/listeners.hpp"
 #include "fdi/services/runtime.hpp"
-#include "fdi/services/topics.hpp"
 #include "fdi/sim/platoon_simulator.hpp"
+#include "vehicle_stream_writers.hpp"
 
 int main(int argc, char** argv) {
   using namespace fdi::services;
@@ -49,17 +47,10 @@ int main(int argc, char** argv) {
     const auto& length = scenario.sim.platoon.length_m;
 
     node_config.name = "platoon_publisher";
-    WriterEvents sample_events, truth_events;  // outlive the node, whose writers point at them
     DdsNode node(node_config);
-    auto* samples =
-        node.CreateWriter(node.topic<fdi::msg::SensorSamplePubSubType>(kSensorSampleTopic),
-                          SensorSampleWriterQos(), &sample_events);
-    auto* truth =
-        node.CreateWriter(node.topic<fdi::msg::VehicleTruthPubSubType>(kVehicleTruthTopic),
-                          VehicleTruthWriterQos(), &truth_events);
-    if (!WaitForMatch(sample_events, 1, std::chrono::seconds(10))) {
-      spdlog::warn("no monitor matched within 10 s; publishing anyway");
-    }
+    const VehicleStreamWriters writers(node, std::chrono::seconds(10));
+    auto* samples = writers.samples;
+    auto* truth = writers.truth;
     Clock::time_point epoch = Clock::now();
     if (epoch_unix_ms) epoch += std::chrono::milliseconds(*epoch_unix_ms - UnixMs());
     const double wall_period_s = scenario.sim.period_s / time_scale;

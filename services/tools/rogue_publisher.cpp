@@ -11,10 +11,8 @@
 #include <random>
 
 #include "fdi/services/conversions.hpp"
-#include "fdi/services/dds_node.hpp"
-#include "fdi/services/listeners.hpp"
 #include "fdi/services/runtime.hpp"
-#include "fdi/services/topics.hpp"
+#include "vehicle_stream_writers.hpp"
 
 int main(int argc, char** argv) {
   using namespace fdi::services;
@@ -31,17 +29,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   SetupLogging("rogue_publisher", log_level);
   InstallShutdownHandlers();
-  try {
+  return RunLogged([&] {
     node_config.name = "rogue_publisher";
-    WriterEvents sample_events, truth_events;  // outlive the node, whose writers point at them
     DdsNode node(node_config);
-    auto* samples =
-        node.CreateWriter(node.topic<fdi::msg::SensorSamplePubSubType>(kSensorSampleTopic),
-                          SensorSampleWriterQos(), &sample_events);
-    auto* truth =
-        node.CreateWriter(node.topic<fdi::msg::VehicleTruthPubSubType>(kVehicleTruthTopic),
-                          VehicleTruthWriterQos(), &truth_events);
-    WaitForMatch(sample_events, 1, std::chrono::seconds(10));
+    const VehicleStreamWriters writers(node, std::chrono::seconds(10));
+    auto* samples = writers.samples;
+    auto* truth = writers.truth;
     std::mt19937_64 rng(42);
     std::uniform_real_distribution<double> wild(-1e9, 1e9);
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -78,9 +71,6 @@ int main(int argc, char** argv) {
       if (k % 5 == 0) SleepUntil(std::chrono::steady_clock::now() + std::chrono::milliseconds(1));
     }
     spdlog::info("rogue: {} garbage samples sent", sent);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return 1;
-  }
-  return 0;
+    return kExitOk;
+  });
 }

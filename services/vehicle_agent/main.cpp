@@ -14,17 +14,13 @@ int main(int argc, char** argv) {
   VehicleAgentConfig config;
   std::string log_level = "info";
   CLI::App app{"vehicle_agent: simulates or replays one vehicle and publishes its samples"};
-  app.add_option("--scenario", config.scenario, "scenario file (YAML)")->required();
+  AddRunOptions(app, &config.run);
   app.add_option("--vehicle", config.vehicle, "vehicle index, 0 = leader (default 0)");
-  app.add_option("--platoon", config.platoon, "platoon id (default 0)");
   app.add_option("--time-scale", config.time_scale,
                  "simulated seconds per wall-clock second (default 1)");
   app.add_option("--replay", config.replay, "replay this recorded log (fdi simulate --out)");
   app.add_option("--epoch", config.epoch_unix_ms,
                  "common start time of tick 0, Unix ms (default: after discovery)");
-  app.add_option("--duration", config.duration_s, "stop after this simulated time [s]");
-  app.add_option("--seed", config.seed, "replace the scenario's noise seed");
-  app.add_option("--vehicles", config.vehicles, "replace the scenario's vehicle count");
   app.add_option("--neighbour-wait", config.neighbour_wait_s,
                  "wall-clock wait for a neighbour's truth [s] (default 0.1)");
   app.add_option("--discovery-timeout", config.discovery_timeout_s,
@@ -40,16 +36,10 @@ int main(int argc, char** argv) {
   }
   SetupLogging("vehicle_agent", log_level);
   if (count_vehicles) {
-    try {
-      fdi::scenario::ScenarioOverrides o;
-      o.vehicles = config.vehicles;
-      std::printf("%d\n",
-                  fdi::scenario::LoadScenarioFile(config.scenario, o).sim.platoon.vehicles());
+    return RunLogged([&] {
+      std::printf("%d\n", LoadRun(config.run).scenario.sim.platoon.vehicles());
       return kExitOk;
-    } catch (const std::exception& e) {
-      spdlog::error("{}", e.what());
-      return kExitBadInput;
-    }
+    });
   }
   InstallShutdownHandlers();
   return RunLogged([&] {

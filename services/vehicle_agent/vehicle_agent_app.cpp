@@ -30,37 +30,28 @@ VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config) : config_(std::move(
   if (!(config_.time_scale > 0.0) || !std::isfinite(config_.time_scale)) {
     throw InvalidArgument("--time-scale must be a positive number");
   }
-  scenario::ScenarioOverrides overrides;
-  overrides.seed = config_.seed;
-  overrides.vehicles = config_.vehicles;
-  scenario_ = scenario::LoadScenarioFile(config_.scenario, overrides);
+  SelectedRun run = LoadRun(config_.run);
+  scenario_ = std::move(run.scenario);
+  ticks_ = run.ticks;
   n_ = scenario_.sim.platoon.vehicles();
   if (config_.vehicle < 0 || config_.vehicle >= n_) {
     throw InvalidArgument("--vehicle " + std::to_string(config_.vehicle) + " is not in 0.." +
-                          std::to_string(n_ - 1) + " (scenario " + config_.scenario + ")");
-  }
-  if (config_.platoon < 0) throw InvalidArgument("--platoon must be ≥ 0");
-  ticks_ = scenario_.sim.ticks();
-  if (config_.duration_s) {
-    if (!(*config_.duration_s > 0.0)) throw InvalidArgument("--duration must be > 0");
-    ticks_ = std::min<std::int64_t>(
-        ticks_, static_cast<std::int64_t>(std::ceil(*config_.duration_s / scenario_.sim.period_s)));
+                          std::to_string(n_ - 1) + " (scenario " + config_.run.scenario + ")");
   }
   own_length_m_ = scenario_.sim.platoon.length_m[config_.vehicle];
   replay_faults_ = std::make_unique<sim::SensorFaultInjector>(scenario_.sim.seed, config_.vehicle);
 
-  config_.node.name =
-      "vehicle_agent_" + std::to_string(config_.platoon) + "_" + std::to_string(config_.vehicle);
+  config_.node.name = "vehicle_agent_" + std::to_string(config_.run.platoon) + "_" +
+                      std::to_string(config_.vehicle);
   node_ = std::make_unique<DdsNode>(config_.node);
-  sample_writer_ =
-      node_->CreateWriter(node_->topic<msg::SensorSamplePubSubType>(kSensorSampleTopic),
-                          SensorSampleWriterQos(), &sample_events_);
+  sample_writer_ = node_->CreateWriter(
+      node_->topic<msg::SensorSamplePubSubType>(kSensorSampleTopic), SensorSampleWriterQos());
   fault_reader_ = node_->CreateReader(node_->topic<msg::FaultCommandPubSubType>(kFaultCommandTopic),
-                                      FaultCommandReaderQos(), &fault_reader_events_);
+                                      FaultCommandReaderQos());
   if (config_.replay) return;
 
   auto* truth_topic = node_->topic<msg::VehicleTruthPubSubType>(kVehicleTruthTopic);
-  truth_writer_ = node_->CreateWriter(truth_topic, VehicleTruthWriterQos(), &truth_events_);
+  truth_writer_ = node_->CreateWriter(truth_topic, VehicleTruthWriterQos());
   const std::vector<sim::LongitudinalState> initial = sim::InitialStates(scenario_.sim);
   for (int v : {config_.vehicle - 1, config_.vehicle + 1}) {
     if (v < 0 || v >= n_) continue;
@@ -84,12 +75,12 @@ VehicleAgentApp::~VehicleAgentApp() { node_.reset(); }
 void VehicleAgentApp::WaitForDiscovery(int neighbours) {
   const auto timeout = Seconds(config_.discovery_timeout_s);
   const auto start = Clock::now();
-  if (!WaitForMatch(sample_events_, 1, timeout)) {
+  if (!WaitForMatch(sample_writer_, 1, timeout)) {
     spdlog::warn("no monitor matched within {} s; starting anyway", config_.discovery_timeout_s);
   }
   if (truth_writer_ != nullptr && neighbours > 0) {
-    if (!WaitForMatch(truth_reader_events_, neighbours, timeout) ||
-        !WaitForMatch(truth_events_, neighbours, timeout)) {
+    if (!WaitForMatch(truth_reader_, neighbours, timeout) ||
+        !WaitForMatch(truth_writer_, neighbours, timeout)) {
       spdlog::warn("not every neighbour matched within {} s; starting anyway",
                    config_.discovery_timeout_s);
     }
@@ -104,7 +95,7 @@ void VehicleAgentApp::DrainTruth() {
   msg::VehicleTruth t;
   SampleInfo info;
   while (truth_reader_->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data || static_cast<int>(t.platoon_id()) != config_.platoon) continue;
+    if (!info.valid_data || static_cast<int>(t.platoon_id()) != config_.run.platoon) continue;
     for (Neighbour& nb : neighbours_) {
       if (static_cast<int>(t.vehicle_id()) != nb.vehicle) continue;
       if (nb.owner.Accept(info.publication_handle, Clock::now()) ==
@@ -174,7 +165,7 @@ void VehicleAgentApp::DrainFaultCommands(double t_s) {
   msg::FaultCommand c;
   SampleInfo info;
   while (fault_reader_->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data || static_cast<int>(c.platoon_id()) != config_.platoon ||
+    if (!info.valid_data || static_cast<int>(c.platoon_id()) != config_.run.platoon ||
         static_cast<int>(c.vehicle_id()) != config_.vehicle) {
       continue;
     }
@@ -229,7 +220,7 @@ void VehicleAgentApp::DrainFaultCommands(double t_s) {
 }
 
 void VehicleAgentApp::PublishTruth(std::int64_t tick, double t_s) {
-  truth_msg_.platoon_id(static_cast<std::uint32_t>(config_.platoon));
+  truth_msg_.platoon_id(static_cast<std::uint32_t>(config_.run.platoon));
   truth_msg_.vehicle_id(static_cast<std::uint32_t>(config_.vehicle));
   truth_msg_.tick(tick);
   truth_msg_.t_s(t_s);
@@ -238,7 +229,8 @@ void VehicleAgentApp::PublishTruth(std::int64_t tick, double t_s) {
 }
 
 void VehicleAgentApp::PublishSample(const sim::SensorSample& s) {
-  ToMessage(s, static_cast<std::uint32_t>(config_.platoon), seq_++, MonotonicNs(), &sample_msg_);
+  ToMessage(s, static_cast<std::uint32_t>(config_.run.platoon), seq_++, MonotonicNs(),
+            &sample_msg_);
   sample_writer_->write(&sample_msg_);
 }
 
@@ -256,7 +248,7 @@ int VehicleAgentApp::RunSimulation() {
   }
   const double wall_period_s = sc.period_s / config_.time_scale;
   spdlog::info("vehicle {} of platoon {} ({} vehicles): {} ticks of {} s at time-scale {}",
-               config_.vehicle, config_.platoon, n_, ticks_, sc.period_s, config_.time_scale);
+               config_.vehicle, config_.run.platoon, n_, ticks_, sc.period_s, config_.time_scale);
   for (std::int64_t k = 0; k < ticks_; ++k) {
     if (!SleepUntil(epoch + Seconds(static_cast<double>(k) * wall_period_s))) break;
     const double t = static_cast<double>(k) * sc.period_s;

@@ -12,6 +12,7 @@
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/listeners.hpp"
+#include "fdi/services/runtime.hpp"
 #include "fdi/services/writer_ownership.hpp"
 #include "fdi/sim/fault.hpp"
 #include "fdi/sim/sensor_fault_injector.hpp"
@@ -22,24 +23,20 @@
 namespace fdi::services {
 
 /// Everything `vehicle_agent` takes. Defaults:
-///   scenario (required); vehicle 0; platoon 0; time_scale 1 (simulated seconds per wall
+///   run (RunSelection: scenario required; platoon 0; seed, vehicles, duration: the
+///   scenario's); vehicle 0; time_scale 1 (simulated seconds per wall
 ///   second); replay none (simulate); epoch_unix_ms none (start once discovery is done);
-///   duration_s none (the scenario's); seed and vehicles: the scenario's;
 ///   neighbour_wait_s 0.1 (wall-clock wait for a neighbour's truth of this tick, after which
 ///   the neighbour is extrapolated until it catches up); discovery_timeout_s 10 (wait for the
 ///   monitor and the neighbours before the first tick); linger_s 1 (time left to deliver the
 ///   last samples).
 struct VehicleAgentConfig {
   NodeConfig node;
-  std::string scenario;
+  RunSelection run;
   int vehicle = 0;
-  int platoon = 0;
   double time_scale = 1.0;
   std::optional<std::string> replay;
   std::optional<std::int64_t> epoch_unix_ms;
-  std::optional<double> duration_s;
-  std::optional<std::uint64_t> seed;
-  std::optional<int> vehicles;
   double neighbour_wait_s = 0.1;
   double discovery_timeout_s = 10.0;
   double linger_s = 1.0;
@@ -95,8 +92,7 @@ class VehicleAgentApp {
   std::int64_t ticks_ = 0;
   std::unique_ptr<DdsNode> node_;
   Waker waker_;
-  WriterEvents sample_events_, truth_events_;
-  ReaderEvents truth_reader_events_{&waker_}, fault_reader_events_;
+  DataWaker truth_reader_events_{&waker_};
   eprosima::fastdds::dds::DataWriter* sample_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* truth_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* truth_reader_ = nullptr;

@@ -85,7 +85,7 @@ TEST(DiagnoseCommand, BadInputExitsWithStatus2) {
   const std::string bad = Temp("bad.csv");
   std::ofstream(bad) << "tick,t_s,vehicle\n0,0,0\n";
   const CommandResult r = RunCommand(FdiBinary() + " diagnose --log " + bad);
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2) << "a malformed log is bad input";
   EXPECT_NE(r.output.find("no column 'ir_front_m'"), std::string::npos) << r.output;
 }
 

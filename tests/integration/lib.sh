@@ -7,6 +7,8 @@ set -euo pipefail
 
 BIN=${FDI_BIN:?FDI_BIN is not set}
 SRC=${FDI_SOURCE_DIR:?FDI_SOURCE_DIR is not set}
+# shellcheck source=../../deploy/lib/processes.sh
+. "$SRC/deploy/lib/processes.sh"
 TEST_NAME=${TEST_NAME:-$(basename "$0" .sh)}
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/fdi_${TEST_NAME}.XXXXXX")
 PROFILE=${FDI_TEST_PROFILE:-default}
@@ -56,27 +58,16 @@ alloc_domain() {
 
 cleanup() {
   local rc=$?
-  local p f
+  local f
   # Processes a test's helper started on its own (a restarted console) leave NAME.pid files.
   for f in "$WORK"/*.pid; do [ -f "$f" ] && PIDS+=("$(cat "$f")"); done
-  for p in "${PIDS[@]}"; do kill -INT "$p" 2>/dev/null || true; done
-  for _ in $(seq 50); do
-    local alive=0
-    for p in "${PIDS[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
-    [ $alive -eq 0 ] && break
-    sleep 0.1
-  done
-  for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
-  wait 2>/dev/null || true
-  fastdds shm clean >/dev/null 2>&1 || true
+  stop_processes "${PIDS[@]}"
   if [ -n "$DOMAIN" ]; then
-    # `fastdds shm clean` keeps the port files of a SIGKILLed participant; the domain is this
-    # test's alone, so every port file of its range (7400 + 250·domain + 0..249) is ours.
-    local port
-    for ((port = 7400 + 250 * DOMAIN; port < 7650 + 250 * DOMAIN; ++port)); do
-      rm -f "/dev/shm/fastrtps_port$port" "/dev/shm/sem.fastrtps_port${port}_mutex"
-    done
+    # The domain is this test's alone: every port file of its range is ours.
+    clean_dds_shm "$DOMAIN" all
     rm -rf "${LOCK_DIR:?}/$DOMAIN"
+  else
+    fastdds shm clean >/dev/null 2>&1 || true
   fi
   if [ $rc -eq 0 ]; then
     rm -rf "$WORK"

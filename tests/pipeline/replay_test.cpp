@@ -4,6 +4,7 @@
 
 #include <fstream>
 
+#include "fdi/common/error.hpp"
 #include "fdi/io/run_csv_reader.hpp"
 #include "fdi/io/run_csv_writer.hpp"
 #include "pipeline_runner.hpp"
@@ -51,7 +52,7 @@ TEST(Replay, MalformedLogsAreRefusedWithFileAndLine) {
     io::RunCsvReader reader(path);  // reads ahead: the first row is parsed here
     reader.Next(&frame);
     FAIL() << "expected an error";
-  } catch (const std::runtime_error& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(path + ":2: the row has 6 fields"), std::string::npos)
         << e.what();
   }
@@ -68,7 +69,7 @@ TEST(Replay, MalformedLogsAreRefusedWithFileAndLine) {
     reader.Next(&frame);
     reader.Next(&frame);
     FAIL() << "expected an error";
-  } catch (const std::runtime_error& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(":3: tick 0 does not follow tick 1"), std::string::npos)
         << e.what();
   }
@@ -76,7 +77,7 @@ TEST(Replay, MalformedLogsAreRefusedWithFileAndLine) {
   try {
     io::RunCsvReader bad_header(path);
     FAIL() << "expected an error";
-  } catch (const std::runtime_error& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no column 'vehicle'"), std::string::npos) << e.what();
   }
 }

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "fdi/common/error.hpp"
+
 namespace fdi::io {
 namespace {
 
@@ -65,7 +67,7 @@ std::vector<std::string> SplitFields(const std::string& line) {
 
 RunCsvReader::RunCsvReader(const std::string& path) : path_(path) {
   file_ = std::fopen(path.c_str(), "r");
-  if (!file_) throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
+  if (!file_) throw InputError("cannot read " + path + ": " + std::strerror(errno));
   std::string header;
   if (!ReadLine(file_, &header)) Fail("the file is empty (no CSV header)");
   ++line_number_;
@@ -86,7 +88,7 @@ RunCsvReader::~RunCsvReader() {
 }
 
 void RunCsvReader::Fail(const std::string& problem) const {
-  throw std::runtime_error(path_ + ":" + std::to_string(line_number_) + ": " + problem);
+  throw InputError(path_ + ":" + std::to_string(line_number_) + ": " + problem);
 }
 
 bool RunCsvReader::ReadRow() {

@@ -1,10 +1,16 @@
 #include "fdi/services/listeners.hpp"
 
+#include <functional>
+
 #include "fdi/services/runtime.hpp"
+#include "shutdown_registry.hpp"
 
 namespace fdi::services {
 
 using namespace eprosima::fastdds::dds;
+
+Waker::Waker() { internal::RegisterWaker(this); }
+Waker::~Waker() { internal::UnregisterWaker(this); }
 
 void Waker::Notify() {
   {
@@ -16,41 +22,50 @@ void Waker::Notify() {
 
 bool Waker::WaitUntil(std::chrono::steady_clock::time_point deadline) {
   std::unique_lock<std::mutex> lock(mutex_);
-  // Wake at least every 50 ms to notice a shutdown request (a signal handler cannot notify).
-  while (!pending_) {
-    if (ShutdownRequested()) return false;
-    const auto now = std::chrono::steady_clock::now();
-    if (now >= deadline) return false;
-    cv_.wait_until(lock, std::min(deadline, now + std::chrono::milliseconds(50)));
-  }
+  cv_.wait_until(lock, deadline, [&] { return pending_ || ShutdownRequested(); });
+  const bool notified = pending_ && !ShutdownRequested();
   pending_ = false;
+  return notified;
+}
+
+void DataWaker::on_data_available(DataReader*) { waker_->Notify(); }
+
+void DataWaker::on_liveliness_changed(DataReader*, const LivelinessChangedStatus&) {
+  waker_->Notify();
+}
+
+int MatchedReaders(DataWriter* writer) {
+  PublicationMatchedStatus s;
+  writer->get_publication_matched_status(s);
+  return s.current_count;
+}
+
+int MatchedWriters(DataReader* reader) {
+  SubscriptionMatchedStatus s;
+  reader->get_subscription_matched_status(s);
+  return s.current_count;
+}
+
+namespace {
+// Matching is announced by discovery, which has no event the main thread waits on here: look
+// every 10 ms, at most `timeout`.
+bool WaitFor(const std::function<int()>& count, int at_least,
+             std::chrono::steady_clock::duration timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (count() < at_least) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    if (!SleepUntil(std::chrono::steady_clock::now() + std::chrono::milliseconds(10))) return false;
+  }
   return true;
 }
+}  // namespace
 
-void ReaderEvents::on_data_available(DataReader*) {
-  if (waker_ != nullptr) waker_->Notify();
+bool WaitForMatch(DataWriter* writer, int at_least, std::chrono::steady_clock::duration timeout) {
+  return WaitFor([writer] { return MatchedReaders(writer); }, at_least, timeout);
 }
 
-void ReaderEvents::on_subscription_matched(DataReader*, const SubscriptionMatchedStatus& s) {
-  matched_.store(s.current_count);
-}
-
-void ReaderEvents::on_liveliness_changed(DataReader*, const LivelinessChangedStatus& s) {
-  alive_.store(s.alive_count);
-  if (waker_ != nullptr) waker_->Notify();
-}
-
-void ReaderEvents::on_requested_deadline_missed(DataReader*, const RequestedDeadlineMissedStatus&) {
-  ++deadlines_;
-}
-
-void ReaderEvents::on_requested_incompatible_qos(DataReader*,
-                                                 const RequestedIncompatibleQosStatus&) {
-  ++incompatible_;
-}
-
-void WriterEvents::on_publication_matched(DataWriter*, const PublicationMatchedStatus& s) {
-  matched_.store(s.current_count);
+bool WaitForMatch(DataReader* reader, int at_least, std::chrono::steady_clock::duration timeout) {
+  return WaitFor([reader] { return MatchedWriters(reader); }, at_least, timeout);
 }
 
 }  // namespace fdi::services

@@ -4,40 +4,76 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <condition_variable>
 #include <csignal>
+#include <cstdlib>
 #include <ctime>
+#include <mutex>
+#include <set>
 #include <thread>
 
 #include "fdi/common/error.hpp"
 #include "fdi/services/dds_node.hpp"
+#include "fdi/services/listeners.hpp"
+#include "shutdown_registry.hpp"
 
 namespace fdi::services {
 
 namespace {
+
 std::atomic<bool> g_shutdown{false};
-extern "C" void OnSignal(int) { g_shutdown.store(true); }
+std::mutex g_mutex;  // guards g_wakers; g_sleep waits on it
+std::condition_variable g_sleep;
+std::set<Waker*> g_wakers;
+
+void NotifyShutdown() {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  g_shutdown.store(true);
+  for (Waker* w : g_wakers) w->Notify();
+  g_sleep.notify_all();
+}
+
 }  // namespace
 
+namespace internal {
+void RegisterWaker(Waker* w) {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  g_wakers.insert(w);
+}
+void UnregisterWaker(Waker* w) {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  g_wakers.erase(w);
+}
+}  // namespace internal
+
 void InstallShutdownHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = OnSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  // SIGINT and SIGTERM are blocked in this thread, so in every thread created after it (Fast
+  // DDS's, httplib's), and taken by one thread with sigwait: it can lock and notify, which a
+  // signal handler may not, so nothing polls for the request. A second signal ends the process
+  // at once (a shutdown that hangs can still be interrupted).
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread([set] {
+    int signal = 0;
+    sigwait(&set, &signal);
+    NotifyShutdown();
+    sigwait(&set, &signal);
+    std::_Exit(128 + signal);
+  }).detach();
 }
 
 bool ShutdownRequested() { return g_shutdown.load(); }
-void RequestShutdown() { g_shutdown.store(true); }
 
 bool SleepUntil(std::chrono::steady_clock::time_point deadline) {
-  while (!ShutdownRequested()) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now >= deadline) return true;
-    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
-        deadline - now, std::chrono::milliseconds(20)));
-  }
-  return false;
+  std::unique_lock<std::mutex> lock(g_mutex);
+  g_sleep.wait_until(lock, deadline, [] { return g_shutdown.load(); });
+  return !g_shutdown.load();
 }
 
 std::int64_t MonotonicNs() {
@@ -69,16 +105,33 @@ void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level) {
   app.add_option("--log-level", *log_level, "trace, debug, info, warn, error (default info)");
 }
 
-int RunLogged(const std::function<int()>& body) {
-  try {
-    return body();
-  } catch (const InvalidArgument& e) {
-    spdlog::error("{}", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitFailure;
+void AddRunOptions(CLI::App& app, RunSelection* run) {
+  app.add_option("--scenario", run->scenario, "scenario file (YAML)")->required();
+  app.add_option("--platoon", run->platoon, "platoon id (default 0)");
+  app.add_option("--seed", run->seed, "replace the scenario's noise seed");
+  app.add_option("--vehicles", run->vehicles, "replace the scenario's vehicle count");
+  app.add_option("--duration", run->duration_s, "stop after this simulated time [s]");
+}
+
+SelectedRun LoadRun(const RunSelection& run) {
+  scenario::ScenarioOverrides overrides;
+  overrides.seed = run.seed;
+  overrides.vehicles = run.vehicles;
+  SelectedRun out;
+  out.scenario = scenario::LoadScenarioFile(run.scenario, overrides);
+  if (run.platoon < 0) throw InvalidArgument("--platoon must be ≥ 0");
+  out.ticks = out.scenario.sim.ticks();
+  if (run.duration_s) {
+    if (!(*run.duration_s > 0.0)) throw InvalidArgument("--duration must be > 0");
+    out.ticks = std::min<std::int64_t>(
+        out.ticks,
+        static_cast<std::int64_t>(std::ceil(*run.duration_s / out.scenario.sim.period_s)));
   }
+  return out;
+}
+
+int RunLogged(const std::function<int()>& body) {
+  return RunReportingErrors(body, [](const std::string& m) { spdlog::error("{}", m); });
 }
 
 }  // namespace fdi::services

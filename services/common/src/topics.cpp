@@ -1,5 +1,7 @@
 #include "fdi/services/topics.hpp"
 
+#include <algorithm>
+
 namespace fdi::services {
 
 using namespace eprosima::fastdds::dds;
@@ -10,111 +12,79 @@ namespace {
 // Deadline of the periodic vehicle topics: a writer that misses it for an instance it has
 // written is reported by the reader (diagnostics only; the monitor's own timer decides).
 const Duration_t kSampleDeadline(0, 500000000);
-// MANUAL_BY_TOPIC liveliness (AUTOMATIC is broken in 2.9, DESIGN §8); each write asserts it.
+// Lease of the MANUAL_BY_TOPIC liveliness of the sample topic.
 const Duration_t kSampleLease(1, 0);
 // Per-vehicle history of the 100 Hz topics: KEEP_LAST, deep enough to ride out a reader that
 // is busy for a few hundred ms at time-scale 10 without losing samples.
 constexpr int kVehicleDepth = 64;
 
-template <class Qos>
-void Common(Qos* q, ReliabilityQosPolicyKind reliability, DurabilityQosPolicyKind durability,
-            int depth, int instances) {
-  q->reliability().kind = reliability;
-  q->durability().kind = durability;
-  q->history().kind = KEEP_LAST_HISTORY_QOS;
-  q->history().depth = depth;
-  q->resource_limits().max_instances = instances;
-  q->resource_limits().max_samples_per_instance = depth;
-  q->resource_limits().max_samples = instances * depth;
-  q->resource_limits().allocated_samples = std::min(instances * depth, 256);
-  q->endpoint().history_memory_policy =
-      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-}
+// Everything a topic's writers and readers must agree on: one spec per topic, applied to both
+// sides, so that they always match.
+struct TopicSpec {
+  ReliabilityQosPolicyKind reliability;
+  DurabilityQosPolicyKind durability;
+  int depth;      // KEEP_LAST depth per instance
+  int instances;  // resource limit on keys
+  bool vehicle_liveliness;
+};
+
+const TopicSpec kSensorSampleSpec{RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth,
+                                  kMaxInstances, true};
+// Reliable (DESIGN suggests best effort): neighbours step in lock with this topic, so a lost
+// sample would cost a bounded wait.
+const TopicSpec kVehicleTruthSpec{RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth,
+                                  kMaxInstances, false};
+const TopicSpec kAlarmSpec{RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS, kAlarmDepth,
+                           kMaxInstances, false};
+const TopicSpec kFleetStatusSpec{RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 1, 1000, false};
+const TopicSpec kAlarmAckSpec{RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 64, 1, false};
+// TRANSIENT_LOCAL: `host_console fault` writes once and waits for every agent's
+// acknowledgement; an agent whose reader matches the writer a moment after the write (discovery
+// is matched on both sides independently) still gets the command from the writer's history.
+const TopicSpec kFaultCommandSpec{RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS, 8,
+                                  kMaxInstances, false};
 
 template <class Qos>
-void VehicleLiveliness(Qos* q) {
-  q->liveliness().kind = MANUAL_BY_TOPIC_LIVELINESS_QOS;
-  q->liveliness().lease_duration = kSampleLease;
-  q->deadline().period = kSampleDeadline;
+Qos Apply(Qos q, const TopicSpec& t) {
+  q.reliability().kind = t.reliability;
+  q.durability().kind = t.durability;
+  q.history().kind = KEEP_LAST_HISTORY_QOS;
+  q.history().depth = t.depth;
+  q.resource_limits().max_instances = t.instances;
+  q.resource_limits().max_samples_per_instance = t.depth;
+  q.resource_limits().max_samples = t.instances * t.depth;
+  q.resource_limits().allocated_samples = std::min(t.instances * t.depth, 256);
+  q.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (t.vehicle_liveliness) {
+    // MANUAL_BY_TOPIC liveliness (AUTOMATIC is broken in 2.9, DESIGN §8); each write asserts it.
+    q.liveliness().kind = MANUAL_BY_TOPIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = kSampleLease;
+    q.deadline().period = kSampleDeadline;
+  }
+  return q;
 }
+
+DataWriterQos Writer(const TopicSpec& t) { return Apply(DataWriterQos(DATAWRITER_QOS_DEFAULT), t); }
+DataReaderQos Reader(const TopicSpec& t) { return Apply(DataReaderQos(DATAREADER_QOS_DEFAULT), t); }
 
 }  // namespace
 
 DataWriterQos SensorSampleWriterQos() {
-  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
-  Common(&q, RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth, kMaxInstances);
-  VehicleLiveliness(&q);
+  DataWriterQos q = Writer(kSensorSampleSpec);
   q.liveliness().announcement_period = Duration_t(0, 250000000);
   return q;
 }
-
-DataReaderQos SensorSampleReaderQos() {
-  DataReaderQos q = DATAREADER_QOS_DEFAULT;
-  Common(&q, RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth, kMaxInstances);
-  VehicleLiveliness(&q);
-  return q;
-}
-
-DataWriterQos VehicleTruthWriterQos() {
-  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
-  // Reliable (DESIGN suggests best effort): neighbours step in lock with this topic, so a lost
-  // sample would cost a bounded wait.
-  Common(&q, RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth, kMaxInstances);
-  return q;
-}
-
-DataReaderQos VehicleTruthReaderQos() {
-  DataReaderQos q = DATAREADER_QOS_DEFAULT;
-  Common(&q, RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth, kMaxInstances);
-  return q;
-}
-
-DataWriterQos AlarmWriterQos() {
-  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
-  Common(&q, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS, kAlarmDepth, kMaxInstances);
-  return q;
-}
-
-DataReaderQos AlarmReaderQos() {
-  DataReaderQos q = DATAREADER_QOS_DEFAULT;
-  Common(&q, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS, kAlarmDepth, kMaxInstances);
-  return q;
-}
-
-DataWriterQos FleetStatusWriterQos() {
-  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
-  Common(&q, RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 1, 1000);
-  return q;
-}
-
-DataReaderQos FleetStatusReaderQos() {
-  DataReaderQos q = DATAREADER_QOS_DEFAULT;
-  Common(&q, RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 1, 1000);
-  return q;
-}
-
-DataWriterQos AlarmAckWriterQos() {
-  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
-  Common(&q, RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 64, 1);
-  return q;
-}
-
-DataReaderQos AlarmAckReaderQos() {
-  DataReaderQos q = DATAREADER_QOS_DEFAULT;
-  Common(&q, RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 64, 1);
-  return q;
-}
-
-DataWriterQos FaultCommandWriterQos() {
-  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
-  Common(&q, RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 8, kMaxInstances);
-  return q;
-}
-
-DataReaderQos FaultCommandReaderQos() {
-  DataReaderQos q = DATAREADER_QOS_DEFAULT;
-  Common(&q, RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 8, kMaxInstances);
-  return q;
-}
+DataReaderQos SensorSampleReaderQos() { return Reader(kSensorSampleSpec); }
+DataWriterQos VehicleTruthWriterQos() { return Writer(kVehicleTruthSpec); }
+DataReaderQos VehicleTruthReaderQos() { return Reader(kVehicleTruthSpec); }
+DataWriterQos AlarmWriterQos() { return Writer(kAlarmSpec); }
+DataReaderQos AlarmReaderQos() { return Reader(kAlarmSpec); }
+DataWriterQos FleetStatusWriterQos() { return Writer(kFleetStatusSpec); }
+DataReaderQos FleetStatusReaderQos() { return Reader(kFleetStatusSpec); }
+DataWriterQos AlarmAckWriterQos() { return Writer(kAlarmAckSpec); }
+DataReaderQos AlarmAckReaderQos() { return Reader(kAlarmAckSpec); }
+DataWriterQos FaultCommandWriterQos() { return Writer(kFaultCommandSpec); }
+DataReaderQos FaultCommandReaderQos() { return Reader(kFaultCommandSpec); }
 
 }  // namespace fdi::services

@@ -11,7 +11,7 @@ namespace fdi::io {
 /// columns are ignored) and yields one MonitorFrame per tick.
 class RunCsvReader {
  public:
-  /// @throws std::runtime_error if the file cannot be opened or lacks a needed column
+  /// @throws fdi::InputError (bad input) if the file cannot be opened or lacks a needed column
   ///         (the message names the file and the column).
   explicit RunCsvReader(const std::string& path);
   ~RunCsvReader();
@@ -19,7 +19,7 @@ class RunCsvReader {
   RunCsvReader& operator=(const RunCsvReader&) = delete;
 
   /// Reads the next tick's rows into *frame. Returns false at the end of the file.
-  /// @throws std::runtime_error naming the file and line for a malformed row (wrong field
+  /// @throws fdi::InputError naming the file and line for a malformed row (wrong field
   ///         count, a non-number, a tick that does not increase, a vehicle id out of order,
   ///         a tick with another number of vehicles than the first).
   bool Next(pipeline::MonitorFrame* frame);

@@ -1,21 +1,32 @@
 #pragma once
 
-#include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <mutex>
 
 namespace fdi::services {
 
-/// Wakes a service's main thread when data arrives. Listeners run on Fast DDS threads: they
-/// only notify, never take samples or throw (STYLE: listeners do no heavy work).
+/// Wakes a service's main thread when data arrives or a shutdown is requested; nothing polls.
+/// A Waker is told of a shutdown (InstallShutdownHandlers' signal thread notifies every live
+/// one), so WaitUntil returns at once on SIGINT/SIGTERM.
+///
+/// Why not Fast DDS 2.9's WaitSet with a StatusCondition per reader and a GuardCondition for
+/// shutdown: it would work as well, but every loop here also waits on its own deadlines
+/// (frame waits, status periods, ticks) and drains its readers with take_next_sample anyway;
+/// a listener that only notifies this Waker (DataWaker) is the smaller mechanism.
 class Waker {
  public:
+  Waker();
+  ~Waker();
+  Waker(const Waker&) = delete;
+  Waker& operator=(const Waker&) = delete;
+
   void Notify();
-  /// Waits until notified or `deadline`; returns early (false) on a shutdown request too.
-  /// @return true if notified.
+  /// Waits until notified, `deadline`, or a shutdown request.
+  /// @return true if notified (false at the deadline or on a shutdown request).
   bool WaitUntil(std::chrono::steady_clock::time_point deadline);
 
  private:
@@ -24,63 +35,30 @@ class Waker {
   bool pending_ = false;
 };
 
-/// Counts matched writers and data/liveliness/deadline events of one reader, and wakes `waker`
-/// when data arrives.
-class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
+/// A reader's listener that only wakes `waker` when data arrives or a writer's liveliness
+/// changes (STYLE: listeners do no heavy work and never throw; the main thread takes the
+/// samples).
+class DataWaker : public eprosima::fastdds::dds::DataReaderListener {
  public:
-  explicit ReaderEvents(Waker* waker = nullptr) : waker_(waker) {}
+  explicit DataWaker(Waker* waker) : waker_(waker) {}
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
-  void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
-                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override;
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader* reader,
                              const eprosima::fastdds::dds::LivelinessChangedStatus& s) override;
-  void on_requested_deadline_missed(
-      eprosima::fastdds::dds::DataReader* reader,
-      const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s) override;
-  void on_requested_incompatible_qos(
-      eprosima::fastdds::dds::DataReader* reader,
-      const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& s) override;
-
-  int matched() const { return matched_.load(); }
-  int alive_writers() const { return alive_.load(); }
-  long deadlines_missed() const { return deadlines_.load(); }
-  long incompatible_qos() const { return incompatible_.load(); }
 
  private:
   Waker* waker_;
-  std::atomic<int> matched_{0};
-  std::atomic<int> alive_{0};
-  std::atomic<long> deadlines_{0};
-  std::atomic<long> incompatible_{0};
 };
 
-/// Counts matched readers of one writer.
-class WriterEvents : public eprosima::fastdds::dds::DataWriterListener {
- public:
-  void on_publication_matched(eprosima::fastdds::dds::DataWriter* writer,
-                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) override;
-  int matched() const { return matched_.load(); }
+/// The readers matched to `writer` / the writers matched to `reader` now.
+int MatchedReaders(eprosima::fastdds::dds::DataWriter* writer);
+int MatchedWriters(eprosima::fastdds::dds::DataReader* reader);
 
- private:
-  std::atomic<int> matched_{0};
-};
+/// Waits (bounded, shutdown-aware) until `writer` has at least `at_least` matched readers.
+/// @return whether it got there.
+bool WaitForMatch(eprosima::fastdds::dds::DataWriter* writer, int at_least,
+                  std::chrono::steady_clock::duration timeout);
+/// The same for the writers matched to `reader`.
+bool WaitForMatch(eprosima::fastdds::dds::DataReader* reader, int at_least,
+                  std::chrono::steady_clock::duration timeout);
 
-/// Waits (bounded, shutdown-aware) until `count()` ≥ `at_least`. Returns whether it got there.
-template <class Counter>
-bool WaitForMatch(const Counter& c, int at_least, std::chrono::steady_clock::duration timeout);
-
-}  // namespace fdi::services
-
-#include "fdi/services/runtime.hpp"
-
-namespace fdi::services {
-template <class Counter>
-bool WaitForMatch(const Counter& c, int at_least, std::chrono::steady_clock::duration timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (c.matched() < at_least) {
-    if (std::chrono::steady_clock::now() >= deadline) return false;
-    if (!SleepUntil(std::chrono::steady_clock::now() + std::chrono::milliseconds(10))) return false;
-  }
-  return true;
-}
 }  // namespace fdi::services

@@ -3,7 +3,11 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
+
+#include "fdi/common/exit_status.hpp"
+#include "fdi/scenario/scenario.hpp"
 
 namespace CLI {
 class App;
@@ -13,11 +17,12 @@ namespace fdi::services {
 
 struct NodeConfig;
 
-/// Installs SIGINT/SIGTERM handlers that request a clean shutdown (the handler only sets a flag
-/// and wakes waiters; entities are deleted by the main thread).
+/// Makes SIGINT/SIGTERM request a clean shutdown: ShutdownRequested() turns true and every
+/// Waker and SleepUntil returns at once (entities are deleted by the main thread); a second
+/// signal ends the process. Call it before any thread is started (it blocks the signals for
+/// the threads that follow and takes them on a thread of its own).
 void InstallShutdownHandlers();
 bool ShutdownRequested();
-void RequestShutdown();
 /// Sleeps until `deadline` or a shutdown request, whichever comes first.
 /// @return false if the shutdown was requested.
 bool SleepUntil(std::chrono::steady_clock::time_point deadline);
@@ -33,14 +38,34 @@ void SetupLogging(const std::string& service, const std::string& level);
 /// Adds --domain, --profile, --profiles-file and --log-level to a command line.
 void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level);
 
-/// Exit statuses shared by the services: 0 success, 1 runtime failure, 2 bad input.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitBadInput = 2;
+/// Which run a service takes part in: the scenario file with its overrides, the platoon, and
+/// a shorter duration. Defaults: platoon 0; the scenario's seed, vehicle count and duration.
+struct RunSelection {
+  std::string scenario;
+  int platoon = 0;
+  std::optional<std::uint64_t> seed;
+  std::optional<int> vehicles;
+  std::optional<double> duration_s;
+};
 
-/// Runs a service's body and turns what escapes it into an exit status, logged with spdlog:
-/// fdi::InvalidArgument (bad input, scenario errors) → kExitBadInput, any other
-/// std::exception → kExitFailure.
+/// Adds --scenario (required), --platoon, --seed, --vehicles and --duration.
+void AddRunOptions(CLI::App& app, RunSelection* run);
+
+/// The scenario of a run and the ticks to run (the scenario's, or fewer with --duration).
+struct SelectedRun {
+  scenario::Scenario scenario;
+  std::int64_t ticks = 0;
+};
+/// @throws scenario::ScenarioError, fdi::InvalidArgument (platoon < 0, duration ≤ 0).
+SelectedRun LoadRun(const RunSelection& run);
+
+// The project's exit statuses (libfdi/include/fdi/common/exit_status.hpp).
+using fdi::kExitBadInput;
+using fdi::kExitFailure;
+using fdi::kExitOk;
+
+/// Runs a service's body (fdi::RunReportingErrors), the error logged with spdlog:
+/// fdi::InvalidArgument (bad input) → kExitBadInput, any other std::exception → kExitFailure.
 int RunLogged(const std::function<int()>& body);
 
 }  // namespace fdi::services

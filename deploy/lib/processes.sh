@@ -1,0 +1,34 @@
+# Process and shared-memory clean-up shared by deploy/launch_platoon.sh and the integration
+# tests (tests/integration/lib.sh). Source it; it defines functions only.
+
+# stop_processes PID...: SIGINT (a clean shutdown: every service stops on it), up to 5 s for
+# them to end, then SIGKILL for whatever is left; reaps them.
+stop_processes() {
+  local p alive
+  for p in "$@"; do kill -INT "$p" 2>/dev/null || true; done
+  for _ in $(seq 50); do
+    alive=0
+    for p in "$@"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [ $alive -eq 0 ] && break
+    sleep 0.1
+  done
+  for p in "$@"; do kill -KILL "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+}
+
+# clean_dds_shm DOMAIN [unmapped|all]: removes the Fast DDS shared-memory files a killed
+# participant left. `fastdds shm clean` takes the segments but keeps the port files of a
+# SIGKILLed participant, so the port files of the domain's range (7400 + 250·DOMAIN + 0..249)
+# go too: only those no process maps any more (unmapped, the default: the domain may be
+# shared), or every one (all: the domain is the caller's alone).
+clean_dds_shm() {
+  local domain=$1 which=${2:-unmapped} port f
+  fastdds shm clean >/dev/null 2>&1 || true
+  for ((port = 7400 + 250 * domain; port < 7650 + 250 * domain; ++port)); do
+    f=/dev/shm/fastrtps_port$port
+    [ -e "$f" ] || continue
+    if [ "$which" = all ] || ! grep -qs "$f" /proc/[0-9]*/maps; then
+      rm -f "$f" "/dev/shm/sem.fastrtps_port${port}_mutex"
+    fi
+  done
+}

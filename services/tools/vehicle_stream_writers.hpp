@@ -1,0 +1,35 @@
+#pragma once
+
+// The writers of the test and load tools that publish as vehicle agents do (platoon_publisher,
+// rogue_publisher): one node, a SensorSample and a VehicleTruth writer with the agents' QoS,
+// and a bounded wait for the monitor to match.
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "fdi/services/dds_node.hpp"
+#include "fdi/services/listeners.hpp"
+#include "fdi/services/topics.hpp"
+#include "fdiPubSubTypes.h"
+
+namespace fdi::services {
+
+struct VehicleStreamWriters {
+  eprosima::fastdds::dds::DataWriter* samples = nullptr;
+  eprosima::fastdds::dds::DataWriter* truth = nullptr;
+
+  /// Creates both writers on `node` and waits up to `match_timeout` for a sample reader (a
+  /// monitor); publishing starts anyway after that, with a warning.
+  VehicleStreamWriters(DdsNode& node, std::chrono::steady_clock::duration match_timeout) {
+    samples = node.CreateWriter(node.topic<msg::SensorSamplePubSubType>(kSensorSampleTopic),
+                                SensorSampleWriterQos());
+    truth = node.CreateWriter(node.topic<msg::VehicleTruthPubSubType>(kVehicleTruthTopic),
+                              VehicleTruthWriterQos());
+    if (!WaitForMatch(samples, 1, match_timeout)) {
+      spdlog::warn("no monitor matched within {} s; publishing anyway",
+                   std::chrono::duration<double>(match_timeout).count());
+    }
+  }
+};
+
+}  // namespace fdi::services
