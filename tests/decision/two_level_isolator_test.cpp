@@ -134,17 +134,22 @@ TEST_F(IsolatorTest, EveryResidualInAlarmIsTheLeader) {
   EXPECT_NE(d[0].message.find("every residual"), std::string::npos);
 }
 
-TEST_F(IsolatorTest, TheLeaderCaseAfterAProvisionalFollowerActuatorIsACorrection) {
+// A leader fault reaches every residual with the same response: residuals raised further apart
+// than the decision wait are two followers' faults (or one fault and the platoon's reaction),
+// not the leader.
+TEST_F(IsolatorTest, ResidualsRaisedFurtherApartThanTheWaitAreNoLeaderCase) {
   RaiseSystem(0);
-  StepUntil(12.0);  // r1 alone for longer than the wait: vehicle 1 actuator, provisionally
+  StepUntil(12.0);  // r1 alone for longer than the wait: vehicle 1 actuator
   RaiseSystem(1);
   StepUntil(20.0);
   const auto d = Conclusions();
   ASSERT_EQ(d.size(), 2u);
   EXPECT_EQ(d[0].vehicle, 1);
-  EXPECT_EQ(d[1].type, EventType::kDiagnosisCorrected);
-  EXPECT_EQ(d[1].vehicle, 0);
-  EXPECT_EQ(d[1].corrects_vehicle, 1);
+  EXPECT_EQ(d[0].component, "actuator");
+  EXPECT_EQ(d[1].type, EventType::kDiagnosis);
+  EXPECT_EQ(d[1].vehicle, 2);
+  EXPECT_EQ(d[1].component, "actuator");
+  for (const FdiEvent& e : d) EXPECT_NE(e.vehicle, 0);
 }
 
 TEST_F(IsolatorTest, FlagsWithoutASystemAlarmAreDiagnosedOnceTheyHold) {

@@ -72,19 +72,13 @@ FdiEvent TwoLevelIsolator::Conclusion(const Pending& p, int vehicle, const std::
   if (component == kActuator) {
     e.message += " (no component signature matched: actuator or unmonitored fault)";
   }
-  // A conclusion that replaces an earlier provisional one is an event of its own.
-  int old_vehicle = p.corrects_vehicle;
-  std::string old_component = p.corrects_component;
-  if (p.provisional) {
-    old_vehicle = p.candidates[0];
-    old_component = kActuator;
-  }
-  if (old_vehicle >= 0 && !(old_vehicle == vehicle && old_component == component)) {
+  // A conclusion that replaces the provisional "actuator" one is an event of its own.
+  if (p.provisional && !(vehicle == p.candidates[0] && component == kActuator)) {
     e.type = EventType::kDiagnosisCorrected;
-    e.corrects_vehicle = old_vehicle;
-    e.corrects_component = old_component;
-    e.message += "; corrects the earlier diagnosis vehicle " + std::to_string(old_vehicle) + " " +
-                 old_component;
+    e.corrects_vehicle = p.candidates[0];
+    e.corrects_component = kActuator;
+    e.message += "; corrects the earlier diagnosis vehicle " + std::to_string(p.candidates[0]) +
+                 " " + kActuator;
   }
   return e;
 }
@@ -105,8 +99,11 @@ void TwoLevelIsolator::Emit(FdiEvent e, std::vector<FdiEvent>* events) {
 
 void TwoLevelIsolator::DetectLeaderCase(double t_s, const std::vector<bool>& system_active) {
   // Leader case (DESIGN §3.3): with two or more feasible residuals, all of them in alarm is the
-  // signature of a leader fault; it replaces the per-channel pendings.
-  // A residual that has been in alarm for longer (an earlier fault) does not count.
+  // signature of a leader fault; it replaces the per-channel pendings. A leader fault reaches
+  // every r_j with the same response (DC gain −1 and the same pole in every channel), so they
+  // cross their thresholds together, within the decision wait: a residual raised later is a
+  // consequence of another fault (the platoon's reaction), and one raised long before (an
+  // earlier fault) does not count either.
   int feasible = 0, active = 0;
   double first_raise = 1e300, last_raise = -1e300;
   for (size_t j = 0; j < channel_vehicle_.size(); ++j) {
@@ -116,7 +113,7 @@ void TwoLevelIsolator::DetectLeaderCase(double t_s, const std::vector<bool>& sys
     first_raise = std::min(first_raise, raised_at_[j]);
     last_raise = std::max(last_raise, raised_at_[j]);
   }
-  if (feasible < 2 || active != feasible || last_raise - first_raise > o_.window_s) return;
+  if (feasible < 2 || active != feasible || last_raise - first_raise > o_.decision_wait_s) return;
   Pending leader;
   leader.t_alarm = t_s;  // the earliest channel alarm, below
   leader.channel = -1;
@@ -125,14 +122,9 @@ void TwoLevelIsolator::DetectLeaderCase(double t_s, const std::vector<bool>& sys
   bool had_channel_pending = false;
   for (const Pending& p : pending_) {
     if (p.channel < 0) continue;
+    // Raised within the decision wait of each other, no channel has concluded yet.
     leader.t_alarm = std::min(leader.t_alarm, p.t_alarm);
     had_channel_pending = true;
-    if (p.provisional) {
-      // A channel already concluded "actuator of its follower": the leader's conclusion
-      // corrects it.
-      leader.corrects_vehicle = p.candidates[0];
-      leader.corrects_component = kActuator;
-    }
   }
   if (!had_channel_pending) return;
   pending_.erase(std::remove_if(pending_.begin(), pending_.end(),

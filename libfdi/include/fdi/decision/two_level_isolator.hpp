@@ -28,11 +28,11 @@ struct IsolatorOptions {
 
 /// The two-level decision of DESIGN §6. A system alarm on r_j (the residual of follower j,
 /// spacing d_{j−1}) makes vehicles j and j−1 candidates (j first); every residual raised
-/// within one window makes the leader the candidate. The candidates' component flags raised
-/// within ± window of the alarm are matched exactly against the signature rows: a match names
-/// vehicle and component. With no match by decision_wait_s after the alarm, the conclusion is
-/// an actuator or unmonitored fault of vehicle j (the leader's in the leader case); that
-/// conclusion is provisional until the window ends: a signature that completes later is
+/// within one decision wait of each other makes the leader the candidate. The candidates' component
+/// flags raised within ± window of the alarm are matched exactly against the signature rows: a
+/// match names vehicle and component. With no match by decision_wait_s after the alarm, the
+/// conclusion is an actuator or unmonitored fault of vehicle j (the leader's in the leader case);
+/// that conclusion is provisional until the window ends: a signature that completes later is
 /// reported as a kDiagnosisCorrected event naming what it replaces. Flags raised long before
 /// (a fault already diagnosed) do not count. Component flags of a vehicle that no system
 /// diagnosis covers are diagnosed on their own once their signature matches and holds.
