@@ -1,3 +1,6 @@
+if(NOT FDI_HAVE_DDS)
+  return()
+endif()
 # The RSU monitor's parts in process, without DDS.
 foreach(unit frame_assembler vehicle_liveness alarm_publisher fleet_status_builder)
   fdi_add_test(${unit}_test ${unit}_test.cpp)

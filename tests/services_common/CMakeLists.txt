@@ -1,3 +1,6 @@
+if(NOT FDI_HAVE_DDS)
+  return()
+endif()
 # services/common in process (no participant is created).
 fdi_add_test(writer_ownership_test writer_ownership_test.cpp)
 target_link_libraries(writer_ownership_test PRIVATE fdi::services_common)
