@@ -35,6 +35,7 @@ add_library(fdi_rsu_monitor_lib STATIC
   rsu_monitor/alarm_publisher.cpp
   rsu_monitor/fleet_status_builder.cpp
   rsu_monitor/frame_assembler.cpp
+  rsu_monitor/gap_bridge.cpp
   rsu_monitor/roadside_source.cpp
   rsu_monitor/vehicle_liveness.cpp)
 target_include_directories(fdi_rsu_monitor_lib PUBLIC rsu_monitor)
@@ -62,6 +63,8 @@ target_compile_definitions(host_console PRIVATE
 fdi_add_service(rogue_publisher tools/rogue_publisher.cpp)
 # A whole simulated platoon from one process (the web console's load test, demos).
 fdi_add_service(platoon_publisher tools/platoon_publisher.cpp)
+# UDP loss and delay through the network lab (deploy/netlab.sh; its tests).
+fdi_add_service(netlab_probe tools/netlab_probe.cpp)
 
 if(FDI_BUILD_BENCHMARKS)
   # Not a test: benchmarks/latency_harness.sh runs it (docs/PERFORMANCE.md).

@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
   AddRunOptions(app, &config.run);
   app.add_option("--frame-wait", config.frame_wait_s,
                  "wall-clock wait for the rest of a frame [s] (default 0.1)");
+  app.add_option("--gap-hold", config.gap_hold_s,
+                 "simulated time a vehicle's missing samples are bridged with its last one [s] "
+                 "(default 0.2; 0: never)");
   app.add_option("--silence-timeout", config.liveness.silence_timeout_s,
                  "a vehicle silent this long is lost [s] (default 0.3)");
   app.add_option("--startup-grace", config.liveness.startup_grace_s,

@@ -15,6 +15,7 @@ struct MonitorCounters {
   std::uint64_t foreign_writer = 0;     ///< Samples of a second writer claiming a vehicle.
   std::uint64_t invalid = 0;            ///< Samples with an impossible tick or time.
   std::uint64_t suppressed_events = 0;  ///< Events of a silent vehicle not published.
+  std::uint64_t bridged_samples = 0;    ///< Missing samples bridged by GapBridge.
   std::uint64_t alarms_published = 0;
 };
 

@@ -54,6 +54,9 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
   roadside_ = std::make_unique<RoadsideSource>(scenario_, config_.replay);
   assembler_ =
       std::make_unique<FrameAssembler>(n_, roadside_->needs_truth(), Seconds(config_.frame_wait_s));
+  if (!(config_.gap_hold_s >= 0.0)) throw InvalidArgument("--gap-hold must be ≥ 0");
+  bridge_ = std::make_unique<GapBridge>(
+      n_, static_cast<int>(std::lround(config_.gap_hold_s / period_s_)));
   liveness_ = std::make_unique<VehicleLiveness>(n_, config_.liveness);
   status_ = std::make_unique<FleetStatusBuilder>(config_.run.platoon, *pipeline_);
   sample_owner_.assign(static_cast<std::size_t>(n_), WriterOwnership());
@@ -163,6 +166,7 @@ void RsuMonitorApp::PublishCommunication() {
 void RsuMonitorApp::ProcessFrame(const PendingFrame& p) {
   const bool complete = FillSamples(p, period_s_, &frame_);
   roadside_->Measure(p, &frame_);
+  bridge_->Bridge(p, assembler_->with_truth(), &frame_);
   ++counters_.frames;
   if (!complete) {
     ++counters_.incomplete_frames;
@@ -178,12 +182,11 @@ void RsuMonitorApp::ProcessFrame(const PendingFrame& p) {
     return;
   }
   last_processed_tick_ = p.tick;
-  // A vehicle silent, missing from this frame, or (simulation) without truth in it has absent
-  // data: the alarms beside it are suppressed.
+  // A vehicle silent, or missing from this frame beyond what the bridge holds (its sample, or
+  // in simulation its truth), has absent data: the alarms beside it are suppressed.
   auto absent = [&](int v) {
     if (v < 0 || v >= n_) return false;
-    const auto i = static_cast<std::size_t>(v);
-    return liveness_->stale(v) || !p.have[i] || (assembler_->with_truth() && !p.have_truth[i]);
+    return liveness_->stale(v) || bridge_->absent(v);
   };
   for (const decision::FdiEvent& e : events_) {
     publisher_->PublishEvent(e, absent, p.newest_stamp_ns);
@@ -193,6 +196,7 @@ void RsuMonitorApp::ProcessFrame(const PendingFrame& p) {
 void RsuMonitorApp::PublishStatus() {
   counters_.alarms_published = publisher_->published();
   counters_.suppressed_events = publisher_->suppressed();
+  counters_.bridged_samples = bridge_->bridged_samples();
   status_writer_->write(&status_->Build(
       last_processed_tick_, [&](int v) { return liveness_->stale(v); }, counters_));
 }
@@ -223,9 +227,10 @@ int RsuMonitorApp::Run() {
   const MonitorCounters& c = counters_;
   spdlog::info(
       "summary: frames={} incomplete={} samples={} late={} duplicate={} unknown={} "
-      "foreign_writer={} invalid={} suppressed={} alarms={} cpu_s={:.3f} cpu_us_per_sample={:.1f}",
+      "foreign_writer={} invalid={} bridged={} suppressed={} alarms={} cpu_s={:.3f} "
+      "cpu_us_per_sample={:.1f}",
       c.frames, c.incomplete_frames, c.samples, c.late, c.duplicate, c.unknown, c.foreign_writer,
-      c.invalid, c.suppressed_events, c.alarms_published, cpu,
+      c.invalid, c.bridged_samples, c.suppressed_events, c.alarms_published, cpu,
       c.samples ? 1e6 * cpu / static_cast<double>(c.samples) : 0.0);
   return kExitOk;
 }

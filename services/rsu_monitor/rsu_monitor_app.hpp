@@ -17,6 +17,7 @@
 #include "fdiPubSubTypes.h"
 #include "fleet_status_builder.hpp"
 #include "frame_assembler.hpp"
+#include "gap_bridge.hpp"
 #include "monitor_counters.hpp"
 #include "roadside_source.hpp"
 #include "vehicle_liveness.hpp"
@@ -27,6 +28,7 @@ namespace fdi::services {
 ///   run (RunSelection: the scenario is required, it gives the roster, parameters and roadside
 ///   sensor noise; platoon 0; seed, vehicles and duration: the scenario's);
 ///   frame_wait_s 0.1 (wall-clock wait for the rest of a frame once its first piece arrived);
+///   gap_hold_s 0.2 (simulated time a vehicle's missing samples are bridged, GapBridge);
 ///   liveness: LivenessOptions (silence 0.3 s, startup grace 5 s); status_period_s 0.1
 ///   (FleetStatus, ~10 Hz); replay none (roadside spacings from the vehicle truth; with a log:
 ///   its recorded roadside column); exit_at_end true (stop after the last tick of the run);
@@ -35,6 +37,7 @@ struct RsuMonitorConfig {
   NodeConfig node;
   RunSelection run;
   double frame_wait_s = 0.1;
+  double gap_hold_s = 0.2;
   LivenessOptions liveness;
   double status_period_s = 0.1;
   std::optional<std::string> replay;
@@ -73,6 +76,7 @@ class RsuMonitorApp {
   std::unique_ptr<pipeline::FdiPipeline> pipeline_;
   std::unique_ptr<RoadsideSource> roadside_;
   std::unique_ptr<FrameAssembler> assembler_;
+  std::unique_ptr<GapBridge> bridge_;
   std::unique_ptr<VehicleLiveness> liveness_;
   std::unique_ptr<AlarmPublisher> publisher_;
   std::unique_ptr<FleetStatusBuilder> status_;

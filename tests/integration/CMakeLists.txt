@@ -4,10 +4,11 @@ if(NOT FDI_HAVE_DDS)
   return()
 endif()
 
-# fdi_add_dds_test(<name> <script> [PROFILE <profile>]): one CTest test running a script of
-# this folder with the services' folder and the source tree in its environment.
+# fdi_add_dds_test(<name> <script> [PROFILE <profile>] [ENV VAR=value...]): one CTest test
+# running a script of this folder with the services' folder and the source tree in its
+# environment.
 function(fdi_add_dds_test name script)
-  cmake_parse_arguments(arg "" "PROFILE" "" ${ARGN})
+  cmake_parse_arguments(arg "" "PROFILE" "ENV" ${ARGN})
   if(NOT arg_PROFILE)
     set(arg_PROFILE default)
   endif()
@@ -18,7 +19,7 @@ function(fdi_add_dds_test name script)
     # Each test runs five or more real-time processes: on a 2-core machine two of them at once
     # (or one beside the unit tests) starve each other, so they run alone.
     RUN_SERIAL TRUE
-    ENVIRONMENT "FDI_BIN=${PROJECT_BINARY_DIR}/bin;FDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};FDI_TEST_PROFILE=${arg_PROFILE};TEST_NAME=${name}")
+    ENVIRONMENT "FDI_BIN=${PROJECT_BINARY_DIR}/bin;FDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};FDI_TEST_PROFILE=${arg_PROFILE};TEST_NAME=${name};${arg_ENV}")
 endfunction()
 
 fdi_add_dds_test(scenario_c scenario_c_test.sh)
@@ -36,3 +37,10 @@ fdi_add_dds_test(web_console_load web_console_load_test.sh)
 # The same over UDPv4 only (no shared memory), on the loopback interface.
 fdi_add_dds_test(scenario_c_udp scenario_c_test.sh PROFILE udp_loopback)
 fdi_add_dds_test(agent_silence_udp agent_silence_test.sh PROFILE udp_loopback)
+# The network lab (deploy/netlab.sh, needs root): every process on an emulated host of its own,
+# UDP only, with the network impaired.
+fdi_add_dds_test(lab_probe lab_probe_test.sh)
+fdi_add_dds_test(lab_cut lab_cut_test.sh)
+foreach(loss 5 20 40)
+  fdi_add_dds_test(lab_loss_${loss} lab_loss_test.sh ENV LAB_LOSS=${loss})
+endforeach()

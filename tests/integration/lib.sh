@@ -56,12 +56,16 @@ alloc_domain() {
   fail "no free DDS domain in 100..230"
 }
 
+LAB=""
+
 cleanup() {
   local rc=$?
   local f
   # Processes a test's helper started on its own (a restarted console) leave NAME.pid files.
   for f in "$WORK"/*.pid; do [ -f "$f" ] && PIDS+=("$(cat "$f")"); done
   stop_processes "${PIDS[@]}"
+  # The emulated hosts of a lab test: every namespace, veth and rule of it.
+  [ -n "$LAB" ] && "$SRC/deploy/netlab.sh" down --name "$LAB" >/dev/null 2>&1
   if [ -n "$DOMAIN" ]; then
     # The domain is this test's alone: every port file of its range is ours.
     clean_dds_shm "$DOMAIN" all
@@ -152,3 +156,57 @@ monitor_summary() { grep -o 'summary: .*' "$WORK/monitor.log" || true; }
 
 # has_changes N [PATTERN]: at least N stored changes match PATTERN (for wait_until).
 has_changes() { [ "$(count_json "${2:-.}")" -ge "$1" ]; }
+
+# --- network lab (deploy/netlab.sh): each process on an emulated host of its own ---
+
+# lab_up [AGENTS]: a lab named after this test's domain (removed at exit), hosts agent0..,
+# monitor and console; the DDS profile becomes udp_only (shared memory would bypass the lab).
+lab_up() {
+  [ "$(id -u)" -eq 0 ] || fail "the lab tests need root (network namespaces)"
+  LAB="lab$DOMAIN"
+  "$SRC/deploy/netlab.sh" up --name "$LAB" --agents "${1:-3}" --owner $$ >"$WORK/netlab.log" 2>&1 ||
+    fail "netlab up failed: $(cat "$WORK/netlab.log")"
+  PROFILE=udp_only
+  DDS_ARGS=(--domain "$DOMAIN" --profile "$PROFILE")
+  # netlab.sh exec ends in `exec ip netns exec`: the started pid is the process itself.
+  ON=("$SRC/deploy/netlab.sh" exec --name "$LAB")
+  log "lab $LAB: $("$SRC/deploy/netlab.sh" hosts --name "$LAB" | tr '\n' ' '); profile $PROFILE"
+}
+
+# netlab VERB ARGS...: the lab tool on this test's lab, its events logged in $WORK/netlab.log.
+netlab() { "$SRC/deploy/netlab.sh" "$1" --name "$LAB" "${@:2}" >>"$WORK/netlab.log" 2>&1; }
+
+# on HOST CMD...: CMD on the lab's HOST. For `start`, use ON=(...) instead (a function would run
+# in a subshell, whose pid is not the process's): start NAME "${ON[@]}" HOST CMD...
+on() { local host=$1; shift; "$SRC/deploy/netlab.sh" exec --name "$LAB" "$host" "$@"; }
+ON=()
+
+# lab_start_console NAME: the console on host `console`, no web page.
+lab_start_console() {
+  start "$1" "${ON[@]}" console "$BIN/host_console" --db "$WORK/alarms.sqlite" --status-every 1 --no-web \
+    "${DDS_ARGS[@]}"
+}
+
+# lab_start_platoon SCENARIO TIME_SCALE DURATION [N]: the monitor on host `monitor`, agent i on
+# host `agent<i>`, on a common epoch (Unix ms of tick 0 in EPOCH_MS).
+lab_start_platoon() {
+  local scenario=$1 scale=$2 duration=$3 n=${4:-3} lead_ms=${EPOCH_LEAD_MS:-4000}
+  start monitor "${ON[@]}" monitor "$BIN/rsu_monitor" --scenario "$scenario" --duration "$duration" \
+    "${DDS_ARGS[@]}"
+  EPOCH_MS=$(($(date +%s%3N) + lead_ms))
+  local epoch=$EPOCH_MS i
+  for ((i = 0; i < n; ++i)); do
+    start "agent$i" "${ON[@]}" "agent$i" "$BIN/vehicle_agent" --scenario "$scenario" --vehicle "$i" \
+      --time-scale "$scale" --duration "$duration" --epoch "$epoch" "${DDS_ARGS[@]}"
+  done
+}
+
+# no_duplicate_changes: every (alarm id, seq) is stored once, and the seqs of each alarm are
+# 1, 2, ... without a gap (the store's unique key would hide a duplicate; a gap is a lost change).
+no_duplicate_changes() {
+  local pairs
+  pairs=$(history_json | grep -o '"alarm_id":"[^"]*","state":"[a-z]*","seq":[0-9]*' |
+    sed -E 's/"alarm_id":"([^"]*)","state":"[a-z]*","seq":([0-9]*)/\1 \2/' | sort -k1,1 -k2,2n)
+  [ -z "$(echo "$pairs" | uniq -d)" ] || return 1
+  echo "$pairs" | awk '$1 != id { id = $1; want = 1 } { if ($2 != want) bad = 1; want++ } END { exit bad }'
+}

@@ -26,23 +26,33 @@ struct TopicSpec {
   int depth;      // KEEP_LAST depth per instance
   int instances;  // resource limit on keys
   bool vehicle_liveliness;
+  // Reliable writers: how often a writer with unacknowledged samples sends a heartbeat, which
+  // is what prompts a reader to ask for what it lost. Fast DDS's default of 3 s makes every
+  // loss cost seconds (NETLAB.md: 20 % loss gave a median latency of 2.4 s; 50 ms: 21.5 ms).
+  int heartbeat_ms;
 };
 
-const TopicSpec kSensorSampleSpec{RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth,
-                                  kMaxInstances, true};
+// 50 ms: a lost sample is asked for again well inside the monitor's 0.1 s frame wait.
+const TopicSpec kSensorSampleSpec{
+    RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth, kMaxInstances, true, 50};
 // Reliable (DESIGN suggests best effort): neighbours step in lock with this topic, so a lost
 // sample would cost a bounded wait.
-const TopicSpec kVehicleTruthSpec{RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth,
-                                  kMaxInstances, false};
-const TopicSpec kAlarmSpec{RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS, kAlarmDepth,
-                           kMaxInstances, false};
-const TopicSpec kFleetStatusSpec{RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 1, 1000, false};
-const TopicSpec kAlarmAckSpec{RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 64, 1, false};
+const TopicSpec kVehicleTruthSpec{
+    RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth, kMaxInstances, false, 50};
+const TopicSpec kAlarmSpec{RELIABLE_RELIABILITY_QOS,
+                           TRANSIENT_LOCAL_DURABILITY_QOS,
+                           kAlarmDepth,
+                           kMaxInstances,
+                           false,
+                           100};
+const TopicSpec kFleetStatusSpec{
+    RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 1, 1000, false, 100};
+const TopicSpec kAlarmAckSpec{RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 64, 1, false, 100};
 // TRANSIENT_LOCAL: `host_console fault` writes once and waits for every agent's
 // acknowledgement; an agent whose reader matches the writer a moment after the write (discovery
 // is matched on both sides independently) still gets the command from the writer's history.
-const TopicSpec kFaultCommandSpec{RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS, 8,
-                                  kMaxInstances, false};
+const TopicSpec kFaultCommandSpec{
+    RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS, 8, kMaxInstances, false, 100};
 
 template <class Qos>
 Qos Apply(Qos q, const TopicSpec& t) {
@@ -65,7 +75,12 @@ Qos Apply(Qos q, const TopicSpec& t) {
   return q;
 }
 
-DataWriterQos Writer(const TopicSpec& t) { return Apply(DataWriterQos(DATAWRITER_QOS_DEFAULT), t); }
+DataWriterQos Writer(const TopicSpec& t) {
+  DataWriterQos q = Apply(DataWriterQos(DATAWRITER_QOS_DEFAULT), t);
+  q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(
+      t.heartbeat_ms / 1000, static_cast<std::uint32_t>(t.heartbeat_ms % 1000) * 1000000u);
+  return q;
+}
 DataReaderQos Reader(const TopicSpec& t) { return Apply(DataReaderQos(DATAREADER_QOS_DEFAULT), t); }
 
 }  // namespace

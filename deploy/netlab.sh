@@ -1,0 +1,283 @@
+#!/usr/bin/env bash
+# netlab: emulated machines for platoon-fdi — network namespaces on one bridge, one namespace
+# ("host") per process role, so that the services talk over a real (virtual) network that can
+# be impaired while they run. Needs root, iproute2 and iptables (deploy/setup.sh installs them).
+#
+#   deploy/netlab.sh up [--name NAME] [--agents N] [--owner PID]
+#       hosts agent0..agent{N-1} (default 3), monitor, console; each namespace NAME-HOST joined
+#       to the bridge of namespace NAME-sw (multicast snooping off, so DDS discovery crosses it).
+#       --owner: the lab is removed by the next `up` or `gc` once that process is gone.
+#   deploy/netlab.sh down [--name NAME]          remove every namespace, veth and rule of it
+#   deploy/netlab.sh status [--name NAME]        hosts, addresses, impairments
+#   deploy/netlab.sh hosts [--name NAME]         "HOST ADDRESS" per line
+#   deploy/netlab.sh exec [--name NAME] HOST CMD...   run CMD on HOST
+#   deploy/netlab.sh impair [--name NAME] HOST --loss PCT   random loss of packets into HOST
+#   deploy/netlab.sh cut [--name NAME] HOST | heal [--name NAME] [HOST]
+#       cut: HOST's link goes down; heal: back up, and every impairment of HOST (or all) removed
+#   deploy/netlab.sh partition [--name NAME] HOST_A HOST_B   drop traffic between two hosts
+#   deploy/netlab.sh gc                           remove the labs whose owner process is gone
+#
+# Defaults: NAME fdilab. Addresses 10.213.K.0/24 (K allocated per lab), host i at .10+i; the
+# traffic never leaves the lab's namespaces. Every change is logged, with its time, to
+# /run/fdi-netlab/NAME/events.log (also printed). Exit status: 0, 1 failure, 2 bad usage.
+set -euo pipefail
+
+STATE_ROOT=/run/fdi-netlab
+name=fdilab
+agents=3
+owner=""
+
+die() { echo "netlab: $*" >&2; exit 1; }
+usage() { sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; }
+bad_usage() { echo "netlab: $*" >&2; usage >&2; exit 2; }
+stamp() { date +%Y-%m-%dT%H:%M:%S.%3N; }
+log_event() {
+  local line
+  line="$(stamp) $*"
+  echo "netlab: $line"
+  [ -d "$STATE_ROOT/$name" ] && echo "$line" >>"$STATE_ROOT/$name/events.log"
+  return 0
+}
+
+require_tools() {
+  [ "$(id -u)" -eq 0 ] || die "needs root (network namespaces); run it as root"
+  local t
+  for t in ip iptables; do
+    command -v "$t" >/dev/null 2>&1 || die "needs '$t' (deploy/setup.sh installs it)"
+  done
+}
+
+ns_of() { echo "$name-$1"; }
+switch_ns() { echo "$name-sw"; }
+state() { echo "$STATE_ROOT/$name"; }
+lab_exists() { [ -f "$(state)/hosts" ]; }
+host_ip() {
+  awk -v h="$1" '$1 == h { print $2 }' "$(state)/hosts"
+}
+require_host() {
+  lab_exists || die "no lab '$name' (deploy/netlab.sh up --name $name)"
+  [ -n "$(host_ip "$1")" ] || die "lab '$name' has no host '$1' (hosts: $(awk '{printf "%s ", $1}' "$(state)/hosts"))"
+}
+in_ns() { local ns=$1; shift; ip netns exec "$ns" "$@"; }
+
+# Rules of the lab carry this comment, so that heal removes exactly them.
+RULE_TAG=fdi-netlab
+
+remove_lab() {
+  local n=$1 dir=$STATE_ROOT/$1 ns
+  for ns in $(ip netns list 2>/dev/null | awk '{print $1}'); do
+    case $ns in "$n"-*) ip netns del "$ns" 2>/dev/null || true ;; esac
+  done
+  if [ -f "$dir/subnet" ]; then rm -rf "${STATE_ROOT:?}/subnets/$(cat "$dir/subnet")"; fi
+  rm -rf "$dir"
+}
+
+gc_labs() {
+  local dir n p
+  for dir in "$STATE_ROOT"/*/; do
+    [ -f "$dir/owner" ] || continue
+    n=$(basename "$dir")
+    p=$(cat "$dir/owner")
+    if [ -n "$p" ] && ! kill -0 "$p" 2>/dev/null; then
+      echo "netlab: removing lab '$n' left by a process that is gone (pid $p)"
+      remove_lab "$n"
+    fi
+  done
+}
+
+alloc_subnet() {
+  mkdir -p "$STATE_ROOT/subnets"
+  local k
+  for k in $(seq 1 250); do
+    if mkdir "$STATE_ROOT/subnets/$k" 2>/dev/null; then
+      echo "$k"
+      return
+    fi
+  done
+  die "no free lab subnet (10.213.1..250.0/24 all taken: deploy/netlab.sh gc)"
+}
+
+cmd_up() {
+  require_tools
+  mkdir -p "$STATE_ROOT"
+  gc_labs
+  lab_exists && die "lab '$name' is up already (deploy/netlab.sh down --name $name)"
+  # Leftovers of a lab whose state was lost.
+  remove_lab "$name"
+  [[ $agents =~ ^[0-9]+$ ]] && [ "$agents" -ge 1 ] && [ "$agents" -le 200 ] ||
+    bad_usage "--agents must be 1..200, got '$agents'"
+  mkdir -p "$(state)"
+  local k
+  k=$(alloc_subnet)
+  echo "$k" >"$(state)/subnet"
+  [ -n "$owner" ] && echo "$owner" >"$(state)/owner"
+  : >"$(state)/events.log"
+  local sw
+  sw=$(switch_ns)
+  ip netns add "$sw"
+  in_ns "$sw" ip link set lo up
+  in_ns "$sw" ip link add br0 type bridge
+  # No IGMP querier here: with snooping on, the bridge silently drops DDS's multicast discovery.
+  in_ns "$sw" ip link set br0 type bridge mcast_snooping 0
+  in_ns "$sw" ip link set br0 up
+  local hosts=() i
+  for ((i = 0; i < agents; ++i)); do hosts+=("agent$i"); done
+  hosts+=(monitor console)
+  : >"$(state)/hosts"
+  local idx=0 h ns ip tmp_a tmp_b
+  for h in "${hosts[@]}"; do
+    ns=$(ns_of "$h")
+    ip="10.213.$k.$((10 + idx))"
+    tmp_a="fdv$$x$idx"
+    tmp_b="fdw$$x$idx"
+    ip netns add "$ns"
+    ip link add "${tmp_a:0:15}" type veth peer name "${tmp_b:0:15}"
+    ip link set "${tmp_a:0:15}" netns "$ns"
+    ip link set "${tmp_b:0:15}" netns "$sw"
+    in_ns "$ns" ip link set "${tmp_a:0:15}" name eth0
+    in_ns "$sw" ip link set "${tmp_b:0:15}" name "p$idx"
+    in_ns "$sw" ip link set "p$idx" master br0 up
+    in_ns "$ns" ip link set lo up
+    in_ns "$ns" ip addr add "$ip/24" dev eth0
+    in_ns "$ns" ip link set eth0 up
+    # DDS discovery is multicast (239.255.0.1): its route goes to the lab, not anywhere else.
+    in_ns "$ns" ip route add 224.0.0.0/4 dev eth0
+    echo "$h $ip $ns p$idx" >>"$(state)/hosts"
+    idx=$((idx + 1))
+  done
+  log_event "up: lab $name, ${#hosts[@]} hosts on 10.213.$k.0/24 (${hosts[*]})"
+}
+
+cmd_down() {
+  [ "$(id -u)" -eq 0 ] || die "needs root"
+  if ! lab_exists && [ -z "$(ip netns list 2>/dev/null | awk -v n="$name-" 'index($1, n) == 1')" ]; then
+    echo "netlab: no lab '$name'"
+    return 0
+  fi
+  log_event "down: lab $name"
+  remove_lab "$name"
+}
+
+cmd_status() {
+  lab_exists || { echo "netlab: no lab '$name'"; return 0; }
+  echo "lab $name (owner $(cat "$(state)/owner" 2>/dev/null || echo none))"
+  local h ip ns port link rules
+  while read -r h ip ns port; do
+    link=$(in_ns "$ns" cat /sys/class/net/eth0/operstate 2>/dev/null || echo "?")
+    rules=$(in_ns "$ns" iptables -S 2>/dev/null | grep -c "$RULE_TAG" || true)
+    printf '  %-10s %-15s link %-5s impairment rules %s\n' "$h" "$ip" "$link" "$rules"
+  done <"$(state)/hosts"
+  echo "events: $(state)/events.log"
+}
+
+cmd_impair() {
+  local host=$1
+  shift
+  require_host "$host"
+  local loss=""
+  while [ $# -gt 0 ]; do
+    case $1 in
+      --loss) loss=$2; shift 2 ;;
+      *) bad_usage "impair: unknown option $1 (--loss PCT)" ;;
+    esac
+  done
+  [ -n "$loss" ] || bad_usage "impair: give --loss PCT"
+  awk -v p="$loss" 'BEGIN { exit !(p ~ /^[0-9]+(\.[0-9]+)?$/ && p >= 0 && p <= 100) }' ||
+    bad_usage "impair: --loss must be a percentage in 0..100, got '$loss'"
+  local ns prob
+  ns=$(ns_of "$host")
+  prob=$(awk -v p="$loss" 'BEGIN { printf "%.6f", p / 100 }')
+  # Replace an earlier loss rule of this host.
+  remove_rules "$ns" "$RULE_TAG-loss"
+  if awk -v p="$loss" 'BEGIN { exit !(p > 0) }'; then
+    in_ns "$ns" iptables -A INPUT -i eth0 -m comment --comment "$RULE_TAG-loss" \
+      -m statistic --mode random --probability "$prob" -j DROP
+  fi
+  log_event "impair: $host loss ${loss}% of incoming packets"
+}
+
+cmd_cut() {
+  require_host "$1"
+  in_ns "$(ns_of "$1")" ip link set eth0 down
+  log_event "cut: $1's link down"
+}
+
+# remove_rules NS TAG: deletes the iptables rules of NS whose comment starts with TAG.
+remove_rules() {
+  local ns=$1 tag=$2 rule
+  while read -r rule; do
+    [ -n "$rule" ] || continue
+    # shellcheck disable=SC2086
+    in_ns "$ns" iptables ${rule/-A/-D} 2>/dev/null || true
+  done < <(in_ns "$ns" iptables -S 2>/dev/null | grep -- "--comment $tag" || true)
+}
+
+heal_host() {
+  local host=$1 ns
+  ns=$(ns_of "$host")
+  in_ns "$ns" ip link set eth0 up
+  in_ns "$ns" ip route replace 224.0.0.0/4 dev eth0
+  remove_rules "$ns" "$RULE_TAG"
+}
+
+cmd_heal() {
+  if [ $# -gt 0 ]; then
+    require_host "$1"
+    heal_host "$1"
+    log_event "heal: $1 (link up, impairments removed)"
+  else
+    lab_exists || die "no lab '$name'"
+    local h
+    while read -r h _; do heal_host "$h"; done <"$(state)/hosts"
+    log_event "heal: every host (links up, impairments removed)"
+  fi
+}
+
+cmd_partition() {
+  require_host "$1"
+  require_host "$2"
+  local a b
+  a=$(host_ip "$1")
+  b=$(host_ip "$2")
+  in_ns "$(ns_of "$1")" iptables -A INPUT -i eth0 -s "$b" -m comment --comment "$RULE_TAG-part" -j DROP
+  in_ns "$(ns_of "$2")" iptables -A INPUT -i eth0 -s "$a" -m comment --comment "$RULE_TAG-part" -j DROP
+  log_event "partition: $1 and $2 cannot reach each other"
+}
+
+cmd_exec() {
+  local host=$1
+  shift
+  require_host "$host"
+  [ $# -gt 0 ] || bad_usage "exec: give a command"
+  exec ip netns exec "$(ns_of "$host")" "$@"
+}
+
+[ $# -gt 0 ] || { usage >&2; exit 2; }
+verb=$1
+shift
+args=()
+while [ $# -gt 0 ]; do
+  case $1 in
+    --name) name=$2; shift 2 ;;
+    --agents) agents=$2; shift 2 ;;
+    --owner) owner=$2; shift 2 ;;
+    -h|--help) usage; exit 0 ;;
+    *) args+=("$1"); shift ;;
+  esac
+done
+[[ $name =~ ^[a-z][a-z0-9]{0,9}$ ]] || bad_usage "--name must be 1-10 lowercase letters/digits, starting with a letter (got '$name')"
+set -- "${args[@]+"${args[@]}"}"
+case $verb in
+  up) [ $# -eq 0 ] || bad_usage "up: unexpected '$*'"; cmd_up ;;
+  down) cmd_down ;;
+  status) cmd_status ;;
+  hosts) lab_exists || die "no lab '$name'"; awk '{print $1, $2}' "$(state)/hosts" ;;
+  exec) [ $# -ge 1 ] || bad_usage "exec HOST CMD..."; cmd_exec "$@" ;;
+  impair) [ $# -ge 1 ] || bad_usage "impair HOST --loss PCT"; require_tools; cmd_impair "$@" ;;
+  cut) [ $# -eq 1 ] || bad_usage "cut HOST"; cmd_cut "$1" ;;
+  heal) cmd_heal "$@" ;;
+  partition) [ $# -eq 2 ] || bad_usage "partition HOST_A HOST_B"; cmd_partition "$1" "$2" ;;
+  gc) mkdir -p "$STATE_ROOT"; gc_labs ;;
+  -h|--help|help) usage ;;
+  *) bad_usage "unknown verb '$verb'" ;;
+esac

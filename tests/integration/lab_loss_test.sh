@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Paper scenario C with every process on an emulated host of its own (deploy/netlab.sh, UDP
+# only) and LAB_LOSS % random loss of every packet into the monitor's host: the console's SQLite
+# history has exactly the two diagnoses of DESIGN §7 (vehicle 1 ir_front, vehicle 2
+# encoder_right), no other diagnosis, no communication alarm and no duplicated change. What
+# makes it hold: 50 ms heartbeats on the reliable sample stream (a lost sample is asked for again
+# within the frame wait) and the monitor's GapBridge for what is still late.
+source "$(dirname "$0")/lib.sh"
+loss=${LAB_LOSS:-5}
+
+lab_up 3
+netlab impair monitor --loss "$loss"
+lab_start_console console
+lab_start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 10 58
+wait_exit monitor 90
+for i in 0 1 2; do wait_exit "agent$i" 20; done
+wait_until 20 "both diagnoses in the console's history" has_changes 2 '"event":"diagnosis"'
+kill -INT "$PID_console"
+wait_exit console 10
+
+log "loss ${loss}% into the monitor's host; $(monitor_summary)"
+history_json | grep -E '"event":"diagnosis' >"$WORK/diagnoses.jsonl" || true
+cat "$WORK/diagnoses.jsonl"
+[ "$(wc -l <"$WORK/diagnoses.jsonl")" -eq 2 ] || fail "expected exactly 2 diagnoses"
+grep -qE '"vehicle":1,"component":"ir_front"' "$WORK/diagnoses.jsonl" || fail "no vehicle 1 ir_front"
+grep -qE '"vehicle":2,"component":"encoder_right"' "$WORK/diagnoses.jsonl" ||
+  fail "no vehicle 2 encoder_right"
+[ "$(count_json '"level":"communication"')" -eq 0 ] || fail "a communication alarm under loss"
+no_duplicate_changes || fail "an alarm change stored twice"
+STATUS=0

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The lab's impairments are what they say (deploy/netlab.sh): 2000 datagrams from agent0 to the
+# monitor's host with 0 %, 10 % and 30 % loss set there, counted by netlab_probe: the measured
+# loss is within ±3 points of the set value; then a cut of the monitor's host stops every
+# datagram and a heal lets them through again; every change is in the lab's event log.
+source "$(dirname "$0")/lib.sh"
+lab_up 1
+monitor_ip=$("$SRC/deploy/netlab.sh" hosts --name "$LAB" | awk '$1 == "monitor" { print $2 }')
+[ -n "$monitor_ip" ] || fail "no address of the monitor's host"
+
+# probe PORT COUNT [TIMEOUT]: sends COUNT datagrams agent0 → monitor; echoes the receiver's loss
+# in %.
+probe() {
+  local port=$1 count=$2 timeout=${3:-5}
+  on monitor "$BIN/netlab_probe" receive --port "$port" --count "$count" --timeout "$timeout" \
+    >"$WORK/probe_$port.log" 2>&1 &
+  local rx=$!
+  wait_until 5 "the probe receiver" grep -q listening "$WORK/probe_$port.log"
+  on agent0 "$BIN/netlab_probe" send --to "$monitor_ip" --port "$port" --count "$count" \
+    --rate 1000 >/dev/null || fail "netlab_probe send failed"
+  wait "$rx" || fail "netlab_probe receive failed: $(cat "$WORK/probe_$port.log")"
+  log "$(tail -n 1 "$WORK/probe_$port.log")" >&2
+  sed -nE 's/.*\(([0-9.]+) %\).*/\1/p' "$WORK/probe_$port.log"
+}
+
+port=47100
+for set in 0 10 30; do
+  netlab impair monitor --loss "$set"
+  got=$(probe $port 2000)
+  port=$((port + 1))
+  awk -v g="$got" -v s="$set" 'BEGIN { d = g - s; if (d < 0) d = -d; exit !(d <= 3) }' ||
+    fail "loss set to $set %, measured $got %"
+done
+netlab heal monitor
+netlab cut monitor
+got=$(probe $port 200 3)
+port=$((port + 1))
+[ "${got%.*}" -eq 100 ] || fail "a cut host received datagrams (loss $got %)"
+netlab heal monitor
+got=$(probe $port 200)
+[ "${got%.*}" -eq 0 ] || fail "after heal: loss $got %"
+for what in "impair: monitor loss 30%" "cut: monitor" "heal: monitor"; do
+  grep -q "$what" "/run/fdi-netlab/$LAB/events.log" || fail "'$what' is not in the lab's event log"
+done
+STATUS=0
