@@ -6,7 +6,11 @@
 #
 #   deploy/launch_platoon.sh [SCENARIO] [--time-scale X] [--duration S] [--profile NAME]
 #                            [--domain N] [--db FILE] [--build-dir DIR]
-#                            [--http-port P | --no-web] [--keep-console]
+#                            [--http-port P | --no-web] [--keep-console] [--lab]
+#
+# --lab: every process on an emulated host of its own (deploy/netlab.sh: network namespaces on
+# one bridge, needs root), over UDP only (the profile is udp_only); the web console is forwarded
+# to 127.0.0.1:P of this machine (socat); the lab is removed when the run ends.
 #
 # Defaults: SCENARIO deploy/scenarios/paper_c.yaml; time-scale 1 (real time; 10 runs paper C
 # in 10 s); duration the scenario's; profile default (shared memory + UDP); domain 0;
@@ -24,8 +28,9 @@ db=$root/out/alarms.sqlite
 build=$root/build
 web_args=(--http-port 8080)
 keep_console=0
+lab=""
 
-usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case $1 in
     --time-scale) time_scale=$2; shift 2 ;;
@@ -37,6 +42,7 @@ while [ $# -gt 0 ]; do
     --http-port) web_args=(--http-port "$2"); shift 2 ;;
     --no-web) web_args=(--no-web); shift ;;
     --keep-console) keep_console=1; shift ;;
+    --lab) lab=run$(($$ % 1000000)); shift ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "launch_platoon: unknown option $1" >&2; usage >&2; exit 2 ;;
     *) scenario=$1; shift ;;
@@ -70,15 +76,43 @@ stop_all() {
   stop_processes "${pids[@]}"
   # What a killed process left; the domain may be shared, so live participants' files stay.
   clean_dds_shm "$domain" unmapped
+  [ -n "$lab" ] && "$root/deploy/netlab.sh" down --name "$lab" >/dev/null
+  return 0
 }
 trap 'echo; echo "launch_platoon: stopping"; stop_all; exit 130' INT TERM
 trap stop_all EXIT
 
+# on HOST CMD...: runs CMD on HOST of the lab (as it is without --lab).
+on() {
+  local host=$1
+  shift
+  if [ -n "$lab" ]; then exec "$root/deploy/netlab.sh" exec --name "$lab" "$host" "$@"; fi
+  exec "$@"
+}
+if [ -n "$lab" ]; then
+  [ "$(id -u)" -eq 0 ] || { echo "launch_platoon: --lab needs root (network namespaces)" >&2; exit 2; }
+  if [ "${web_args[0]}" = --http-port ] && [ "${web_args[1]}" = 0 ]; then
+    echo "launch_platoon: --lab forwards a fixed web port: give --http-port P (not 0)" >&2
+    exit 2
+  fi
+  profile=udp_only
+  dds=(--domain "$domain" --profile "$profile")
+  "$root/deploy/netlab.sh" up --name "$lab" --agents "$n" --owner $$
+fi
+
 echo "launch_platoon: $(basename "$scenario"), $n vehicles, time-scale $time_scale, domain $domain," \
-  "profile $profile; logs in $logs, history in $db"
-"$bin/host_console" --db "$db" "${web_args[@]}" "${dds[@]}" &
+  "profile $profile${lab:+, lab $lab}; logs in $logs, history in $db"
+(on console "$bin/host_console" --db "$db" "${web_args[@]}" "${dds[@]}") &
 console=$!
 pids+=($console)
+if [ -n "$lab" ] && [ "${web_args[0]}" = --http-port ]; then
+  # The page, from this machine: 127.0.0.1:P here → 127.0.0.1:P on the console's host.
+  port=${web_args[1]}
+  socat "TCP-LISTEN:$port,bind=127.0.0.1,reuseaddr,fork" \
+    "EXEC:$root/deploy/netlab.sh exec --name $lab console socat STDIO TCP\:127.0.0.1\:$port" &
+  pids+=($!)
+  echo "launch_platoon: the web console of the lab's console host at http://127.0.0.1:$port/"
+fi
 # The console refuses to start on a busy port (or a bad database): stop here if it did.
 for _ in $(seq 20); do
   kill -0 "$console" 2>/dev/null || {
@@ -87,14 +121,14 @@ for _ in $(seq 20); do
   }
   sleep 0.1
 done
-"$bin/rsu_monitor" "${run_args[@]}" "${dds[@]}" >"$logs/rsu_monitor.log" 2>&1 &
+(on monitor "$bin/rsu_monitor" "${run_args[@]}" "${dds[@]}") >"$logs/rsu_monitor.log" 2>&1 &
 monitor=$!
 pids+=($monitor)
 # A common epoch for tick 0, far enough ahead for every process to start and discover the others.
 epoch=$(($(date +%s%3N) + 3000 + 150 * n))
 for ((i = 0; i < n; ++i)); do
-  "$bin/vehicle_agent" "${run_args[@]}" --vehicle "$i" --time-scale "$time_scale" --epoch "$epoch" \
-    "${dds[@]}" >"$logs/vehicle_agent_$i.log" 2>&1 &
+  (on "agent$i" "$bin/vehicle_agent" "${run_args[@]}" --vehicle "$i" --time-scale "$time_scale" \
+    --epoch "$epoch" "${dds[@]}") >"$logs/vehicle_agent_$i.log" 2>&1 &
   pids+=($!)
 done
 

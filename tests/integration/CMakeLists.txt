@@ -41,6 +41,7 @@ fdi_add_dds_test(agent_silence_udp agent_silence_test.sh PROFILE udp_loopback)
 # UDP only, with the network impaired.
 fdi_add_dds_test(lab_probe lab_probe_test.sh)
 fdi_add_dds_test(lab_cut lab_cut_test.sh)
+fdi_add_dds_test(run_lab run_lab_test.sh)
 foreach(loss 5 20 40)
   fdi_add_dds_test(lab_loss_${loss} lab_loss_test.sh ENV LAB_LOSS=${loss})
 endforeach()
