@@ -16,6 +16,8 @@ function(fdi_add_dds_test name script)
   set_tests_properties(integration.${name} PROPERTIES
     TIMEOUT 150
     LABELS integration
+    # A lab test without root says so and is skipped (lib.sh lab_require).
+    SKIP_RETURN_CODE 77
     # Each test runs five or more real-time processes: on a 2-core machine two of them at once
     # (or one beside the unit tests) starve each other, so they run alone.
     RUN_SERIAL TRUE

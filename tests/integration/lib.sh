@@ -73,7 +73,7 @@ cleanup() {
   else
     fastdds shm clean >/dev/null 2>&1 || true
   fi
-  if [ $rc -eq 0 ]; then
+  if [ $rc -eq 0 ] || [ $rc -eq 77 ]; then
     rm -rf "$WORK"
   else
     echo "logs kept in $WORK" >&2
@@ -161,8 +161,18 @@ has_changes() { [ "$(count_json "${2:-.}")" -ge "$1" ]; }
 
 # lab_up [AGENTS]: a lab named after this test's domain (removed at exit), hosts agent0..,
 # monitor and console; the DDS profile becomes udp_only (shared memory would bypass the lab).
+lab_require() {
+  # Without root there are no network namespaces: the test is skipped (CTest SKIP_RETURN_CODE
+  # 77), saying why, rather than failed or passed.
+  if [ "$(id -u)" -ne 0 ] || ! command -v iptables >/dev/null 2>&1; then
+    echo "SKIP [$TEST_NAME]: the lab needs root and iptables (deploy/setup.sh installs iptables)"
+    STATUS=77
+    exit 77
+  fi
+}
+
 lab_up() {
-  [ "$(id -u)" -eq 0 ] || fail "the lab tests need root (network namespaces)"
+  lab_require
   LAB="lab$DOMAIN"
   "$SRC/deploy/netlab.sh" up --name "$LAB" --agents "${1:-3}" --owner $$ >"$WORK/netlab.log" 2>&1 ||
     fail "netlab up failed: $(cat "$WORK/netlab.log")"

@@ -4,7 +4,7 @@
 # history, the web console of the console's host answers on 127.0.0.1 of this machine, and when
 # the run is over no namespace of the lab is left.
 source "$(dirname "$0")/lib.sh"
-[ "$(id -u)" -eq 0 ] || fail "needs root (network namespaces)"
+lab_require
 port=$((18000 + DOMAIN))
 build=$(dirname "$BIN")
 
