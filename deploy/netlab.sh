@@ -11,9 +11,12 @@
 #   deploy/netlab.sh status [--name NAME]        hosts, addresses, impairments
 #   deploy/netlab.sh hosts [--name NAME]         "HOST ADDRESS" per line
 #   deploy/netlab.sh exec [--name NAME] HOST CMD...   run CMD on HOST
-#   deploy/netlab.sh impair [--name NAME] HOST --loss PCT   random loss of packets into HOST
+#   deploy/netlab.sh impair [--name NAME] HOST [--loss PCT] [--delay MS [--jitter MS]]
+#       random loss of the packets into HOST; delay of each packet into HOST by MS ± JITTER ms
+#       (uniform; the netlab_delay stage of the build, found in $FDI_BIN or build/bin)
 #   deploy/netlab.sh cut [--name NAME] HOST | heal [--name NAME] [HOST]
-#       cut: HOST's link goes down; heal: back up, and every impairment of HOST (or all) removed
+#       cut: HOST's link goes down; heal: back up, and every impairment and partition of HOST
+#       (or of every host) removed
 #   deploy/netlab.sh partition [--name NAME] HOST_A HOST_B   drop traffic between two hosts
 #   deploy/netlab.sh gc                           remove the labs whose owner process is gone
 #
@@ -28,7 +31,7 @@ agents=3
 owner=""
 
 die() { echo "netlab: $*" >&2; exit 1; }
-usage() { sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 bad_usage() { echo "netlab: $*" >&2; usage >&2; exit 2; }
 stamp() { date +%Y-%m-%dT%H:%M:%S.%3N; }
 log_event() {
@@ -64,9 +67,15 @@ in_ns() { local ns=$1; shift; ip netns exec "$ns" "$@"; }
 RULE_TAG=fdi-netlab
 
 remove_lab() {
-  local n=$1 dir=$STATE_ROOT/$1 ns
+  local n=$1 dir=$STATE_ROOT/$1 ns p
   for ns in $(ip netns list 2>/dev/null | awk '{print $1}'); do
-    case $ns in "$n"-*) ip netns del "$ns" 2>/dev/null || true ;; esac
+    case $ns in
+      "$n"-*)
+        # Deleting a namespace does not end its processes (a delay stage, a forgotten run).
+        for p in $(ip netns pids "$ns" 2>/dev/null); do kill -TERM "$p" 2>/dev/null || true; done
+        ip netns del "$ns" 2>/dev/null || true
+        ;;
+    esac
   done
   if [ -f "$dir/subnet" ]; then rm -rf "${STATE_ROOT:?}/subnets/$(cat "$dir/subnet")"; fi
   rm -rf "$dir"
@@ -170,30 +179,80 @@ cmd_status() {
   echo "events: $(state)/events.log"
 }
 
+# The delay stage's binary.
+delay_bin() {
+  local b
+  for b in "${FDI_BIN:-}/netlab_delay" "$(cd "$(dirname "$0")/.." && pwd)/build/bin/netlab_delay"; do
+    [ -x "$b" ] && { echo "$b"; return; }
+  done
+  die "no netlab_delay program (build it: cmake --build build --target netlab_delay; it needs libnetfilter-queue-dev, which deploy/setup.sh installs)"
+}
+
+stop_delay() {
+  local host=$1 f p _i
+  f="$(state)/delay_$host.pid"
+  [ -f "$f" ] || return 0
+  p=$(cat "$f")
+  kill -TERM "$p" 2>/dev/null || true
+  # Its queue is free only once it has gone.
+  for _i in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.05; done
+  kill -KILL "$p" 2>/dev/null || true
+  rm -f "$f"
+}
+
+is_number() { awk -v p="$1" 'BEGIN { exit !(p ~ /^[0-9]+(\.[0-9]+)?$/) }'; }
+
 cmd_impair() {
   local host=$1
   shift
   require_host "$host"
-  local loss=""
+  local loss="" delay="" jitter=0
   while [ $# -gt 0 ]; do
     case $1 in
       --loss) loss=$2; shift 2 ;;
-      *) bad_usage "impair: unknown option $1 (--loss PCT)" ;;
+      --delay) delay=$2; shift 2 ;;
+      --jitter) jitter=$2; shift 2 ;;
+      *) bad_usage "impair: unknown option $1 (--loss PCT, --delay MS, --jitter MS)" ;;
     esac
   done
-  [ -n "$loss" ] || bad_usage "impair: give --loss PCT"
-  awk -v p="$loss" 'BEGIN { exit !(p ~ /^[0-9]+(\.[0-9]+)?$/ && p >= 0 && p <= 100) }' ||
-    bad_usage "impair: --loss must be a percentage in 0..100, got '$loss'"
-  local ns prob
+  [ -n "$loss" ] || [ -n "$delay" ] || bad_usage "impair: give --loss PCT and/or --delay MS"
+  local ns
   ns=$(ns_of "$host")
-  prob=$(awk -v p="$loss" 'BEGIN { printf "%.6f", p / 100 }')
-  # Replace an earlier loss rule of this host.
-  remove_rules "$ns" "$RULE_TAG-loss"
-  if awk -v p="$loss" 'BEGIN { exit !(p > 0) }'; then
-    in_ns "$ns" iptables -A INPUT -i eth0 -m comment --comment "$RULE_TAG-loss" \
-      -m statistic --mode random --probability "$prob" -j DROP
+  if [ -n "$loss" ]; then
+    is_number "$loss" && awk -v p="$loss" 'BEGIN { exit !(p <= 100) }' ||
+      bad_usage "impair: --loss must be a percentage in 0..100, got '$loss'"
+    # Replace an earlier loss rule of this host; first in the chain, before a delay stage.
+    remove_rules "$ns" "$RULE_TAG-loss"
+    if awk -v p="$loss" 'BEGIN { exit !(p > 0) }'; then
+      in_ns "$ns" iptables -I INPUT 1 -i eth0 -m comment --comment "$RULE_TAG-loss" \
+        -m statistic --mode random --probability "$(awk -v p="$loss" 'BEGIN { printf "%.6f", p / 100 }')" -j DROP
+    fi
+    log_event "impair: $host loss ${loss}% of incoming packets"
   fi
-  log_event "impair: $host loss ${loss}% of incoming packets"
+  if [ -n "$delay" ]; then
+    is_number "$delay" || bad_usage "impair: --delay must be a number of ms ≥ 0, got '$delay'"
+    is_number "$jitter" || bad_usage "impair: --jitter must be a number of ms ≥ 0, got '$jitter'"
+    stop_delay "$host"
+    remove_rules "$ns" "$RULE_TAG-delay"
+    if awk -v d="$delay" -v j="$jitter" 'BEGIN { exit !(d > 0 || j > 0) }'; then
+      local bin queue idx log
+      bin=$(delay_bin)
+      idx=$(awk -v h="$host" '$1 == h { sub(/^p/, "", $4); print $4 }' "$(state)/hosts")
+      queue=$((1000 + idx))
+      log="$(state)/delay_$host.log"
+      # Not through in_ns: a function in the background is a subshell, whose pid is not the
+      # stage's.
+      ip netns exec "$ns" setsid "$bin" --queue "$queue" --delay "$delay" --jitter "$jitter" \
+        --seed "$((idx + 1))" >"$log" 2>&1 </dev/null &
+      echo $! >"$(state)/delay_$host.pid"
+      local _i
+      for _i in $(seq 50); do grep -q "netlab_delay: queue" "$log" && break; sleep 0.1; done
+      grep -q "netlab_delay: queue" "$log" || die "the delay stage of $host did not start: $(cat "$log")"
+      in_ns "$ns" iptables -A INPUT -i eth0 -m comment --comment "$RULE_TAG-delay" \
+        -j NFQUEUE --queue-num "$queue" --queue-bypass
+    fi
+    log_event "impair: $host delay ${delay} ms ± ${jitter} ms on incoming packets"
+  fi
 }
 
 cmd_cut() {
@@ -215,16 +274,32 @@ remove_rules() {
 heal_host() {
   local host=$1 ns
   ns=$(ns_of "$host")
+  stop_delay "$host"
   in_ns "$ns" ip link set eth0 up
   in_ns "$ns" ip route replace 224.0.0.0/4 dev eth0
   remove_rules "$ns" "$RULE_TAG"
+}
+
+# remove_partitions_with HOST: the partition rules of the other hosts that drop HOST's traffic.
+remove_partitions_with() {
+  local ip h hip ns _port rule
+  ip=$(host_ip "$1")
+  while read -r h hip ns _port; do
+    [ "$h" = "$1" ] && continue
+    while read -r rule; do
+      [ -n "$rule" ] || continue
+      # shellcheck disable=SC2086
+      in_ns "$ns" iptables ${rule/-A/-D} 2>/dev/null || true
+    done < <(in_ns "$ns" iptables -S 2>/dev/null | grep -- "-s $ip/32" | grep -- "--comment $RULE_TAG-part" || true)
+  done <"$(state)/hosts"
 }
 
 cmd_heal() {
   if [ $# -gt 0 ]; then
     require_host "$1"
     heal_host "$1"
-    log_event "heal: $1 (link up, impairments removed)"
+    remove_partitions_with "$1"
+    log_event "heal: $1 (link up, its impairments and partitions removed)"
   else
     lab_exists || die "no lab '$name'"
     local h
@@ -239,8 +314,8 @@ cmd_partition() {
   local a b
   a=$(host_ip "$1")
   b=$(host_ip "$2")
-  in_ns "$(ns_of "$1")" iptables -A INPUT -i eth0 -s "$b" -m comment --comment "$RULE_TAG-part" -j DROP
-  in_ns "$(ns_of "$2")" iptables -A INPUT -i eth0 -s "$a" -m comment --comment "$RULE_TAG-part" -j DROP
+  in_ns "$(ns_of "$1")" iptables -I INPUT 1 -i eth0 -s "$b" -m comment --comment "$RULE_TAG-part" -j DROP
+  in_ns "$(ns_of "$2")" iptables -I INPUT 1 -i eth0 -s "$a" -m comment --comment "$RULE_TAG-part" -j DROP
   log_event "partition: $1 and $2 cannot reach each other"
 }
 
@@ -257,6 +332,11 @@ verb=$1
 shift
 args=()
 while [ $# -gt 0 ]; do
+  # exec HOST CMD...: the command's own arguments are not the tool's.
+  if [ "$verb" = exec ] && [ ${#args[@]} -ge 1 ]; then
+    args+=("$@")
+    break
+  fi
   case $1 in
     --name) name=$2; shift 2 ;;
     --agents) agents=$2; shift 2 ;;
@@ -273,7 +353,7 @@ case $verb in
   status) cmd_status ;;
   hosts) lab_exists || die "no lab '$name'"; awk '{print $1, $2}' "$(state)/hosts" ;;
   exec) [ $# -ge 1 ] || bad_usage "exec HOST CMD..."; cmd_exec "$@" ;;
-  impair) [ $# -ge 1 ] || bad_usage "impair HOST --loss PCT"; require_tools; cmd_impair "$@" ;;
+  impair) [ $# -ge 1 ] || bad_usage "impair HOST [--loss PCT] [--delay MS [--jitter MS]]"; require_tools; cmd_impair "$@" ;;
   cut) [ $# -eq 1 ] || bad_usage "cut HOST"; cmd_cut "$1" ;;
   heal) cmd_heal "$@" ;;
   partition) [ $# -eq 2 ] || bad_usage "partition HOST_A HOST_B"; cmd_partition "$1" "$2" ;;

@@ -65,6 +65,14 @@ fdi_add_service(rogue_publisher tools/rogue_publisher.cpp)
 fdi_add_service(platoon_publisher tools/platoon_publisher.cpp)
 # UDP loss and delay through the network lab (deploy/netlab.sh; its tests).
 fdi_add_service(netlab_probe tools/netlab_probe.cpp)
+# The lab's delay stage (no netem in this kernel): libnetfilter-queue, installed by setup.sh.
+pkg_check_modules(NFQUEUE IMPORTED_TARGET libnetfilter_queue)
+if(NFQUEUE_FOUND)
+  fdi_add_service(netlab_delay tools/netlab_delay.cpp)
+  target_link_libraries(netlab_delay PRIVATE PkgConfig::NFQUEUE)
+else()
+  message(WARNING "libnetfilter-queue not found: no netlab_delay (deploy/setup.sh installs it)")
+endif()
 
 if(FDI_BUILD_BENCHMARKS)
   # Not a test: benchmarks/latency_harness.sh runs it (docs/PERFORMANCE.md).

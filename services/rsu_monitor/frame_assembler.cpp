@@ -1,5 +1,6 @@
 #include "frame_assembler.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace fdi::services {
@@ -12,8 +13,25 @@ std::string PendingFrame::MissingList() const {
   return missing;
 }
 
-FrameAssembler::FrameAssembler(int vehicles, bool with_truth, Clock::duration frame_wait)
-    : n_(vehicles), with_truth_(with_truth), frame_wait_(frame_wait) {}
+namespace {
+// Released ticks remembered for the lag of late samples.
+constexpr std::size_t kReleasedKept = 4096;
+}  // namespace
+
+FrameAssembler::FrameAssembler(int vehicles, bool with_truth, Clock::duration frame_wait,
+                               Clock::duration max_frame_wait)
+    : n_(vehicles),
+      with_truth_(with_truth),
+      min_wait_(frame_wait),
+      max_wait_(std::max(frame_wait, max_frame_wait)),
+      wait_(frame_wait) {}
+
+void FrameAssembler::RecordLag(Clock::duration lag) {
+  const double worst = lag_s_.Push(std::chrono::duration<double>(lag).count());
+  const auto wanted =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.5 * worst));
+  wait_ = std::clamp(wanted, min_wait_, max_wait_);
+}
 
 PendingFrame& FrameAssembler::PendingFor(std::int64_t tick, Clock::time_point now) {
   auto [it, inserted] = pending_.try_emplace(tick);
@@ -32,8 +50,16 @@ PendingFrame& FrameAssembler::PendingFor(std::int64_t tick, Clock::time_point no
 
 FrameAssembler::Added FrameAssembler::AddSample(const sim::SensorSample& s, std::int64_t stamp_ns,
                                                 Clock::time_point now) {
-  if (s.tick <= last_released_) return Added::kLate;
+  if (s.tick <= last_released_) {
+    // How late: from the first piece of its (released) frame.
+    const auto it = std::lower_bound(released_.begin(), released_.end(), s.tick,
+                                     [](const std::pair<std::int64_t, Clock::time_point>& r,
+                                        std::int64_t t) { return r.first < t; });
+    if (it != released_.end() && it->first == s.tick) RecordLag(now - it->second);
+    return Added::kLate;
+  }
   PendingFrame& p = PendingFor(s.tick, now);
+  RecordLag(now - p.first_arrival);
   const auto v = static_cast<std::size_t>(s.vehicle);
   if (p.have[v]) return Added::kDuplicate;
   p.have[v] = 1;
@@ -62,7 +88,9 @@ bool FrameAssembler::PopReady(Clock::time_point now, const std::function<bool(in
     const auto i = static_cast<std::size_t>(v);
     complete = p.have[i] && (!with_truth_ || p.have_truth[i]);
   }
-  if (!complete && now - p.first_arrival < frame_wait_) return false;
+  if (!complete && now - p.first_arrival < wait_) return false;
+  released_.emplace_back(it->first, p.first_arrival);
+  if (released_.size() > kReleasedKept) released_.pop_front();
   *out = std::move(it->second);
   last_released_ = it->first;
   pending_.erase(it);

@@ -2,11 +2,13 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "fdi/decision/sliding_max.hpp"
 #include "fdi/pipeline/monitor_frame.hpp"
 #include "fdi/sim/sensor_sample.hpp"
 
@@ -28,18 +30,30 @@ struct PendingFrame {
 
 /// Assembles one frame per tick from the vehicles' samples (and, in simulation, their truth)
 /// with a bounded wait (DESIGN §1): the oldest pending tick is released once every expected
-/// vehicle's pieces are there, or `frame_wait` after its first piece arrived, whichever comes
+/// vehicle's pieces are there, or the frame wait after its first piece arrived, whichever comes
 /// first. Ticks are released in order; a sample for a tick already released is late, a second
 /// sample of one vehicle and tick a duplicate (both refused and counted by the caller). No DDS:
 /// time is given.
+///
+/// The frame wait adapts to the network (issue #11): it is 1.5 × the largest lag seen over the
+/// last `kLagWindow` samples — a sample's lag is how long after the first piece of its frame it
+/// arrived, late ones included — within [frame_wait, max_frame_wait]. A network that delays and
+/// reorders (repairs of a reliable stream arrive a round trip after the gap) thus gets frames
+/// complete rather than every sample of a vehicle late; frame_wait() says what it is now.
 class FrameAssembler {
  public:
   using Clock = std::chrono::steady_clock;
   enum class Added { kAccepted, kLate, kDuplicate };
 
+  /// Samples over which the largest lag is taken.
+  static constexpr int kLagWindow = 3000;
+
   /// @param with_truth wait for each vehicle's truth too (simulation: the emulated roadside
   ///        sensor needs it).
-  FrameAssembler(int vehicles, bool with_truth, Clock::duration frame_wait);
+  /// @param frame_wait the least wait; @param max_frame_wait the most (default: frame_wait, no
+  ///        adaptation).
+  FrameAssembler(int vehicles, bool with_truth, Clock::duration frame_wait,
+                 Clock::duration max_frame_wait = Clock::duration::zero());
 
   /// A sample `s` (s.vehicle in the roster, s.tick) published at `stamp_ns`.
   Added AddSample(const sim::SensorSample& s, std::int64_t stamp_ns, Clock::time_point now);
@@ -53,16 +67,23 @@ class FrameAssembler {
 
   /// The newest tick released (−1 before any).
   std::int64_t last_released() const { return last_released_; }
+  /// The frame wait now.
+  Clock::duration frame_wait() const { return wait_; }
   bool with_truth() const { return with_truth_; }
 
  private:
   PendingFrame& PendingFor(std::int64_t tick, Clock::time_point now);
+  /// A piece of tick `tick` arrived `lag` after the first piece of its frame.
+  void RecordLag(Clock::duration lag);
 
   int n_;
   bool with_truth_;
-  Clock::duration frame_wait_;
+  Clock::duration min_wait_, max_wait_, wait_;
   std::map<std::int64_t, PendingFrame> pending_;
   std::int64_t last_released_ = -1;
+  // First arrival of the recently released ticks (for the lag of a late sample), oldest first.
+  std::deque<std::pair<std::int64_t, Clock::time_point>> released_;
+  decision::SlidingMax lag_s_{kLagWindow};
 };
 
 /// The pipeline's frame of a released tick: each vehicle's sample (every reading NaN where it

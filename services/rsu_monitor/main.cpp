@@ -15,7 +15,9 @@ int main(int argc, char** argv) {
   CLI::App app{"rsu_monitor: assembles frames, runs the FDI pipeline, publishes alarms"};
   AddRunOptions(app, &config.run);
   app.add_option("--frame-wait", config.frame_wait_s,
-                 "wall-clock wait for the rest of a frame [s] (default 0.1)");
+                 "least wall-clock wait for the rest of a frame [s] (default 0.1)");
+  app.add_option("--max-frame-wait", config.max_frame_wait_s,
+                 "the most the frame wait adapts to when pieces arrive late [s] (default 1)");
   app.add_option("--gap-hold", config.gap_hold_s,
                  "simulated time a vehicle's missing samples are bridged with its last one [s] "
                  "(default 0.2; 0: never)");

@@ -52,8 +52,13 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
   period_s_ = scenario_.sim.period_s;
   pipeline_ = std::make_unique<pipeline::FdiPipeline>(pipeline::OptionsFor(scenario_));
   roadside_ = std::make_unique<RoadsideSource>(scenario_, config_.replay);
+  if (!(config_.max_frame_wait_s >= config_.frame_wait_s)) {
+    throw InvalidArgument("--max-frame-wait must be ≥ --frame-wait");
+  }
   assembler_ =
-      std::make_unique<FrameAssembler>(n_, roadside_->needs_truth(), Seconds(config_.frame_wait_s));
+      std::make_unique<FrameAssembler>(n_, roadside_->needs_truth(), Seconds(config_.frame_wait_s),
+                                       Seconds(config_.max_frame_wait_s));
+  logged_frame_wait_s_ = config_.frame_wait_s;
   if (!(config_.gap_hold_s >= 0.0)) throw InvalidArgument("--gap-hold must be ≥ 0");
   bridge_ = std::make_unique<GapBridge>(
       n_, static_cast<int>(std::lround(config_.gap_hold_s / period_s_)));
@@ -215,6 +220,15 @@ int RsuMonitorApp::Run() {
     liveness_->Check(now, &changes_);
     PublishCommunication();
     while (assembler_->PopReady(now, not_expected, &released_)) ProcessFrame(released_);
+    // Say when the frame wait adapted (by a fifth or more) to what the network does.
+    const double wait_s = std::chrono::duration<double>(assembler_->frame_wait()).count();
+    if (std::abs(wait_s - logged_frame_wait_s_) > 0.2 * logged_frame_wait_s_) {
+      spdlog::info(
+          "frame wait {:.3f} s → {:.3f} s (1.5 × the latest pieces' lag behind the "
+          "first of their frame)",
+          logged_frame_wait_s_, wait_s);
+      logged_frame_wait_s_ = wait_s;
+    }
     if (now >= next_status && last_processed_tick_ >= 0) {
       PublishStatus();
       next_status = now + Seconds(config_.status_period_s);

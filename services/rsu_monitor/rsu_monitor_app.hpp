@@ -27,7 +27,8 @@ namespace fdi::services {
 /// Everything `rsu_monitor` takes. Defaults:
 ///   run (RunSelection: the scenario is required, it gives the roster, parameters and roadside
 ///   sensor noise; platoon 0; seed, vehicles and duration: the scenario's);
-///   frame_wait_s 0.1 (wall-clock wait for the rest of a frame once its first piece arrived);
+///   frame_wait_s 0.1 (least wall-clock wait for the rest of a frame once its first piece
+///   arrived); max_frame_wait_s 1 (the most it adapts to, FrameAssembler);
 ///   gap_hold_s 0.2 (simulated time a vehicle's missing samples are bridged, GapBridge);
 ///   liveness: LivenessOptions (silence 0.3 s, startup grace 5 s); status_period_s 0.1
 ///   (FleetStatus, ~10 Hz); replay none (roadside spacings from the vehicle truth; with a log:
@@ -37,6 +38,7 @@ struct RsuMonitorConfig {
   NodeConfig node;
   RunSelection run;
   double frame_wait_s = 0.1;
+  double max_frame_wait_s = 1.0;
   double gap_hold_s = 0.2;
   LivenessOptions liveness;
   double status_period_s = 0.1;
@@ -91,6 +93,7 @@ class RsuMonitorApp {
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
 
   std::int64_t last_processed_tick_ = -1;
+  double logged_frame_wait_s_ = 0.0;
   std::vector<decision::FdiEvent> events_, changes_;
   pipeline::MonitorFrame frame_;
   PendingFrame released_;

@@ -114,8 +114,12 @@ void VehicleAgentApp::DrainTruth() {
   }
 }
 
-void VehicleAgentApp::WaitForNeighbours(std::int64_t tick) {
-  const auto deadline = Clock::now() + Seconds(config_.neighbour_wait_s);
+void VehicleAgentApp::WaitForNeighbours(std::int64_t tick, Clock::time_point due) {
+  // The wait is anchored to the tick's schedule, not to now: waiting for a neighbour never puts
+  // an agent more than neighbour_wait behind its schedule. (Anchored to now, a network delay
+  // longer than the tick period made every agent wait at every tick: the agents drifted apart
+  // by seconds and the monitor's frames lost whole vehicles.)
+  const auto deadline = due + Seconds(config_.neighbour_wait_s);
   for (;;) {
     DrainTruth();
     bool waiting = false;
@@ -250,13 +254,14 @@ int VehicleAgentApp::RunSimulation() {
   spdlog::info("vehicle {} of platoon {} ({} vehicles): {} ticks of {} s at time-scale {}",
                config_.vehicle, config_.run.platoon, n_, ticks_, sc.period_s, config_.time_scale);
   for (std::int64_t k = 0; k < ticks_; ++k) {
-    if (!SleepUntil(epoch + Seconds(static_cast<double>(k) * wall_period_s))) break;
+    const Clock::time_point due = epoch + Seconds(static_cast<double>(k) * wall_period_s);
+    if (!SleepUntil(due)) break;
     const double t = static_cast<double>(k) * sc.period_s;
     const sim::VehicleTruth& truth = vehicle.truth();
     own_position_m_ = truth.position_m;
     FillTruthState(truth, &truth_msg_);
     PublishTruth(k, t);
-    WaitForNeighbours(k);
+    WaitForNeighbours(k, due);
     DrainFaultCommands(t);
 
     double front = sim::kNoReading, rear = sim::kNoReading;

@@ -26,7 +26,8 @@ namespace fdi::services {
 ///   run (RunSelection: scenario required; platoon 0; seed, vehicles, duration: the
 ///   scenario's); vehicle 0; time_scale 1 (simulated seconds per wall
 ///   second); replay none (simulate); epoch_unix_ms none (start once discovery is done);
-///   neighbour_wait_s 0.1 (wall-clock wait for a neighbour's truth of this tick, after which
+///   neighbour_wait_s 0.1 (wall-clock wait past the tick's scheduled start for a neighbour's
+///   truth of this tick, after which
 ///   the neighbour is extrapolated until it catches up); discovery_timeout_s 10 (wait for the
 ///   monitor and the neighbours before the first tick); linger_s 1 (time left to deliver the
 ///   last samples).
@@ -77,7 +78,9 @@ class VehicleAgentApp {
 
   void DrainTruth();
   void DrainFaultCommands(double t_s);
-  void WaitForNeighbours(std::int64_t tick);
+  /// Waits for the neighbours' truth of `tick` until `due` (the tick's scheduled start) plus
+  /// neighbour_wait_s; a neighbour whose truth has not come by then is extrapolated.
+  void WaitForNeighbours(std::int64_t tick, std::chrono::steady_clock::time_point due);
   double NeighbourPosition(const Neighbour& n, std::int64_t tick, double t_s) const;
   void PublishTruth(std::int64_t tick, double t_s);
   void PublishSample(const sim::SensorSample& s);

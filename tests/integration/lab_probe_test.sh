@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The lab's impairments are what they say (deploy/netlab.sh): 2000 datagrams from agent0 to the
 # monitor's host with 0 %, 10 % and 30 % loss set there, counted by netlab_probe: the measured
-# loss is within ±3 points of the set value; then a cut of the monitor's host stops every
+# loss is within ±3 points of the set value; a delay of 20 ms (and 20 ± 5 ms) on the monitor's
+# host: the one-way median is within 10 % of 20 ms; a cut of the monitor's host stops every
 # datagram and a heal lets them through again; every change is in the lab's event log.
 source "$(dirname "$0")/lib.sh"
 lab_up 1
@@ -22,6 +23,8 @@ probe() {
   log "$(tail -n 1 "$WORK/probe_$port.log")" >&2
   sed -nE 's/.*\(([0-9.]+) %\).*/\1/p' "$WORK/probe_$port.log"
 }
+# median_ms PORT: the one-way median of the last probe on PORT.
+median_ms() { sed -nE 's/.*p50 ([0-9.]+) ms.*/\1/p' "$WORK/probe_$1.log"; }
 
 port=47100
 for set in 0 10 30; do
@@ -32,6 +35,15 @@ for set in 0 10 30; do
     fail "loss set to $set %, measured $got %"
 done
 netlab heal monitor
+for jitter in 0 5; do
+  netlab impair monitor --delay 20 --jitter "$jitter"
+  probe $port 1000 >/dev/null
+  got=$(median_ms $port)
+  port=$((port + 1))
+  awk -v g="$got" 'BEGIN { exit !(g >= 18 && g <= 22) }' ||
+    fail "delay set to 20 ± $jitter ms, measured median $got ms"
+done
+netlab heal monitor
 netlab cut monitor
 got=$(probe $port 200 3)
 port=$((port + 1))
@@ -39,7 +51,8 @@ port=$((port + 1))
 netlab heal monitor
 got=$(probe $port 200)
 [ "${got%.*}" -eq 0 ] || fail "after heal: loss $got %"
-for what in "impair: monitor loss 30%" "cut: monitor" "heal: monitor"; do
+for what in "impair: monitor loss 30%" "impair: monitor delay 20 ms ± 5 ms" "cut: monitor" \
+  "heal: monitor"; do
   grep -q "$what" "/run/fdi-netlab/$LAB/events.log" || fail "'$what' is not in the lab's event log"
 done
 STATUS=0

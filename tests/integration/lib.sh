@@ -184,7 +184,10 @@ lab_up() {
 }
 
 # netlab VERB ARGS...: the lab tool on this test's lab, its events logged in $WORK/netlab.log.
-netlab() { "$SRC/deploy/netlab.sh" "$1" --name "$LAB" "${@:2}" >>"$WORK/netlab.log" 2>&1; }
+netlab() {
+  "$SRC/deploy/netlab.sh" "$1" --name "$LAB" "${@:2}" >>"$WORK/netlab.log" 2>&1 ||
+    fail "netlab $*: $(tail -n 1 "$WORK/netlab.log")"
+}
 
 # on HOST CMD...: CMD on the lab's HOST. For `start`, use ON=(...) instead (a function would run
 # in a subshell, whose pid is not the process's): start NAME "${ON[@]}" HOST CMD...

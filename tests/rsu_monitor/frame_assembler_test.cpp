@@ -117,5 +117,44 @@ TEST(FrameAssembler, InSimulationAFrameWaitsForEveryTruthToo) {
   EXPECT_TRUE(f.have_truth[0] && f.have_truth[1]);
 }
 
+TEST(FrameAssembler, TheFrameWaitAdaptsToLatePiecesWithinItsBounds) {
+  FrameAssembler a(2, false, 100ms, 1000ms);
+  EXPECT_EQ(a.frame_wait(), 100ms);
+  auto t = Clock::now();
+  PendingFrame f;
+  // Vehicle 1's samples come 200 ms after vehicle 0's: the first frame goes without it...
+  a.AddSample(Sample(0, 1), 0, t);
+  ASSERT_TRUE(a.PopReady(t + 100ms, kNobodySilent, &f));
+  EXPECT_EQ(f.MissingList(), " 1");
+  EXPECT_EQ(a.AddSample(Sample(1, 1), 0, t + 200ms), Added::kLate);
+  // ... and the wait is now 1.5 × 200 ms: the next frame waits for it.
+  EXPECT_NEAR(std::chrono::duration<double>(a.frame_wait()).count(), 0.3, 1e-6);
+  t += 10ms;
+  a.AddSample(Sample(0, 2), 0, t);
+  EXPECT_FALSE(a.PopReady(t + 250ms, kNobodySilent, &f));
+  a.AddSample(Sample(1, 2), 0, t + 200ms);
+  ASSERT_TRUE(a.PopReady(t + 200ms, kNobodySilent, &f));
+  EXPECT_EQ(f.MissingList(), "") << "complete with the adapted wait";
+  // Never above the most: a piece 5 s late gives 1 s.
+  a.AddSample(Sample(0, 3), 0, t);
+  a.AddSample(Sample(1, 3), 0, t + 5000ms);
+  EXPECT_EQ(a.frame_wait(), 1000ms);
+  // Once the lags are small again for a whole window, back to the least.
+  for (int k = 4; k < 4 + FrameAssembler::kLagWindow; ++k) {
+    a.AddSample(Sample(0, k), 0, t);
+    a.AddSample(Sample(1, k), 0, t);
+    a.PopReady(t, kNobodySilent, &f);
+  }
+  EXPECT_EQ(a.frame_wait(), 100ms);
+}
+
+TEST(FrameAssembler, WithoutAMostTheWaitStaysPut) {
+  FrameAssembler a(2, false, 100ms);
+  const auto t = Clock::now();
+  a.AddSample(Sample(0, 1), 0, t);
+  a.AddSample(Sample(1, 1), 0, t + 900ms);
+  EXPECT_EQ(a.frame_wait(), 100ms);
+}
+
 }  // namespace
 }  // namespace fdi::services

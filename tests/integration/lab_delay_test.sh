@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Paper C with LAB_DELAY_MS ± LAB_JITTER_MS of delay on every packet into the monitor's host and
+# the console's (the FDI's path: vehicles → monitor → console; the lab's NFQUEUE delay stage,
+# which also reorders): exactly the two diagnoses of DESIGN §7, no other, no communication
+# alarm; at most 10 % of the frames incomplete. (Delay into the vehicles' hosts delays the
+# neighbours' truth the agents simulate their range finders from: docs/NETWORK.md.)
+source "$(dirname "$0")/lib.sh"
+delay=${LAB_DELAY_MS:-20}
+jitter=${LAB_JITTER_MS:-5}
+export FDI_BIN=$BIN  # netlab.sh finds its delay stage there
+
+lab_up 3
+for h in monitor console; do netlab impair "$h" --delay "$delay" --jitter "$jitter"; done
+lab_start_console console
+lab_start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 5 58
+wait_exit monitor 90
+for i in 0 1 2; do wait_exit "agent$i" 20; done
+wait_until 20 "both diagnoses in the console's history" has_changes 2 '"event":"diagnosis"'
+kill -INT "$PID_console"
+wait_exit console 10
+
+summary=$(monitor_summary)
+log "delay $delay ± $jitter ms into the monitor's and the console's host; $summary"
+history_json | grep -E '"event":"diagnosis' >"$WORK/diagnoses.jsonl" || true
+cat "$WORK/diagnoses.jsonl"
+[ "$(wc -l <"$WORK/diagnoses.jsonl")" -eq 2 ] || fail "expected exactly 2 diagnoses"
+grep -qE '"vehicle":1,"component":"ir_front"' "$WORK/diagnoses.jsonl" || fail "no vehicle 1 ir_front"
+grep -qE '"vehicle":2,"component":"encoder_right"' "$WORK/diagnoses.jsonl" ||
+  fail "no vehicle 2 encoder_right"
+[ "$(count_json '"level":"communication"')" -eq 0 ] || fail "a communication alarm under delay"
+[[ $summary =~ frames=([0-9]+)\ incomplete=([0-9]+) ]] || fail "no monitor summary"
+[ $((BASH_REMATCH[2] * 10)) -le "${BASH_REMATCH[1]}" ] ||
+  fail "${BASH_REMATCH[2]} of ${BASH_REMATCH[1]} frames incomplete"
+no_duplicate_changes || fail "an alarm change stored twice or lost"
+STATUS=0
