@@ -164,6 +164,22 @@ TEST_F(IsolatorTest, FlagsWithoutASystemAlarmAreDiagnosedOnceTheyHold) {
   EXPECT_EQ(d[0].component, "gps");
 }
 
+// Over a lossy network the system alarm can come after the component-only diagnosis of the
+// same fault: it confirms it, and is no second diagnosis.
+TEST_F(IsolatorTest, ALateSystemAlarmConfirmsTheComponentLevelDiagnosis) {
+  iso_.OnComponentFlag(2, kR2WheelGyro, true, t_);
+  iso_.OnComponentFlag(2, kR3RightIncrement, true, t_);
+  iso_.OnComponentFlag(2, kR5Gps, true, t_);
+  StepUntil(12.0);
+  ASSERT_EQ(Conclusions().size(), 1u);
+  EXPECT_EQ(Conclusions()[0].level, EventLevel::kComponent);
+  RaiseSystem(1);
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u) << "the system level repeated the diagnosis";
+  EXPECT_EQ(d[0].component, "encoder_right");
+}
+
 TEST_F(IsolatorTest, TheSameConclusionIsNotRepeatedWithinTheWindow) {
   iso_.OnComponentFlag(1, kR1IrFront, true, t_);
   RaiseSystem(0);

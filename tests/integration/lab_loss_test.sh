@@ -9,9 +9,14 @@ source "$(dirname "$0")/lib.sh"
 loss=${LAB_LOSS:-5}
 
 lab_up 3
-netlab impair monitor --loss "$loss"
 lab_start_console console
 lab_start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 10 58
+# The loss starts once the monitor hears every vehicle (tick 0): what is tested is the run, not
+# discovery (with 40 % from the start, discovery of one agent once failed within the run: the
+# monitor then reports it as never heard, docs/NETWORK.md).
+vehicles_heard() { [ "$(grep -c "heard from at tick" "$WORK/monitor.log")" -ge 3 ]; }
+wait_until 20 "the monitor hearing all three vehicles" vehicles_heard
+netlab impair monitor --loss "$loss"
 wait_exit monitor 90
 for i in 0 1 2; do wait_exit "agent$i" 20; done
 wait_until 20 "both diagnoses in the console's history" has_changes 2 '"event":"diagnosis"'

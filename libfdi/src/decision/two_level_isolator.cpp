@@ -84,7 +84,12 @@ FdiEvent TwoLevelIsolator::Conclusion(const Pending& p, int vehicle, const std::
 }
 
 void TwoLevelIsolator::Emit(FdiEvent e, std::vector<FdiEvent>* events) {
-  flags_[e.vehicle].reported = true;
+  VehicleFlags& f = flags_[e.vehicle];
+  // The system alarm confirms what the component level already concluded in this episode (a
+  // late system alarm, e.g. over a lossy network): not a second diagnosis.
+  const bool confirms = f.reported && !f.reported_component.empty() &&
+                        f.reported_component == e.component && e.type == EventType::kDiagnosis;
+  f.reported = true;
   // The same conclusion reached again within the window (e.g. r1 first, then every residual
   // for a leader fault) is not repeated.
   given_.erase(std::remove_if(given_.begin(), given_.end(),
@@ -94,6 +99,7 @@ void TwoLevelIsolator::Emit(FdiEvent e, std::vector<FdiEvent>* events) {
     if (g.vehicle == e.vehicle && g.component == e.component) return;
   }
   given_.push_back({e.vehicle, e.component, e.t_s});
+  if (confirms) return;
   events->push_back(std::move(e));
 }
 
@@ -172,6 +178,7 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
     }
     if (mask == 0) {
       f.reported = false;
+      f.reported_component.clear();
       continue;
     }
     bool candidate_of_pending = false;
@@ -194,6 +201,7 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
     e.onset_s = onset;
     e.message = "component flags of vehicle " + std::to_string(v) + " match " + e.component +
                 " (no system alarm: the control loop has not felt it)";
+    f.reported_component = e.component;
     events->push_back(std::move(e));
     f.reported = true;
   }

@@ -68,6 +68,7 @@ class TwoLevelIsolator {
     double last_change = -1e300;
     ResidualMask last_mask = 0;
     bool reported = false;  // a diagnosis (either level) named this vehicle in this episode
+    std::string reported_component;  // what the component-level diagnosis of it said
   };
 
   /// Flags raised at or after `since` (the window of DESIGN §6), active or not.
