@@ -29,12 +29,7 @@ t_alarm=$(history_json | grep '"event":"communication_lost"' | grep '"vehicle":2
   sed -E 's/.*"received_unix_ms":([0-9]+).*/\1/')
 log "$(monitor_summary); communication alarm $((t_alarm - t_cut)) ms after the cut"
 [ $((t_alarm - t_cut)) -le 500 ] || fail "the communication alarm came $((t_alarm - t_cut)) ms after the cut"
-history_json | grep -E '"event":"diagnosis' >"$WORK/diagnoses.jsonl" || true
-cat "$WORK/diagnoses.jsonl"
-[ "$(wc -l <"$WORK/diagnoses.jsonl")" -eq 2 ] || fail "expected exactly the 2 diagnoses of paper C"
-grep -qE '"vehicle":1,"component":"ir_front"' "$WORK/diagnoses.jsonl" || fail "no vehicle 1 ir_front"
-grep -qE '"vehicle":2,"component":"encoder_right"' "$WORK/diagnoses.jsonl" ||
-  fail "no vehicle 2 encoder_right"
+expect_paper_c_diagnoses
 [ "$(count_json '"level":"communication".*"vehicle":[01],')" -eq 0 ] ||
   fail "a communication alarm for a vehicle that was not cut"
 no_duplicate_changes || fail "an alarm change stored twice or lost"

@@ -21,12 +21,7 @@ wait_exit console 10
 
 summary=$(monitor_summary)
 log "delay $delay ± $jitter ms into the monitor's and the console's host; $summary"
-history_json | grep -E '"event":"diagnosis' >"$WORK/diagnoses.jsonl" || true
-cat "$WORK/diagnoses.jsonl"
-[ "$(wc -l <"$WORK/diagnoses.jsonl")" -eq 2 ] || fail "expected exactly 2 diagnoses"
-grep -qE '"vehicle":1,"component":"ir_front"' "$WORK/diagnoses.jsonl" || fail "no vehicle 1 ir_front"
-grep -qE '"vehicle":2,"component":"encoder_right"' "$WORK/diagnoses.jsonl" ||
-  fail "no vehicle 2 encoder_right"
+expect_paper_c_diagnoses
 [ "$(count_json '"level":"communication"')" -eq 0 ] || fail "a communication alarm under delay"
 [[ $summary =~ frames=([0-9]+)\ incomplete=([0-9]+) ]] || fail "no monitor summary"
 [ $((BASH_REMATCH[2] * 10)) -le "${BASH_REMATCH[1]}" ] ||

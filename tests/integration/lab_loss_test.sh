@@ -24,12 +24,7 @@ kill -INT "$PID_console"
 wait_exit console 10
 
 log "loss ${loss}% into the monitor's host; $(monitor_summary)"
-history_json | grep -E '"event":"diagnosis' >"$WORK/diagnoses.jsonl" || true
-cat "$WORK/diagnoses.jsonl"
-[ "$(wc -l <"$WORK/diagnoses.jsonl")" -eq 2 ] || fail "expected exactly 2 diagnoses"
-grep -qE '"vehicle":1,"component":"ir_front"' "$WORK/diagnoses.jsonl" || fail "no vehicle 1 ir_front"
-grep -qE '"vehicle":2,"component":"encoder_right"' "$WORK/diagnoses.jsonl" ||
-  fail "no vehicle 2 encoder_right"
+expect_paper_c_diagnoses
 [ "$(count_json '"level":"communication"')" -eq 0 ] || fail "a communication alarm under loss"
 no_duplicate_changes || fail "an alarm change stored twice"
 STATUS=0

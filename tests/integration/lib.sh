@@ -154,6 +154,18 @@ count_json() { history_json | grep -cE "$1" || true; }
 
 monitor_summary() { grep -o 'summary: .*' "$WORK/monitor.log" || true; }
 
+# expect_paper_c_diagnoses: the history holds exactly the two diagnoses of DESIGN §7 (vehicle 1
+# ir_front, vehicle 2 encoder_right; corrected ones counted too), listed in
+# $WORK/diagnoses.jsonl.
+expect_paper_c_diagnoses() {
+  history_json | grep -E '"event":"diagnosis' >"$WORK/diagnoses.jsonl" || true
+  cat "$WORK/diagnoses.jsonl"
+  [ "$(wc -l <"$WORK/diagnoses.jsonl")" -eq 2 ] || fail "expected exactly the 2 diagnoses of paper C"
+  grep -qE '"vehicle":1,"component":"ir_front"' "$WORK/diagnoses.jsonl" || fail "no vehicle 1 ir_front"
+  grep -qE '"vehicle":2,"component":"encoder_right"' "$WORK/diagnoses.jsonl" ||
+    fail "no vehicle 2 encoder_right"
+}
+
 # has_changes N [PATTERN]: at least N stored changes match PATTERN (for wait_until).
 has_changes() { [ "$(count_json "${2:-.}")" -ge "$1" ]; }
 

@@ -20,9 +20,6 @@ wait_until 10 "both diagnoses in the history" has_changes 2 '"event":"diagnosis"
 kill -INT "$PID_console"
 wait_exit console 10
 log "$(monitor_summary)"
-history_json | grep '"event":"diagnosis"' >"$WORK/diagnoses.jsonl"
-[ "$(wc -l <"$WORK/diagnoses.jsonl")" -eq 2 ] || fail "expected 2 diagnoses"
-grep -qE '"vehicle":1,"component":"ir_front"' "$WORK/diagnoses.jsonl" || fail "no vehicle 1 ir_front"
-grep -qE '"vehicle":2,"component":"encoder_right"' "$WORK/diagnoses.jsonl" || fail "no vehicle 2 encoder_right"
+expect_paper_c_diagnoses
 STATUS=0
 log "ok"

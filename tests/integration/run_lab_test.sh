@@ -30,11 +30,6 @@ ip netns list | grep -q "^$lab-monitor" || fail "no namespace $lab-monitor while
 wait_until 90 "the end of the run" bash -c "! kill -0 $launcher 2>/dev/null"
 wait "$launcher" || fail "launch_platoon --lab exited with status $?: $(tail -5 "$WORK/launch.log")"
 log "$(grep -o 'rsu_monitor summary: .*' "$WORK/launch.log")"
-history_json | grep '"event":"diagnosis"' >"$WORK/diagnoses.jsonl" || true
-cat "$WORK/diagnoses.jsonl"
-[ "$(wc -l <"$WORK/diagnoses.jsonl")" -eq 2 ] || fail "expected the 2 diagnoses of paper C"
-grep -qE '"vehicle":1,"component":"ir_front"' "$WORK/diagnoses.jsonl" || fail "no vehicle 1 ir_front"
-grep -qE '"vehicle":2,"component":"encoder_right"' "$WORK/diagnoses.jsonl" ||
-  fail "no vehicle 2 encoder_right"
+expect_paper_c_diagnoses
 if ip netns list | grep -q "^$lab-"; then fail "namespaces of $lab left after the run"; fi
 STATUS=0

@@ -14,12 +14,7 @@ kill -INT "$PID_console"
 wait_exit console 10
 
 log "$(monitor_summary)"
-history_json | grep '"event":"diagnosis"' >"$WORK/diagnoses.jsonl"
-cat "$WORK/diagnoses.jsonl"
-[ "$(wc -l <"$WORK/diagnoses.jsonl")" -eq 2 ] || fail "expected 2 diagnoses"
-grep -qE '"vehicle":1,"component":"ir_front"' "$WORK/diagnoses.jsonl" || fail "no vehicle 1 ir_front diagnosis"
-grep -qE '"vehicle":2,"component":"encoder_right"' "$WORK/diagnoses.jsonl" ||
-  fail "no vehicle 2 encoder_right diagnosis"
+expect_paper_c_diagnoses
 # r1 at ≈28.7 s (DESIGN §7: within a second of the 28 s onset), r2 at ≈54 s.
 grep -E '"vehicle":1,' "$WORK/diagnoses.jsonl" | grep -qE '"t_s":(28|29)\.' || fail "r1 diagnosis time"
 grep -E '"vehicle":2,' "$WORK/diagnoses.jsonl" | grep -qE '"t_s":(53|54|55)\.' || fail "r2 diagnosis time"
