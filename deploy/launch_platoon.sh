@@ -124,11 +124,11 @@ done
 (on monitor "$bin/rsu_monitor" "${run_args[@]}" "${dds[@]}") >"$logs/rsu_monitor.log" 2>&1 &
 monitor=$!
 pids+=($monitor)
-# A common epoch for tick 0, far enough ahead for every process to start and discover the others.
-epoch=$(($(date +%s%3N) + 3000 + 150 * n))
+# No common --epoch: the agents agree on tick 0 themselves (vehicle 0 announces it on
+# fdi/platoon_start once the others have matched).
 for ((i = 0; i < n; ++i)); do
   (on "agent$i" "$bin/vehicle_agent" "${run_args[@]}" --vehicle "$i" --time-scale "$time_scale" \
-    --epoch "$epoch" "${dds[@]}") >"$logs/vehicle_agent_$i.log" 2>&1 &
+    "${dds[@]}") >"$logs/vehicle_agent_$i.log" 2>&1 &
   pids+=($!)
 done
 

@@ -29,7 +29,12 @@ function(fdi_add_service name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endfunction()
 
+# The agent's start agreement is a library so that tests can use it without DDS.
+add_library(fdi_vehicle_agent_lib STATIC vehicle_agent/tick_zero.cpp)
+target_include_directories(fdi_vehicle_agent_lib PUBLIC vehicle_agent)
+target_link_libraries(fdi_vehicle_agent_lib PUBLIC spdlog::spdlog PRIVATE fdi_warnings)
 fdi_add_service(vehicle_agent vehicle_agent/main.cpp vehicle_agent/vehicle_agent_app.cpp)
+target_link_libraries(vehicle_agent PRIVATE fdi_vehicle_agent_lib)
 # The monitor's parts are a library so that tests can use them without DDS.
 add_library(fdi_rsu_monitor_lib STATIC
   rsu_monitor/alarm_publisher.cpp

@@ -20,7 +20,10 @@ int main(int argc, char** argv) {
                  "simulated seconds per wall-clock second (default 1)");
   app.add_option("--replay", config.replay, "replay this recorded log (fdi simulate --out)");
   app.add_option("--epoch", config.epoch_unix_ms,
-                 "common start time of tick 0, Unix ms (default: after discovery)");
+                 "common start time of tick 0, Unix ms (default: the one vehicle 0 announces "
+                 "on fdi/platoon_start; needs synchronised clocks across hosts)");
+  app.add_option("--start-lead", config.start_lead_s,
+                 "vehicle 0 only: announce tick 0 this far ahead [s] (default 1, at most 60)");
   app.add_option("--neighbour-wait", config.neighbour_wait_s,
                  "wall-clock wait for a neighbour's truth [s] (default 0.1)");
   app.add_option("--discovery-timeout", config.discovery_timeout_s,

@@ -48,6 +48,14 @@ VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config) : config_(std::move(
       node_->topic<msg::SensorSamplePubSubType>(kSensorSampleTopic), SensorSampleWriterQos());
   fault_reader_ = node_->CreateReader(node_->topic<msg::FaultCommandPubSubType>(kFaultCommandTopic),
                                       FaultCommandReaderQos());
+  if (!(config_.start_lead_s >= 0.0 && config_.start_lead_s <= kMaxStartLeadS)) {
+    throw InvalidArgument("--start-lead must be within 0.." + std::to_string(kMaxStartLeadS) +
+                          " s");
+  }
+  start_topic_ = node_->topic<msg::PlatoonStartPubSubType>(kPlatoonStartTopic);
+  start_reader_ = node_->CreateReader(start_topic_, PlatoonStartReaderQos(), &start_reader_events_);
+  if (config_.vehicle == 0)
+    start_writer_ = node_->CreateWriter(start_topic_, PlatoonStartWriterQos());
   if (config_.replay) return;
 
   auto* truth_topic = node_->topic<msg::VehicleTruthPubSubType>(kVehicleTruthTopic);
@@ -87,6 +95,96 @@ void VehicleAgentApp::WaitForDiscovery(int neighbours) {
   }
   spdlog::info("discovery took {:.2f} s",
                std::chrono::duration<double>(Clock::now() - start).count());
+}
+
+void VehicleAgentApp::Announce(std::int64_t epoch_unix_ms) {
+  if (start_writer_ == nullptr) {
+    start_writer_ = node_->CreateWriter(start_topic_, PlatoonStartWriterQos());
+  }
+  msg::PlatoonStart m;
+  m.platoon_id(static_cast<std::uint32_t>(config_.run.platoon));
+  m.vehicle_id(static_cast<std::uint32_t>(config_.vehicle));
+  m.epoch_unix_ms(epoch_unix_ms);
+  m.time_scale(config_.time_scale);
+  m.ticks(ticks_);
+  start_writer_->write(&m);
+}
+
+std::optional<StartAnnouncement> VehicleAgentApp::AwaitAnnouncement(Clock::time_point deadline) {
+  msg::PlatoonStart m;
+  SampleInfo info;
+  for (;;) {
+    while (start_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || static_cast<int>(m.platoon_id()) != config_.run.platoon ||
+          static_cast<int>(m.vehicle_id()) == config_.vehicle) {
+        continue;
+      }
+      StartAnnouncement a;
+      a.vehicle = static_cast<int>(m.vehicle_id());
+      a.epoch_unix_ms = m.epoch_unix_ms();
+      a.time_scale = m.time_scale();
+      a.ticks = m.ticks();
+      a.source_unix_ms = static_cast<std::int64_t>(info.source_timestamp.seconds()) * 1000 +
+                         info.source_timestamp.nanosec() / 1000000;
+      a.received_unix_ms = UnixMs();
+      return a;
+    }
+    if (Clock::now() >= deadline || ShutdownRequested()) return std::nullopt;
+    waker_.WaitUntil(deadline);
+  }
+}
+
+Clock::time_point VehicleAgentApp::AgreeOnTickZero() {
+  const auto to_steady = [](std::int64_t unix_ms) {
+    return Clock::now() + std::chrono::milliseconds(unix_ms - UnixMs());
+  };
+  if (config_.epoch_unix_ms) {
+    spdlog::info("tick 0 at {} (Unix ms, --epoch)", *config_.epoch_unix_ms);
+    Announce(*config_.epoch_unix_ms);
+    return to_steady(*config_.epoch_unix_ms);
+  }
+  const auto timeout = Seconds(config_.discovery_timeout_s);
+  std::optional<StartAnnouncement> found;
+  if (config_.vehicle == 0) {
+    if (!WaitForMatch(start_writer_, n_ - 1, timeout)) {
+      spdlog::warn(
+          "only {} of the other {} agents matched within {} s: deciding tick 0 anyway "
+          "(the others join late)",
+          MatchedReaders(start_writer_), n_ - 1, config_.discovery_timeout_s);
+    }
+    // Agents already running (this agent restarted): their announcements arrive right after
+    // their writers match; adopt their schedule instead of starting a new one.
+    if (MatchedWriters(start_reader_) > 0) found = AwaitAnnouncement(Clock::now() + Seconds(1.0));
+    if (!found) {
+      const std::int64_t epoch =
+          UnixMs() + static_cast<std::int64_t>(std::llround(config_.start_lead_s * 1000.0));
+      spdlog::info("tick 0 at {} (Unix ms, decided by this leader, {} s ahead)", epoch,
+                   config_.start_lead_s);
+      Announce(epoch);
+      return to_steady(epoch);
+    }
+  } else {
+    found = AwaitAnnouncement(Clock::now() + timeout);
+  }
+  if (!found) {
+    if (ShutdownRequested()) return Clock::now();
+    const std::int64_t epoch = UnixMs();
+    spdlog::warn(
+        "no tick 0 announced on {} within {} s (is vehicle 0's agent running?): "
+        "starting on this agent's own clock at {}; agents that start apart leave "
+        "incomplete frames (pass one --epoch to all on synchronised clocks)",
+        kPlatoonStartTopic, config_.discovery_timeout_s, epoch);
+    Announce(epoch);
+    return to_steady(epoch);
+  }
+  const LocalRun run{config_.time_scale, ticks_, scenario_.sim.period_s};
+  const StartVerdict verdict = CheckStart(*found, run, UnixMs());
+  if (verdict.kind == StartVerdict::Kind::kRefuse) throw InvalidArgument(verdict.message);
+  if (verdict.kind == StartVerdict::Kind::kAdoptWithWarning) spdlog::warn("{}", verdict.message);
+  spdlog::info("tick 0 at {} (Unix ms, announced by vehicle {})", found->epoch_unix_ms,
+               found->vehicle);
+  Announce(found->epoch_unix_ms);
+  return to_steady(found->epoch_unix_ms);
 }
 
 int VehicleAgentApp::Run() { return config_.replay ? RunReplay() : RunSimulation(); }
@@ -245,11 +343,7 @@ int VehicleAgentApp::RunSimulation() {
   const sim::ReferenceProfile reference = sc.Reference();
   const sim::RoadProfile road(sc.road);
   WaitForDiscovery(static_cast<int>(neighbours_.size()));
-
-  Clock::time_point epoch = Clock::now();
-  if (config_.epoch_unix_ms) {
-    epoch += std::chrono::milliseconds(*config_.epoch_unix_ms - UnixMs());
-  }
+  const Clock::time_point epoch = AgreeOnTickZero();
   const double wall_period_s = sc.period_s / config_.time_scale;
   spdlog::info("vehicle {} of platoon {} ({} vehicles): {} ticks of {} s at time-scale {}",
                config_.vehicle, config_.run.platoon, n_, ticks_, sc.period_s, config_.time_scale);
@@ -293,8 +387,7 @@ int VehicleAgentApp::RunReplay() {
   io::RunCsvReader reader(*config_.replay);
   pipeline::MonitorFrame frame;
   WaitForDiscovery(0);
-  Clock::time_point epoch = Clock::now();
-  if (config_.epoch_unix_ms) epoch += std::chrono::milliseconds(*config_.epoch_unix_ms - UnixMs());
+  const Clock::time_point epoch = AgreeOnTickZero();
   const double wall_period_s = scenario_.sim.period_s / config_.time_scale;
   while (reader.Next(&frame)) {
     if (frame.tick >= ticks_) break;

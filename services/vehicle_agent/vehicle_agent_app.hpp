@@ -19,13 +19,16 @@
 #include "fdi/sim/sensor_sample.hpp"
 #include "fdi/sim/simulated_vehicle.hpp"
 #include "fdiPubSubTypes.h"
+#include "tick_zero.hpp"
 
 namespace fdi::services {
 
 /// Everything `vehicle_agent` takes. Defaults:
 ///   run (RunSelection: scenario required; platoon 0; seed, vehicles, duration: the
 ///   scenario's); vehicle 0; time_scale 1 (simulated seconds per wall
-///   second); replay none (simulate); epoch_unix_ms none (start once discovery is done);
+///   second); replay none (simulate); epoch_unix_ms none (tick 0 agreed over
+///   fdi/platoon_start, tick_zero.hpp); start_lead_s 1 (vehicle 0 announces tick 0 this far
+///   ahead of its decision, 0..kMaxStartLeadS);
 ///   neighbour_wait_s 0.1 (wall-clock wait past the tick's scheduled start for a neighbour's
 ///   truth of this tick, after which
 ///   the neighbour is extrapolated until it catches up); discovery_timeout_s 10 (wait for the
@@ -38,6 +41,7 @@ struct VehicleAgentConfig {
   double time_scale = 1.0;
   std::optional<std::string> replay;
   std::optional<std::int64_t> epoch_unix_ms;
+  double start_lead_s = 1.0;
   double neighbour_wait_s = 0.1;
   double discovery_timeout_s = 10.0;
   double linger_s = 1.0;
@@ -87,6 +91,14 @@ class VehicleAgentApp {
   int RunSimulation();
   int RunReplay();
   void WaitForDiscovery(int neighbours);
+  /// The steady-clock time of tick 0 (tick_zero.hpp): --epoch, else vehicle 0's announcement,
+  /// else this agent's own clock (with a warning). Throws InvalidArgument when an announcement
+  /// cannot be a common schedule.
+  std::chrono::steady_clock::time_point AgreeOnTickZero();
+  /// The first acceptable announcement of another agent that arrives by `deadline`.
+  std::optional<StartAnnouncement> AwaitAnnouncement(
+      std::chrono::steady_clock::time_point deadline);
+  void Announce(std::int64_t epoch_unix_ms);
 
   VehicleAgentConfig config_;
   scenario::Scenario scenario_;
@@ -100,6 +112,12 @@ class VehicleAgentApp {
   eprosima::fastdds::dds::DataWriter* truth_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* truth_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* fault_reader_ = nullptr;
+  DataWaker start_reader_events_{&waker_};
+  eprosima::fastdds::dds::Topic* start_topic_ = nullptr;
+  eprosima::fastdds::dds::DataReader* start_reader_ = nullptr;
+  // Vehicle 0's from the start (the others' readers match it before it decides); another
+  // agent's once it has adopted a tick 0.
+  eprosima::fastdds::dds::DataWriter* start_writer_ = nullptr;
   std::vector<Neighbour> neighbours_;  // front first, then rear
   // Run-time faults of a replayed vehicle, applied to the recorded readings (a simulated
   // vehicle takes them itself: SimulatedVehicle::AddFault, so its controller sees them too).

@@ -32,6 +32,7 @@ fdi_add_dds_test(rogue_participant rogue_participant_test.sh)
 fdi_add_dds_test(console_restart console_restart_test.sh)
 fdi_add_dds_test(replay replay_test.sh)
 fdi_add_dds_test(fault_command fault_command_test.sh)
+fdi_add_dds_test(tick_zero tick_zero_test.sh)
 # The web console in headless chromium (Playwright): scenario C end to end, and 20 vehicles at
 # 100 Hz. Screenshots in build/artifacts/web_console.
 fdi_add_dds_test(web_console web_console_test.sh)

@@ -54,6 +54,11 @@ const TopicSpec kAlarmAckSpec{RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS,
 const TopicSpec kFaultCommandSpec{
     RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS, 8, kMaxInstances, false, 100};
 
+// TRANSIENT_LOCAL, one per announcing agent: an agent that starts late still gets the
+// platoon's tick 0 from any agent already running.
+const TopicSpec kPlatoonStartSpec{
+    RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS, 1, kMaxInstances, false, 100};
+
 template <class Qos>
 Qos Apply(Qos q, const TopicSpec& t) {
   q.reliability().kind = t.reliability;
@@ -101,5 +106,7 @@ DataWriterQos AlarmAckWriterQos() { return Writer(kAlarmAckSpec); }
 DataReaderQos AlarmAckReaderQos() { return Reader(kAlarmAckSpec); }
 DataWriterQos FaultCommandWriterQos() { return Writer(kFaultCommandSpec); }
 DataReaderQos FaultCommandReaderQos() { return Reader(kFaultCommandSpec); }
+DataWriterQos PlatoonStartWriterQos() { return Writer(kPlatoonStartSpec); }
+DataReaderQos PlatoonStartReaderQos() { return Reader(kPlatoonStartSpec); }
 
 }  // namespace fdi::services

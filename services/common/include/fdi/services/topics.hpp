@@ -12,6 +12,7 @@ inline constexpr const char* kAlarmTopic = "fdi/alarm";
 inline constexpr const char* kFleetStatusTopic = "fdi/fleet_status";
 inline constexpr const char* kAlarmAckTopic = "fdi/alarm_ack";
 inline constexpr const char* kFaultCommandTopic = "fdi/fault_command";
+inline constexpr const char* kPlatoonStartTopic = "fdi/platoon_start";
 
 /// Resource limits: Fast DDS keeps at most 10 instances per reader by default, which breaks an
 /// 11-vehicle platoon silently (DESIGN §8). Every keyed topic is sized for this many keys.
@@ -33,5 +34,7 @@ eprosima::fastdds::dds::DataWriterQos AlarmAckWriterQos();
 eprosima::fastdds::dds::DataReaderQos AlarmAckReaderQos();
 eprosima::fastdds::dds::DataWriterQos FaultCommandWriterQos();
 eprosima::fastdds::dds::DataReaderQos FaultCommandReaderQos();
+eprosima::fastdds::dds::DataWriterQos PlatoonStartWriterQos();
+eprosima::fastdds::dds::DataReaderQos PlatoonStartReaderQos();
 
 }  // namespace fdi::services

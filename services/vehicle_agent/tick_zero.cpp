@@ -1,0 +1,67 @@
+#include "tick_zero.hpp"
+
+#include <spdlog/fmt/fmt.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+namespace fdi::services {
+
+std::int64_t RunWallMs(const LocalRun& run) {
+  return static_cast<std::int64_t>(
+      std::llround(static_cast<double>(run.ticks) * run.period_s / run.time_scale * 1000.0));
+}
+
+StartVerdict CheckStart(const StartAnnouncement& a, const LocalRun& run, std::int64_t now_unix_ms) {
+  using Kind = StartVerdict::Kind;
+  const std::string who = fmt::format("vehicle {}", a.vehicle);
+  if (!(std::fabs(a.time_scale - run.time_scale) <= 1e-9 * run.time_scale)) {
+    return {Kind::kRefuse, fmt::format("{} runs at time-scale {}, this agent at {}: the agents "
+                                       "would drift apart (start every agent with one "
+                                       "--time-scale)",
+                                       who, a.time_scale, run.time_scale)};
+  }
+  const std::int64_t ahead_ms = a.epoch_unix_ms - now_unix_ms;
+  if (static_cast<double>(ahead_ms) > kMaxStartLeadS * 1000.0) {
+    return {Kind::kRefuse,
+            fmt::format("{} puts tick 0 {:.1f} s ahead of this host's clock (at most {} s is "
+                        "plausible): are the hosts' clocks synchronised?",
+                        who, static_cast<double>(ahead_ms) / 1000.0, kMaxStartLeadS)};
+  }
+  const std::int64_t late_ms = -ahead_ms;
+  if (late_ms > RunWallMs(run)) {
+    return {Kind::kRefuse,
+            fmt::format("{} started the run {:.1f} s ago and it lasts {:.1f} s: it is over "
+                        "(or the hosts' clocks are apart)",
+                        who, static_cast<double>(late_ms) / 1000.0,
+                        static_cast<double>(RunWallMs(run)) / 1000.0)};
+  }
+  StartVerdict v;
+  auto warn = [&v](const std::string& m) {
+    v.kind = Kind::kAdoptWithWarning;
+    v.message += (v.message.empty() ? "" : "; ") + m;
+  };
+  if (a.ticks != run.ticks) {
+    warn(fmt::format("{} runs {} ticks, this agent {}: they stop apart", who, a.ticks, run.ticks));
+  }
+  // Only an announcement of a tick 0 still ahead was written just now; a late joiner gets a
+  // stored one (TRANSIENT_LOCAL), stamped when it was first written.
+  const std::int64_t offset_ms = a.received_unix_ms - a.source_unix_ms;
+  if (late_ms <= 0 && std::llabs(offset_ms) > kClockWarnMs) {
+    warn(
+        fmt::format("{}'s announcement was stamped {} ms {} than this host received it: clock "
+                    "offset plus network delay, by which the agents' ticks are apart "
+                    "(synchronise the hosts' clocks)",
+                    who, std::llabs(offset_ms), offset_ms > 0 ? "earlier" : "later"));
+  }
+  if (late_ms > 0) {
+    const double period_ms = run.period_s / run.time_scale * 1000.0;
+    warn(fmt::format("joining {:.2f} s after tick 0: catching up {} ticks (their samples late)",
+                     static_cast<double>(late_ms) / 1000.0,
+                     static_cast<std::int64_t>(static_cast<double>(late_ms) / period_ms)));
+  }
+  return v;
+}
+
+}  // namespace fdi::services

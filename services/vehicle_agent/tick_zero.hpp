@@ -1,0 +1,69 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace fdi::services {
+
+/// How the agents of one platoon agree on the wall-clock time of tick 0 (fdi/platoon_start).
+///
+/// Vehicle 0 decides: once every other agent's reader of fdi/platoon_start has matched (or the
+/// discovery timeout passed), it announces tick 0 at its clock's now + the start lead. Every
+/// other agent waits for an announcement and adopts it, then announces the same time under its
+/// own key, so an agent started (or restarted) later finds the running schedule even when
+/// vehicle 0 is gone; vehicle 0 itself adopts an announcement it finds before deciding. An
+/// explicit --epoch overrides all of this (and is announced too).
+///
+/// The time is Unix ms of the announcer's clock: on several machines the clocks must be
+/// synchronised (NTP/PTP) to well under a tick period — the offset between two agents' clocks
+/// is the offset between their ticks. CheckStart refuses what cannot be a common schedule and
+/// warns of what looks like unsynchronised clocks.
+
+/// A tick 0 announced by another agent, as received.
+struct StartAnnouncement {
+  int vehicle = 0;                    ///< the announcing agent
+  std::int64_t epoch_unix_ms = 0;     ///< its tick 0
+  double time_scale = 1.0;            ///< its run's time scale
+  std::int64_t ticks = 0;             ///< its run's length
+  std::int64_t source_unix_ms = 0;    ///< its clock when it wrote (DDS source timestamp)
+  std::int64_t received_unix_ms = 0;  ///< this host's clock on reception
+};
+
+/// This agent's run.
+struct LocalRun {
+  double time_scale = 1.0;
+  std::int64_t ticks = 0;
+  double period_s = 0.01;  ///< simulated tick period
+};
+
+/// The outcome of CheckStart.
+struct StartVerdict {
+  enum class Kind {
+    kAdopt,             ///< a common schedule: start on it
+    kAdoptWithWarning,  ///< start on it, but `message` says what may be wrong
+    kRefuse,            ///< no common schedule possible: `message` says why (exit 2)
+  };
+  Kind kind = Kind::kAdopt;
+  std::string message;
+};
+
+/// Largest plausible distance of an announced tick 0 into the future (the start lead is at
+/// most kMaxStartLeadS): beyond it the clocks disagree by that much.
+inline constexpr double kMaxStartLeadS = 60.0;
+/// Offset between the announcer's source timestamp and this host's reception time above which
+/// the clocks (or a slow network) put the agents' ticks visibly apart.
+inline constexpr std::int64_t kClockWarnMs = 50;
+
+/// Checks `a` against this agent's run at `now_unix_ms`:
+/// - refused: another time scale (the agents would drift apart at once); a tick 0 so far past
+///   that the whole run is over; a tick 0 more than kMaxStartLeadS ahead (clocks apart).
+/// - warning: another run length (the agents stop at different ticks); a reception more than
+///   kClockWarnMs away from the source timestamp (clock offset + one-way delay; checked only
+///   while tick 0 is ahead: a late joiner gets a stored announcement); a tick 0 already past (this
+///   agent joins late and catches up, its early samples late).
+StartVerdict CheckStart(const StartAnnouncement& a, const LocalRun& run, std::int64_t now_unix_ms);
+
+/// Wall-clock length of a run [ms].
+std::int64_t RunWallMs(const LocalRun& run);
+
+}  // namespace fdi::services

@@ -1,0 +1,6 @@
+if(NOT FDI_HAVE_DDS)
+  return()
+endif()
+# The vehicle agent's parts in process, without DDS.
+fdi_add_test(tick_zero_test tick_zero_test.cpp)
+target_link_libraries(tick_zero_test PRIVATE fdi_vehicle_agent_lib)
