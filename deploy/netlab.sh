@@ -19,6 +19,8 @@
 #       (or of every host) removed
 #   deploy/netlab.sh partition [--name NAME] HOST_A HOST_B   drop traffic between two hosts
 #   deploy/netlab.sh gc                           remove the labs whose owner process is gone
+#   deploy/netlab.sh campaign [OPTIONS]           a scenario over a grid of impairments and
+#       seeds, with a table and plots (deploy/lib/campaign.sh --help; docs/NETWORK.md)
 #
 # Defaults: NAME fdilab. Addresses 10.213.K.0/24 (K allocated per lab), host i at .10+i; the
 # traffic never leaves the lab's namespaces. Every change is logged, with its time, to
@@ -330,6 +332,8 @@ cmd_exec() {
 [ $# -gt 0 ] || { usage >&2; exit 2; }
 verb=$1
 shift
+# campaign: its own options (deploy/lib/campaign.sh), its own lab.
+[ "$verb" = campaign ] && exec "$(dirname "$0")/lib/campaign.sh" "$@"
 args=()
 while [ $# -gt 0 ]; do
   # exec HOST CMD...: the command's own arguments are not the tool's.

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# campaign_report DIR: the table (table.md) and plots (*.svg, gnuplot) of a campaign's
+# results.tsv (deploy/lib/campaign.sh writes both; run it again on a kept DIR to redraw).
+set -euo pipefail
+dir=${1:?usage: campaign_report.sh DIR}
+tsv=$dir/results.tsv
+[ -f "$tsv" ] || { echo "campaign_report: no $tsv" >&2; exit 2; }
+
+# The table: one row per run, grid runs first.
+{
+  [ -f "$dir/settings" ] && echo "Settings: $(cat "$dir/settings"); impairments into the monitor's host." && echo
+  echo "| run | loss % | delay ms | seed | right | false | comm. alarms | detection s | isolation s | sample→alarm p50 / p99 ms | frames incomplete | alarm changes stored / published |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+  awk -F'\t' 'NR > 1 {
+      run = ($1 == "grid") ? "loss × delay" : ($1 == "cut") ? "cut of the last vehicle " $2 " s" : "console partitioned " $2 " s"
+      printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s / %s | %s / %s | %s / %s |\n",
+        run, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $16, $15 }' "$tsv"
+} >"$dir/table.md"
+
+# Per delay, the grid runs by loss (mean over seeds): loss right false comm p50 p99 incomplete stored/published.
+awk -F'\t' 'NR > 1 && $1 == "grid" {
+    k = $4 SUBSEP $3; d[$4] = 1; l[$3] = 1; c[k]++
+    right[k] += $6; fals[k] += $7; comm[k] += $8; p50[k] += $11; p99[k] += $12; inc[k] += $13
+    st[k] += ($15 > 0) ? 100 * $16 / $15 : 100 }
+  END { for (dd in d) { f = dir "/grid-delay-" dd ".dat"; printf "" > f
+      for (ll in l) { k = dd SUBSEP ll; if (!(k in c)) continue
+        printf "%s %.2f %.2f %.2f %.1f %.1f %.1f %.1f\n", ll, right[k] / c[k], fals[k] / c[k], comm[k] / c[k],
+          p50[k] / c[k], p99[k] / c[k], inc[k] / c[k], st[k] / c[k] | ("sort -n > " f) } } }' dir="$dir" "$tsv"
+
+delays=$(ls "$dir"/grid-delay-*.dat 2>/dev/null | sed -E 's/.*grid-delay-([0-9.]+)\.dat/\1/' | sort -n | tr '\n' ' ')
+[ -n "$delays" ] || exit 0
+plot_lines() {  # COLUMN TITLE_PREFIX
+  local col=$1 first=1 d
+  for d in $delays; do
+    [ $first -eq 0 ] && printf ', '
+    printf "'%s/grid-delay-%s.dat' using 1:%s with linespoints title '%s, delay %s ms'" "$dir" "$d" "$col" "$2" "$d"
+    first=0
+  done
+}
+common="set terminal svg size 720,420 font 'sans,12'; set grid; set key outside right; set xlabel 'random loss into the monitor''s host [%]'"
+gnuplot -e "$common; set output '$dir/diagnoses.svg'; set title 'Diagnoses vs loss (mean over seeds)'; set ylabel 'count'; set yrange [0:*]; plot $(plot_lines 2 right), $(plot_lines 3 false), $(plot_lines 4 'comm. alarms')"
+gnuplot -e "$common; set output '$dir/latency.svg'; set title 'Sample → alarm latency at the console'; set ylabel 'ms'; set yrange [0:*]; plot $(plot_lines 5 p50), $(plot_lines 6 p99)"
+gnuplot -e "$common; set output '$dir/frames.svg'; set title 'Frames incomplete at the monitor'; set ylabel 'frames'; set yrange [0:*]; plot $(plot_lines 7 incomplete)"
+gnuplot -e "$common; set output '$dir/delivery.svg'; set title 'Alarm changes stored by the console'; set ylabel '% of those published'; set yrange [0:105]; plot $(plot_lines 8 stored)"
