@@ -11,7 +11,7 @@ packages=(
   libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libsqlite3-dev libsqlitecpp-dev
-  libcpp-httplib-dev chromium iproute2 iptables socat libnetfilter-queue-dev
+  libcpp-httplib-dev libtinyxml2-dev chromium iproute2 iptables socat libnetfilter-queue-dev
 )
 # Node.js and npm for the front end: Debian's, unless the machine already has them (a
 # NodeSource nodejs bundles npm and conflicts with Debian's npm package).

@@ -5,6 +5,8 @@ if(NOT FDI_HAVE_DDS)
 endif()
 find_package(SQLite3 REQUIRED)
 find_package(SQLiteCpp REQUIRED)
+# The profiles file's endpoint profile names (Fast DDS logs an error for one asked for and absent).
+find_package(tinyxml2 REQUIRED)
 # The web console's HTTP server: Debian's libcpp-httplib-dev (compiled, with its defines).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
@@ -19,7 +21,7 @@ add_library(fdi_services_common STATIC
 add_library(fdi::services_common ALIAS fdi_services_common)
 target_include_directories(fdi_services_common PUBLIC common/include)
 target_link_libraries(fdi_services_common PUBLIC fdi::idl fdi::fdi spdlog::spdlog CLI11::CLI11
-                      PRIVATE fdi_warnings)
+                      PRIVATE tinyxml2::tinyxml2 fdi_warnings)
 target_compile_definitions(fdi_services_common PRIVATE
   FDI_DEFAULT_PROFILES_FILE="${PROJECT_SOURCE_DIR}/deploy/profiles/fdi_profiles.xml")
 

@@ -8,3 +8,7 @@ fdi_add_test(alarm_id_test alarm_id_test.cpp)
 target_link_libraries(alarm_id_test PRIVATE fdi::services_common)
 fdi_add_test(conversions_test conversions_test.cpp)
 target_link_libraries(conversions_test PRIVATE fdi::services_common)
+# The topics' QoS from the profiles file (creates participants on domain 232, no discovery
+# peers needed).
+fdi_add_test(topic_qos_test topic_qos_test.cpp)
+target_link_libraries(topic_qos_test PRIVATE fdi::services_common)

@@ -1,11 +1,17 @@
 #include "fdi/services/dds_node.hpp"
 
+#include <spdlog/spdlog.h>
+#include <tinyxml2.h>
+
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fstream>
 #include <mutex>
 #include <set>
+#include <vector>
+
+#include "fdi/services/topics.hpp"
 
 namespace fdi::services {
 
@@ -32,6 +38,31 @@ void LoadProfiles(const std::string& file) {
     throw DdsError("cannot load the QoS profiles file " + file);
   }
   loaded.insert(file);
+}
+
+// The names of the data_writer and data_reader profiles in `file` (asking Fast DDS for one it
+// lacks logs an error, so the names are read first).
+struct EndpointProfiles {
+  std::set<std::string> writers, readers;
+};
+EndpointProfiles ReadEndpointProfiles(const std::string& file) {
+  tinyxml2::XMLDocument doc;
+  EndpointProfiles out;
+  if (doc.LoadFile(file.c_str()) != tinyxml2::XML_SUCCESS) return out;  // Fast DDS said why
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (root == nullptr) return out;
+  const tinyxml2::XMLElement* profiles = root->FirstChildElement("profiles");
+  if (profiles == nullptr && std::string(root->Name()) == "profiles") profiles = root;
+  if (profiles == nullptr) return out;
+  for (const tinyxml2::XMLElement* e = profiles->FirstChildElement(); e != nullptr;
+       e = e->NextSiblingElement()) {
+    const char* name = e->Attribute("profile_name");
+    if (name == nullptr) continue;
+    const std::string tag = e->Name();
+    if (tag == "data_writer" || tag == "publisher") out.writers.insert(name);
+    if (tag == "data_reader" || tag == "subscriber") out.readers.insert(name);
+  }
+  return out;
 }
 
 }  // namespace
@@ -81,17 +112,82 @@ Topic* DdsNode::Topic(const std::string& name, TypeSupport type) {
   return t;
 }
 
+DdsNode::ResolvedQos DdsNode::QosOf(const std::string& topic, const DataWriterQos* writer,
+                                    const DataReaderQos* reader) {
+  // The caller's built-in for its side, the table's for the other.
+  const std::optional<TopicQos> builtin = BuiltinTopicQos(topic);
+  ResolvedQos q{DataWriterQos(DATAWRITER_QOS_DEFAULT), DataReaderQos(DATAREADER_QOS_DEFAULT),
+                "built-in", "built-in"};
+  if (builtin) {
+    q.writer = builtin->writer;
+    q.reader = builtin->reader;
+  }
+  if (writer != nullptr) q.writer = *writer;
+  if (reader != nullptr) q.reader = *reader;
+  static std::mutex mutex;
+  static std::map<std::string, EndpointProfiles> by_file;
+  EndpointProfiles names;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto f = by_file.find(config_.profiles_file);
+    if (f == by_file.end()) {
+      f = by_file.emplace(config_.profiles_file, ReadEndpointProfiles(config_.profiles_file)).first;
+    }
+    names = f->second;
+  }
+  // TOPIC.VARIANT where the file has it, else TOPIC, else the built-in.
+  std::vector<std::string> candidates;
+  if (!config_.qos_variant.empty()) candidates.push_back(topic + "." + config_.qos_variant);
+  candidates.push_back(topic);
+  for (const std::string& name : candidates) {
+    if (q.writer_source == "built-in" && names.writers.count(name) != 0) {
+      DataWriterQos w;
+      if (publisher_->get_datawriter_qos_from_profile(name, w) != ReturnCode_t::RETCODE_OK) {
+        throw DdsError("cannot read the data_writer profile '" + name + "' of " +
+                       config_.profiles_file);
+      }
+      q.writer = w;
+      q.writer_source = "profile " + name;
+    }
+    if (q.reader_source == "built-in" && names.readers.count(name) != 0) {
+      DataReaderQos r;
+      if (subscriber_->get_datareader_qos_from_profile(name, r) != ReturnCode_t::RETCODE_OK) {
+        throw DdsError("cannot read the data_reader profile '" + name + "' of " +
+                       config_.profiles_file);
+      }
+      q.reader = r;
+      q.reader_source = "profile " + name;
+    }
+  }
+  if (std::optional<std::string> why = WhyNeverMatch(q.writer, q.reader)) {
+    throw DdsError(topic + ": its writers (" + q.writer_source + ") and readers (" +
+                   q.reader_source + ") in " + config_.profiles_file +
+                   " would never match: " + *why);
+  }
+  spdlog::debug("{}: writer QoS from the {}, reader QoS from the {}", topic, q.writer_source,
+                q.reader_source);
+  return q;
+}
+
 DataWriter* DdsNode::CreateWriter(eprosima::fastdds::dds::Topic* topic, const DataWriterQos& qos,
                                   DataWriterListener* listener) {
-  DataWriter* w = publisher_->create_datawriter(topic, qos, listener);
-  if (w == nullptr) throw DdsError("cannot create a writer on " + topic->get_name());
+  const ResolvedQos q = QosOf(topic->get_name(), &qos, nullptr);
+  DataWriter* w = publisher_->create_datawriter(topic, q.writer, listener);
+  if (w == nullptr) {
+    throw DdsError("cannot create a writer on " + topic->get_name() + " with the QoS of the " +
+                   q.writer_source + " (inconsistent limits? see the Fast DDS error above)");
+  }
   return w;
 }
 
 DataReader* DdsNode::CreateReader(TopicDescription* topic, const DataReaderQos& qos,
                                   DataReaderListener* listener) {
-  DataReader* r = subscriber_->create_datareader(topic, qos, listener);
-  if (r == nullptr) throw DdsError("cannot create a reader on " + topic->get_name());
+  const ResolvedQos q = QosOf(topic->get_name(), nullptr, &qos);
+  DataReader* r = subscriber_->create_datareader(topic, q.reader, listener);
+  if (r == nullptr) {
+    throw DdsError("cannot create a reader on " + topic->get_name() + " with the QoS of the " +
+                   q.reader_source + " (inconsistent limits? see the Fast DDS error above)");
+  }
   return r;
 }
 

@@ -102,6 +102,9 @@ void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level) {
                  "(default: default)");
   app.add_option("--profiles-file", node->profiles_file,
                  "XML profiles (default: $FDI_PROFILES_FILE or deploy/profiles/fdi_profiles.xml)");
+  app.add_option("--qos-variant", node->qos_variant,
+                 "topic QoS variant: the profiles TOPIC.VARIANT of the profiles file where it has "
+                 "them (shipped: best_effort, for fdi/sensor_sample; default none)");
   app.add_option("--log-level", *log_level, "trace, debug, info, warn, error (default info)");
 }
 

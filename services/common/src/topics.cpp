@@ -1,6 +1,7 @@
 #include "fdi/services/topics.hpp"
 
 #include <algorithm>
+#include <utility>
 
 namespace fdi::services {
 
@@ -108,5 +109,76 @@ DataWriterQos FaultCommandWriterQos() { return Writer(kFaultCommandSpec); }
 DataReaderQos FaultCommandReaderQos() { return Reader(kFaultCommandSpec); }
 DataWriterQos PlatoonStartWriterQos() { return Writer(kPlatoonStartSpec); }
 DataReaderQos PlatoonStartReaderQos() { return Reader(kPlatoonStartSpec); }
+
+std::optional<TopicQos> BuiltinTopicQos(const std::string& topic) {
+  const std::pair<const char*, TopicQos (*)()> table[] = {
+      {kSensorSampleTopic,
+       [] {
+         return TopicQos{SensorSampleWriterQos(), SensorSampleReaderQos()};
+       }},
+      {kVehicleTruthTopic,
+       [] {
+         return TopicQos{VehicleTruthWriterQos(), VehicleTruthReaderQos()};
+       }},
+      {kAlarmTopic,
+       [] {
+         return TopicQos{AlarmWriterQos(), AlarmReaderQos()};
+       }},
+      {kFleetStatusTopic,
+       [] {
+         return TopicQos{FleetStatusWriterQos(), FleetStatusReaderQos()};
+       }},
+      {kAlarmAckTopic,
+       [] {
+         return TopicQos{AlarmAckWriterQos(), AlarmAckReaderQos()};
+       }},
+      {kFaultCommandTopic,
+       [] {
+         return TopicQos{FaultCommandWriterQos(), FaultCommandReaderQos()};
+       }},
+      {kPlatoonStartTopic,
+       [] {
+         return TopicQos{PlatoonStartWriterQos(), PlatoonStartReaderQos()};
+       }},
+  };
+  for (const auto& [name, make] : table) {
+    if (topic == name) return make();
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> WhyNeverMatch(const DataWriterQos& w, const DataReaderQos& r) {
+  // The request/offer rules of DDS 1.4 §2.2.3 that Fast DDS 2.9 enforces.
+  const auto seconds = [](const Duration_t& d) { return d.to_ns() * 1e-9; };
+  if (r.reliability().kind == RELIABLE_RELIABILITY_QOS &&
+      w.reliability().kind == BEST_EFFORT_RELIABILITY_QOS) {
+    return std::string("the reader asks for RELIABLE, the writer offers BEST_EFFORT");
+  }
+  if (r.durability().kind > w.durability().kind) {
+    return std::string("the reader asks for a durability (") +
+           std::to_string(static_cast<int>(r.durability().kind)) +
+           ") stronger than the writer offers (" +
+           std::to_string(static_cast<int>(w.durability().kind)) +
+           "; 0 VOLATILE, 1 TRANSIENT_LOCAL, 2 TRANSIENT, 3 PERSISTENT)";
+  }
+  if (seconds(w.deadline().period) > seconds(r.deadline().period)) {
+    return "the writer's deadline (" + std::to_string(seconds(w.deadline().period)) +
+           " s) is longer than the reader's (" + std::to_string(seconds(r.deadline().period)) +
+           " s)";
+  }
+  if (w.liveliness().kind < r.liveliness().kind) {
+    return std::string("the reader asks for a stronger liveliness kind than the writer offers");
+  }
+  if (seconds(w.liveliness().lease_duration) > seconds(r.liveliness().lease_duration)) {
+    return "the writer's liveliness lease (" +
+           std::to_string(seconds(w.liveliness().lease_duration)) +
+           " s) is longer than the reader's (" +
+           std::to_string(seconds(r.liveliness().lease_duration)) + " s)";
+  }
+  if (w.ownership().kind != r.ownership().kind) {
+    return std::string("the writer's and the reader's ownership kinds differ");
+  }
+  return std::nullopt;
+}
 
 }  // namespace fdi::services

@@ -30,6 +30,8 @@ struct NodeConfig {
   std::string profile = "default";
   std::string profiles_file;  ///< Empty: DefaultProfilesFile().
   std::string name = "fdi";   ///< Participant name (shows in discovery tools).
+  /// Topic QoS variant: TOPIC.VARIANT profiles where the file has them (e.g. best_effort).
+  std::string qos_variant;
 };
 
 /// $FDI_PROFILES_FILE, else the deploy/profiles/fdi_profiles.xml of the source tree.
@@ -58,6 +60,10 @@ class DdsNode {
     return Topic(name, type);
   }
 
+  /// `qos` is the topic's built-in QoS (topics.hpp); the data_writer / data_reader profiles
+  /// named after the topic in the profiles file (TOPIC.VARIANT first with a qos_variant)
+  /// replace it. Both sides of a topic are resolved together: a pair that could never match
+  /// throws DdsError naming the topic, the profiles and the policy.
   eprosima::fastdds::dds::DataWriter* CreateWriter(
       eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataWriterQos& qos,
       eprosima::fastdds::dds::DataWriterListener* listener = nullptr);
@@ -66,12 +72,24 @@ class DdsNode {
       const eprosima::fastdds::dds::DataReaderQos& qos,
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
 
+  /// Where a topic's writer and reader QoS come from (see CreateWriter) and what they are.
+  struct ResolvedQos {
+    eprosima::fastdds::dds::DataWriterQos writer;
+    eprosima::fastdds::dds::DataReaderQos reader;
+    std::string writer_source, reader_source;  ///< "built-in" or "profile NAME"
+  };
+  /// Both sides of `topic` as CreateWriter / CreateReader would use them (throws DdsError as
+  /// they do).
+  ResolvedQos TopicQosOf(const std::string& topic) { return QosOf(topic, nullptr, nullptr); }
+
   eprosima::fastdds::dds::DomainParticipant* participant() const { return participant_; }
   const NodeConfig& config() const { return config_; }
 
  private:
   eprosima::fastdds::dds::Topic* Topic(const std::string& name,
                                        eprosima::fastdds::dds::TypeSupport type);
+  ResolvedQos QosOf(const std::string& topic, const eprosima::fastdds::dds::DataWriterQos* writer,
+                    const eprosima::fastdds::dds::DataReaderQos* reader);
 
   NodeConfig config_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;

@@ -2,6 +2,8 @@
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <optional>
+#include <string>
 
 namespace fdi::services {
 
@@ -20,8 +22,9 @@ inline constexpr int kMaxInstances = 10000;
 /// Changes of one alarm kept for late joiners (TRANSIENT_LOCAL, KEEP_LAST per key).
 inline constexpr int kAlarmDepth = 32;
 
-// One function per topic and side, so that writers and readers always match. Every policy is
-// explained in services/README.md.
+// One function per topic and side, so that writers and readers always match: the built-in QoS.
+// DdsNode replaces it with the topic's profiles of the XML file where it has them (the shipped
+// file holds the same values). Every policy is explained in services/README.md.
 eprosima::fastdds::dds::DataWriterQos SensorSampleWriterQos();
 eprosima::fastdds::dds::DataReaderQos SensorSampleReaderQos();
 eprosima::fastdds::dds::DataWriterQos VehicleTruthWriterQos();
@@ -36,5 +39,18 @@ eprosima::fastdds::dds::DataWriterQos FaultCommandWriterQos();
 eprosima::fastdds::dds::DataReaderQos FaultCommandReaderQos();
 eprosima::fastdds::dds::DataWriterQos PlatoonStartWriterQos();
 eprosima::fastdds::dds::DataReaderQos PlatoonStartReaderQos();
+
+/// The writer and reader QoS of one topic.
+struct TopicQos {
+  eprosima::fastdds::dds::DataWriterQos writer;
+  eprosima::fastdds::dds::DataReaderQos reader;
+};
+/// The built-in QoS of a topic above by name (what a profiles file without the topic's
+/// profiles gets); nullopt for another name.
+std::optional<TopicQos> BuiltinTopicQos(const std::string& topic);
+/// Why a writer with `w` and a reader with `r` would never match (DDS request/offer rules:
+/// reliability, durability, deadline, liveliness, ownership); nullopt if they can.
+std::optional<std::string> WhyNeverMatch(const eprosima::fastdds::dds::DataWriterQos& w,
+                                         const eprosima::fastdds::dds::DataReaderQos& r);
 
 }  // namespace fdi::services
