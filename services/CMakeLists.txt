@@ -73,6 +73,14 @@ if(NFQUEUE_FOUND)
 else()
   message(WARNING "libnetfilter-queue not found: no netlab_delay (deploy/setup.sh installs it)")
 endif()
+# The site inventory (deploy/sites/*.yaml) for deploy/run.sh --site and netlab.sh up --site:
+# checks it, lists hosts and roles, writes each host's Fast DDS profile (services/site/README.md).
+add_library(fdi_site_lib STATIC site/site_inventory.cpp site/site_profile.cpp)
+target_include_directories(fdi_site_lib PUBLIC site)
+target_link_libraries(fdi_site_lib PUBLIC fdi::fdi PRIVATE yaml-cpp fdi_warnings)
+add_executable(fdi_site site/main.cpp)
+target_link_libraries(fdi_site PRIVATE fdi_site_lib CLI11::CLI11 fdi_warnings)
+set_target_properties(fdi_site PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 if(FDI_BUILD_BENCHMARKS)
   # Not a test: benchmarks/latency_harness.sh runs it (docs/PERFORMANCE.md).

@@ -1,0 +1,12 @@
+# The site inventory (services/site): validation, the generated Fast DDS profiles (loaded by
+# Fast DDS itself), and the fdi_site tool's exit statuses and messages.
+if(NOT TARGET fdi_site_lib)
+  return()
+endif()
+fdi_add_test(site_inventory_test site_inventory_test.cpp)
+target_link_libraries(site_inventory_test PRIVATE fdi_site_lib)
+fdi_add_test(site_profile_test site_profile_test.cpp)
+target_link_libraries(site_profile_test PRIVATE fdi_site_lib fdi::services_common)
+fdi_add_test(fdi_site_command_test fdi_site_command_test.cpp)
+add_dependencies(fdi_site_command_test fdi_site)
+target_include_directories(fdi_site_command_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
