@@ -2,21 +2,39 @@
 # The distributed main job: builds what is needed, then launches on this machine, over Fast DDS,
 # one vehicle_agent per vehicle of a scenario, the rsu_monitor and the host_console, and shows
 # the alarms as the console prints them; the web console is at http://127.0.0.1:8080/. Ctrl-C
-# stops every process it started and removes their shared-memory files.
+# (or SIGTERM) stops every process it started and removes their shared-memory files.
 #
 #   deploy/launch_platoon.sh [SCENARIO] [--time-scale X] [--duration S] [--profile NAME]
-#                            [--domain N] [--db FILE] [--build-dir DIR]
+#                            [--domain N] [--db FILE] [--build-dir DIR] [--epoch UNIX_MS]
 #                            [--http-port P | --no-web] [--keep-console] [--lab]
+#                            [--logs DIR] [--no-build]
+#   deploy/launch_platoon.sh --site FILE --host NAME [--epoch UNIX_MS] [--db FILE]
+#                            [--build-dir DIR] [--http-port P | --no-web] [--keep-console]
+#                            [--logs DIR] [--no-build]
 #
 # --lab: every process on an emulated host of its own (deploy/netlab.sh: network namespaces on
 # one bridge, needs root), over UDP only (the profile is udp_only); the web console is forwarded
 # to 127.0.0.1:P of this machine (socat); the lab is removed when the run ends.
 #
+# --site FILE --host NAME: one machine of a site inventory (deploy/sites/*.yaml, checked by
+# build/bin/fdi_site): starts exactly the roles of host NAME — its discovery server first
+# (fast-discovery-server), then its console, its monitor, its agents — with the Fast DDS profile
+# fdi_site generates for it (UDPv4 on its inventory address; multicast, initial peers or a
+# Discovery Server client, as the inventory says). The scenario, time-scale, duration and domain
+# are the inventory's (so every host runs the same; giving them here is an error). Tick 0: the
+# inventory's run.epoch_unix_ms or --epoch, the same on every host — the hosts' clocks must be
+# synchronised (NTP/PTP; an offset shifts that vehicle's ticks). Without one, a site whose agents
+# are all on one host gets an epoch a few seconds ahead; agents on several hosts need one. A host
+# with a monitor or agents ends when they have; one with only a console or a discovery server
+# runs until Ctrl-C / SIGTERM (--keep-console keeps the console after the run, as always).
+#
 # Defaults: SCENARIO deploy/scenarios/paper_c.yaml; time-scale 1 (real time; 10 runs paper C
 # in 10 s); duration the scenario's; profile default (shared memory + UDP); domain 0;
 # db out/alarms.sqlite (kept across runs); build dir build/; web console on port 8080 of the
-# loopback. --keep-console leaves the console (and its page) running after the run, until
-# Ctrl-C. Logs go to out/launch/.
+# loopback; epoch a few seconds after the start. --keep-console leaves the console (and its page)
+# running after the run, until Ctrl-C. Logs go to out/launch/ (with --site: out/launch/HOST/),
+# or DIR. --no-build: use the build dir's programs as they are (no deploy/setup.sh, no cmake).
+# Exit status: 0; 1 a process failed; 2 bad usage or a bad inventory (the reason on stderr).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 scenario=$root/deploy/scenarios/paper_c.yaml
@@ -29,42 +47,125 @@ build=$root/build
 web_args=(--http-port 8080)
 keep_console=0
 lab=""
+site=""
+site_host=""
+epoch=""
+logs=""
+no_build=0
+run_options=()  # the options that --site takes from the inventory, when given
 
-usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
+bad_usage() { echo "launch_platoon: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case $1 in
-    --time-scale) time_scale=$2; shift 2 ;;
-    --duration) duration=$2; shift 2 ;;
-    --profile) profile=$2; shift 2 ;;
-    --domain) domain=$2; shift 2 ;;
+    --time-scale) time_scale=$2; run_options+=("$1"); shift 2 ;;
+    --duration) duration=$2; run_options+=("$1"); shift 2 ;;
+    --profile) profile=$2; run_options+=("$1"); shift 2 ;;
+    --domain) domain=$2; run_options+=("$1"); shift 2 ;;
     --db) db=$2; shift 2 ;;
     --build-dir) build=$2; shift 2 ;;
     --http-port) web_args=(--http-port "$2"); shift 2 ;;
     --no-web) web_args=(--no-web); shift ;;
     --keep-console) keep_console=1; shift ;;
-    --lab) lab=run$(($$ % 1000000)); shift ;;
+    --lab) lab=run$(($$ % 1000000)); run_options+=("$1"); shift ;;
+    --site) site=$2; shift 2 ;;
+    --host) site_host=$2; shift 2 ;;
+    --epoch) epoch=$2; shift 2 ;;
+    --logs) logs=$2; shift 2 ;;
+    --no-build) no_build=1; shift ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "launch_platoon: unknown option $1" >&2; usage >&2; exit 2 ;;
-    *) scenario=$1; shift ;;
+    *) scenario=$1; run_options+=("SCENARIO"); shift ;;
   esac
 done
-[ -f "$scenario" ] || { echo "launch_platoon: no scenario file $scenario" >&2; exit 2; }
-scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
-
-# Build if needed (incremental: a no-op when everything is up to date).
-[ -x "$root/deploy/setup.sh" ] && "$root/deploy/setup.sh"
-if [ ! -f "$build/build.ninja" ]; then
-  echo "launch_platoon: configuring $build"
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+if [ -n "$site" ]; then
+  [ -f "$site" ] || bad_usage "no inventory file $site"
+  [ -n "$site_host" ] || bad_usage "--site needs --host NAME (the inventory host this machine is)"
+  [ ${#run_options[@]} -eq 0 ] ||
+    bad_usage "--site takes the scenario, time-scale, duration, profile and domain from the inventory (so that every host runs the same): drop ${run_options[*]}"
+  site=$(cd "$(dirname "$site")" && pwd)/$(basename "$site")
+else
+  [ -z "$site_host" ] || bad_usage "--host is for --site FILE"
+  [ -f "$scenario" ] || bad_usage "no scenario file $scenario"
+  scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
 fi
-echo "launch_platoon: building the services in $build (minutes the first time)"
-cmake --build "$build" -j"$(nproc)" --target vehicle_agent rsu_monitor host_console
-bin=$build/bin
+if [ -n "$epoch" ]; then
+  [[ $epoch =~ ^[0-9]{13}$ ]] || bad_usage "--epoch takes Unix milliseconds (13 digits), got '$epoch'"
+fi
 
+bin=$build/bin
+if [ $no_build -eq 0 ]; then
+  # Build if needed (incremental: a no-op when everything is up to date).
+  [ -x "$root/deploy/setup.sh" ] && "$root/deploy/setup.sh"
+  if [ ! -f "$build/build.ninja" ]; then
+    echo "launch_platoon: configuring $build"
+    cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  fi
+  echo "launch_platoon: building the services in $build (minutes the first time)"
+  targets=(vehicle_agent rsu_monitor host_console)
+  [ -n "$site" ] && targets+=(fdi_site)
+  cmake --build "$build" -j"$(nproc)" --target "${targets[@]}"
+fi
+for p in vehicle_agent rsu_monitor host_console ${site:+fdi_site}; do
+  [ -x "$bin/$p" ] || { echo "launch_platoon: no $bin/$p (build it, or drop --no-build)" >&2; exit 1; }
+done
+
+# --- the processes of this machine ---
+run_console=1
+run_monitor=1
+agent_ids=()
+server_cmd=()
+dds_extra=()
+if [ -n "$site" ]; then
+  plan=$("$bin/fdi_site" plan "$site" --host "$site_host") || exit $?
+  site_epoch=""
+  agent_hosts=1
+  run_console=0
+  run_monitor=0
+  while read -r key value; do
+    case $key in
+      scenario) scenario=$value ;;
+      time_scale) time_scale=$value ;;
+      duration_s) [ "$value" = scenario ] || duration=$value ;;
+      domain) domain=$value ;;
+      epoch_unix_ms) [ "$value" = none ] || site_epoch=$value ;;
+      agent_hosts) agent_hosts=$value ;;
+      discovery) discovery=$value ;;
+      process)
+        case $value in
+          console) run_console=1 ;;
+          monitor) run_monitor=1 ;;
+          agent\ *) agent_ids+=("${value#agent }") ;;
+          discovery_server\ *) read -r -a server_cmd <<<"${value#discovery_server }" ;;
+        esac
+        ;;
+    esac
+  done <<<"$plan"
+  [ -n "$logs" ] || logs=$root/out/launch/$site_host
+  mkdir -p "$logs"
+  profile=site
+  "$bin/fdi_site" profile "$site" --host "$site_host" --out "$logs/profile.xml"
+  dds_extra=(--profiles-file "$logs/profile.xml")
+  # The inventory decides the discovery: Fast DDS would make every participant a client of the
+  # servers this variable names.
+  unset ROS_DISCOVERY_SERVER
+  if [ -z "$epoch" ] && [ -n "$site_epoch" ]; then epoch=$site_epoch; fi
+  if [ ${#agent_ids[@]} -gt 0 ] && [ -z "$epoch" ] && [ "$agent_hosts" -gt 1 ]; then
+    bad_usage "the agents of this site run on $agent_hosts hosts: give every host the same tick 0 (--epoch UNIX_MS, e.g. \$(( \$(date +%s%3N) + 60000 )), or run.epoch_unix_ms in $site)"
+  fi
+  if [ ${#agent_ids[@]} -gt 0 ] && [ -n "$epoch" ] && [ "$epoch" -lt "$(date +%s%3N)" ]; then
+    bad_usage "the epoch $epoch is $((($(date +%s%3N) - epoch) / 1000)) s in the past: the agents would start behind (give a later one; are the clocks in sync?)"
+  fi
+  [ ${#server_cmd[@]} -eq 0 ] || command -v "${server_cmd[0]}" >/dev/null 2>&1 ||
+    { echo "launch_platoon: no ${server_cmd[0]} (package fastdds-tools, deploy/setup.sh installs it)" >&2; exit 1; }
+fi
 n=$("$bin/vehicle_agent" --scenario "$scenario" --count-vehicles)
-logs=$root/out/launch
+if [ -z "$site" ]; then
+  for ((i = 0; i < n; ++i)); do agent_ids+=("$i"); done
+  [ -n "$logs" ] || logs=$root/out/launch
+fi
 mkdir -p "$logs" "$(dirname "$db")"
-dds=(--domain "$domain" --profile "$profile")
+dds=(--domain "$domain" --profile "$profile" "${dds_extra[@]+"${dds_extra[@]}"}")
 run_args=(--scenario "$scenario")
 [ -n "$duration" ] && run_args+=(--duration "$duration")
 
@@ -73,13 +174,15 @@ run_args=(--scenario "$scenario")
 pids=()
 stop_all() {
   trap - INT TERM EXIT
-  stop_processes "${pids[@]}"
+  stop_processes "${pids[@]+"${pids[@]}"}"
   # What a killed process left; the domain may be shared, so live participants' files stay.
   clean_dds_shm "$domain" unmapped
   [ -n "$lab" ] && "$root/deploy/netlab.sh" down --name "$lab" >/dev/null
   return 0
 }
-trap 'echo; echo "launch_platoon: stopping"; stop_all; exit 130' INT TERM
+# A host that only serves (a console, a discovery server) ends on a signal: that is success.
+serving=0
+trap 'echo; echo "launch_platoon: stopping"; stop_all; [ $serving -eq 1 ] && exit 0; exit 130' INT TERM
 trap stop_all EXIT
 
 # on HOST CMD...: runs CMD on HOST of the lab (as it is without --lab).
@@ -100,51 +203,112 @@ if [ -n "$lab" ]; then
   "$root/deploy/netlab.sh" up --name "$lab" --agents "$n" --owner $$
 fi
 
-echo "launch_platoon: $(basename "$scenario"), $n vehicles, time-scale $time_scale, domain $domain," \
-  "profile $profile${lab:+, lab $lab}; logs in $logs, history in $db"
-(on console "$bin/host_console" --db "$db" "${web_args[@]}" "${dds[@]}") &
-console=$!
-pids+=($console)
-if [ -n "$lab" ] && [ "${web_args[0]}" = --http-port ]; then
-  # The page, from this machine: 127.0.0.1:P here → 127.0.0.1:P on the console's host.
-  port=${web_args[1]}
-  socat "TCP-LISTEN:$port,bind=127.0.0.1,reuseaddr,fork" \
-    "EXEC:$root/deploy/netlab.sh exec --name $lab console socat STDIO TCP\:127.0.0.1\:$port" &
-  pids+=($!)
-  echo "launch_platoon: the web console of the lab's console host at http://127.0.0.1:$port/"
+# alive_for PID TENTHS WHAT: PID still runs after TENTHS × 0.1 s, else stop with its message.
+alive_for() {
+  local _i
+  for ((_i = 0; _i < $2; ++_i)); do
+    kill -0 "$1" 2>/dev/null || { echo "launch_platoon: $3 did not start (see its message above)" >&2; exit 1; }
+    sleep 0.1
+  done
+}
+
+if [ -n "$site" ]; then
+  roles=""
+  [ ${#server_cmd[@]} -gt 0 ] && roles+="discovery server, "
+  [ $run_console -eq 1 ] && roles+="console, "
+  [ $run_monitor -eq 1 ] && roles+="monitor, "
+  roles+="${#agent_ids[@]} agents${agent_ids[*]:+ (${agent_ids[*]})}"
+  echo "launch_platoon: site $(basename "$site"), host $site_host: $roles; discovery $discovery;" \
+    "$(basename "$scenario"), time-scale $time_scale, domain $domain; logs and profile in $logs"
+else
+  echo "launch_platoon: $(basename "$scenario"), $n vehicles, time-scale $time_scale, domain $domain," \
+    "profile $profile${lab:+, lab $lab}; logs in $logs, history in $db"
 fi
-# The console refuses to start on a busy port (or a bad database): stop here if it did.
-for _ in $(seq 20); do
-  kill -0 "$console" 2>/dev/null || {
-    echo "launch_platoon: host_console did not start (see its message above)" >&2
-    exit 1
-  }
-  sleep 0.1
-done
-(on monitor "$bin/rsu_monitor" "${run_args[@]}" "${dds[@]}") >"$logs/rsu_monitor.log" 2>&1 &
-monitor=$!
-pids+=($monitor)
+if [ ${#server_cmd[@]} -gt 0 ]; then
+  # The binary itself, not `fastdds discovery` (a wrapper that does not pass SIGTERM on).
+  "${server_cmd[@]}" >"$logs/discovery_server.log" 2>&1 &
+  server=$!
+  pids+=($server)
+  port=${server_cmd[-1]}
+  for _ in $(seq 50); do
+    kill -0 "$server" 2>/dev/null ||
+      { echo "launch_platoon: the discovery server did not start: $(tail -3 "$logs/discovery_server.log")" >&2; exit 1; }
+    ss -Hlun 2>/dev/null | awk -v p=":$port" '$4 ~ p"$" { f = 1 } END { exit !f }' && break
+    sleep 0.1
+  done
+  ss -Hlun 2>/dev/null | awk -v p=":$port" '$4 ~ p"$" { f = 1 } END { exit !f }' ||
+    { echo "launch_platoon: the discovery server does not listen on UDP $port after 5 s" >&2; exit 1; }
+  echo "launch_platoon: discovery server up (${server_cmd[*]}), pid $server"
+fi
+if [ $run_console -eq 1 ]; then
+  (on console "$bin/host_console" --db "$db" "${web_args[@]}" "${dds[@]}") &
+  console=$!
+  pids+=($console)
+  if [ -n "$lab" ] && [ "${web_args[0]}" = --http-port ]; then
+    # The page, from this machine: 127.0.0.1:P here → 127.0.0.1:P on the console's host.
+    port=${web_args[1]}
+    socat "TCP-LISTEN:$port,bind=127.0.0.1,reuseaddr,fork" \
+      "EXEC:$root/deploy/netlab.sh exec --name $lab console socat STDIO TCP\:127.0.0.1\:$port" &
+    pids+=($!)
+    echo "launch_platoon: the web console of the lab's console host at http://127.0.0.1:$port/"
+  fi
+  # The console refuses to start on a busy port (or a bad database): stop here if it did.
+  alive_for "$console" 20 host_console
+fi
+monitor=""
+if [ $run_monitor -eq 1 ]; then
+  (on monitor "$bin/rsu_monitor" "${run_args[@]}" "${dds[@]}") >"$logs/rsu_monitor.log" 2>&1 &
+  monitor=$!
+  pids+=($monitor)
+fi
 # A common epoch for tick 0, far enough ahead for every process to start and discover the others.
-epoch=$(($(date +%s%3N) + 3000 + 150 * n))
-for ((i = 0; i < n; ++i)); do
+[ -n "$epoch" ] || epoch=$(($(date +%s%3N) + 3000 + 150 * n))
+agents=()
+for i in "${agent_ids[@]+"${agent_ids[@]}"}"; do
   (on "agent$i" "$bin/vehicle_agent" "${run_args[@]}" --vehicle "$i" --time-scale "$time_scale" \
     --epoch "$epoch" "${dds[@]}") >"$logs/vehicle_agent_$i.log" 2>&1 &
   pids+=($!)
+  agents+=($!)
 done
+[ ${#agent_ids[@]} -gt 0 ] && echo "launch_platoon: tick 0 at $epoch (Unix ms), in $(((epoch - $(date +%s%3N)) / 1000)) s"
 
 rc=0
-wait "$monitor" || rc=$?
-sleep 1
-if [ $keep_console -eq 1 ] && [ $rc -eq 0 ] && kill -0 "$console" 2>/dev/null; then
+agent_rc=0
+if [ -n "$monitor" ]; then
+  # The run is over when the monitor has processed the last tick (the agents are stopped).
+  wait "$monitor" || rc=$?
+  sleep 1
+elif [ ${#agents[@]} -gt 0 ]; then
+  for p in "${agents[@]}"; do wait "$p" || agent_rc=$?; done
+else
+  # Only a console and/or a discovery server here: they serve the other hosts until stopped.
+  serving=1
+  echo "launch_platoon: serving the site until Ctrl-C / SIGTERM"
+  wait -n "${pids[@]}" || true
+  echo "launch_platoon: a process of this host ended by itself" >&2
+  rc=1
+fi
+if [ $keep_console -eq 1 ] && [ $rc -eq 0 ] && [ $run_console -eq 1 ] && kill -0 "$console" 2>/dev/null; then
   echo "launch_platoon: the run is over; the console stays up (Ctrl-C to stop)"
   wait "$console" || true
 fi
 stop_all
 echo
-if [ $rc -ne 0 ]; then
+if [ $rc -ne 0 ] && [ -n "$monitor" ]; then
   echo "launch_platoon: rsu_monitor failed (status $rc); see $logs/rsu_monitor.log" >&2
   tail -5 "$logs/rsu_monitor.log" >&2
   exit 1
 fi
-grep -o 'summary: .*' "$logs/rsu_monitor.log" | sed 's/^/rsu_monitor /' || true
-echo "launch_platoon: done. The history: $bin/host_console history --db $db [--json]"
+[ $rc -eq 0 ] || exit 1
+if [ $agent_rc -ne 0 ]; then
+  echo "launch_platoon: a vehicle_agent failed (status $agent_rc); see $logs/vehicle_agent_*.log" >&2
+  exit 1
+fi
+if [ -n "$monitor" ]; then
+  grep -o 'summary: .*' "$logs/rsu_monitor.log" | sed 's/^/rsu_monitor /' || true
+fi
+if [ $run_console -eq 1 ]; then
+  echo "launch_platoon: done. The history: $bin/host_console history --db $db [--json]"
+else
+  echo "launch_platoon: done."
+fi

@@ -3,9 +3,16 @@
 # ("host") per process role, so that the services talk over a real (virtual) network that can
 # be impaired while they run. Needs root, iproute2 and iptables (deploy/setup.sh installs them).
 #
-#   deploy/netlab.sh up [--name NAME] [--agents N] [--owner PID]
+#   deploy/netlab.sh up [--name NAME] [--agents N | --site FILE] [--drop-multicast] [--owner PID]
 #       hosts agent0..agent{N-1} (default 3), monitor, console; each namespace NAME-HOST joined
 #       to the bridge of namespace NAME-sw (multicast snooping off, so DDS discovery crosses it).
+#       --site FILE: instead, one host per host of a site inventory (deploy/sites/*.yaml, read by
+#       fdi_site of $FDI_BIN or build/bin), with the inventory's name and address (as a /32 on
+#       eth0, every other address on-link through the bridge, so any addressing plan works), so
+#       that `deploy/netlab.sh exec --name NAME HOST deploy/run.sh --site FILE --host HOST` runs
+#       on it what that machine would run. A bad inventory: exit 2 with fdi_site's message.
+#       --drop-multicast: every host drops all multicast (224.0.0.0/4) in and out (iptables,
+#       kept by heal), as a network without multicast does; `status` shows the drop counters.
 #       --owner: the lab is removed by the next `up` or `gc` once that process is gone.
 #   deploy/netlab.sh down [--name NAME]          remove every namespace, veth and rule of it
 #   deploy/netlab.sh status [--name NAME]        hosts, addresses, impairments
@@ -20,15 +27,17 @@
 #   deploy/netlab.sh partition [--name NAME] HOST_A HOST_B   drop traffic between two hosts
 #   deploy/netlab.sh gc                           remove the labs whose owner process is gone
 #
-# Defaults: NAME fdilab. Addresses 10.213.K.0/24 (K allocated per lab), host i at .10+i; the
-# traffic never leaves the lab's namespaces. Every change is logged, with its time, to
+# Defaults: NAME fdilab. Addresses 10.213.K.0/24 (K allocated per lab), host i at .10+i (with
+# --site: the inventory's); the traffic never leaves the lab's namespaces. Every change is logged, with its time, to
 # /run/fdi-netlab/NAME/events.log (also printed). Exit status: 0, 1 failure, 2 bad usage.
 set -euo pipefail
 
 STATE_ROOT=/run/fdi-netlab
 name=fdilab
-agents=3
+agents=""
 owner=""
+site=""
+drop_multicast=0
 
 die() { echo "netlab: $*" >&2; exit 1; }
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
@@ -65,6 +74,9 @@ in_ns() { local ns=$1; shift; ip netns exec "$ns" "$@"; }
 
 # Rules of the lab carry this comment, so that heal removes exactly them.
 RULE_TAG=fdi-netlab
+# The multicast drop of --drop-multicast: a property of the emulated network, not an impairment,
+# so its tag does not start with RULE_TAG and heal keeps it.
+MCAST_TAG=fdi-lab-no-multicast
 
 remove_lab() {
   local n=$1 dir=$STATE_ROOT/$1 ns p
@@ -111,15 +123,36 @@ cmd_up() {
   mkdir -p "$STATE_ROOT"
   gc_labs
   lab_exists && die "lab '$name' is up already (deploy/netlab.sh down --name $name)"
+  local hosts=() addresses=() h a
+  if [ -n "$site" ]; then
+    [ -z "$agents" ] || bad_usage "up: --agents N or --site FILE, not both"
+    [ -f "$site" ] || bad_usage "up: no inventory file $site"
+    site=$(realpath "$site")
+    local tool listing
+    tool=$(build_bin fdi_site)
+    [ -n "$tool" ] || die "no fdi_site program (build it: cmake --build build --target fdi_site)"
+    # A bad inventory is bad usage: fdi_site's message (file, line, key) and exit status 2.
+    listing=$("$tool" hosts "$site") || exit $?
+    while read -r h a; do
+      hosts+=("$h")
+      addresses+=("$a")
+    done <<<"$listing"
+  else
+    agents=${agents:-3}
+    [[ $agents =~ ^[0-9]+$ ]] && [ "$agents" -ge 1 ] && [ "$agents" -le 200 ] ||
+      bad_usage "--agents must be 1..200, got '$agents'"
+    local i
+    for ((i = 0; i < agents; ++i)); do hosts+=("agent$i"); done
+    hosts+=(monitor console)
+  fi
   # Leftovers of a lab whose state was lost.
   remove_lab "$name"
-  [[ $agents =~ ^[0-9]+$ ]] && [ "$agents" -ge 1 ] && [ "$agents" -le 200 ] ||
-    bad_usage "--agents must be 1..200, got '$agents'"
   mkdir -p "$(state)"
   local k
   k=$(alloc_subnet)
   echo "$k" >"$(state)/subnet"
   [ -n "$owner" ] && echo "$owner" >"$(state)/owner"
+  [ -n "$site" ] && echo "$site" >"$(state)/site"
   : >"$(state)/events.log"
   local sw
   sw=$(switch_ns)
@@ -129,14 +162,11 @@ cmd_up() {
   # No IGMP querier here: with snooping on, the bridge silently drops DDS's multicast discovery.
   in_ns "$sw" ip link set br0 type bridge mcast_snooping 0
   in_ns "$sw" ip link set br0 up
-  local hosts=() i
-  for ((i = 0; i < agents; ++i)); do hosts+=("agent$i"); done
-  hosts+=(monitor console)
   : >"$(state)/hosts"
-  local idx=0 h ns ip tmp_a tmp_b
+  local idx=0 ns ip tmp_a tmp_b
   for h in "${hosts[@]}"; do
     ns=$(ns_of "$h")
-    ip="10.213.$k.$((10 + idx))"
+    if [ -n "$site" ]; then ip=${addresses[$idx]}; else ip="10.213.$k.$((10 + idx))"; fi
     tmp_a="fdv$$x$idx"
     tmp_b="fdw$$x$idx"
     ip netns add "$ns"
@@ -147,14 +177,30 @@ cmd_up() {
     in_ns "$sw" ip link set "${tmp_b:0:15}" name "p$idx"
     in_ns "$sw" ip link set "p$idx" master br0 up
     in_ns "$ns" ip link set lo up
-    in_ns "$ns" ip addr add "$ip/24" dev eth0
-    in_ns "$ns" ip link set eth0 up
+    if [ -n "$site" ]; then
+      # The inventory's address, whatever its subnet: every destination is on-link (ARP across
+      # the bridge), so hosts of different subnets reach each other as through a router.
+      in_ns "$ns" ip addr add "$ip/32" dev eth0
+      in_ns "$ns" ip link set eth0 up
+      in_ns "$ns" ip route add default dev eth0
+    else
+      in_ns "$ns" ip addr add "$ip/24" dev eth0
+      in_ns "$ns" ip link set eth0 up
+    fi
     # DDS discovery is multicast (239.255.0.1): its route goes to the lab, not anywhere else.
     in_ns "$ns" ip route add 224.0.0.0/4 dev eth0
+    if [ $drop_multicast -eq 1 ]; then
+      in_ns "$ns" iptables -A OUTPUT -d 224.0.0.0/4 -m comment --comment "$MCAST_TAG" -j DROP
+      in_ns "$ns" iptables -A INPUT -d 224.0.0.0/4 -m comment --comment "$MCAST_TAG" -j DROP
+    fi
     echo "$h $ip $ns p$idx" >>"$(state)/hosts"
     idx=$((idx + 1))
   done
-  log_event "up: lab $name, ${#hosts[@]} hosts on 10.213.$k.0/24 (${hosts[*]})"
+  [ $drop_multicast -eq 1 ] && : >"$(state)/no_multicast"
+  local where="on 10.213.$k.0/24" extra=""
+  [ -n "$site" ] && where="of the site $site"
+  [ $drop_multicast -eq 1 ] && extra=", multicast dropped on every host"
+  log_event "up: lab $name, ${#hosts[@]} hosts $where (${hosts[*]})$extra"
 }
 
 cmd_down() {
@@ -169,23 +215,43 @@ cmd_down() {
 
 cmd_status() {
   lab_exists || { echo "netlab: no lab '$name'"; return 0; }
-  echo "lab $name (owner $(cat "$(state)/owner" 2>/dev/null || echo none))"
-  local h ip ns port link rules
+  echo "lab $name (owner $(cat "$(state)/owner" 2>/dev/null || echo none))$([ -f "$(state)/site" ] && echo ", site $(cat "$(state)/site")")$([ -f "$(state)/no_multicast" ] && echo ", multicast dropped")"
+  local h ip ns port link rules drops
   while read -r h ip ns port; do
     link=$(in_ns "$ns" cat /sys/class/net/eth0/operstate 2>/dev/null || echo "?")
     rules=$(in_ns "$ns" iptables -S 2>/dev/null | grep -c "$RULE_TAG" || true)
-    printf '  %-10s %-15s link %-5s impairment rules %s\n' "$h" "$ip" "$link" "$rules"
+    drops=""
+    [ -f "$(state)/no_multicast" ] && drops=" multicast dropped out/in $(mcast_drops "$ns" | tr ' ' /)"
+    printf '  %-10s %-15s link %-5s impairment rules %s%s\n' "$h" "$ip" "$link" "$rules" "$drops"
   done <"$(state)/hosts"
   echo "events: $(state)/events.log"
+}
+
+# build_bin NAME: a program of the build ($FDI_BIN, else build/bin), or nothing.
+build_bin() {
+  local b
+  for b in "${FDI_BIN:-}/$1" "$(cd "$(dirname "$0")/.." && pwd)/build/bin/$1"; do
+    [ -x "$b" ] && { echo "$b"; return; }
+  done
+  return 0
 }
 
 # The delay stage's binary.
 delay_bin() {
   local b
-  for b in "${FDI_BIN:-}/netlab_delay" "$(cd "$(dirname "$0")/.." && pwd)/build/bin/netlab_delay"; do
-    [ -x "$b" ] && { echo "$b"; return; }
+  b=$(build_bin netlab_delay)
+  [ -n "$b" ] || die "no netlab_delay program (build it: cmake --build build --target netlab_delay; it needs libnetfilter-queue-dev, which deploy/setup.sh installs)"
+  echo "$b"
+}
+
+# mcast_drops NS: "OUT IN", the packets the multicast drop rules of NS have dropped.
+mcast_drops() {
+  local chain out=() n
+  for chain in OUTPUT INPUT; do
+    n=$(in_ns "$1" iptables -nvxL "$chain" 2>/dev/null | awk -v t="$MCAST_TAG" 'index($0, t) { s += $1 } END { print s + 0 }')
+    out+=("$n")
   done
-  die "no netlab_delay program (build it: cmake --build build --target netlab_delay; it needs libnetfilter-queue-dev, which deploy/setup.sh installs)"
+  echo "${out[*]}"
 }
 
 stop_delay() {
@@ -276,6 +342,8 @@ heal_host() {
   ns=$(ns_of "$host")
   stop_delay "$host"
   in_ns "$ns" ip link set eth0 up
+  # A link down takes its routes with it.
+  [ -f "$(state)/site" ] && in_ns "$ns" ip route replace default dev eth0
   in_ns "$ns" ip route replace 224.0.0.0/4 dev eth0
   remove_rules "$ns" "$RULE_TAG"
 }
@@ -340,6 +408,8 @@ while [ $# -gt 0 ]; do
   case $1 in
     --name) name=$2; shift 2 ;;
     --agents) agents=$2; shift 2 ;;
+    --site) site=$2; shift 2 ;;
+    --drop-multicast) drop_multicast=1; shift ;;
     --owner) owner=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) args+=("$1"); shift ;;
