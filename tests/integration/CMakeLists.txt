@@ -46,6 +46,12 @@ fdi_add_dds_test(lab_cut lab_cut_test.sh)
 fdi_add_dds_test(run_lab run_lab_test.sh)
 fdi_add_dds_test(lab_partition lab_partition_test.sh)
 fdi_add_dds_test(lab_delay lab_delay_test.sh)
+# A site inventory in the lab: its hosts emulated, multicast dropped on all of them, the
+# Discovery Server mode, each host running deploy/run.sh --site FILE --host NAME.
+fdi_add_dds_test(lab_discovery_server lab_discovery_server_test.sh)
+# The inventory mode's bad input: deploy/run.sh --site and netlab.sh up --site exit 2 with the
+# reason (no lab is made; no root needed).
+fdi_add_dds_test(site_usage site_usage_test.sh)
 foreach(loss 5 20 40)
   fdi_add_dds_test(lab_loss_${loss} lab_loss_test.sh ENV LAB_LOSS=${loss})
 endforeach()

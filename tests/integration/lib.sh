@@ -20,7 +20,8 @@ STATUS=1
 log() { echo "[$TEST_NAME $(date +%H:%M:%S)] $*"; }
 
 dump_logs() {
-  for f in "$WORK"/*.log; do
+  # A test's own logs, and those of launchers it ran with --logs "$WORK/NAME".
+  for f in "$WORK"/*.log "$WORK"/*/*.log; do
     [ -f "$f" ] || continue
     echo "----- $(basename "$f") (last 40 lines)"
     tail -n 40 "$f"
@@ -193,6 +194,17 @@ lab_up() {
   # netlab.sh exec ends in `exec ip netns exec`: the started pid is the process itself.
   ON=("$SRC/deploy/netlab.sh" exec --name "$LAB")
   log "lab $LAB: $("$SRC/deploy/netlab.sh" hosts --name "$LAB" | tr '\n' ' '); profile $PROFILE"
+}
+
+# lab_up_site FILE [NETLAB_UP_OPTIONS...]: a lab of one emulated host per host of the site
+# inventory FILE, with its names and addresses (netlab.sh up --site; removed at exit).
+lab_up_site() {
+  lab_require
+  LAB="lab$DOMAIN"
+  "$SRC/deploy/netlab.sh" up --name "$LAB" --site "$1" "${@:2}" --owner $$ >"$WORK/netlab.log" 2>&1 ||
+    fail "netlab up --site failed: $(cat "$WORK/netlab.log")"
+  ON=("$SRC/deploy/netlab.sh" exec --name "$LAB")
+  log "lab $LAB of $1: $("$SRC/deploy/netlab.sh" hosts --name "$LAB" | tr '\n' ' ')"
 }
 
 # netlab VERB ARGS...: the lab tool on this test's lab, its events logged in $WORK/netlab.log.
