@@ -7,7 +7,7 @@
 #   deploy/launch_platoon.sh [SCENARIO] [--time-scale X] [--duration S] [--profile NAME]
 #                            [--domain N] [--db FILE] [--build-dir DIR] [--epoch UNIX_MS]
 #                            [--http-port P | --no-web] [--keep-console] [--lab]
-#                            [--logs DIR] [--no-build]
+#                            [--logs DIR] [--no-build] [--qos-variant V]
 #   deploy/launch_platoon.sh --site FILE --host NAME [--epoch UNIX_MS] [--db FILE]
 #                            [--build-dir DIR] [--http-port P | --no-web] [--keep-console]
 #                            [--logs DIR] [--no-build]
@@ -34,6 +34,8 @@
 # loopback; tick 0 agreed by the agents (--epoch sets it). --keep-console leaves the console (and its page)
 # running after the run, until Ctrl-C. Logs go to out/launch/ (with --site: out/launch/HOST/),
 # or DIR. --no-build: use the build dir's programs as they are (no deploy/setup.sh, no cmake).
+# --qos-variant V: every process takes the topic QoS profiles TOPIC.V where the profiles file
+# has them (deploy/profiles/fdi_profiles.xml ships best_effort for the sensor samples).
 # Exit status: 0; 1 a process failed; 2 bad usage or a bad inventory (the reason on stderr).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -53,6 +55,7 @@ epoch=""
 logs=""
 no_build=0
 run_options=()  # the options that --site takes from the inventory, when given
+qos_variant=""
 
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 bad_usage() { echo "launch_platoon: $*" >&2; exit 2; }
@@ -71,6 +74,7 @@ while [ $# -gt 0 ]; do
     --site) site=$2; shift 2 ;;
     --host) site_host=$2; shift 2 ;;
     --epoch) epoch=$2; shift 2 ;;
+    --qos-variant) qos_variant=$2; shift 2 ;;
     --logs) logs=$2; shift 2 ;;
     --no-build) no_build=1; shift ;;
     -h|--help) usage; exit 0 ;;
@@ -162,6 +166,7 @@ if [ -z "$site" ]; then
   [ -n "$logs" ] || logs=$root/out/launch
 fi
 mkdir -p "$logs" "$(dirname "$db")"
+dds_extra+=(${qos_variant:+--qos-variant "$qos_variant"})
 dds=(--domain "$domain" --profile "$profile" "${dds_extra[@]+"${dds_extra[@]}"}")
 run_args=(--scenario "$scenario")
 [ -n "$duration" ] && run_args+=(--duration "$duration")
@@ -196,7 +201,7 @@ if [ -n "$lab" ]; then
     exit 2
   fi
   profile=udp_only
-  dds=(--domain "$domain" --profile "$profile")
+  dds=(--domain "$domain" --profile "$profile" ${qos_variant:+--qos-variant "$qos_variant"})
   "$root/deploy/netlab.sh" up --name "$lab" --agents "$n" --owner $$
 fi
 

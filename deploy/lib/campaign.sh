@@ -16,6 +16,8 @@
 #   --partition-console S   the console's host cut off from all others for S s, default 30
 #   --partition-at S     simulated s of the partition, default 20
 #   --out DIR            default out/campaign-<time>; results.tsv, runs/, plots *.svg, table.md
+#   --qos-variant V      every service takes the topic QoS variant V (e.g. best_effort: the
+#                        sensor samples BEST_EFFORT; deploy/profiles/fdi_profiles.xml)
 #   --build-dir DIR      default build (the services must be built: cmake --build build)
 #   --name NAME          lab name, default fdicamp
 #   An empty list (e.g. --cut "") leaves that part out.
@@ -50,6 +52,7 @@ out=""
 build=$top/build
 lab=fdicamp
 domain=77
+qos_variant=""
 
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 bad_usage() { echo "campaign: $*" >&2; usage >&2; exit 2; }
@@ -72,6 +75,7 @@ while [ $# -gt 0 ]; do
     --out) out=$2; shift 2 ;;
     --build-dir) build=$(cd "$2" && pwd); shift 2 ;;
     --name) lab=$2; shift 2 ;;
+    --qos-variant) qos_variant=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) bad_usage "unknown option '$1'" ;;
   esac
@@ -121,7 +125,7 @@ trap 'echo; echo "campaign: interrupted; the runs so far are in $out/results.tsv
 
 "$netlab" up --name "$lab" --agents "$n" --owner $$ >"$out/netlab.log" 2>&1 ||
   die "netlab up failed: $(tail -n 3 "$out/netlab.log")"
-dds=(--domain "$domain" --profile udp_only)
+dds=(--domain "$domain" --profile udp_only ${qos_variant:+--qos-variant "$qos_variant"})
 on() { local h=$1; shift; "$netlab" exec --name "$lab" "$h" "$@"; }
 
 # The offline reference of each seed: the faults' onsets and the diagnoses without a network.
@@ -276,7 +280,7 @@ started=$SECONDS
 cr='' nl='\n'
 [ -t 1 ] && cr='\r' nl=
 echo "campaign: $(basename "$scenario"), $n vehicles, time-scale $time_scale, ${duration:-all} s, $total runs; results in $out"
-echo "$(basename "$scenario") time-scale $time_scale duration ${duration:-all} jitter $jitter cut-at $cut_at partition-at $partition_at" >"$out/settings"
+echo "$(basename "$scenario") time-scale $time_scale duration ${duration:-all} jitter $jitter cut-at $cut_at partition-at $partition_at${qos_variant:+ qos-variant $qos_variant}" >"$out/settings"
 for ((k = 0; k < total; ++k)); do
   read -r kind value loss delay seed <<<"${plan[$k]}"
   done_s=$((SECONDS - started))
