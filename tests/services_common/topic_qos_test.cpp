@@ -4,6 +4,7 @@
 #include <fstream>
 #include <string>
 
+#include "fdi/common/error.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/topics.hpp"
 #include "fdiPubSubTypes.h"
@@ -115,7 +116,7 @@ TEST(TopicQosTest, AWriterProfileThatNoReaderCouldMatchIsRefusedNamingThePolicy)
   try {
     node.CreateReader(topic, SensorSampleReaderQos());
     FAIL() << "a reader was created";
-  } catch (const DdsError& e) {
+  } catch (const InvalidArgument& e) {  // a bad configuration: exit 2
     const std::string m = e.what();
     EXPECT_NE(m.find("fdi/sensor_sample"), std::string::npos) << m;
     EXPECT_NE(m.find("profile fdi/sensor_sample"), std::string::npos) << m;

@@ -11,6 +11,7 @@
 #include <set>
 #include <vector>
 
+#include "fdi/common/error.hpp"
 #include "fdi/services/topics.hpp"
 
 namespace fdi::services {
@@ -160,7 +161,7 @@ DdsNode::ResolvedQos DdsNode::QosOf(const std::string& topic, const DataWriterQo
     }
   }
   if (std::optional<std::string> why = WhyNeverMatch(q.writer, q.reader)) {
-    throw DdsError(topic + ": its writers (" + q.writer_source + ") and readers (" +
+    throw InvalidArgument(topic + ": its writers (" + q.writer_source + ") and readers (" +
                    q.reader_source + ") in " + config_.profiles_file +
                    " would never match: " + *why);
   }

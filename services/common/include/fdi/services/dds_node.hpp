@@ -63,7 +63,8 @@ class DdsNode {
   /// `qos` is the topic's built-in QoS (topics.hpp); the data_writer / data_reader profiles
   /// named after the topic in the profiles file (TOPIC.VARIANT first with a qos_variant)
   /// replace it. Both sides of a topic are resolved together: a pair that could never match
-  /// throws DdsError naming the topic, the profiles and the policy.
+  /// throws fdi::InvalidArgument (bad configuration: exit 2) naming the topic, the profiles
+  /// and the policy.
   eprosima::fastdds::dds::DataWriter* CreateWriter(
       eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataWriterQos& qos,
       eprosima::fastdds::dds::DataWriterListener* listener = nullptr);
