@@ -25,7 +25,8 @@
 # Each run: console, monitor, one agent per vehicle, agents agreeing on tick 0 by themselves;
 # the impairment starts once the monitor hears every vehicle. Measured per run, against the
 # same scenario and seed run offline (`fdi diagnose`, the reference): diagnoses right (as the
-# reference's) and false (any other), communication alarms, detection delay (first alarm of a
+# reference's), false (any other) and corrected (provisional ones a later diagnosis replaced,
+# not counted as false), communication alarms, detection delay (first alarm of a
 # fault after its onset) and isolation delay (its diagnosis after its onset), sample → alarm
 # latency p50/p99 (the console's reception − the sample's scheduled time from tick 0; one
 # clock in the lab), frames incomplete, alarm changes published by the monitor and stored by
@@ -233,11 +234,18 @@ row() {
   summary=$(grep -o 'summary: .*' "$dir/monitor.log" || true)
   frames=$(echo "$summary" | grep -o 'frames=[0-9]*' | cut -d= -f2 || true)
   incomplete=$(echo "$summary" | grep -o 'incomplete=[0-9]*' | cut -d= -f2 || true)
+  # A provisional diagnosis that a later one corrected (diagnosis_corrected names it) is not a
+  # false one: it is counted as corrected.
+  grep '"event":"diagnosis_corrected"' "$dir/history.jsonl" |
+    sed -E 's/.*"corrects_vehicle":([0-9]+),"corrects_component":"([a-z_]+)".*/\1 \2/' |
+    sort -u >"$dir/corrected" || true
   grep '"event":"diagnosis' "$dir/history.jsonl" |
-    sed -E 's/.*"vehicle":([0-9]+),"component":"([a-z_]+)".*/\1 \2/' | sort >"$dir/diag" || true
-  local right false comm
+    sed -E 's/.*"vehicle":([0-9]+),"component":"([a-z_]+)".*/\1 \2/' | sort |
+    { if [ -s "$dir/corrected" ]; then grep -vxFf "$dir/corrected"; else cat; fi; } >"$dir/diag" || true
+  local right false comm corrected
   right=$(sort -u "$dir/diag" | comm -12 - "$ref.diag" | wc -l)
   false=$(grep -cvxFf "$ref.diag" "$dir/diag" || true)
+  corrected=$(wc -l <"$dir/corrected")
   comm=$(grep -c '"event":"communication_lost"' "$dir/history.jsonl" || true)
   # Delays per fault of the reference: first raise at or after its onset on the fault's
   # vehicle or a spacing beside it (detection); its diagnosis (isolation).
@@ -270,11 +278,11 @@ row() {
   dets=$(IFS=/; echo "${det[*]:--}")
   isos=$(IFS=/; echo "${iso[*]:--}")
   printf '%s\t' "$kind" "$value" "$loss" "$delay" "$seed" "$right" "$false" "$comm" "$dets" "$isos" \
-    "${lat% *}" "${lat#* }" "${incomplete:--}" "${frames:--}" "$published"
-  printf '%s\n' "$stored"
+    "${lat% *}" "${lat#* }" "${incomplete:--}" "${frames:--}" "$published" "$stored"
+  printf '%s\n' "$corrected"
 }
 
-printf 'kind\tvalue\tloss_pct\tdelay_ms\tseed\tright\tfalse\tcomm_alarms\tdetect_s\tisolate_s\tlatency_p50_ms\tlatency_p99_ms\tincomplete\tframes\tpublished\tstored\n' >"$out/results.tsv"
+printf 'kind\tvalue\tloss_pct\tdelay_ms\tseed\tright\tfalse\tcomm_alarms\tdetect_s\tisolate_s\tlatency_p50_ms\tlatency_p99_ms\tincomplete\tframes\tpublished\tstored\tcorrected\n' >"$out/results.tsv"
 total=${#plan[@]}
 started=$SECONDS
 cr='' nl='\n'

@@ -9,12 +9,12 @@ tsv=$dir/results.tsv
 # The table: one row per run, grid runs first.
 {
   [ -f "$dir/settings" ] && echo "Settings: $(cat "$dir/settings"); impairments into the monitor's host." && echo
-  echo "| run | loss % | delay ms | seed | right | false | comm. alarms | detection s | isolation s | sample→alarm p50 / p99 ms | frames incomplete | alarm changes stored / published |"
+  echo "| run | loss % | delay ms | seed | right | false (corrected) | comm. alarms | detection s | isolation s | sample→alarm p50 / p99 ms | frames incomplete | alarm changes stored / published |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
   awk -F'\t' 'NR > 1 {
       run = ($1 == "grid") ? "loss × delay" : ($1 == "cut") ? "cut of the last vehicle " $2 " s" : "console partitioned " $2 " s"
-      printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s / %s | %s / %s | %s / %s |\n",
-        run, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $16, $15 }' "$tsv"
+      printf "| %s | %s | %s | %s | %s | %s (%s) | %s | %s | %s | %s / %s | %s / %s | %s / %s |\n",
+        run, $3, $4, $5, $6, $7, $17, $8, $9, $10, $11, $12, $13, $14, $16, $15 }' "$tsv"
 } >"$dir/table.md"
 
 # Per delay, the grid runs by loss (mean over seeds): loss right false comm p50 p99 incomplete stored/published.
