@@ -18,9 +18,10 @@
 #   deploy/netlab.sh status [--name NAME]        hosts, addresses, impairments
 #   deploy/netlab.sh hosts [--name NAME]         "HOST ADDRESS" per line
 #   deploy/netlab.sh exec [--name NAME] HOST CMD...   run CMD on HOST
-#   deploy/netlab.sh impair [--name NAME] HOST [--loss PCT] [--delay MS [--jitter MS]]
+#   deploy/netlab.sh impair [--name NAME] HOST [--loss PCT] [--delay MS [--jitter MS]] [--rate KBIT]
 #       random loss of the packets into HOST; delay of each packet into HOST by MS ± JITTER ms
-#       (uniform; the netlab_delay stage of the build, found in $FDI_BIN or build/bin)
+#       (uniform; the netlab_delay stage of the build, found in $FDI_BIN or build/bin); a
+#       bandwidth cap of KBIT kbit/s on what reaches HOST (tc tbf, 200 ms queue; 0 removes it)
 #   deploy/netlab.sh cut [--name NAME] HOST | heal [--name NAME] [HOST]
 #       cut: HOST's link goes down; heal: back up, and every impairment and partition of HOST
 #       (or of every host) removed
@@ -218,13 +219,15 @@ cmd_down() {
 cmd_status() {
   lab_exists || { echo "netlab: no lab '$name'"; return 0; }
   echo "lab $name (owner $(cat "$(state)/owner" 2>/dev/null || echo none))$([ -f "$(state)/site" ] && echo ", site $(cat "$(state)/site")")$([ -f "$(state)/no_multicast" ] && echo ", multicast dropped")"
-  local h ip ns port link rules drops
+  local h ip ns port link rules drops cap
   while read -r h ip ns port; do
     link=$(in_ns "$ns" cat /sys/class/net/eth0/operstate 2>/dev/null || echo "?")
     rules=$(in_ns "$ns" iptables -S 2>/dev/null | grep -c "$RULE_TAG" || true)
     drops=""
     [ -f "$(state)/no_multicast" ] && drops=" multicast dropped out/in $(mcast_drops "$ns" | tr ' ' /)"
-    printf '  %-10s %-15s link %-5s impairment rules %s%s\n' "$h" "$ip" "$link" "$rules" "$drops"
+    cap=$(in_ns "$(switch_ns)" tc qdisc show dev "$port" 2>/dev/null | grep -o 'rate [0-9A-Za-z]*' || true)
+    printf '  %-10s %-15s link %-5s impairment rules %s%s%s\n' "$h" "$ip" "$link" "$rules" "$drops" \
+      "${cap:+ bandwidth ${cap#rate }}"
   done <"$(state)/hosts"
   echo "events: $(state)/events.log"
 }
@@ -274,16 +277,18 @@ cmd_impair() {
   local host=$1
   shift
   require_host "$host"
-  local loss="" delay="" jitter=0
+  local loss="" delay="" jitter=0 rate=""
   while [ $# -gt 0 ]; do
     case $1 in
       --loss) loss=$2; shift 2 ;;
       --delay) delay=$2; shift 2 ;;
       --jitter) jitter=$2; shift 2 ;;
-      *) bad_usage "impair: unknown option $1 (--loss PCT, --delay MS, --jitter MS)" ;;
+      --rate) rate=$2; shift 2 ;;
+      *) bad_usage "impair: unknown option $1 (--loss PCT, --delay MS, --jitter MS, --rate KBIT)" ;;
     esac
   done
-  [ -n "$loss" ] || [ -n "$delay" ] || bad_usage "impair: give --loss PCT and/or --delay MS"
+  [ -n "$loss" ] || [ -n "$delay" ] || [ -n "$rate" ] ||
+    bad_usage "impair: give --loss PCT, --delay MS and/or --rate KBIT"
   local ns
   ns=$(ns_of "$host")
   if [ -n "$loss" ]; then
@@ -321,6 +326,21 @@ cmd_impair() {
     fi
     log_event "impair: $host delay ${delay} ms ± ${jitter} ms on incoming packets"
   fi
+  if [ -n "$rate" ]; then
+    [[ $rate =~ ^[0-9]+$ ]] || bad_usage "impair: --rate must be a whole number of kbit/s ≥ 0, got '$rate'"
+    # A token bucket on the switch's port towards HOST (what reaches the host): packets beyond
+    # the rate wait up to 200 ms in its queue, then are dropped. 0 removes the cap.
+    local port
+    port=$(awk -v h="$host" '$1 == h { print $4 }' "$(state)/hosts")
+    in_ns "$(switch_ns)" tc qdisc del dev "$port" root 2>/dev/null || true
+    if [ "$rate" -gt 0 ]; then
+      in_ns "$(switch_ns)" tc qdisc add dev "$port" root tbf rate "${rate}kbit" burst 16kb latency 200ms ||
+        die "tc tbf on $host's port failed (is sch_tbf in this kernel?)"
+      log_event "impair: $host bandwidth ${rate} kbit/s on incoming packets (tbf, 200 ms queue)"
+    else
+      log_event "impair: $host bandwidth cap removed"
+    fi
+  fi
 }
 
 cmd_cut() {
@@ -343,6 +363,9 @@ heal_host() {
   local host=$1 ns
   ns=$(ns_of "$host")
   stop_delay "$host"
+  local port
+  port=$(awk -v h="$host" '$1 == h { print $4 }' "$(state)/hosts")
+  in_ns "$(switch_ns)" tc qdisc del dev "$port" root 2>/dev/null || true
   in_ns "$ns" ip link set eth0 up
   # A link down takes its routes with it.
   [ -f "$(state)/site" ] && in_ns "$ns" ip route replace default dev eth0
@@ -427,7 +450,7 @@ case $verb in
   status) cmd_status ;;
   hosts) lab_exists || die "no lab '$name'"; awk '{print $1, $2}' "$(state)/hosts" ;;
   exec) [ $# -ge 1 ] || bad_usage "exec HOST CMD..."; cmd_exec "$@" ;;
-  impair) [ $# -ge 1 ] || bad_usage "impair HOST [--loss PCT] [--delay MS [--jitter MS]]"; require_tools; cmd_impair "$@" ;;
+  impair) [ $# -ge 1 ] || bad_usage "impair HOST [--loss PCT] [--delay MS [--jitter MS]] [--rate KBIT]"; require_tools; cmd_impair "$@" ;;
   cut) [ $# -eq 1 ] || bad_usage "cut HOST"; cmd_cut "$1" ;;
   heal) cmd_heal "$@" ;;
   partition) [ $# -eq 2 ] || bad_usage "partition HOST_A HOST_B"; cmd_partition "$1" "$2" ;;

@@ -3,7 +3,9 @@
 // COUNT numbered datagrams at RATE per second, each stamped with CLOCK_MONOTONIC (the same
 // clock in every network namespace of one machine); `receive` counts them until COUNT arrived
 // or the timeout, and prints one line:
-//   received R of C, lost L (X %), one-way p50 P ms, p99 Q ms
+//   received R of C, lost L (X %), one-way p50 P ms, p99 Q ms, throughput T kbit/s
+// (T: the UDP payload bytes received × 8 over the time from the first to the last arrival;
+// `send --size B` pads each datagram to B bytes, to load a bandwidth cap).
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -58,20 +60,26 @@ sockaddr_in Address(const std::string& ip, int port) {
   return a;
 }
 
-int Send(const std::string& to, int port, int count, double rate_hz) {
+constexpr int kMaxSize = 65000;
+
+int Send(const std::string& to, int port, int count, double rate_hz, int size) {
   Socket s;
   const sockaddr_in a = Address(to, port);
+  std::vector<char> buffer(static_cast<std::size_t>(std::max<int>(size, sizeof(Datagram))), 0);
   const auto period = std::chrono::duration<double>(1.0 / rate_hz);
   const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < count; ++k) {
     std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::nanoseconds>(
                                               period * static_cast<double>(k)));
     const Datagram d{static_cast<std::uint64_t>(k), NowNs()};
-    if (sendto(s.fd(), &d, sizeof d, 0, reinterpret_cast<const sockaddr*>(&a), sizeof a) < 0) {
+    std::memcpy(buffer.data(), &d, sizeof d);
+    if (sendto(s.fd(), buffer.data(), buffer.size(), 0, reinterpret_cast<const sockaddr*>(&a),
+               sizeof a) < 0) {
       throw std::runtime_error(std::string("sendto: ") + std::strerror(errno));
     }
   }
-  std::printf("sent %d datagrams to %s:%d at %.0f/s\n", count, to.c_str(), port, rate_hz);
+  std::printf("sent %d datagrams of %zu bytes to %s:%d at %.0f/s\n", count, buffer.size(),
+              to.c_str(), port, rate_hz);
   return fdi::kExitOk;
 }
 
@@ -86,18 +94,25 @@ int Receive(int port, int count, double timeout_s) {
   std::vector<char> seen(static_cast<std::size_t>(count), 0);
   std::vector<double> delay_ms;
   int received = 0;
+  std::int64_t bytes = 0, first_ns = 0, last_ns = 0;
+  std::vector<char> buffer(kMaxSize);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   // Ready: the sender may start now.
   std::printf("listening on port %d\n", port);
   std::fflush(stdout);
   while (received < count && std::chrono::steady_clock::now() < deadline) {
+    const ssize_t n = recv(s.fd(), buffer.data(), buffer.size(), 0);
+    if (n < static_cast<ssize_t>(sizeof(Datagram))) continue;
     Datagram d{};
-    const ssize_t n = recv(s.fd(), &d, sizeof d, 0);
-    if (n != static_cast<ssize_t>(sizeof d)) continue;
+    std::memcpy(&d, buffer.data(), sizeof d);
     if (d.seq >= static_cast<std::uint64_t>(count) || seen[d.seq]) continue;
     seen[d.seq] = 1;
     ++received;
-    delay_ms.push_back(1e-6 * static_cast<double>(NowNs() - d.sent_ns));
+    const std::int64_t now = NowNs();
+    if (received == 1) first_ns = now;
+    last_ns = now;
+    bytes += n;
+    delay_ms.push_back(1e-6 * static_cast<double>(now - d.sent_ns));
   }
   std::sort(delay_ms.begin(), delay_ms.end());
   auto q = [&](double p) {
@@ -106,8 +121,14 @@ int Receive(int port, int count, double timeout_s) {
                                                 static_cast<std::size_t>(p * delay_ms.size()))];
   };
   const int lost = count - received;
-  std::printf("received %d of %d, lost %d (%.2f %%), one-way p50 %.3f ms, p99 %.3f ms\n", received,
-              count, lost, 100.0 * lost / count, q(0.5), q(0.99));
+  // The first datagram's bytes arrived before the window starts.
+  const double window_s = 1e-9 * static_cast<double>(last_ns - first_ns);
+  const double kbit_s =
+      window_s > 0.0 ? 8e-3 * static_cast<double>(bytes - bytes / received) / window_s : 0.0;
+  std::printf(
+      "received %d of %d, lost %d (%.2f %%), one-way p50 %.3f ms, p99 %.3f ms, throughput %.0f "
+      "kbit/s\n",
+      received, count, lost, 100.0 * lost / count, q(0.5), q(0.99), kbit_s);
   return fdi::kExitOk;
 }
 
@@ -118,12 +139,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string to;
   int port = 47000, count = 2000;
+  int size = static_cast<int>(sizeof(Datagram));
   double rate_hz = 500.0, timeout_s = 30.0;
   CLI::App* send = app.add_subcommand("send", "send COUNT numbered datagrams");
   send->add_option("--to", to, "receiver's IPv4 address")->required();
   send->add_option("--port", port, "UDP port (default 47000)")->check(CLI::Range(1, 65535));
   send->add_option("--count", count, "datagrams (default 2000)")->check(CLI::Range(1, 10000000));
   send->add_option("--rate", rate_hz, "per second (default 500)")->check(CLI::Range(1.0, 1e6));
+  send->add_option("--size", size, "bytes per datagram (default 16, at most 65000)")
+      ->check(CLI::Range(static_cast<int>(sizeof(Datagram)), kMaxSize));
   CLI::App* receive = app.add_subcommand("receive", "count what arrives, print loss and delay");
   receive->add_option("--port", port, "UDP port (default 47000)")->check(CLI::Range(1, 65535));
   receive->add_option("--count", count, "datagrams expected (default 2000)")
@@ -136,6 +160,8 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? fdi::kExitOk : fdi::kExitBadInput;
   }
   return fdi::RunReportingErrors(
-      [&] { return *send ? Send(to, port, count, rate_hz) : Receive(port, count, timeout_s); },
+      [&] {
+        return *send ? Send(to, port, count, rate_hz, size) : Receive(port, count, timeout_s);
+      },
       [](const std::string& m) { std::fprintf(stderr, "netlab_probe: %s\n", m.c_str()); });
 }

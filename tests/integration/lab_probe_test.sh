@@ -2,7 +2,8 @@
 # The lab's impairments are what they say (deploy/netlab.sh): 2000 datagrams from agent0 to the
 # monitor's host with 0 %, 10 % and 30 % loss set there, counted by netlab_probe: the measured
 # loss is within ±3 points of the set value; a delay of 20 ms (and 20 ± 5 ms) on the monitor's
-# host: the one-way median is within 10 % of 20 ms; a cut of the monitor's host stops every
+# host: the one-way median is within 10 % of 20 ms; a bandwidth cap of 2000 kbit/s: 4 Mbit/s
+# sent, 80–105 % of the cap received (tbf counts the headers too); a cut of the monitor's host stops every
 # datagram and a heal lets them through again; every change is in the lab's event log.
 source "$(dirname "$0")/lib.sh"
 lab_up 1
@@ -12,13 +13,13 @@ monitor_ip=$("$SRC/deploy/netlab.sh" hosts --name "$LAB" | awk '$1 == "monitor" 
 # probe PORT COUNT [TIMEOUT]: sends COUNT datagrams agent0 → monitor; echoes the receiver's loss
 # in %.
 probe() {
-  local port=$1 count=$2 timeout=${3:-5}
+  local port=$1 count=$2 timeout=${3:-5} size=${4:-16} rate=${5:-1000}
   on monitor "$BIN/netlab_probe" receive --port "$port" --count "$count" --timeout "$timeout" \
     >"$WORK/probe_$port.log" 2>&1 &
   local rx=$!
   wait_until 5 "the probe receiver" grep -q listening "$WORK/probe_$port.log"
   on agent0 "$BIN/netlab_probe" send --to "$monitor_ip" --port "$port" --count "$count" \
-    --rate 1000 >/dev/null || fail "netlab_probe send failed"
+    --rate "$rate" --size "$size" >/dev/null || fail "netlab_probe send failed"
   wait "$rx" || fail "netlab_probe receive failed: $(cat "$WORK/probe_$port.log")"
   log "$(tail -n 1 "$WORK/probe_$port.log")" >&2
   sed -nE 's/.*\(([0-9.]+) %\).*/\1/p' "$WORK/probe_$port.log"
@@ -44,6 +45,17 @@ for jitter in 0 5; do
     fail "delay set to 20 ± $jitter ms, measured median $got ms"
 done
 netlab heal monitor
+netlab impair monitor --rate 2000
+# 1000 datagrams of 1000 bytes at 500/s: 4 Mbit/s offered for 2 s.
+probe $port 1000 5 1000 500 >/dev/null
+got=$(sed -nE 's/.*throughput ([0-9]+) kbit.*/\1/p' "$WORK/probe_$port.log")
+port=$((port + 1))
+awk -v g="$got" 'BEGIN { exit !(g >= 1600 && g <= 2100) }' ||
+  fail "bandwidth capped at 2000 kbit/s, measured $got kbit/s"
+lab_status() { "$SRC/deploy/netlab.sh" status --name "$LAB"; }
+[[ $(lab_status) =~ monitor[^$'\n']*bandwidth\ 2Mbit ]] || fail "status does not show the monitor's cap: $(lab_status)"
+netlab heal monitor
+[[ $(lab_status) =~ bandwidth ]] && fail "heal left the bandwidth cap: $(lab_status)"
 netlab cut monitor
 got=$(probe $port 200 3)
 port=$((port + 1))
@@ -51,7 +63,8 @@ port=$((port + 1))
 netlab heal monitor
 got=$(probe $port 200)
 [ "${got%.*}" -eq 0 ] || fail "after heal: loss $got %"
-for what in "impair: monitor loss 30%" "impair: monitor delay 20 ms ± 5 ms" "cut: monitor" \
+for what in "impair: monitor loss 30%" "impair: monitor delay 20 ms ± 5 ms" \
+  "impair: monitor bandwidth 2000 kbit/s" "cut: monitor" \
   "heal: monitor"; do
   grep -q "$what" "/run/fdi-netlab/$LAB/events.log" || fail "'$what' is not in the lab's event log"
 done
