@@ -8,8 +8,9 @@
 #                        it weighs X times as much against the FDI's simulated time constants
 #   --duration S         simulated s, default 70 (paper C: faults at 28 and 53 s)
 #   --seeds LIST         noise seeds, default: the scenario's own (e.g. 1,2,3)
-#   --loss LIST          % random loss into the monitor's host, default 0,5,20,40
-#   --delay LIST         ms delay into the monitor's host, default 0,20,100 (grid with --loss)
+#   --loss LIST          % random loss into the impaired host, default 0,5,20,40
+#   --delay LIST         ms delay into the impaired host, default 0,20,100 (grid with --loss)
+#   --impair HOST        the host the grid impairs: monitor (default), console, agent<i>
 #   --jitter MS          ± ms on every delay but 0, default 5
 #   --cut LIST           s of a cut of the last vehicle's host at --cut-at, default 5,30
 #   --cut-at S           simulated s of the cuts, default 35
@@ -54,6 +55,7 @@ build=$top/build
 lab=fdicamp
 domain=77
 qos_variant=""
+impair_host=monitor
 
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 bad_usage() { echo "campaign: $*" >&2; usage >&2; exit 2; }
@@ -77,6 +79,7 @@ while [ $# -gt 0 ]; do
     --build-dir) build=$(cd "$2" && pwd); shift 2 ;;
     --name) lab=$2; shift 2 ;;
     --qos-variant) qos_variant=$2; shift 2 ;;
+    --impair) impair_host=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) bad_usage "unknown option '$1'" ;;
   esac
@@ -126,6 +129,8 @@ trap 'echo; echo "campaign: interrupted; the runs so far are in $out/results.tsv
 
 "$netlab" up --name "$lab" --agents "$n" --owner $$ >"$out/netlab.log" 2>&1 ||
   die "netlab up failed: $(tail -n 3 "$out/netlab.log")"
+"$netlab" hosts --name "$lab" | awk -v h="$impair_host" '$1 == h { f = 1 } END { exit !f }' ||
+  bad_usage "--impair: no host '$impair_host' (hosts: $("$netlab" hosts --name "$lab" | awk '{printf "%s ", $1}'))"
 dds=(--domain "$domain" --profile udp_only ${qos_variant:+--qos-variant "$qos_variant"})
 on() { local h=$1; shift; "$netlab" exec --name "$lab" "$h" "$@"; }
 
@@ -183,7 +188,10 @@ run_one() {
       local args=()
       [ "$loss" != 0 ] && args+=(--loss "$loss")
       [ "$delay" != 0 ] && args+=(--delay "$delay" --jitter "$jitter")
-      [ ${#args[@]} -gt 0 ] && "$netlab" impair --name "$lab" monitor "${args[@]}" >>"$out/netlab.log" 2>&1
+      if [ ${#args[@]} -gt 0 ]; then
+        "$netlab" impair --name "$lab" "$impair_host" "${args[@]}" >>"$out/netlab.log" 2>&1 ||
+          die "netlab impair $impair_host ${args[*]} failed: $(tail -n 1 "$out/netlab.log")"
+      fi
       ;;
     cut | partition)
       [ -n "$epoch" ] || epoch=$(date +%s%3N)
@@ -288,7 +296,7 @@ started=$SECONDS
 cr='' nl='\n'
 [ -t 1 ] && cr='\r' nl=
 echo "campaign: $(basename "$scenario"), $n vehicles, time-scale $time_scale, ${duration:-all} s, $total runs; results in $out"
-echo "$(basename "$scenario") time-scale $time_scale duration ${duration:-all} jitter $jitter cut-at $cut_at partition-at $partition_at${qos_variant:+ qos-variant $qos_variant}" >"$out/settings"
+echo "$(basename "$scenario") time-scale $time_scale duration ${duration:-all} jitter $jitter cut-at $cut_at partition-at $partition_at${qos_variant:+ qos-variant $qos_variant}; the grid impairs the $impair_host host" >"$out/settings"
 for ((k = 0; k < total; ++k)); do
   read -r kind value loss delay seed <<<"${plan[$k]}"
   done_s=$((SECONDS - started))

@@ -8,7 +8,7 @@ tsv=$dir/results.tsv
 
 # The table: one row per run, grid runs first.
 {
-  [ -f "$dir/settings" ] && echo "Settings: $(cat "$dir/settings"); impairments into the monitor's host." && echo
+  [ -f "$dir/settings" ] && echo "Settings: $(cat "$dir/settings")." && echo
   echo "| run | loss % | delay ms | seed | right | false (corrected) | comm. alarms | detection s | isolation s | sample→alarm p50 / p99 ms | frames incomplete | alarm changes stored / published |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
   awk -F'\t' 'NR > 1 {
@@ -37,7 +37,7 @@ plot_lines() {  # COLUMN TITLE_PREFIX
     first=0
   done
 }
-common="set terminal svg size 720,420 font 'sans,12'; set grid; set key outside right; set xlabel 'random loss into the monitor''s host [%]'"
+common="set terminal svg size 720,420 font 'sans,12'; set grid; set key outside right; set xlabel 'random loss into the impaired host [%]'"
 gnuplot -e "$common; set output '$dir/diagnoses.svg'; set title 'Diagnoses vs loss (mean over seeds)'; set ylabel 'count'; set yrange [0:*]; plot $(plot_lines 2 right), $(plot_lines 3 false), $(plot_lines 4 'comm. alarms')"
 gnuplot -e "$common; set output '$dir/latency.svg'; set title 'Sample → alarm latency at the console'; set ylabel 'ms'; set yrange [0:*]; plot $(plot_lines 5 p50), $(plot_lines 6 p99)"
 gnuplot -e "$common; set output '$dir/frames.svg'; set title 'Frames incomplete at the monitor'; set ylabel 'frames'; set yrange [0:*]; plot $(plot_lines 7 incomplete)"
