@@ -8,7 +8,7 @@
 #                            [--domain N] [--db FILE] [--build-dir DIR] [--epoch UNIX_MS]
 #                            [--http-port P | --no-web] [--keep-console] [--lab]
 #                            [--logs DIR] [--no-build] [--qos-variant V]
-#   deploy/launch_platoon.sh --site FILE --host NAME [--epoch UNIX_MS] [--db FILE]
+#   deploy/launch_platoon.sh --site FILE (--host NAME | --lab) [--epoch UNIX_MS] [--db FILE]
 #                            [--build-dir DIR] [--http-port P | --no-web] [--keep-console]
 #                            [--logs DIR] [--no-build]
 #
@@ -27,6 +27,9 @@
 # must be synchronised (NTP/PTP; an offset shifts that vehicle's ticks). A host
 # with a monitor or agents ends when they have; one with only a console or a discovery server
 # runs until Ctrl-C / SIGTERM (--keep-console keeps the console after the run, as always).
+# --site FILE --lab: the whole site on this machine, each inventory host on an emulated host of
+# its own (netlab.sh up --site; multicast dropped for a Discovery Server site) running the very
+# command above for its host; the console host's alarms shown here, its page forwarded.
 #
 # Defaults: SCENARIO deploy/scenarios/paper_c.yaml; time-scale 1 (real time; 10 runs paper C
 # in 10 s); duration the scenario's; profile default (shared memory + UDP); domain 0;
@@ -70,7 +73,7 @@ while [ $# -gt 0 ]; do
     --http-port) web_args=(--http-port "$2"); shift 2 ;;
     --no-web) web_args=(--no-web); shift ;;
     --keep-console) keep_console=1; shift ;;
-    --lab) lab=run$(($$ % 1000000)); run_options+=("$1"); shift ;;
+    --lab) lab=run$(($$ % 1000000)); shift ;;
     --site) site=$2; shift 2 ;;
     --host) site_host=$2; shift 2 ;;
     --epoch) epoch=$2; shift 2 ;;
@@ -84,7 +87,11 @@ while [ $# -gt 0 ]; do
 done
 if [ -n "$site" ]; then
   [ -f "$site" ] || bad_usage "no inventory file $site"
-  [ -n "$site_host" ] || bad_usage "--site needs --host NAME (the inventory host this machine is)"
+  if [ -n "$lab" ]; then
+    [ -z "$site_host" ] || bad_usage "--lab --site runs every host of the inventory, each on an emulated host: no --host"
+  else
+    [ -n "$site_host" ] || bad_usage "--site needs --host NAME (the inventory host this machine is), or --lab (every host in the lab)"
+  fi
   [ ${#run_options[@]} -eq 0 ] ||
     bad_usage "--site takes the scenario, time-scale, duration, profile and domain from the inventory (so that every host runs the same): drop ${run_options[*]}"
   site=$(cd "$(dirname "$site")" && pwd)/$(basename "$site")
@@ -113,6 +120,85 @@ fi
 for p in vehicle_agent rsu_monitor host_console ${site:+fdi_site}; do
   [ -x "$bin/$p" ] || { echo "launch_platoon: no $bin/$p (build it, or drop --no-build)" >&2; exit 1; }
 done
+
+# --- --lab --site: every host of the inventory on an emulated host of its own ---
+if [ -n "$site" ] && [ -n "$lab" ]; then
+  [ "$(id -u)" -eq 0 ] || { echo "launch_platoon: --lab needs root (network namespaces)" >&2; exit 2; }
+  "$bin/fdi_site" check "$site" >/dev/null || exit 2
+  if [ "${web_args[0]}" = --http-port ] && [ "${web_args[1]}" = 0 ]; then
+    echo "launch_platoon: --lab forwards a fixed web port: give --http-port P (not 0)" >&2
+    exit 2
+  fi
+  [ -n "$logs" ] || logs=$root/out/launch
+  mkdir -p "$logs" "$(dirname "$db")"
+  # shellcheck source=lib/processes.sh
+  . "$root/deploy/lib/processes.sh"
+  site_hosts=$("$bin/fdi_site" hosts "$site" | awk '{print $1}')
+  roles_of() { "$bin/fdi_site" plan "$site" --host "$1" | awk '$1 == "process" { print $2 }' | sort -u | tr '\n' ' '; }
+  # A Discovery Server site is tested as deployed where multicast does not pass: dropped.
+  mc=()
+  "$bin/fdi_site" plan "$site" --host "$(echo "$site_hosts" | head -n 1)" | grep -q '^discovery server' &&
+    mc=(--drop-multicast)
+  lab_pids=()
+  lab_stop() {
+    stop_processes "${lab_pids[@]+"${lab_pids[@]}"}"
+    "$root/deploy/netlab.sh" down --name "$lab" >/dev/null 2>&1 || true
+  }
+  trap 'echo; echo "launch_platoon: stopping"; lab_stop; exit 130' INT TERM
+  trap lab_stop EXIT
+  "$root/deploy/netlab.sh" up --name "$lab" --site "$site" "${mc[@]+"${mc[@]}"}" --owner $$
+  host_cmd=("$root/deploy/launch_platoon.sh" --site "$site" --no-build --build-dir "$build"
+    ${epoch:+--epoch "$epoch"} ${qos_variant:+--qos-variant "$qos_variant"})
+  # on_host HOST ARGS...: that host's launcher on its emulated host, logs in $logs/HOST/.
+  on_host() {
+    local h=$1
+    shift
+    "$root/deploy/netlab.sh" exec --name "$lab" "$h" "${host_cmd[@]}" --host "$h" --logs "$logs/$h" "$@"
+  }
+  # The discovery server's host first (the others' clients would retry meanwhile).
+  ordered=()
+  for h in $site_hosts; do [[ " $(roles_of "$h")" == *" discovery_server "* ]] && ordered=("$h" "${ordered[@]+"${ordered[@]}"}") || ordered+=("$h"); done
+  running=()
+  echo "launch_platoon: site $(basename "$site") in lab $lab: ${ordered[*]}; logs in $logs/HOST/"
+  for h in "${ordered[@]}"; do
+    r=$(roles_of "$h")
+    if [[ " $r" == *" console "* ]]; then
+      # The console's host prints the alarms here, as the main job does.
+      on_host "$h" --db "$db" "${web_args[@]}" &
+      if [ "${web_args[0]}" = --http-port ]; then
+        port=${web_args[1]}
+        socat "TCP-LISTEN:$port,bind=127.0.0.1,reuseaddr,fork" \
+          "EXEC:$root/deploy/netlab.sh exec --name $lab $h socat STDIO TCP\:127.0.0.1\:$port" &
+        lab_pids+=($!)
+        echo "launch_platoon: the web console of host $h at http://127.0.0.1:$port/"
+      fi
+    else
+      mkdir -p "$logs/$h"
+      on_host "$h" >"$logs/$h.log" 2>&1 &
+    fi
+    lab_pids+=($!)
+    [[ " $r" == *" monitor "* || " $r" == *" agent "* ]] && running+=($!)
+    if [[ " $r" == *" discovery_server "* ]]; then
+      for _ in $(seq 100); do grep -qs "discovery server up" "$logs/$h.log" && break; sleep 0.1; done
+      grep -qs "discovery server up" "$logs/$h.log" ||
+        { echo "launch_platoon: host $h's discovery server did not start: $(tail -n 3 "$logs/$h.log")" >&2; exit 1; }
+    fi
+  done
+  # The run is over when every host with a monitor or agents has ended; the serving ones
+  # (console, discovery server) are stopped then.
+  rc=0
+  for p in "${running[@]+"${running[@]}"}"; do wait "$p" || rc=1; done
+  sleep 1
+  if [ $keep_console -eq 1 ] && [ $rc -eq 0 ]; then
+    echo "launch_platoon: the run is over; the console stays up (Ctrl-C to stop)"
+    wait
+  fi
+  lab_stop
+  trap - EXIT
+  [ $rc -eq 0 ] || { echo "launch_platoon: a host's run failed; see $logs/HOST.log and $logs/HOST/" >&2; exit 1; }
+  echo "launch_platoon: done. The history: $bin/host_console history --db $db [--json]"
+  exit 0
+fi
 
 # --- the processes of this machine ---
 run_console=1
