@@ -8,18 +8,22 @@ find_package(SQLiteCpp REQUIRED)
 # The web console's HTTP server: Debian's libcpp-httplib-dev (compiled, with its defines).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+# Prometheus metrics of the monitor and the console (--metrics-port): Debian's
+# prometheus-cpp-dev (core: the registry; pull: the HTTP exposer).
+find_package(prometheus-cpp REQUIRED)
 
 add_library(fdi_services_common STATIC
   common/src/alarm_id.cpp
   common/src/dds_node.cpp
   common/src/listeners.cpp
+  common/src/metrics.cpp
   common/src/runtime.cpp
   common/src/topics.cpp
   common/src/conversions.cpp)
 add_library(fdi::services_common ALIAS fdi_services_common)
 target_include_directories(fdi_services_common PUBLIC common/include)
 target_link_libraries(fdi_services_common PUBLIC fdi::idl fdi::fdi spdlog::spdlog CLI11::CLI11
-                      PRIVATE fdi_warnings)
+                      prometheus-cpp::core prometheus-cpp::pull PRIVATE fdi_warnings)
 target_compile_definitions(fdi_services_common PRIVATE
   FDI_DEFAULT_PROFILES_FILE="${PROJECT_SOURCE_DIR}/deploy/profiles/fdi_profiles.xml")
 

@@ -8,3 +8,6 @@ fdi_add_test(alarm_id_test alarm_id_test.cpp)
 target_link_libraries(alarm_id_test PRIVATE fdi::services_common)
 fdi_add_test(conversions_test conversions_test.cpp)
 target_link_libraries(conversions_test PRIVATE fdi::services_common)
+# The Prometheus endpoint: an HTTP client on loopback.
+fdi_add_test(metrics_test metrics_test.cpp)
+target_link_libraries(metrics_test PRIVATE fdi::services_common PkgConfig::HTTPLIB)
