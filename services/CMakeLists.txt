@@ -40,6 +40,7 @@ add_library(fdi_rsu_monitor_lib STATIC
   rsu_monitor/fleet_status_builder.cpp
   rsu_monitor/frame_assembler.cpp
   rsu_monitor/gap_bridge.cpp
+  rsu_monitor/monitor_metrics.cpp
   rsu_monitor/network_stats.cpp
   rsu_monitor/roadside_source.cpp
   rsu_monitor/vehicle_liveness.cpp)

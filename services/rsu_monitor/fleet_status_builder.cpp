@@ -13,6 +13,7 @@ FleetStatusBuilder::FleetStatusBuilder(int platoon, const pipeline::FdiPipeline&
   status_.platoon_id(static_cast<std::uint32_t>(platoon));
   status_.spacing_band_m(pipeline::kSpacingPlotBand_m);
   status_.residual_name(pipeline.channel_name());
+  status_.latency_method(kLatencyMethod);
   for (const residual::ComponentResidualInfo& r : residual::kComponentResidualTable) {
     status_.component_residual_name().emplace_back(r.name);
     status_.component_residual_label().emplace_back(r.label);
@@ -25,7 +26,9 @@ FleetStatusBuilder::FleetStatusBuilder(int platoon, const pipeline::FdiPipeline&
 
 msg::FleetStatus& FleetStatusBuilder::Build(std::int64_t tick,
                                             const std::function<bool(int)>& stale,
-                                            const MonitorCounters& c) {
+                                            const MonitorCounters& c,
+                                            const std::vector<LinkStats>& links,
+                                            const FrameWindow& frames, double window_s) {
   const pipeline::PipelineSnapshot& s = pipeline_.snapshot();
   status_.tick(tick);
   status_.t_s(s.t_s);
@@ -51,6 +54,15 @@ msg::FleetStatus& FleetStatusBuilder::Build(std::int64_t tick,
             : flagged                  ? "ERROR"
             : worst > kWarnRatio       ? "WARN"
                                        : "OK");
+    const LinkStats l = i < links.size() ? links[i] : LinkStats();
+    x.loss_pct(l.loss_pct);
+    x.latency_p50_ms(l.latency_p50_ms);
+    x.latency_p99_ms(l.latency_p99_ms);
+    x.samples_received(l.samples);
+    x.samples_lost(l.lost);
+    x.late_samples(l.late);
+    x.duplicate_samples(l.duplicate);
+    x.seq_restarts(l.restarts);
   }
   status_.frames(c.frames);
   status_.incomplete_frames(c.incomplete_frames);
@@ -59,6 +71,10 @@ msg::FleetStatus& FleetStatusBuilder::Build(std::int64_t tick,
   status_.unknown_samples(c.unknown);
   status_.foreign_writer_samples(c.foreign_writer);
   status_.invalid_samples(c.invalid);
+  status_.network_window_s(window_s);
+  status_.window_frames(frames.frames);
+  status_.window_incomplete_frames(frames.incomplete);
+  status_.bridged_samples(c.bridged_samples);
   return status_;
 }
 

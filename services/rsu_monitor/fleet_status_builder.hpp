@@ -6,6 +6,7 @@
 #include "fdi/pipeline/fdi_pipeline.hpp"
 #include "fdiPubSubTypes.h"
 #include "monitor_counters.hpp"
+#include "network_stats.hpp"
 
 namespace fdi::services {
 
@@ -16,14 +17,17 @@ inline constexpr double kWarnRatio = 0.7;
 /// The monitor's FleetStatus (fdi/fleet_status, ~10 Hz) from the pipeline's snapshot: the
 /// spacings with d* and its plot band, every r_j with TA_j and its name, every vehicle's
 /// component ratios (named after libfdi's component table) and state, and the monitor's
-/// counters. Vehicle state: STALE if silent, ERROR if a component flag is up, WARN above
-/// kWarnRatio, else OK. No DDS.
+/// counters, and the network figures: each vehicle's loss and latency (NetworkStats), the
+/// frames of the window and how latency is measured (kLatencyMethod). Vehicle state: STALE if
+/// silent, ERROR if a component flag is up, WARN above kWarnRatio, else OK. No DDS.
 class FleetStatusBuilder {
  public:
   FleetStatusBuilder(int platoon, const pipeline::FdiPipeline& pipeline);
-  /// The status after frame `tick`. `stale(v)`: vehicle v is silent.
+  /// The status after frame `tick`. `stale(v)`: vehicle v is silent; `links[v]`: its network
+  /// figures (missing ones: NaN, 0); `frames`: the frames of the window of `window_s`.
   msg::FleetStatus& Build(std::int64_t tick, const std::function<bool(int)>& stale,
-                          const MonitorCounters& counters);
+                          const MonitorCounters& counters, const std::vector<LinkStats>& links,
+                          const FrameWindow& frames, double window_s);
 
  private:
   const pipeline::FdiPipeline& pipeline_;

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "fdi/common/error.hpp"
+#include "fdi/services/metrics.hpp"
 #include "fdi/services/runtime.hpp"
 #include "rsu_monitor_app.hpp"
 
@@ -27,6 +28,10 @@ int main(int argc, char** argv) {
                  "a vehicle never heard is lost this long after the first traffic [s] (default 5)");
   app.add_option("--replay", config.replay, "take the roadside spacings from this recorded log");
   app.add_flag("--forever", run_forever, "keep running after the last tick of the scenario");
+  app.add_option("--network-window", config.network_window_s,
+                 "wall-clock window of each vehicle's loss and latency in FleetStatus [s] "
+                 "(default 10)");
+  AddMetricsOptions(app, &config.metrics);
   AddCommonOptions(app, &config.node, &log_level);
   try {
     app.parse(argc, argv);

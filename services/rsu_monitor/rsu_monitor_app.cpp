@@ -32,6 +32,18 @@ double CpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// A DDS time (seconds and nanoseconds since the epoch) in nanoseconds; 0 if invalid.
+std::int64_t UnixNs(const eprosima::fastrtps::rtps::Time_t& t) {
+  if (t.seconds() <= 0) return 0;  // invalid (−1) or unset
+  return static_cast<std::int64_t>(t.seconds()) * 1000000000 + t.nanosec();
+}
+
+std::int64_t RealtimeNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
 std::string NewRunId() {
   std::random_device rd;
   char buf[32];
@@ -64,6 +76,13 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
       n_, static_cast<int>(std::lround(config_.gap_hold_s / period_s_)));
   liveness_ = std::make_unique<VehicleLiveness>(n_, config_.liveness);
   status_ = std::make_unique<FleetStatusBuilder>(config_.run.platoon, *pipeline_);
+  if (!(config_.network_window_s > 0)) throw InvalidArgument("--network-window must be > 0");
+  network_ = std::make_unique<NetworkStats>(n_, Seconds(config_.network_window_s));
+  links_.resize(static_cast<std::size_t>(n_));
+  // Before DDS: a taken metrics port fails at once.
+  metrics_endpoint_ = std::make_unique<MetricsEndpoint>(config_.metrics);
+  metrics_ = std::make_unique<MonitorMetrics>(metrics_endpoint_->registry(), n_);
+  if (metrics_endpoint_->serving()) spdlog::info("metrics: {}", metrics_endpoint_->url());
   sample_owner_.assign(static_cast<std::size_t>(n_), WriterOwnership());
   truth_owner_ = sample_owner_;
   events_.reserve(64);
@@ -82,8 +101,11 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
       node_->CreateWriter(node_->topic<msg::AlarmPubSubType>(kAlarmTopic), AlarmWriterQos());
   status_writer_ = node_->CreateWriter(node_->topic<msg::FleetStatusPubSubType>(kFleetStatusTopic),
                                        FleetStatusWriterQos());
-  publisher_ = std::make_unique<AlarmPublisher>(
-      config_.run.platoon, NewRunId(), [this](msg::Alarm& a) { alarm_writer_->write(&a); });
+  publisher_ =
+      std::make_unique<AlarmPublisher>(config_.run.platoon, NewRunId(), [this](msg::Alarm& a) {
+        alarm_writer_->write(&a);
+        metrics_->AlarmPublished(a);
+      });
 }
 
 // The node goes first: its readers still point at the listener members.
@@ -118,6 +140,14 @@ void RsuMonitorApp::DrainSamples(Clock::time_point now) {
     if (verdict == WriterOwnership::Verdict::kTakenOver) {
       spdlog::info("a new writer took over vehicle {} after the old one went silent", id);
     }
+    // The network's view of the owner's stream (kLatencyMethod): every sample that arrived,
+    // invalid ones too (their numbers are not lost).
+    const std::int64_t written_ns = UnixNs(info.source_timestamp);
+    const double latency_s =
+        written_ns > 0 ? 1e-9 * static_cast<double>(RealtimeNs() - written_ns) : std::nan("");
+    network_->Received(static_cast<int>(id), m.seq(), latency_s,
+                       verdict == WriterOwnership::Verdict::kTakenOver, now);
+    metrics_->ObserveLatency(static_cast<int>(id), latency_s);
     const std::int64_t tick = m.tick();
     if (tick < 0 || tick >= ticks_ + kTickSlack || !std::isfinite(m.t_s()) ||
         std::abs(m.t_s() - static_cast<double>(tick) * period_s_) > 0.5 * period_s_) {
@@ -131,12 +161,15 @@ void RsuMonitorApp::DrainSamples(Clock::time_point now) {
     switch (assembler_->AddSample(FromMessage(m), m.stamp_ns(), now)) {
       case FrameAssembler::Added::kAccepted:
         ++counters_.samples;
+        network_->Accepted(static_cast<int>(id));
         break;
       case FrameAssembler::Added::kLate:
         ++counters_.late;
+        network_->Late(static_cast<int>(id));
         break;
       case FrameAssembler::Added::kDuplicate:
         ++counters_.duplicate;
+        network_->Duplicate(static_cast<int>(id));
         break;
     }
   }
@@ -168,8 +201,9 @@ void RsuMonitorApp::PublishCommunication() {
   changes_.clear();
 }
 
-void RsuMonitorApp::ProcessFrame(const PendingFrame& p) {
+void RsuMonitorApp::ProcessFrame(const PendingFrame& p, Clock::time_point now) {
   const bool complete = FillSamples(p, period_s_, &frame_);
+  network_->Frame(complete, now);
   roadside_->Measure(p, &frame_);
   bridge_->Bridge(p, assembler_->with_truth(), &frame_);
   ++counters_.frames;
@@ -202,8 +236,19 @@ void RsuMonitorApp::PublishStatus() {
   counters_.alarms_published = publisher_->published();
   counters_.suppressed_events = publisher_->suppressed();
   counters_.bridged_samples = bridge_->bridged_samples();
+  const auto now = Clock::now();
+  for (int v = 0; v < n_; ++v) links_[static_cast<std::size_t>(v)] = network_->Link(v, now);
+  const FrameWindow frames = network_->Frames(now);
   status_writer_->write(&status_->Build(
-      last_processed_tick_, [&](int v) { return liveness_->stale(v); }, counters_));
+      last_processed_tick_, [&](int v) { return liveness_->stale(v); }, counters_, links_, frames,
+      network_->window_s()));
+  MonitorMatches m;
+  m.sample_writers = MatchedWriters(sample_reader_);
+  m.truth_writers = truth_reader_ ? MatchedWriters(truth_reader_) : 0;
+  m.alarm_readers = MatchedReaders(alarm_writer_);
+  m.status_readers = MatchedReaders(status_writer_);
+  metrics_->Update(counters_, links_, m,
+                   std::chrono::duration<double>(assembler_->frame_wait()).count());
 }
 
 int RsuMonitorApp::Run() {
@@ -219,7 +264,7 @@ int RsuMonitorApp::Run() {
     DrainSamples(now);
     liveness_->Check(now, &changes_);
     PublishCommunication();
-    while (assembler_->PopReady(now, not_expected, &released_)) ProcessFrame(released_);
+    while (assembler_->PopReady(now, not_expected, &released_)) ProcessFrame(released_, now);
     // Say when the frame wait adapted (by a fifth or more) to what the network does.
     const double wait_s = std::chrono::duration<double>(assembler_->frame_wait()).count();
     if (std::abs(wait_s - logged_frame_wait_s_) > 0.2 * logged_frame_wait_s_) {
@@ -239,13 +284,28 @@ int RsuMonitorApp::Run() {
   alarm_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(config_.linger_s));
   const double cpu = CpuSeconds() - cpu0;
   const MonitorCounters& c = counters_;
+  std::uint64_t lost = 0, restarts = 0;
+  for (const LinkStats& l : links_) {
+    lost += l.lost;
+    restarts += l.restarts;
+  }
   spdlog::info(
       "summary: frames={} incomplete={} samples={} late={} duplicate={} unknown={} "
-      "foreign_writer={} invalid={} bridged={} suppressed={} alarms={} cpu_s={:.3f} "
-      "cpu_us_per_sample={:.1f}",
+      "foreign_writer={} invalid={} bridged={} suppressed={} alarms={} lost={} seq_restarts={} "
+      "cpu_s={:.3f} cpu_us_per_sample={:.1f}",
       c.frames, c.incomplete_frames, c.samples, c.late, c.duplicate, c.unknown, c.foreign_writer,
-      c.invalid, c.bridged_samples, c.suppressed_events, c.alarms_published, cpu,
+      c.invalid, c.bridged_samples, c.suppressed_events, c.alarms_published, lost, restarts, cpu,
       c.samples ? 1e6 * cpu / static_cast<double>(c.samples) : 0.0);
+  // Each vehicle's stream over the last window (one line each: the figures FleetStatus had).
+  for (int v = 0; v < n_; ++v) {
+    const LinkStats& l = links_[static_cast<std::size_t>(v)];
+    spdlog::info(
+        "network: vehicle {} received={} lost={} late={} duplicate={} restarts={} | last {:.0f} "
+        "s: loss={:.2f}% latency p50={:.3f} ms p99={:.3f} ms (one-way, needs clock sync across "
+        "hosts)",
+        v, l.samples, l.lost, l.late, l.duplicate, l.restarts, network_->window_s(), l.loss_pct,
+        l.latency_p50_ms, l.latency_p99_ms);
+  }
   return kExitOk;
 }
 

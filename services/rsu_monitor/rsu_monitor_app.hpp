@@ -12,6 +12,7 @@
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/listeners.hpp"
+#include "fdi/services/metrics.hpp"
 #include "fdi/services/runtime.hpp"
 #include "fdi/services/writer_ownership.hpp"
 #include "fdiPubSubTypes.h"
@@ -19,6 +20,8 @@
 #include "frame_assembler.hpp"
 #include "gap_bridge.hpp"
 #include "monitor_counters.hpp"
+#include "monitor_metrics.hpp"
+#include "network_stats.hpp"
 #include "roadside_source.hpp"
 #include "vehicle_liveness.hpp"
 
@@ -33,7 +36,9 @@ namespace fdi::services {
 ///   liveness: LivenessOptions (silence 0.3 s, startup grace 5 s); status_period_s 0.1
 ///   (FleetStatus, ~10 Hz); replay none (roadside spacings from the vehicle truth; with a log:
 ///   its recorded roadside column); exit_at_end true (stop after the last tick of the run);
-///   linger_s 2 (time left to deliver the last alarms).
+///   linger_s 2 (time left to deliver the last alarms); network_window_s 10 (the wall-clock
+///   window of each vehicle's loss and latency, NetworkStats); metrics: MetricsOptions (off;
+///   loopback when on).
 struct RsuMonitorConfig {
   NodeConfig node;
   RunSelection run;
@@ -45,13 +50,18 @@ struct RsuMonitorConfig {
   std::optional<std::string> replay;
   bool exit_at_end = true;
   double linger_s = 2.0;
+  double network_window_s = 10.0;
+  MetricsOptions metrics;
 };
 
 /// The roadside unit (DESIGN §1), the DDS glue around its parts: samples and truth are taken
 /// from their readers, checked (roster, owner writer, tick and time), and given to the
 /// FrameAssembler and the VehicleLiveness; each released frame gets its roadside spacings
 /// (RoadsideSource) and goes through the libfdi pipeline; the events go out through the
-/// AlarmPublisher, the status through the FleetStatusBuilder.
+/// AlarmPublisher, the status through the FleetStatusBuilder. Every sample of a roster vehicle
+/// from its owner writer is measured (NetworkStats: loss from its sequence numbers, one-way
+/// latency by kLatencyMethod); the counts are Prometheus metrics (MonitorMetrics) when
+/// --metrics-port is given.
 class RsuMonitorApp {
  public:
   /// @throws scenario::ScenarioError, fdi::InvalidArgument for bad input; DdsError.
@@ -67,7 +77,7 @@ class RsuMonitorApp {
   void DrainTruth(Clock::time_point now);
   /// Publishes communication changes, stamped with the time of the last frame processed.
   void PublishCommunication();
-  void ProcessFrame(const PendingFrame& p);
+  void ProcessFrame(const PendingFrame& p, Clock::time_point now);
   void PublishStatus();
 
   RsuMonitorConfig config_;
@@ -82,6 +92,10 @@ class RsuMonitorApp {
   std::unique_ptr<VehicleLiveness> liveness_;
   std::unique_ptr<AlarmPublisher> publisher_;
   std::unique_ptr<FleetStatusBuilder> status_;
+  std::unique_ptr<NetworkStats> network_;
+  std::unique_ptr<MetricsEndpoint> metrics_endpoint_;
+  std::unique_ptr<MonitorMetrics> metrics_;
+  std::vector<LinkStats> links_;
   std::vector<WriterOwnership> sample_owner_, truth_owner_;
 
   std::unique_ptr<DdsNode> node_;

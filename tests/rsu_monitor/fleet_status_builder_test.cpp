@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cmath>
+
 #include "fdi/residual/component_table.hpp"
 #include "fdi/sim/platoon_simulator.hpp"
 
@@ -27,8 +30,24 @@ TEST(FleetStatusBuilder, CarriesTheNamesTheRatiosAndTheStates) {
   MonitorCounters counters;
   counters.frames = 100;
   counters.late = 3;
+  counters.bridged_samples = 7;
+  // Vehicle 2's stream: 4 of 100 numbers lost, latencies 1..96 ms; the others heard nothing.
+  NetworkStats net(4);
+  NetworkStats::Clock::time_point now{};
+  double latency_ms = 0.0;
+  for (std::uint64_t seq = 0; seq < 100; ++seq) {
+    if (seq % 25 == 1) continue;
+    now += std::chrono::milliseconds(10);
+    net.Received(2, seq, 1e-3 * ++latency_ms, false, now);
+  }
+  net.Late(2);
+  net.Duplicate(2);
+  net.Frame(false, now);
+  net.Frame(true, now);
+  std::vector<LinkStats> links;
+  for (int v = 0; v < 4; ++v) links.push_back(net.Link(v, now));
   const msg::FleetStatus& s = b.Build(
-      tick, [](int v) { return v == 3; }, counters);
+      tick, [](int v) { return v == 3; }, counters, links, net.Frames(now), net.window_s());
   EXPECT_EQ(s.platoon_id(), 2u);
   EXPECT_EQ(s.tick(), tick);
   EXPECT_EQ(s.residual_name(), (std::vector<std::string>{"r1", "r2", "r3"}));
@@ -51,6 +70,24 @@ TEST(FleetStatusBuilder, CarriesTheNamesTheRatiosAndTheStates) {
   EXPECT_EQ(s.vehicles()[3].state(), "STALE");
   EXPECT_EQ(s.frames(), 100u);
   EXPECT_EQ(s.late_samples(), 3u);
+  // The network figures, per vehicle and of the window.
+  const msg::VehicleStatus& v2 = s.vehicles()[2];
+  EXPECT_DOUBLE_EQ(v2.loss_pct(), 4.0);
+  EXPECT_DOUBLE_EQ(v2.latency_p50_ms(), 48.0);
+  EXPECT_DOUBLE_EQ(v2.latency_p99_ms(), 96.0);
+  EXPECT_EQ(v2.samples_received(), 96u);
+  EXPECT_EQ(v2.samples_lost(), 4u);
+  EXPECT_EQ(v2.late_samples(), 1u);
+  EXPECT_EQ(v2.duplicate_samples(), 1u);
+  EXPECT_EQ(v2.seq_restarts(), 0u);
+  EXPECT_TRUE(std::isnan(s.vehicles()[0].loss_pct()));
+  EXPECT_TRUE(std::isnan(s.vehicles()[0].latency_p50_ms()));
+  EXPECT_EQ(s.vehicles()[0].samples_received(), 0u);
+  EXPECT_DOUBLE_EQ(s.network_window_s(), 10.0);
+  EXPECT_EQ(s.window_frames(), 2u);
+  EXPECT_EQ(s.window_incomplete_frames(), 1u);
+  EXPECT_EQ(s.bridged_samples(), 7u);
+  EXPECT_NE(s.latency_method().find("clock"), std::string::npos);
 }
 
 }  // namespace
