@@ -53,6 +53,7 @@ add_library(fdi_host_console_lib STATIC
   host_console/host_console_app.cpp
   host_console/alarm_store.cpp
   host_console/alarm_board.cpp
+  host_console/console_metrics.cpp
   host_console/fault_command.cpp
   host_console/web_hub.cpp
   host_console/web_json.cpp

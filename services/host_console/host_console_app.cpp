@@ -61,6 +61,9 @@ HostConsoleApp::HostConsoleApp(HostConsoleConfig config)
     : config_(std::move(config)), store_(config_.db) {
   tty_ = isatty(STDOUT_FILENO) != 0;
   board_.Load(store_);
+  metrics_endpoint_ = std::make_unique<MetricsEndpoint>(config_.metrics);
+  metrics_ = std::make_unique<ConsoleMetrics>(metrics_endpoint_->registry());
+  if (metrics_endpoint_->serving()) spdlog::info("metrics: {}", metrics_endpoint_->url());
   config_.node.name = "host_console";
   node_ = std::make_unique<DdsNode>(config_.node);
   alarm_reader_ = node_->CreateReader(node_->topic<msg::AlarmPubSubType>(kAlarmTopic),
@@ -99,6 +102,7 @@ void HostConsoleApp::DrainAlarms() {
     ++received_;
     const std::int64_t now = UnixMs();
     const std::optional<std::int64_t> row = store_.Insert(a, now);
+    metrics_->AlarmReceived(a, row.has_value());
     if (!row) continue;  // redelivered: already stored and shown
     ++stored_;
     bool new_run = false;
@@ -122,6 +126,7 @@ void HostConsoleApp::DrainStatus() {
     if (!info.valid_data) continue;
     status_ = s;
     have_status_ = true;
+    metrics_->StatusReceived();
     if (hub_) hub_->UpdateStatus(status_, UnixMs(), Clock::now());
   }
   if (hub_) hub_->CheckMonitor(Clock::now());
@@ -207,6 +212,8 @@ int HostConsoleApp::Run() {
       matched = MatchedWriters(alarm_reader_);
       spdlog::info("host console: {} alarm writer(s) matched", matched);
     }
+    metrics_->Matches({matched, MatchedWriters(status_reader_), MatchedWriters(ack_reader_),
+                       MatchedReaders(ack_writer_)});
     DrainAlarms();
     DrainAcks();
     DrainWebAcks();

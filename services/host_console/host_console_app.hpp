@@ -7,8 +7,10 @@
 
 #include "alarm_board.hpp"
 #include "alarm_store.hpp"
+#include "console_metrics.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/listeners.hpp"
+#include "fdi/services/metrics.hpp"
 #include "fdiPubSubTypes.h"
 #include "web_hub.hpp"
 #include "web_server.hpp"
@@ -18,7 +20,7 @@ namespace fdi::services {
 /// Everything `host_console` takes. Defaults: db "alarms.sqlite"; status_every_s 1 on a
 /// terminal (one line redrawn in place), 5 otherwise (one line each); quiet false;
 /// exit_after_s none (run until SIGINT/SIGTERM); the web console on 127.0.0.1:8080, fed
-/// statuses at ≤ 5 Hz.
+/// statuses at ≤ 5 Hz; no metrics (MetricsOptions: --metrics-port, loopback when on).
 struct HostConsoleConfig {
   NodeConfig node;
   std::string db = "alarms.sqlite";
@@ -28,6 +30,7 @@ struct HostConsoleConfig {
   bool web = true;
   WebServerOptions http;  ///< http.db is set from db.
   double web_status_rate_hz = 5.0;
+  MetricsOptions metrics;
 };
 
 /// The operators' console (DESIGN §1): prints every alarm change and diagnosis as it arrives
@@ -38,7 +41,7 @@ struct HostConsoleConfig {
 /// alarm); the store makes redelivery harmless.
 class HostConsoleApp {
  public:
-  /// @throws StoreError, DdsError, WebError.
+  /// @throws StoreError, DdsError, WebError; fdi::InvalidArgument (the metrics port taken).
   explicit HostConsoleApp(HostConsoleConfig config);
   ~HostConsoleApp();
   int Run();
@@ -54,6 +57,8 @@ class HostConsoleApp {
 
   HostConsoleConfig config_;
   AlarmStore store_;
+  std::unique_ptr<MetricsEndpoint> metrics_endpoint_;
+  std::unique_ptr<ConsoleMetrics> metrics_;
   std::unique_ptr<DdsNode> node_;
   Waker waker_;
   DataWaker alarm_events_{&waker_}, status_events_{&waker_}, ack_events_{&waker_};

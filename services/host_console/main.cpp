@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "fault_command.hpp"
+#include "fdi/services/metrics.hpp"
 #include "fdi/services/runtime.hpp"
 #include "host_console_app.hpp"
 
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   app.add_option("--web-rate", config.web_status_rate_hz,
                  "most statuses sent to each page per second (default 5)")
       ->check(CLI::Range(0.1, 100.0));
+  AddMetricsOptions(app, &config.metrics);
   AddCommonOptions(app, &config.node, &log_level);
   app.fallthrough();
 

@@ -84,7 +84,7 @@ void WebHub::UpdateStatus(const msg::FleetStatus& status, std::int64_t received_
   status_ = StatusPointJson(status, received_unix_ms);
   const double t = status.t_s();
   if (!trend_.empty() && t < trend_.back().first) trend_.clear();  // a new monitor run
-  trend_.emplace_back(t, status_);
+  trend_.emplace_back(t, StatusPointJson(status, received_unix_ms, StatusDetail::kPlotted));
   while (!trend_.empty() && t - trend_.front().first > options_.trend_s) trend_.pop_front();
   BroadcastLocked(SseFrame("status", status_));
   if (!monitor_live_) {

@@ -57,7 +57,9 @@ std::string AlarmEntryJson(const BoardEntry& e) {
   return Dump(j);
 }
 
-std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_unix_ms) {
+std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_unix_ms,
+                            StatusDetail detail) {
+  const bool full = detail == StatusDetail::kFull;
   auto numbers = [](const std::vector<double>& v) {
     Json a = Json::array();
     for (double x : v) a.push_back(PlotNumber(x));
@@ -83,14 +85,32 @@ std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_uni
   j["component_residuals"] = std::move(components);
   Json vehicles = Json::array();
   for (const msg::VehicleStatus& v : s.vehicles()) {
-    vehicles.push_back(Json{
-        {"id", v.vehicle_id()}, {"state", v.state()}, {"ratio", numbers(v.component_ratio())}});
+    Json vehicle{
+        {"id", v.vehicle_id()}, {"state", v.state()}, {"ratio", numbers(v.component_ratio())}};
+    if (full) {
+      vehicle["net"] = Json{{"loss_pct", PlotNumber(v.loss_pct())},
+                            {"p50_ms", PlotNumber(v.latency_p50_ms())},
+                            {"p99_ms", PlotNumber(v.latency_p99_ms())},
+                            {"received", v.samples_received()},
+                            {"lost", v.samples_lost()},
+                            {"late", v.late_samples()},
+                            {"duplicate", v.duplicate_samples()},
+                            {"restarts", v.seq_restarts()}};
+    }
+    vehicles.push_back(std::move(vehicle));
   }
   j["vehicles"] = std::move(vehicles);
   j["frames"] = s.frames();
   j["incomplete_frames"] = s.incomplete_frames();
   j["rejected_samples"] = s.late_samples() + s.duplicate_samples() + s.unknown_samples() +
                           s.foreign_writer_samples() + s.invalid_samples();
+  if (full) {
+    j["network"] = Json{{"window_s", Number(s.network_window_s())},
+                        {"latency_method", s.latency_method()},
+                        {"window_frames", s.window_frames()},
+                        {"window_incomplete_frames", s.window_incomplete_frames()},
+                        {"bridged_samples", s.bridged_samples()}};
+  }
   j["received_unix_ms"] = received_unix_ms;
   return Dump(j);
 }

@@ -11,8 +11,14 @@ namespace fdi::services {
 /// The AlarmEntry object of the web API (web/API.md): one alarm as the board shows it.
 std::string AlarmEntryJson(const BoardEntry& e);
 
+/// What a StatusPoint carries: everything (the live status: each vehicle's `net`, the
+/// `network` object), or only what the plots draw (trend points: the network figures are the
+/// latest only, which keeps a 300 s trend of 20 vehicles at 5 Hz near 4 MB instead of 7).
+enum class StatusDetail { kFull, kPlotted };
+
 /// The StatusPoint object of the web API: one FleetStatus, NaN as null.
-std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_unix_ms);
+std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_unix_ms,
+                            StatusDetail detail = StatusDetail::kFull);
 
 /// {"error": message, "status": status}.
 std::string ErrorJson(int status, const std::string& message);

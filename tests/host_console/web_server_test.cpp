@@ -378,7 +378,7 @@ TEST(StatusPointJson, PlottedValuesKeepSixSignificantDigits) {
     s.spacing_m()[j] = 0.49752411366631877 + 1e-3 * static_cast<double>(j);
     s.residual()[j] = -0.0123456789;
   }
-  const std::string text = StatusPointJson(s, 0);
+  const std::string text = StatusPointJson(s, 0, StatusDetail::kPlotted);
   const Json j = Json::parse(text);
   EXPECT_DOUBLE_EQ(j["spacing_m"][0].get<double>(), 0.497524);
   EXPECT_DOUBLE_EQ(j["residual"][0].get<double>(), -0.0123457);
@@ -387,7 +387,43 @@ TEST(StatusPointJson, PlottedValuesKeepSixSignificantDigits) {
   ASSERT_EQ(j["component_residuals"].size(), 6u);
   EXPECT_EQ(j["component_residuals"][4]["name"], "R5");
   EXPECT_EQ(j["component_residuals"][4]["label"], "GPS");
-  EXPECT_LT(text.size(), 2800u) << "a 20-vehicle StatusPoint";
+  EXPECT_LT(text.size(), 2800u) << "a 20-vehicle trend StatusPoint";
+  EXPECT_FALSE(j["vehicles"][0].contains("net"));
+  EXPECT_FALSE(j.contains("network"));
+}
+
+TEST(StatusPointJson, TheLiveStatusCarriesTheNetworkFigures) {
+  msg::FleetStatus s = Status(12.34, 20);
+  s.vehicles()[3].loss_pct(2.5);
+  s.vehicles()[3].latency_p50_ms(0.41234567);
+  s.vehicles()[3].latency_p99_ms(std::nan(""));
+  s.vehicles()[3].samples_received(1000);
+  s.vehicles()[3].samples_lost(25);
+  s.vehicles()[3].late_samples(4);
+  s.vehicles()[3].duplicate_samples(1);
+  s.vehicles()[3].seq_restarts(2);
+  s.network_window_s(10.0);
+  s.latency_method("one-way, needs clock sync");
+  s.window_frames(1000);
+  s.window_incomplete_frames(7);
+  s.bridged_samples(9);
+  const std::string text = StatusPointJson(s, 0);
+  const Json j = Json::parse(text);
+  const Json& net = j["vehicles"][3]["net"];
+  EXPECT_DOUBLE_EQ(net["loss_pct"].get<double>(), 2.5);
+  EXPECT_DOUBLE_EQ(net["p50_ms"].get<double>(), 0.412346);
+  EXPECT_TRUE(net["p99_ms"].is_null());
+  EXPECT_EQ(net["received"], 1000);
+  EXPECT_EQ(net["lost"], 25);
+  EXPECT_EQ(net["late"], 4);
+  EXPECT_EQ(net["duplicate"], 1);
+  EXPECT_EQ(net["restarts"], 2);
+  EXPECT_EQ(j["network"]["window_s"], 10.0);
+  EXPECT_EQ(j["network"]["latency_method"], "one-way, needs clock sync");
+  EXPECT_EQ(j["network"]["window_frames"], 1000);
+  EXPECT_EQ(j["network"]["window_incomplete_frames"], 7);
+  EXPECT_EQ(j["network"]["bridged_samples"], 9);
+  EXPECT_LT(text.size(), 5000u) << "a 20-vehicle live StatusPoint";
 }
 
 TEST(EventStream, ASlowReaderIsClosedRatherThanLosingEvents) {

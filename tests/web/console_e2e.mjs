@@ -216,6 +216,70 @@ async function main() {
     summary.residuals = r.residuals.length;
   });
 
+  await step('6a the network panel and the tiles show what the stream carries', async () => {
+    // The panel is redrawn on the next animation frame after a status: read the stream's values
+    // and the page's text in one go, a few tries in case a status lands between the two.
+    const read = () => page.evaluate(() => new Promise(resolve => requestAnimationFrame(() => {
+      const st = window.fdiConsole.status;
+      resolve({
+        status: st,
+        rows: Array.from(document.querySelectorAll('#network tbody tr.network-row')).map(tr => ({
+          vehicle: tr.dataset.vehicle,
+          cells: Object.fromEntries(Array.from(tr.querySelectorAll('td')).map(td => [td.dataset.col, td.textContent])),
+        })),
+        tiles: Array.from(document.querySelectorAll('.vehicle-tile')).map(t => [t.dataset.vehicle, t.querySelector('.net')?.textContent ?? null]),
+        frames: document.querySelector('#network-frames')?.textContent ?? '',
+        method: document.querySelector('#network-method')?.textContent ?? '',
+      });
+    })));
+    // The page's promise, written out independently of app.js: 2 decimals, '—' for null.
+    const f = (v, d) => (typeof v === 'number' && Number.isFinite(v) ? v.toFixed(d) : '—');
+    const c = v => (typeof v === 'number' ? String(v) : '—');
+    const mismatches = r => {
+      const out = [];
+      const vehicles = r.status?.vehicles ?? [];
+      if (r.rows.length !== vehicles.length) out.push(`${r.rows.length} network rows, ${vehicles.length} vehicles in the status`);
+      vehicles.forEach((v, i) => {
+        const row = r.rows[i];
+        const n = v.net ?? {};
+        const want = { vehicle: `v${v.id}`, loss: f(n.loss_pct, 2), p50: f(n.p50_ms, 2), p99: f(n.p99_ms, 2), late: c(n.late),
+          duplicate: c(n.duplicate), lost: c(n.lost), received: c(n.received), restarts: c(n.restarts) };
+        for (const [col, text] of Object.entries(want)) {
+          if (row?.cells?.[col] !== text) out.push(`v${v.id} ${col}: panel "${row?.cells?.[col]}", stream ${text}`);
+        }
+        const tile = r.tiles.find(([id]) => id === String(v.id));
+        const tileWant = `loss ${f(n.loss_pct, 1)} % · ${f(n.p50_ms, 2)} ms`;
+        if (tile?.[1] !== tileWant) out.push(`tile v${v.id}: "${tile?.[1]}", stream "${tileWant}"`);
+      });
+      const net = r.status?.network;
+      if (!net) out.push('the status has no network object');
+      else {
+        const frames = `incomplete frames: ${net.window_incomplete_frames} of ${net.window_frames} in the window`;
+        if (!r.frames.startsWith(frames)) out.push(`frames line "${r.frames}", expected it to start "${frames}"`);
+        if (!r.frames.includes(`${r.status.incomplete_frames} of ${r.status.frames} in the run`)) out.push(`frames line "${r.frames}" lacks the run's ${r.status.incomplete_frames} of ${r.status.frames}`);
+        if (r.method !== `latency: ${net.latency_method}`) out.push(`method "${r.method}", stream "${net.latency_method}"`);
+      }
+      return out;
+    };
+    let r = null, bad = ['not read'];
+    for (let i = 0; i < 5 && bad.length; i++) {
+      r = await read();
+      bad = mismatches(r);
+      if (bad.length) await page.waitForTimeout(300);
+    }
+    if (bad.length) fail(`the network panel differs from the stream: ${bad.join('; ')}`);
+    // What the stream carries is measured, not placeholders: one host, scenario C running.
+    for (const v of r.status.vehicles) {
+      const n = v.net;
+      if (!(n.received > 0)) fail(`v${v.id}: ${n.received} samples received`);
+      if (!(n.loss_pct >= 0 && n.loss_pct <= 100)) fail(`v${v.id}: loss ${n.loss_pct} %`);
+      if (!(n.p50_ms > 0 && n.p50_ms <= n.p99_ms && n.p99_ms < 1000)) fail(`v${v.id}: latency p50 ${n.p50_ms} ms, p99 ${n.p99_ms} ms`);
+    }
+    if (!/clock/.test(r.status.network.latency_method)) fail(`latency method "${r.status.network.latency_method}" says nothing of clocks`);
+    summary.network = r.rows.map(x => x.cells);
+    console.log(`     ${r.rows.map(x => `${x.cells.vehicle} loss ${x.cells.loss} % p50 ${x.cells.p50} ms p99 ${x.cells.p99} ms`).join(' · ')}`);
+  });
+
   await step('6b a page opened mid-run shows the same alarms and its plots at once', async () => {
     const board = pg => pg.evaluate(() => JSON.stringify(
       [...window.fdiConsole.alarms.values()].map(a => [a.alarm_id, a.isa_state]).sort()));

@@ -47,7 +47,7 @@ const buf = {
 };
 
 const plots = {};  // name -> uPlot
-const dirty = { plots: false, alarms: false, tiles: false, header: false };
+const dirty = { plots: false, alarms: false, tiles: false, header: false, network: false };
 let frameRequested = false;
 
 // ---------------------------------------------------------------------------------------------
@@ -89,6 +89,7 @@ function render() {
   frameRequested = false;
   if (dirty.header) { dirty.header = false; renderHeader(); }
   if (dirty.tiles) { dirty.tiles = false; renderTiles(); }
+  if (dirty.network) { dirty.network = false; renderNetwork(); }
   if (dirty.alarms) { dirty.alarms = false; renderAlarms(); }
   if (dirty.plots && !$('#live').hidden) { dirty.plots = false; renderPlots(); }
 }
@@ -150,7 +151,8 @@ function renderTiles() {
     let tile = existing.get(id);
     if (!tile) {
       tile = el('div', { cls: 'vehicle-tile', attrs: { role: 'button', tabindex: '0', 'data-vehicle': id } });
-      tile.append(el('span', { cls: 'name' }), el('span', { cls: 'worst' }), el('span', { cls: 'state' }));
+      tile.append(el('span', { cls: 'name' }), el('span', { cls: 'worst' }), el('span', { cls: 'net' }),
+        el('span', { cls: 'state' }));
       tile.addEventListener('click', () => toggleVehicleFilter(Number(id)));
       tile.addEventListener('keydown', ev => {
         if (ev.key === 'Enter' || ev.key === ' ') { ev.preventDefault(); toggleVehicleFilter(Number(id)); }
@@ -164,12 +166,58 @@ function renderTiles() {
     const w = worstRatio(v ?? {});
     const r = componentResiduals(state.status)[w?.k];
     tile.children[1].textContent = w ? `${w.value.toFixed(2)} (${r?.name ?? '?'})` : '—';
-    tile.children[2].textContent = st;
-    tile.title = w ? `worst component ratio ${r ? `${r.name} ${r.label}` : '?'}: ${w.value.toFixed(3)}` : 'no valid ratio';
+    const net = v?.net ?? {};
+    tile.children[2].textContent = `loss ${fmt(net.loss_pct, 1)} % · ${fmt(net.p50_ms, 2)} ms`;
+    tile.children[3].textContent = st;
+    tile.title = `${w ? `worst component ratio ${r ? `${r.name} ${r.label}` : '?'}: ${w.value.toFixed(3)}` : 'no valid ratio'}\n`
+      + `samples lost ${fmt(net.loss_pct, 2)} %, one-way latency p50 ${fmt(net.p50_ms, 2)} ms, p99 ${fmt(net.p99_ms, 2)} ms`
+      + ` over the last ${fmt(state.status?.network?.window_s, 0)} s`;
   });
   for (const [id, tile] of existing) if (!keep.has(id)) tile.remove();
   // Keep DOM order = status order.
   vehicles.forEach((v, i) => { const t = box.querySelector(`[data-vehicle="${CSS.escape(String(v?.id ?? i))}"]`); if (t) box.append(t); });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Network panel: each vehicle's sample stream as the monitor receives it (FleetStatus,
+// NetworkStats); loss and latency over the monitor's window, counts over the run.
+
+const count = v => (isNum(v) ? String(v) : '—');
+
+function renderNetwork() {
+  const s = state.status;
+  const n = s?.network ?? null;
+  $('#network-window').textContent = n && isNum(n.window_s) ? `loss and latency over the last ${fmt(n.window_s, 0)} s of the monitor` : '';
+  $('#network-method').textContent = n?.latency_method ? `latency: ${n.latency_method}` : '';
+  const frames = $('#network-frames');
+  if (n && isNum(n.window_frames)) {
+    const pct = n.window_frames > 0 ? (100 * n.window_incomplete_frames) / n.window_frames : null;
+    frames.textContent = `incomplete frames: ${n.window_incomplete_frames} of ${n.window_frames} in the window (${fmt(pct, 2)} %)`
+      + ` · ${count(s.incomplete_frames)} of ${count(s.frames)} in the run · ${count(n.bridged_samples)} samples bridged`;
+    frames.dataset.windowIncomplete = String(n.window_incomplete_frames);
+    frames.dataset.incomplete = String(s.incomplete_frames ?? '');
+  } else {
+    frames.textContent = '—';
+  }
+  const rows = (s?.vehicles ?? []).map((v, i) => {
+    const id = String(v?.id ?? i);
+    const net = v?.net ?? {};
+    const tr = el('tr', { cls: 'network-row', attrs: { 'data-vehicle': id, 'data-lossy': String(isNum(net.loss_pct) && net.loss_pct > 0) } });
+    const cell = (col, text) => el('td', { cls: col === 'vehicle' ? '' : 'num', text, attrs: { 'data-col': col } });
+    tr.append(
+      cell('vehicle', `v${id}`),
+      cell('loss', fmt(net.loss_pct, 2)),
+      cell('p50', fmt(net.p50_ms, 2)),
+      cell('p99', fmt(net.p99_ms, 2)),
+      cell('late', count(net.late)),
+      cell('duplicate', count(net.duplicate)),
+      cell('lost', count(net.lost)),
+      cell('received', count(net.received)),
+      cell('restarts', count(net.restarts)),
+    );
+    return tr;
+  });
+  $('#network tbody').replaceChildren(...rows);
 }
 
 function toggleVehicleFilter(id) {
@@ -483,7 +531,7 @@ function onSnapshot(snap) {
   if (!state.status && !haveData) { resetBuffers([], [], []); buildPlots(); }
   setMonitor(snap?.monitor?.live ?? true);
   setConnection('live');
-  ['alarms', 'tiles', 'header', 'plots'].forEach(schedule);
+  ['alarms', 'tiles', 'header', 'plots', 'network'].forEach(schedule);
 }
 
 function onStatus(s) {
@@ -493,6 +541,7 @@ function onStatus(s) {
   appendPoint(s);
   schedule('tiles');
   schedule('header');
+  schedule('network');
 }
 
 /** Parses an SSE message; a malformed one is reported once instead of throwing. */
