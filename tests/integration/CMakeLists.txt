@@ -36,6 +36,9 @@ fdi_add_dds_test(fault_command fault_command_test.sh)
 # 100 Hz. Screenshots in build/artifacts/web_console.
 fdi_add_dds_test(web_console web_console_test.sh)
 fdi_add_dds_test(web_console_load web_console_load_test.sh)
+# Prometheus metrics: the real prometheus server on loopback scrapes the monitor and the console
+# (skipped only without the prometheus binary; deploy/setup.sh installs it).
+fdi_add_dds_test(metrics metrics_test.sh)
 # The same over UDPv4 only (no shared memory), on the loopback interface.
 fdi_add_dds_test(scenario_c_udp scenario_c_test.sh PROFILE udp_loopback)
 fdi_add_dds_test(agent_silence_udp agent_silence_test.sh PROFILE udp_loopback)

@@ -134,16 +134,29 @@ web_url() {
   grep -o "web console: http://[^ ]*" "$WORK/$1.log" | head -n 1 | cut -d' ' -f3
 }
 
-# start_platoon SCENARIO TIME_SCALE DURATION [N]: the monitor, then N agents on a common epoch.
+# start_platoon SCENARIO TIME_SCALE DURATION [N]: the monitor (with the options in the array
+# MONITOR_ARGS, if set), then N agents on a common epoch.
+MONITOR_ARGS=()
 start_platoon() {
   local scenario=$1 scale=$2 duration=$3 n=${4:-3} lead_ms=${EPOCH_LEAD_MS:-3000}
-  start monitor "$BIN/rsu_monitor" --scenario "$scenario" --duration "$duration" "${DDS_ARGS[@]}"
+  start monitor "$BIN/rsu_monitor" --scenario "$scenario" --duration "$duration" "${DDS_ARGS[@]}" \
+    "${MONITOR_ARGS[@]}"
   local epoch=$(($(date +%s%3N) + lead_ms))
   local i
   for ((i = 0; i < n; ++i)); do
     start "agent$i" "$BIN/vehicle_agent" --scenario "$scenario" --vehicle "$i" \
       --time-scale "$scale" --duration "$duration" --epoch "$epoch" "${DDS_ARGS[@]}"
   done
+}
+
+# free_port: a TCP port of the loopback that nothing listens on now (20000..59999, at random).
+free_port() {
+  local p i
+  for i in $(seq 1 200); do
+    p=$((20000 + RANDOM % 40000))
+    [ -z "$(ss -Hltn "sport = :$p")" ] && { echo "$p"; return; }
+  done
+  fail "no free TCP port found"
 }
 
 # history_json [DB]: the stored changes, one JSON line each.
