@@ -233,15 +233,18 @@ void RsuMonitorApp::ProcessFrame(const PendingFrame& p, Clock::time_point now) {
 }
 
 void RsuMonitorApp::PublishStatus() {
+  const auto now = Clock::now();
+  UpdateCounts(now);
+  status_writer_->write(&status_->Build(
+      last_processed_tick_, [&](int v) { return liveness_->stale(v); }, counters_, links_,
+      network_->Frames(now), network_->window_s()));
+}
+
+void RsuMonitorApp::UpdateCounts(Clock::time_point now) {
   counters_.alarms_published = publisher_->published();
   counters_.suppressed_events = publisher_->suppressed();
   counters_.bridged_samples = bridge_->bridged_samples();
-  const auto now = Clock::now();
   for (int v = 0; v < n_; ++v) links_[static_cast<std::size_t>(v)] = network_->Link(v, now);
-  const FrameWindow frames = network_->Frames(now);
-  status_writer_->write(&status_->Build(
-      last_processed_tick_, [&](int v) { return liveness_->stale(v); }, counters_, links_, frames,
-      network_->window_s()));
   MonitorMatches m;
   m.sample_writers = MatchedWriters(sample_reader_);
   m.truth_writers = truth_reader_ ? MatchedWriters(truth_reader_) : 0;
@@ -274,8 +277,14 @@ int RsuMonitorApp::Run() {
           logged_frame_wait_s_, wait_s);
       logged_frame_wait_s_ = wait_s;
     }
-    if (now >= next_status && last_processed_tick_ >= 0) {
-      PublishStatus();
+    if (now >= next_status) {
+      // Before the first frame there is no status, but the metrics (DDS matches above all:
+      // is anyone heard?) are kept current.
+      if (last_processed_tick_ >= 0) {
+        PublishStatus();
+      } else {
+        UpdateCounts(now);
+      }
       next_status = now + Seconds(config_.status_period_s);
     }
     if (config_.exit_at_end && assembler_->last_released() >= ticks_ - 1) break;

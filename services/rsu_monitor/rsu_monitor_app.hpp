@@ -79,6 +79,8 @@ class RsuMonitorApp {
   void PublishCommunication();
   void ProcessFrame(const PendingFrame& p, Clock::time_point now);
   void PublishStatus();
+  /// Brings the counters, each vehicle's network figures and the metrics up to `now`.
+  void UpdateCounts(Clock::time_point now);
 
   RsuMonitorConfig config_;
   scenario::Scenario scenario_;
