@@ -2,7 +2,8 @@
 # Paper C with LAB_DELAY_MS ± LAB_JITTER_MS of delay on every packet into the monitor's host and
 # the console's (the FDI's path: vehicles → monitor → console; the lab's NFQUEUE delay stage,
 # which also reorders): exactly the two diagnoses of DESIGN §7, no other, no communication
-# alarm; at most 10 % of the frames incomplete. (Delay into the vehicles' hosts delays the
+# alarm; at most 10 % of the frames incomplete; the monitor's measured one-way sample latency
+# (FleetStatus, NetworkStats) is the delay set. (Delay into the vehicles' hosts delays the
 # neighbours' truth the agents simulate their range finders from: docs/NETWORK.md.)
 source "$(dirname "$0")/lib.sh"
 delay=${LAB_DELAY_MS:-20}
@@ -27,4 +28,14 @@ expect_paper_c_diagnoses
 [ $((BASH_REMATCH[2] * 10)) -le "${BASH_REMATCH[1]}" ] ||
   fail "${BASH_REMATCH[2]} of ${BASH_REMATCH[1]} frames incomplete"
 no_duplicate_changes || fail "an alarm change stored twice or lost"
+# The monitor's one-way sample latency (NetworkStats; the lab's hosts share one clock, so it is
+# exact): each vehicle's median over the last window is the delay set, within the jitter and a
+# few ms of the DDS stack and the delay stage (measured 23.6 ms with 20 ± 5 ms set).
+for i in 0 1 2; do
+  line=$(grep -o "network: vehicle $i .*" "$WORK/monitor.log") || fail "no network line for vehicle $i"
+  log "$line"
+  p50=$(echo "$line" | grep -o 'p50=[0-9.-]*' | cut -d= -f2)
+  awk -v p="$p50" -v d="$delay" -v j="$jitter" 'BEGIN { exit !(p >= d - j && p <= d + 2 * j + 5) }' ||
+    fail "vehicle $i: median one-way latency $p50 ms with $delay ± $jitter ms set"
+done
 STATUS=0

@@ -24,6 +24,9 @@ kill -INT "$PID_console"
 wait_exit console 10
 
 log "loss ${loss}% into the monitor's host; $(monitor_summary)"
+# Each vehicle's stream as the monitor measured it (NetworkStats: samples lost for good, and the
+# one-way latency the repairs cost).
+grep -o 'network: vehicle .*' "$WORK/monitor.log" | while read -r line; do log "$line"; done
 expect_paper_c_diagnoses
 [ "$(count_json '"level":"communication"')" -eq 0 ] || fail "a communication alarm under loss"
 no_duplicate_changes || fail "an alarm change stored twice"
