@@ -10,18 +10,22 @@ find_package(tinyxml2 REQUIRED)
 # The web console's HTTP server: Debian's libcpp-httplib-dev (compiled, with its defines).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+# Prometheus metrics of the monitor and the console (--metrics-port): Debian's
+# prometheus-cpp-dev (core: the registry; pull: the HTTP exposer).
+find_package(prometheus-cpp REQUIRED)
 
 add_library(fdi_services_common STATIC
   common/src/alarm_id.cpp
   common/src/dds_node.cpp
   common/src/listeners.cpp
+  common/src/metrics.cpp
   common/src/runtime.cpp
   common/src/topics.cpp
   common/src/conversions.cpp)
 add_library(fdi::services_common ALIAS fdi_services_common)
 target_include_directories(fdi_services_common PUBLIC common/include)
 target_link_libraries(fdi_services_common PUBLIC fdi::idl fdi::fdi spdlog::spdlog CLI11::CLI11
-                      PRIVATE tinyxml2::tinyxml2 fdi_warnings)
+                      prometheus-cpp::core prometheus-cpp::pull PRIVATE tinyxml2::tinyxml2 fdi_warnings)
 target_compile_definitions(fdi_services_common PRIVATE
   FDI_DEFAULT_PROFILES_FILE="${PROJECT_SOURCE_DIR}/deploy/profiles/fdi_profiles.xml")
 
@@ -43,6 +47,8 @@ add_library(fdi_rsu_monitor_lib STATIC
   rsu_monitor/fleet_status_builder.cpp
   rsu_monitor/frame_assembler.cpp
   rsu_monitor/gap_bridge.cpp
+  rsu_monitor/monitor_metrics.cpp
+  rsu_monitor/network_stats.cpp
   rsu_monitor/roadside_source.cpp
   rsu_monitor/vehicle_liveness.cpp)
 target_include_directories(fdi_rsu_monitor_lib PUBLIC rsu_monitor)
@@ -54,6 +60,7 @@ add_library(fdi_host_console_lib STATIC
   host_console/host_console_app.cpp
   host_console/alarm_store.cpp
   host_console/alarm_board.cpp
+  host_console/console_metrics.cpp
   host_console/fault_command.cpp
   host_console/web_hub.cpp
   host_console/web_json.cpp

@@ -12,3 +12,6 @@ target_link_libraries(conversions_test PRIVATE fdi::services_common)
 # peers needed).
 fdi_add_test(topic_qos_test topic_qos_test.cpp)
 target_link_libraries(topic_qos_test PRIVATE fdi::services_common)
+# The Prometheus endpoint: an HTTP client on loopback.
+fdi_add_test(metrics_test metrics_test.cpp)
+target_link_libraries(metrics_test PRIVATE fdi::services_common PkgConfig::HTTPLIB)
