@@ -57,6 +57,8 @@ fdi_add_dds_test(lab_discovery_server lab_discovery_server_test.sh)
 # The inventory mode's bad input: deploy/run.sh --site and netlab.sh up --site exit 2 with the
 # reason (no lab is made; no root needed).
 fdi_add_dds_test(site_usage site_usage_test.sh)
+# The whole inventory in the lab with one command (deploy/run.sh --site FILE --lab).
+fdi_add_dds_test(run_lab_site run_lab_site_test.sh)
 foreach(loss 5 20 40)
   fdi_add_dds_test(lab_loss_${loss} lab_loss_test.sh ENV LAB_LOSS=${loss})
 endforeach()
