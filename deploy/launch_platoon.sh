@@ -7,7 +7,7 @@
 #   deploy/launch_platoon.sh [SCENARIO] [--time-scale X] [--duration S] [--profile NAME]
 #                            [--domain N] [--db FILE] [--build-dir DIR] [--epoch UNIX_MS]
 #                            [--http-port P | --no-web] [--keep-console] [--lab]
-#                            [--logs DIR] [--no-build] [--qos-variant V]
+#                            [--logs DIR] [--no-build] [--qos-variant V] [--metrics-port P]
 #   deploy/launch_platoon.sh --site FILE (--host NAME | --lab) [--epoch UNIX_MS] [--db FILE]
 #                            [--build-dir DIR] [--http-port P | --no-web] [--keep-console]
 #                            [--logs DIR] [--no-build]
@@ -39,6 +39,8 @@
 # or DIR. --no-build: use the build dir's programs as they are (no deploy/setup.sh, no cmake).
 # --qos-variant V: every process takes the topic QoS profiles TOPIC.V where the profiles file
 # has them (deploy/profiles/fdi_profiles.xml ships best_effort for the sensor samples).
+# --metrics-port P: Prometheus metrics of the monitor on 127.0.0.1:P/metrics, of the console on
+# P+1 (services/README.md lists them; not with --lab).
 # Exit status: 0; 1 a process failed; 2 bad usage or a bad inventory (the reason on stderr).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -59,6 +61,7 @@ logs=""
 no_build=0
 run_options=()  # the options that --site takes from the inventory, when given
 qos_variant=""
+metrics_port=""
 
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 bad_usage() { echo "launch_platoon: $*" >&2; exit 2; }
@@ -78,6 +81,7 @@ while [ $# -gt 0 ]; do
     --host) site_host=$2; shift 2 ;;
     --epoch) epoch=$2; shift 2 ;;
     --qos-variant) qos_variant=$2; shift 2 ;;
+    --metrics-port) metrics_port=$2; shift 2 ;;
     --logs) logs=$2; shift 2 ;;
     --no-build) no_build=1; shift ;;
     -h|--help) usage; exit 0 ;;
@@ -99,6 +103,14 @@ else
   [ -z "$site_host" ] || bad_usage "--host is for --site FILE"
   [ -f "$scenario" ] || bad_usage "no scenario file $scenario"
   scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
+fi
+monitor_metrics=() console_metrics=()
+if [ -n "$metrics_port" ]; then
+  [[ $metrics_port =~ ^[0-9]+$ ]] && [ "$metrics_port" -ge 1 ] && [ "$metrics_port" -le 65534 ] ||
+    bad_usage "--metrics-port takes a TCP port in 1..65534 (the console gets the next one), got '$metrics_port'"
+  [ -z "$lab" ] || bad_usage "--metrics-port is for a run on this machine's loopback: in the lab, scrape from an emulated host (deploy/netlab.sh exec HOST curl ...)"
+  monitor_metrics=(--metrics-port "$metrics_port")
+  console_metrics=(--metrics-port "$((metrics_port + 1))")
 fi
 if [ -n "$epoch" ]; then
   [[ $epoch =~ ^[0-9]{13}$ ]] || bad_usage "--epoch takes Unix milliseconds (13 digits), got '$epoch'"
@@ -329,7 +341,7 @@ if [ ${#server_cmd[@]} -gt 0 ]; then
   echo "launch_platoon: discovery server up (${server_cmd[*]}), pid $server"
 fi
 if [ $run_console -eq 1 ]; then
-  (on console "$bin/host_console" --db "$db" "${web_args[@]}" "${dds[@]}") &
+  (on console "$bin/host_console" --db "$db" "${web_args[@]}" "${console_metrics[@]+"${console_metrics[@]}"}" "${dds[@]}") &
   console=$!
   pids+=($console)
   if [ -n "$lab" ] && [ "${web_args[0]}" = --http-port ]; then
@@ -345,7 +357,7 @@ if [ $run_console -eq 1 ]; then
 fi
 monitor=""
 if [ $run_monitor -eq 1 ]; then
-  (on monitor "$bin/rsu_monitor" "${run_args[@]}" "${dds[@]}") >"$logs/rsu_monitor.log" 2>&1 &
+  (on monitor "$bin/rsu_monitor" "${run_args[@]}" "${monitor_metrics[@]+"${monitor_metrics[@]}"}" "${dds[@]}") >"$logs/rsu_monitor.log" 2>&1 &
   monitor=$!
   pids+=($monitor)
 fi

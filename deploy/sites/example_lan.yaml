@@ -1,6 +1,7 @@
 # A site inventory (services/site/README.md, docs/NETWORK.md "Many machines: the inventory"):
 # the machines of one platoon-fdi deployment and what each runs. On each machine:
 #   deploy/run.sh --site deploy/sites/example_lan.yaml --host NAME [--epoch UNIX_MS]
+# (the hosts' clocks synchronised, e.g. NTP). All hosts in the lab: ... --site FILE --lab.
 # Here: one LAN that passes multicast (SPDP on 239.255.0.1), the roadside unit runs the monitor
 # and the console, each vehicle's computer its agent. Check it: build/bin/fdi_site check FILE.
 site: example-lan
