@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "fdi/io/yaml_scalars.hpp"
 #include "fdi/scenario/scenario.hpp"
 
 namespace fdi::site {
@@ -97,26 +98,13 @@ std::string InventoryReader::String(const YAML::Node& node, const std::string& k
 }
 
 double InventoryReader::Number(const YAML::Node& node, const std::string& key) const {
-  if (!node.IsScalar()) Fail(node, key, "expected a number");
-  double v = 0.0;
-  try {
-    v = node.as<double>();
-  } catch (const YAML::BadConversion&) {
-    Fail(node, key, "expected a number, got '" + node.Scalar() + "'");
-  }
-  if (!std::isfinite(v)) Fail(node, key, "must be finite, got '" + node.Scalar() + "'");
-  return v;
+  return io::YamlNumber(node, [&](const std::string& problem) { Fail(node, key, problem); });
 }
 
 std::int64_t InventoryReader::Integer(const YAML::Node& node, const std::string& key,
                                       std::int64_t min, std::int64_t max) const {
-  if (!node.IsScalar()) Fail(node, key, "expected an integer");
-  std::int64_t v = 0;
-  try {
-    v = node.as<std::int64_t>();
-  } catch (const YAML::BadConversion&) {
-    Fail(node, key, "expected an integer, got '" + node.Scalar() + "'");
-  }
+  const std::int64_t v =
+      io::YamlInteger(node, [&](const std::string& problem) { Fail(node, key, problem); });
   if (v < min || v > max) {
     Fail(node, key,
          "must be in " + std::to_string(min) + ".." + std::to_string(max) + ", got " +

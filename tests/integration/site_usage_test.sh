@@ -23,7 +23,9 @@ lan() {
 }
 
 twice=$(lan 's/{agent: 2}/{agent: 1}/' twice.yaml)
-expect_bad_usage "$twice:24: hosts[3].roles: vehicle 1 is given twice (host car1 has it too)" \
+# The line of the host that repeats vehicle 1 (car2's entry).
+roles_line=$(grep -n 'name: car2' "$twice" | cut -d: -f1)
+expect_bad_usage "$twice:$roles_line: hosts[3].roles: vehicle 1 is given twice (host car1 has it too)" \
   "${run[@]}" --site "$twice" --host car0
 missing=$(lan 's/{agent: 2}/console/' missing.yaml)
 expect_bad_usage "hosts: vehicle 2 of the scenario's 3 run on no host" "${run[@]}" --site "$missing" --host rsu

@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "fdi/io/yaml_scalars.hpp"
 #include "fdi/scenario/scenario.hpp"
 
 namespace fdi::scenario {
@@ -168,24 +169,11 @@ YAML::Node ScenarioReader::Child(const YAML::Node& map, const std::string& path,
 }
 
 double ScenarioReader::Number(const YAML::Node& node, const std::string& key) const {
-  if (!node.IsScalar()) Fail(node, key, "expected a number");
-  double v = 0.0;
-  try {
-    v = node.as<double>();
-  } catch (const YAML::BadConversion&) {
-    Fail(node, key, "expected a number, got '" + node.Scalar() + "'");
-  }
-  if (!std::isfinite(v)) Fail(node, key, "must be finite, got '" + node.Scalar() + "'");
-  return v;
+  return io::YamlNumber(node, [&](const std::string& problem) { Fail(node, key, problem); });
 }
 
 std::int64_t ScenarioReader::Integer(const YAML::Node& node, const std::string& key) const {
-  if (!node.IsScalar()) Fail(node, key, "expected an integer");
-  try {
-    return node.as<std::int64_t>();
-  } catch (const YAML::BadConversion&) {
-    Fail(node, key, "expected an integer, got '" + node.Scalar() + "'");
-  }
+  return io::YamlInteger(node, [&](const std::string& problem) { Fail(node, key, problem); });
 }
 
 std::string ScenarioReader::String(const YAML::Node& node, const std::string& key) const {

@@ -1,0 +1,42 @@
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+namespace fdi::io {
+
+/// Typed reads of YAML scalars, shared by the loaders of YAML files (scenarios, site
+/// inventories). `fail(problem)` throws the loader's own error, which names the file, the line
+/// and the key; it must not return.
+
+/// A finite number.
+template <class Fail>
+double YamlNumber(const YAML::Node& node, Fail&& fail) {
+  if (!node.IsScalar()) fail("expected a number");
+  double v = 0.0;
+  try {
+    v = node.as<double>();
+  } catch (const YAML::BadConversion&) {
+    fail("expected a number, got '" + node.Scalar() + "'");
+  }
+  if (!std::isfinite(v)) fail("must be finite, got '" + node.Scalar() + "'");
+  return v;
+}
+
+/// A whole number.
+template <class Fail>
+std::int64_t YamlInteger(const YAML::Node& node, Fail&& fail) {
+  if (!node.IsScalar()) fail("expected an integer");
+  std::int64_t v = 0;
+  try {
+    v = node.as<std::int64_t>();
+  } catch (const YAML::BadConversion&) {
+    fail("expected an integer, got '" + node.Scalar() + "'");
+  }
+  return v;
+}
+
+}  // namespace fdi::io
