@@ -24,7 +24,15 @@ FrameAssembler::FrameAssembler(int vehicles, bool with_truth, Clock::duration fr
       with_truth_(with_truth),
       min_wait_(frame_wait),
       max_wait_(std::max(frame_wait, max_frame_wait)),
-      wait_(frame_wait) {}
+      wait_(frame_wait),
+      newest_sample_(static_cast<std::size_t>(vehicles), -1),
+      newest_truth_(static_cast<std::size_t>(vehicles), -1) {}
+
+bool FrameAssembler::Settled(const PendingFrame& p, std::size_t v) const {
+  const bool sample = p.have[v] || newest_sample_[v] > p.tick;
+  const bool truth = !with_truth_ || p.have_truth[v] || newest_truth_[v] > p.tick;
+  return sample && truth;
+}
 
 void FrameAssembler::RecordLag(Clock::duration lag) {
   const double worst = lag_s_.Push(std::chrono::duration<double>(lag).count());
@@ -61,6 +69,7 @@ FrameAssembler::Added FrameAssembler::AddSample(const sim::SensorSample& s, std:
   PendingFrame& p = PendingFor(s.tick, now);
   RecordLag(now - p.first_arrival);
   const auto v = static_cast<std::size_t>(s.vehicle);
+  newest_sample_[v] = std::max(newest_sample_[v], s.tick);
   if (p.have[v]) return Added::kDuplicate;
   p.have[v] = 1;
   p.samples[v] = s;
@@ -72,6 +81,8 @@ bool FrameAssembler::AddTruth(int vehicle, std::int64_t tick, double position_m,
                               Clock::time_point now) {
   if (tick <= last_released_) return false;
   PendingFrame& p = PendingFor(tick, now);
+  newest_truth_[static_cast<std::size_t>(vehicle)] =
+      std::max(newest_truth_[static_cast<std::size_t>(vehicle)], tick);
   p.position_m[static_cast<std::size_t>(vehicle)] = position_m;
   p.have_truth[static_cast<std::size_t>(vehicle)] = 1;
   return true;
@@ -82,13 +93,12 @@ bool FrameAssembler::PopReady(Clock::time_point now, const std::function<bool(in
   if (pending_.empty()) return false;
   auto it = pending_.begin();
   const PendingFrame& p = it->second;
-  bool complete = true;
-  for (int v = 0; v < n_ && complete; ++v) {
+  bool settled = true;  // every expected piece there, or never to come
+  for (int v = 0; v < n_ && settled; ++v) {
     if (not_expected && not_expected(v)) continue;
-    const auto i = static_cast<std::size_t>(v);
-    complete = p.have[i] && (!with_truth_ || p.have_truth[i]);
+    settled = Settled(p, static_cast<std::size_t>(v));
   }
-  if (!complete && now - p.first_arrival < wait_) return false;
+  if (!settled && now - p.first_arrival < wait_) return false;
   released_.emplace_back(it->first, p.first_arrival);
   if (released_.size() > kReleasedKept) released_.pop_front();
   *out = std::move(it->second);

@@ -31,9 +31,12 @@ struct PendingFrame {
 /// Assembles one frame per tick from the vehicles' samples (and, in simulation, their truth)
 /// with a bounded wait (DESIGN §1): the oldest pending tick is released once every expected
 /// vehicle's pieces are there, or the frame wait after its first piece arrived, whichever comes
-/// first. Ticks are released in order; a sample for a tick already released is late, a second
-/// sample of one vehicle and tick a duplicate (both refused and counted by the caller). No DDS:
-/// time is given.
+/// first. A missing piece is not waited for once a newer piece of the same vehicle and kind has
+/// come: DDS delivers one writer's samples in order (RELIABLE: a gap is repaired or given up
+/// before a newer sample is delivered; BEST_EFFORT: an older one is dropped), so the older one
+/// will never come. Ticks are released in order; a sample for a tick already released is late, a
+/// second sample of one vehicle and tick a duplicate (both refused and counted by the caller). No
+/// DDS: time is given.
 ///
 /// The frame wait adapts to the network (issue #11): it is 1.5 × the largest lag seen over the
 /// last `kLagWindow` samples — a sample's lag is how long after the first piece of its frame it
@@ -73,6 +76,8 @@ class FrameAssembler {
 
  private:
   PendingFrame& PendingFor(std::int64_t tick, Clock::time_point now);
+  /// Vehicle v's piece of `p` is there or will never come (a newer one came).
+  bool Settled(const PendingFrame& p, std::size_t v) const;
   /// A piece of tick `tick` arrived `lag` after the first piece of its frame.
   void RecordLag(Clock::duration lag);
 
@@ -81,6 +86,8 @@ class FrameAssembler {
   Clock::duration min_wait_, max_wait_, wait_;
   std::map<std::int64_t, PendingFrame> pending_;
   std::int64_t last_released_ = -1;
+  // The newest tick of each vehicle's sample and truth seen (−1: none).
+  std::vector<std::int64_t> newest_sample_, newest_truth_;
   // First arrival of the recently released ticks (for the lag of a late sample), oldest first.
   std::deque<std::pair<std::int64_t, Clock::time_point>> released_;
   decision::SlidingMax lag_s_{kLagWindow};

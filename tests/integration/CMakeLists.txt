@@ -50,6 +50,8 @@ fdi_add_dds_test(lab_cut lab_cut_test.sh)
 fdi_add_dds_test(run_lab run_lab_test.sh)
 fdi_add_dds_test(lab_partition lab_partition_test.sh)
 fdi_add_dds_test(lab_delay lab_delay_test.sh)
+# The same delay into every vehicle's host (the agents' truth exchange and the samples' repairs).
+fdi_add_dds_test(lab_delay_vehicles lab_delay_test.sh ENV "LAB_DELAY_HOSTS=agent0 agent1 agent2")
 fdi_add_dds_test(lab_campaign lab_campaign_test.sh)
 # A site inventory in the lab: its hosts emulated, multicast dropped on all of them, the
 # Discovery Server mode, each host running deploy/run.sh --site FILE --host NAME.

@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
-# Paper C with LAB_DELAY_MS ± LAB_JITTER_MS of delay on every packet into the monitor's host and
-# the console's (the FDI's path: vehicles → monitor → console; the lab's NFQUEUE delay stage,
-# which also reorders): exactly the two diagnoses of DESIGN §7, no other, no communication
-# alarm; at most 10 % of the frames incomplete; the monitor's measured one-way sample latency
-# (FleetStatus, NetworkStats) is the delay set. (Delay into the vehicles' hosts delays the
-# neighbours' truth the agents simulate their range finders from: docs/NETWORK.md.)
+# Paper C with LAB_DELAY_MS ± LAB_JITTER_MS of delay on every packet into the hosts
+# LAB_DELAY_HOSTS (default the monitor's and the console's: the FDI's path, vehicles → monitor →
+# console; "agent0 agent1 agent2": every vehicle's host, which delays the neighbours' truth the
+# agents simulate their range finders from, and the monitor's acknowledgements), through the
+# lab's NFQUEUE delay stage (which also reorders): exactly the two diagnoses of DESIGN §7, no
+# other, no communication alarm; at most 10 % of the frames incomplete; with the monitor's host
+# delayed, its measured one-way sample latency (FleetStatus, NetworkStats) is the delay set.
 source "$(dirname "$0")/lib.sh"
 delay=${LAB_DELAY_MS:-20}
 jitter=${LAB_JITTER_MS:-5}
+read -r -a delayed <<<"${LAB_DELAY_HOSTS:-monitor console}"
 export FDI_BIN=$BIN  # netlab.sh finds its delay stage there
 
 lab_up 3
-for h in monitor console; do netlab impair "$h" --delay "$delay" --jitter "$jitter"; done
+for h in "${delayed[@]}"; do netlab impair "$h" --delay "$delay" --jitter "$jitter"; done
 lab_start_console console
 lab_start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 5 58
 wait_exit monitor 90
@@ -21,7 +23,7 @@ kill -INT "$PID_console"
 wait_exit console 10
 
 summary=$(monitor_summary)
-log "delay $delay ± $jitter ms into the monitor's and the console's host; $summary"
+log "delay $delay ± $jitter ms into ${delayed[*]}; $summary"
 expect_paper_c_diagnoses
 [ "$(count_json '"level":"communication"')" -eq 0 ] || fail "a communication alarm under delay"
 [[ $summary =~ frames=([0-9]+)\ incomplete=([0-9]+) ]] || fail "no monitor summary"
@@ -31,6 +33,7 @@ no_duplicate_changes || fail "an alarm change stored twice or lost"
 # The monitor's one-way sample latency (NetworkStats; the lab's hosts share one clock, so it is
 # exact): each vehicle's median over the last window is the delay set, within the jitter and a
 # few ms of the DDS stack and the delay stage (measured 23.6 ms with 20 ± 5 ms set).
+[[ " ${delayed[*]} " == *" monitor "* ]] || { STATUS=0; exit 0; }
 for i in 0 1 2; do
   line=$(grep -o "network: vehicle $i .*" "$WORK/monitor.log") || fail "no network line for vehicle $i"
   log "$line"

@@ -1,4 +1,5 @@
-// FrameAssembler: a frame is released once complete or after the frame wait, in tick order;
+// FrameAssembler: a frame is released once complete (or its missing pieces overtaken by newer
+// ones of the same vehicle) or after the frame wait, in tick order;
 // late and duplicate samples are refused; a silent vehicle is not waited for; truth counts
 // towards completeness only in simulation.
 #include "frame_assembler.hpp"
@@ -40,6 +41,43 @@ TEST(FrameAssembler, ACompleteFrameIsReleasedAtOnce) {
   EXPECT_EQ(a.last_released(), 7);
 }
 
+// DDS delivers one writer's samples in order: once vehicle 1's tick 2 came, its tick 1 never
+// will, and frame 1 goes at once (not after the frame wait) without it.
+TEST(FrameAssembler, AVehiclesNewerSampleMeansItsMissingOlderOneIsNotWaitedFor) {
+  FrameAssembler a(3, false, 100ms);
+  const auto t0 = Clock::now();
+  for (int v : {0, 2}) a.AddSample(Sample(v, 1), 0, t0);
+  PendingFrame f;
+  EXPECT_FALSE(a.PopReady(t0 + 1ms, kNobodySilent, &f));
+  a.AddSample(Sample(1, 2), 0, t0 + 2ms);
+  ASSERT_TRUE(a.PopReady(t0 + 2ms, kNobodySilent, &f));
+  EXPECT_EQ(f.tick, 1);
+  EXPECT_EQ(f.MissingList(), " 1");
+  // Frame 2 still waits for vehicles 0 and 2, whose newest is tick 1.
+  EXPECT_FALSE(a.PopReady(t0 + 3ms, kNobodySilent, &f));
+}
+
+TEST(FrameAssembler, InSimulationANewerTruthSettlesOnlyTheTruth) {
+  FrameAssembler a(2, true, 100ms);
+  const auto t0 = Clock::now();
+  for (int v : {0, 1}) {
+    a.AddSample(Sample(v, 1), 0, t0);
+    a.AddTruth(v, 1, 10.0 * v, t0);
+  }
+  a.AddSample(Sample(0, 2), 0, t0);
+  a.AddTruth(0, 2, 0.0, t0);
+  a.AddTruth(1, 3, 10.0, t0);  // vehicle 1's truth of tick 2 will never come; its sample may
+  PendingFrame f;
+  ASSERT_TRUE(a.PopReady(t0, kNobodySilent, &f));
+  EXPECT_EQ(f.tick, 1);
+  EXPECT_FALSE(a.PopReady(t0 + 1ms, kNobodySilent, &f)) << "vehicle 1's sample of tick 2 may come";
+  a.AddSample(Sample(1, 2), 0, t0 + 2ms);
+  ASSERT_TRUE(a.PopReady(t0 + 2ms, kNobodySilent, &f));
+  EXPECT_EQ(f.tick, 2);
+  EXPECT_EQ(f.MissingList(), "");
+  EXPECT_FALSE(f.have_truth[1]);
+}
+
 TEST(FrameAssembler, AnIncompleteFrameWaitsForTheFrameWaitThenGoesWithoutTheMissing) {
   FrameAssembler a(3, false, 100ms);
   const auto t0 = Clock::now();
@@ -59,23 +97,26 @@ TEST(FrameAssembler, AnIncompleteFrameWaitsForTheFrameWaitThenGoesWithoutTheMiss
   EXPECT_DOUBLE_EQ(m.t_s, 0.01);
 }
 
-TEST(FrameAssembler, OutOfOrderSamplesAreReleasedInTickOrderAndLateOnesRefused) {
+// One writer's samples come in order (DDS), but vehicles run apart: vehicle 0's ticks 1 and 2
+// arrive before vehicle 1's tick 1. Frames still go in tick order, each once complete.
+TEST(FrameAssembler, VehiclesRunningApartAreReleasedInTickOrderAndLateOnesRefused) {
   FrameAssembler a(2, false, 100ms);
   const auto t0 = Clock::now();
-  // Tick 2 arrives whole before tick 1.
+  a.AddSample(Sample(0, 1), 0, t0);
   a.AddSample(Sample(0, 2), 0, t0);
-  a.AddSample(Sample(1, 2), 0, t0);
-  a.AddSample(Sample(1, 1), 0, t0);
   PendingFrame f;
-  EXPECT_FALSE(a.PopReady(t0, kNobodySilent, &f)) << "tick 1 is older and incomplete";
-  a.AddSample(Sample(0, 1), 0, t0 + 5ms);
+  EXPECT_FALSE(a.PopReady(t0, kNobodySilent, &f)) << "tick 1 waits for vehicle 1";
+  a.AddSample(Sample(1, 1), 0, t0 + 5ms);
   ASSERT_TRUE(a.PopReady(t0 + 5ms, kNobodySilent, &f));
   EXPECT_EQ(f.tick, 1);
-  ASSERT_TRUE(a.PopReady(t0 + 5ms, kNobodySilent, &f));
+  EXPECT_EQ(f.MissingList(), "");
+  EXPECT_FALSE(a.PopReady(t0 + 5ms, kNobodySilent, &f)) << "tick 2 waits for vehicle 1";
+  a.AddSample(Sample(1, 2), 0, t0 + 6ms);
+  ASSERT_TRUE(a.PopReady(t0 + 6ms, kNobodySilent, &f));
   EXPECT_EQ(f.tick, 2);
-  EXPECT_EQ(a.AddSample(Sample(0, 2), 0, t0 + 6ms), Added::kLate);
-  EXPECT_EQ(a.AddSample(Sample(0, 1), 0, t0 + 6ms), Added::kLate);
-  EXPECT_FALSE(a.AddTruth(0, 2, 1.0, t0 + 6ms));
+  EXPECT_EQ(a.AddSample(Sample(0, 2), 0, t0 + 7ms), Added::kLate);
+  EXPECT_EQ(a.AddSample(Sample(0, 1), 0, t0 + 7ms), Added::kLate);
+  EXPECT_FALSE(a.AddTruth(0, 2, 1.0, t0 + 7ms));
 }
 
 TEST(FrameAssembler, ASecondSampleOfOneVehicleAndTickIsADuplicate) {
