@@ -18,8 +18,9 @@
 #   deploy/netlab.sh status [--name NAME]        hosts, addresses, impairments
 #   deploy/netlab.sh hosts [--name NAME]         "HOST ADDRESS" per line
 #   deploy/netlab.sh exec [--name NAME] HOST CMD...   run CMD on HOST
-#   deploy/netlab.sh impair [--name NAME] HOST [--loss PCT] [--delay MS [--jitter MS]] [--rate KBIT]
-#       random loss of the packets into HOST; delay of each packet into HOST by MS ± JITTER ms
+#   deploy/netlab.sh impair [--name NAME] HOST [--from SRC] [--loss PCT] [--delay MS [--jitter MS]] [--rate KBIT]
+#       random loss of the packets into HOST (with --from: only those from host SRC, a pair of
+#       hosts); delay of each packet into HOST (from SRC) by MS ± JITTER ms
 #       (uniform; the netlab_delay stage of the build, found in $FDI_BIN or build/bin); a
 #       bandwidth cap of KBIT kbit/s on what reaches HOST (tc tbf, 200 ms queue; 0 removes it)
 #   deploy/netlab.sh cut [--name NAME] HOST | heal [--name NAME] [HOST]
@@ -259,9 +260,10 @@ mcast_drops() {
   echo "${out[*]}"
 }
 
+# stop_delay STAGE: the delay stage HOST (every packet into HOST) or HOST_from_SRC (a pair).
 stop_delay() {
-  local host=$1 f p _i
-  f="$(state)/delay_$host.pid"
+  local stage=$1 f p _i
+  f="$(state)/delay_$stage.pid"
   [ -f "$f" ] || return 0
   p=$(cat "$f")
   kill -TERM "$p" 2>/dev/null || true
@@ -277,54 +279,78 @@ cmd_impair() {
   local host=$1
   shift
   require_host "$host"
-  local loss="" delay="" jitter=0 rate=""
+  local loss="" delay="" jitter=0 rate="" from=""
   while [ $# -gt 0 ]; do
     case $1 in
+      --from) from=$2; shift 2 ;;
       --loss) loss=$2; shift 2 ;;
       --delay) delay=$2; shift 2 ;;
       --jitter) jitter=$2; shift 2 ;;
       --rate) rate=$2; shift 2 ;;
-      *) bad_usage "impair: unknown option $1 (--loss PCT, --delay MS, --jitter MS, --rate KBIT)" ;;
+      *) bad_usage "impair: unknown option $1 (--from HOST, --loss PCT, --delay MS, --jitter MS, --rate KBIT)" ;;
     esac
   done
   [ -n "$loss" ] || [ -n "$delay" ] || [ -n "$rate" ] ||
     bad_usage "impair: give --loss PCT, --delay MS and/or --rate KBIT"
   local ns
   ns=$(ns_of "$host")
+  # --from SRC: only the packets from SRC's address (a pair of hosts); tags end in "_" so that
+  # one pair's rules are told from another's (agent1_ is not agent10_).
+  local pair="all_" src=() what="incoming packets" stage=$host
+  if [ -n "$from" ]; then
+    require_host "$from"
+    [ "$from" != "$host" ] || bad_usage "impair: --from must be another host than $host"
+    [ -z "$rate" ] || bad_usage "impair: --rate is per host (the switch's port to it), not with --from"
+    pair="${from}_"
+    src=(-s "$(host_ip "$from")")
+    what="packets from $from"
+    stage="${host}_from_$from"
+  fi
   if [ -n "$loss" ]; then
     is_number "$loss" && awk -v p="$loss" 'BEGIN { exit !(p <= 100) }' ||
       bad_usage "impair: --loss must be a percentage in 0..100, got '$loss'"
-    # Replace an earlier loss rule of this host; first in the chain, before a delay stage.
-    remove_rules "$ns" "$RULE_TAG-loss"
+    # Replace an earlier loss rule of this host (or pair); first in the chain, before a delay stage.
+    remove_rules "$ns" "$RULE_TAG-loss-$pair"
     if awk -v p="$loss" 'BEGIN { exit !(p > 0) }'; then
-      in_ns "$ns" iptables -I INPUT 1 -i eth0 -m comment --comment "$RULE_TAG-loss" \
+      in_ns "$ns" iptables -I INPUT 1 -i eth0 "${src[@]+"${src[@]}"}" -m comment --comment "$RULE_TAG-loss-$pair" \
         -m statistic --mode random --probability "$(awk -v p="$loss" 'BEGIN { printf "%.6f", p / 100 }')" -j DROP
     fi
-    log_event "impair: $host loss ${loss}% of incoming packets"
+    log_event "impair: $host loss ${loss}% of $what"
   fi
   if [ -n "$delay" ]; then
     is_number "$delay" || bad_usage "impair: --delay must be a number of ms ≥ 0, got '$delay'"
     is_number "$jitter" || bad_usage "impair: --jitter must be a number of ms ≥ 0, got '$jitter'"
-    stop_delay "$host"
-    remove_rules "$ns" "$RULE_TAG-delay"
+    stop_delay "$stage"
+    remove_rules "$ns" "$RULE_TAG-delay-$pair"
     if awk -v d="$delay" -v j="$jitter" 'BEGIN { exit !(d > 0 || j > 0) }'; then
-      local bin queue idx log
+      local bin queue idx log at=""
       bin=$(delay_bin)
       idx=$(awk -v h="$host" '$1 == h { sub(/^p/, "", $4); print $4 }' "$(state)/hosts")
       queue=$((1000 + idx))
-      log="$(state)/delay_$host.log"
+      if [ -n "$from" ]; then
+        queue=$((2000 + 100 * idx + $(awk -v h="$from" '$1 == h { sub(/^p/, "", $4); print $4 }' "$(state)/hosts")))
+        # Before the host's own delay rule (a queued packet accepted leaves the chain), after
+        # the loss rules (loss comes first).
+        at=$(($(in_ns "$ns" iptables -S INPUT | grep -cF -- "--comment $RULE_TAG-loss-" || true) + 1))
+      fi
+      log="$(state)/delay_$stage.log"
       # Not through in_ns: a function in the background is a subshell, whose pid is not the
       # stage's.
       ip netns exec "$ns" setsid "$bin" --queue "$queue" --delay "$delay" --jitter "$jitter" \
-        --seed "$((idx + 1))" >"$log" 2>&1 </dev/null &
-      echo $! >"$(state)/delay_$host.pid"
+        --seed "$((queue + 1))" >"$log" 2>&1 </dev/null &
+      echo $! >"$(state)/delay_$stage.pid"
       local _i
       for _i in $(seq 50); do grep -q "netlab_delay: queue" "$log" && break; sleep 0.1; done
-      grep -q "netlab_delay: queue" "$log" || die "the delay stage of $host did not start: $(cat "$log")"
-      in_ns "$ns" iptables -A INPUT -i eth0 -m comment --comment "$RULE_TAG-delay" \
-        -j NFQUEUE --queue-num "$queue" --queue-bypass
+      grep -q "netlab_delay: queue" "$log" || die "the delay stage of $stage did not start: $(cat "$log")"
+      if [ -n "$at" ]; then
+        in_ns "$ns" iptables -I INPUT "$at" -i eth0 "${src[@]}" -m comment --comment "$RULE_TAG-delay-$pair" \
+          -j NFQUEUE --queue-num "$queue" --queue-bypass
+      else
+        in_ns "$ns" iptables -A INPUT -i eth0 -m comment --comment "$RULE_TAG-delay-$pair" \
+          -j NFQUEUE --queue-num "$queue" --queue-bypass
+      fi
     fi
-    log_event "impair: $host delay ${delay} ms ± ${jitter} ms on incoming packets"
+    log_event "impair: $host delay ${delay} ms ± ${jitter} ms on $what"
   fi
   if [ -n "$rate" ]; then
     [[ $rate =~ ^[0-9]+$ ]] || bad_usage "impair: --rate must be a whole number of kbit/s ≥ 0, got '$rate'"
@@ -356,13 +382,18 @@ remove_rules() {
     [ -n "$rule" ] || continue
     # shellcheck disable=SC2086
     in_ns "$ns" iptables ${rule/-A/-D} 2>/dev/null || true
-  done < <(in_ns "$ns" iptables -S 2>/dev/null | grep -- "--comment $tag" || true)
+  done < <(in_ns "$ns" iptables -S 2>/dev/null | grep -F -- "--comment $tag" || true)
 }
 
 heal_host() {
-  local host=$1 ns
+  local host=$1 ns f
   ns=$(ns_of "$host")
   stop_delay "$host"
+  for f in "$(state)/delay_${host}_from_"*.pid; do
+    [ -f "$f" ] || continue
+    f=${f##*/delay_}
+    stop_delay "${f%.pid}"
+  done
   local port
   port=$(awk -v h="$host" '$1 == h { print $4 }' "$(state)/hosts")
   in_ns "$(switch_ns)" tc qdisc del dev "$port" root 2>/dev/null || true
@@ -450,7 +481,7 @@ case $verb in
   status) cmd_status ;;
   hosts) lab_exists || die "no lab '$name'"; awk '{print $1, $2}' "$(state)/hosts" ;;
   exec) [ $# -ge 1 ] || bad_usage "exec HOST CMD..."; cmd_exec "$@" ;;
-  impair) [ $# -ge 1 ] || bad_usage "impair HOST [--loss PCT] [--delay MS [--jitter MS]] [--rate KBIT]"; require_tools; cmd_impair "$@" ;;
+  impair) [ $# -ge 1 ] || bad_usage "impair HOST [--from SRC] [--loss PCT] [--delay MS [--jitter MS]] [--rate KBIT]"; require_tools; cmd_impair "$@" ;;
   cut) [ $# -eq 1 ] || bad_usage "cut HOST"; cmd_cut "$1" ;;
   heal) cmd_heal "$@" ;;
   partition) [ $# -eq 2 ] || bad_usage "partition HOST_A HOST_B"; cmd_partition "$1" "$2" ;;
