@@ -22,7 +22,8 @@
 #       random loss of the packets into HOST (with --from: only those from host SRC, a pair of
 #       hosts); delay of each packet into HOST (from SRC) by MS ± JITTER ms
 #       (uniform; the netlab_delay stage of the build, found in $FDI_BIN or build/bin); a
-#       bandwidth cap of KBIT kbit/s on what reaches HOST (tc tbf, 200 ms queue; 0 removes it)
+#       bandwidth cap of KBIT kbit/s on what reaches HOST (tc tbf, 200 ms queue; 0 removes it).
+#       Where the kernel has tc netem, a host's delay and cap are one netem qdisc instead.
 #   deploy/netlab.sh cut [--name NAME] HOST | heal [--name NAME] [HOST]
 #       cut: HOST's link goes down; heal: back up, and every impairment and partition of HOST
 #       (or of every host) removed
@@ -273,6 +274,50 @@ stop_delay() {
   rm -f "$f"
 }
 
+# have_netem: whether this kernel has netem (tried once per lab, on a scratch namespace's lo).
+have_netem() {
+  local f
+  f="$(state)/netem"
+  if [ ! -f "$f" ]; then
+    local probe="$name-netemprobe"
+    ip netns add "$probe" 2>/dev/null || true
+    if ip netns exec "$probe" tc qdisc add dev lo root netem delay 1ms 2>/dev/null; then echo yes >"$f"; else echo no >"$f"; fi
+    ip netns del "$probe" 2>/dev/null || true
+  fi
+  [ "$(cat "$f")" = yes ]
+}
+
+# shape_port HOST: the qdisc of the switch's port towards HOST from its state
+# ($(state)/shape_HOST: "DELAY JITTER RATE", "-" for none): with netem, one netem qdisc for the
+# delay and the rate; without, a tbf for the rate (the delay is then the NFQUEUE stage's).
+shape_port() {
+  local host=$1 port d j r f
+  port=$(awk -v h="$host" '$1 == h { print $4 }' "$(state)/hosts")
+  f="$(state)/shape_$host"
+  d=- j=- r=-
+  [ -f "$f" ] && read -r d j r <"$f"
+  in_ns "$(switch_ns)" tc qdisc del dev "$port" root 2>/dev/null || true
+  if have_netem && { [ "$d" != - ] || [ "$r" != - ]; }; then
+    local args=()
+    [ "$d" != - ] && args+=(delay "${d}ms" "${j}ms")
+    [ "$r" != - ] && args+=(rate "${r}kbit")
+    in_ns "$(switch_ns)" tc qdisc add dev "$port" root netem "${args[@]}" limit 10000 ||
+      die "tc netem on $host's port failed"
+  elif [ "$r" != - ]; then
+    in_ns "$(switch_ns)" tc qdisc add dev "$port" root tbf rate "${r}kbit" burst 16kb latency 200ms ||
+      die "tc tbf on $host's port failed (is sch_tbf in this kernel?)"
+  fi
+}
+
+# set_shape HOST FIELD VALUE: one field (1 delay, 2 jitter, 3 rate) of HOST's port state.
+set_shape() {
+  local f d=- j=- r=-
+  f="$(state)/shape_$1"
+  [ -f "$f" ] && read -r d j r <"$f"
+  case $2 in 1) d=$3 ;; 2) j=$3 ;; 3) r=$3 ;; esac
+  echo "$d $j $r" >"$f"
+}
+
 is_number() { awk -v p="$1" 'BEGIN { exit !(p ~ /^[0-9]+(\.[0-9]+)?$/) }'; }
 
 cmd_impair() {
@@ -322,7 +367,15 @@ cmd_impair() {
     is_number "$jitter" || bad_usage "impair: --jitter must be a number of ms ≥ 0, got '$jitter'"
     stop_delay "$stage"
     remove_rules "$ns" "$RULE_TAG-delay-$pair"
-    if awk -v d="$delay" -v j="$jitter" 'BEGIN { exit !(d > 0 || j > 0) }'; then
+    local on=1 via=netlab_delay
+    awk -v d="$delay" -v j="$jitter" 'BEGIN { exit !(d > 0 || j > 0) }' || on=0
+    if [ -z "$from" ] && have_netem; then
+      # netem where the kernel has it (on the switch's port towards HOST).
+      if [ $on -eq 1 ]; then set_shape "$host" 1 "$delay"; set_shape "$host" 2 "$jitter"; else set_shape "$host" 1 -; fi
+      shape_port "$host"
+      on=0 via=netem
+    fi
+    if [ $on -eq 1 ]; then
       local bin queue idx log at=""
       bin=$(delay_bin)
       idx=$(awk -v h="$host" '$1 == h { sub(/^p/, "", $4); print $4 }' "$(state)/hosts")
@@ -350,19 +403,16 @@ cmd_impair() {
           -j NFQUEUE --queue-num "$queue" --queue-bypass
       fi
     fi
-    log_event "impair: $host delay ${delay} ms ± ${jitter} ms on $what"
+    log_event "impair: $host delay ${delay} ms ± ${jitter} ms on $what ($via)"
   fi
   if [ -n "$rate" ]; then
     [[ $rate =~ ^[0-9]+$ ]] || bad_usage "impair: --rate must be a whole number of kbit/s ≥ 0, got '$rate'"
     # A token bucket on the switch's port towards HOST (what reaches the host): packets beyond
     # the rate wait up to 200 ms in its queue, then are dropped. 0 removes the cap.
-    local port
-    port=$(awk -v h="$host" '$1 == h { print $4 }' "$(state)/hosts")
-    in_ns "$(switch_ns)" tc qdisc del dev "$port" root 2>/dev/null || true
+    if [ "$rate" -gt 0 ]; then set_shape "$host" 3 "$rate"; else set_shape "$host" 3 -; fi
+    shape_port "$host"
     if [ "$rate" -gt 0 ]; then
-      in_ns "$(switch_ns)" tc qdisc add dev "$port" root tbf rate "${rate}kbit" burst 16kb latency 200ms ||
-        die "tc tbf on $host's port failed (is sch_tbf in this kernel?)"
-      log_event "impair: $host bandwidth ${rate} kbit/s on incoming packets (tbf, 200 ms queue)"
+      log_event "impair: $host bandwidth ${rate} kbit/s on incoming packets ($(have_netem && echo netem || echo "tbf, 200 ms queue"))"
     else
       log_event "impair: $host bandwidth cap removed"
     fi
@@ -394,9 +444,8 @@ heal_host() {
     f=${f##*/delay_}
     stop_delay "${f%.pid}"
   done
-  local port
-  port=$(awk -v h="$host" '$1 == h { print $4 }' "$(state)/hosts")
-  in_ns "$(switch_ns)" tc qdisc del dev "$port" root 2>/dev/null || true
+  rm -f "$(state)/shape_$host"
+  shape_port "$host"
   in_ns "$ns" ip link set eth0 up
   # A link down takes its routes with it.
   [ -f "$(state)/site" ] && in_ns "$ns" ip route replace default dev eth0
