@@ -19,17 +19,6 @@
 namespace fdi::site {
 namespace {
 
-std::string FormatError(const std::string& file, int line, const std::string& key,
-                        const std::string& problem) {
-  std::ostringstream os;
-  os << file;
-  if (line > 0) os << ":" << line;
-  os << ": ";
-  if (!key.empty()) os << key << ": ";
-  os << problem;
-  return os.str();
-}
-
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
@@ -391,7 +380,7 @@ int SiteInventory::agent_hosts() const {
 }
 
 SiteError::SiteError(std::string file, int line, std::string key, const std::string& problem)
-    : InvalidArgument(FormatError(file, line, key, problem)),
+    : InvalidArgument(io::FormatFileError(file, line, key, problem)),
       file_(std::move(file)),
       line_(line),
       key_(std::move(key)) {}

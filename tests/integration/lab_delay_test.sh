@@ -16,11 +16,7 @@ lab_up 3
 for h in "${delayed[@]}"; do netlab impair "$h" --delay "$delay" --jitter "$jitter"; done
 lab_start_console console
 lab_start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 5 58
-wait_exit monitor 90
-for i in 0 1 2; do wait_exit "agent$i" 20; done
-wait_until 20 "both diagnoses in the console's history" has_changes 2 '"event":"diagnosis"'
-kill -INT "$PID_console"
-wait_exit console 10
+end_paper_c_run 90
 
 summary=$(monitor_summary)
 log "delay $delay ± $jitter ms into ${delayed[*]}; $summary"

@@ -17,11 +17,7 @@ lab_start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 10 58
 vehicles_heard() { [ "$(grep -c "heard from at tick" "$WORK/monitor.log")" -ge 3 ]; }
 wait_until 20 "the monitor hearing all three vehicles" vehicles_heard
 netlab impair monitor --loss "$loss"
-wait_exit monitor 90
-for i in 0 1 2; do wait_exit "agent$i" 20; done
-wait_until 20 "both diagnoses in the console's history" has_changes 2 '"event":"diagnosis"'
-kill -INT "$PID_console"
-wait_exit console 10
+end_paper_c_run 90
 
 log "loss ${loss}% into the monitor's host; $(monitor_summary)"
 # Each vehicle's stream as the monitor measured it (NetworkStats: samples lost for good, and the

@@ -180,6 +180,18 @@ expect_paper_c_diagnoses() {
     fail "no vehicle 2 encoder_right"
 }
 
+# end_paper_c_run MONITOR_TIMEOUT: the monitor (within MONITOR_TIMEOUT s) and agents 0..2 end,
+# both diagnoses of paper C reach the console's history (the monitor's reliable writer is
+# acknowledged a moment later), then the console is stopped.
+end_paper_c_run() {
+  wait_exit monitor "$1"
+  local i
+  for i in 0 1 2; do wait_exit "agent$i" 20; done
+  wait_until 20 "both diagnoses in the console's history" has_changes 2 '"event":"diagnosis"'
+  kill -INT "$PID_console"
+  wait_exit console 10
+}
+
 # has_changes N [PATTERN]: at least N stored changes match PATTERN (for wait_until).
 has_changes() { [ "$(count_json "${2:-.}")" -ge "$1" ]; }
 

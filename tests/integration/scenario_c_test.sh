@@ -5,13 +5,7 @@ source "$(dirname "$0")/lib.sh"
 
 start_console console
 start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 10 58
-wait_exit monitor 60
-for i in 0 1 2; do wait_exit "agent$i" 20; done
-# The console has the changes once the monitor's reliable writer was acknowledged; allow a moment.
-wait_until 10 "both diagnoses in the console's history" \
-  has_changes 2 '"event":"diagnosis"'
-kill -INT "$PID_console"
-wait_exit console 10
+end_paper_c_run 60
 
 log "$(monitor_summary)"
 expect_paper_c_diagnoses

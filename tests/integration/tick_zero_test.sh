@@ -36,11 +36,7 @@ wait "$PID_odd" || rc=$?
 [ $rc -eq 2 ] || fail "an agent at another time scale exited with $rc, not 2"
 grep -q "runs at time-scale 10, this agent at 5" "$WORK/odd.log" || fail "no reason given"
 
-wait_exit monitor 70
-for i in 0 1 2; do wait_exit "agent$i" 20; done
-wait_until 10 "both diagnoses in the console's history" has_changes 2 '"event":"diagnosis"'
-kill -INT "$PID_console"
-wait_exit console 10
+end_paper_c_run 70
 
 summary=$(monitor_summary)
 log "$summary"

@@ -86,6 +86,16 @@ TEST(TopicQosTest, TheBestEffortVariantChangesTheSamplesReliabilityOnly) {
   EXPECT_EQ(truth.writer.reliability().kind, RELIABLE_RELIABILITY_QOS);
 }
 
+TEST(TopicQosTest, AVariantNoProfileHasIsRefusedNotIgnored) {
+  try {
+    DdsNode node(TestNode("", "no_such_variant"));
+    FAIL() << "a variant without profiles was taken";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("--qos-variant no_such_variant"), std::string::npos)
+        << e.what();
+  }
+}
+
 // A profiles file with participant profiles only: every topic gets the built-in QoS.
 TEST(TopicQosTest, AFileWithoutTopicProfilesGivesTheBuiltIn) {
   const std::string file = ::testing::TempDir() + "participants_only.xml";

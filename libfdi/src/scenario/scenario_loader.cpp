@@ -72,17 +72,6 @@ std::vector<std::string> FdiNames(const std::string& section, std::vector<std::s
   return more;
 }
 
-std::string FormatError(const std::string& file, int line, const std::string& key,
-                        const std::string& problem) {
-  std::ostringstream os;
-  os << file;
-  if (line > 0) os << ":" << line;
-  os << ": ";
-  if (!key.empty()) os << key << ": ";
-  os << problem;
-  return os.str();
-}
-
 class ScenarioReader {
  public:
   ScenarioReader(std::string source, const ScenarioOverrides& overrides)
@@ -402,7 +391,7 @@ Scenario ParseWith(ScenarioReader& reader, const YAML::Node& root) {
 
 ScenarioError::ScenarioError(std::string file, int line, std::string key,
                              const std::string& problem)
-    : InvalidArgument(FormatError(file, line, key, problem)),
+    : InvalidArgument(io::FormatFileError(file, line, key, problem)),
       file_(std::move(file)),
       line_(line),
       key_(std::move(key)) {}

@@ -66,6 +66,16 @@ EndpointProfiles ReadEndpointProfiles(const std::string& file) {
   return out;
 }
 
+// ReadEndpointProfiles, once per file.
+EndpointProfiles EndpointProfilesOf(const std::string& file) {
+  static std::mutex mutex;
+  static std::map<std::string, EndpointProfiles> by_file;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto f = by_file.find(file);
+  if (f == by_file.end()) f = by_file.emplace(file, ReadEndpointProfiles(file)).first;
+  return f->second;
+}
+
 }  // namespace
 
 DdsNode::DdsNode(const NodeConfig& config) : config_(config) {
@@ -74,6 +84,24 @@ DdsNode::DdsNode(const NodeConfig& config) : config_(config) {
     throw DdsError("domain " + std::to_string(config_.domain) + " is outside 0..232");
   }
   LoadProfiles(config_.profiles_file);
+  if (!config_.qos_variant.empty()) {
+    // A variant no profile has would change nothing, silently: refuse it.
+    const EndpointProfiles names = EndpointProfilesOf(config_.profiles_file);
+    const std::string suffix = "." + config_.qos_variant;
+    bool any = false;
+    for (const std::set<std::string>* set : {&names.writers, &names.readers}) {
+      for (const std::string& n : *set) {
+        any = any || (n.size() > suffix.size() &&
+                      n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0);
+      }
+    }
+    if (!any) {
+      throw InvalidArgument("--qos-variant " + config_.qos_variant + ": " + config_.profiles_file +
+                            " has no data_writer or data_reader profile "
+                            "TOPIC" +
+                            suffix);
+    }
+  }
   auto* factory = DomainParticipantFactory::get_instance();
   DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(config_.profile, qos) != ReturnCode_t::RETCODE_OK) {
@@ -125,17 +153,7 @@ DdsNode::ResolvedQos DdsNode::QosOf(const std::string& topic, const DataWriterQo
   }
   if (writer != nullptr) q.writer = *writer;
   if (reader != nullptr) q.reader = *reader;
-  static std::mutex mutex;
-  static std::map<std::string, EndpointProfiles> by_file;
-  EndpointProfiles names;
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    auto f = by_file.find(config_.profiles_file);
-    if (f == by_file.end()) {
-      f = by_file.emplace(config_.profiles_file, ReadEndpointProfiles(config_.profiles_file)).first;
-    }
-    names = f->second;
-  }
+  const EndpointProfiles names = EndpointProfilesOf(config_.profiles_file);
   // TOPIC.VARIANT where the file has it, else TOPIC, else the built-in.
   std::vector<std::string> candidates;
   if (!config_.qos_variant.empty()) candidates.push_back(topic + "." + config_.qos_variant);
@@ -162,8 +180,8 @@ DdsNode::ResolvedQos DdsNode::QosOf(const std::string& topic, const DataWriterQo
   }
   if (std::optional<std::string> why = WhyNeverMatch(q.writer, q.reader)) {
     throw InvalidArgument(topic + ": its writers (" + q.writer_source + ") and readers (" +
-                   q.reader_source + ") in " + config_.profiles_file +
-                   " would never match: " + *why);
+                          q.reader_source + ") in " + config_.profiles_file +
+                          " would never match: " + *why);
   }
   spdlog::debug("{}: writer QoS from the {}, reader QoS from the {}", topic, q.writer_source,
                 q.reader_source);

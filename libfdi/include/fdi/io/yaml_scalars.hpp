@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 #include <string>
 
 namespace fdi::io {
@@ -11,6 +12,19 @@ namespace fdi::io {
 /// Typed reads of YAML scalars, shared by the loaders of YAML files (scenarios, site
 /// inventories). `fail(problem)` throws the loader's own error, which names the file, the line
 /// and the key; it must not return.
+
+/// "FILE:LINE: KEY: problem" (no line where it is 0, no key where it is empty): the message of
+/// a loader's error.
+inline std::string FormatFileError(const std::string& file, int line, const std::string& key,
+                                   const std::string& problem) {
+  std::ostringstream os;
+  os << file;
+  if (line > 0) os << ":" << line;
+  os << ": ";
+  if (!key.empty()) os << key << ": ";
+  os << problem;
+  return os.str();
+}
 
 /// A finite number.
 template <class Fail>
