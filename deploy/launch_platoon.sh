@@ -221,7 +221,6 @@ dds_extra=()
 if [ -n "$site" ]; then
   plan=$("$bin/fdi_site" plan "$site" --host "$site_host") || exit $?
   site_epoch=""
-  agent_hosts=1
   run_console=0
   run_monitor=0
   while read -r key value; do
@@ -231,7 +230,7 @@ if [ -n "$site" ]; then
       duration_s) [ "$value" = scenario ] || duration=$value ;;
       domain) domain=$value ;;
       epoch_unix_ms) [ "$value" = none ] || site_epoch=$value ;;
-      agent_hosts) agent_hosts=$value ;;
+      agent_hosts) ;;  # informational (tick 0 is agreed however many hosts run agents)
       discovery) discovery=$value ;;
       process)
         case $value in

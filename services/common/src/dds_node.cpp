@@ -66,8 +66,8 @@ EndpointProfiles ReadEndpointProfiles(const std::string& file) {
   return out;
 }
 
-// ReadEndpointProfiles, once per file.
-EndpointProfiles EndpointProfilesOf(const std::string& file) {
+// ReadEndpointProfiles, once per file (std::map keeps its entries in place).
+const EndpointProfiles& EndpointProfilesOf(const std::string& file) {
   static std::mutex mutex;
   static std::map<std::string, EndpointProfiles> by_file;
   std::lock_guard<std::mutex> lock(mutex);
@@ -86,7 +86,7 @@ DdsNode::DdsNode(const NodeConfig& config) : config_(config) {
   LoadProfiles(config_.profiles_file);
   if (!config_.qos_variant.empty()) {
     // A variant no profile has would change nothing, silently: refuse it.
-    const EndpointProfiles names = EndpointProfilesOf(config_.profiles_file);
+    const EndpointProfiles& names = EndpointProfilesOf(config_.profiles_file);
     const std::string suffix = "." + config_.qos_variant;
     bool any = false;
     for (const std::set<std::string>* set : {&names.writers, &names.readers}) {
@@ -153,7 +153,7 @@ DdsNode::ResolvedQos DdsNode::QosOf(const std::string& topic, const DataWriterQo
   }
   if (writer != nullptr) q.writer = *writer;
   if (reader != nullptr) q.reader = *reader;
-  const EndpointProfiles names = EndpointProfilesOf(config_.profiles_file);
+  const EndpointProfiles& names = EndpointProfilesOf(config_.profiles_file);
   // TOPIC.VARIANT where the file has it, else TOPIC, else the built-in.
   std::vector<std::string> candidates;
   if (!config_.qos_variant.empty()) candidates.push_back(topic + "." + config_.qos_variant);
