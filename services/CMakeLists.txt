@@ -7,6 +7,8 @@ find_package(SQLite3 REQUIRED)
 find_package(SQLiteCpp REQUIRED)
 # The profiles file's endpoint profile names (Fast DDS logs an error for one asked for and absent).
 find_package(tinyxml2 REQUIRED)
+# DDS Security: the services check their PKI documents themselves before Fast DDS does.
+find_package(OpenSSL REQUIRED)
 # The web console's HTTP server: Debian's libcpp-httplib-dev (compiled, with its defines).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
@@ -17,15 +19,18 @@ find_package(prometheus-cpp REQUIRED)
 add_library(fdi_services_common STATIC
   common/src/alarm_id.cpp
   common/src/dds_node.cpp
+  common/src/discovered_writers.cpp
   common/src/listeners.cpp
   common/src/metrics.cpp
   common/src/runtime.cpp
+  common/src/security.cpp
   common/src/topics.cpp
   common/src/conversions.cpp)
 add_library(fdi::services_common ALIAS fdi_services_common)
 target_include_directories(fdi_services_common PUBLIC common/include)
 target_link_libraries(fdi_services_common PUBLIC fdi::idl fdi::fdi spdlog::spdlog CLI11::CLI11
-                      prometheus-cpp::core prometheus-cpp::pull PRIVATE tinyxml2::tinyxml2 fdi_warnings)
+                      prometheus-cpp::core prometheus-cpp::pull
+                      PRIVATE tinyxml2::tinyxml2 OpenSSL::Crypto fdi_warnings)
 target_compile_definitions(fdi_services_common PRIVATE
   FDI_DEFAULT_PROFILES_FILE="${PROJECT_SOURCE_DIR}/deploy/profiles/fdi_profiles.xml")
 

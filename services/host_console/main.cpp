@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
   SetupLogging("host_console", log_level);
+  if (config.node.identity.empty()) config.node.identity = "console_main";  // --secure
   return RunLogged([&] {
     if (*history) return PrintHistory(config.db, history_options);
     if (*ack) return Acknowledge(config.node, config.db, ack_id, operator_name);

@@ -85,17 +85,26 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
   if (metrics_endpoint_->serving()) spdlog::info("metrics: {}", metrics_endpoint_->url());
   sample_owner_.assign(static_cast<std::size_t>(n_), WriterOwnership());
   truth_owner_ = sample_owner_;
+  for (int v = 0; v < n_; ++v)
+    vehicle_partition_.push_back(VehiclePartition(config_.run.platoon, v));
+  sample_origin_.assign(static_cast<std::size_t>(n_), VerifiedWriter());
+  truth_origin_ = sample_origin_;
   events_.reserve(64);
 
   config_.node.name = "rsu_monitor_" + std::to_string(config_.run.platoon);
+  if (config_.node.identity.empty()) {
+    config_.node.identity = "p" + std::to_string(config_.run.platoon) + "_monitor";
+  }
   node_ = std::make_unique<DdsNode>(config_.node);
+  // Every vehicle partition of the platoon (unknown vehicle ids included).
+  const std::vector<std::string> vehicles{VehiclePartitionPattern(config_.run.platoon)};
   sample_reader_ =
       node_->CreateReader(node_->topic<msg::SensorSamplePubSubType>(kSensorSampleTopic),
-                          SensorSampleReaderQos(), &sample_events_);
+                          SensorSampleReaderQos(), &sample_events_, vehicles);
   if (roadside_->needs_truth()) {
     truth_reader_ =
         node_->CreateReader(node_->topic<msg::VehicleTruthPubSubType>(kVehicleTruthTopic),
-                            VehicleTruthReaderQos(), &truth_events_);
+                            VehicleTruthReaderQos(), &truth_events_, vehicles);
   }
   alarm_writer_ =
       node_->CreateWriter(node_->topic<msg::AlarmPubSubType>(kAlarmTopic), AlarmWriterQos());
@@ -127,6 +136,22 @@ void RsuMonitorApp::DrainSamples(Clock::time_point now) {
       continue;
     }
     const auto v = static_cast<std::size_t>(id);
+    // A writer outside the vehicle's partition speaks for another vehicle (under DDS Security:
+    // another identity): never fused.
+    if (!sample_origin_[v].Check(node_->discovered_writers(), info.publication_handle,
+                                 vehicle_partition_[v])) {
+      ++counters_.foreign_writer;
+      const std::size_t before = changes_.size();
+      liveness_->ForeignWriter(static_cast<int>(id), now, &changes_);
+      if (changes_.size() > before) {
+        spdlog::warn(
+            "a writer in the partition {} claims vehicle {} (partition {}): its samples "
+            "are ignored",
+            node_->discovered_writers().PartitionsOf(info.publication_handle), id,
+            vehicle_partition_[v]);
+      }
+      continue;
+    }
     const auto verdict = sample_owner_[v].Accept(info.publication_handle, now);
     if (verdict == WriterOwnership::Verdict::kForeign) {
       ++counters_.foreign_writer;
@@ -183,6 +208,11 @@ void RsuMonitorApp::DrainTruth(Clock::time_point now) {
     if (!info.valid_data || static_cast<int>(t.platoon_id()) != config_.run.platoon) continue;
     const std::int64_t id = t.vehicle_id();
     if (id >= n_ || t.tick() < 0 || t.tick() >= ticks_ + kTickSlack) continue;
+    if (!truth_origin_[static_cast<std::size_t>(id)].Check(
+            node_->discovered_writers(), info.publication_handle,
+            vehicle_partition_[static_cast<std::size_t>(id)])) {
+      continue;  // another vehicle's writer (its samples are reported by DrainSamples)
+    }
     if (truth_owner_[static_cast<std::size_t>(id)].Accept(info.publication_handle, now) ==
         WriterOwnership::Verdict::kForeign) {
       continue;

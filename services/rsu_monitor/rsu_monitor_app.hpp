@@ -99,6 +99,9 @@ class RsuMonitorApp {
   std::unique_ptr<MonitorMetrics> metrics_;
   std::vector<LinkStats> links_;
   std::vector<WriterOwnership> sample_owner_, truth_owner_;
+  // Each vehicle's partition (VehiclePartition) and the writer verified to write only in it.
+  std::vector<std::string> vehicle_partition_;
+  std::vector<VerifiedWriter> sample_origin_, truth_origin_;
 
   std::unique_ptr<DdsNode> node_;
   Waker waker_;

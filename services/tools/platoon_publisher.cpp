@@ -48,9 +48,12 @@ int main(int argc, char** argv) {
 
     node_config.name = "platoon_publisher";
     DdsNode node(node_config);
-    const VehicleStreamWriters writers(node, std::chrono::seconds(10));
-    auto* samples = writers.samples;
-    auto* truth = writers.truth;
+    // One pair of writers per vehicle, each in its vehicle's partition.
+    std::vector<VehicleStreamWriters> writers;
+    for (int i = 0; i < n; ++i) {
+      writers.emplace_back(node, VehiclePartition(platoon, i),
+                           i == 0 ? std::chrono::seconds(10) : std::chrono::seconds(2));
+    }
     Clock::time_point epoch = Clock::now();
     if (epoch_unix_ms) epoch += std::chrono::milliseconds(*epoch_unix_ms - UnixMs());
     const double wall_period_s = scenario.sim.period_s / time_scale;
@@ -76,15 +79,17 @@ int main(int argc, char** argv) {
         t.t_s(f.t_s);
         t.length_m(length[v]);
         FillTruthState(f.truth[v], &t);
-        truth->write(&t);
+        writers[v].truth->write(&t);
         ToMessage(f.samples[v], static_cast<std::uint32_t>(platoon), seq[v]++, MonotonicNs(), &m);
-        samples->write(&m);
+        writers[v].samples->write(&m);
       }
     }
     // The last tick's samples are still on their way: let the readers have them before the
     // participant goes.
-    samples->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-    truth->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+    for (const VehicleStreamWriters& w : writers) {
+      w.samples->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+      w.truth->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+    }
     spdlog::info("published {} ticks of {} vehicles ({} more than 50 ms late)", simulator.tick(), n,
                  late_ticks);
     return kExitOk;

@@ -1,18 +1,73 @@
 // rogue_publisher: a misbehaving participant for the integration tests. It publishes, with the
 // services' own QoS, SensorSamples that claim a real vehicle id, samples of a vehicle outside
 // the roster, samples full of NaN and absurd values, impossible ticks, and VehicleTruth
-// garbage — as fast as it can for --duration seconds.
+// garbage — as fast as it can for --duration seconds, from the partition of the vehicle it
+// claims (or --partition). With --forge it writes forged alarms or fault commands instead. Run
+// with --secure and another service's --identity it shows what DDS Security lets through.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
+#include <string>
 
 #include "fdi/services/conversions.hpp"
 #include "fdi/services/runtime.hpp"
 #include "vehicle_stream_writers.hpp"
+
+namespace {
+
+using namespace fdi::services;
+
+// Forged alarms (a false diagnosis of vehicle `claim`) or fault commands (a bias on its front IR)
+// for `duration_s`: under DDS Security only the monitor may write the first, only a console the
+// second.
+int Forge(DdsNode& node, const std::string& kind, int platoon, int claim, double duration_s) {
+  eprosima::fastdds::dds::DataWriter* w =
+      kind == "alarm"
+          ? node.CreateWriter(node.topic<fdi::msg::AlarmPubSubType>(kAlarmTopic), AlarmWriterQos())
+          : node.CreateWriter(node.topic<fdi::msg::FaultCommandPubSubType>(kFaultCommandTopic),
+                              FaultCommandWriterQos());
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);
+  std::uint64_t sent = 0;
+  while (std::chrono::steady_clock::now() < end && !ShutdownRequested()) {
+    if (kind == "alarm") {
+      fdi::msg::Alarm a;
+      a.alarm_id("p" + std::to_string(platoon) + "/diagnosis/v" + std::to_string(claim) +
+                 "/forged");
+      a.monitor_run("forged");
+      a.seq(++sent);
+      a.event(fdi::msg::EVENT_DIAGNOSIS);
+      a.level(fdi::msg::LEVEL_COMPONENT);
+      a.state(fdi::msg::STATE_RAISED);
+      a.platoon_id(static_cast<std::uint32_t>(platoon));
+      a.vehicle(claim);
+      a.spacing(-1);
+      a.component_name("forged");
+      a.message("forged by rogue_publisher");
+      w->write(&a);
+    } else {
+      fdi::msg::FaultCommand c;
+      c.platoon_id(static_cast<std::uint32_t>(platoon));
+      c.vehicle_id(static_cast<std::uint32_t>(claim));
+      c.component_name("ir_front");
+      c.kind("bias");
+      c.value(-5.0);
+      c.start_s(std::nan(""));
+      c.end_s(std::nan(""));
+      w->write(&c);
+      ++sent;
+    }
+    SleepUntil(std::chrono::steady_clock::now() + std::chrono::milliseconds(20));
+  }
+  spdlog::info("rogue: {} forged {} messages sent", sent, kind);
+  return kExitOk;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace fdi::services;
@@ -25,14 +80,25 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_s, "seconds of garbage (default 3)");
   app.add_option("--claim", claim, "real vehicle id to impersonate (default 1)");
   app.add_option("--platoon", platoon, "platoon id (default 0)");
+  std::optional<std::string> partition;
+  app.add_option("--partition", partition,
+                 "partition of its sample and truth writers (default: the claimed vehicle's, "
+                 "p<P>_veh_<claim>)");
+  std::string forge;
+  app.add_option("--forge", forge,
+                 "write forged messages of this kind instead of samples: alarm, fault_command")
+      ->check(CLI::IsMember({"alarm", "fault_command"}));
   AddCommonOptions(app, &node_config, &log_level);
   CLI11_PARSE(app, argc, argv);
   SetupLogging("rogue_publisher", log_level);
   InstallShutdownHandlers();
   return RunLogged([&] {
     node_config.name = "rogue_publisher";
+    if (node_config.identity.empty()) node_config.identity = "rogue";
     DdsNode node(node_config);
-    const VehicleStreamWriters writers(node, std::chrono::seconds(10));
+    if (!forge.empty()) return Forge(node, forge, platoon, claim, duration_s);
+    const VehicleStreamWriters writers(
+        node, partition ? *partition : VehiclePartition(platoon, claim), std::chrono::seconds(10));
     auto* samples = writers.samples;
     auto* truth = writers.truth;
     std::mt19937_64 rng(42);

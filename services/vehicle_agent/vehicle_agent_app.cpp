@@ -43,9 +43,16 @@ VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config) : config_(std::move(
 
   config_.node.name = "vehicle_agent_" + std::to_string(config_.run.platoon) + "_" +
                       std::to_string(config_.vehicle);
+  if (config_.node.identity.empty()) {
+    config_.node.identity =
+        "p" + std::to_string(config_.run.platoon) + "_vehicle_" + std::to_string(config_.vehicle);
+  }
   node_ = std::make_unique<DdsNode>(config_.node);
-  sample_writer_ = node_->CreateWriter(
-      node_->topic<msg::SensorSamplePubSubType>(kSensorSampleTopic), SensorSampleWriterQos());
+  // This vehicle's samples and truth go to its own partition (granted to it alone when secure).
+  const std::string own = VehiclePartition(config_.run.platoon, config_.vehicle);
+  sample_writer_ =
+      node_->CreateWriter(node_->topic<msg::SensorSamplePubSubType>(kSensorSampleTopic),
+                          SensorSampleWriterQos(), nullptr, own);
   fault_reader_ = node_->CreateReader(node_->topic<msg::FaultCommandPubSubType>(kFaultCommandTopic),
                                       FaultCommandReaderQos());
   if (!(config_.start_lead_s >= 0.0 && config_.start_lead_s <= kMaxStartLeadS)) {
@@ -59,7 +66,7 @@ VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config) : config_(std::move(
   if (config_.replay) return;
 
   auto* truth_topic = node_->topic<msg::VehicleTruthPubSubType>(kVehicleTruthTopic);
-  truth_writer_ = node_->CreateWriter(truth_topic, VehicleTruthWriterQos());
+  truth_writer_ = node_->CreateWriter(truth_topic, VehicleTruthWriterQos(), nullptr, own);
   const std::vector<sim::LongitudinalState> initial = sim::InitialStates(scenario_.sim);
   for (int v : {config_.vehicle - 1, config_.vehicle + 1}) {
     if (v < 0 || v >= n_) continue;
@@ -70,11 +77,17 @@ VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config) : config_(std::move(
     nb.latest = {0, 0.0, initial[v].position_m, initial[v].speed_m_s};
     nb.ring.assign(static_cast<std::size_t>(kRing), TruthEntry{});
     nb.ring[0] = nb.latest;
+    nb.partition = VehiclePartition(config_.run.platoon, v);
     neighbours_.push_back(nb);
   }
-  // Every truth arrives; DrainTruth keeps the neighbours'. (A ContentFilteredTopic would save
-  // the traffic, but writer-side filtering crashes intermittently in Fast DDS 2.9.)
-  truth_reader_ = node_->CreateReader(truth_topic, VehicleTruthReaderQos(), &truth_reader_events_);
+  // Only the neighbours' truth arrives: their partitions (a ContentFilteredTopic would do it
+  // too, but writer-side filtering crashes intermittently in Fast DDS 2.9).
+  std::vector<std::string> partitions;
+  for (const Neighbour& nb : neighbours_) partitions.push_back(nb.partition);
+  if (!partitions.empty()) {
+    truth_reader_ = node_->CreateReader(truth_topic, VehicleTruthReaderQos(), &truth_reader_events_,
+                                        partitions);
+  }
 }
 
 // The node goes first: its readers and writers still point at the listener members.
@@ -86,7 +99,7 @@ void VehicleAgentApp::WaitForDiscovery(int neighbours) {
   if (!WaitForMatch(sample_writer_, 1, timeout)) {
     spdlog::warn("no monitor matched within {} s; starting anyway", config_.discovery_timeout_s);
   }
-  if (truth_writer_ != nullptr && neighbours > 0) {
+  if (truth_reader_ != nullptr && neighbours > 0) {
     if (!WaitForMatch(truth_reader_, neighbours, timeout) ||
         !WaitForMatch(truth_writer_, neighbours, timeout)) {
       spdlog::warn("not every neighbour matched within {} s; starting anyway",
@@ -190,12 +203,17 @@ Clock::time_point VehicleAgentApp::AgreeOnTickZero() {
 int VehicleAgentApp::Run() { return config_.replay ? RunReplay() : RunSimulation(); }
 
 void VehicleAgentApp::DrainTruth() {
+  if (truth_reader_ == nullptr) return;
   msg::VehicleTruth t;
   SampleInfo info;
   while (truth_reader_->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data || static_cast<int>(t.platoon_id()) != config_.run.platoon) continue;
     for (Neighbour& nb : neighbours_) {
       if (static_cast<int>(t.vehicle_id()) != nb.vehicle) continue;
+      // Written in the neighbour's partition (not another vehicle speaking for it).
+      if (!nb.origin.Check(node_->discovered_writers(), info.publication_handle, nb.partition)) {
+        break;
+      }
       if (nb.owner.Accept(info.publication_handle, Clock::now()) ==
           WriterOwnership::Verdict::kForeign) {
         break;  // a second writer claims this vehicle: ignore it

@@ -78,6 +78,9 @@ class VehicleAgentApp {
     // The writer this neighbour's truth is taken from (another one claiming the vehicle is
     // ignored while it talks).
     WriterOwnership owner;
+    // Its partition (VehiclePartition) and the writer verified to write only in it.
+    std::string partition;
+    VerifiedWriter origin;
   };
 
   void DrainTruth();

@@ -64,3 +64,5 @@ fdi_add_dds_test(run_lab_site run_lab_site_test.sh)
 foreach(loss 5 20 40)
   fdi_add_dds_test(lab_loss_${loss} lab_loss_test.sh ENV LAB_LOSS=${loss})
 endforeach()
+# DDS Security (issue #12): paper C with every service secure (deploy/security/make_pki.sh).
+fdi_add_dds_test(secure_scenario_c secure_scenario_c_test.sh)

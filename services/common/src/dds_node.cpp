@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fdi/common/error.hpp"
+#include "fdi/services/security.hpp"
 #include "fdi/services/topics.hpp"
 
 namespace fdi::services {
@@ -108,10 +109,19 @@ DdsNode::DdsNode(const NodeConfig& config) : config_(config) {
     throw DdsError("no participant profile '" + config_.profile + "' in " + config_.profiles_file);
   }
   qos.name(config_.name);
-  participant_ = factory->create_participant(config_.domain, qos);
+  if (secure()) {
+    // Checked here: Fast DDS 2.9.1 mostly says "initialization error" without a reason.
+    const SecurityFiles files = SecurityFilesOf(config_.secure_dir, config_.identity);
+    const std::string subject = CheckSecurityFiles(files);
+    AddSecurityProperties(files, &qos.properties());
+    spdlog::info("security: identity {} ({}), PKI {}", files.identity, subject, config_.secure_dir);
+  }
+  // The listener hears of writers before they match (DiscoveredWriters); no entity callbacks.
+  participant_ = factory->create_participant(config_.domain, qos, &writers_, StatusMask::none());
   if (participant_ == nullptr) {
     throw DdsError("cannot create a participant on domain " + std::to_string(config_.domain) +
-                   " with profile " + config_.profile);
+                   " with profile " + config_.profile +
+                   (secure() ? " and DDS Security (see the Fast DDS error above)" : ""));
   }
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
@@ -188,24 +198,68 @@ DdsNode::ResolvedQos DdsNode::QosOf(const std::string& topic, const DataWriterQo
   return q;
 }
 
+namespace {
+std::string Joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ";") + n;
+  return out;
+}
+}  // namespace
+
+Publisher* DdsNode::PublisherIn(const std::string& partition) {
+  if (partition.empty()) return publisher_;
+  auto it = partition_publishers_.find(partition);
+  if (it != partition_publishers_.end()) return it->second;
+  PublisherQos qos = PUBLISHER_QOS_DEFAULT;
+  qos.partition().push_back(partition.c_str());
+  Publisher* p = participant_->create_publisher(qos);
+  if (p == nullptr) throw DdsError("cannot create a publisher in the partition " + partition);
+  partition_publishers_[partition] = p;
+  return p;
+}
+
+Subscriber* DdsNode::SubscriberIn(const std::vector<std::string>& partitions) {
+  if (partitions.empty()) return subscriber_;
+  const std::string key = Joined(partitions);
+  auto it = partition_subscribers_.find(key);
+  if (it != partition_subscribers_.end()) return it->second;
+  SubscriberQos qos = SUBSCRIBER_QOS_DEFAULT;
+  for (const std::string& p : partitions) qos.partition().push_back(p.c_str());
+  Subscriber* s = participant_->create_subscriber(qos);
+  if (s == nullptr) throw DdsError("cannot create a subscriber in the partitions " + key);
+  partition_subscribers_[key] = s;
+  return s;
+}
+
+// Why an entity could not be created, for the message (under DDS Security the likely reason).
+std::string DdsNode::WhyNoEntity(const std::string& source) const {
+  return secure() ? " (the permissions of identity " + config_.identity +
+                        " do not grant it? see the Fast DDS error above)"
+                  : " with the QoS of the " + source +
+                        " (inconsistent limits? see the Fast DDS error above)";
+}
+
 DataWriter* DdsNode::CreateWriter(eprosima::fastdds::dds::Topic* topic, const DataWriterQos& qos,
-                                  DataWriterListener* listener) {
+                                  DataWriterListener* listener, const std::string& partition) {
   const ResolvedQos q = QosOf(topic->get_name(), &qos, nullptr);
-  DataWriter* w = publisher_->create_datawriter(topic, q.writer, listener);
+  DataWriter* w = PublisherIn(partition)->create_datawriter(topic, q.writer, listener);
   if (w == nullptr) {
-    throw DdsError("cannot create a writer on " + topic->get_name() + " with the QoS of the " +
-                   q.writer_source + " (inconsistent limits? see the Fast DDS error above)");
+    throw DdsError("cannot create a writer on " + topic->get_name() +
+                   (partition.empty() ? "" : " in the partition " + partition) +
+                   WhyNoEntity(q.writer_source));
   }
   return w;
 }
 
 DataReader* DdsNode::CreateReader(TopicDescription* topic, const DataReaderQos& qos,
-                                  DataReaderListener* listener) {
+                                  DataReaderListener* listener,
+                                  const std::vector<std::string>& partitions) {
   const ResolvedQos q = QosOf(topic->get_name(), nullptr, &qos);
-  DataReader* r = subscriber_->create_datareader(topic, q.reader, listener);
+  DataReader* r = SubscriberIn(partitions)->create_datareader(topic, q.reader, listener);
   if (r == nullptr) {
-    throw DdsError("cannot create a reader on " + topic->get_name() + " with the QoS of the " +
-                   q.reader_source + " (inconsistent limits? see the Fast DDS error above)");
+    throw DdsError("cannot create a reader on " + topic->get_name() +
+                   (partitions.empty() ? "" : " in the partitions " + Joined(partitions)) +
+                   WhyNoEntity(q.reader_source));
   }
   return r;
 }

@@ -105,6 +105,12 @@ void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level) {
   app.add_option("--qos-variant", node->qos_variant,
                  "topic QoS variant: the profiles TOPIC.VARIANT of the profiles file where it has "
                  "them (shipped: best_effort, for fdi/sensor_sample; default none)");
+  app.add_option("--secure", node->secure_dir,
+                 "DDS Security: the PKI folder made by deploy/security/make_pki.sh (authenticated, "
+                 "encrypted, access-controlled; every participant of the domain must use it)");
+  app.add_option("--identity", node->identity,
+                 "with --secure: the identity (identities/NAME) to run as (default: the "
+                 "service's own, e.g. p0_vehicle_1, p0_monitor, console_main)");
   app.add_option("--log-level", *log_level, "trace, debug, info, warn, error (default info)");
 }
 

@@ -13,6 +13,9 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "fdi/services/discovered_writers.hpp"
 
 namespace fdi::services {
 
@@ -32,6 +35,10 @@ struct NodeConfig {
   std::string name = "fdi";   ///< Participant name (shows in discovery tools).
   /// Topic QoS variant: TOPIC.VARIANT profiles where the file has them (e.g. best_effort).
   std::string qos_variant;
+  /// DDS Security: the PKI folder (deploy/security/make_pki.sh) and this participant's identity
+  /// in it (identities/NAME). Empty: no security.
+  std::string secure_dir;
+  std::string identity;  ///< Empty: the service's own (p<P>_vehicle_<V>, p<P>_monitor, ...).
 };
 
 /// $FDI_PROFILES_FILE, else the deploy/profiles/fdi_profiles.xml of the source tree.
@@ -65,13 +72,20 @@ class DdsNode {
   /// replace it. Both sides of a topic are resolved together: a pair that could never match
   /// throws fdi::InvalidArgument (bad configuration: exit 2) naming the topic, the profiles
   /// and the policy.
+  /// `partition`: the writer's publisher's partition ("" the default one; VehiclePartition for a
+  /// vehicle's streams). Under DDS Security a partition the identity is not granted fails here
+  /// (DdsError).
   eprosima::fastdds::dds::DataWriter* CreateWriter(
       eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataWriterQos& qos,
-      eprosima::fastdds::dds::DataWriterListener* listener = nullptr);
+      eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
+      const std::string& partition = {});
+  /// `partitions`: the reader's subscriber's partitions (none: the default one; wildcards match
+  /// as in Fast DDS, e.g. VehiclePartitionPattern).
   eprosima::fastdds::dds::DataReader* CreateReader(
       eprosima::fastdds::dds::TopicDescription* topic,
       const eprosima::fastdds::dds::DataReaderQos& qos,
-      eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
+      eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
+      const std::vector<std::string>& partitions = {});
 
   /// Where a topic's writer and reader QoS come from (see CreateWriter) and what they are.
   struct ResolvedQos {
@@ -85,6 +99,10 @@ class DdsNode {
 
   eprosima::fastdds::dds::DomainParticipant* participant() const { return participant_; }
   const NodeConfig& config() const { return config_; }
+  /// The partitions of the writers this participant discovered (a sample's origin).
+  const DiscoveredWriters& discovered_writers() const { return writers_; }
+  /// Whether this participant runs DDS Security (NodeConfig::secure_dir).
+  bool secure() const { return !config_.secure_dir.empty(); }
 
  private:
   eprosima::fastdds::dds::Topic* Topic(const std::string& name,
@@ -92,10 +110,17 @@ class DdsNode {
   ResolvedQos QosOf(const std::string& topic, const eprosima::fastdds::dds::DataWriterQos* writer,
                     const eprosima::fastdds::dds::DataReaderQos* reader);
 
+  eprosima::fastdds::dds::Publisher* PublisherIn(const std::string& partition);
+  std::string WhyNoEntity(const std::string& qos_source) const;
+  eprosima::fastdds::dds::Subscriber* SubscriberIn(const std::vector<std::string>& partitions);
+
   NodeConfig config_;
+  DiscoveredWriters writers_;  // the participant's listener: outlives the participant
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
-  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
-  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;    // the default partition
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;  // the default partition
+  std::map<std::string, eprosima::fastdds::dds::Publisher*> partition_publishers_;
+  std::map<std::string, eprosima::fastdds::dds::Subscriber*> partition_subscribers_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
 };
 

@@ -35,7 +35,8 @@ std::int64_t UnixMs();
 /// spdlog to stderr with the service name; `level` is trace, debug, info, warn, error.
 void SetupLogging(const std::string& service, const std::string& level);
 
-/// Adds --domain, --profile, --profiles-file and --log-level to a command line.
+/// Adds --domain, --profile, --profiles-file, --qos-variant, --secure, --identity and
+/// --log-level to a command line.
 void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level);
 
 /// Which run a service takes part in: the scenario file with its overrides, the platoon, and

@@ -16,6 +16,18 @@ inline constexpr const char* kAlarmAckTopic = "fdi/alarm_ack";
 inline constexpr const char* kFaultCommandTopic = "fdi/fault_command";
 inline constexpr const char* kPlatoonStartTopic = "fdi/platoon_start";
 
+/// The partition of vehicle `vehicle`'s samples and truth in platoon `platoon`: "p<P>_veh_<V>".
+/// DDS Security grants it to that vehicle's identity alone (deploy/security/pki_lib.sh), and
+/// readers check that a sample claiming vehicle V was written in V's partition
+/// (DiscoveredWriters).
+inline std::string VehiclePartition(int platoon, int vehicle) {
+  return "p" + std::to_string(platoon) + "_veh_" + std::to_string(vehicle);
+}
+/// Every vehicle partition of a platoon (a Fast DDS partition wildcard): "p<P>_veh_*".
+inline std::string VehiclePartitionPattern(int platoon) {
+  return "p" + std::to_string(platoon) + "_veh_*";
+}
+
 /// Resource limits: Fast DDS keeps at most 10 instances per reader by default, which breaks an
 /// 11-vehicle platoon silently (DESIGN §8). Every keyed topic is sized for this many keys.
 inline constexpr int kMaxInstances = 10000;
