@@ -80,6 +80,8 @@ target_compile_definitions(host_console PRIVATE
   FDI_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/host_console/web")
 # Test tool: a rogue participant that publishes garbage samples (tests/integration).
 fdi_add_service(rogue_publisher tools/rogue_publisher.cpp)
+# Test tool: an eavesdropper that counts the writers it matched and the samples it heard.
+fdi_add_service(dds_spy tools/dds_spy.cpp)
 # A whole simulated platoon from one process (the web console's load test, demos).
 fdi_add_service(platoon_publisher tools/platoon_publisher.cpp)
 # UDP loss and delay through the network lab (deploy/netlab.sh; its tests).

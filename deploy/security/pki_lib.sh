@@ -36,8 +36,8 @@ pki_make_ca() {
 }
 
 # pki_make_identity CA_DIR OUT_DIR NAME DAYS [START]: NAME's key and certificate signed by the
-# CA of CA_DIR, in OUT_DIR/{key,cert}.pem. START (openssl's YYYYMMDDHHMMSSZ) backdates or
-# postdates the certificate (tests: an expired one).
+# CA of CA_DIR, in OUT_DIR/{key,cert}.pem, valid DAYS days. START (YYYYMMDDHHMMSSZ, UTC)
+# backdates or postdates the certificate (tests: an expired one).
 pki_make_identity() {
   local ca=$1 out=$2 name=$3 days=$4 start=${5:-}
   mkdir -p "$out"
@@ -63,11 +63,17 @@ new_certs_dir = $db
 default_md = sha256
 policy = p
 unique_subject = no
+preserve = yes
 [p]
+countryName = optional
+organizationName = optional
 commonName = supplied
 EOF
+    # (-days counts from now in openssl ca: the end is given as a date too.)
+    local end
+    end=$(date -u -d "$(echo "$start" | sed -E 's/^(....)(..)(..)(..)(..)(..)Z$/\1-\2-\3 \4:\5:\6 UTC/') + $days days" +%Y%m%d%H%M%SZ)
     openssl ca -batch -config "$db/ca.cnf" -cert "$ca/ca.pem" -keyfile "$ca/ca.key" \
-      -in "$out/req.csr" -out "$out/cert.pem" -startdate "$start" -days "$days" \
+      -in "$out/req.csr" -out "$out/cert.pem" -startdate "$start" -enddate "$end" \
       -extfile "$ext" -notext >/dev/null 2>&1 || pki_die "cannot sign the certificate of $name"
     rm -rf "$db"
   else

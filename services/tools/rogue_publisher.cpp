@@ -63,7 +63,10 @@ int Forge(DdsNode& node, const std::string& kind, int platoon, int claim, double
     }
     SleepUntil(std::chrono::steady_clock::now() + std::chrono::milliseconds(20));
   }
-  spdlog::info("rogue: {} forged {} messages sent", sent, kind);
+  eprosima::fastdds::dds::PublicationMatchedStatus matched;
+  w->get_publication_matched_status(matched);
+  spdlog::info("rogue: {} forged {} messages sent, matched readers {}", sent, kind,
+               matched.total_count);
   return kExitOk;
 }
 
@@ -136,7 +139,11 @@ int main(int argc, char** argv) {
       ++sent;
       if (k % 5 == 0) SleepUntil(std::chrono::steady_clock::now() + std::chrono::milliseconds(1));
     }
-    spdlog::info("rogue: {} garbage samples sent", sent);
+    eprosima::fastdds::dds::PublicationMatchedStatus ms, mt;
+    samples->get_publication_matched_status(ms);
+    truth->get_publication_matched_status(mt);
+    spdlog::info("rogue: {} garbage samples sent, matched readers: samples {}, truth {}", sent,
+                 ms.total_count, mt.total_count);
     return kExitOk;
   });
 }

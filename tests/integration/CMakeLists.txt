@@ -66,3 +66,5 @@ foreach(loss 5 20 40)
 endforeach()
 # DDS Security (issue #12): paper C with every service secure (deploy/security/make_pki.sh).
 fdi_add_dds_test(secure_scenario_c secure_scenario_c_test.sh)
+# Bad security documents: every service exits 2 naming the file and the reason.
+fdi_add_dds_test(secure_documents secure_documents_test.sh)

@@ -266,6 +266,8 @@ SecurityFiles SecurityFilesOf(const std::string& dir, const std::string& identit
   SecurityFiles f;
   f.identity = identity;
   f.ca = (root / "ca.pem").string();
+  f.permissions_ca =
+      fs::exists(root / "permissions_ca.pem") ? (root / "permissions_ca.pem").string() : f.ca;
   f.certificate = (root / "identities" / identity / "cert.pem").string();
   f.private_key = (root / "identities" / identity / "key.pem").string();
   f.governance = (root / "governance.p7s").string();
@@ -323,7 +325,7 @@ void AddSecurityProperties(const SecurityFiles& f,
   add("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(f.certificate));
   add("dds.sec.auth.builtin.PKI-DH.private_key", uri(f.private_key));
   add("dds.sec.access.plugin", "builtin.Access-Permissions");
-  add("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(f.ca));
+  add("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(f.permissions_ca));
   add("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));
   add("dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions));
   add("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
