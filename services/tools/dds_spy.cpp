@@ -1,5 +1,6 @@
 // dds_spy: an eavesdropper for the security tests. It subscribes to every topic of the platoon
-// (in the default partition and in every partition, "*"), with the services' QoS, for
+// (in the default partition and in every partition, "*", or in --partitions), with the
+// services' QoS, for
 // --duration seconds, and prints how many writers it ever matched and how many samples it
 // took, per topic. A reader its permissions do not grant (under --secure) is reported and
 // skipped. Exit 0 once the run is over, whatever it heard.
@@ -65,6 +66,11 @@ int main(int argc, char** argv) {
   CLI::App app{"dds_spy: subscribes to every platoon topic and counts what it hears (tests)"};
   app.add_option("--duration", duration_s, "seconds to listen (default 10)")
       ->check(CLI::PositiveNumber);
+  std::vector<std::string> partitions{"default", "*"};
+  app.add_option("--partitions", partitions,
+                 "partitions to listen in, comma-separated; 'default' is the default partition "
+                 "(default: default,*)")
+      ->delimiter(',');
   AddCommonOptions(app, &node_config, &log_level);
   CLI11_PARSE(app, argc, argv);
   SetupLogging("dds_spy", log_level);
@@ -75,7 +81,8 @@ int main(int argc, char** argv) {
     DdsNode node(node_config);
     std::vector<Spied> spied;
     spied.reserve(16);  // the drains point into it
-    for (const std::string partition : {"", "*"}) {
+    for (std::string partition : partitions) {
+      if (partition == "default") partition.clear();
       using namespace fdi::msg;
       Spy<SensorSamplePubSubType, SensorSample>(node, kSensorSampleTopic, SensorSampleReaderQos(),
                                                 partition, &spied);

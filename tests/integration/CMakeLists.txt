@@ -68,3 +68,6 @@ endforeach()
 fdi_add_dds_test(secure_scenario_c secure_scenario_c_test.sh)
 # Bad security documents: every service exits 2 naming the file and the reason.
 fdi_add_dds_test(secure_documents secure_documents_test.sh)
+# Outsiders (no security, another CA with the same subjects, self-signed permissions) and
+# impersonation inside the PKI, beside a secure platoon.
+fdi_add_dds_test(secure_outsiders secure_outsiders_test.sh)

@@ -308,8 +308,16 @@ std::string CheckSecurityFiles(const SecurityFiles& f, std::time_t now) {
     spdlog::warn("security: {} can be read by other users (chmod 600 it)", f.private_key);
   }
 
-  CheckGovernance(f.governance, VerifiedDocument(f.governance, store.get(), f.ca));
-  CheckPermissions(f.permissions, VerifiedDocument(f.permissions, store.get(), f.ca), subject, now);
+  X509Ptr permissions_ca = ReadCertificate(f.permissions_ca);
+  if (X509_check_ca(permissions_ca.get()) == 0) {
+    Fail(f.permissions_ca, "is not a CA certificate (basicConstraints CA)");
+  }
+  CheckValidity(f.permissions_ca, permissions_ca.get(), now, "the permissions CA certificate");
+  StorePtr documents = StoreOf(permissions_ca.get(), now);
+  CheckGovernance(f.governance, VerifiedDocument(f.governance, documents.get(), f.permissions_ca));
+  CheckPermissions(f.permissions,
+                   VerifiedDocument(f.permissions, documents.get(), f.permissions_ca), subject,
+                   now);
   return subject;
 }
 
