@@ -8,9 +8,10 @@
 #                            [--domain N] [--db FILE] [--build-dir DIR] [--epoch UNIX_MS]
 #                            [--http-port P | --no-web] [--keep-console] [--lab]
 #                            [--logs DIR] [--no-build] [--qos-variant V] [--metrics-port P]
+#                            [--secure [--pki DIR]]
 #   deploy/launch_platoon.sh --site FILE (--host NAME | --lab) [--epoch UNIX_MS] [--db FILE]
 #                            [--build-dir DIR] [--http-port P | --no-web] [--keep-console]
-#                            [--logs DIR] [--no-build]
+#                            [--logs DIR] [--no-build] [--secure [--pki DIR]]
 #
 # --lab: every process on an emulated host of its own (deploy/netlab.sh: network namespaces on
 # one bridge, needs root), over UDP only (the profile is udp_only); the web console is forwarded
@@ -41,6 +42,10 @@
 # has them (deploy/profiles/fdi_profiles.xml ships best_effort for the sensor samples).
 # --metrics-port P: Prometheus metrics of the monitor on 127.0.0.1:P/metrics, of the console on
 # P+1 (services/README.md lists them; not with --lab).
+# --secure: DDS Security for every process (authenticated, encrypted, access control by role;
+# docs/SECURITY.md), with the PKI in out/security or --pki DIR, made by
+# deploy/security/make_pki.sh when it lacks an identity the run needs (the CA is kept). With
+# --site --host, copy the same folder to every machine first.
 # Exit status: 0; 1 a process failed; 2 bad usage or a bad inventory (the reason on stderr).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -62,6 +67,8 @@ no_build=0
 run_options=()  # the options that --site takes from the inventory, when given
 qos_variant=""
 metrics_port=""
+secure=0
+pki=$root/out/security
 
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 bad_usage() { echo "launch_platoon: $*" >&2; exit 2; }
@@ -82,6 +89,8 @@ while [ $# -gt 0 ]; do
     --epoch) epoch=$2; shift 2 ;;
     --qos-variant) qos_variant=$2; shift 2 ;;
     --metrics-port) metrics_port=$2; shift 2 ;;
+    --secure) secure=1; shift ;;
+    --pki) pki=$2; shift 2 ;;
     --logs) logs=$2; shift 2 ;;
     --no-build) no_build=1; shift ;;
     -h|--help) usage; exit 0 ;;
@@ -115,6 +124,26 @@ fi
 if [ -n "$epoch" ]; then
   [[ $epoch =~ ^[0-9]{13}$ ]] || bad_usage "--epoch takes Unix milliseconds (13 digits), got '$epoch'"
 fi
+
+secure_args=()
+if [ $secure -eq 1 ]; then
+  mkdir -p "$pki" && pki=$(cd "$pki" && pwd)
+  secure_args=(--secure "$pki")
+fi
+# ensure_pki VEHICLES: the PKI has every identity of a platoon of VEHICLES (else it is made or
+# renewed, the CA kept).
+ensure_pki() {
+  [ $secure -eq 1 ] || return 0
+  local missing=0 v
+  for v in p0_monitor console_main $(seq -f 'p0_vehicle_%g' 0 $(($1 - 1))); do
+    [ -s "$pki/identities/$v/cert.pem" ] || missing=1
+  done
+  if [ $missing -eq 1 ]; then
+    echo "launch_platoon: making the DDS Security PKI for $1 vehicles in $pki"
+    "$root/deploy/security/make_pki.sh" --out "$pki" --vehicles "$1" >/dev/null
+  fi
+  echo "launch_platoon: DDS Security on, PKI $pki (docs/SECURITY.md)"
+}
 
 bin=$build/bin
 if [ $no_build -eq 0 ]; then
@@ -158,9 +187,11 @@ if [ -n "$site" ] && [ -n "$lab" ]; then
   }
   trap 'echo; echo "launch_platoon: stopping"; lab_stop; exit 130' INT TERM
   trap lab_stop EXIT
+  ensure_pki "$("$bin/fdi_site" plan "$site" --host "$(echo "$site_hosts" | head -n 1)" | awk '$1 == "vehicles" { print $2 }')"
   "$root/deploy/netlab.sh" up --name "$lab" --site "$site" "${mc[@]+"${mc[@]}"}" --owner $$
   host_cmd=("$root/deploy/launch_platoon.sh" --site "$site" --no-build --build-dir "$build"
     ${epoch:+--epoch "$epoch"} ${qos_variant:+--qos-variant "$qos_variant"})
+  [ $secure -eq 1 ] && host_cmd+=(--secure --pki "$pki")
   # on_host HOST ARGS...: that host's launcher on its emulated host, logs in $logs/HOST/.
   on_host() {
     local h=$1
@@ -263,7 +294,13 @@ if [ -z "$site" ]; then
   [ -n "$logs" ] || logs=$root/out/launch
 fi
 mkdir -p "$logs" "$(dirname "$db")"
-dds_extra+=(${qos_variant:+--qos-variant "$qos_variant"})
+if [ -n "$site" ] && [ $secure -eq 1 ]; then
+  # One machine of a site: the PKI was made once and copied here; nothing is made.
+  [ -s "$pki/ca.pem" ] || bad_usage "--secure: no PKI in $pki (make it once with deploy/security/make_pki.sh and copy it to every host)"
+else
+  ensure_pki "$n"
+fi
+dds_extra+=(${qos_variant:+--qos-variant "$qos_variant"} "${secure_args[@]+"${secure_args[@]}"}")
 dds=(--domain "$domain" --profile "$profile" "${dds_extra[@]+"${dds_extra[@]}"}")
 run_args=(--scenario "$scenario")
 [ -n "$duration" ] && run_args+=(--duration "$duration")
@@ -298,7 +335,8 @@ if [ -n "$lab" ]; then
     exit 2
   fi
   profile=udp_only
-  dds=(--domain "$domain" --profile "$profile" ${qos_variant:+--qos-variant "$qos_variant"})
+  dds=(--domain "$domain" --profile "$profile" ${qos_variant:+--qos-variant "$qos_variant"}
+    "${secure_args[@]+"${secure_args[@]}"}")
   "$root/deploy/netlab.sh" up --name "$lab" --agents "$n" --owner $$
 fi
 

@@ -64,8 +64,8 @@ fdi_add_dds_test(run_lab_site run_lab_site_test.sh)
 foreach(loss 5 20 40)
   fdi_add_dds_test(lab_loss_${loss} lab_loss_test.sh ENV LAB_LOSS=${loss})
 endforeach()
-# DDS Security (issue #12): paper C with every service secure (deploy/security/make_pki.sh).
-fdi_add_dds_test(secure_scenario_c secure_scenario_c_test.sh)
+# DDS Security (issue #12): paper C in the lab with every service secure (run.sh --lab --secure).
+fdi_add_dds_test(run_lab_secure run_lab_test.sh ENV LAB_SECURE=1)
 # Bad security documents: every service exits 2 naming the file and the reason.
 fdi_add_dds_test(secure_documents secure_documents_test.sh)
 # Outsiders (no security, another CA with the same subjects, self-signed permissions) and

@@ -2,15 +2,21 @@
 # The main job in the lab: `deploy/run.sh --lab` (launch_platoon.sh) runs paper C with every
 # process on an emulated host of its own (UDP only): the two DESIGN §7 diagnoses reach the
 # history, the web console of the console's host answers on 127.0.0.1 of this machine, and when
-# the run is over no namespace of the lab is left.
+# the run is over no namespace of the lab is left. LAB_SECURE=1: `deploy/run.sh --lab --secure`,
+# every process with DDS Security (the PKI made by the launcher) and the same diagnoses.
 source "$(dirname "$0")/lib.sh"
 lab_require
 port=$((18000 + DOMAIN))
 build=$(dirname "$BIN")
+scale=10 secure=()
+if [ "${LAB_SECURE:-0}" = 1 ]; then
+  # Security costs CPU on both sides (docs/PERFORMANCE.md): a slower clock on 2 cores.
+  scale=2 secure=(--secure --pki "$WORK/pki")
+fi
 
-"$SRC/deploy/launch_platoon.sh" "$SRC/deploy/scenarios/paper_c.yaml" --lab --time-scale 10 \
+"$SRC/deploy/launch_platoon.sh" "$SRC/deploy/scenarios/paper_c.yaml" --lab --time-scale "$scale" \
   --duration 58 --domain "$DOMAIN" --db "$WORK/alarms.sqlite" --build-dir "$build" \
-  --http-port "$port" >"$WORK/launch.log" 2>&1 &
+  --http-port "$port" --logs "$WORK/launch" "${secure[@]+"${secure[@]}"}" >"$WORK/launch.log" 2>&1 &
 launcher=$!
 PIDS+=($launcher)
 
@@ -31,5 +37,14 @@ wait_until 90 "the end of the run" bash -c "! kill -0 $launcher 2>/dev/null"
 wait "$launcher" || fail "launch_platoon --lab exited with status $?: $(tail -5 "$WORK/launch.log")"
 log "$(grep -o 'rsu_monitor summary: .*' "$WORK/launch.log")"
 expect_paper_c_diagnoses
+if [ ${#secure[@]} -gt 0 ]; then
+  grep -q "DDS Security on, PKI $WORK/pki" "$WORK/launch.log" || fail "the launcher did not say it runs secure"
+  # The console prints to the launcher's output, the others to their logs.
+  secured=$(grep -l "security: identity" "$WORK"/launch/*.log | wc -l)
+  [ "$secured" -eq 4 ] || fail "$secured of the monitor and 3 agents ran secure"
+  grep -q "host_console info security: identity console_main" "$WORK/launch.log" ||
+    fail "the console did not run secure"
+  [ "$(stat -c %a "$WORK/pki/identities/p0_monitor/key.pem")" = 600 ] || fail "a key is not 0600"
+fi
 if ip netns list | grep -q "^$lab-"; then fail "namespaces of $lab left after the run"; fi
 STATUS=0
