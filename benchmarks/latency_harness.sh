@@ -2,11 +2,18 @@
 # Latency harness (not a test): runs the latency_harness scenario at time-scale 1 (40 s) with
 # the monitor and three agents, the raw two-hop relay beside it, and prints the sample → alarm
 # latency at a console-like subscriber next to the relay's, plus the monitor's CPU per sample.
-#   benchmarks/latency_harness.sh [BUILD_DIR] [PROFILE]   (default build/ and profile default)
+#   benchmarks/latency_harness.sh [BUILD_DIR] [PROFILE] [--secure]
+# (default build/ and profile default; --secure: every participant with DDS Security, a PKI
+# made for the run by deploy/security/make_pki.sh --bench)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$root/build}
-profile=${2:-default}
+secure=0
+args=()
+for a in "$@"; do
+  if [ "$a" = --secure ]; then secure=1; else args+=("$a"); fi
+done
+build=${args[0]:-$root/build}
+profile=${args[1]:-default}
 bin=$build/bin
 cmake --build "$build" --target vehicle_agent rsu_monitor latency_harness >/dev/null
 scenario=$root/benchmarks/latency_harness_scenario.yaml
@@ -15,7 +22,13 @@ dds=(--domain "$domain" --profile "$profile")
 out=$(mktemp -d)
 pids=()
 trap 'for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done; wait; rm -rf "$out"' EXIT
-"$bin/latency_harness" relay "${dds[@]}" &
+relay_id=() measure_id=()
+if [ $secure -eq 1 ]; then
+  "$root/deploy/security/make_pki.sh" --out "$out/pki" --bench --days 1 >/dev/null
+  dds+=(--secure "$out/pki")
+  relay_id=(--identity bench_relay) measure_id=(--identity bench_measure)
+fi
+"$bin/latency_harness" relay "${dds[@]}" "${relay_id[@]+"${relay_id[@]}"}" &
 pids+=($!)
 "$bin/rsu_monitor" --scenario "$scenario" "${dds[@]}" >"$out/monitor.log" 2>&1 &
 monitor=$!
@@ -26,7 +39,9 @@ for i in 0 1 2; do
     >"$out/agent$i.log" 2>&1 &
   pids+=($!)
 done
-echo "latency_harness: domain $domain, profile $profile, $(nproc) cores, 40 s at time-scale 1"
-${FDI_HARNESS_WRAPPER:-} "$bin/latency_harness" measure --duration 44 --rate 300 "${dds[@]}"
+echo "latency_harness: domain $domain, profile $profile, $(nproc) cores, 40 s at time-scale 1," \
+  "security $([ $secure -eq 1 ] && echo on || echo off)"
+${FDI_HARNESS_WRAPPER:-} "$bin/latency_harness" measure --duration 44 --rate 300 "${dds[@]}" \
+  "${measure_id[@]+"${measure_id[@]}"}"
 wait "$monitor" || true
 grep -o 'summary: .*' "$out/monitor.log" | sed 's/^/rsu_monitor /'

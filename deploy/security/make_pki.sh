@@ -10,7 +10,7 @@ source "$here/pki_lib.sh"
 usage() {
   cat <<'EOF'
 usage: deploy/security/make_pki.sh [--out DIR] [--platoon P] [--vehicles N] [--console NAME]...
-                                   [--days D] [--new-ca]
+                                   [--days D] [--new-ca] [--bench]
 Makes (or renews) in DIR (default out/security):
   ca.pem, ca.key                 the CA that signs identities and documents (kept on renewal)
   identities/NAME/{cert,key}.pem one identity per service instance:
@@ -26,10 +26,11 @@ Options:
   --console NAME  a console identity console_NAME (repeatable; default main)
   --days D        validity of certificates and grants in days (default 365)
   --new-ca        make a new CA even if DIR has one
+  --bench         also bench_relay and bench_measure (benchmarks/latency_harness.sh --secure)
 EOF
 }
 
-out=out/security platoon=0 vehicles=3 days=365 new_ca=0 consoles=()
+out=out/security platoon=0 vehicles=3 days=365 new_ca=0 consoles=() bench=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out=$2; shift ;;
@@ -38,6 +39,7 @@ while [ $# -gt 0 ]; do
     --console) consoles+=("$2"); shift ;;
     --days) days=$2; shift ;;
     --new-ca) new_ca=1 ;;
+    --bench) bench=1 ;;
     -h | --help) usage; exit 0 ;;
     *) usage >&2; pki_die "unknown option $1" ;;
   esac
@@ -74,10 +76,14 @@ add_identity() { # ROLE NAME [VEHICLE]
 for ((v = 0; v < vehicles; v++)); do add_identity vehicle "p${platoon}_vehicle_$v" "$v"; done
 add_identity monitor "p${platoon}_monitor"
 for c in "${consoles[@]}"; do add_identity console "console_$c"; done
+if [ "$bench" = 1 ]; then
+  add_identity bench bench_relay
+  add_identity bench bench_measure
+fi
 
 pki_governance >"$out/governance.xml"
 pki_permissions "${grants[@]}" >"$out/permissions.xml"
 pki_sign "$out" "$out/governance.xml" "$out/governance.p7s"
 pki_sign "$out" "$out/permissions.xml" "$out/permissions.p7s"
-echo "make_pki: $((vehicles + 1 + ${#consoles[@]})) identities in $out/identities" \
+echo "make_pki: ${#grants[@]} identities in $out/identities" \
   "(valid until $to UTC), governance.p7s and permissions.p7s signed"

@@ -172,6 +172,7 @@ pki_grant() {
 #            0; reads its neighbours' truth, tick 0 announcements and fault commands
 #   monitor  reads every vehicle's samples and truth (p<P>_veh_*); publishes alarms and status
 #   console  reads alarms, status and acks; publishes acks and fault commands
+#   bench    the latency harness (benchmarks/): its own bench/* topics, and reads alarms
 pki_role_grant() {
   local role=$1 name=$2 platoon=$3 vehicles=$4 vehicle=$5 from=$6 to=$7
   case "$role" in
@@ -196,6 +197,10 @@ pki_role_grant() {
     console)
       pki_grant "$name" "$from" "$to" \
         "$(pki_rule "fdi/alarm_ack fdi/fault_command" - "fdi/alarm fdi/fleet_status fdi/alarm_ack" -)"
+      ;;
+    bench)
+      pki_grant "$name" "$from" "$to" \
+        "$(pki_rule "bench/relay_in bench/relay_out" - "bench/relay_in bench/relay_out fdi/alarm" -)"
       ;;
     *) pki_die "unknown role $role" ;;
   esac

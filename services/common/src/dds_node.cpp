@@ -188,6 +188,10 @@ DdsNode::ResolvedQos DdsNode::QosOf(const std::string& topic, const DataWriterQo
       q.reader_source = "profile " + name;
     }
   }
+  // A topic of no table (a tool's own) has only the caller's side: nothing to compare it with.
+  const bool writer_known = builtin || writer != nullptr || q.writer_source != "built-in";
+  const bool reader_known = builtin || reader != nullptr || q.reader_source != "built-in";
+  if (!(writer_known && reader_known)) return q;
   if (std::optional<std::string> why = WhyNeverMatch(q.writer, q.reader)) {
     throw InvalidArgument(topic + ": its writers (" + q.writer_source + ") and readers (" +
                           q.reader_source + ") in " + config_.profiles_file +
