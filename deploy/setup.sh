@@ -12,7 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libsqlite3-dev libsqlitecpp-dev
   libcpp-httplib-dev libtinyxml2-dev chromium iproute2 iptables socat libnetfilter-queue-dev
-  prometheus-cpp-dev prometheus curl jq
+  prometheus-cpp-dev prometheus curl jq libssl-dev openssl
 )
 # Node.js and npm for the front end: Debian's, unless the machine already has them (a
 # NodeSource nodejs bundles npm and conflicts with Debian's npm package).

@@ -10,6 +10,9 @@ find_package(tinyxml2 REQUIRED)
 # The web console's HTTP server: Debian's libcpp-httplib-dev (compiled, with its defines).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+# Its HTTPS (httplib::SSLServer), the certificate checks, scrypt password hashes and session
+# tokens: OpenSSL 3 (libssl-dev).
+find_package(OpenSSL 3 REQUIRED)
 # Prometheus metrics of the monitor and the console (--metrics-port): Debian's
 # prometheus-cpp-dev (core: the registry; pull: the HTTP exposer).
 find_package(prometheus-cpp REQUIRED)
@@ -62,12 +65,15 @@ add_library(fdi_host_console_lib STATIC
   host_console/alarm_board.cpp
   host_console/console_metrics.cpp
   host_console/fault_command.cpp
+  host_console/operator_accounts.cpp
+  host_console/user_command.cpp
   host_console/web_hub.cpp
   host_console/web_json.cpp
   host_console/web_server.cpp)
 target_include_directories(fdi_host_console_lib PUBLIC host_console)
-target_link_libraries(fdi_host_console_lib PUBLIC fdi::services_common SQLiteCpp
-                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB fdi_warnings)
+target_link_libraries(fdi_host_console_lib PUBLIC fdi::services_common SQLiteCpp OpenSSL::Crypto
+                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB OpenSSL::SSL
+                      fdi_warnings)
 fdi_add_service(host_console host_console/main.cpp)
 target_link_libraries(host_console PRIVATE fdi_host_console_lib)
 # The page and uPlot (npm, installed by deploy/setup.sh) are served from the source tree.

@@ -8,6 +8,7 @@
 #include "fdi/services/metrics.hpp"
 #include "fdi/services/runtime.hpp"
 #include "host_console_app.hpp"
+#include "user_command.hpp"
 
 int main(int argc, char** argv) {
   using namespace fdi::services;
@@ -65,6 +66,20 @@ int main(int argc, char** argv) {
   fault_cmd->add_option("--end", fault.end_s, "simulated time it ends [s] (default never)");
   fault_cmd->add_option("--platoon", fault.platoon, "platoon id (default 0)");
   fault_cmd->add_flag("--clear", fault.clear, "clear the run-time faults instead");
+  UserCommand user_command;
+  app.add_option("--users", user_command.users_file,
+                 "operator accounts of the web console (host_console user add)");
+  CLI::App* user = app.add_subcommand("user", "the web console's operator accounts (--users FILE)");
+  CLI::App* user_add = user->add_subcommand(
+      "add", "add an account; the password from standard input (asked twice on a terminal)");
+  user_add->add_option("NAME", user_command.name, "operator name (1-64 characters, no ':')")
+      ->required();
+  CLI::App* user_remove = user->add_subcommand("remove", "remove an account (its sessions end)");
+  user_remove->add_option("NAME", user_command.name, "operator name")->required();
+  CLI::App* user_list = user->add_subcommand("list", "list the accounts");
+  for (CLI::App* verb : {user_add, user_remove, user_list}) verb->fallthrough();
+  user->fallthrough();
+  user->require_subcommand(1);
   app.require_subcommand(0, 1);
   try {
     app.parse(argc, argv);
@@ -76,6 +91,12 @@ int main(int argc, char** argv) {
     if (*history) return PrintHistory(config.db, history_options);
     if (*ack) return Acknowledge(config.node, config.db, ack_id, operator_name);
     if (*fault_cmd) return SendFaultCommand(config.node, fault);
+    if (*user) {
+      user_command.verb = *user_add      ? UserCommand::Verb::kAdd
+                          : *user_remove ? UserCommand::Verb::kRemove
+                                         : UserCommand::Verb::kList;
+      return RunUserCommand(user_command);
+    }
     InstallShutdownHandlers();
     HostConsoleApp console(config);
     return console.Run();

@@ -13,6 +13,10 @@ target_link_libraries(web_server_test PRIVATE fdi_host_console_lib nlohmann_json
                       PkgConfig::HTTPLIB)
 target_compile_definitions(web_server_test PRIVATE
   FDI_WEB_ROOT="${PROJECT_SOURCE_DIR}/services/host_console/web")
+find_package(OpenSSL 3 REQUIRED)
+# The web console's operator accounts (scrypt) and `host_console user`.
+fdi_add_test(operator_accounts_test operator_accounts_test.cpp)
+target_link_libraries(operator_accounts_test PRIVATE fdi_host_console_lib)
 # The console's Prometheus metrics, in process.
 fdi_add_test(console_metrics_test console_metrics_test.cpp)
 target_link_libraries(console_metrics_test PRIVATE fdi_host_console_lib)
