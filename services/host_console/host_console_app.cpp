@@ -61,6 +61,20 @@ HostConsoleApp::HostConsoleApp(HostConsoleConfig config)
     : config_(std::move(config)), store_(config_.db) {
   tty_ = isatty(STDOUT_FILENO) != 0;
   board_.Load(store_);
+  // The web console first: its options and files (TLS, accounts) are checked before DDS starts.
+  // Its acknowledgements wait for Run(), which takes them.
+  if (config_.web) {
+    WebHubOptions hub;
+    hub.status_rate_hz = config_.web_status_rate_hz;
+    hub.db = config_.db;
+    hub.wake_console = [this] { waker_.Notify(); };
+    hub_ = std::make_unique<WebHub>(hub);
+    hub_->SetBoard(board_);
+    config_.http.db = config_.db;
+    web_ = std::make_unique<WebServer>(config_.http, hub_.get());
+    spdlog::info("web console: {}{}", web_->url(),
+                 web_->login_required() ? " (login required)" : "");
+  }
   metrics_endpoint_ = std::make_unique<MetricsEndpoint>(config_.metrics);
   metrics_ = std::make_unique<ConsoleMetrics>(metrics_endpoint_->registry());
   if (metrics_endpoint_->serving()) spdlog::info("metrics: {}", metrics_endpoint_->url());
@@ -74,17 +88,6 @@ HostConsoleApp::HostConsoleApp(HostConsoleConfig config)
                                     AlarmAckReaderQos(), &ack_events_);
   ack_writer_ = node_->CreateWriter(node_->topic<msg::AlarmAckPubSubType>(kAlarmAckTopic),
                                     AlarmAckWriterQos());
-  if (config_.web) {
-    WebHubOptions hub;
-    hub.status_rate_hz = config_.web_status_rate_hz;
-    hub.db = config_.db;
-    hub.wake_console = [this] { waker_.Notify(); };
-    hub_ = std::make_unique<WebHub>(hub);
-    hub_->SetBoard(board_);
-    config_.http.db = config_.db;
-    web_ = std::make_unique<WebServer>(config_.http, hub_.get());
-    spdlog::info("web console: {}", web_->url());
-  }
 }
 
 // The web server goes first (its threads call the hub, which wakes this object's loop); then

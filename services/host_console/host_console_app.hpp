@@ -19,8 +19,9 @@ namespace fdi::services {
 
 /// Everything `host_console` takes. Defaults: db "alarms.sqlite"; status_every_s 1 on a
 /// terminal (one line redrawn in place), 5 otherwise (one line each); quiet false;
-/// exit_after_s none (run until SIGINT/SIGTERM); the web console on 127.0.0.1:8080, fed
-/// statuses at ≤ 5 Hz; no metrics (MetricsOptions: --metrics-port, loopback when on).
+/// exit_after_s none (run until SIGINT/SIGTERM); the web console on 127.0.0.1:8080 (plain
+/// HTTP, no login: WebServerOptions), fed statuses at ≤ 5 Hz; no metrics (MetricsOptions:
+/// --metrics-port, loopback when on).
 struct HostConsoleConfig {
   NodeConfig node;
   std::string db = "alarms.sqlite";
@@ -41,7 +42,8 @@ struct HostConsoleConfig {
 /// alarm); the store makes redelivery harmless.
 class HostConsoleApp {
  public:
-  /// @throws StoreError, DdsError, WebError; fdi::InvalidArgument (the metrics port taken).
+  /// @throws StoreError, DdsError, WebError; fdi::InvalidArgument (the metrics port taken, the
+  /// web console's options or files: CheckWebExposure, TLS files, operator accounts).
   explicit HostConsoleApp(HostConsoleConfig config);
   ~HostConsoleApp();
   int Run();

@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   config.http.web_root = FDI_WEB_ROOT;
   app.add_flag("!--no-web", config.web, "no web console, the terminal only");
   app.add_option("--http-address", config.http.address,
-                 "web console address (default 127.0.0.1: loopback only)");
+                 "web console address (default 127.0.0.1: loopback only; any other needs "
+                 "--tls-cert, --tls-key and --users)");
   app.add_option("--http-port", config.http.port,
                  "web console port (default 8080; 0 takes a free port, logged at start)")
       ->check(CLI::Range(0, 65535));
@@ -33,6 +34,13 @@ int main(int argc, char** argv) {
   app.add_option("--web-rate", config.web_status_rate_hz,
                  "most statuses sent to each page per second (default 5)")
       ->check(CLI::Range(0.1, 100.0));
+  app.add_option("--tls-cert", config.http.tls_cert,
+                 "web console over HTTPS only: its certificate (PEM, may hold the chain)");
+  app.add_option("--tls-key", config.http.tls_key,
+                 "the certificate's private key (PEM, no passphrase)");
+  app.add_option("--users", config.http.users_file,
+                 "operator accounts (host_console user add): a login is required for the web "
+                 "console");
   AddMetricsOptions(app, &config.metrics);
   AddCommonOptions(app, &config.node, &log_level);
   app.fallthrough();
@@ -67,8 +75,6 @@ int main(int argc, char** argv) {
   fault_cmd->add_option("--platoon", fault.platoon, "platoon id (default 0)");
   fault_cmd->add_flag("--clear", fault.clear, "clear the run-time faults instead");
   UserCommand user_command;
-  app.add_option("--users", user_command.users_file,
-                 "operator accounts of the web console (host_console user add)");
   CLI::App* user = app.add_subcommand("user", "the web console's operator accounts (--users FILE)");
   CLI::App* user_add = user->add_subcommand(
       "add", "add an account; the password from standard input (asked twice on a terminal)");
@@ -95,6 +101,7 @@ int main(int argc, char** argv) {
       user_command.verb = *user_add      ? UserCommand::Verb::kAdd
                           : *user_remove ? UserCommand::Verb::kRemove
                                          : UserCommand::Verb::kList;
+      user_command.users_file = config.http.users_file;
       return RunUserCommand(user_command);
     }
     InstallShutdownHandlers();

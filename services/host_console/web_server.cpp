@@ -1,6 +1,8 @@
 #include "web_server.hpp"
 
+#include <arpa/inet.h>
 #include <httplib.h>
+#include <openssl/ssl.h>
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
 
@@ -10,12 +12,16 @@
 #include <future>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <thread>
 
+#include "fdi/common/error.hpp"
 #include "fdi/services/alarm_id.hpp"
 #include "host_console_app.hpp"
+#include "tls_files.hpp"
 #include "web_json.hpp"
 
 namespace fdi::services {
@@ -27,6 +33,9 @@ constexpr std::size_t kMaxBodyBytes = 64 * 1024;
 constexpr auto kAckTimeout = std::chrono::milliseconds(3000);
 constexpr int kDefaultHistoryLimit = 500;
 constexpr std::chrono::milliseconds kStartTimeout(5000);
+constexpr char kSessionCookie[] = "fdi_session";
+// What a login page needs before there is a session.
+const std::set<std::string> kPublicPaths{"/login.html", "/login.js", "/style.css", "/api/login"};
 
 // The API's routes and their one method each (a known path with another method is a 405).
 struct Route {
@@ -34,10 +43,11 @@ struct Route {
   std::regex pattern;
 };
 const std::vector<Route>& Routes() {
-  static const std::vector<Route> routes{{"GET", std::regex("/api/state")},
-                                         {"GET", std::regex("/api/events")},
-                                         {"GET", std::regex("/api/history")},
-                                         {"POST", std::regex("/api/alarms/(.+)/ack")}};
+  static const std::vector<Route> routes{
+      {"GET", std::regex("/api/state")},   {"GET", std::regex("/api/events")},
+      {"GET", std::regex("/api/history")}, {"POST", std::regex("/api/alarms/(.+)/ack")},
+      {"POST", std::regex("/api/login")},  {"POST", std::regex("/api/logout")},
+      {"GET", std::regex("/api/session")}};
   return routes;
 }
 
@@ -46,19 +56,15 @@ void SetError(httplib::Response& res, int status, const std::string& message) {
   res.set_content(ErrorJson(status, message), kJson);
 }
 
-bool IsLoopback(const std::string& address) {
-  return address == "127.0.0.1" || address == "localhost" || address == "::1";
-}
-
 // The operator named in an acknowledgement's body ({"operator": "..."}, optional).
-std::string OperatorOf(const std::string& body) {
-  if (body.empty()) return "web";
+std::optional<std::string> OperatorOf(const std::string& body) {
+  if (body.empty()) return std::nullopt;
   const nlohmann::json j = nlohmann::json::parse(body, nullptr, false);
   if (j.is_discarded() || !j.is_object()) {
     throw std::invalid_argument(
         "the body is not a JSON object (expected {\"operator\": \"name\"})");
   }
-  if (!j.contains("operator")) return "web";
+  if (!j.contains("operator")) return std::nullopt;
   if (!j["operator"].is_string()) throw std::invalid_argument("\"operator\" is not a string");
   const std::string name = j["operator"].get<std::string>();
   if (name.empty() || name.size() > 64) {
@@ -70,12 +76,72 @@ std::string OperatorOf(const std::string& body) {
   return name;
 }
 
+// Whether a request carries a body (a length, or chunks).
+bool HasBody(const httplib::Request& req) {
+  const std::string length = req.get_header_value("Content-Length");
+  return (!length.empty() && length != "0") || req.has_header("Transfer-Encoding");
+}
+
+// The value of cookie `name` in the request's Cookie headers, or "".
+std::string CookieOf(const httplib::Request& req, const std::string& name) {
+  const auto range = req.headers.equal_range("Cookie");
+  for (auto it = range.first; it != range.second; ++it) {
+    std::stringstream in(it->second);
+    for (std::string pair; std::getline(in, pair, ';');) {
+      const auto start = pair.find_first_not_of(' ');
+      if (start == std::string::npos) continue;
+      const auto eq = pair.find('=', start);
+      if (eq != std::string::npos && pair.compare(start, eq - start, name) == 0) {
+        return pair.substr(eq + 1);
+      }
+    }
+  }
+  return "";
+}
+
+// The session cookie: not readable by the page's scripts, sent over HTTPS only (and to the
+// loopback's http://, which browsers count as secure), never with another site's requests.
+std::string SessionCookie(const std::string& value, bool clear) {
+  return std::string(kSessionCookie) + "=" + value + "; HttpOnly; Secure; SameSite=Strict; Path=/" +
+         (clear ? "; Max-Age=0" : "");
+}
+
 }  // namespace
+
+bool IsLoopbackAddress(const std::string& address) {
+  if (address == "localhost") return true;
+  in_addr v4{};
+  if (inet_pton(AF_INET, address.c_str(), &v4) == 1) {
+    return (ntohl(v4.s_addr) >> 24) == 127;  // 127.0.0.0/8
+  }
+  in6_addr v6{};
+  return inet_pton(AF_INET6, address.c_str(), &v6) == 1 && IN6_IS_ADDR_LOOPBACK(&v6);
+}
+
+void CheckWebExposure(const WebServerOptions& o) {
+  if (o.tls_cert.empty() != o.tls_key.empty()) {
+    throw InvalidArgument(o.tls_cert.empty() ? "--tls-key needs --tls-cert (the certificate)"
+                                             : "--tls-cert needs --tls-key (its private key)");
+  }
+  if (IsLoopbackAddress(o.address)) return;
+  std::vector<std::string> missing;
+  if (o.tls_cert.empty()) missing.push_back("TLS (--tls-cert FILE --tls-key FILE)");
+  if (o.users_file.empty()) missing.push_back("a login (--users FILE, see host_console user add)");
+  if (missing.empty()) return;
+  std::string what = missing[0];
+  if (missing.size() > 1) what += " and " + missing[1];
+  throw InvalidArgument("--http-address " + o.address +
+                        " is beyond loopback, where the web console needs TLS and a login; "
+                        "missing: " +
+                        what);
+}
 
 struct WebServer::Impl {
   WebServerOptions options;
   WebHub* hub;
-  httplib::Server server;
+  std::unique_ptr<httplib::Server> server_ptr;
+  httplib::Server& server;
+  std::unique_ptr<WebLogin> login;  // null: no login (loopback without --users)
   AlarmStore history;
   std::mutex history_mutex;
   std::thread thread;
@@ -85,29 +151,57 @@ struct WebServer::Impl {
   int port = 0;
 
   Impl(const WebServerOptions& o, WebHub* h)
-      : options(o), hub(h), history(o.db, /*read_only=*/true) {}
+      : options(o),
+        hub(h),
+        server_ptr(MakeServer(o)),
+        server(*server_ptr),
+        history(o.db, /*read_only=*/true) {
+    if (!o.users_file.empty()) login = std::make_unique<WebLogin>(o.users_file, o.login);
+  }
+  static std::unique_ptr<httplib::Server> MakeServer(const WebServerOptions& o);
   void AddRoutes();
-  void ServeEvents(httplib::Response& res);
+  /// The operator of the request's session, if it has a live one.
+  std::optional<std::string> SessionUser(const httplib::Request& req);
+  /// With a login: answers 401 (a 303 to the login page for the page itself) and returns true
+  /// for a request without a live session, unless it is for the login page.
+  bool RefuseWithoutSession(const httplib::Request& req, httplib::Response& res);
+  void ServeLogin(const httplib::Request& req, httplib::Response& res);
+  void ServeLogout(const httplib::Request& req, httplib::Response& res);
+  void ServeSession(const httplib::Request& req, httplib::Response& res);
+  void ServeEvents(const httplib::Request& req, httplib::Response& res);
   void ServeHistory(const httplib::Request& req, httplib::Response& res);
   void ServeAck(const httplib::Request& req, httplib::Response& res);
   /// Answers 403 (and returns true) for a request another site's page may have sent.
   bool RefuseForeignRequest(const httplib::Request& req, httplib::Response& res);
 };
 
-void WebServer::Impl::ServeEvents(httplib::Response& res) {
+void WebServer::Impl::ServeEvents(const httplib::Request& req, httplib::Response& res) {
   std::shared_ptr<EventStream> stream = hub->OpenStream();
   if (!stream) {
     SetError(res, 503, "too many live streams are open; close a console tab");
     return;
   }
   res.set_header("Cache-Control", "no-cache");
+  // With a login, the stream lasts as long as its session: it ends within a second of a
+  // logout or of its account's removal (the page reconnects, gets 401 and goes to the login).
+  // An open stream counts as use of the session (an open console page does not expire).
+  WebLogin* session_login = login.get();
+  const std::string token = login ? CookieOf(req, kSessionCookie) : "";
+  auto next_check = std::make_shared<std::chrono::steady_clock::time_point>();
   res.set_chunked_content_provider(
       "text/event-stream",
-      [stream](std::size_t, httplib::DataSink& sink) {
+      [stream, session_login, token, next_check](std::size_t, httplib::DataSink& sink) {
         std::string frame;
         // Wakes every second to notice a closed connection; a comment every 10 s keeps
         // proxies and the browser from timing the stream out.
         for (int idle = 1;; ++idle) {
+          if (session_login != nullptr && std::chrono::steady_clock::now() >= *next_check) {
+            *next_check = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+            if (!session_login->SessionUser(token)) {
+              sink.done();
+              return true;
+            }
+          }
           switch (stream->Wait(&frame, std::chrono::milliseconds(1000))) {
             case EventStream::Next::kFrame:
               return sink.write(frame.data(), frame.size());
@@ -182,16 +276,133 @@ void WebServer::Impl::ServeAck(const httplib::Request& req, httplib::Response& r
                  "(at most 200 characters), e.g. p0/system/r1");
     return;
   }
-  std::string operator_name;
+  std::optional<std::string> named;
   try {
-    operator_name = OperatorOf(req.body);
+    named = OperatorOf(req.body);
   } catch (const std::invalid_argument& e) {
     SetError(res, 400, e.what());
     return;
   }
+  std::string operator_name = named.value_or("web");
+  if (login) {
+    // Logged in, an acknowledgement is the session's operator's: a body naming someone else
+    // is refused rather than silently rewritten.
+    const std::optional<std::string> user = SessionUser(req);
+    if (!user) {
+      SetError(res, 401, "log in first: no live session");
+      return;
+    }
+    if (named && *named != *user) {
+      SetError(res, 403,
+               "logged in as '" + *user + "': an acknowledgement cannot name operator '" + *named +
+                   "' (leave \"operator\" out, or give your own name)");
+      return;
+    }
+    operator_name = *user;
+  }
   const HttpReply reply = hub->RequestAck(id, operator_name, kAckTimeout);
   res.status = reply.status;
   res.set_content(reply.body, kJson);
+}
+
+std::optional<std::string> WebServer::Impl::SessionUser(const httplib::Request& req) {
+  const std::string token = CookieOf(req, kSessionCookie);
+  if (!login || token.empty()) return std::nullopt;
+  return login->SessionUser(token);
+}
+
+bool WebServer::Impl::RefuseWithoutSession(const httplib::Request& req, httplib::Response& res) {
+  if (!login || kPublicPaths.count(req.path) > 0 || SessionUser(req)) return false;
+  if ((req.method == "GET" || req.method == "HEAD") &&
+      (req.path == "/" || req.path == "/index.html")) {
+    res.status = 303;
+    res.set_header("Location", "/login.html");
+    res.set_header("Cache-Control", "no-store");
+    return true;
+  }
+  SetError(res, 401,
+           "log in first: " + req.method + " " + req.path +
+               " needs a session (POST /api/login, or the page /login.html)");
+  return true;
+}
+
+void WebServer::Impl::ServeLogin(const httplib::Request& req, httplib::Response& res) {
+  res.set_header("Cache-Control", "no-store");
+  if (!login) {
+    SetError(res, 404, "this console has no login (it was started without --users)");
+    return;
+  }
+  // As for acknowledgements: JSON only, so that another site's form cannot log a browser in.
+  const std::string type = req.get_header_value("Content-Type");
+  if (type.rfind("application/json", 0) != 0) {
+    SetError(res, 415, "a login takes Content-Type: application/json (got '" + type + "')");
+    return;
+  }
+  const nlohmann::json j = nlohmann::json::parse(req.body, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("user") || !j["user"].is_string() ||
+      !j.contains("password") || !j["password"].is_string()) {
+    SetError(res, 400, R"(a login is {"user": "name", "password": "..."})");
+    return;
+  }
+  const std::string user = j["user"].get<std::string>();
+  // The name as the log may show it: no control characters, at most 64 bytes.
+  std::string shown = user.substr(0, 64);
+  for (char& ch : shown) {
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
+  }
+  const WebLogin::Result r = login->Login(user, j["password"].get<std::string>(), req.remote_addr);
+  switch (r.outcome) {
+    case WebLogin::Result::Outcome::kLockedOut:
+      spdlog::warn("web: login of '{}' from {} refused: locked out for {} s more", shown,
+                   req.remote_addr, r.retry_after.count());
+      res.set_header("Retry-After", std::to_string(r.retry_after.count()));
+      SetError(
+          res, 429,
+          "too many failed logins: try again in " + std::to_string(r.retry_after.count()) + " s");
+      return;
+    case WebLogin::Result::Outcome::kRefused:
+      spdlog::warn("web: failed login of '{}' from {}", shown, req.remote_addr);
+      SetError(res, 401, "wrong user name or password");
+      return;
+    case WebLogin::Result::Outcome::kLoggedIn:
+      break;
+  }
+  // A login from a browser that had a session ends the old one.
+  const std::string old = CookieOf(req, kSessionCookie);
+  if (!old.empty()) login->Logout(old);
+  spdlog::info("web: '{}' logged in from {}", user, req.remote_addr);
+  res.set_header("Set-Cookie", SessionCookie(r.token, false));
+  const nlohmann::json answer{
+      {"login", true}, {"user", user}, {"idle_timeout_s", login->options().session_idle.count()}};
+  res.set_content(answer.dump(), kJson);
+}
+
+void WebServer::Impl::ServeLogout(const httplib::Request& req, httplib::Response& res) {
+  res.set_header("Cache-Control", "no-store");
+  if (!login) {
+    SetError(res, 404, "this console has no login (it was started without --users)");
+    return;
+  }
+  const std::optional<std::string> user = SessionUser(req);
+  login->Logout(CookieOf(req, kSessionCookie));
+  if (user) spdlog::info("web: '{}' logged out", *user);
+  res.set_header("Set-Cookie", SessionCookie("", true));
+  res.set_content(R"({"login":true,"user":null})", kJson);
+}
+
+void WebServer::Impl::ServeSession(const httplib::Request& req, httplib::Response& res) {
+  res.set_header("Cache-Control", "no-store");
+  nlohmann::json answer{{"login", login != nullptr}, {"user", nullptr}};
+  if (login) {
+    const std::optional<std::string> user = SessionUser(req);
+    if (!user) {  // the gate lets no such request through; a session that just ended
+      SetError(res, 401, "log in first: no live session");
+      return;
+    }
+    answer["user"] = *user;
+    answer["idle_timeout_s"] = login->options().session_idle.count();
+  }
+  res.set_content(answer.dump(), kJson);
 }
 
 bool WebServer::Impl::RefuseForeignRequest(const httplib::Request& req, httplib::Response& res) {
@@ -200,7 +411,7 @@ bool WebServer::Impl::RefuseForeignRequest(const httplib::Request& req, httplib:
   const std::string port = std::to_string(this->port);
   const std::set<std::string> hosts{"127.0.0.1:" + port, "localhost:" + port, "[::1]:" + port,
                                     options.address + ":" + port};
-  if (IsLoopback(options.address) && req.has_header("Host") &&
+  if (IsLoopbackAddress(options.address) && req.has_header("Host") &&
       hosts.count(req.get_header_value("Host")) == 0) {
     SetError(res, 403, "Host '" + req.get_header_value("Host") + "' is not this console");
     return true;
@@ -208,7 +419,8 @@ bool WebServer::Impl::RefuseForeignRequest(const httplib::Request& req, httplib:
   if (req.has_header("Origin")) {
     const std::string origin = req.get_header_value("Origin");
     const std::string host = req.get_header_value("Host");
-    if (origin != "http://" + host) {
+    const std::string scheme = options.tls_cert.empty() ? "http://" : "https://";
+    if (origin != scheme + host) {
       SetError(res, 403, "requests from the page of " + origin + " are refused");
       return true;
     }
@@ -217,23 +429,43 @@ bool WebServer::Impl::RefuseForeignRequest(const httplib::Request& req, httplib:
 }
 
 void WebServer::Impl::AddRoutes() {
+  using Handled = httplib::Server::HandlerResponse;
+  // httplib reads a request's body after this handler: a request refused here leaves its body
+  // on the connection, to be taken for the next request's start. So a request with a body is
+  // refused here only for another site (and the connection closed), its session checked by
+  // its handler (`gated`) or the error handler, once the body has been read.
   server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-    return RefuseForeignRequest(req, res) ? httplib::Server::HandlerResponse::Handled
-                                          : httplib::Server::HandlerResponse::Unhandled;
+    if (RefuseForeignRequest(req, res)) {
+      if (HasBody(req)) res.set_header("Connection", "close");
+      return Handled::Handled;
+    }
+    return !HasBody(req) && RefuseWithoutSession(req, res) ? Handled::Handled : Handled::Unhandled;
+  });
+  auto gated = [this](void (Impl::*serve)(const httplib::Request&, httplib::Response&)) {
+    return [this, serve](const httplib::Request& req, httplib::Response& res) {
+      if (!RefuseWithoutSession(req, res)) (this->*serve)(req, res);
+    };
+  };
+  server.Post("/api/login", gated(&Impl::ServeLogin));
+  server.Post("/api/logout", gated(&Impl::ServeLogout));
+  server.Get("/api/session", [this](const httplib::Request& req, httplib::Response& res) {
+    ServeSession(req, res);
   });
   server.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
     res.set_content(hub->StateJson(), kJson);
   });
-  server.Get("/api/events",
-             [this](const httplib::Request&, httplib::Response& res) { ServeEvents(res); });
+  server.Get("/api/events", [this](const httplib::Request& req, httplib::Response& res) {
+    ServeEvents(req, res);
+  });
   server.Get("/api/history", [this](const httplib::Request& req, httplib::Response& res) {
     ServeHistory(req, res);
   });
-  server.Post("/api/alarms/(.+)/ack",
-              [this](const httplib::Request& req, httplib::Response& res) { ServeAck(req, res); });
+  server.Post("/api/alarms/(.+)/ack", gated(&Impl::ServeAck));
   // Anything unrouted: a JSON error, 405 where the path is known but not the method.
-  server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+  server.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;  // a handler's own error
+    // Without a session nothing is told, not even which routes exist.
+    if (RefuseWithoutSession(req, res)) return;
     for (const Route& r : Routes()) {
       if (std::regex_match(req.path, r.pattern) && req.method != r.method) {
         res.set_header("Allow", r.method);
@@ -264,14 +496,44 @@ void WebServer::Impl::AddRoutes() {
   });
 }
 
-WebServer::WebServer(const WebServerOptions& options, WebHub* hub)
-    : impl_(std::make_unique<Impl>(options, hub)) {
+std::unique_ptr<httplib::Server> WebServer::Impl::MakeServer(const WebServerOptions& o) {
+  if (o.tls_cert.empty()) return std::make_unique<httplib::Server>();
+  const TlsCertificateInfo cert = CheckTlsFiles(o.tls_cert, o.tls_key);
+  spdlog::info("web: TLS certificate {} ({}, valid until {})", o.tls_cert, cert.subject,
+               cert.not_after);
+  auto server = std::make_unique<httplib::SSLServer>([&o](SSL_CTX& ctx) {
+    SSL_CTX_set_min_proto_version(&ctx, TLS1_2_VERSION);
+    SSL_CTX_set_options(&ctx, SSL_OP_NO_COMPRESSION | SSL_OP_NO_RENEGOTIATION);
+    SSL_CTX_set_default_passwd_cb(&ctx, [](char*, int, int, void*) { return 0; });
+    return SSL_CTX_use_certificate_chain_file(&ctx, o.tls_cert.c_str()) == 1 &&
+           SSL_CTX_use_PrivateKey_file(&ctx, o.tls_key.c_str(), SSL_FILETYPE_PEM) == 1 &&
+           SSL_CTX_check_private_key(&ctx) == 1;
+  });
+  if (!server->is_valid()) {
+    throw WebError("web: OpenSSL did not take " + o.tls_cert + " and " + o.tls_key +
+                   " (checked before, so changed since?)");
+  }
+  return server;
+}
+
+namespace {
+// The checks that need no server, before one is made.
+const WebServerOptions& Checked(const WebServerOptions& options) {
+  CheckWebExposure(options);
   namespace fs = std::filesystem;
   const fs::path root(options.web_root);
   if (!fs::is_regular_file(root / "public" / "index.html")) {
     throw WebError("the web console's page is not at " + (root / "public/index.html").string() +
                    " (--web-root names the folder that holds public/; --no-web runs without it)");
   }
+  return options;
+}
+}  // namespace
+
+WebServer::WebServer(const WebServerOptions& options, WebHub* hub)
+    : impl_(std::make_unique<Impl>(Checked(options), hub)) {
+  namespace fs = std::filesystem;
+  const fs::path root(options.web_root);
   const fs::path uplot = root / "node_modules" / "uplot" / "dist";
   if (!fs::is_regular_file(uplot / "uPlot.iife.min.js")) {
     spdlog::warn(
@@ -293,11 +555,14 @@ WebServer::WebServer(const WebServerOptions& options, WebHub* hub)
   s.set_mount_point("/", (root / "public").string(), {{"Cache-Control", "no-cache"}});
   s.set_mount_point("/vendor/uplot", uplot.string());
   impl_->AddRoutes();
-  if (!IsLoopback(options.address)) {
-    spdlog::warn(
-        "web: listening on {} (beyond loopback): anyone who reaches this host can "
-        "acknowledge alarms",
-        options.address);
+  // Every answer: no framing by another site's page (a click on a hidden Acknowledge).
+  s.set_default_headers({{"X-Frame-Options", "DENY"}, {"X-Content-Type-Options", "nosniff"}});
+  if (!IsLoopbackAddress(options.address)) {
+    spdlog::info("web: listening on {} (beyond loopback) with TLS and a login", options.address);
+  }
+  if (impl_->login) {
+    spdlog::info("web: login required: {} operator account(s) in {}", impl_->login->accounts(),
+                 options.users_file);
   }
   errno = 0;
   int port = options.port;
@@ -352,10 +617,14 @@ WebServer::~WebServer() {
 
 int WebServer::port() const { return impl_->port; }
 
+bool WebServer::tls() const { return !impl_->options.tls_cert.empty(); }
+
+bool WebServer::login_required() const { return impl_->login != nullptr; }
+
 std::string WebServer::url() const {
   const std::string& a = impl_->options.address;
   const std::string host = a.find(':') != std::string::npos ? "[" + a + "]" : a;
-  return "http://" + host + ":" + std::to_string(impl_->port) + "/";
+  return (tls() ? "https://" : "http://") + host + ":" + std::to_string(impl_->port) + "/";
 }
 
 }  // namespace fdi::services

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "web_hub.hpp"
+#include "web_login.hpp"
 
 namespace fdi::services {
 
@@ -16,19 +17,35 @@ class WebError : public std::runtime_error {
 
 /// Where and what the web console serves. Loopback only unless `address` says otherwise;
 /// port 0 takes a free port. `web_root` holds public/ (the page) and node_modules/uplot/dist
-/// (uPlot, installed by deploy/setup.sh from npm).
+/// (uPlot, installed by deploy/setup.sh from npm). Defaults: plain HTTP, no login. With
+/// `tls_cert` and `tls_key` (PEM) it serves HTTPS only; with `users_file` (OperatorAccounts)
+/// every page and route but the login page needs a session. An address beyond loopback needs
+/// both (CheckWebExposure).
 struct WebServerOptions {
   std::string address = "127.0.0.1";
   int port = 8080;
   std::string web_root;
   std::string db;  ///< The alarm history, read for GET /api/history.
+  std::string tls_cert, tls_key;
+  std::string users_file;
+  WebLoginOptions login;
 };
+
+/// Whether the console would listen on loopback only: `localhost`, 127.0.0.0/8 or ::1.
+bool IsLoopbackAddress(const std::string& address);
+
+/// Refuses options that would open the console to the network unprotected: an address beyond
+/// loopback without TLS (`--tls-cert`, `--tls-key`) or without a login (`--users`), and a
+/// certificate without its key or the reverse. @throws fdi::InvalidArgument saying what is
+/// missing.
+void CheckWebExposure(const WebServerOptions& options);
 
 /// The web console's HTTP server (cpp-httplib, its own threads): the page, the JSON API and the
 /// event stream of services/host_console/web/API.md, fed by a WebHub.
 class WebServer {
  public:
-  /// Binds and starts serving. @throws WebError.
+  /// Checks the options (CheckWebExposure, CheckTlsFiles, the accounts file), binds and starts
+  /// serving. @throws fdi::InvalidArgument (bad options or files), WebError (cannot serve).
   WebServer(const WebServerOptions& options, WebHub* hub);
   /// Closes the streams and stops; returns once the listening thread has ended.
   ~WebServer();
@@ -36,8 +53,11 @@ class WebServer {
   WebServer& operator=(const WebServer&) = delete;
 
   int port() const;
-  /// http://address:port/
+  /// http://address:port/, or https:// with TLS.
   std::string url() const;
+  bool tls() const;
+  /// Whether a login is required (a users file was given).
+  bool login_required() const;
 
  private:
   /// Stops the listening thread and joins it.

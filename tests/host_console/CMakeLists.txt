@@ -14,9 +14,19 @@ target_link_libraries(web_server_test PRIVATE fdi_host_console_lib nlohmann_json
 target_compile_definitions(web_server_test PRIVATE
   FDI_WEB_ROOT="${PROJECT_SOURCE_DIR}/services/host_console/web")
 find_package(OpenSSL 3 REQUIRED)
-# The web console's operator accounts (scrypt) and `host_console user`.
+# The web console's login and TLS: accounts (scrypt), sessions and lock-out (time injected),
+# the TLS files, and the server's gate over HTTPS (an httplib::SSLClient on loopback).
 fdi_add_test(operator_accounts_test operator_accounts_test.cpp)
 target_link_libraries(operator_accounts_test PRIVATE fdi_host_console_lib)
+fdi_add_test(web_login_test web_login_test.cpp)
+target_link_libraries(web_login_test PRIVATE fdi_host_console_lib)
+fdi_add_test(tls_files_test tls_files_test.cpp)
+target_link_libraries(tls_files_test PRIVATE fdi_host_console_lib OpenSSL::SSL OpenSSL::Crypto)
+fdi_add_test(web_server_login_test web_server_login_test.cpp)
+target_link_libraries(web_server_login_test PRIVATE fdi_host_console_lib
+                      nlohmann_json::nlohmann_json PkgConfig::HTTPLIB OpenSSL::SSL OpenSSL::Crypto)
+target_compile_definitions(web_server_login_test PRIVATE
+  FDI_WEB_ROOT="${PROJECT_SOURCE_DIR}/services/host_console/web")
 # The console's Prometheus metrics, in process.
 fdi_add_test(console_metrics_test console_metrics_test.cpp)
 target_link_libraries(console_metrics_test PRIVATE fdi_host_console_lib)

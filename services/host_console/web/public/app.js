@@ -29,6 +29,7 @@ const state = {
   statusCount: 0,         // status events received (not counting snapshot trends)
   lastSnapshotAt: null,   // performance.now() of the latest snapshot
   vehicleFilter: null,    // vehicle id from a tile click, or null
+  session: null,          // GET /api/session: {login, user}; with a login, acks are the user's
   windowS: 120,
 };
 
@@ -313,14 +314,16 @@ async function acknowledge(id) {
   if (state.pendingAcks.has(id)) return;
   state.pendingAcks.add(id);
   schedule('alarms');
-  const operator = $('#operator').value.trim() || 'operator';
+  // Logged in, the server takes the session's operator: the body names none.
+  const body = state.session?.login ? {} : { operator: $('#operator').value.trim() || 'operator' };
   try {
     const res = await fetch(`/api/alarms/${encodeURIComponent(id)}/ack`, {
-      method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ operator }),
+      method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body),
     });
-    const body = await res.json().catch(() => null);
-    if (!res.ok) throw new Error(body?.error ?? `HTTP ${res.status}`);
-    putAlarm(body);
+    if (res.status === 401) { toLogin(); return; }
+    const answer = await res.json().catch(() => null);
+    if (!res.ok) throw new Error(answer?.error ?? `HTTP ${res.status}`);
+    putAlarm(answer);
     toast(`acknowledged ${id}`, 'info');
   } catch (e) {
     toast(`acknowledge ${id}: ${e.message}`);
@@ -557,9 +560,37 @@ function connect() {
   es.addEventListener('monitor', ev => setMonitor(parse(ev)?.live));
   es.addEventListener('error', () => {
     setConnection('reconnecting');
-    // EventSource retries by itself unless the answer was not an event stream (e.g. 503).
-    if (es.readyState === EventSource.CLOSED) setTimeout(connect, 2000);
+    // EventSource retries by itself unless the answer was not an event stream (e.g. 503, or
+    // 401 once the session has ended: then to the login page).
+    if (es.readyState === EventSource.CLOSED) {
+      setTimeout(async () => { if (await checkSession()) connect(); }, 2000);
+    }
   });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Session (a console started with --users needs a login; API.md)
+
+function toLogin() { window.location.replace('/login.html'); }
+
+/** Reads GET /api/session into state.session; false (and off to the login page) on 401. */
+async function checkSession() {
+  let res;
+  try { res = await fetch('/api/session'); } catch { return true; }  // server down: retry later
+  if (res.status === 401) { toLogin(); return false; }
+  const body = await res.json().catch(() => null);
+  if (!res.ok || !body) return true;
+  state.session = body;
+  const loggedIn = body.login === true && typeof body.user === 'string';
+  $('#session').hidden = !loggedIn;
+  $('.operator').hidden = loggedIn;
+  if (loggedIn) $('#session-user').textContent = body.user;
+  return true;
+}
+
+async function logout() {
+  await fetch('/api/logout', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: '{}' }).catch(() => {});
+  toLogin();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -590,6 +621,7 @@ async function loadHistory() {
   $('#history-count').textContent = 'loading…';
   try {
     const res = await fetch(`/api/history?${q}`);
+    if (res.status === 401) { toLogin(); return; }
     const body = await res.json().catch(() => null);
     if (!res.ok) throw new Error(body?.error ?? `HTTP ${res.status}`);
     renderHistory(body?.rows ?? [], body?.truncated === true);
@@ -649,6 +681,7 @@ function wire() {
   $('#window').addEventListener('change', ev => { state.windowS = Number(ev.target.value) || 120; schedule('plots'); });
   $$('.tab').forEach(b => b.addEventListener('click', () => showTab(b.dataset.tab)));
   $('#history-apply').addEventListener('click', loadHistory);
+  $('#logout').addEventListener('click', logout);
 
   let resizeQueued = false;
   window.addEventListener('resize', () => {
@@ -668,16 +701,18 @@ function exposeHook() {
     lastSnapshotAt: () => state.lastSnapshotAt,
     status: () => state.status,
     monitorLive: () => state.monitorLive,
+    session: () => state.session,
   };
   for (const [k, get] of Object.entries(getters)) Object.defineProperty(hook, k, { get, enumerable: true });
   Object.defineProperty(window, 'fdiConsole', { value: Object.freeze(hook), writable: false });
 }
 
-function main() {
+async function main() {
   exposeHook();
   wire();
   if (!hasUPlot()) $('#banner-uplot').hidden = false;
   setConnection('connecting');
+  if (!(await checkSession())) return;
   connect();
 }
 
