@@ -176,8 +176,10 @@ std::vector<StoredChange> AlarmStore::Select(const std::string& where_and_order,
                                              const std::vector<std::int64_t>& params) const {
   return Guarded([&] {
     SQLite::Statement s(*db_, std::string("SELECT ") + kColumns +
-                                  ", EXISTS (SELECT 1 FROM alarm_ack k WHERE k.alarm_id = "
-                                  "c.alarm_id AND k.unix_ms >= c.received_unix_ms) "
+                                  // The first acknowledgement since the change, and by whom.
+                                  ", (SELECT k.operator FROM alarm_ack k WHERE k.alarm_id = "
+                                  "c.alarm_id AND k.unix_ms >= c.received_unix_ms "
+                                  "ORDER BY k.unix_ms, k.rowid LIMIT 1) "
                                   "FROM alarm_change c " +
                                   where_and_order);
     for (std::size_t i = 0; i < params.size(); ++i) s.bind(static_cast<int>(i + 1), params[i]);
@@ -212,7 +214,8 @@ std::vector<StoredChange> AlarmStore::Select(const std::string& where_and_order,
       c.received_unix_ms = s.getColumn(19).getInt64();
       a.corrects_vehicle(s.getColumn(20).getInt());
       a.corrects_component(s.getColumn(21).getString());
-      c.acknowledged = s.getColumn(22).getInt() != 0;
+      c.acknowledged = !s.getColumn(22).isNull();
+      if (c.acknowledged) c.ack_operator = s.getColumn(22).getString();
       out.push_back(std::move(c));
     }
     return out;

@@ -29,6 +29,7 @@ struct StoredChange {
   msg::Alarm alarm;
   std::int64_t received_unix_ms = 0;
   bool acknowledged = false;
+  std::string ack_operator{};  ///< Who acknowledged it first since it was received ("" if none).
 };
 
 /// Which stored changes History() returns: received in [since, until] (Unix ms, inclusive),

@@ -54,6 +54,7 @@ std::string ChangeJsonLine(const StoredChange& c) {
   j["id"] = c.row;
   j["received_unix_ms"] = c.received_unix_ms;
   j["acknowledged"] = c.acknowledged;
+  j["ack_operator"] = c.acknowledged ? nlohmann::ordered_json(c.ack_operator) : nullptr;
   return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 

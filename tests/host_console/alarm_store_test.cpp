@@ -96,9 +96,14 @@ TEST(AlarmStore, AcknowledgementMarksTheAlarm) {
   EXPECT_EQ(store.ResolveAlarm("1"), "p0/system/r1");
   EXPECT_EQ(store.ResolveAlarm("p0/system/r1"), "p0/system/r1");
   EXPECT_FALSE(store.ResolveAlarm("p0/nothing"));
+  EXPECT_FALSE(store.History({}).at(0).acknowledged);
+  EXPECT_EQ(store.History({}).at(0).ack_operator, "");
   store.InsertAck("p0/system/r1", "alice", 1500);
   store.InsertAck("p0/system/r1", "alice", 1500);  // idempotent
-  EXPECT_TRUE(store.History({}).at(0).acknowledged);
+  store.InsertAck("p0/system/r1", "bob", 1600);    // later: the first one counts
+  const StoredChange c = store.History({}).at(0);
+  EXPECT_TRUE(c.acknowledged);
+  EXPECT_EQ(c.ack_operator, "alice");
 }
 
 TEST(AlarmStore, ACorruptFileIsRefusedWithItsName) {
