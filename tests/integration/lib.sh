@@ -129,10 +129,11 @@ start_console() {
     --http-port "${3:-0}" "${DDS_ARGS[@]}"
 }
 
-# web_url NAME: the web console's URL from the log of console NAME (waits for it).
+# web_url NAME: the web console's URL (http:// or https://) from the log of console NAME (waits
+# for it).
 web_url() {
-  wait_until 20 "the web console of $1" grep -q "web console: http://" "$WORK/$1.log"
-  grep -o "web console: http://[^ ]*" "$WORK/$1.log" | head -n 1 | cut -d' ' -f3
+  wait_until 20 "the web console of $1" grep -qE "web console: https?://" "$WORK/$1.log"
+  grep -oE "web console: https?://[^ ]*" "$WORK/$1.log" | head -n 1 | cut -d' ' -f3
 }
 
 # start_platoon SCENARIO TIME_SCALE DURATION [N]: the monitor (with the options in the array
