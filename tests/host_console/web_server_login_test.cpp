@@ -30,6 +30,23 @@ std::string Temp(const std::string& name) {
   return ::testing::TempDir() + "/web_login_server_" + std::to_string(getpid()) + "_" + name;
 }
 
+// Options of a server on a free loopback port, plain HTTP, no login; its history `db` made.
+WebServerOptions PlainOptions(const std::string& db_name) {
+  WebServerOptions w;
+  w.port = 0;
+  w.web_root = FDI_WEB_ROOT;
+  w.db = Temp(db_name);
+  AlarmStore store(w.db);  // the server opens it read-only: it must exist
+  return w;
+}
+
+// An accounts file with one operator (cheap scrypt parameters).
+void WriteAccount(const std::string& path, const std::string& name, const std::string& pw) {
+  OperatorAccounts accounts;
+  accounts.Add(name, pw, {1u << 10, 8, 1});
+  accounts.Save(path);
+}
+
 msg::Alarm Raised(const std::string& id) {
   msg::Alarm a;
   a.alarm_id(id);
@@ -59,9 +76,7 @@ class LoginServerTest : public ::testing::Test {
     key_ = Temp("key.pem");
     users_ = Temp("users");
     testing::WriteSelfSigned(cert_, key_);
-    OperatorAccounts accounts;
-    accounts.Add("alice", "alice-pw", {1u << 10, 8, 1});
-    accounts.Save(users_);
+    WriteAccount(users_, "alice", "alice-pw");
     store_ = std::make_unique<AlarmStore>(db_);
     for (const char* id : {"p0/system/r1", "p0/system/r2"}) {
       const msg::Alarm a = Raised(id);
@@ -384,14 +399,9 @@ TEST(WebExposure, BeyondLoopbackNeedsTlsAndALogin) {
 }
 
 TEST(WebExposure, TheServerItselfRefusesBeyondLoopbackWithoutTlsAndBadFiles) {
-  const std::string db = Temp("exposure.sqlite");
-  AlarmStore store(db);
   WebHub hub({});
-  WebServerOptions w;
+  WebServerOptions w = PlainOptions("exposure.sqlite");
   w.address = "0.0.0.0";
-  w.port = 0;
-  w.web_root = FDI_WEB_ROOT;
-  w.db = db;
   EXPECT_THROW(WebServer(w, &hub), InvalidArgument);
   w.tls_cert = Temp("absent-cert.pem");
   w.tls_key = Temp("absent-key.pem");
@@ -411,9 +421,7 @@ TEST(WebExposure, TheServerItselfRefusesBeyondLoopbackWithoutTlsAndBadFiles) {
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find(w.users_file), std::string::npos) << e.what();
   }
-  OperatorAccounts accounts;
-  accounts.Add("alice", "pw", {1u << 10, 8, 1});
-  accounts.Save(w.users_file);
+  WriteAccount(w.users_file, "alice", "pw");
   // With both, it serves on every address: reached on the loopback's.
   WebServer s(w, &hub);
   EXPECT_EQ(s.url(), "https://0.0.0.0:" + std::to_string(s.port()) + "/");
@@ -426,17 +434,10 @@ TEST(WebExposure, TheServerItselfRefusesBeyondLoopbackWithoutTlsAndBadFiles) {
 }
 
 TEST(WebLoginOnPlainLoopback, AUsersFileAloneRequiresTheLoginToo) {
-  const std::string db = Temp("plain.sqlite");
-  AlarmStore store(db);
   WebHub hub({});
-  WebServerOptions w;
-  w.port = 0;
-  w.web_root = FDI_WEB_ROOT;
-  w.db = db;
+  WebServerOptions w = PlainOptions("plain.sqlite");
   w.users_file = Temp("plain-users");
-  OperatorAccounts accounts;
-  accounts.Add("alice", "pw", {1u << 10, 8, 1});
-  accounts.Save(w.users_file);
+  WriteAccount(w.users_file, "alice", "pw");
   WebServer s(w, &hub);
   EXPECT_FALSE(s.tls());
   EXPECT_TRUE(s.login_required());
@@ -455,14 +456,8 @@ TEST(WebLoginOnPlainLoopback, AUsersFileAloneRequiresTheLoginToo) {
 }
 
 TEST(WebLoginOnPlainLoopback, WithoutAUsersFileNothingChanges) {
-  const std::string db = Temp("open.sqlite");
-  AlarmStore store(db);
   WebHub hub({});
-  WebServerOptions w;
-  w.port = 0;
-  w.web_root = FDI_WEB_ROOT;
-  w.db = db;
-  WebServer s(w, &hub);
+  WebServer s(PlainOptions("open.sqlite"), &hub);
   EXPECT_FALSE(s.login_required());
   httplib::Client c("127.0.0.1", s.port());
   auto r = c.Get("/api/session");
