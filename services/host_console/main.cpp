@@ -8,6 +8,7 @@
 #include "fdi/services/metrics.hpp"
 #include "fdi/services/runtime.hpp"
 #include "host_console_app.hpp"
+#include "user_command.hpp"
 
 int main(int argc, char** argv) {
   using namespace fdi::services;
@@ -22,7 +23,8 @@ int main(int argc, char** argv) {
   config.http.web_root = FDI_WEB_ROOT;
   app.add_flag("!--no-web", config.web, "no web console, the terminal only");
   app.add_option("--http-address", config.http.address,
-                 "web console address (default 127.0.0.1: loopback only)");
+                 "web console address (default 127.0.0.1: loopback only; any other needs "
+                 "--tls-cert, --tls-key and --users)");
   app.add_option("--http-port", config.http.port,
                  "web console port (default 8080; 0 takes a free port, logged at start)")
       ->check(CLI::Range(0, 65535));
@@ -32,6 +34,13 @@ int main(int argc, char** argv) {
   app.add_option("--web-rate", config.web_status_rate_hz,
                  "most statuses sent to each page per second (default 5)")
       ->check(CLI::Range(0.1, 100.0));
+  app.add_option("--tls-cert", config.http.tls_cert,
+                 "web console over HTTPS only: its certificate (PEM, may hold the chain)");
+  app.add_option("--tls-key", config.http.tls_key,
+                 "the certificate's private key (PEM, no passphrase)");
+  app.add_option("--users", config.http.users_file,
+                 "operator accounts (host_console user add): a login is required for the web "
+                 "console");
   AddMetricsOptions(app, &config.metrics);
   AddCommonOptions(app, &config.node, &log_level);
   app.fallthrough();
@@ -65,6 +74,18 @@ int main(int argc, char** argv) {
   fault_cmd->add_option("--end", fault.end_s, "simulated time it ends [s] (default never)");
   fault_cmd->add_option("--platoon", fault.platoon, "platoon id (default 0)");
   fault_cmd->add_flag("--clear", fault.clear, "clear the run-time faults instead");
+  UserCommand user_command;
+  CLI::App* user = app.add_subcommand("user", "the web console's operator accounts (--users FILE)");
+  CLI::App* user_add = user->add_subcommand(
+      "add", "add an account; the password from standard input (asked twice on a terminal)");
+  user_add->add_option("NAME", user_command.name, "operator name (1-64 characters, no ':')")
+      ->required();
+  CLI::App* user_remove = user->add_subcommand("remove", "remove an account (its sessions end)");
+  user_remove->add_option("NAME", user_command.name, "operator name")->required();
+  CLI::App* user_list = user->add_subcommand("list", "list the accounts");
+  for (CLI::App* verb : {user_add, user_remove, user_list}) verb->fallthrough();
+  user->fallthrough();
+  user->require_subcommand(1);
   app.require_subcommand(0, 1);
   try {
     app.parse(argc, argv);
@@ -77,6 +98,13 @@ int main(int argc, char** argv) {
     if (*history) return PrintHistory(config.db, history_options);
     if (*ack) return Acknowledge(config.node, config.db, ack_id, operator_name);
     if (*fault_cmd) return SendFaultCommand(config.node, fault);
+    if (*user) {
+      user_command.verb = *user_add      ? UserCommand::Verb::kAdd
+                          : *user_remove ? UserCommand::Verb::kRemove
+                                         : UserCommand::Verb::kList;
+      user_command.users_file = config.http.users_file;
+      return RunUserCommand(user_command);
+    }
     InstallShutdownHandlers();
     HostConsoleApp console(config);
     return console.Run();
