@@ -7,13 +7,11 @@ find_package(SQLite3 REQUIRED)
 find_package(SQLiteCpp REQUIRED)
 # The profiles file's endpoint profile names (Fast DDS logs an error for one asked for and absent).
 find_package(tinyxml2 REQUIRED)
-# DDS Security: the services check their PKI documents themselves before Fast DDS does.
-find_package(OpenSSL REQUIRED)
 # The web console's HTTP server: Debian's libcpp-httplib-dev (compiled, with its defines).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
-# Its HTTPS (httplib::SSLServer), the certificate checks, scrypt password hashes and session
-# tokens: OpenSSL 3 (libssl-dev).
+# OpenSSL 3 (libssl-dev): the services' checks of their DDS Security documents; the console's
+# HTTPS (httplib::SSLServer), certificate checks, scrypt password hashes and session tokens.
 find_package(OpenSSL 3 REQUIRED)
 # Prometheus metrics of the monitor and the console (--metrics-port): Debian's
 # prometheus-cpp-dev (core: the registry; pull: the HTTP exposer).
