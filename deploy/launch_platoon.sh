@@ -8,7 +8,8 @@
 #                            [--domain N] [--db FILE] [--build-dir DIR] [--epoch UNIX_MS]
 #                            [--http-port P | --no-web] [--keep-console] [--lab]
 #                            [--logs DIR] [--no-build] [--qos-variant V] [--metrics-port P]
-#                            [--secure [--pki DIR]]
+#                            [--secure [--pki DIR]] [--http-address A --tls-cert F --tls-key F
+#                            --users F]
 #   deploy/launch_platoon.sh --site FILE (--host NAME | --lab) [--epoch UNIX_MS] [--db FILE]
 #                            [--build-dir DIR] [--http-port P | --no-web] [--keep-console]
 #                            [--logs DIR] [--no-build] [--secure [--pki DIR]]
@@ -46,6 +47,8 @@
 # docs/SECURITY.md), with the PKI in out/security or --pki DIR, made by
 # deploy/security/make_pki.sh when it lacks an identity the run needs (the CA is kept). With
 # --site --host, copy the same folder to every machine first.
+# --http-address A --tls-cert F --tls-key F --users F: passed to the console (its page beyond
+# the loopback needs HTTPS and operator logins: services/host_console/README.md).
 # Exit status: 0; 1 a process failed; 2 bad usage or a bad inventory (the reason on stderr).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -69,6 +72,7 @@ qos_variant=""
 metrics_port=""
 secure=0
 pki=$root/out/security
+console_web=()  # the console's HTTPS and login options, as given
 
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 bad_usage() { echo "launch_platoon: $*" >&2; exit 2; }
@@ -90,6 +94,7 @@ while [ $# -gt 0 ]; do
     --qos-variant) qos_variant=$2; shift 2 ;;
     --metrics-port) metrics_port=$2; shift 2 ;;
     --secure) secure=1; shift ;;
+    --http-address|--tls-cert|--tls-key|--users) console_web+=("$1" "$2"); shift 2 ;;
     --pki) pki=$2; shift 2 ;;
     --logs) logs=$2; shift 2 ;;
     --no-build) no_build=1; shift ;;
@@ -207,7 +212,7 @@ if [ -n "$site" ] && [ -n "$lab" ]; then
     r=$(roles_of "$h")
     if [[ " $r" == *" console "* ]]; then
       # The console's host prints the alarms here, as the main job does.
-      on_host "$h" --db "$db" "${web_args[@]}" &
+      on_host "$h" --db "$db" "${web_args[@]}" "${console_web[@]+"${console_web[@]}"}" &
       if [ "${web_args[0]}" = --http-port ]; then
         port=${web_args[1]}
         socat "TCP-LISTEN:$port,bind=127.0.0.1,reuseaddr,fork" \
@@ -378,7 +383,7 @@ if [ ${#server_cmd[@]} -gt 0 ]; then
   echo "launch_platoon: discovery server up (${server_cmd[*]}), pid $server"
 fi
 if [ $run_console -eq 1 ]; then
-  (on console "$bin/host_console" --db "$db" "${web_args[@]}" "${console_metrics[@]+"${console_metrics[@]}"}" "${dds[@]}") &
+  (on console "$bin/host_console" --db "$db" "${web_args[@]}" "${console_web[@]+"${console_web[@]}"}" "${console_metrics[@]+"${console_metrics[@]}"}" "${dds[@]}") &
   console=$!
   pids+=($console)
   if [ -n "$lab" ] && [ "${web_args[0]}" = --http-port ]; then
