@@ -4,6 +4,9 @@ endif()
 # services/common in process (no participant is created).
 fdi_add_test(writer_ownership_test writer_ownership_test.cpp)
 target_link_libraries(writer_ownership_test PRIVATE fdi::services_common)
+# Which writer may speak for which vehicle (partitions from discovery; no participant).
+fdi_add_test(discovered_writers_test discovered_writers_test.cpp)
+target_link_libraries(discovered_writers_test PRIVATE fdi::services_common)
 fdi_add_test(alarm_id_test alarm_id_test.cpp)
 target_link_libraries(alarm_id_test PRIVATE fdi::services_common)
 fdi_add_test(conversions_test conversions_test.cpp)

@@ -111,6 +111,29 @@ TEST(TopicQosTest, AFileWithoutTopicProfilesGivesTheBuiltIn) {
   std::remove(file.c_str());
 }
 
+// A tool's own topic (no built-in QoS, no profile, e.g. the latency harness's bench/relay_in):
+// the caller's QoS is taken as it is; the other side's defaults are not held against it.
+TEST(TopicQosTest, AToolTopicWithOnlyTheCallersQosIsNotRefused) {
+  DdsNode node(TestNode());
+  auto* topic = node.topic<msg::SensorSamplePubSubType>("bench/relay_in");
+  EXPECT_NE(node.CreateWriter(topic, SensorSampleWriterQos()), nullptr);
+  EXPECT_NE(node.CreateReader(topic, SensorSampleReaderQos()), nullptr);
+}
+
+// A writer in a vehicle's partition and a reader of every vehicle partition of its platoon.
+TEST(TopicQosTest, VehiclePartitionsAreNamedPerPlatoonAndVehicle) {
+  EXPECT_EQ(VehiclePartition(0, 1), "p0_veh_1");
+  EXPECT_EQ(VehiclePartition(3, 12), "p3_veh_12");
+  EXPECT_EQ(VehiclePartitionPattern(3), "p3_veh_*");
+  DdsNode node(TestNode());
+  auto* topic = node.topic<msg::SensorSamplePubSubType>(kSensorSampleTopic);
+  EXPECT_NE(node.CreateWriter(topic, SensorSampleWriterQos(), nullptr, VehiclePartition(0, 1)),
+            nullptr);
+  EXPECT_NE(
+      node.CreateReader(topic, SensorSampleReaderQos(), nullptr, {VehiclePartitionPattern(0)}),
+      nullptr);
+}
+
 // A tester who edits one side only: refused at start with the reason, not silently unmatched.
 TEST(TopicQosTest, AWriterProfileThatNoReaderCouldMatchIsRefusedNamingThePolicy) {
   const std::string file = ::testing::TempDir() + "half_edited.xml";

@@ -1,0 +1,78 @@
+#include "fdi/services/discovered_writers.hpp"
+
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
+#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+namespace fdi::services {
+namespace {
+
+using eprosima::fastrtps::rtps::GUID_t;
+using eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+using eprosima::fastrtps::rtps::WriterProxyData;
+
+// A writer GUID made up from one number (no participant needed).
+GUID_t Guid(std::uint8_t n) {
+  GUID_t g;
+  g.guidPrefix.value[0] = n;
+  g.entityId.value[3] = 0x02;
+  return g;
+}
+
+// What Fast DDS tells the participant listener of a writer announced with `partitions`.
+void Announce(
+    DiscoveredWriters* writers, const GUID_t& guid, const std::vector<std::string>& partitions,
+    WriterDiscoveryInfo::DISCOVERY_STATUS status = WriterDiscoveryInfo::DISCOVERED_WRITER) {
+  WriterProxyData data(4, 4);
+  data.guid(guid);
+  for (const std::string& p : partitions) data.m_qos.m_partition.push_back(p.c_str());
+  WriterDiscoveryInfo info(data);
+  info.status = status;
+  writers->on_publisher_discovery(nullptr, std::move(info));
+}
+
+TEST(DiscoveredWritersTest, AWriterSpeaksForAVehicleOnlyFromExactlyItsPartition) {
+  DiscoveredWriters writers;
+  Announce(&writers, Guid(1), {"p0_veh_1"});
+  Announce(&writers, Guid(2), {"p0_veh_1", "p0_veh_2"});  // two partitions: no single vehicle
+  Announce(&writers, Guid(3), {});                        // the default partition
+  Announce(&writers, Guid(4), {"p0_veh_*"});              // a wildcard is not a vehicle
+  EXPECT_TRUE(writers.WritesOnlyIn(Guid(1), "p0_veh_1"));
+  EXPECT_FALSE(writers.WritesOnlyIn(Guid(1), "p0_veh_2"));  // vehicle 1 claiming vehicle 2
+  EXPECT_FALSE(writers.WritesOnlyIn(Guid(2), "p0_veh_2"));
+  EXPECT_FALSE(writers.WritesOnlyIn(Guid(3), "p0_veh_1"));
+  EXPECT_FALSE(writers.WritesOnlyIn(Guid(4), "p0_veh_1"));
+  EXPECT_FALSE(writers.WritesOnlyIn(Guid(9), "p0_veh_1"));  // never discovered
+  EXPECT_EQ(writers.PartitionsOf(Guid(2)), "p0_veh_1;p0_veh_2");
+  EXPECT_EQ(writers.PartitionsOf(Guid(3)), "(default partition)");
+  EXPECT_EQ(writers.PartitionsOf(Guid(9)), "?");
+}
+
+TEST(DiscoveredWritersTest, ARemovedWriterIsForgottenAndAChangedOneReread) {
+  DiscoveredWriters writers;
+  Announce(&writers, Guid(1), {"p0_veh_1"});
+  Announce(&writers, Guid(1), {"p0_veh_2"}, WriterDiscoveryInfo::CHANGED_QOS_WRITER);
+  EXPECT_FALSE(writers.WritesOnlyIn(Guid(1), "p0_veh_1"));
+  EXPECT_TRUE(writers.WritesOnlyIn(Guid(1), "p0_veh_2"));
+  Announce(&writers, Guid(1), {"p0_veh_2"}, WriterDiscoveryInfo::REMOVED_WRITER);
+  EXPECT_FALSE(writers.WritesOnlyIn(Guid(1), "p0_veh_2"));
+}
+
+TEST(DiscoveredWritersTest, VerifiedWriterAcceptsTheCheckedWriterAndRefusesAnother) {
+  DiscoveredWriters writers;
+  Announce(&writers, Guid(1), {"p0_veh_1"});
+  Announce(&writers, Guid(2), {"p0_veh_2"});
+  VerifiedWriter v;
+  EXPECT_TRUE(v.Check(writers, Guid(1), "p0_veh_1"));
+  EXPECT_TRUE(v.Check(writers, Guid(1), "p0_veh_1"));   // cached
+  EXPECT_FALSE(v.Check(writers, Guid(2), "p0_veh_1"));  // another vehicle's writer
+  EXPECT_FALSE(v.Check(writers, Guid(9), "p0_veh_1"));  // unknown
+  Announce(&writers, Guid(3), {"p0_veh_1"});            // the agent restarted: a new writer
+  EXPECT_TRUE(v.Check(writers, Guid(3), "p0_veh_1"));
+}
+
+}  // namespace
+}  // namespace fdi::services
