@@ -7,70 +7,31 @@
 // Expects a running platoon (scenario C: v1 front IR fault) and a fresh alarm database.
 // Prints one line per step, then a JSON summary; exits 0 on success, 1 naming the failed check.
 
-import { createRequire } from 'node:module';
-import { execFileSync, spawn } from 'node:child_process';
+import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 
-const require = createRequire(new URL('../../services/host_console/web/package.json', import.meta.url));
+import { fail, historyLines, launchChromium, makeSteps, parseArgs } from './e2e_lib.mjs';
 
-const CHROMIUM_ARGS = ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync',
-  '--disable-background-timer-throttling', '--disable-renderer-backgrounding'];
+const { opts, usage } = parseArgs(process.argv.slice(2), {
+  name: 'console_e2e',
+  required: ['url', 'db', 'hostConsole', 'artifacts'],
+  defaults: { timeout: 90 },
+  usageLine: 'node console_e2e.mjs --url URL --db DB --host-console BIN --artifacts DIR [--restart CMD] [--timeout S]',
+});
+opts.timeout = Number(opts.timeout);
+if (!(opts.timeout > 0)) usage('--timeout: expected seconds > 0');
 
-function parseArgs(argv) {
-  const opts = { timeout: 90 };
-  for (let i = 0; i < argv.length; i++) {
-    const key = argv[i];
-    if (!key.startsWith('--')) usage(`unexpected argument ${key}`);
-    const value = argv[++i];
-    if (value === undefined) usage(`${key} needs a value`);
-    opts[key.slice(2).replace(/-([a-z])/g, (_, c) => c.toUpperCase())] = value;
-  }
-  for (const k of ['url', 'db', 'hostConsole', 'artifacts']) if (!opts[k]) usage(`missing --${k.replace(/[A-Z]/g, c => `-${c.toLowerCase()}`)}`);
-  opts.timeout = Number(opts.timeout);
-  if (!(opts.timeout > 0)) usage('--timeout: expected seconds > 0');
-  return opts;
-}
-
-function usage(msg) {
-  console.error(`console_e2e: ${msg}\nusage: node console_e2e.mjs --url URL --db DB --host-console BIN --artifacts DIR [--restart CMD] [--timeout S]`);
-  process.exit(2);
-}
-
-const opts = parseArgs(process.argv.slice(2));
 const timeoutMs = opts.timeout * 1000;
-const started = Date.now();
 const summary = { ok: false, url: opts.url, alarm_acked: null, steps_ms: {}, plot_points: {}, ignored_console_errors: 0 };
 const pageErrors = [];
 let restarting = false;  // network errors are expected while the server restarts
 let browser = null;
 let page = null;
 
-class CheckFailed extends Error {}
-const fail = msg => { throw new CheckFailed(msg); };
-
-/** Runs one numbered step; prints it and fails fast on its error or on a page error. */
-async function step(name, fn) {
-  const t0 = Date.now();
-  try {
-    await fn();
-  } catch (e) {
-    await abort(`step "${name}" failed: ${e instanceof CheckFailed ? e.message : e.stack ?? e}`);
-  }
-  if (pageErrors.length) await abort(`step "${name}": the page logged errors:\n  ${pageErrors.join('\n  ')}`);
-  summary.steps_ms[name] = Date.now() - started;
-  console.log(`ok   ${name} (${Date.now() - t0} ms)`);
-}
-
-async function abort(msg) {
-  console.error(`FAIL ${msg}`);
-  if (page) await page.screenshot({ path: path.join(opts.artifacts, 'web_console_failure.png'), fullPage: true }).catch(() => {});
-  summary.error = msg;
-  console.log(JSON.stringify(summary, null, 2));
-  if (browser) await browser.close().catch(() => {});
-  process.exit(1);
-}
+const { step, abort, started } = makeSteps({
+  summary, pageErrors, artifacts: opts.artifacts, shot: 'web_console_failure.png', state: () => ({ browser, page }),
+});
 
 /** Console messages that are expected while the server is down. */
 const isNetworkNoise = text => /Failed to load resource|net::ERR_|EventSource|ERR_CONNECTION|ERR_INCOMPLETE/i.test(text);
@@ -86,16 +47,7 @@ function watchPage(p) {
 
 const rowSel = id => `tr.alarm-row[data-alarm-id="${id}"]`;  // ids are [A-Za-z0-9_/] only
 
-/** The history lines of `host_console history --json` for one alarm, oldest first. */
-function historyLines(alarmId) {
-  const out = execFileSync(opts.hostConsole, ['history', '--db', opts.db, '--json'], { encoding: 'utf8', maxBuffer: 64 << 20 });
-  const lines = [];
-  for (const line of out.split('\n')) {
-    if (!line.trim().startsWith('{')) continue;
-    try { const j = JSON.parse(line); if (j.alarm_id === alarmId) lines.push(j); } catch { /* not a JSON line */ }
-  }
-  return lines.sort((a, b) => (a.id ?? 0) - (b.id ?? 0));
-}
+const historyOf = alarmId => historyLines(opts.hostConsole, opts.db, alarmId);
 
 async function checkApiError(method, route, expect) {
   const res = await fetch(new URL(route, opts.url), { method, headers: method === 'POST' ? { 'Content-Type': 'application/json' } : {}, body: method === 'POST' ? '{}' : undefined });
@@ -110,8 +62,7 @@ async function checkApiError(method, route, expect) {
 
 async function main() {
   fs.mkdirSync(opts.artifacts, { recursive: true });
-  const { chromium } = require('playwright-core');
-  browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: CHROMIUM_ARGS });
+  browser = await launchChromium();
   page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
   watchPage(page);
   let alarmId = null;
@@ -149,7 +100,7 @@ async function main() {
     const deadline = Date.now() + 10000;
     let last = null;
     for (;;) {
-      const lines = historyLines(alarmId);
+      const lines = historyOf(alarmId);
       last = lines[lines.length - 1] ?? null;
       if (last?.acknowledged === true) break;
       if (Date.now() > deadline) fail(`host_console history --json: latest line of ${alarmId} is ${JSON.stringify(last)}, expected "acknowledged": true`);

@@ -8,36 +8,24 @@
 // long tasks, animation frames per second and the latency of a filter change; prints every
 // figure as JSON; exits 0 when all checks pass, 1 naming the failed ones.
 
-import { createRequire } from 'node:module';
 import fs from 'node:fs';
 import path from 'node:path';
 
-const require = createRequire(new URL('../../services/host_console/web/package.json', import.meta.url));
-
-const CHROMIUM_ARGS = ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync',
-  '--disable-background-timer-throttling', '--disable-renderer-backgrounding'];
+import { launchChromium, parseArgs } from './e2e_lib.mjs';
 
 const LIMITS = { lagP95Ms: 150, longTaskMaxMs: 500, interactionMs: 250, minRateHz: 1, rateSlack: 1.5 };
 
-function parseArgs(argv) {
-  const opts = {};
-  for (let i = 0; i < argv.length; i++) {
-    const key = argv[i];
-    if (!key.startsWith('--') || argv[i + 1] === undefined) usage(`bad argument ${key}`);
-    opts[key.slice(2).replace(/-([a-z])/g, (_, c) => c.toUpperCase())] = argv[++i];
-  }
-  for (const k of ['url', 'vehicles', 'seconds', 'artifacts', 'maxRate']) if (opts[k] === undefined) usage(`missing --${k.replace(/[A-Z]/g, c => `-${c.toLowerCase()}`)}`);
+function options(argv) {
+  const { opts, usage } = parseArgs(argv, {
+    name: 'console_load',
+    required: ['url', 'vehicles', 'seconds', 'artifacts', 'maxRate'],
+    usageLine: 'node console_load.mjs --url URL --vehicles N --seconds S --artifacts DIR --max-rate HZ',
+  });
   for (const k of ['vehicles', 'seconds', 'maxRate']) {
     opts[k] = Number(opts[k]);
     if (!(opts[k] > 0)) usage(`--${k}: expected a number > 0`);
   }
   return opts;
-}
-
-function usage(msg) {
-  console.error(`console_load: ${msg}\nusage: node console_load.mjs --url URL --vehicles N --seconds S --artifacts DIR --max-rate HZ`);
-  process.exit(2);
 }
 
 /** Installed before the page's scripts: event-loop lag, long tasks and frame counters. */
@@ -84,10 +72,9 @@ const pct = (xs, p) => {
 const round = v => (v === null || v === undefined ? null : Math.round(v * 10) / 10);
 
 async function main() {
-  const opts = parseArgs(process.argv.slice(2));
+  const opts = options(process.argv.slice(2));
   fs.mkdirSync(opts.artifacts, { recursive: true });
-  const { chromium } = require('playwright-core');
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: CHROMIUM_ARGS });
+  const browser = await launchChromium();
   const result = { ok: false, url: opts.url, vehicles: opts.vehicles, seconds: opts.seconds, max_rate_hz: opts.maxRate, failures: [] };
   const pageErrors = [];
   try {

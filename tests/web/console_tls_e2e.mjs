@@ -12,71 +12,30 @@
 // --tls-cert/--tls-key (a self-signed certificate is fine: HTTPS errors are ignored) and
 // --users holding USER. Prints one line per step, then a JSON summary; exits 0 on success.
 
-import { createRequire } from 'node:module';
-import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 
-const require = createRequire(new URL('../../services/host_console/web/package.json', import.meta.url));
+import { fail, historyLines, launchChromium, makeSteps, parseArgs } from './e2e_lib.mjs';
 
-const CHROMIUM_ARGS = ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync',
-  '--disable-background-timer-throttling', '--disable-renderer-backgrounding'];
+const { opts, usage } = parseArgs(process.argv.slice(2), {
+  name: 'console_tls_e2e',
+  required: ['url', 'db', 'hostConsole', 'user', 'password', 'artifacts'],
+  defaults: { timeout: 60 },
+  usageLine: 'node console_tls_e2e.mjs --url URL --db DB --host-console BIN --user NAME --password PW --artifacts DIR [--timeout S]',
+});
+opts.timeout = Number(opts.timeout);
+if (!(opts.timeout > 0)) usage('--timeout: expected seconds > 0');
+if (!opts.url.startsWith('https://')) usage('--url: expected an https:// URL');
 
-function parseArgs(argv) {
-  const opts = { timeout: 60 };
-  for (let i = 0; i < argv.length; i++) {
-    const key = argv[i];
-    if (!key.startsWith('--')) usage(`unexpected argument ${key}`);
-    const value = argv[++i];
-    if (value === undefined) usage(`${key} needs a value`);
-    opts[key.slice(2).replace(/-([a-z])/g, (_, c) => c.toUpperCase())] = value;
-  }
-  for (const k of ['url', 'db', 'hostConsole', 'user', 'password', 'artifacts']) {
-    if (!opts[k]) usage(`missing --${k.replace(/[A-Z]/g, c => `-${c.toLowerCase()}`)}`);
-  }
-  opts.timeout = Number(opts.timeout);
-  if (!(opts.timeout > 0)) usage('--timeout: expected seconds > 0');
-  if (!opts.url.startsWith('https://')) usage('--url: expected an https:// URL');
-  return opts;
-}
-
-function usage(msg) {
-  console.error(`console_tls_e2e: ${msg}\nusage: node console_tls_e2e.mjs --url URL --db DB --host-console BIN --user NAME --password PW --artifacts DIR [--timeout S]`);
-  process.exit(2);
-}
-
-const opts = parseArgs(process.argv.slice(2));
 const timeoutMs = opts.timeout * 1000;
-const started = Date.now();
 const summary = { ok: false, url: opts.url, user: opts.user, alarm_acked: null, ack_operator: null, cookie: null, steps_ms: {} };
 const pageErrors = [];
 let browser = null;
 let page = null;
 
-class CheckFailed extends Error {}
-const fail = msg => { throw new CheckFailed(msg); };
-
-async function step(name, fn) {
-  const t0 = Date.now();
-  try {
-    await fn();
-  } catch (e) {
-    await abort(`step "${name}" failed: ${e instanceof CheckFailed ? e.message : e.stack ?? e}`);
-  }
-  if (pageErrors.length) await abort(`step "${name}": the page logged errors:\n  ${pageErrors.join('\n  ')}`);
-  summary.steps_ms[name] = Date.now() - started;
-  console.log(`ok   ${name} (${Date.now() - t0} ms)`);
-}
-
-async function abort(msg) {
-  console.error(`FAIL ${msg}`);
-  if (page) await page.screenshot({ path: path.join(opts.artifacts, 'web_console_tls_failure.png'), fullPage: true }).catch(() => {});
-  summary.error = msg;
-  console.log(JSON.stringify(summary, null, 2));
-  if (browser) await browser.close().catch(() => {});
-  process.exit(1);
-}
+const { step, abort, started } = makeSteps({
+  summary, pageErrors, artifacts: opts.artifacts, shot: 'web_console_tls_failure.png', state: () => ({ browser, page }),
+});
 
 // The browser reports every 401 (the login page asking whether there is a session, a wrong
 // password) as a failed resource: expected here, as is the 403 step 7 asks for; anything else
@@ -97,15 +56,7 @@ function watchPage(p) {
 const rowSel = id => `tr.alarm-row[data-alarm-id="${id}"]`;  // ids are [A-Za-z0-9_/] only
 const api = route => new URL(route, opts.url).toString();
 
-function historyLines(alarmId) {
-  const out = execFileSync(opts.hostConsole, ['history', '--db', opts.db, '--json'], { encoding: 'utf8', maxBuffer: 64 << 20 });
-  const lines = [];
-  for (const line of out.split('\n')) {
-    if (!line.trim().startsWith('{')) continue;
-    try { const j = JSON.parse(line); if (j.alarm_id === alarmId) lines.push(j); } catch { /* not a JSON line */ }
-  }
-  return lines.sort((a, b) => (a.id ?? 0) - (b.id ?? 0));
-}
+const historyOf = alarmId => historyLines(opts.hostConsole, opts.db, alarmId);
 
 /** Checks that a request answered `status` with the API's JSON error. */
 async function expectError(res, status, what) {
@@ -118,8 +69,7 @@ async function expectError(res, status, what) {
 
 async function main() {
   fs.mkdirSync(opts.artifacts, { recursive: true });
-  const { chromium } = require('playwright-core');
-  browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: CHROMIUM_ARGS });
+  browser = await launchChromium();
   const context = await browser.newContext({ ignoreHTTPSErrors: true, viewport: { width: 1440, height: 900 } });
   page = await context.newPage();
   watchPage(page);
@@ -214,7 +164,7 @@ async function main() {
     const deadline = Date.now() + 10000;
     let last = null;
     for (;;) {
-      const lines = historyLines(alarmId);
+      const lines = historyOf(alarmId);
       last = lines[lines.length - 1] ?? null;
       if (last?.acknowledged === true) break;
       if (Date.now() > deadline) fail(`host_console history --json: latest line of ${alarmId} is ${JSON.stringify(last)}`);
