@@ -9,7 +9,7 @@
 #                            [--http-port P | --no-web] [--keep-console] [--lab]
 #                            [--logs DIR] [--no-build] [--qos-variant V] [--metrics-port P]
 #                            [--secure [--pki DIR]] [--http-address A --tls-cert F --tls-key F
-#                            --users F]
+#                            --users F] [--no-restart]
 #   deploy/launch_platoon.sh --site FILE (--host NAME | --lab) [--epoch UNIX_MS] [--db FILE]
 #                            [--build-dir DIR] [--http-port P | --no-web] [--keep-console]
 #                            [--logs DIR] [--no-build] [--secure [--pki DIR]]
@@ -47,6 +47,10 @@
 # docs/SECURITY.md), with the PKI in out/security or --pki DIR, made by
 # deploy/security/make_pki.sh when it lacks an identity the run needs (the CA is kept). With
 # --site --host, copy the same folder to every machine first.
+# Supervision: a console, monitor or agent that crashes (a signal, or an exit status other than
+# 0 and 2) is started again after 1, 2, 4 … 30 s, up to 5 times a minute, with a line on the
+# terminal and in LOGS/restarts.log (deploy/lib/supervise.sh; systemd units for real machines
+# in deploy/systemd/). --no-restart: a crash ends the run.
 # --http-address A --tls-cert F --tls-key F --users F: passed to the console (its page beyond
 # the loopback needs HTTPS and operator logins: services/host_console/README.md).
 # Exit status: 0; 1 a process failed; 2 bad usage or a bad inventory (the reason on stderr).
@@ -73,6 +77,7 @@ metrics_port=""
 secure=0
 pki=$root/out/security
 console_web=()  # the console's HTTPS and login options, as given
+restart=1
 
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 bad_usage() { echo "launch_platoon: $*" >&2; exit 2; }
@@ -94,6 +99,7 @@ while [ $# -gt 0 ]; do
     --qos-variant) qos_variant=$2; shift 2 ;;
     --metrics-port) metrics_port=$2; shift 2 ;;
     --secure) secure=1; shift ;;
+    --no-restart) restart=0; shift ;;
     --http-address|--tls-cert|--tls-key|--users) console_web+=("$1" "$2"); shift 2 ;;
     --pki) pki=$2; shift 2 ;;
     --logs) logs=$2; shift 2 ;;
@@ -312,10 +318,19 @@ run_args=(--scenario "$scenario")
 
 # shellcheck source=lib/processes.sh
 . "$root/deploy/lib/processes.sh"
+# shellcheck source=lib/supervise.sh
+. "$root/deploy/lib/supervise.sh"
+export SUPERVISE_LOG=$logs/restarts.log SUPERVISE_PID_DIR=$logs
+[ $restart -eq 1 ] || export SUPERVISE_MAX_RESTARTS=0
+: >"$SUPERVISE_LOG"
 pids=()
 stop_all() {
   trap - INT TERM EXIT
   stop_processes "${pids[@]+"${pids[@]}"}"
+  # A service whose supervisor had to be killed: the service itself.
+  local f
+  for f in "$logs"/*.pid; do [ -f "$f" ] && kill -KILL "$(cat "$f")" 2>/dev/null || true; done
+  rm -f "$logs"/*.pid
   # What a killed process left; the domain may be shared, so live participants' files stay.
   clean_dds_shm "$domain" unmapped
   [ -n "$lab" ] && "$root/deploy/netlab.sh" down --name "$lab" >/dev/null
@@ -383,7 +398,7 @@ if [ ${#server_cmd[@]} -gt 0 ]; then
   echo "launch_platoon: discovery server up (${server_cmd[*]}), pid $server"
 fi
 if [ $run_console -eq 1 ]; then
-  (on console "$bin/host_console" --db "$db" "${web_args[@]}" "${console_web[@]+"${console_web[@]}"}" "${console_metrics[@]+"${console_metrics[@]}"}" "${dds[@]}") &
+  (supervise host_console on console "$bin/host_console" --db "$db" "${web_args[@]}" "${console_web[@]+"${console_web[@]}"}" "${console_metrics[@]+"${console_metrics[@]}"}" "${dds[@]}") &
   console=$!
   pids+=($console)
   if [ -n "$lab" ] && [ "${web_args[0]}" = --http-port ]; then
@@ -399,7 +414,7 @@ if [ $run_console -eq 1 ]; then
 fi
 monitor=""
 if [ $run_monitor -eq 1 ]; then
-  (on monitor "$bin/rsu_monitor" "${run_args[@]}" "${monitor_metrics[@]+"${monitor_metrics[@]}"}" "${dds[@]}") >"$logs/rsu_monitor.log" 2>&1 &
+  (supervise rsu_monitor on monitor "$bin/rsu_monitor" "${run_args[@]}" "${monitor_metrics[@]+"${monitor_metrics[@]}"}" "${dds[@]}") >"$logs/rsu_monitor.log" 2>&1 &
   monitor=$!
   pids+=($monitor)
 fi
@@ -409,7 +424,7 @@ epoch_args=()
 [ -n "$epoch" ] && epoch_args=(--epoch "$epoch")
 agents=()
 for i in "${agent_ids[@]+"${agent_ids[@]}"}"; do
-  (on "agent$i" "$bin/vehicle_agent" "${run_args[@]}" --vehicle "$i" --time-scale "$time_scale" \
+  (supervise "vehicle_agent_$i" on "agent$i" "$bin/vehicle_agent" "${run_args[@]}" --vehicle "$i" --time-scale "$time_scale" \
     "${epoch_args[@]+"${epoch_args[@]}"}" "${dds[@]}") >"$logs/vehicle_agent_$i.log" 2>&1 &
   pids+=($!)
   agents+=($!)
@@ -452,6 +467,9 @@ if [ $agent_rc -ne 0 ]; then
 fi
 if [ -n "$monitor" ]; then
   grep -o 'summary: .*' "$logs/rsu_monitor.log" | sed 's/^/rsu_monitor /' || true
+fi
+if [ -s "$SUPERVISE_LOG" ]; then
+  echo "launch_platoon: $(wc -l <"$SUPERVISE_LOG") restart(s) of crashed services (see $SUPERVISE_LOG)"
 fi
 if [ $run_console -eq 1 ]; then
   echo "launch_platoon: done. The history: $bin/host_console history --db $db [--json]"

@@ -74,3 +74,13 @@ fdi_add_dds_test(secure_documents secure_documents_test.sh)
 # Outsiders (no security, another CA with the same subjects, self-signed permissions) and
 # impersonation inside the PKI, beside a secure platoon.
 fdi_add_dds_test(secure_outsiders secure_outsiders_test.sh)
+# deploy/lib/supervise.sh alone (no DDS): restarts, back-off, the limit, SIGTERM.
+add_test(NAME deploy.supervise COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervise_test.sh)
+set_tests_properties(deploy.supervise PROPERTIES TIMEOUT 60
+  ENVIRONMENT "FDI_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# The launcher's supervision: a killed agent and an aborted console restarted mid-run.
+fdi_add_dds_test(run_supervised run_supervised_test.sh)
+# deploy/systemd's units checked by systemd-analyze verify against this build.
+add_test(NAME deploy.systemd_units COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_test.sh)
+set_tests_properties(deploy.systemd_units PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77
+  ENVIRONMENT "FDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};FDI_BIN=${PROJECT_BINARY_DIR}/bin")
