@@ -293,6 +293,13 @@ int RsuMonitorApp::Run() {
   while (!ShutdownRequested()) {
     waker_.WaitUntil(Clock::now() + std::chrono::milliseconds(10));
     const auto now = Clock::now();
+    // A vehicle whose sample writer lost its liveliness (its agent died): a restarted agent's
+    // new writers take its samples and truth over at once.
+    for (const auto& lost : sample_events_.TakeLostWriters()) {
+      for (std::size_t v = 0; v < sample_owner_.size(); ++v) {
+        if (sample_owner_[v].ReleaseParticipantOf(lost)) truth_owner_[v].ReleaseParticipantOf(lost);
+      }
+    }
     DrainTruth(now);
     DrainSamples(now);
     liveness_->Check(now, &changes_);

@@ -105,7 +105,8 @@ class RsuMonitorApp {
 
   std::unique_ptr<DdsNode> node_;
   Waker waker_;
-  DataWaker sample_events_{&waker_}, truth_events_{&waker_};
+  LivelinessWaker sample_events_{&waker_};
+  DataWaker truth_events_{&waker_};
   eprosima::fastdds::dds::DataReader* sample_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* truth_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* alarm_writer_ = nullptr;

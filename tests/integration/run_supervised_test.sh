@@ -4,7 +4,8 @@
 # both after its back-off, with a line each; the restarted agent is heard again (the monitor
 # lets its new writer take the vehicle over), the communication alarm it caused is raised and
 # cleared, the console stores on, every change once; the launcher ends with status 0 and
-# reports the restarts.
+# reports the restarts. No duplicate-source alarm: the old writer's lost liveliness releases the
+# vehicle to the new one at once.
 source "$(dirname "$0")/lib.sh"
 build=$(dirname "$BIN")
 logs=$WORK/launch
@@ -41,6 +42,10 @@ has_changes 1 '"alarm_id":"p0/communication/v1".*"state":"raised"' ||
   fail "no communication alarm for the killed vehicle 1"
 has_changes 1 '"alarm_id":"p0/communication/v1".*"state":"cleared"' ||
   fail "vehicle 1's communication alarm was not cleared after its restart"
+# The restarted agent's new writer took the vehicle over at once (its old one lost its
+# liveliness): no second-source alarm.
+[ "$(count_json '"event":"duplicate_source"')" -eq 0 ] ||
+  fail "the restarted agent was taken for a second source"
 no_duplicate_changes || fail "a change stored twice or lost across the console's restart"
 # The console stored changes after its restart too (its log is the launcher's output).
 [ "$(grep -c "host console: history in" "$WORK/launch.log")" -eq 2 ] ||

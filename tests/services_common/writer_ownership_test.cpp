@@ -51,3 +51,45 @@ TEST(WriterOwnership, AnotherWriterTakesOverOnlyAfterTheOwnerWasSilent) {
 
 }  // namespace
 }  // namespace fdi::services
+
+namespace fdi::services {
+namespace {
+
+using Verdict = WriterOwnership::Verdict;
+using namespace std::chrono_literals;
+
+// A writer of participant `participant` (the GUID prefix) with entity `entity`.
+WriterOwnership::Handle WriterOf(unsigned char participant, unsigned char entity) {
+  WriterOwnership::Handle h;
+  h.value[0] = participant;
+  h.value[15] = entity;
+  return h;
+}
+
+// An agent killed and restarted at once: its sample writer's liveliness was lost, so its new
+// participant's writer takes the vehicle over without waiting out the takeover delay.
+TEST(WriterOwnership, ALostParticipantsStreamIsTakenOverAtOnce) {
+  WriterOwnership o;
+  const auto t0 = WriterOwnership::Clock::time_point{};
+  EXPECT_EQ(o.Accept(WriterOf(1, 3), t0), Verdict::kOwner);
+  EXPECT_FALSE(o.ReleaseParticipantOf(WriterOf(2, 3)));  // another participant: nothing
+  EXPECT_EQ(o.Accept(WriterOf(2, 3), t0 + 1s), Verdict::kForeign);
+  // Its truth writer (another entity of the same participant) stands for it too.
+  EXPECT_TRUE(o.ReleaseParticipantOf(WriterOf(1, 7)));
+  EXPECT_EQ(o.Accept(WriterOf(2, 3), t0 + 1500ms), Verdict::kTakenOver);
+  EXPECT_EQ(o.Accept(WriterOf(1, 3), t0 + 1600ms), Verdict::kForeign);  // the old one is out
+}
+
+// A stopped process that resumes (its liveliness lost, then its samples again) keeps its
+// stream; a writer arriving after that is foreign again.
+TEST(WriterOwnership, AReleasedOwnerThatSpeaksAgainKeepsItsStream) {
+  WriterOwnership o;
+  const auto t0 = WriterOwnership::Clock::time_point{};
+  o.Accept(WriterOf(1, 3), t0);
+  EXPECT_TRUE(o.ReleaseParticipantOf(WriterOf(1, 3)));
+  EXPECT_EQ(o.Accept(WriterOf(1, 3), t0 + 2s), Verdict::kOwner);
+  EXPECT_EQ(o.Accept(WriterOf(2, 3), t0 + 2100ms), Verdict::kForeign);
+}
+
+}  // namespace
+}  // namespace fdi::services

@@ -34,6 +34,21 @@ void DataWaker::on_liveliness_changed(DataReader*, const LivelinessChangedStatus
   waker_->Notify();
 }
 
+void LivelinessWaker::on_liveliness_changed(DataReader* reader, const LivelinessChangedStatus& s) {
+  if (s.not_alive_count_change > 0) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    lost_.push_back(s.last_publication_handle);
+  }
+  DataWaker::on_liveliness_changed(reader, s);
+}
+
+std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> LivelinessWaker::TakeLostWriters() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> out;
+  out.swap(lost_);
+  return out;
+}
+
 int MatchedReaders(DataWriter* writer) {
   PublicationMatchedStatus s;
   writer->get_publication_matched_status(s);

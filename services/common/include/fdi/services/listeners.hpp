@@ -6,6 +6,7 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <mutex>
+#include <vector>
 
 namespace fdi::services {
 
@@ -47,6 +48,21 @@ class DataWaker : public eprosima::fastdds::dds::DataReaderListener {
 
  private:
   Waker* waker_;
+};
+
+/// A DataWaker that also remembers the writers whose liveliness was lost (MANUAL_BY_TOPIC lease
+/// over: a killed or stopped process), for the main thread to take.
+class LivelinessWaker : public DataWaker {
+ public:
+  using DataWaker::DataWaker;
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader* reader,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& s) override;
+  /// The writers that lost their liveliness since the last call.
+  std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> TakeLostWriters();
+
+ private:
+  std::mutex mutex_;
+  std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> lost_;
 };
 
 /// The readers matched to `writer` / the writers matched to `reader` now.

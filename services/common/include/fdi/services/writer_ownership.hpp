@@ -32,9 +32,11 @@ class WriterOwnership {
   Verdict Accept(const Handle& writer, Clock::time_point now) {
     if (has_owner_ && owner_ == writer) {
       last_ = now;
+      released_ = false;  // it was only late (a stopped process that resumed)
       return Verdict::kOwner;
     }
-    if (has_owner_ && now - last_ <= takeover_after_) return Verdict::kForeign;
+    if (has_owner_ && !released_ && now - last_ <= takeover_after_) return Verdict::kForeign;
+    released_ = false;
     const bool takeover = has_owner_;
     has_owner_ = true;
     owner_ = writer;
@@ -43,9 +45,29 @@ class WriterOwnership {
   }
   bool has_owner() const { return has_owner_; }
 
+  /// The participant of `writer` (any writer of it: a DDS GUID prefix names the participant)
+  /// is gone — its sample writer lost its liveliness: if it owns this stream, the next writer
+  /// heard takes it over at once (kTakenOver) instead of after `takeover_after`. An agent
+  /// restarted within seconds is heard again at once, not refused as a second source.
+  /// @return whether the owner was released.
+  bool ReleaseParticipantOf(const Handle& writer) {
+    if (!has_owner_ || !SameParticipant(owner_, writer)) return false;
+    released_ = true;
+    return true;
+  }
+
  private:
   Clock::duration takeover_after_;
+  static bool SameParticipant(const Handle& a, const Handle& b) {
+    // InstanceHandle_t of a GUID: the 12-byte prefix, then the entity id.
+    for (int i = 0; i < 12; ++i) {
+      if (a.value[i] != b.value[i]) return false;
+    }
+    return true;
+  }
+
   bool has_owner_ = false;
+  bool released_ = false;
   Handle owner_{};
   Clock::time_point last_{};
 };
