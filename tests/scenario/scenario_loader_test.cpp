@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <string>
 
 #include "fdi/scenario/scenario.hpp"
@@ -120,6 +122,19 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"negative_duration",
                 "name: t\nduration_s: -5\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 3}\n", 2,
                 "duration_s", "must be positive"},
+        // Issue #13: a run too long to be finite in practice, or a period that makes it so.
+        BadCase{"huge_duration",
+                "name: t\nduration_s: 1e17\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 3}\n", 2,
+                "duration_s", "at most 1e9 ticks of period_s"},
+        BadCase{"absurd_duration",
+                "name: t\nduration_s: 1e300\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 3}\n", 2,
+                "duration_s", "(duration_s / period_s ≤ 1e9: 1e+07 s at period_s 0.01)"},
+        BadCase{"tiny_period",
+                "name: t\nduration_s: 100\nperiod_s: 1e-9\nseed: 1\nplatoon: {vehicles: 3}\n", 3,
+                "period_s", "within [0.0001, 1] s"},
+        BadCase{"long_period",
+                "name: t\nduration_s: 100\nperiod_s: 2\nseed: 1\nplatoon: {vehicles: 3}\n", 3,
+                "period_s", "within [0.0001, 1] s"},
         BadCase{"too_few_vehicles",
                 "name: t\nduration_s: 1\nperiod_s: 0.01\nseed: 1\nplatoon:\n  vehicles: 1\n", 6,
                 "platoon.vehicles", "between 2 and 10000"},
@@ -160,6 +175,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"gps_rate_too_high", With("noise:\n  gps_rate_hz: 500\n"), 8, "noise.gps_rate_hz",
                 "at most 1/period_s"},
         BadCase{"fdi_pole", With("fdi:\n  pole_s: 2\n"), 8, "fdi.pole_s", "negative"},
+        BadCase{"key_not_a_name", With("[a, b]: 1\n"), 7, "", "a key must be a plain name"},
         BadCase{"malformed_yaml", With("faults: [ {vehicle: 1\n"), 8, "", "malformed YAML"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.label; });
 
@@ -169,6 +185,45 @@ TEST(ScenarioLoader, VehicleOverrideConflictsWithAList) {
   const ScenarioError e = ErrorOf(With("  gains: [1, 1, 1]\n"), o);
   EXPECT_EQ(e.key(), "platoon.gains");
   EXPECT_NE(std::string(e.what()).find("(--vehicles 5)"), std::string::npos) << e.what();
+}
+
+// A scenario file over 1 MiB is refused before it is parsed (issue #13: a 50 MB file kept a
+// service loading for minutes); so is a device that never ends.
+TEST(ScenarioLoader, FileOverOneMebibyteIsRefusedBeforeParsing) {
+  const std::string path = ::testing::TempDir() + "/huge_scenario.yaml";
+  {
+    std::ofstream out(path);
+    out << kMinimal << "# " << std::string(kMaxScenarioFileBytes, 'x') << "\n";
+  }
+  try {
+    LoadScenarioFile(path);
+    FAIL() << "a scenario of more than 1 MiB loaded";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_STREQ(e.what(), (path + ": the scenario file is larger than 1 MiB (1048576 bytes), "
+                                   "the most a scenario may have")
+                               .c_str());
+  }
+  std::remove(path.c_str());
+  EXPECT_THROW(LoadScenarioFile("/dev/zero"), ScenarioError);
+  try {
+    LoadScenarioFile(::testing::TempDir());
+    FAIL() << "a directory loaded";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ScenarioLoader, FileOfExactlyTheLimitIsRead) {
+  const std::string path = ::testing::TempDir() + "/limit_scenario.yaml";
+  {
+    std::ofstream out(path);
+    const std::string head = std::string(kMinimal) + "# ";
+    out << head << std::string(kMaxScenarioFileBytes - head.size() - 1, 'x') << "\n";
+  }
+  EXPECT_EQ(LoadScenarioFile(path).name, "t");
+  std::remove(path.c_str());
 }
 
 TEST(ScenarioLoader, MissingFileIsAScenarioError) {

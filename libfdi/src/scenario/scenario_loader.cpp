@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -130,7 +131,8 @@ void ScenarioReader::CheckMap(const YAML::Node& node, const std::string& path,
   if (!path.empty()) lines_.emplace(path, node.Mark().line + 1);
   std::set<std::string> seen;
   for (const auto& entry : node) {
-    const std::string key = entry.first.as<std::string>();
+    if (!entry.first.IsScalar()) Fail(entry.first, path, "a key must be a plain name");
+    const std::string key = entry.first.Scalar();
     const std::string full = Join(path, key);
     bool known = false;
     for (const std::string& a : allowed) known = known || key == a;
@@ -376,8 +378,15 @@ void ScenarioReader::RethrowWithLine(const FieldError& e) const {
   FailAt(0, key, rest);
 }
 
-Scenario ParseWith(ScenarioReader& reader, const YAML::Node& root) {
-  Scenario s = reader.Read(root);
+Scenario ParseWith(ScenarioReader& reader, const YAML::Node& root, const std::string& source) {
+  Scenario s;
+  try {
+    s = reader.Read(root);
+  } catch (const YAML::Exception& e) {
+    // What the reader's own checks did not foresee (a conversion of an odd node): still bad
+    // input, with the line yaml-cpp knows.
+    throw ScenarioError(source, e.mark.is_null() ? 0 : e.mark.line + 1, "", e.msg);
+  }
   try {
     s.sim.Validate();
     s.fdi.Validate();
@@ -405,15 +414,28 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source,
     throw ScenarioError(source, e.mark.line + 1, "", "malformed YAML: " + e.msg);
   }
   ScenarioReader reader(source, overrides);
-  return ParseWith(reader, root);
+  return ParseWith(reader, root, source);
 }
 
 Scenario LoadScenarioFile(const std::string& path, const ScenarioOverrides& overrides) {
-  std::ifstream in(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ScenarioError(path, 0, "", "is a directory, not a scenario file");
+  }
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path, 0, "", "cannot open the scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseScenario(text.str(), path, overrides);
+  // Read at most one byte more than the limit: the size of a pipe or a device is unknown.
+  std::string text(kMaxScenarioFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw ScenarioError(path, 0, "", "cannot read the scenario file");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxScenarioFileBytes) {
+    throw ScenarioError(path, 0, "",
+                        "the scenario file is larger than 1 MiB (" +
+                            std::to_string(kMaxScenarioFileBytes) +
+                            " bytes), the most a scenario may have");
+  }
+  return ParseScenario(text, path, overrides);
 }
 
 }  // namespace fdi::scenario

@@ -1,6 +1,7 @@
 #include "fdi/sim/simulation_config.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -44,16 +45,28 @@ int SimulationConfig::substeps() const {
 }
 
 std::int64_t SimulationConfig::ticks() const {
-  return static_cast<std::int64_t>(std::llround(duration_s / period_s));
+  const double ratio = std::round(duration_s / period_s);
+  // llround of a ratio beyond 64 bits (or NaN) is undefined: saturate instead.
+  if (!(ratio >= 0.0)) return 0;
+  if (ratio >= 9.2e18) return std::numeric_limits<std::int64_t>::max();
+  return static_cast<std::int64_t>(ratio);
 }
 
 void SimulationConfig::Validate() const {
   platoon.Validate();
   const int n = platoon.vehicles();
   RequirePositive("period_s", period_s);
-  if (period_s > 1.0) Fail("period_s", "at most 1 s", period_s);
+  if (period_s < kMinPeriodS || period_s > kMaxPeriodS) {
+    Fail("period_s", "within [0.0001, 1] s", period_s);
+  }
   RequirePositive("duration_s", duration_s);
   if (duration_s < period_s) Fail("duration_s", "at least one period", duration_s);
+  if (duration_s / period_s > kMaxTicks) {
+    std::ostringstream rule;
+    rule << "at most 1e9 ticks of period_s (duration_s / period_s ≤ 1e9: " << kMaxTicks * period_s
+         << " s at period_s " << period_s << ")";
+    Fail("duration_s", rule.str(), duration_s);
+  }
   noise.Validate();
   if (noise.gps_rate_hz * period_s > 1.0 + 1e-9) {
     Fail("noise.gps_rate_hz", "at most 1/period_s", noise.gps_rate_hz);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -40,9 +41,15 @@ class ScenarioError : public InvalidArgument {
   std::string key_;
 };
 
+/// The largest scenario file LoadScenarioFile reads: 1 MiB (the shipped ones are under 4 KiB; a
+/// 10000-vehicle platoon with per-vehicle lists fits well within it). A larger file, or a
+/// device or pipe that never ends, is refused before parsing instead of taking minutes.
+constexpr std::size_t kMaxScenarioFileBytes = 1 << 20;
+
 /// Reads and validates a scenario file.
-/// @throws ScenarioError for an unreadable file, malformed YAML, an unknown or duplicated
-///         key, a wrong type, a missing required key or any out-of-range value.
+/// @throws ScenarioError for an unreadable file, one over kMaxScenarioFileBytes, malformed
+///         YAML, an unknown or duplicated key, a wrong type, a missing required key or any
+///         out-of-range value (SimulationConfig::Validate: period_s, the tick count, ...).
 Scenario LoadScenarioFile(const std::string& path, const ScenarioOverrides& overrides = {});
 
 /// The same from YAML text; `source` names it in error messages.
