@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "diagnosis_run.hpp"
 #include "event_format.hpp"
+#include "fdi/cli/option_checks.hpp"
 #include "fdi/common/error.hpp"
 #include "plot_writer.hpp"
 
@@ -80,7 +81,8 @@ void AddDiagnoseCommand(CLI::App& app, int* exit_code) {
           ->check(CLI::ExistingFile);
   (void)scenario;
   (void)log;
-  cmd->add_option("--seed", o->source.seed, "Override the scenario's noise seed");
+  cmd->add_option("--seed", o->source.seed, "Override the scenario's noise seed (0 .. 2^64 - 1)")
+      ->check(SeedValue());
   cmd->add_option("--detector", o->detector, "Residual evaluation of the spacing bank")
       ->check(CLI::IsMember({"adaptive", "fixed", "cusum", "glr"}))
       ->capture_default_str();

@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "evaluation.hpp"
+#include "fdi/cli/option_checks.hpp"
 #include "fdi/common/error.hpp"
 
 namespace fdi::cli {
@@ -151,7 +152,7 @@ void AddEvaluateCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--horizon", o->horizon_s,
                   "Seconds after a fault's onset within which it must be detected and diagnosed")
-      ->check(CLI::PositiveNumber)
+      ->check(PositiveSeconds())
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print one JSON object instead of the tables");
   cmd->callback(

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "fdi/cli/option_checks.hpp"
 #include "fdi/io/run_csv_writer.hpp"
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/sim/platoon_simulator.hpp"
@@ -99,7 +100,8 @@ void AddSimulateCommand(CLI::App& app, int* exit_code) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", options->out, "CSV file to write")->required();
-  cmd->add_option("--seed", options->seed, "Override the scenario's noise seed");
+  cmd->add_option("--seed", options->seed, "Override the scenario's noise seed (0 .. 2^64 - 1)")
+      ->check(SeedValue());
   cmd->add_option("--vehicles", options->vehicles,
                   "Override the number of vehicles (per-vehicle lists must then match)")
       ->check(CLI::Range(2, 10000));
