@@ -296,7 +296,8 @@ HistoryQuery MakeHistoryQuery(const std::optional<std::string>& since,
     const std::optional<std::int64_t> ms = ParseTimeMs(v);
     if (!ms) {
       throw std::invalid_argument(std::string(name) + " '" + v +
-                                  "': expected Unix seconds or YYYY-MM-DDTHH:MM:SS (UTC)");
+                                  "': expected Unix seconds (0 .. 253402300799) or "
+                                  "YYYY-MM-DDTHH:MM:SS (UTC, 1970 .. 9999)");
     }
     return *ms;
   };
@@ -331,9 +332,13 @@ HistoryQuery MakeHistoryQuery(const std::optional<std::string>& since,
 }
 
 std::optional<std::int64_t> ParseTimeMs(const std::string& s) {
+  // 1970-01-01 .. 9999-12-31T23:59:59 UTC: no change is received outside it, and a time far
+  // beyond it (1e300) would not fit the milliseconds.
+  constexpr double kMaxUnixSeconds = 253402300799.0;
   char* end = nullptr;
   const double secs = std::strtod(s.c_str(), &end);
-  if (!s.empty() && end != s.c_str() && *end == '\0' && std::isfinite(secs)) {
+  if (!s.empty() && end != s.c_str() && *end == '\0') {
+    if (!(secs >= 0.0 && secs <= kMaxUnixSeconds)) return std::nullopt;  // NaN too
     return static_cast<std::int64_t>(std::llround(secs * 1000.0));
   }
   std::tm tm{};
@@ -343,7 +348,9 @@ std::optional<std::int64_t> ParseTimeMs(const std::string& s) {
   in >> std::ws;
   if (in.peek() == 'Z') in.get();
   if (in.peek() != std::char_traits<char>::eof()) return std::nullopt;
-  return static_cast<std::int64_t>(timegm(&tm)) * 1000;
+  const std::int64_t secs_iso = static_cast<std::int64_t>(timegm(&tm));
+  if (secs_iso < 0 || secs_iso > static_cast<std::int64_t>(kMaxUnixSeconds)) return std::nullopt;
+  return secs_iso * 1000;
 }
 
 }  // namespace fdi::services

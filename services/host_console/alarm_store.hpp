@@ -101,7 +101,8 @@ HistoryQuery MakeHistoryQuery(const std::optional<std::string>& since,
                               const std::optional<std::string>& limit);
 
 /// A time given as Unix seconds ("1767225600.5") or an ISO-8601 UTC time
-/// ("2026-01-31T12:00:00"), in Unix ms; nullopt if it is neither.
+/// ("2026-01-31T12:00:00"), in Unix ms; nullopt if it is neither, or outside
+/// 1970-01-01 .. 9999-12-31T23:59:59 UTC (0 .. 253402300799 s; NaN, ±Inf, 1e300 included).
 std::optional<std::int64_t> ParseTimeMs(const std::string& s);
 
 }  // namespace fdi::services

@@ -30,3 +30,6 @@ target_compile_definitions(web_server_login_test PRIVATE
 # The console's Prometheus metrics, in process.
 fdi_add_test(console_metrics_test console_metrics_test.cpp)
 target_link_libraries(console_metrics_test PRIVATE fdi_host_console_lib)
+# The history's --since/--until times (ParseTimeMs, MakeHistoryQuery), in process.
+fdi_add_test(history_time_test history_time_test.cpp)
+target_link_libraries(history_time_test PRIVATE fdi_host_console_lib)
