@@ -16,6 +16,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <vector>
 
+#include "fdi/cli/option_checks.hpp"
 #include "fdi/services/conversions.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/listeners.hpp"
@@ -127,10 +128,16 @@ int main(int argc, char** argv) {
   app.fallthrough();
   CLI::App* relay = app.add_subcommand("relay", "republish bench/relay_in on bench/relay_out");
   CLI::App* measure = app.add_subcommand("measure", "publish, time the relay and the alarms");
-  measure->add_option("--duration", duration_s, "seconds (default 30)");
-  measure->add_option("--rate", rate_hz, "relay samples per second (default 300)");
+  measure->add_option("--duration", duration_s, "seconds (default 30)")
+      ->check(fdi::cli::PositiveSeconds());
+  measure->add_option("--rate", rate_hz, "relay samples per second (default 300, at most 1e5)")
+      ->check(fdi::cli::FiniteRange(1.0, 1e5));
   app.require_subcommand(1);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
   SetupLogging("latency_harness", log_level);
   InstallShutdownHandlers();
   try {

@@ -29,8 +29,8 @@ add_library(fdi_services_common STATIC
   common/src/conversions.cpp)
 add_library(fdi::services_common ALIAS fdi_services_common)
 target_include_directories(fdi_services_common PUBLIC common/include)
-target_link_libraries(fdi_services_common PUBLIC fdi::idl fdi::fdi spdlog::spdlog CLI11::CLI11
-                      prometheus-cpp::core prometheus-cpp::pull
+target_link_libraries(fdi_services_common PUBLIC fdi::idl fdi::fdi fdi::option_checks
+                      spdlog::spdlog CLI11::CLI11 prometheus-cpp::core prometheus-cpp::pull
                       PRIVATE tinyxml2::tinyxml2 OpenSSL::Crypto fdi_warnings)
 target_compile_definitions(fdi_services_common PRIVATE
   FDI_DEFAULT_PROFILES_FILE="${PROJECT_SOURCE_DIR}/deploy/profiles/fdi_profiles.xml")

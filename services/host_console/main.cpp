@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "fault_command.hpp"
+#include "fdi/cli/option_checks.hpp"
 #include "fdi/services/metrics.hpp"
 #include "fdi/services/runtime.hpp"
 #include "host_console_app.hpp"
@@ -17,9 +18,11 @@ int main(int argc, char** argv) {
   CLI::App app{"host_console: operators' view of the platoon alarms"};
   app.add_option("--db", config.db, "alarm history, SQLite (default alarms.sqlite)");
   app.add_option("--status-every", config.status_every_s,
-                 "status line period [s] (default 1 on a terminal, else 5)");
+                 "status line period [s] (default 1 on a terminal, else 5)")
+      ->check(fdi::cli::PositiveSeconds());
   app.add_flag("--quiet", config.quiet, "store only, print nothing");
-  app.add_option("--exit-after", config.exit_after_s, "stop after this many seconds");
+  app.add_option("--exit-after", config.exit_after_s, "stop after this many seconds")
+      ->check(fdi::cli::NonNegativeSeconds());
   config.http.web_root = FDI_WEB_ROOT;
   app.add_flag("!--no-web", config.web, "no web console, the terminal only");
   app.add_option("--http-address", config.http.address,
@@ -33,7 +36,7 @@ int main(int argc, char** argv) {
                  "tree's services/host_console/web)");
   app.add_option("--web-rate", config.web_status_rate_hz,
                  "most statuses sent to each page per second (default 5)")
-      ->check(CLI::Range(0.1, 100.0));
+      ->check(fdi::cli::FiniteRange(0.1, 100.0));
   app.add_option("--tls-cert", config.http.tls_cert,
                  "web console over HTTPS only: its certificate (PEM, may hold the chain)");
   app.add_option("--tls-key", config.http.tls_key,

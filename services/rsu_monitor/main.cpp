@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fdi/cli/option_checks.hpp"
 #include "fdi/common/error.hpp"
 #include "fdi/services/metrics.hpp"
 #include "fdi/services/runtime.hpp"
@@ -16,21 +17,27 @@ int main(int argc, char** argv) {
   CLI::App app{"rsu_monitor: assembles frames, runs the FDI pipeline, publishes alarms"};
   AddRunOptions(app, &config.run);
   app.add_option("--frame-wait", config.frame_wait_s,
-                 "least wall-clock wait for the rest of a frame [s] (default 0.1)");
+                 "least wall-clock wait for the rest of a frame [s] (default 0.1)")
+      ->check(fdi::cli::PositiveSeconds());
   app.add_option("--max-frame-wait", config.max_frame_wait_s,
-                 "the most the frame wait adapts to when pieces arrive late [s] (default 1)");
+                 "the most the frame wait adapts to when pieces arrive late [s] (default 1)")
+      ->check(fdi::cli::PositiveSeconds());
   app.add_option("--gap-hold", config.gap_hold_s,
                  "simulated time a vehicle's missing samples are bridged with its last one [s] "
-                 "(default 0.2; 0: never)");
+                 "(default 0.2; 0: never)")
+      ->check(fdi::cli::NonNegativeSeconds());
   app.add_option("--silence-timeout", config.liveness.silence_timeout_s,
-                 "a vehicle silent this long is lost [s] (default 0.3)");
+                 "a vehicle silent this long is lost [s] (default 0.3)")
+      ->check(fdi::cli::PositiveSeconds());
   app.add_option("--startup-grace", config.liveness.startup_grace_s,
-                 "a vehicle never heard is lost this long after the first traffic [s] (default 5)");
+                 "a vehicle never heard is lost this long after the first traffic [s] (default 5)")
+      ->check(fdi::cli::NonNegativeSeconds());
   app.add_option("--replay", config.replay, "take the roadside spacings from this recorded log");
   app.add_flag("--forever", run_forever, "keep running after the last tick of the scenario");
   app.add_option("--network-window", config.network_window_s,
                  "wall-clock window of each vehicle's loss and latency in FleetStatus [s] "
-                 "(default 10)");
+                 "(default 10)")
+      ->check(fdi::cli::PositiveSeconds());
   AddMetricsOptions(app, &config.metrics);
   AddCommonOptions(app, &config.node, &log_level);
   try {

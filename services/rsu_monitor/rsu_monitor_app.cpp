@@ -2,9 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <limits>
 #include <random>
 
 #include "fdi/common/error.hpp"
@@ -72,8 +74,11 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
                                        Seconds(config_.max_frame_wait_s));
   logged_frame_wait_s_ = config_.frame_wait_s;
   if (!(config_.gap_hold_s >= 0.0)) throw InvalidArgument("--gap-hold must be ≥ 0");
+  // In double first: a long hold (up to 1e9 s) over a short period does not fit an int.
+  const double hold_ticks = std::round(config_.gap_hold_s / period_s_);
   bridge_ = std::make_unique<GapBridge>(
-      n_, static_cast<int>(std::lround(config_.gap_hold_s / period_s_)));
+      n_,
+      static_cast<int>(std::min(hold_ticks, static_cast<double>(std::numeric_limits<int>::max()))));
   liveness_ = std::make_unique<VehicleLiveness>(n_, config_.liveness);
   status_ = std::make_unique<FleetStatusBuilder>(config_.run.platoon, *pipeline_);
   if (!(config_.network_window_s > 0)) throw InvalidArgument("--network-window must be > 0");

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "fdi/cli/option_checks.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/runtime.hpp"
 #include "fdi/services/topics.hpp"
@@ -65,14 +66,18 @@ int main(int argc, char** argv) {
   double duration_s = 10.0;
   CLI::App app{"dds_spy: subscribes to every platoon topic and counts what it hears (tests)"};
   app.add_option("--duration", duration_s, "seconds to listen (default 10)")
-      ->check(CLI::PositiveNumber);
+      ->check(fdi::cli::PositiveSeconds());
   std::vector<std::string> partitions{"default", "*"};
   app.add_option("--partitions", partitions,
                  "partitions to listen in, comma-separated; 'default' is the default partition "
                  "(default: default,*)")
       ->delimiter(',');
   AddCommonOptions(app, &node_config, &log_level);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
   SetupLogging("dds_spy", log_level);
   InstallShutdownHandlers();
   return RunLogged([&] {

@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "fdi/cli/option_checks.hpp"
 #include "fdi/common/exit_status.hpp"
 
 namespace {
@@ -128,9 +129,12 @@ int main(int argc, char** argv) {
   double delay_ms = 0.0, jitter_ms = 0.0;
   std::uint64_t seed = 1;
   app.add_option("--queue", queue_num, "NFQUEUE number")->required()->check(CLI::Range(0, 65535));
-  app.add_option("--delay", delay_ms, "mean delay [ms]")->required();
-  app.add_option("--jitter", jitter_ms, "± uniform jitter [ms] (default 0)");
-  app.add_option("--seed", seed, "seed of the jitter (default 1)");
+  app.add_option("--delay", delay_ms, "mean delay [ms], at most 1e6")
+      ->required()
+      ->check(fdi::cli::FiniteRange(0.0, 1e6));
+  app.add_option("--jitter", jitter_ms, "± uniform jitter [ms] (default 0), at most 1e6")
+      ->check(fdi::cli::FiniteRange(0.0, 1e6));
+  app.add_option("--seed", seed, "seed of the jitter (default 1)")->check(fdi::cli::SeedValue());
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "fdi/cli/option_checks.hpp"
 #include "fdi/common/exit_status.hpp"
 
 namespace {
@@ -145,7 +146,8 @@ int main(int argc, char** argv) {
   send->add_option("--to", to, "receiver's IPv4 address")->required();
   send->add_option("--port", port, "UDP port (default 47000)")->check(CLI::Range(1, 65535));
   send->add_option("--count", count, "datagrams (default 2000)")->check(CLI::Range(1, 10000000));
-  send->add_option("--rate", rate_hz, "per second (default 500)")->check(CLI::Range(1.0, 1e6));
+  send->add_option("--rate", rate_hz, "per second (default 500)")
+      ->check(fdi::cli::FiniteRange(1.0, 1e6));
   send->add_option("--size", size, "bytes per datagram (default 16, at most 65000)")
       ->check(CLI::Range(static_cast<int>(sizeof(Datagram)), kMaxSize));
   CLI::App* receive = app.add_subcommand("receive", "count what arrives, print loss and delay");
@@ -153,7 +155,7 @@ int main(int argc, char** argv) {
   receive->add_option("--count", count, "datagrams expected (default 2000)")
       ->check(CLI::Range(1, 10000000));
   receive->add_option("--timeout", timeout_s, "give up after [s] (default 30)")
-      ->check(CLI::PositiveNumber);
+      ->check(fdi::cli::PositiveSeconds());
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <vector>
 
+#include "fdi/cli/option_checks.hpp"
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/conversions.hpp"
 #include "fdi/services/runtime.hpp"
@@ -30,19 +31,24 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--time-scale", time_scale, "wall-clock speed-up (default 1: real time)")
-      ->check(CLI::PositiveNumber);
+      ->check(fdi::cli::PositiveFinite());
   app.add_option("--duration", duration_s, "simulated seconds (default: the scenario's)")
-      ->check(CLI::PositiveNumber);
+      ->check(fdi::cli::PositiveSeconds());
   app.add_option("--epoch", epoch_unix_ms, "Unix ms of tick 0 (default: now)");
   app.add_option("--platoon", platoon, "platoon id (default 0)");
   AddCommonOptions(app, &node_config, &log_level);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
   SetupLogging("platoon_publisher", log_level);
   InstallShutdownHandlers();
   return RunLogged([&] {
     fdi::scenario::Scenario scenario = fdi::scenario::LoadScenarioFile(scenario_path);
     if (duration_s) scenario.sim.duration_s = *duration_s;
     fdi::sim::PlatoonSimulator simulator(scenario.sim);
+    CheckWallClockLength(scenario.sim.ticks(), scenario.sim.period_s, time_scale);
     const int n = scenario.sim.platoon.vehicles();
     const auto& length = scenario.sim.platoon.length_m;
 

@@ -14,6 +14,7 @@
 #include <random>
 #include <string>
 
+#include "fdi/cli/option_checks.hpp"
 #include "fdi/services/conversions.hpp"
 #include "fdi/services/runtime.hpp"
 #include "vehicle_stream_writers.hpp"
@@ -80,7 +81,8 @@ int main(int argc, char** argv) {
   int claim = 1;
   int platoon = 0;
   CLI::App app{"rogue_publisher: garbage on fdi/sensor_sample and fdi/vehicle_truth (tests)"};
-  app.add_option("--duration", duration_s, "seconds of garbage (default 3)");
+  app.add_option("--duration", duration_s, "seconds of garbage (default 3)")
+      ->check(fdi::cli::PositiveSeconds());
   app.add_option("--claim", claim, "real vehicle id to impersonate (default 1)");
   app.add_option("--platoon", platoon, "platoon id (default 0)");
   std::optional<std::string> partition;
@@ -92,7 +94,11 @@ int main(int argc, char** argv) {
                  "write forged messages of this kind instead of samples: alarm, fault_command")
       ->check(CLI::IsMember({"alarm", "fault_command"}));
   AddCommonOptions(app, &node_config, &log_level);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
   SetupLogging("rogue_publisher", log_level);
   InstallShutdownHandlers();
   return RunLogged([&] {

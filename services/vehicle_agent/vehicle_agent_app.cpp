@@ -33,6 +33,7 @@ VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config) : config_(std::move(
   SelectedRun run = LoadRun(config_.run);
   scenario_ = std::move(run.scenario);
   ticks_ = run.ticks;
+  CheckWallClockLength(ticks_, scenario_.sim.period_s, config_.time_scale);
   n_ = scenario_.sim.platoon.vehicles();
   if (config_.vehicle < 0 || config_.vehicle >= n_) {
     throw InvalidArgument("--vehicle " + std::to_string(config_.vehicle) + " is not in 0.." +

@@ -18,3 +18,6 @@ target_link_libraries(topic_qos_test PRIVATE fdi::services_common)
 # The Prometheus endpoint: an HTTP client on loopback.
 fdi_add_test(metrics_test metrics_test.cpp)
 target_link_libraries(metrics_test PRIVATE fdi::services_common PkgConfig::HTTPLIB)
+# The shared options' checks, LoadRun and the wall-clock bound (no participant).
+fdi_add_test(runtime_test runtime_test.cpp)
+target_link_libraries(runtime_test PRIVATE fdi::services_common)

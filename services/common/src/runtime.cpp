@@ -13,8 +13,10 @@
 #include <ctime>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <thread>
 
+#include "fdi/cli/option_checks.hpp"
 #include "fdi/common/error.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/listeners.hpp"
@@ -92,7 +94,13 @@ void SetupLogging(const std::string& service, const std::string& level) {
   auto logger = spdlog::stderr_color_mt(service);
   logger->set_pattern("%H:%M:%S.%e %n %^%l%$ %v");
   spdlog::set_default_logger(logger);
-  spdlog::set_level(spdlog::level::from_str(level));
+  // from_str maps an unknown name to "off": the command line checks it (LogLevelName), a
+  // caller that did not is told.
+  const spdlog::level::level_enum parsed = spdlog::level::from_str(level);
+  if (parsed == spdlog::level::off && level != "off") {
+    throw InvalidArgument("unknown log level '" + level + "'");
+  }
+  spdlog::set_level(parsed);
 }
 
 void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level) {
@@ -111,15 +119,19 @@ void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level) {
   app.add_option("--identity", node->identity,
                  "with --secure: the identity (identities/NAME) to run as (default: the "
                  "service's own, e.g. p0_vehicle_1, p0_monitor, console_main)");
-  app.add_option("--log-level", *log_level, "trace, debug, info, warn, error (default info)");
+  app.add_option("--log-level", *log_level,
+                 "trace, debug, info, warn, error, critical, off (default info)")
+      ->check(cli::LogLevelName());
 }
 
 void AddRunOptions(CLI::App& app, RunSelection* run) {
   app.add_option("--scenario", run->scenario, "scenario file (YAML)")->required();
   app.add_option("--platoon", run->platoon, "platoon id (default 0)");
-  app.add_option("--seed", run->seed, "replace the scenario's noise seed");
+  app.add_option("--seed", run->seed, "replace the scenario's noise seed (0 .. 2^64 - 1)")
+      ->check(cli::SeedValue());
   app.add_option("--vehicles", run->vehicles, "replace the scenario's vehicle count");
-  app.add_option("--duration", run->duration_s, "stop after this simulated time [s]");
+  app.add_option("--duration", run->duration_s, "stop after this simulated time [s]")
+      ->check(cli::PositiveSeconds());
 }
 
 SelectedRun LoadRun(const RunSelection& run) {
@@ -129,14 +141,27 @@ SelectedRun LoadRun(const RunSelection& run) {
   SelectedRun out;
   out.scenario = scenario::LoadScenarioFile(run.scenario, overrides);
   if (run.platoon < 0) throw InvalidArgument("--platoon must be ≥ 0");
-  out.ticks = out.scenario.sim.ticks();
+  out.ticks = out.scenario.sim.ticks();  // ≤ SimulationConfig::kMaxTicks: validated
   if (run.duration_s) {
-    if (!(*run.duration_s > 0.0)) throw InvalidArgument("--duration must be > 0");
-    out.ticks = std::min<std::int64_t>(
-        out.ticks,
-        static_cast<std::int64_t>(std::ceil(*run.duration_s / out.scenario.sim.period_s)));
+    if (!(std::isfinite(*run.duration_s) && *run.duration_s > 0.0)) {
+      throw InvalidArgument("--duration must be a finite number > 0");
+    }
+    // In double first: the ratio of a long --duration to a short period may not fit 64 bits.
+    const double asked = std::ceil(*run.duration_s / out.scenario.sim.period_s);
+    if (asked < static_cast<double>(out.ticks)) out.ticks = static_cast<std::int64_t>(asked);
   }
   return out;
+}
+
+void CheckWallClockLength(std::int64_t ticks, double period_s, double time_scale) {
+  const double wall_s = static_cast<double>(ticks) * period_s / time_scale;
+  if (!(wall_s <= cli::kMaxOptionSeconds)) {
+    std::ostringstream os;
+    os << "--time-scale " << time_scale << ": the run would last " << wall_s
+       << " s of wall-clock time (" << ticks << " ticks of " << period_s
+       << " s), more than the 1e9 s a run may";
+    throw InvalidArgument(os.str());
+  }
 }
 
 int RunLogged(const std::function<int()>& body) {

@@ -32,11 +32,13 @@ std::int64_t MonotonicNs();
 /// Wall clock, milliseconds since the Unix epoch.
 std::int64_t UnixMs();
 
-/// spdlog to stderr with the service name; `level` is trace, debug, info, warn, error.
+/// spdlog to stderr with the service name; `level` is trace, debug, info, warn, error,
+/// critical or off.
+/// @throws fdi::InvalidArgument for any other level (spdlog would silently take it as off).
 void SetupLogging(const std::string& service, const std::string& level);
 
 /// Adds --domain, --profile, --profiles-file, --qos-variant, --secure, --identity and
-/// --log-level to a command line.
+/// --log-level (checked: one of the names SetupLogging takes) to a command line.
 void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level);
 
 /// Which run a service takes part in: the scenario file with its overrides, the platoon, and
@@ -49,7 +51,8 @@ struct RunSelection {
   std::optional<double> duration_s;
 };
 
-/// Adds --scenario (required), --platoon, --seed, --vehicles and --duration.
+/// Adds --scenario (required), --platoon, --seed (checked: 0 .. 2^64 − 1, no sign), --vehicles
+/// and --duration (checked: finite, > 0, fdi::cli::PositiveSeconds).
 void AddRunOptions(CLI::App& app, RunSelection* run);
 
 /// The scenario of a run and the ticks to run (the scenario's, or fewer with --duration).
@@ -57,8 +60,15 @@ struct SelectedRun {
   scenario::Scenario scenario;
   std::int64_t ticks = 0;
 };
-/// @throws scenario::ScenarioError, fdi::InvalidArgument (platoon < 0, duration ≤ 0).
+/// @throws scenario::ScenarioError, fdi::InvalidArgument (platoon < 0, duration ≤ 0 or not
+///         finite).
 SelectedRun LoadRun(const RunSelection& run);
+
+/// Checks that `ticks` periods of `period_s` at `time_scale` (simulated seconds per wall
+/// second) last at most fdi::cli::kMaxOptionSeconds of wall-clock time, so that every tick's
+/// due time fits the steady clock.
+/// @throws fdi::InvalidArgument naming --time-scale and the wall-clock length otherwise.
+void CheckWallClockLength(std::int64_t ticks, double period_s, double time_scale);
 
 // The project's exit statuses (libfdi/include/fdi/common/exit_status.hpp).
 using fdi::kExitBadInput;
