@@ -74,3 +74,12 @@ fdi_add_dds_test(secure_documents secure_documents_test.sh)
 # Outsiders (no security, another CA with the same subjects, self-signed permissions) and
 # impersonation inside the PKI, beside a secure platoon.
 fdi_add_dds_test(secure_outsiders secure_outsiders_test.sh)
+# Bad input by hand (issue #13): malformed scenarios (a run of 1e17 s, a period of 1 ns, a 2 MiB
+# file) and command-line values (--log-level bogus, --seed -1, NaN and infinite times, history
+# --since 1e300) given to fdi and the three services: exit 2 with the reason, never a signal or
+# a hang. Every process stops before DDS, so it need not run alone.
+add_test(NAME integration.bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.sh)
+set_tests_properties(integration.bad_input PROPERTIES
+  TIMEOUT 120
+  LABELS integration
+  ENVIRONMENT "FDI_BIN=${PROJECT_BINARY_DIR}/bin;FDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};FDI_TEST_PROFILE=default;TEST_NAME=bad_input")
