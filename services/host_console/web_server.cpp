@@ -1,15 +1,26 @@
 #include "web_server.hpp"
 
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <httplib.h>
+#include <netdb.h>
+#include <openssl/err.h>
 #include <openssl/ssl.h>
+#include <poll.h>
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cerrno>
+#include <climits>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <filesystem>
 #include <future>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -33,6 +44,7 @@ constexpr std::size_t kMaxBodyBytes = 64 * 1024;
 constexpr auto kAckTimeout = std::chrono::milliseconds(3000);
 constexpr int kDefaultHistoryLimit = 500;
 constexpr std::chrono::milliseconds kStartTimeout(5000);
+constexpr int kListenBacklog = 256;
 constexpr char kSessionCookie[] = "fdi_session";
 // What a login page needs before there is a session.
 const std::set<std::string> kPublicPaths{"/login.html", "/login.js", "/style.css", "/api/login"};
@@ -105,6 +117,341 @@ std::string SessionCookie(const std::string& value, bool clear) {
   return std::string(kSessionCookie) + "=" + value + "; HttpOnly; Secure; SameSite=Strict; Path=/" +
          (clear ? "; Max-Age=0" : "");
 }
+
+// ---- Connections (issue #13): slow or idle clients cannot hold every worker ----
+//
+// httplib gives a connection a worker thread for as long as it lasts, and reads a request
+// with a timeout per read(): a client that sends a byte every few seconds (slowloris), or
+// keeps a connection open and silent, holds its worker as long as it likes. Fifty of them
+// took every worker of the pool and /api/state waited 8 s (idle) to 40 s (byte by byte).
+// GuardedServer serves each connection itself (httplib's own process_request for each
+// request): a request must arrive whole within WebLimits::request_timeout, and a client
+// address holds at most WebLimits::connections_per_address connections.
+
+using SteadyClock = std::chrono::steady_clock;
+
+// Set by the logger (the last thing httplib does for an answer) when the answer said
+// `Connection: close`, which httplib itself does not act on: the connection ends after it.
+thread_local bool t_answer_closes = false;
+
+// Waits until `fd` has `events` (POLLIN, POLLOUT), `deadline` passes or `stopping()`; polls in
+// slices so that a stopping server is noticed within 100 ms.
+bool WaitFor(int fd, short events, SteadyClock::time_point deadline,
+             const std::function<bool()>& stopping) {
+  for (;;) {
+    if (stopping && stopping()) return false;
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - SteadyClock::now());
+    if (left.count() <= 0) return false;
+    pollfd p{fd, events, 0};
+    const int n = ::poll(&p, 1, static_cast<int>(std::min<long long>(left.count(), 100)));
+    if (n > 0) return true;  // ready, or an error or hang-up the next call reports
+    if (n < 0 && errno != EINTR) return false;
+  }
+}
+
+std::string NumericAddress(const sockaddr_storage& addr, socklen_t len, int* port) {
+  if (port != nullptr) {
+    *port = addr.ss_family == AF_INET
+                ? ntohs(reinterpret_cast<const sockaddr_in*>(&addr)->sin_port)
+                : ntohs(reinterpret_cast<const sockaddr_in6*>(&addr)->sin6_port);
+  }
+  std::array<char, NI_MAXHOST> host{};
+  if (getnameinfo(reinterpret_cast<const sockaddr*>(&addr), len, host.data(), host.size(), nullptr,
+                  0, NI_NUMERICHOST) != 0) {
+    return "";
+  }
+  return host.data();
+}
+
+std::string PeerAddress(int fd, int* port = nullptr) {
+  sockaddr_storage addr{};
+  socklen_t len = sizeof addr;
+  if (getpeername(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0) return "";
+  return NumericAddress(addr, len, port);
+}
+
+// A connection's bytes (plain, or TLS over it), the socket non-blocking: every read of the
+// request being read ends at the read deadline, every write after the write timeout.
+class ConnectionStream final : public httplib::Stream {
+ public:
+  ConnectionStream(int fd, SSL* ssl, std::function<bool()> stopping,
+                   std::chrono::milliseconds write_timeout)
+      : fd_(fd), ssl_(ssl), stopping_(std::move(stopping)), write_timeout_(write_timeout) {}
+
+  void set_read_deadline(SteadyClock::time_point deadline) { read_deadline_ = deadline; }
+
+  // Whether bytes are here, or come before the read deadline.
+  bool is_readable() const override {
+    return Buffered() || WaitFor(fd_, POLLIN, read_deadline_, stopping_);
+  }
+
+  // As httplib's streams: writable within the write timeout, and the peer still there (an
+  // event stream learns so that its page has gone).
+  bool is_writable() const override {
+    if (!WaitFor(fd_, POLLOUT, SteadyClock::now() + write_timeout_, stopping_)) return false;
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, 0) <= 0) return true;
+    char byte;
+    return ::recv(fd_, &byte, 1, MSG_PEEK | MSG_DONTWAIT) > 0;
+  }
+
+  ssize_t read(char* ptr, size_t size) override {
+    if (offset_ >= filled_) {
+      const ssize_t n = Fill();
+      if (n <= 0) return n;
+    }
+    const std::size_t n = std::min(size, filled_ - offset_);
+    std::memcpy(ptr, buffer_.data() + offset_, n);
+    offset_ += n;
+    return static_cast<ssize_t>(n);
+  }
+
+  ssize_t write(const char* ptr, size_t size) override {
+    const auto deadline = SteadyClock::now() + write_timeout_;
+    for (;;) {
+      short wait_for = POLLOUT;
+      if (ssl_ != nullptr) {
+        ERR_clear_error();
+        const int n = SSL_write(ssl_, ptr, static_cast<int>(std::min<size_t>(size, INT_MAX)));
+        if (n > 0) return n;
+        const int err = SSL_get_error(ssl_, n);
+        if (err == SSL_ERROR_WANT_READ) {
+          wait_for = POLLIN;
+        } else if (err != SSL_ERROR_WANT_WRITE) {
+          return -1;
+        }
+      } else {
+        const ssize_t n = ::send(fd_, ptr, size, MSG_NOSIGNAL);
+        if (n >= 0) return n;
+        if (errno == EINTR) continue;
+        if (errno != EAGAIN && errno != EWOULDBLOCK) return -1;
+      }
+      if (!WaitFor(fd_, wait_for, deadline, stopping_)) return -1;
+    }
+  }
+
+  void get_remote_ip_and_port(std::string& ip, int& port) const override {
+    ip = PeerAddress(fd_, &port);
+  }
+
+  void get_local_ip_and_port(std::string& ip, int& port) const override {
+    sockaddr_storage addr{};
+    socklen_t len = sizeof addr;
+    if (getsockname(fd_, reinterpret_cast<sockaddr*>(&addr), &len) == 0) {
+      ip = NumericAddress(addr, len, &port);
+    }
+  }
+
+  socket_t socket() const override { return fd_; }
+
+ private:
+  bool Buffered() const { return offset_ < filled_ || (ssl_ != nullptr && SSL_pending(ssl_) > 0); }
+
+  // Reads what has arrived into the buffer, waiting no later than the read deadline (a
+  // request still arriving then is too slow, however it trickles in): bytes, 0 at the end of
+  // the connection, -1 on an error or at the deadline.
+  ssize_t Fill() {
+    for (;;) {
+      if (SteadyClock::now() >= read_deadline_) return -1;
+      short wait_for = POLLIN;
+      ssize_t n = -1;
+      if (ssl_ != nullptr) {
+        ERR_clear_error();
+        const int got = SSL_read(ssl_, buffer_.data(), static_cast<int>(buffer_.size()));
+        if (got > 0) {
+          n = got;
+        } else {
+          const int err = SSL_get_error(ssl_, got);
+          if (err == SSL_ERROR_ZERO_RETURN) return 0;
+          if (err == SSL_ERROR_WANT_WRITE) {
+            wait_for = POLLOUT;
+          } else if (err != SSL_ERROR_WANT_READ) {
+            return -1;
+          }
+        }
+      } else {
+        n = ::recv(fd_, buffer_.data(), buffer_.size(), 0);
+        if (n == 0) return 0;
+        if (n < 0 && errno != EINTR && errno != EAGAIN && errno != EWOULDBLOCK) return -1;
+      }
+      if (n > 0) {
+        offset_ = 0;
+        filled_ = static_cast<std::size_t>(n);
+        return n;
+      }
+      if (!WaitFor(fd_, wait_for, read_deadline_, stopping_)) return -1;
+    }
+  }
+
+  int fd_;
+  SSL* ssl_;
+  std::function<bool()> stopping_;
+  std::chrono::milliseconds write_timeout_;
+  SteadyClock::time_point read_deadline_{};
+  std::array<char, 4096> buffer_{};
+  std::size_t offset_ = 0, filled_ = 0;
+};
+
+// httplib::ThreadPool's work, its threads made as connections need them (up to `max`) rather
+// than all at start: a console that serves one page holds a few threads, not 80.
+class GrowingThreadPool final : public httplib::TaskQueue {
+ public:
+  explicit GrowingThreadPool(std::size_t max) : max_(max) {}
+
+  void enqueue(std::function<void()> fn) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    jobs_.push_back(std::move(fn));
+    if (jobs_.size() > idle_ && threads_.size() < max_) {
+      threads_.emplace_back([this] { Work(); });
+    } else {
+      wake_.notify_one();
+    }
+  }
+
+  // After the accept loop: no more enqueue(). The jobs queued are still run.
+  void shutdown() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      shutdown_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+
+ private:
+  void Work() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      ++idle_;
+      wake_.wait(lock, [this] { return shutdown_ || !jobs_.empty(); });
+      --idle_;
+      if (jobs_.empty()) return;
+      std::function<void()> job = std::move(jobs_.front());
+      jobs_.pop_front();
+      lock.unlock();
+      job();
+      lock.lock();
+    }
+  }
+
+  const std::size_t max_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::function<void()>> jobs_;
+  std::vector<std::thread> threads_;
+  std::size_t idle_ = 0;  // threads waiting for a job
+  bool shutdown_ = false;
+};
+
+bool IsLoopbackPeer(const std::string& address) {
+  return address == "127.0.0.1" || address == "::1" || address == "::ffff:127.0.0.1";
+}
+
+// httplib::Server or httplib::SSLServer, its connections served under WebLimits.
+template <class Base>
+class GuardedServer final : public Base {
+ public:
+  template <class... Args>
+  explicit GuardedServer(const WebLimits& limits, Args&&... args)
+      : Base(std::forward<Args>(args)...), limits_(limits) {}
+
+ private:
+  static constexpr bool kTls = std::is_same_v<Base, httplib::SSLServer>;
+
+  // Takes a place for `address` among its connections; false if it has all it may have.
+  bool TakePlace(const std::string& address) {
+    if (limits_.connections_per_address <= 0 || address.empty() || IsLoopbackPeer(address)) {
+      return true;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    int& open = connections_[address];
+    if (open >= limits_.connections_per_address) {
+      if (SteadyClock::now() >= next_warning_) {
+        spdlog::warn(
+            "web: {} has {} connections open, the most one client address may have: "
+            "refusing more (warned at most every 10 s)",
+            address, open);
+        next_warning_ = SteadyClock::now() + std::chrono::seconds(10);
+      }
+      return false;
+    }
+    ++open;
+    return true;
+  }
+
+  void GivePlace(const std::string& address) {
+    if (limits_.connections_per_address <= 0 || address.empty() || IsLoopbackPeer(address)) {
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = connections_.find(address);
+    if (it != connections_.end() && --it->second <= 0) connections_.erase(it);
+  }
+
+  bool process_and_close_socket(socket_t sock) override {
+    const std::string address = PeerAddress(sock);
+    bool ret = false;
+    if (TakePlace(address)) {
+      ::fcntl(sock, F_SETFL, ::fcntl(sock, F_GETFL) | O_NONBLOCK);
+      const auto stopping = [this] { return this->svr_sock_ == INVALID_SOCKET; };
+      auto deadline = SteadyClock::now() + limits_.request_timeout;
+      SSL* ssl = nullptr;
+      bool ready = true;
+      if constexpr (kTls) ready = (ssl = Handshake(sock, deadline, stopping)) != nullptr;
+      if (ready) {
+        ConnectionStream stream(sock, ssl, stopping, limits_.write_timeout);
+        for (int left = std::max(1, limits_.keep_alive_requests); left > 0; --left) {
+          stream.set_read_deadline(deadline);
+          if (!stream.is_readable()) break;  // no request began in time
+          bool closed = false;
+          t_answer_closes = false;
+          ret = this->process_request(stream, left == 1, closed,
+                                      [ssl](httplib::Request& req) { req.ssl = ssl; });
+          if (!ret || closed || t_answer_closes) break;
+          deadline = SteadyClock::now() + limits_.request_timeout;
+        }
+      }
+      if (ssl != nullptr) {
+        if (ret) SSL_shutdown(ssl);
+        SSL_free(ssl);
+        ERR_clear_error();
+      }
+      GivePlace(address);
+    }
+    ::shutdown(sock, SHUT_RDWR);
+    ::close(sock);
+    return ret;
+  }
+
+  // The TLS handshake, by `deadline` (a client that never finishes one holds no worker).
+  SSL* Handshake(int fd, SteadyClock::time_point deadline, const std::function<bool()>& stopping) {
+    SSL* ssl = nullptr;
+    if constexpr (kTls) ssl = SSL_new(this->ssl_context());
+    if (ssl == nullptr || SSL_set_fd(ssl, fd) != 1) {
+      SSL_free(ssl);
+      return nullptr;
+    }
+    for (;;) {
+      ERR_clear_error();
+      const int r = SSL_accept(ssl);
+      if (r == 1) return ssl;
+      const int err = SSL_get_error(ssl, r);
+      const short wait_for = err == SSL_ERROR_WANT_READ    ? POLLIN
+                             : err == SSL_ERROR_WANT_WRITE ? POLLOUT
+                                                           : 0;
+      if (wait_for == 0 || !WaitFor(fd, wait_for, deadline, stopping)) break;
+    }
+    SSL_free(ssl);
+    ERR_clear_error();
+    return nullptr;
+  }
+
+  WebLimits limits_;
+  std::mutex mutex_;
+  std::map<std::string, int> connections_;  // open connections per client address
+  SteadyClock::time_point next_warning_{};
+};
 
 }  // namespace
 
@@ -493,15 +840,17 @@ void WebServer::Impl::AddRoutes() {
       });
   server.set_logger([](const httplib::Request& req, const httplib::Response& res) {
     spdlog::debug("web: {} {} -> {}", req.method, req.path, res.status);
+    // httplib writes `Connection: close` but keeps reading; GuardedServer closes.
+    if (res.get_header_value("Connection") == "close") t_answer_closes = true;
   });
 }
 
 std::unique_ptr<httplib::Server> WebServer::Impl::MakeServer(const WebServerOptions& o) {
-  if (o.tls_cert.empty()) return std::make_unique<httplib::Server>();
+  if (o.tls_cert.empty()) return std::make_unique<GuardedServer<httplib::Server>>(o.limits);
   const TlsCertificateInfo cert = CheckTlsFiles(o.tls_cert, o.tls_key);
   spdlog::info("web: TLS certificate {} ({}, valid until {})", o.tls_cert, cert.subject,
                cert.not_after);
-  auto server = std::make_unique<httplib::SSLServer>([&o](SSL_CTX& ctx) {
+  auto server = std::make_unique<GuardedServer<httplib::SSLServer>>(o.limits, [&o](SSL_CTX& ctx) {
     SSL_CTX_set_min_proto_version(&ctx, TLS1_2_VERSION);
     SSL_CTX_set_options(&ctx, SSL_OP_NO_COMPRESSION | SSL_OP_NO_RENEGOTIATION);
     SSL_CTX_set_default_passwd_cb(&ctx, [](char*, int, int, void*) { return 0; });
@@ -542,15 +891,31 @@ WebServer::WebServer(const WebServerOptions& options, WebHub* hub)
         uplot.string(), root.string());
   }
   httplib::Server& s = impl_->server;
-  // Room for every live stream and a few ordinary requests beside them.
-  const int threads = hub->max_streams() + 8;
-  s.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  // Room for every live stream and many ordinary requests beside them; a request's worker is
+  // back within WebLimits::request_timeout whatever its client does (GuardedServer).
+  const WebLimits& limits = options.limits;
+  const int threads = limits.workers > 0 ? limits.workers : hub->max_streams() + 64;
+  s.new_task_queue = [threads] { return new GrowingThreadPool(static_cast<size_t>(threads)); };
+  // What the answers' Keep-Alive header says (GuardedServer enforces it).
+  const auto seconds = [](std::chrono::milliseconds ms) {
+    return static_cast<time_t>(std::max<long long>(1, (ms.count() + 999) / 1000));
+  };
+  s.set_keep_alive_timeout(seconds(limits.request_timeout));
+  s.set_keep_alive_max_count(static_cast<size_t>(std::max(1, limits.keep_alive_requests)));
+  s.set_read_timeout(seconds(limits.request_timeout));
+  s.set_write_timeout(seconds(limits.write_timeout));
   s.set_payload_max_length(kMaxBodyBytes);
   // SO_REUSEADDR (a restarted console gets its port back at once) but not httplib's default
   // SO_REUSEPORT, with which a second console would silently share the port with the first.
-  s.set_socket_options([](socket_t sock) {
+  // The socket is kept to widen its backlog once bound.
+  const auto reuse_address = [](socket_t sock) {
     int yes = 1;
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  };
+  int listening = -1;
+  s.set_socket_options([&listening, reuse_address](socket_t sock) {
+    listening = sock;
+    reuse_address(sock);
   });
   s.set_mount_point("/", (root / "public").string(), {{"Cache-Control", "no-cache"}});
   s.set_mount_point("/vendor/uplot", uplot.string());
@@ -577,6 +942,10 @@ WebServer::WebServer(const WebServerOptions& options, WebHub* hub)
                    " (" + why + "); choose another --http-port or --http-address, or --no-web");
   }
   impl_->port = port;
+  s.set_socket_options(reuse_address);
+  // httplib listens with a backlog of 5: a burst of connections (a page's, or fifty at once)
+  // had its seventh SYN dropped and retried a second later. listen() again widens it.
+  if (listening >= 0) ::listen(listening, kListenBacklog);
   impl_->thread = std::thread([impl = impl_.get()] {
     impl->server.listen_after_bind();
     impl->listener_done.set_value();

@@ -4,11 +4,16 @@
 // out (429 with Retry-After), an acknowledgement is the session's operator's, logout ends the
 // session, plain HTTP on the TLS port gets no answer, and beyond loopback TLS and a login are
 // required. The login page itself is tested in a browser (web_console_tls_test.sh).
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <netinet/in.h>
+#include <openssl/ssl.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -361,6 +366,83 @@ TEST_F(LoginServerTest, PlainHttpOnTheTlsPortGetsNoAnswer) {
   EXPECT_FALSE(r) << "an HTTP answer on the TLS port: " << r->status;
   // The server still serves HTTPS after it.
   ExpectError(Client()->Get("/api/state"), 401, "after plain HTTP");
+}
+
+// A TCP connection to 127.0.0.1:port; -1 if it fails.
+int Connect(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+  if (fd < 0 || ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    if (fd >= 0) ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// Whether the server closed `fd` within `within` (what it sent before is read and dropped).
+bool ClosedWithin(int fd, std::chrono::milliseconds within) {
+  timeval tv{static_cast<time_t>(within.count() / 1000),
+             static_cast<suseconds_t>((within.count() % 1000) * 1000)};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n == 0) return true;
+    if (n < 0) return errno != EAGAIN && errno != EWOULDBLOCK;
+  }
+}
+
+// Issue #13 over TLS: connections that never finish a handshake, and a request sent a byte at
+// a time through TLS, hold no worker past request_timeout; the others are served meanwhile.
+TEST_F(LoginServerTest, SilentAndSlowTlsClientsDoNotStarveTheOthers) {
+  WebServerOptions o = options_;
+  o.limits.request_timeout = 1s;
+  WebServer server(o, hub_.get());
+  std::vector<int> silent;
+  for (int i = 0; i < 40; ++i) {
+    silent.push_back(Connect(server.port()));
+    ASSERT_GE(silent.back(), 0);
+  }
+  // A TLS client that sends its request one byte every 100 ms.
+  SSL_CTX* ctx = SSL_CTX_new(TLS_client_method());
+  ASSERT_NE(ctx, nullptr);
+  const int slow_fd = Connect(server.port());
+  ASSERT_GE(slow_fd, 0);
+  SSL* slow = SSL_new(ctx);
+  SSL_set_fd(slow, slow_fd);
+  ASSERT_EQ(SSL_connect(slow), 1);
+  const auto start = std::chrono::steady_clock::now();
+  std::atomic<bool> cut{false};
+  std::thread trickle([&] {
+    const std::string request =
+        "GET /login.html HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: " + std::string(100, 'x');
+    for (char ch : request) {
+      if (SSL_write(slow, &ch, 1) <= 0) break;
+      std::this_thread::sleep_for(100ms);
+      if (std::chrono::steady_clock::now() - start > 5s) break;
+    }
+    cut = true;
+  });
+  auto c = Client();
+  const auto asked = std::chrono::steady_clock::now();
+  auto r = c->Get("/login.html");
+  EXPECT_LT(std::chrono::steady_clock::now() - asked, 2s);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  // The silent ones are closed after about request_timeout, the slow one too.
+  for (int fd : silent) {
+    EXPECT_TRUE(ClosedWithin(fd, 3s)) << "a connection that never began TLS was kept";
+    ::close(fd);
+  }
+  EXPECT_TRUE(ClosedWithin(slow_fd, 3s)) << "a request sent a byte every 100 ms was still read";
+  trickle.join();
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 4500ms);
+  SSL_free(slow);
+  ::close(slow_fd);
+  SSL_CTX_free(ctx);
 }
 
 TEST(WebExposure, BeyondLoopbackNeedsTlsAndALogin) {

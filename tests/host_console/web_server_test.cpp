@@ -4,15 +4,20 @@
 // start. The page itself is tested in a real browser (web_console_test.sh).
 #include "web_server.hpp"
 
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "web_json.hpp"
 
@@ -44,6 +49,57 @@ msg::Alarm Change(const std::string& id, msg::AlarmLevel level, bool raised, std
   a.t_s(12.5);
   a.message("test alarm " + id);
   return a;
+}
+
+// A TCP connection to 127.0.0.1:port of its own, from `from` (another loopback address) if
+// given, for what httplib's client would not send; reads wait at most 5 s. -1 if it fails.
+int Connect(int port, const char* from = nullptr) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return -1;
+  timeval tv{5, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  if (from != nullptr) {
+    inet_pton(AF_INET, from, &a.sin_addr);
+    if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+      ::close(fd);
+      return -1;
+    }
+  }
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// What the server sends on `fd` until it closes the connection (or 5 s pass without a byte).
+std::string ReadToEnd(int fd) {
+  std::string got;
+  char buf[4096];
+  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;)
+    got.append(buf, static_cast<std::size_t>(n));
+  return got;
+}
+
+int StatusOf(const std::string& answer) {
+  return answer.rfind("HTTP/1.1 ", 0) == 0 ? std::atoi(answer.c_str() + 9) : 0;
+}
+
+// Whether the server closed `fd` (end of stream, an error) within `within`.
+bool ClosedWithin(int fd, std::chrono::milliseconds within) {
+  timeval tv{static_cast<time_t>(within.count() / 1000),
+             static_cast<suseconds_t>((within.count() % 1000) * 1000)};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n == 0) return true;
+    if (n < 0) return errno != EAGAIN && errno != EWOULDBLOCK;
+  }
 }
 
 msg::FleetStatus Status(double t_s, int vehicles) {
@@ -349,6 +405,171 @@ TEST_F(WebServerTest, ASecondServerOnTheSamePortIsRefusedClearly) {
               std::string::npos)
         << e.what();
   }
+}
+
+// Issue #13: fifty connections that send nothing took every worker and /api/state waited 8 s
+// (httplib kept each idle connection for its keep-alive timeout, 24 workers). The API answers
+// beside them within 2 s.
+TEST_F(WebServerTest, IdleConnectionsDoNotStarveTheApi) {
+  std::vector<int> idle;
+  for (int i = 0; i < 50; ++i) {
+    const int fd = Connect(server_->port());
+    ASSERT_GE(fd, 0);
+    idle.push_back(fd);
+  }
+  std::this_thread::sleep_for(300ms);  // all accepted and waiting for their requests
+  httplib::Client c("127.0.0.1", server_->port());
+  c.set_read_timeout(20, 0);
+  const auto start = std::chrono::steady_clock::now();
+  auto r = c.Get("/api/state");
+  const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::chrono::steady_clock::now() - start);
+  std::printf("[ measured ] /api/state beside 50 idle connections: %lld ms\n",
+              static_cast<long long>(took.count()));
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_LT(took, 2s);
+  for (int fd : idle) ::close(fd);
+}
+
+// Issue #13: fifty slowloris connections (a request sent a byte at a time) made /api/state
+// time out for 40 s. The API answers beside them within 2 s.
+TEST_F(WebServerTest, SlowlorisConnectionsDoNotStarveTheApi) {
+  std::vector<int> slow;
+  for (int i = 0; i < 50; ++i) {
+    const int fd = Connect(server_->port());
+    ASSERT_GE(fd, 0);
+    slow.push_back(fd);
+  }
+  std::atomic<bool> stop{false};
+  std::thread trickle([&] {
+    const std::string request =
+        "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: " + std::string(1000, 'x');
+    for (std::size_t k = 0; k < request.size() && !stop; ++k) {
+      for (int fd : slow) ::send(fd, &request[k], 1, MSG_NOSIGNAL);
+      std::this_thread::sleep_for(100ms);
+    }
+  });
+  std::this_thread::sleep_for(500ms);
+  httplib::Client c("127.0.0.1", server_->port());
+  c.set_read_timeout(60, 0);
+  const auto start = std::chrono::steady_clock::now();
+  auto r = c.Get("/api/state");
+  const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::chrono::steady_clock::now() - start);
+  std::printf("[ measured ] /api/state beside 50 slowloris connections: %lld ms\n",
+              static_cast<long long>(took.count()));
+  stop = true;
+  trickle.join();
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_LT(took, 2s);
+  for (int fd : slow) ::close(fd);
+}
+
+// The server of these tests with `limits`.
+std::unique_ptr<WebServer> LimitedServer(const std::string& db, WebHub* hub, WebLimits limits) {
+  WebServerOptions w;
+  w.port = 0;
+  w.web_root = FDI_WEB_ROOT;
+  w.db = db;
+  w.limits = limits;
+  return std::make_unique<WebServer>(w, hub);
+}
+
+// A request has request_timeout to arrive whole, however it trickles in; a connection left
+// silent is closed after as long.
+TEST_F(WebServerTest, ARequestMustArriveWithinTheRequestTimeout) {
+  WebLimits limits;
+  limits.request_timeout = 1s;
+  auto server = LimitedServer(db_, hub_.get(), limits);
+  const int idle = Connect(server->port());
+  const int slow = Connect(server->port());
+  ASSERT_GE(idle, 0);
+  ASSERT_GE(slow, 0);
+  const auto start = std::chrono::steady_clock::now();
+  const std::string request = "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\n";
+  std::string answer;
+  bool closed = false;
+  for (std::size_t k = 0; !closed && std::chrono::steady_clock::now() - start < 4s; ++k) {
+    if (k < request.size()) ::send(slow, &request[k], 1, MSG_NOSIGNAL);
+    closed = ClosedWithin(slow, 100ms);
+  }
+  const auto took = std::chrono::steady_clock::now() - start;
+  EXPECT_TRUE(closed) << "a request sent a byte every 100 ms was still read after 4 s";
+  EXPECT_LT(took, 2500ms);
+  EXPECT_TRUE(ClosedWithin(idle, 2s)) << "an idle connection was kept";
+  ::close(idle);
+  ::close(slow);
+  // A request that comes whole in time is answered, and its connection kept for the next.
+  httplib::Client c("127.0.0.1", server->port());
+  c.set_keep_alive(true);
+  for (int i = 0; i < 3; ++i) {
+    auto r = c.Get("/api/state");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+  }
+}
+
+// The event stream is long-lived by design: only its request has request_timeout.
+TEST_F(WebServerTest, AnEventStreamOutlivesTheRequestTimeout) {
+  WebLimits limits;
+  limits.request_timeout = 1s;
+  auto server = LimitedServer(db_, hub_.get(), limits);
+  httplib::Client events("127.0.0.1", server->port());
+  events.set_read_timeout(10, 0);
+  std::string received;
+  std::atomic<bool> got_alarm{false};
+  std::thread reader([&] {
+    events.Get("/api/events", [&](const char* data, std::size_t n) {
+      received.append(data, n);
+      got_alarm = received.find("event: alarm\n") != std::string::npos;
+      return !got_alarm;
+    });
+  });
+  while (hub_->open_streams() == 0) std::this_thread::sleep_for(5ms);
+  std::this_thread::sleep_for(2500ms);
+  ASSERT_EQ(hub_->open_streams(), 1);
+  hub_->UpdateAlarm(*board_.Find("p0/system/r1"));
+  reader.join();
+  EXPECT_TRUE(got_alarm) << received;
+}
+
+// Beyond loopback's own address, one client address holds at most connections_per_address
+// connections; more are closed at once, and other clients are served.
+TEST_F(WebServerTest, OneClientAddressHoldsAtMostItsConnections) {
+  WebLimits limits;
+  limits.connections_per_address = 4;
+  auto server = LimitedServer(db_, hub_.get(), limits);
+  std::vector<int> held;
+  for (int i = 0; i < 4; ++i) {
+    const int fd = Connect(server->port(), "127.0.0.2");
+    if (fd < 0) GTEST_SKIP() << "cannot connect from 127.0.0.2 here";
+    held.push_back(fd);
+  }
+  std::this_thread::sleep_for(200ms);
+  const int fifth = Connect(server->port(), "127.0.0.2");
+  ASSERT_GE(fifth, 0);
+  EXPECT_TRUE(ClosedWithin(fifth, 1s)) << "a fifth connection from 127.0.0.2 was kept";
+  ::close(fifth);
+  for (int fd : held) EXPECT_FALSE(ClosedWithin(fd, 10ms)) << "one of the first four was closed";
+  httplib::Client local("127.0.0.1", server->port());  // 127.0.0.1: another address
+  auto r = local.Get("/api/state");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  // One of the four closed: its address may connect again.
+  ::close(held.back());
+  held.pop_back();
+  std::this_thread::sleep_for(200ms);
+  const int again = Connect(server->port(), "127.0.0.2");
+  ASSERT_GE(again, 0);
+  const std::string get =
+      "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(server->port()) +
+      "\r\nConnection: close\r\n\r\n";
+  ::send(again, get.data(), get.size(), MSG_NOSIGNAL);
+  EXPECT_EQ(StatusOf(ReadToEnd(again)), 200);
+  ::close(again);
+  for (int fd : held) ::close(fd);
 }
 
 TEST(WebServer, AMissingPageIsRefusedClearly) {
