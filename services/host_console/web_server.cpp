@@ -63,6 +63,12 @@ const std::vector<Route>& Routes() {
   return routes;
 }
 
+// Whether `path` is one of the API's routes (their handlers check their own parts).
+bool IsRoute(const std::string& path) {
+  return std::any_of(Routes().begin(), Routes().end(),
+                     [&](const Route& r) { return std::regex_match(path, r.pattern); });
+}
+
 void SetError(httplib::Response& res, int status, const std::string& message) {
   res.status = status;
   res.set_content(ErrorJson(status, message), kJson);
@@ -116,6 +122,54 @@ std::string CookieOf(const httplib::Request& req, const std::string& name) {
 std::string SessionCookie(const std::string& value, bool clear) {
   return std::string(kSessionCookie) + "=" + value + "; HttpOnly; Secure; SameSite=Strict; Path=/" +
          (clear ? "; Max-Age=0" : "");
+}
+
+// What a request's framing gets wrong, or "" (issue #13). httplib reads Content-Length with
+// strtoull, so "abc" was a body of 0 bytes and "-1" one of 2^64 - 1: a length must be one
+// decimal number, the same in every Content-Length header, and not beside a Transfer-Encoding
+// (two framings of one body are how requests are smuggled). A refused request's body cannot be
+// told from the next request: its connection is closed.
+std::string MalformedFraming(const httplib::Request& req) {
+  std::optional<std::string> length;
+  const auto range = req.headers.equal_range("Content-Length");
+  for (auto it = range.first; it != range.second; ++it) {
+    const std::string& v = it->second;
+    const bool digits =
+        !v.empty() && v.size() <= 18 &&
+        std::all_of(v.begin(), v.end(), [](unsigned char c) { return c >= '0' && c <= '9'; });
+    if (!digits) {
+      std::string shown = v.substr(0, 32);
+      for (char& ch : shown) {
+        if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
+      }
+      return "malformed Content-Length '" + shown +
+             "': expected the body's size in bytes, in digits";
+    }
+    if (length && *length != v) return "two different Content-Length headers";
+    length = v;
+  }
+  if (length && req.has_header("Transfer-Encoding")) {
+    return "a request with both Content-Length and Transfer-Encoding";
+  }
+  return "";
+}
+
+// What makes a path one that no page may be served for, or "" (issue #13). httplib decodes
+// the path before looking for the file and opens the file by its C string, so
+// /index.html%00.js was index.html, served as JavaScript; `..` may not climb out of the web
+// root, but no page needs it either.
+std::string MalformedPath(const std::string& path) {
+  for (unsigned char c : path) {
+    if (c < 0x20 || c == 0x7f) return "a path with a control character (such as %00)";
+  }
+  if (path.find('\\') != std::string::npos) return "a path with '\\'";
+  std::size_t start = 0;
+  while (start <= path.size()) {
+    const std::size_t end = std::min(path.find('/', start), path.size());
+    if (path.compare(start, end - start, "..") == 0) return "a path with a '..' segment";
+    start = end + 1;
+  }
+  return "";
 }
 
 // ---- Connections (issue #13): slow or idle clients cannot hold every worker ----
@@ -782,6 +836,18 @@ void WebServer::Impl::AddRoutes() {
   // refused here only for another site (and the connection closed), its session checked by
   // its handler (`gated`) or the error handler, once the body has been read.
   server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    // A body that cannot be framed, or a path no page may have: refused before anything else
+    // (nothing about the console is told), the connection closed if a body may follow.
+    if (const std::string why = MalformedFraming(req); !why.empty()) {
+      res.set_header("Connection", "close");
+      SetError(res, 400, why);
+      return Handled::Handled;
+    }
+    if (const std::string why = MalformedPath(req.path); !why.empty() && !IsRoute(req.path)) {
+      if (HasBody(req)) res.set_header("Connection", "close");
+      SetError(res, 400, "malformed path: " + why);
+      return Handled::Handled;
+    }
     if (RefuseForeignRequest(req, res)) {
       if (HasBody(req)) res.set_header("Connection", "close");
       return Handled::Handled;

@@ -85,8 +85,23 @@ std::string ReadToEnd(int fd) {
   return got;
 }
 
+// Sends `request` as it is on a connection of its own; the answer, whole.
+std::string Exchange(int port, const std::string& request) {
+  const int fd = Connect(port);
+  if (fd < 0) return "";
+  ::send(fd, request.data(), request.size(), MSG_NOSIGNAL);
+  std::string answer = ReadToEnd(fd);
+  ::close(fd);
+  return answer;
+}
+
 int StatusOf(const std::string& answer) {
   return answer.rfind("HTTP/1.1 ", 0) == 0 ? std::atoi(answer.c_str() + 9) : 0;
+}
+
+std::string BodyOf(const std::string& answer) {
+  const auto end = answer.find("\r\n\r\n");
+  return end == std::string::npos ? "" : answer.substr(end + 4);
 }
 
 // Whether the server closed `fd` (end of stream, an error) within `within`.
@@ -570,6 +585,66 @@ TEST_F(WebServerTest, OneClientAddressHoldsAtMostItsConnections) {
   EXPECT_EQ(StatusOf(ReadToEnd(again)), 200);
   ::close(again);
   for (int fd : held) ::close(fd);
+}
+
+// Issue #13: an acknowledgement with `Content-Length: abc` was taken as one without a body.
+// A length that is not digits, two different lengths, or a length beside Transfer-Encoding
+// are 400s (the API's JSON error), and the connection is closed.
+TEST_F(WebServerTest, AMalformedContentLengthIs400) {
+  const std::string head = "POST /api/alarms/p0/system/r1/ack HTTP/1.1\r\nHost: 127.0.0.1:" +
+                           std::to_string(server_->port()) +
+                           "\r\nContent-Type: application/json\r\n";
+  const std::vector<std::string> framings{
+      "Content-Length: abc\r\n",
+      "Content-Length: 2x\r\n",
+      "Content-Length: -1\r\n",
+      "Content-Length: +2\r\n",
+      "Content-Length: 0x2\r\n",
+      "Content-Length: 2\r\nContent-Length: 3\r\n",
+      "Content-Length: 2\r\nTransfer-Encoding: chunked\r\n",
+  };
+  for (const std::string& framing : framings) {
+    const std::string answer = Exchange(server_->port(), head + framing + "\r\n{}");
+    EXPECT_EQ(StatusOf(answer), 400) << framing << answer;
+    const Json j = Json::parse(BodyOf(answer), nullptr, false);
+    EXPECT_TRUE(j.is_object() && j["status"] == 400) << framing << answer;
+    const std::string error = j.is_object() ? j.value("error", "") : "";
+    EXPECT_TRUE(error.find("Content-Length") != std::string::npos) << framing << error;
+  }
+  EXPECT_EQ(board_.Find("p0/system/r1")->state(), IsaState::kUnacknowledged);
+  // A well-framed one is taken.
+  const std::string answer =
+      Exchange(server_->port(), head + "Content-Length: 2\r\nConnection: close\r\n\r\n{}");
+  EXPECT_EQ(StatusOf(answer), 200) << answer;
+  EXPECT_EQ(board_.Find("p0/system/r1")->state(), IsaState::kAcknowledged);
+}
+
+// Issue #13: /index.html%00.js served index.html (as JavaScript). Paths with control
+// characters or `..` serve no file: 400, the API's JSON error.
+TEST_F(WebServerTest, PathsWithControlCharactersOrDotDotServeNoFile) {
+  const std::vector<std::string> paths{"/index.html%00.js",
+                                       "/index.html%00",
+                                       "/app.js%0a",
+                                       "/%01index.html",
+                                       "/app.js%7f",
+                                       "/%2e%2e/README.md",
+                                       "/vendor/uplot/../../index.html",
+                                       "/..%2fweb_server.cpp",
+                                       "/index.html%5c..%5capp.js"};
+  for (const std::string& path : paths) {
+    const std::string answer =
+        Exchange(server_->port(),
+                 "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(server_->port()) +
+                     "\r\nConnection: close\r\n\r\n");
+    EXPECT_EQ(StatusOf(answer), 400) << path << "\n" << answer;
+    const Json j = Json::parse(BodyOf(answer), nullptr, false);
+    EXPECT_TRUE(j.is_object() && j["status"] == 400 && j["error"].is_string()) << path;
+    EXPECT_EQ(answer.find("platoon-fdi console"), std::string::npos) << path;
+  }
+  // The page itself is still there.
+  auto r = Client().Get("/index.html");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
 }
 
 TEST(WebServer, AMissingPageIsRefusedClearly) {
