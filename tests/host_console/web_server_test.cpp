@@ -647,6 +647,31 @@ TEST_F(WebServerTest, PathsWithControlCharactersOrDotDotServeNoFile) {
   EXPECT_EQ(r->status, 200);
 }
 
+// Issue #13: a 1000-row request answered 618 kB. At most 500 rows a request (the default);
+// a larger limit is a 400 that says so.
+TEST_F(WebServerTest, HistoryIsCappedAt500RowsARequest) {
+  for (std::uint64_t seq = 10; seq < 610; ++seq) {
+    Insert(Change("p0/system/r2", msg::LEVEL_SYSTEM, seq % 2 == 0, seq),
+           4000 + static_cast<std::int64_t>(seq));
+  }
+  auto c = Client();
+  auto r = c.Get("/api/history");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  Json j = Json::parse(r->body);
+  EXPECT_EQ(j["rows"].size(), 500u);
+  EXPECT_TRUE(j["truncated"].get<bool>());
+  EXPECT_LT(r->body.size(), 400u * 1024) << "500 rows";
+  r = c.Get("/api/history?limit=500");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(Json::parse(r->body)["rows"].size(), 500u);
+  for (const char* limit : {"501", "1000", "10000", "99999999999"}) {
+    const std::string error =
+        ErrorOf(c.Get((std::string("/api/history?limit=") + limit).c_str()), 400);
+    EXPECT_NE(error.find("1..500"), std::string::npos) << limit << ": " << error;
+  }
+}
+
 TEST(WebServer, AMissingPageIsRefusedClearly) {
   const std::string db = TempDb("web_root");
   AlarmStore store(db);
