@@ -1,6 +1,8 @@
 #include "alarm_store.hpp"
 
 #include <SQLiteCpp/SQLiteCpp.h>
+#include <spdlog/spdlog.h>
+#include <sqlite3.h>
 
 #include <algorithm>
 #include <cmath>
@@ -62,6 +64,8 @@ const char* kColumns =
     "component, residual, value, threshold, onset_s, t_s, reason, message, source_stamp_ns, "
     "received_unix_ms, corrects_vehicle, corrects_component";
 
+bool IsLock(int code) { return (code & 0xff) == SQLITE_BUSY || (code & 0xff) == SQLITE_LOCKED; }
+
 double ColumnDouble(const SQLite::Column& c) { return c.isNull() ? std::nan("") : c.getDouble(); }
 
 void BindDouble(SQLite::Statement& s, int i, double v) {
@@ -79,15 +83,22 @@ auto AlarmStore::Guarded(Body&& body) const -> decltype(body()) {
   try {
     return body();
   } catch (const SQLite::Exception& e) {
+    if (IsLock(e.getExtendedErrorCode())) {
+      throw StoreBusyError(path_ + ": locked by another process (its write transaction) for " +
+                           "longer than " + std::to_string(busy_timeout_.count()) +
+                           " ms: " + e.what());
+    }
     throw StoreError(path_ + ": " + e.what());
   }
 }
 
-AlarmStore::AlarmStore(const std::string& path, bool read_only) : path_(path) {
+AlarmStore::AlarmStore(const std::string& path, bool read_only,
+                       std::chrono::milliseconds busy_timeout)
+    : path_(path), busy_timeout_(busy_timeout) {
   const int flags =
       read_only ? SQLite::OPEN_READONLY : SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE;
   try {
-    db_ = std::make_unique<SQLite::Database>(path, flags, /*busy_timeout_ms=*/5000);
+    db_ = std::make_unique<SQLite::Database>(path, flags, static_cast<int>(busy_timeout.count()));
   } catch (const SQLite::Exception& e) {
     throw StoreError(path + ": cannot open the alarm history: " + e.what());
   }
@@ -123,6 +134,11 @@ AlarmStore::AlarmStore(const std::string& path, bool read_only) : path_(path) {
 }
 
 AlarmStore::~AlarmStore() = default;
+
+void AlarmStore::set_busy_timeout(std::chrono::milliseconds timeout) {
+  busy_timeout_ = timeout;
+  db_->setBusyTimeout(static_cast<int>(timeout.count()));
+}
 
 std::optional<std::int64_t> AlarmStore::Insert(const msg::Alarm& a, std::int64_t received_unix_ms) {
   return Guarded([&]() -> std::optional<std::int64_t> {
@@ -277,6 +293,116 @@ std::optional<std::string> AlarmStore::ResolveAlarm(const std::string& id_or_row
 
 std::int64_t AlarmStore::Count() const {
   return Guarded([&] { return db_->execAndGet("SELECT COUNT(*) FROM alarm_change").getInt64(); });
+}
+
+HistoryWriter::HistoryWriter(AlarmStore* store, HistoryWriterOptions options)
+    : store_(store), options_(options), busy_timeout_(store->busy_timeout()) {}
+
+bool HistoryWriter::WriteOldest(std::vector<StoredChange>* stored, std::optional<bool>* ack_new) {
+  const Write& w = held_.front();
+  try {
+    if (w.change) {
+      if (const std::optional<std::int64_t> row = store_->Insert(*w.change, w.received_unix_ms)) {
+        stored->push_back({*row, *w.change, w.received_unix_ms, false});
+      }
+    } else {
+      const bool fresh = store_->InsertAck(w.ack.alarm_id, w.ack.operator_name, w.ack.unix_ms);
+      if (ack_new != nullptr) *ack_new = fresh;
+    }
+  } catch (const StoreBusyError& e) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!locked_since_) {
+      locked_since_ = now;
+      // Retried at every turn of the console's loop: wait a little each time, not the whole
+      // busy timeout, so that the loop goes on (acknowledgements, statuses).
+      store_->set_busy_timeout(options_.retry_busy_timeout);
+    }
+    if (now >= next_warning_) {
+      const auto locked_s =
+          std::chrono::duration_cast<std::chrono::seconds>(now - *locked_since_).count();
+      spdlog::warn(
+          "{}: locked by another process for {} s: {} alarm change(s) and acknowledgement(s) "
+          "held in memory, retried until it lets go (the console stops at {} held)",
+          store_->path(), locked_s, held_.size(), options_.max_held);
+      next_warning_ = now + std::chrono::seconds(10);
+    }
+    return false;
+  }
+  held_.pop_front();
+  return true;
+}
+
+std::vector<StoredChange> HistoryWriter::Flush() {
+  std::vector<StoredChange> stored = std::move(stored_);
+  stored_.clear();
+  while (!held_.empty() && WriteOldest(&stored, nullptr)) {
+  }
+  EndTurn();
+  return stored;
+}
+
+void HistoryWriter::EndTurn() {
+  if (held_.empty() && locked_since_) {
+    const auto locked_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                               std::chrono::steady_clock::now() - *locked_since_)
+                               .count();
+    spdlog::info("{}: no longer locked (after {} ms); every held write is stored", store_->path(),
+                 locked_ms);
+    store_->set_busy_timeout(busy_timeout_);
+    locked_since_.reset();
+    next_warning_ = {};
+  }
+  if (held_.size() > options_.max_held) {
+    const auto locked_s = std::chrono::duration_cast<std::chrono::seconds>(
+                              std::chrono::steady_clock::now() - *locked_since_)
+                              .count();
+    throw StoreError(store_->path() + ": locked by another process for " +
+                     std::to_string(locked_s) + " s: " + std::to_string(held_.size()) +
+                     " alarm changes and acknowledgements held in memory are not stored (at "
+                     "most " +
+                     std::to_string(options_.max_held) +
+                     " are held); end the other process's transaction and restart the console");
+  }
+}
+
+std::vector<StoredChange> HistoryWriter::Finish() {
+  if (held_.empty()) return Flush();
+  store_->set_busy_timeout(busy_timeout_);
+  std::vector<StoredChange> stored = Flush();
+  if (!held_.empty()) {
+    throw StoreError(store_->path() +
+                     ": still locked by another process: " + std::to_string(held_.size()) +
+                     " alarm changes and acknowledgements held in memory are not stored");
+  }
+  return stored;
+}
+
+std::vector<StoredChange> HistoryWriter::AddChange(const msg::Alarm& a,
+                                                   std::int64_t received_unix_ms) {
+  Write w;
+  w.change = a;
+  w.received_unix_ms = received_unix_ms;
+  held_.push_back(std::move(w));
+  if (locked_since_) {  // retried at the next Flush: a burst costs one wait, not one each
+    EndTurn();
+    return {};
+  }
+  return Flush();
+}
+
+std::optional<bool> HistoryWriter::AddAck(const StoredAck& ack) {
+  Write w;
+  w.ack = ack;
+  held_.push_back(std::move(w));
+  if (locked_since_) {
+    EndTurn();
+    return std::nullopt;
+  }
+  std::optional<bool> fresh;
+  while (!held_.empty() && WriteOldest(&stored_, &fresh)) {
+  }
+  EndTurn();
+  return held_.empty() ? fresh : std::nullopt;
 }
 
 msg::AlarmAck ToMessage(const StoredAck& ack) {

@@ -39,6 +39,8 @@ void ConsoleMetrics::AlarmReceived(const msg::Alarm& a, bool stored) {
   if (stored) stored_->Increment();
 }
 
+void ConsoleMetrics::AlarmStored() { stored_->Increment(); }
+
 void ConsoleMetrics::StatusReceived() { statuses_->Increment(); }
 
 void ConsoleMetrics::Matches(const ConsoleMatches& m) {

@@ -28,6 +28,8 @@ class ConsoleMetrics {
   explicit ConsoleMetrics(prometheus::Registry& registry);
   /// An alarm change taken from fdi/alarm; `stored`: it was new to the history.
   void AlarmReceived(const msg::Alarm& a, bool stored);
+  /// A change received earlier stored now (it waited for a lock on the history).
+  void AlarmStored();
   void StatusReceived();
   void Matches(const ConsoleMatches& m);
 

@@ -98,29 +98,54 @@ HostConsoleApp::~HostConsoleApp() {
   node_.reset();
 }
 
-void HostConsoleApp::DrainAlarms() {
-  msg::Alarm a;
-  SampleInfo info;
-  while (alarm_reader_->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
-    ++received_;
-    const std::int64_t now = UnixMs();
-    const std::optional<std::int64_t> row = store_.Insert(a, now);
-    metrics_->AlarmReceived(a, row.has_value());
-    if (!row) continue;  // redelivered: already stored and shown
+template <class Call>
+auto HostConsoleApp::Write(Call&& call) -> decltype(call()) {
+  try {
+    return call();
+  } catch (const StoreError&) {
+    for (const HistoryWriter::Write& w : writer_.held()) {
+      if (w.change) {
+        spdlog::error("not stored in {}: {}", store_.path(),
+                      ChangeJsonLine({0, *w.change, w.received_unix_ms, false}));
+      } else {
+        spdlog::error("not stored in {}: acknowledgement of {} by {} at {} (Unix ms)",
+                      store_.path(), w.ack.alarm_id, w.ack.operator_name, w.ack.unix_ms);
+      }
+    }
+    throw;
+  }
+}
+
+void HostConsoleApp::ShowStored(const std::vector<StoredChange>& stored) {
+  for (const StoredChange& c : stored) {
+    metrics_->AlarmStored();
     ++stored_;
     bool new_run = false;
-    const BoardEntry& entry = board_.Apply({*row, a, now, false}, &new_run);
+    const BoardEntry& entry = board_.Apply(c, &new_run);
     if (hub_) {
       if (new_run) hub_->SetBoard(board_);
       hub_->UpdateAlarm(entry);
     }
     if (!config_.quiet) {
       if (tty_) std::fputs("\r\033[K", stdout);
-      std::printf("%s\n", Describe(a).c_str());
+      std::printf("%s\n", Describe(c.alarm).c_str());
       std::fflush(stdout);
     }
   }
+}
+
+void HostConsoleApp::DrainAlarms() {
+  msg::Alarm a;
+  SampleInfo info;
+  while (alarm_reader_->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    ++received_;
+    metrics_->AlarmReceived(a, /*stored=*/false);  // counted as stored once it is
+    // A redelivered change (already stored and shown) is not among those stored now.
+    ShowStored(Write([&] { return writer_.AddChange(a, UnixMs()); }));
+  }
+  // What a lock on the history held, once it lets go.
+  ShowStored(Write([&] { return writer_.Flush(); }));
 }
 
 void HostConsoleApp::DrainStatus() {
@@ -137,10 +162,13 @@ void HostConsoleApp::DrainStatus() {
 }
 
 bool HostConsoleApp::ApplyAck(const StoredAck& ack) {
-  const bool stored = store_.InsertAck(ack.alarm_id, ack.operator_name, ack.unix_ms);
+  const std::optional<bool> stored = Write([&] { return writer_.AddAck(ack); });
+  // Changes held before it and stored with it go on the board first: its activation.
+  ShowStored(Write([&] { return writer_.Flush(); }));
   const BoardEntry* entry = board_.Acknowledge(ack);
   if (entry && hub_) hub_->UpdateAlarm(*entry);
-  return stored;
+  // Held (the file locked): new if the board did not have it.
+  return stored.value_or(entry != nullptr);
 }
 
 void HostConsoleApp::DrainAcks() {
@@ -234,6 +262,9 @@ int HostConsoleApp::Run() {
     }
   }
   DrainAlarms();
+  // Held writes get the whole busy timeout once more; still locked, the console says which
+  // were not stored and exits 1.
+  ShowStored(Write([&] { return writer_.Finish(); }));
   if (tty_) PrintStatus(true);
   spdlog::info("host console: {} changes received, {} new stored", received_, stored_);
   return kExitOk;

@@ -37,9 +37,10 @@ struct HostConsoleConfig {
 /// The operators' console (DESIGN §1): prints every alarm change and diagnosis as it arrives
 /// and a compact live status line, stores each change in the AlarmStore, keeps the alarm board
 /// (ISA-18.2 states), and serves the web console (WebServer, fed through a WebHub), whose
-/// acknowledgements it stores and publishes on fdi/alarm_ack. Alarm is TRANSIENT_LOCAL, so a
-/// console started late still receives the active alarms (and the recent changes of every
-/// alarm); the store makes redelivery harmless.
+/// acknowledgements it stores and publishes on fdi/alarm_ack. A history locked by another
+/// process holds the writes in memory (HistoryWriter): a change is shown once stored. Alarm is
+/// TRANSIENT_LOCAL, so a console started late still receives the active alarms (and the recent
+/// changes of every alarm); the store makes redelivery harmless.
 class HostConsoleApp {
  public:
   /// @throws StoreError, DdsError, WebError; fdi::InvalidArgument (the metrics port taken, the
@@ -53,12 +54,20 @@ class HostConsoleApp {
   void DrainStatus();
   void DrainAcks();
   void DrainWebAcks();
-  /// Stores and applies an acknowledgement; true if it was new to the store.
+  /// Stores and applies an acknowledgement; true if it was new to the store (while the file is
+  /// locked and it is held: new to the board).
   bool ApplyAck(const StoredAck& ack);
   void PrintStatus(bool final_line);
+  /// Puts changes just stored on the board, the web console and the terminal.
+  void ShowStored(const std::vector<StoredChange>& stored);
+  /// Runs a HistoryWriter call; if it gives up (StoreError), first logs every write it held,
+  /// so that nothing is lost unsaid.
+  template <class Call>
+  auto Write(Call&& call) -> decltype(call());
 
   HostConsoleConfig config_;
   AlarmStore store_;
+  HistoryWriter writer_{&store_};
   std::unique_ptr<MetricsEndpoint> metrics_endpoint_;
   std::unique_ptr<ConsoleMetrics> metrics_;
   std::unique_ptr<DdsNode> node_;

@@ -5,6 +5,9 @@ endif()
 # The console's store, in process.
 fdi_add_test(alarm_store_test alarm_store_test.cpp)
 target_link_libraries(alarm_store_test PRIVATE fdi_host_console_lib nlohmann_json::nlohmann_json)
+# The console's loop with DDS in process (a domain of its own): a locked history.
+fdi_add_test(host_console_app_test host_console_app_test.cpp)
+target_link_libraries(host_console_app_test PRIVATE fdi_host_console_lib)
 # The console's alarm board and web server, in process (an HTTP client on loopback).
 fdi_add_test(alarm_board_test alarm_board_test.cpp)
 target_link_libraries(alarm_board_test PRIVATE fdi_host_console_lib)

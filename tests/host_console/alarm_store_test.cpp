@@ -1,14 +1,18 @@
 // The host console's SQLite history (services/host_console/alarm_store.hpp) and its JSON form.
 #include "alarm_store.hpp"
 
+#include <SQLiteCpp/SQLiteCpp.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <future>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 
 #include "fdi/decision/fdi_event.hpp"
 #include "fdi/services/conversions.hpp"
@@ -115,6 +119,105 @@ TEST(AlarmStore, ACorruptFileIsRefusedWithItsName) {
   } catch (const StoreError& e) {
     EXPECT_NE(std::string(e.what()).find(db), std::string::npos) << e.what();
   }
+}
+
+// Another process's write transaction (BEGIN IMMEDIATE) on `path`, held for `hold`, on a thread
+// of its own; the constructor returns once the lock is taken.
+class LockHolder {
+ public:
+  LockHolder(const std::string& path, std::chrono::milliseconds hold) {
+    std::promise<void> locked;
+    std::future<void> taken = locked.get_future();
+    thread_ = std::thread([path, hold, locked = std::move(locked)]() mutable {
+      SQLite::Database other(path, SQLite::OPEN_READWRITE);
+      other.exec("BEGIN IMMEDIATE");
+      locked.set_value();
+      std::this_thread::sleep_for(hold);
+      other.exec("COMMIT");
+    });
+    taken.wait();
+  }
+  ~LockHolder() { thread_.join(); }
+  LockHolder(const LockHolder&) = delete;
+  LockHolder& operator=(const LockHolder&) = delete;
+
+ private:
+  std::thread thread_;
+};
+
+// Issue #13: a history locked by another process stopped the console at the first alarm. A
+// lock shorter than the busy timeout (5 s) is waited out: every change stored.
+TEST(HistoryWriter, AShortLockIsWaitedOut) {
+  const std::string db = TempDb("short_lock");
+  AlarmStore store(db);
+  HistoryWriter writer(&store);
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t stored = 0;
+  {
+    LockHolder other(db, std::chrono::milliseconds(2000));
+    for (std::uint64_t seq = 1; seq <= 20; ++seq)
+      stored += writer.AddChange(SystemAlarm(seq), 1000).size();
+  }
+  EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(1500));
+  EXPECT_EQ(stored, 20u);
+  EXPECT_TRUE(writer.held().empty());
+  EXPECT_EQ(store.Count(), 20);
+}
+
+// A lock longer than the busy timeout: the writes are held, in order, and stored once it lets
+// go; AlarmStore itself says what it was (StoreBusyError, naming the file).
+TEST(HistoryWriter, ALongerLockLosesNothing) {
+  const std::string db = TempDb("long_lock");
+  AlarmStore store(db, false, std::chrono::milliseconds(200));
+  HistoryWriterOptions o;
+  o.retry_busy_timeout = std::chrono::milliseconds(20);
+  HistoryWriter writer(&store, o);
+  {
+    LockHolder other(db, std::chrono::milliseconds(1500));
+    try {
+      store.Insert(SystemAlarm(100), 1000);
+      ADD_FAILURE() << "an insert into a locked file went through";
+    } catch (const StoreBusyError& e) {
+      EXPECT_NE(std::string(e.what()).find(db), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("locked by another process"), std::string::npos);
+    }
+    for (std::uint64_t seq = 1; seq <= 10; ++seq) {
+      EXPECT_TRUE(
+          writer.AddChange(SystemAlarm(seq), 1000 + static_cast<std::int64_t>(seq)).empty());
+    }
+    EXPECT_EQ(writer.AddAck({"p0/system/r1", "alice", 5000}), std::nullopt);
+    EXPECT_EQ(writer.held().size(), 11u);
+  }
+  const std::vector<StoredChange> stored = writer.Flush();
+  ASSERT_EQ(stored.size(), 10u);
+  for (std::size_t i = 0; i < stored.size(); ++i) EXPECT_EQ(stored[i].alarm.seq(), i + 1);
+  EXPECT_TRUE(writer.held().empty());
+  EXPECT_EQ(store.Count(), 10);
+  EXPECT_EQ(store.Acks(0).size(), 1u);
+  EXPECT_EQ(store.busy_timeout(), std::chrono::milliseconds(200));  // restored
+}
+
+// Locked for longer than the console can hold: a StoreError naming the file and how many
+// writes are not stored, which are all still there to be told (held()).
+TEST(HistoryWriter, HoldingMoreThanItsBoundIsAnErrorNamingTheFile) {
+  const std::string db = TempDb("bound");
+  AlarmStore store(db, false, std::chrono::milliseconds(50));
+  HistoryWriterOptions o;
+  o.max_held = 3;
+  o.retry_busy_timeout = std::chrono::milliseconds(10);
+  HistoryWriter writer(&store, o);
+  LockHolder other(db, std::chrono::milliseconds(1000));
+  for (std::uint64_t seq = 1; seq <= 3; ++seq) writer.AddChange(SystemAlarm(seq), 1000);
+  try {
+    writer.AddChange(SystemAlarm(4), 1000);
+    FAIL() << "a fourth held write was taken";
+  } catch (const StoreError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(db), std::string::npos) << what;
+    EXPECT_NE(what.find("4 alarm changes and acknowledgements"), std::string::npos) << what;
+    EXPECT_NE(what.find("not stored"), std::string::npos) << what;
+  }
+  EXPECT_EQ(writer.held().size(), 4u);
 }
 
 }  // namespace
