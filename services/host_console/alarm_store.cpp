@@ -3,11 +3,13 @@
 #include <SQLiteCpp/SQLiteCpp.h>
 #include <spdlog/spdlog.h>
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <ctime>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -64,7 +66,66 @@ const char* kColumns =
     "component, residual, value, threshold, onset_s, t_s, reason, message, source_stamp_ns, "
     "received_unix_ms, corrects_vehicle, corrects_component";
 
+// The columns' SELECT list where some added columns are missing (an older history read-only).
+std::string ColumnsWithDefaults(const std::vector<std::string>& missing) {
+  std::string out = kColumns;
+  for (const std::string& name : missing) {
+    for (const auto& [added, definition] : kAddedColumns) {
+      if (name != added) continue;
+      const std::string def(definition);
+      const std::string value = def.substr(def.find("DEFAULT ") + 8);
+      const auto at = out.find(name);
+      out.replace(at, name.size(), value + " AS " + name);
+    }
+  }
+  return out;
+}
+
 bool IsLock(int code) { return (code & 0xff) == SQLITE_BUSY || (code & 0xff) == SQLITE_LOCKED; }
+
+// What SQLite's failure to open or read `path` means for the one who asked (issue #13: a
+// read-only file was "not an SQLite database").
+std::string WhyUnreadable(const std::string& path, const SQLite::Exception& e) {
+  const int code = e.getExtendedErrorCode();
+  const std::string sqlite = std::string(" (SQLite: ") + e.what() + ")";
+  if (::access(path.c_str(), F_OK) != 0) return "there is no such file" + sqlite;
+  if (::access(path.c_str(), R_OK) != 0) {
+    return "permission denied: this user may not read it" + sqlite;
+  }
+  switch (code) {
+    case SQLITE_NOTADB:
+      return "not an SQLite database" + sqlite;
+    case SQLITE_READONLY_DIRECTORY:
+    case SQLITE_READONLY_CANTINIT:
+    case SQLITE_READONLY_RECOVERY:
+    case SQLITE_CANTOPEN:
+      return "read-only for this user: SQLite needs to create or write " + path + "-wal and " +
+             path + "-shm beside a history in WAL mode while it is open" + sqlite;
+    default:
+      break;
+  }
+  if (IsLock(code)) return "locked by another process" + sqlite;
+  if ((code & 0xff) == SQLITE_CORRUPT) return "the file is damaged" + sqlite;
+  if ((code & 0xff) == SQLITE_READONLY || (code & 0xff) == SQLITE_PERM) {
+    return "read-only for this user" + sqlite;
+  }
+  return e.what();
+}
+
+// An SQLite URI for `path` that reads it as immutable (no locks, no -wal, no -shm).
+std::string ImmutableUri(const std::string& path) {
+  std::string uri = "file:";
+  for (unsigned char c : std::filesystem::absolute(path).string()) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x21 || c > 0x7e) {
+      char hex[4];
+      std::snprintf(hex, sizeof hex, "%%%02X", c);
+      uri += hex;
+    } else {
+      uri += static_cast<char>(c);
+    }
+  }
+  return uri + "?immutable=1";
+}
 
 double ColumnDouble(const SQLite::Column& c) { return c.isNull() ? std::nan("") : c.getDouble(); }
 
@@ -92,30 +153,72 @@ auto AlarmStore::Guarded(Body&& body) const -> decltype(body()) {
   }
 }
 
+void AlarmStore::Open(const std::string& uri, int flags) {
+  db_.reset();
+  db_ = std::make_unique<SQLite::Database>(uri, flags, static_cast<int>(busy_timeout_.count()));
+  std::string result;
+  SQLite::Statement check(*db_, "PRAGMA integrity_check");
+  while (check.executeStep()) {
+    if (!result.empty()) result += "; ";
+    result += check.getColumn(0).getString();
+  }
+  if (result != "ok") {
+    throw StoreError(path_ + ": the alarm history fails its integrity check: " + result);
+  }
+}
+
 AlarmStore::AlarmStore(const std::string& path, bool read_only,
                        std::chrono::milliseconds busy_timeout)
-    : path_(path), busy_timeout_(busy_timeout) {
+    : AlarmStore(path, read_only ? StoreAccess::kRead : StoreAccess::kWrite, busy_timeout) {}
+
+AlarmStore::AlarmStore(const std::string& path, StoreAccess access,
+                       std::chrono::milliseconds busy_timeout)
+    : path_(path), busy_timeout_(busy_timeout), columns_(kColumns) {
+  const bool read_only = access != StoreAccess::kWrite;
+  // Read-only means SQLITE_OPEN_READONLY: `history` and the web console never create a file,
+  // a table or a journal mode (issue #13).
   const int flags =
       read_only ? SQLite::OPEN_READONLY : SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE;
   try {
-    db_ = std::make_unique<SQLite::Database>(path, flags, static_cast<int>(busy_timeout.count()));
-  } catch (const SQLite::Exception& e) {
-    throw StoreError(path + ": cannot open the alarm history: " + e.what());
-  }
-  std::string result;
-  try {
-    SQLite::Statement check(*db_, "PRAGMA integrity_check");
-    while (check.executeStep()) {
-      if (!result.empty()) result += "; ";
-      result += check.getColumn(0).getString();
+    // Read once, with no -wal or -journal beside it no one has the file open (SQLite removes
+    // them at the last close): read it as immutable, which takes no lock and makes no -wal or
+    // -shm — a read-only WAL open would create both (owned by this user, left behind), or fail
+    // in a folder it may not write. A console that opens it meanwhile writes to its new -wal,
+    // not to the file, until a checkpoint.
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (access == StoreAccess::kReadOnce && ::access(path.c_str(), R_OK) == 0 &&
+        !fs::exists(path + "-wal", ec) && !fs::exists(path + "-journal", ec)) {
+      Open(ImmutableUri(path), SQLite::OPEN_READONLY | SQLite::OPEN_URI);
+    } else {
+      Open(path, flags);
     }
   } catch (const SQLite::Exception& e) {
-    throw StoreError(path + ": not an SQLite database: " + e.what());
+    throw StoreError(path + ": cannot read the alarm history: " + WhyUnreadable(path, e));
   }
-  if (result != "ok") {
-    throw StoreError(path + ": the alarm history fails its integrity check: " + result);
+  if (read_only) {
+    Guarded([&] {
+      if (!db_->tableExists("alarm_change")) {
+        throw NotAHistoryError(path + " is not a host_console history (no alarm_change table)");
+      }
+      std::vector<std::string> missing;
+      for (const auto& [name, definition] : kAddedColumns) {
+        SQLite::Statement has(*db_,
+                              "SELECT COUNT(*) FROM pragma_table_info('alarm_change') "
+                              "WHERE name = ?1");
+        has.bind(1, name);
+        has.executeStep();
+        if (has.getColumn(0).getInt() == 0) missing.emplace_back(name);
+      }
+      columns_ = ColumnsWithDefaults(missing);
+    });
+    return;
   }
-  if (read_only) return;
+  // The console writes: a file it may only read would fail at the first alarm.
+  if (sqlite3_db_readonly(db_->getHandle(), "main") == 1) {
+    throw StoreError(path + ": read-only for this user: the console stores its alarm history " +
+                     "there (host_console history only reads it)");
+  }
   Guarded([&] {
     db_->exec("PRAGMA journal_mode=WAL");
     db_->exec("PRAGMA synchronous=NORMAL");
@@ -191,7 +294,7 @@ bool AlarmStore::InsertAck(const std::string& alarm_id, const std::string& opera
 std::vector<StoredChange> AlarmStore::Select(const std::string& where_and_order,
                                              const std::vector<std::int64_t>& params) const {
   return Guarded([&] {
-    SQLite::Statement s(*db_, std::string("SELECT ") + kColumns +
+    SQLite::Statement s(*db_, "SELECT " + columns_ +
                                   // The first acknowledgement since the change, and by whom.
                                   ", (SELECT k.operator FROM alarm_ack k WHERE k.alarm_id = "
                                   "c.alarm_id AND k.unix_ms >= c.received_unix_ms "

@@ -32,8 +32,22 @@ class StoreBusyError : public StoreError {
   using StoreError::StoreError;
 };
 
+/// A read-only open found an SQLite database that is not a console history (no alarm_change
+/// table). Nothing was written to it.
+class NotAHistoryError : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
+
 /// How long a write waits for another process's lock on the file before StoreBusyError.
 inline constexpr std::chrono::milliseconds kDefaultBusyTimeout{5000};
+
+/// How an AlarmStore opens its file.
+enum class StoreAccess {
+  kWrite,     ///< The console: creates the file, its schema and WAL mode.
+  kRead,      ///< A reader beside a running console (the web console): SQLITE_OPEN_READONLY.
+  kReadOnce,  ///< One look (`history`): kRead, immutable when no one has the file open.
+};
 
 /// One stored alarm state change.
 struct StoredChange {
@@ -69,11 +83,23 @@ msg::AlarmAck ToMessage(const StoredAck& ack);
 /// console gets the TRANSIENT_LOCAL history again) is stored once. Checked with
 /// PRAGMA integrity_check when opened; a history written before a column existed gets it
 /// added. Events are stored by name (decision::ToString), so the file reads the same
-/// whatever the wire enum's numbering. Writes wait up to `busy_timeout` for another process's
-/// lock (StoreBusyError after it: HistoryWriter holds them meanwhile).
+/// whatever the wire enum's numbering.
+///
+/// Read-only (`history`, the web console's reads) it never writes: no schema, no journal mode,
+/// no added column (an older history reads with the column's default); a file without the
+/// alarm_change table is refused (NotAHistoryError). Read once (kReadOnce), a file with no
+/// -wal or -journal beside it (no one has it open) is read as immutable: no lock, no -wal or
+/// -shm made beside it (a long-lived reader may not: a console could open the file after it).
+/// Writes wait up to `busy_timeout` for another process's lock (StoreBusyError after it:
+/// HistoryWriter holds them meanwhile).
 class AlarmStore {
  public:
-  /// @throws StoreError if the file cannot be opened or created, or fails the check.
+  /// @throws StoreError if the file cannot be opened or created (the message says why:
+  /// permission, read-only, not an SQLite database, locked), fails the check, or — to write —
+  /// is read-only for this user; NotAHistoryError (read-only) if it has no alarm_change table.
+  AlarmStore(const std::string& path, StoreAccess access,
+             std::chrono::milliseconds busy_timeout = kDefaultBusyTimeout);
+  /// kRead if `read_only`, else kWrite.
   explicit AlarmStore(const std::string& path, bool read_only = false,
                       std::chrono::milliseconds busy_timeout = kDefaultBusyTimeout);
   ~AlarmStore();
@@ -100,6 +126,8 @@ class AlarmStore {
   void set_busy_timeout(std::chrono::milliseconds timeout);
 
  private:
+  /// Opens `path_` (`uri`: an SQLite URI instead) and runs PRAGMA integrity_check.
+  void Open(const std::string& uri, int flags);
   /// Runs `body`, turning an SQLite failure into a StoreError naming the file.
   template <class Body>
   auto Guarded(Body&& body) const -> decltype(body());
@@ -108,6 +136,7 @@ class AlarmStore {
   std::string path_;
   std::chrono::milliseconds busy_timeout_;
   std::unique_ptr<SQLite::Database> db_;
+  std::string columns_;  ///< The SELECT list of alarm_change (defaults for missing columns).
 };
 
 /// HistoryWriter's bound. Defaults: at most 10000 writes held (≈ 100 s of a platoon in

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <ctime>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -271,7 +272,9 @@ int HostConsoleApp::Run() {
 }
 
 int PrintHistory(const std::string& db, const HistoryOptions& options) {
-  if (!std::ifstream(db).good()) {
+  // Whether it is there (an unreadable file is, and AlarmStore says why it cannot be read).
+  std::error_code missing;
+  if (!std::filesystem::exists(db, missing)) {
     spdlog::error("{}: no alarm history there (--db names the console's SQLite file)", db);
     return kExitBadInput;
   }
@@ -283,7 +286,16 @@ int PrintHistory(const std::string& db, const HistoryOptions& options) {
     return kExitBadInput;
   }
   const bool json = options.json;
-  AlarmStore store(db);
+  // Read-only (SQLITE_OPEN_READONLY): history never writes, not even to a file that is not a
+  // history (issue #13: it added the console's tables and switched the file to WAL).
+  std::unique_ptr<AlarmStore> opened;
+  try {
+    opened = std::make_unique<AlarmStore>(db, StoreAccess::kReadOnce);
+  } catch (const NotAHistoryError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+  const AlarmStore& store = *opened;
   for (const StoredChange& c : store.History(query)) {
     if (json) {
       std::printf("%s\n", ChangeJsonLine(c).c_str());

@@ -3,13 +3,17 @@
 
 #include <SQLiteCpp/SQLiteCpp.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <future>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -121,6 +125,12 @@ TEST(AlarmStore, ACorruptFileIsRefusedWithItsName) {
   }
 }
 
+// The bytes of a file, to tell that nothing wrote to it.
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 // Another process's write transaction (BEGIN IMMEDIATE) on `path`, held for `hold`, on a thread
 // of its own; the constructor returns once the lock is taken.
 class LockHolder {
@@ -218,6 +228,125 @@ TEST(HistoryWriter, HoldingMoreThanItsBoundIsAnErrorNamingTheFile) {
     EXPECT_NE(what.find("not stored"), std::string::npos) << what;
   }
   EXPECT_EQ(writer.held().size(), 4u);
+}
+
+// Issue #13: `history` on a read-only file said "not an SQLite database". It opens the file
+// read-only: it reads a 0444 file and writes nothing to it, nor beside it (as root, where 0444
+// stops no write, the file's bytes and time tell: a writing open would have switched the
+// rollback-journal history to WAL, and a read-only WAL open would have made a -wal and -shm).
+TEST(AlarmStore, HistoryReadsAReadOnlyFileAndWritesNothing) {
+  for (const char* journal : {"wal", "delete"}) {
+    SCOPED_TRACE(journal);
+    const std::string db = TempDb(std::string("read_only_") + journal);
+    {
+      AlarmStore store(db);
+      ASSERT_TRUE(store.Insert(SystemAlarm(1), 1000));
+      ASSERT_TRUE(store.Insert(SystemAlarm(2), 2000));
+    }
+    {
+      SQLite::Database raw(db, SQLite::OPEN_READWRITE);
+      raw.exec(std::string("PRAGMA journal_mode=") + journal);
+    }
+    ASSERT_FALSE(std::filesystem::exists(db + "-wal"));
+    ASSERT_EQ(::chmod(db.c_str(), 0444), 0);
+    const std::string before = Bytes(db);
+    struct stat st_before {};
+    ASSERT_EQ(::stat(db.c_str(), &st_before), 0);
+    HistoryOptions options;
+    options.json = true;
+    ::testing::internal::CaptureStdout();
+    const int status = PrintHistory(db, options);
+    const std::string out = ::testing::internal::GetCapturedStdout();
+    EXPECT_EQ(status, 0);
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 2) << out;
+    EXPECT_NE(out.find("p0/system/r1"), std::string::npos) << out;
+    struct stat st_after {};
+    ASSERT_EQ(::stat(db.c_str(), &st_after), 0);
+    EXPECT_EQ(Bytes(db), before) << "history wrote to the file";
+    EXPECT_EQ(st_after.st_size, st_before.st_size);
+    EXPECT_EQ(st_after.st_mtim.tv_sec, st_before.st_mtim.tv_sec);
+    EXPECT_EQ(st_after.st_mtim.tv_nsec, st_before.st_mtim.tv_nsec);
+    EXPECT_FALSE(std::filesystem::exists(db + "-wal")) << "history made a -wal";
+    EXPECT_FALSE(std::filesystem::exists(db + "-shm")) << "history made a -shm";
+    if (::geteuid() != 0) {
+      // Not root: the console, which writes, is told the truth.
+      try {
+        AlarmStore writing(db);
+        ADD_FAILURE() << "the console opened a file it may not write";
+      } catch (const StoreError& e) {
+        EXPECT_NE(std::string(e.what()).find("read-only"), std::string::npos) << e.what();
+      }
+      // A file this user may not read at all: permission, not "not an SQLite database".
+      ASSERT_EQ(::chmod(db.c_str(), 0000), 0);
+      try {
+        AlarmStore reading(db, /*read_only=*/true);
+        ADD_FAILURE() << "an unreadable file was read";
+      } catch (const StoreError& e) {
+        EXPECT_NE(std::string(e.what()).find("permission denied"), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).find("not an SQLite database"), std::string::npos);
+      }
+    }
+    ::chmod(db.c_str(), 0644);
+  }
+}
+
+// While the console has the file open (its -wal beside it), history reads what it stored.
+TEST(AlarmStore, HistoryReadsAFileTheConsoleHasOpen) {
+  const std::string db = TempDb("open");
+  AlarmStore console(db);
+  ASSERT_TRUE(console.Insert(SystemAlarm(1), 1000));
+  ASSERT_TRUE(std::filesystem::exists(db + "-wal"));
+  AlarmStore reader(db, /*read_only=*/true);
+  EXPECT_EQ(reader.Count(), 1);
+  ASSERT_TRUE(console.Insert(SystemAlarm(2), 2000));
+  EXPECT_EQ(reader.Count(), 2);
+}
+
+// Issue #13: `history` on an unrelated SQLite file added the console's tables to it and
+// switched it to WAL. It says the file is not a history (exit 2) and leaves it byte for byte.
+TEST(AlarmStore, HistoryLeavesAnUnrelatedSqliteFileAsItWas) {
+  const std::string db = TempDb("unrelated");
+  {
+    SQLite::Database other(db, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    other.exec("CREATE TABLE recipes (name TEXT, minutes INTEGER)");
+    other.exec("INSERT INTO recipes VALUES ('soup', 40)");
+  }
+  const std::string before = Bytes(db);
+  EXPECT_EQ(PrintHistory(db, {}), 2);
+  EXPECT_EQ(Bytes(db), before) << "history wrote to an unrelated file";
+  EXPECT_FALSE(std::filesystem::exists(db + "-wal"));
+  EXPECT_FALSE(std::filesystem::exists(db + "-shm"));
+  try {
+    AlarmStore store(db, /*read_only=*/true);
+    FAIL() << "an unrelated file was taken for a history";
+  } catch (const NotAHistoryError& e) {
+    EXPECT_EQ(std::string(e.what()), db + " is not a host_console history (no alarm_change table)");
+  }
+  SQLite::Database check(db, SQLite::OPEN_READONLY);
+  EXPECT_EQ(check.execAndGet("PRAGMA journal_mode").getString(), "delete");
+  EXPECT_FALSE(check.tableExists("alarm_change"));
+}
+
+// A history written before the corrects_* columns existed reads (read-only) with their
+// defaults: history adds no column to it.
+TEST(AlarmStore, AnOlderHistoryReadsReadOnlyWithTheAddedColumnsDefaults) {
+  const std::string db = TempDb("older");
+  {
+    AlarmStore store(db);
+    ASSERT_TRUE(store.Insert(SystemAlarm(1), 1000));
+  }
+  {
+    SQLite::Database raw(db, SQLite::OPEN_READWRITE);
+    raw.exec("ALTER TABLE alarm_change DROP COLUMN corrects_component");
+    raw.exec("ALTER TABLE alarm_change DROP COLUMN corrects_vehicle");
+  }
+  const std::string before = Bytes(db);
+  AlarmStore store(db, /*read_only=*/true);
+  const auto rows = store.History({});
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].alarm.corrects_vehicle(), -1);
+  EXPECT_EQ(rows[0].alarm.corrects_component(), "");
+  EXPECT_EQ(Bytes(db), before);
 }
 
 }  // namespace
