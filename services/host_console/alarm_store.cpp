@@ -61,6 +61,15 @@ const std::pair<const char*, const char*> kAddedColumns[] = {
     {"corrects_component", "TEXT NOT NULL DEFAULT ''"},
 };
 
+// Whether the file's alarm_change table has the column `name` (an older file may lack it).
+bool HasColumn(SQLite::Database& db, const char* name) {
+  SQLite::Statement has(db,
+                        "SELECT COUNT(*) FROM pragma_table_info('alarm_change') WHERE name = ?1");
+  has.bind(1, name);
+  has.executeStep();
+  return has.getColumn(0).getInt() != 0;
+}
+
 const char* kColumns =
     "row, monitor_run, alarm_id, seq, event, level, state, platoon, spacing, vehicle, "
     "component, residual, value, threshold, onset_s, t_s, reason, message, source_stamp_ns, "
@@ -203,12 +212,7 @@ AlarmStore::AlarmStore(const std::string& path, StoreAccess access,
       }
       std::vector<std::string> missing;
       for (const auto& [name, definition] : kAddedColumns) {
-        SQLite::Statement has(*db_,
-                              "SELECT COUNT(*) FROM pragma_table_info('alarm_change') "
-                              "WHERE name = ?1");
-        has.bind(1, name);
-        has.executeStep();
-        if (has.getColumn(0).getInt() == 0) missing.emplace_back(name);
+        if (!HasColumn(*db_, name)) missing.emplace_back(name);
       }
       columns_ = ColumnsWithDefaults(missing);
     });
@@ -224,12 +228,7 @@ AlarmStore::AlarmStore(const std::string& path, StoreAccess access,
     db_->exec("PRAGMA synchronous=NORMAL");
     db_->exec(kSchema);
     for (const auto& [name, definition] : kAddedColumns) {
-      SQLite::Statement has(*db_,
-                            "SELECT COUNT(*) FROM pragma_table_info('alarm_change') "
-                            "WHERE name = ?1");
-      has.bind(1, name);
-      has.executeStep();
-      if (has.getColumn(0).getInt() == 0) {
+      if (!HasColumn(*db_, name)) {
         db_->exec(std::string("ALTER TABLE alarm_change ADD COLUMN ") + name + " " + definition);
       }
     }

@@ -99,9 +99,8 @@ class RsuMonitorApp {
   std::unique_ptr<MonitorMetrics> metrics_;
   std::vector<LinkStats> links_;
   std::vector<WriterOwnership> sample_owner_, truth_owner_;
-  // Each vehicle's partition (VehiclePartition) and the writer verified to write only in it.
+  // Each vehicle's partition (VehiclePartition): only a writer in it may speak for the vehicle.
   std::vector<std::string> vehicle_partition_;
-  std::vector<VerifiedWriter> sample_origin_, truth_origin_;
 
   std::unique_ptr<DdsNode> node_;
   Waker waker_;

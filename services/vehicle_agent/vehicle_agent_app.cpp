@@ -212,7 +212,8 @@ void VehicleAgentApp::DrainTruth() {
     for (Neighbour& nb : neighbours_) {
       if (static_cast<int>(t.vehicle_id()) != nb.vehicle) continue;
       // Written in the neighbour's partition (not another vehicle speaking for it).
-      if (!nb.origin.Check(node_->discovered_writers(), info.publication_handle, nb.partition)) {
+      if (!nb.owner.Owns(info.publication_handle) &&
+          !node_->discovered_writers().WritesOnlyIn(info.publication_handle, nb.partition)) {
         break;
       }
       if (nb.owner.Accept(info.publication_handle, Clock::now()) ==

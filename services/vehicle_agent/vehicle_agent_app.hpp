@@ -78,9 +78,8 @@ class VehicleAgentApp {
     // The writer this neighbour's truth is taken from (another one claiming the vehicle is
     // ignored while it talks).
     WriterOwnership owner;
-    // Its partition (VehiclePartition) and the writer verified to write only in it.
+    // Its partition (VehiclePartition): only a writer in it may speak for the neighbour.
     std::string partition;
-    VerifiedWriter origin;
   };
 
   void DrainTruth();

@@ -61,18 +61,5 @@ TEST(DiscoveredWritersTest, ARemovedWriterIsForgottenAndAChangedOneReread) {
   EXPECT_FALSE(writers.WritesOnlyIn(Guid(1), "p0_veh_2"));
 }
 
-TEST(DiscoveredWritersTest, VerifiedWriterAcceptsTheCheckedWriterAndRefusesAnother) {
-  DiscoveredWriters writers;
-  Announce(&writers, Guid(1), {"p0_veh_1"});
-  Announce(&writers, Guid(2), {"p0_veh_2"});
-  VerifiedWriter v;
-  EXPECT_TRUE(v.Check(writers, Guid(1), "p0_veh_1"));
-  EXPECT_TRUE(v.Check(writers, Guid(1), "p0_veh_1"));   // cached
-  EXPECT_FALSE(v.Check(writers, Guid(2), "p0_veh_1"));  // another vehicle's writer
-  EXPECT_FALSE(v.Check(writers, Guid(9), "p0_veh_1"));  // unknown
-  Announce(&writers, Guid(3), {"p0_veh_1"});            // the agent restarted: a new writer
-  EXPECT_TRUE(v.Check(writers, Guid(3), "p0_veh_1"));
-}
-
 }  // namespace
 }  // namespace fdi::services

@@ -80,6 +80,20 @@ TEST(WriterOwnership, ALostParticipantsStreamIsTakenOverAtOnce) {
   EXPECT_EQ(o.Accept(WriterOf(1, 3), t0 + 1600ms), Verdict::kForeign);  // the old one is out
 }
 
+// Owns: the writer a reader need not check again (it passed the partition check on becoming
+// the owner); nobody before the first writer, the new one after a takeover.
+TEST(WriterOwnership, OwnsNamesTheCurrentOwnerOnly) {
+  WriterOwnership o;
+  const auto t0 = WriterOwnership::Clock::time_point{};
+  EXPECT_FALSE(o.Owns(WriterOf(1, 3)));
+  o.Accept(WriterOf(1, 3), t0);
+  EXPECT_TRUE(o.Owns(WriterOf(1, 3)));
+  EXPECT_FALSE(o.Owns(WriterOf(2, 3)));
+  EXPECT_EQ(o.Accept(WriterOf(2, 3), t0 + 6s), Verdict::kTakenOver);
+  EXPECT_TRUE(o.Owns(WriterOf(2, 3)));
+  EXPECT_FALSE(o.Owns(WriterOf(1, 3)));
+}
+
 // A stopped process that resumes (its liveliness lost, then its samples again) keeps its
 // stream; a writer arriving after that is foreign again.
 TEST(WriterOwnership, AReleasedOwnerThatSpeaksAgainKeepsItsStream) {

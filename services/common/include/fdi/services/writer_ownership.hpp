@@ -44,6 +44,8 @@ class WriterOwnership {
     return takeover ? Verdict::kTakenOver : Verdict::kOwner;
   }
   bool has_owner() const { return has_owner_; }
+  /// Whether `writer` owns the stream now.
+  bool Owns(const Handle& writer) const { return has_owner_ && owner_ == writer; }
 
   /// The participant of `writer` (any writer of it: a DDS GUID prefix names the participant)
   /// is gone — its sample writer lost its liveliness: if it owns this stream, the next writer
