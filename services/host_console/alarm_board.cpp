@@ -1,5 +1,7 @@
 #include "alarm_board.hpp"
 
+#include <cmath>
+
 #include "fdi/services/conversions.hpp"
 
 namespace fdi::services {
@@ -54,17 +56,73 @@ void AlarmBoard::Load(const AlarmStore& store) {
   for (const StoredAck& k : store.Acks(*oldest)) Acknowledge(k);
 }
 
-const BoardEntry& AlarmBoard::Apply(const StoredChange& c, bool* new_run) {
+void AlarmBoard::SwitchRun(std::uint32_t platoon, const std::string& run) {
+  auto old = run_of_platoon_.find(platoon);
+  if (old != run_of_platoon_.end()) ended_runs_[platoon].insert(old->second);
+  run_of_platoon_[platoon] = run;
+  for (auto it = entries_.begin(); it != entries_.end();) {
+    const bool done =
+        it->second.latest.alarm.platoon_id() == platoon && it->second.state() == IsaState::kCleared;
+    it = done ? entries_.erase(it) : std::next(it);
+  }
+}
+
+std::vector<msg::Alarm> AlarmBoard::BeginRun(std::uint32_t platoon, const std::string& run,
+                                             double t_s) {
+  auto current = run_of_platoon_.find(platoon);
+  if (current == run_of_platoon_.end()) {
+    run_of_platoon_[platoon] = run;
+    return {};
+  }
+  if (current->second == run || ended_runs_[platoon].count(run)) return {};
+  const std::string old_run = current->second;
+  std::vector<msg::Alarm> closing;
+  for (const auto& [id, e] : entries_) {
+    if (e.latest.alarm.platoon_id() != platoon || !e.active()) continue;
+    msg::Alarm a = e.latest.alarm;
+    a.monitor_run(run);
+    a.seq(0);
+    a.event(msg::EVENT_MONITOR_RESTARTED);
+    a.state(msg::STATE_CLEARED);
+    a.t_s(t_s);
+    a.reason("monitor_restart");
+    a.message("ended by a monitor restart (run " + old_run + " replaced by " + run +
+              "); was: " + e.latest.alarm.message());
+    closing.push_back(std::move(a));
+  }
+  msg::Alarm restart;
+  restart.alarm_id("p" + std::to_string(platoon) + "/monitor");
+  restart.monitor_run(run);
+  restart.seq(0);
+  restart.event(msg::EVENT_MONITOR_RESTARTED);
+  restart.level(msg::LEVEL_SYSTEM);
+  restart.state(msg::STATE_CLEARED);
+  restart.platoon_id(platoon);
+  restart.spacing(-1);
+  restart.vehicle(-1);
+  restart.value(NAN);
+  restart.threshold(NAN);
+  restart.onset_s(NAN);
+  restart.t_s(t_s);
+  restart.reason("monitor_restart");
+  restart.corrects_vehicle(-1);
+  restart.message("monitor run " + run + " replaced run " + old_run + ": " +
+                  std::to_string(closing.size()) + " active alarm(s) of the old run closed");
+  closing.insert(closing.begin(), std::move(restart));
+  SwitchRun(platoon, run);
+  return closing;
+}
+
+const BoardEntry* AlarmBoard::Apply(const StoredChange& c, bool* new_run) {
   const std::uint32_t platoon = c.alarm.platoon_id();
+  if (new_run) *new_run = false;
   auto run = run_of_platoon_.find(platoon);
-  const bool changed_run = run == run_of_platoon_.end() || run->second != c.alarm.monitor_run();
-  if (new_run) *new_run = changed_run && run != run_of_platoon_.end();
-  if (changed_run) {
-    // A new monitor run of this platoon: the old run's alarms are history now.
-    for (auto it = entries_.begin(); it != entries_.end();) {
-      it = it->second.latest.alarm.platoon_id() == platoon ? entries_.erase(it) : std::next(it);
-    }
+  if (run == run_of_platoon_.end()) {
     run_of_platoon_[platoon] = c.alarm.monitor_run();
+  } else if (run->second != c.alarm.monitor_run()) {
+    if (ended_runs_[platoon].count(c.alarm.monitor_run())) return nullptr;  // late: history only
+    SwitchRun(platoon, c.alarm.monitor_run());
+    if (new_run) *new_run = true;
   }
   BoardEntry& e = entries_[c.alarm.alarm_id()];
   const bool was_active = !e.latest.alarm.alarm_id().empty() && e.active();
@@ -75,7 +133,7 @@ const BoardEntry& AlarmBoard::Apply(const StoredChange& c, bool* new_run) {
     e.raised_unix_ms = c.received_unix_ms;
     e.ack.reset();
   }
-  return e;
+  return &e;
 }
 
 const BoardEntry* AlarmBoard::Acknowledge(const StoredAck& ack) {

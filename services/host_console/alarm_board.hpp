@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -37,13 +38,28 @@ struct BoardEntry {
 /// The operators' alarm board: the current state of every alarm of the newest monitor run of
 /// each platoon, built from the stored changes and acknowledgements (so a restarted console
 /// shows what it showed before). Not thread-safe: the console's main loop owns it.
+///
+/// A monitor restart (issue #13): the alarms of the run it ended are closed, never left active.
+/// BeginRun gives the changes that record it — each alarm still active in the old run, closed
+/// as monitor_restarted, and the restart itself (p<P>/monitor) — which the console stores in
+/// its history and applies like the monitor's own. Closed but unacknowledged, they stay on the
+/// board until an operator acknowledges them (ISA-18.2: cleared_unacknowledged); the new run
+/// raises again what its own warm-up finds.
 class AlarmBoard {
  public:
   /// Rebuilds the board from the store (AlarmStore::LatestRunChanges and Acks).
   void Load(const AlarmStore& store);
-  /// Applies a newly stored change. A change of a new monitor run of its platoon first clears
-  /// that platoon's alarms of the old run (and sets `*new_run`). Returns the entry.
-  const BoardEntry& Apply(const StoredChange& c, bool* new_run = nullptr);
+  /// The changes that record `run` replacing the run the board shows for `platoon`, to be
+  /// stored and applied in their order: the restart (alarm id p<P>/monitor), then one per
+  /// alarm of the old run still active (its id and fields, event monitor_restarted, state
+  /// cleared, in the new run with seq 0: the monitor numbers from 1). `t_s`: the new run's
+  /// simulation time. Empty when `run` is the board's run or one it ended (a late change); when
+  /// the platoon has no run yet, `run` becomes its run and nothing is closed.
+  std::vector<msg::Alarm> BeginRun(std::uint32_t platoon, const std::string& run, double t_s);
+  /// Applies a newly stored change and returns its entry; nullptr for a late change of a run
+  /// the board ended (history only). A change of another run switches the platoon's run as
+  /// BeginRun does, without closing anything (sets `*new_run`).
+  const BoardEntry* Apply(const StoredChange& c, bool* new_run = nullptr);
   /// Acknowledges the current activation of `alarm_id` if the acknowledgement is not older
   /// than it. Returns the entry if it changed, nullptr otherwise (unknown alarm, already
   /// acknowledged, or an acknowledgement of an earlier activation).
@@ -53,8 +69,13 @@ class AlarmBoard {
   const std::map<std::string, BoardEntry>& entries() const { return entries_; }
 
  private:
+  /// Makes `run` the platoon's run: the old one ended, its cleared and acknowledged alarms
+  /// dropped from the board (the others stay until closed and acknowledged).
+  void SwitchRun(std::uint32_t platoon, const std::string& run);
+
   std::map<std::string, BoardEntry> entries_;
   std::map<std::uint32_t, std::string> run_of_platoon_;
+  std::map<std::uint32_t, std::set<std::string>> ended_runs_;
 };
 
 }  // namespace fdi::services

@@ -26,6 +26,10 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// The terminal's status line says the monitor is silent after this long without a status (the
+// web console's WebHubOptions::monitor_timeout_s).
+constexpr double kMonitorSilentAfter_s = 2.0;
+
 std::string Describe(const msg::Alarm& a) {
   char t[32];
   std::snprintf(t, sizeof t, "t=%8.2f s", a.t_s());
@@ -51,6 +55,7 @@ std::string ChangeJsonLine(const StoredChange& c) {
   j["alarm_id"] = a.alarm_id();
   j["state"] = StateName(a.state());
   j["seq"] = a.seq();
+  j["monitor_run"] = a.monitor_run();
   j["platoon"] = a.platoon_id();
   j["id"] = c.row;
   j["received_unix_ms"] = c.received_unix_ms;
@@ -122,10 +127,10 @@ void HostConsoleApp::ShowStored(const std::vector<StoredChange>& stored) {
     metrics_->AlarmStored();
     ++stored_;
     bool new_run = false;
-    const BoardEntry& entry = board_.Apply(c, &new_run);
+    const BoardEntry* entry = board_.Apply(c, &new_run);
     if (hub_) {
       if (new_run) hub_->SetBoard(board_);
-      hub_->UpdateAlarm(entry);
+      if (entry) hub_->UpdateAlarm(*entry);
     }
     if (!config_.quiet) {
       if (tty_) std::fputs("\r\033[K", stdout);
@@ -135,12 +140,22 @@ void HostConsoleApp::ShowStored(const std::vector<StoredChange>& stored) {
   }
 }
 
+void HostConsoleApp::FollowRun(std::uint32_t platoon, const std::string& run, double t_s) {
+  std::vector<msg::Alarm> closing = board_.BeginRun(platoon, run, t_s);
+  if (closing.empty()) return;
+  spdlog::warn("{}", closing.front().message());
+  if (hub_) hub_->SetBoard(board_);  // the old run's cleared and acknowledged alarms are gone
+  const std::int64_t ms = UnixMs();
+  for (const msg::Alarm& a : closing) ShowStored(Write([&] { return writer_.AddChange(a, ms); }));
+}
+
 void HostConsoleApp::DrainAlarms() {
   msg::Alarm a;
   SampleInfo info;
   while (alarm_reader_->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
     ++received_;
+    FollowRun(a.platoon_id(), a.monitor_run(), a.t_s());
     metrics_->AlarmReceived(a, /*stored=*/false);  // counted as stored once it is
     // A redelivered change (already stored and shown) is not among those stored now.
     ShowStored(Write([&] { return writer_.AddChange(a, UnixMs()); }));
@@ -154,8 +169,10 @@ void HostConsoleApp::DrainStatus() {
   msg::FleetStatus s;
   while (status_reader_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
+    FollowRun(s.platoon_id(), s.monitor_run(), s.t_s());
     status_ = s;
     have_status_ = true;
+    status_received_ = Clock::now();
     metrics_->StatusReceived();
     if (hub_) hub_->UpdateStatus(status_, UnixMs(), Clock::now());
   }
@@ -211,6 +228,15 @@ void HostConsoleApp::PrintStatus(bool final_line) {
   char t[32];
   std::snprintf(t, sizeof t, "t=%7.2f s", status_.t_s());
   o << "status platoon " << status_.platoon_id() << " " << t << " |";
+  // A monitor gone silent: its last status is not news (issue #13).
+  const double age = std::chrono::duration<double>(Clock::now() - status_received_).count();
+  if (age > kMonitorSilentAfter_s) {
+    char b[96];
+    std::snprintf(b, sizeof b, " MONITOR SILENT %.0f s, the last figures of run %s |", age,
+                  status_.monitor_run().c_str());
+    o << b;
+  }
+  if (!status_.warmed_up()) o << " warming up |";
   for (const msg::VehicleStatus& v : status_.vehicles())
     o << " v" << v.vehicle_id() << ":" << v.state();
   o << " | r/TA";

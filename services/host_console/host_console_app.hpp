@@ -60,6 +60,10 @@ class HostConsoleApp {
   void PrintStatus(bool final_line);
   /// Puts changes just stored on the board, the web console and the terminal.
   void ShowStored(const std::vector<StoredChange>& stored);
+  /// A change or status of monitor run `run`: if it replaces the run the board shows for the
+  /// platoon (a restarted monitor), stores and shows the changes that close the old run
+  /// (AlarmBoard::BeginRun) and says so.
+  void FollowRun(std::uint32_t platoon, const std::string& run, double t_s);
   /// Runs a HistoryWriter call; if it gives up (StoreError), first logs every write it held,
   /// so that nothing is lost unsaid.
   template <class Call>
@@ -83,6 +87,7 @@ class HostConsoleApp {
   bool tty_ = false;
   bool have_status_ = false;
   msg::FleetStatus status_;
+  std::chrono::steady_clock::time_point status_received_;
   std::int64_t received_ = 0, stored_ = 0;
 };
 

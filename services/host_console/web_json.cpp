@@ -53,6 +53,7 @@ std::string AlarmEntryJson(const BoardEntry& e) {
   j["raised_unix_ms"] = e.raised_unix_ms;
   j["changed_unix_ms"] = e.latest.received_unix_ms;
   j["seq"] = a.seq();
+  j["monitor_run"] = a.monitor_run();
   j["row"] = e.latest.row;
   return Dump(j);
 }
@@ -111,6 +112,11 @@ std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_uni
                         {"window_incomplete_frames", s.window_incomplete_frames()},
                         {"bridged_samples", s.bridged_samples()}};
   }
+  // Which monitor run speaks (a restart shows as a new run) and whether it decides yet.
+  j["monitor_run"] = Json{{"id", s.monitor_run()},
+                          {"started_unix_ms", s.monitor_started_unix_ms()},
+                          {"first_frame_t_s", Number(s.first_frame_t_s())},
+                          {"warmed_up", s.warmed_up()}};
   j["received_unix_ms"] = received_unix_ms;
   return Dump(j);
 }

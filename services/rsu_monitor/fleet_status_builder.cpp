@@ -8,9 +8,12 @@
 
 namespace fdi::services {
 
-FleetStatusBuilder::FleetStatusBuilder(int platoon, const pipeline::FdiPipeline& pipeline)
+FleetStatusBuilder::FleetStatusBuilder(int platoon, const pipeline::FdiPipeline& pipeline,
+                                       const std::string& monitor_run, std::int64_t started_unix_ms)
     : pipeline_(pipeline) {
   status_.platoon_id(static_cast<std::uint32_t>(platoon));
+  status_.monitor_run(monitor_run);
+  status_.monitor_started_unix_ms(started_unix_ms);
   status_.spacing_band_m(pipeline::kSpacingPlotBand_m);
   status_.residual_name(pipeline.channel_name());
   status_.latency_method(kLatencyMethod);
@@ -32,6 +35,8 @@ msg::FleetStatus& FleetStatusBuilder::Build(std::int64_t tick,
   const pipeline::PipelineSnapshot& s = pipeline_.snapshot();
   status_.tick(tick);
   status_.t_s(s.t_s);
+  status_.first_frame_t_s(s.first_t_s);
+  status_.warmed_up(s.warm);
   status_.desired_spacing_m(s.desired_gap_m);
   auto copy = [](const Eigen::VectorXd& v, std::vector<double>* out) {
     out->assign(v.data(), v.data() + v.size());

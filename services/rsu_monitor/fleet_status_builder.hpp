@@ -22,7 +22,9 @@ inline constexpr double kWarnRatio = 0.7;
 /// silent, ERROR if a component flag is up, WARN above kWarnRatio, else OK. No DDS.
 class FleetStatusBuilder {
  public:
-  FleetStatusBuilder(int platoon, const pipeline::FdiPipeline& pipeline);
+  /// `monitor_run` and `started_unix_ms` name this run of the monitor in every status.
+  FleetStatusBuilder(int platoon, const pipeline::FdiPipeline& pipeline,
+                     const std::string& monitor_run, std::int64_t started_unix_ms);
   /// The status after frame `tick`. `stale(v)`: vehicle v is silent; `links[v]`: its network
   /// figures (missing ones: NaN, 0); `frames`: the frames of the window of `window_s`.
   msg::FleetStatus& Build(std::int64_t tick, const std::function<bool(int)>& stale,

@@ -80,7 +80,13 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
       n_,
       static_cast<int>(std::min(hold_ticks, static_cast<double>(std::numeric_limits<int>::max()))));
   liveness_ = std::make_unique<VehicleLiveness>(n_, config_.liveness);
-  status_ = std::make_unique<FleetStatusBuilder>(config_.run.platoon, *pipeline_);
+  // This run's id: in every alarm and status, so consoles tell a restarted monitor's run.
+  const std::string run_id = NewRunId();
+  status_ =
+      std::make_unique<FleetStatusBuilder>(config_.run.platoon, *pipeline_, run_id,
+                                           std::chrono::duration_cast<std::chrono::milliseconds>(
+                                               std::chrono::system_clock::now().time_since_epoch())
+                                               .count());
   if (!(config_.network_window_s > 0)) throw InvalidArgument("--network-window must be > 0");
   network_ = std::make_unique<NetworkStats>(n_, Seconds(config_.network_window_s));
   links_.resize(static_cast<std::size_t>(n_));
@@ -92,8 +98,6 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
   truth_owner_ = sample_owner_;
   for (int v = 0; v < n_; ++v)
     vehicle_partition_.push_back(VehiclePartition(config_.run.platoon, v));
-  sample_origin_.assign(static_cast<std::size_t>(n_), VerifiedWriter());
-  truth_origin_ = sample_origin_;
   events_.reserve(64);
 
   config_.node.name = "rsu_monitor_" + std::to_string(config_.run.platoon);
@@ -115,17 +119,24 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
       node_->CreateWriter(node_->topic<msg::AlarmPubSubType>(kAlarmTopic), AlarmWriterQos());
   status_writer_ = node_->CreateWriter(node_->topic<msg::FleetStatusPubSubType>(kFleetStatusTopic),
                                        FleetStatusWriterQos());
-  publisher_ =
-      std::make_unique<AlarmPublisher>(config_.run.platoon, NewRunId(), [this](msg::Alarm& a) {
-        alarm_writer_->write(&a);
-        metrics_->AlarmPublished(a);
-      });
+  publisher_ = std::make_unique<AlarmPublisher>(config_.run.platoon, run_id, [this](msg::Alarm& a) {
+    alarm_writer_->write(&a);
+    metrics_->AlarmPublished(a);
+  });
 }
 
 // The node goes first: its readers still point at the listener members.
 RsuMonitorApp::~RsuMonitorApp() { node_.reset(); }
 
 void RsuMonitorApp::DrainSamples(Clock::time_point now) {
+  // A sample from a writer that may not speak for vehicle `id`: counted, never fused, and the
+  // vehicle's duplicate-source alarm raised (`log_first` says why, when it is raised).
+  const auto reject_foreign = [&](std::int64_t id, const auto& log_first) {
+    ++counters_.foreign_writer;
+    const std::size_t before = changes_.size();
+    liveness_->ForeignWriter(static_cast<int>(id), now, &changes_);
+    if (changes_.size() > before) log_first();
+  };
   msg::SensorSample m;
   SampleInfo info;
   while (sample_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
@@ -143,28 +154,22 @@ void RsuMonitorApp::DrainSamples(Clock::time_point now) {
     const auto v = static_cast<std::size_t>(id);
     // A writer outside the vehicle's partition speaks for another vehicle (under DDS Security:
     // another identity): never fused.
-    if (!sample_origin_[v].Check(node_->discovered_writers(), info.publication_handle,
-                                 vehicle_partition_[v])) {
-      ++counters_.foreign_writer;
-      const std::size_t before = changes_.size();
-      liveness_->ForeignWriter(static_cast<int>(id), now, &changes_);
-      if (changes_.size() > before) {
+    if (!sample_owner_[v].Owns(info.publication_handle) &&
+        !node_->discovered_writers().WritesOnlyIn(info.publication_handle, vehicle_partition_[v])) {
+      reject_foreign(id, [&] {
         spdlog::warn(
             "a writer in the partition {} claims vehicle {} (partition {}): its samples "
             "are ignored",
             node_->discovered_writers().PartitionsOf(info.publication_handle), id,
             vehicle_partition_[v]);
-      }
+      });
       continue;
     }
     const auto verdict = sample_owner_[v].Accept(info.publication_handle, now);
     if (verdict == WriterOwnership::Verdict::kForeign) {
-      ++counters_.foreign_writer;
-      const std::size_t before = changes_.size();
-      liveness_->ForeignWriter(static_cast<int>(id), now, &changes_);
-      if (changes_.size() > before) {
+      reject_foreign(id, [id] {
         spdlog::warn("a second writer claims vehicle {}: its samples are ignored", id);
-      }
+      });
       continue;
     }
     if (verdict == WriterOwnership::Verdict::kTakenOver) {
@@ -213,12 +218,12 @@ void RsuMonitorApp::DrainTruth(Clock::time_point now) {
     if (!info.valid_data || static_cast<int>(t.platoon_id()) != config_.run.platoon) continue;
     const std::int64_t id = t.vehicle_id();
     if (id >= n_ || t.tick() < 0 || t.tick() >= ticks_ + kTickSlack) continue;
-    if (!truth_origin_[static_cast<std::size_t>(id)].Check(
-            node_->discovered_writers(), info.publication_handle,
-            vehicle_partition_[static_cast<std::size_t>(id)])) {
+    const auto v = static_cast<std::size_t>(id);
+    if (!truth_owner_[v].Owns(info.publication_handle) &&
+        !node_->discovered_writers().WritesOnlyIn(info.publication_handle, vehicle_partition_[v])) {
       continue;  // another vehicle's writer (its samples are reported by DrainSamples)
     }
-    if (truth_owner_[static_cast<std::size_t>(id)].Accept(info.publication_handle, now) ==
+    if (truth_owner_[v].Accept(info.publication_handle, now) ==
         WriterOwnership::Verdict::kForeign) {
       continue;
     }

@@ -96,17 +96,74 @@ TEST(AlarmBoard, ADiagnosisIsLatched) {
   EXPECT_STREQ(SeverityName(b.Find("p0/diagnosis/v1/ir_front")->latest.alarm), "critical");
 }
 
-TEST(AlarmBoard, ANewMonitorRunReplacesThatPlatoonsAlarmsOnly) {
+TEST(AlarmBoard, ANewMonitorRunSwitchesThatPlatoonOnly) {
   AlarmBoard b;
   bool new_run = true;
   b.Apply(Stored(Change("p0/system/r1", true, 1, "run1", 0), 1000), &new_run);
   EXPECT_FALSE(new_run);  // the first run seen is not a replacement
+  b.Apply(Stored(Change("p0/system/r3", true, 1, "run1", 0), 1000));
+  b.Apply(Stored(Change("p0/system/r3", false, 2, "run1", 0), 1100));
+  b.Acknowledge({"p0/system/r3", "alice", 1200});  // cleared and acknowledged: done
   b.Apply(Stored(Change("p1/system/r1", true, 1, "runB", 1), 1000));
   b.Apply(Stored(Change("p0/system/r2", true, 1, "run2", 0), 2000), &new_run);
   EXPECT_TRUE(new_run);
-  EXPECT_EQ(b.Find("p0/system/r1"), nullptr);
+  EXPECT_EQ(b.Find("p0/system/r3"), nullptr);  // done: gone with its run
+  EXPECT_NE(b.Find("p0/system/r1"), nullptr);  // unacknowledged: stays until acknowledged
   EXPECT_NE(b.Find("p0/system/r2"), nullptr);
   EXPECT_NE(b.Find("p1/system/r1"), nullptr);
+  // A late change of the run that ended is history only.
+  EXPECT_EQ(b.Apply(Stored(Change("p0/system/r1", false, 2, "run1", 0), 2100)), nullptr);
+  EXPECT_EQ(StateOf(b, "p0/system/r1"), IsaState::kUnacknowledged);
+}
+
+// Issue #13: a restarted monitor's run closes the alarms the dead run left active, with one
+// change each and one for the restart, all stored and applied like the monitor's own.
+TEST(AlarmBoard, ARestartedMonitorsRunClosesTheOldRunsActiveAlarms) {
+  AlarmBoard b;
+  EXPECT_TRUE(b.BeginRun(0, "run1", 0.0).empty());  // the first run: nothing to close
+  std::int64_t row = 0;
+  auto apply = [&](const msg::Alarm& a, std::int64_t ms) { return b.Apply(Stored(a, ms, ++row)); };
+  apply(Change("p0/system/r1", true, 1), 1000);
+  apply(Diagnosis("p0/diagnosis/v1/ir_front"), 1000);
+  b.Acknowledge({"p0/diagnosis/v1/ir_front", "alice", 1500});
+  apply(Change("p0/system/r2", true, 1), 1000);
+  apply(Change("p0/system/r2", false, 2), 1100);  // cleared, unacknowledged
+  apply(Change("p1/system/r1", true, 1, "runB", 1), 1000);
+  EXPECT_TRUE(b.BeginRun(0, "run1", 30.0).empty());  // the same run
+  const std::vector<msg::Alarm> closing = b.BeginRun(0, "run2", 41.5);
+  ASSERT_EQ(closing.size(), 3u);  // the restart, r1, the diagnosis (r2 was not active)
+  EXPECT_EQ(closing[0].alarm_id(), "p0/monitor");
+  EXPECT_EQ(closing[0].event(), msg::EVENT_MONITOR_RESTARTED);
+  EXPECT_NE(closing[0].message().find("monitor run run2 replaced run run1"), std::string::npos);
+  for (const msg::Alarm& a : closing) {
+    EXPECT_EQ(a.monitor_run(), "run2");
+    EXPECT_EQ(a.seq(), 0u);  // the monitor numbers from 1: no clash with its own
+    EXPECT_EQ(a.state(), msg::STATE_CLEARED);
+    EXPECT_EQ(a.event(), msg::EVENT_MONITOR_RESTARTED);
+    EXPECT_DOUBLE_EQ(a.t_s(), 41.5);
+    EXPECT_EQ(a.platoon_id(), 0u);
+    apply(a, 2000);
+  }
+  // Nothing of the dead run is active; what no operator acknowledged stays to be acknowledged.
+  for (const auto& [id, e] : b.entries()) {
+    if (e.latest.alarm.platoon_id() == 0) EXPECT_FALSE(e.active()) << id;
+  }
+  EXPECT_EQ(StateOf(b, "p0/system/r1"), IsaState::kClearedUnacknowledged);
+  EXPECT_EQ(StateOf(b, "p0/diagnosis/v1/ir_front"), IsaState::kCleared);  // acknowledged before
+  EXPECT_EQ(StateOf(b, "p0/system/r2"), IsaState::kClearedUnacknowledged);
+  EXPECT_EQ(StateOf(b, "p0/monitor"), IsaState::kClearedUnacknowledged);
+  EXPECT_EQ(StateOf(b, "p1/system/r1"), IsaState::kUnacknowledged);  // another platoon
+  // The new run raises r1 again: a new activation. A late change of run1 changes nothing.
+  apply(Change("p0/system/r1", true, 1, "run2"), 3000);
+  EXPECT_EQ(StateOf(b, "p0/system/r1"), IsaState::kUnacknowledged);
+  EXPECT_EQ(apply(Change("p0/system/r2", true, 3, "run1"), 3100), nullptr);
+  EXPECT_TRUE(b.BeginRun(0, "run1", 50.0).empty());  // an ended run starts nothing
+  // A second restart, after the first was acknowledged, is a new activation of p0/monitor.
+  b.Acknowledge({"p0/monitor", "alice", 3200});
+  const std::vector<msg::Alarm> again = b.BeginRun(0, "run3", 60.0);
+  ASSERT_EQ(again.size(), 2u);  // the restart and r1
+  for (const msg::Alarm& a : again) apply(a, 4000);
+  EXPECT_EQ(StateOf(b, "p0/monitor"), IsaState::kClearedUnacknowledged);
 }
 
 TEST(AlarmBoard, SeverityFollowsTheLevel) {

@@ -30,6 +30,11 @@ fdi_add_dds_test(agent_silence agent_silence_test.sh)
 fdi_add_dds_test(twelve_vehicles twelve_vehicles_test.sh)
 fdi_add_dds_test(rogue_participant rogue_participant_test.sh)
 fdi_add_dds_test(console_restart console_restart_test.sh)
+# A monitor killed and restarted mid-run: the old run's alarms closed, the restart recorded, the
+# new run warmed up from its first frame (issue #13).
+fdi_add_dds_test(monitor_restart monitor_restart_test.sh)
+# The console killed hard 20 times during paper C: nothing lost, nothing twice (issue #13).
+fdi_add_dds_test(console_kill_cycles console_kill_cycles_test.sh)
 fdi_add_dds_test(replay replay_test.sh)
 fdi_add_dds_test(fault_command fault_command_test.sh)
 fdi_add_dds_test(tick_zero tick_zero_test.sh)

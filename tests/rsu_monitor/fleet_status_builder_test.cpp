@@ -26,7 +26,7 @@ TEST(FleetStatusBuilder, CarriesTheNamesTheRatiosAndTheStates) {
     fdi.Step(f, &events);
     tick = f.tick;
   }
-  FleetStatusBuilder b(2, fdi);
+  FleetStatusBuilder b(2, fdi, "run7", 1700000000000);
   MonitorCounters counters;
   counters.frames = 100;
   counters.late = 3;
@@ -50,6 +50,11 @@ TEST(FleetStatusBuilder, CarriesTheNamesTheRatiosAndTheStates) {
       tick, [](int v) { return v == 3; }, counters, links, net.Frames(now), net.window_s());
   EXPECT_EQ(s.platoon_id(), 2u);
   EXPECT_EQ(s.tick(), tick);
+  // The run it belongs to; 1 s of frames from t = 0 is still within the 5 s warm-up.
+  EXPECT_EQ(s.monitor_run(), "run7");
+  EXPECT_EQ(s.monitor_started_unix_ms(), 1700000000000);
+  EXPECT_DOUBLE_EQ(s.first_frame_t_s(), 0.0);
+  EXPECT_FALSE(s.warmed_up());
   EXPECT_EQ(s.residual_name(), (std::vector<std::string>{"r1", "r2", "r3"}));
   EXPECT_EQ(s.spacing_m().size(), 3u);
   EXPECT_EQ(s.threshold().size(), 3u);

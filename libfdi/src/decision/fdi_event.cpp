@@ -12,7 +12,7 @@ constexpr std::array<std::string_view, kEventTypeCount> kEventNames = {
     "invalid_data",       "data_restored",
     "communication_lost", "communication_restored",
     "duplicate_source",   "duplicate_source_cleared",
-    "unknown_vehicle"};
+    "unknown_vehicle",    "monitor_restarted"};
 constexpr std::array<std::string_view, kEventLevelCount> kLevelNames = {"system", "component",
                                                                         "communication", "data"};
 
@@ -50,6 +50,7 @@ bool Raises(EventType t) {
     case EventType::kDataRestored:
     case EventType::kCommunicationRestored:
     case EventType::kDuplicateSourceCleared:
+    case EventType::kMonitorRestarted:
       return false;
     default:
       return true;

@@ -207,7 +207,7 @@ double FdiPipeline::StepBank(const MonitorFrame& frame) {
 void FdiPipeline::StepSystemLevel(double t_s, bool warm, std::vector<FdiEvent>* events) {
   double last_z_refusal = -1e300;
   for (double tz : z_refused_at_) last_z_refusal = std::max(last_z_refusal, tz);
-  const bool estimate = t_s >= o_.noise_estimation_start_s && !warm;
+  const bool estimate = t_s - first_t_s_ >= o_.noise_estimation_start_s && !warm;
   for (size_t j = 0; j < evaluators_.size(); ++j) {
     if (!evaluators_[j]) continue;
     decision::SystemResidualEvaluator& ev = *evaluators_[j];
@@ -257,7 +257,9 @@ void FdiPipeline::StepComponentFlags(double t_s, bool warm, std::vector<FdiEvent
 void FdiPipeline::Step(const MonitorFrame& frame, std::vector<FdiEvent>* events) {
   CheckFrame(frame);
   const double t = frame.t_s;
-  const bool warm = t >= o_.fdi.warmup_s;
+  if (std::isnan(first_t_s_)) first_t_s_ = t;
+  // No decision before warmup_s of frames: the bank's and the filters' start transients.
+  const bool warm = t - first_t_s_ >= o_.fdi.warmup_s;
   StepRoadside(frame, events);
   StepComponentResiduals(frame, events);
   const double d_star = StepBank(frame);
@@ -265,6 +267,8 @@ void FdiPipeline::Step(const MonitorFrame& frame, std::vector<FdiEvent>* events)
   StepComponentFlags(t, warm, events);
   isolator_.Step(t, snapshot_.system_alarm, events);
   snapshot_.t_s = t;
+  snapshot_.first_t_s = first_t_s_;
+  snapshot_.warm = warm;
   snapshot_.desired_gap_m = d_star;
   snapshot_.spacing_m = z_;
 }

@@ -28,6 +28,8 @@ std::string AlarmIdOf(int platoon, const decision::FdiEvent& e) {
       return p + "/communication/" + vehicle + "/duplicate_source";
     case EventType::kUnknownVehicle:
       return p + "/communication/unknown_vehicle";
+    case EventType::kMonitorRestarted:
+      return p + "/monitor";
   }
   return p + "/other";
 }

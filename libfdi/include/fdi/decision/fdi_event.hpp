@@ -23,8 +23,11 @@ enum class EventType {
   kDuplicateSource,  ///< Two writers claim one vehicle (RSU monitor).
   kDuplicateSourceCleared,
   kUnknownVehicle,  ///< Samples of a vehicle outside the roster (RSU monitor).
+  /// A new monitor run of the platoon replaced the one that raised this alarm: the console
+  /// closes the old run's active alarms with it and records the restart itself (issue #13).
+  kMonitorRestarted,
 };
-inline constexpr int kEventTypeCount = 11;
+inline constexpr int kEventTypeCount = 12;
 
 /// Who raised it: the spacing bank or the roadside sensor (system), a vehicle's component
 /// residuals (component), the network (communication), a refused reading (data).
@@ -33,7 +36,7 @@ inline constexpr int kEventLevelCount = 4;
 
 /// "alarm_raised", "alarm_cleared", "diagnosis", "diagnosis_corrected", "invalid_data",
 /// "data_restored", "communication_lost", "communication_restored", "duplicate_source",
-/// "duplicate_source_cleared", "unknown_vehicle".
+/// "duplicate_source_cleared", "unknown_vehicle", "monitor_restarted".
 std::string_view ToString(EventType t);
 std::optional<EventType> ParseEventType(std::string_view name);
 /// "system", "component", "communication", "data".
@@ -41,7 +44,8 @@ std::string_view ToString(EventLevel l);
 std::optional<EventLevel> ParseEventLevel(std::string_view name);
 
 /// Whether an event of this kind raises (or latches) its alarm; false for the kinds that
-/// clear one (alarm_cleared, data_restored, communication_restored, duplicate_source_cleared).
+/// clear one (alarm_cleared, data_restored, communication_restored, duplicate_source_cleared,
+/// monitor_restarted).
 bool Raises(EventType t);
 /// A diagnosis or a corrected diagnosis: a latched conclusion.
 inline bool IsDiagnosis(EventType t) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "fdi/decision/fdi_event.hpp"
@@ -23,6 +24,8 @@ inline constexpr double kSpacingPlotBand_m = 0.05;
 /// The monitor's state after the last frame, for status lines and plots.
 struct PipelineSnapshot {
   double t_s = 0.0;
+  double first_t_s = NAN;  ///< The first frame's time: the warm-up counts from it.
+  bool warm = false;       ///< Past the warm-up: the pipeline decides.
   double desired_gap_m = 0.0;
   Eigen::VectorXd spacing_m;  ///< n−1, the roadside spacings used.
   Eigen::VectorXd residual;   ///< Per channel, r̄_j (NaN for an infeasible channel).
@@ -92,6 +95,9 @@ class FdiPipeline {
   Eigen::VectorXd z_, O_, e_, r_;
   double v_ref_ = 0.0;
   std::vector<double> z_refused_at_, o_refused_at_;
+  /// The time of the first frame [s]: the warm-up and the noise estimation count from it, so a
+  /// pipeline started mid-run (a restarted monitor, a log cut anywhere) warms up as at t = 0.
+  double first_t_s_ = NAN;
   PipelineSnapshot snapshot_;
 };
 

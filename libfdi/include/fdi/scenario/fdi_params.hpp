@@ -13,7 +13,7 @@ struct FdiParams {
   double theta_m_s = 0.012;         ///< Fixed part θ of the threshold [m/s], > 0.
   double window_s = 3.0;            ///< Max-hold window N_W·T of the threshold [s].
   int confirm_samples = 20;         ///< N_c consecutive samples above threshold, 1..100000.
-  double warmup_s = 5.0;            ///< No decision before this time [s].
+  double warmup_s = 5.0;            ///< No decision in the first warmup_s of frames [s].
   double isolation_window_s = 5.0;  ///< ± window matching component flags [s].
   // Component level (DESIGN §5).
   double component_filter_s = 0.5;          ///< Low-pass τ of R1–R4, R6 [s].

@@ -114,8 +114,20 @@ function setMonitor(live) {
   $('#tiles').classList.toggle('monitor-silent', !state.monitorLive);
 }
 
+// The monitor run behind the status (issue #13): its id and start in the badge's title, and
+// "warming up" while it decides nothing yet (after a start or a restart).
+function renderMonitorRun(run) {
+  const b = $('#monitor');
+  if (!run || !run.id) return;
+  const since = isNum(run.started_unix_ms) ? new Date(run.started_unix_ms).toLocaleTimeString() : '?';
+  b.title = `FleetStatus from the RSU monitor: run ${run.id}, started ${since}` +
+    (isNum(run.first_frame_t_s) && run.first_frame_t_s > 0 ? `, joined the platoon at t = ${run.first_frame_t_s.toFixed(1)} s` : '');
+  if (state.monitorLive) b.textContent = run.warmed_up ? 'monitor live' : 'monitor warming up';
+}
+
 function renderHeader() {
   const s = state.status;
+  renderMonitorRun(s?.monitor_run);
   $('#platoon-id').textContent = s && isNum(s.platoon) ? String(s.platoon) : '—';
   $('#sim-time').textContent = s && isNum(s.t_s) ? `${s.t_s.toFixed(1)} s` : '—';
   $('#frames').textContent = s && isNum(s.frames)

@@ -1,0 +1,80 @@
+// A pipeline that starts mid-run (a restarted RSU monitor, a recorded log cut anywhere) warms
+// up from its first frame, as one started at t = 0 does (issue #13): with the warm-up counted
+// from absolute time, a monitor restarted at 40 s of paper C decided on unsettled residuals at
+// once (a false R5 and "vehicle 2 gps" in 1 of 3 runs; offline, a log cut at tick 4000 gave
+// "vehicle 2 gps").
+#include <gtest/gtest.h>
+
+#include "pipeline_runner.hpp"
+
+namespace fdi::testing {
+namespace {
+
+constexpr int kSeeds = 10;
+
+// Paper C's frames from `start_s` on, through a pipeline that sees no earlier one.
+std::vector<FdiEvent> RunFrom(const scenario::Scenario& sc, double start_s) {
+  sim::PlatoonSimulator simulator(sc.sim);
+  pipeline::FdiPipeline fdi(pipeline::OptionsFor(sc));
+  pipeline::MonitorFrame frame;
+  std::vector<FdiEvent> events;
+  double first_t_s = NAN;
+  while (!simulator.done()) {
+    pipeline::ToMonitorFrame(simulator.Step(), &frame);
+    if (frame.t_s + 1e-9 < start_s) continue;
+    if (std::isnan(first_t_s)) first_t_s = frame.t_s;
+    fdi.Step(frame, &events);
+    EXPECT_EQ(fdi.snapshot().first_t_s, first_t_s);
+    EXPECT_EQ(fdi.snapshot().warm, frame.t_s - first_t_s >= sc.fdi.warmup_s);
+  }
+  return events;
+}
+
+TEST(MidRunStart, NoDecisionInTheFirstWarmUpAfterTheFirstFrame) {
+  scenario::Scenario sc = PaperScenario("paper_c");
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    sc.sim.seed = seed;
+    const auto events = RunFrom(sc, 40.0);
+    for (const FdiEvent& e : events) {
+      if (e.level == EventLevel::kData) continue;  // refused readings are reported at once
+      EXPECT_GE(e.t_s, 40.0 + sc.fdi.warmup_s) << "seed " << seed << "\n" << Describe(events);
+    }
+  }
+}
+
+TEST(MidRunStart, StartedAt40SItDiagnosesTheFaultStillPresentAndTheNextOneOnly) {
+  // At 40 s vehicle 1's front IR bias (from 28 s) is present: the new pipeline finds it after
+  // its warm-up; vehicle 2's encoder fault (53 s) as a run from t = 0 does. Nothing else.
+  scenario::Scenario sc = PaperScenario("paper_c");
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    sc.sim.seed = seed;
+    const auto events = RunFrom(sc, 40.0);
+    const auto d = Diagnoses(events);
+    ASSERT_EQ(d.size(), 2u) << "seed " << seed << "\n" << Describe(events);
+    EXPECT_EQ(d[0].vehicle, 1);
+    EXPECT_EQ(d[0].component, "ir_front");
+    EXPECT_GE(d[0].t_s, 45.0);
+    EXPECT_LE(d[0].t_s, 47.0);
+    EXPECT_EQ(d[1].vehicle, 2);
+    EXPECT_EQ(d[1].component, "encoder_right");
+    EXPECT_GE(d[1].t_s, 53.0);
+    EXPECT_LE(d[1].t_s, 55.0);
+  }
+}
+
+TEST(MidRunStart, StartedBeforeTheFaultsItDiagnosesBothInTime) {
+  scenario::Scenario sc = PaperScenario("paper_c");
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    sc.sim.seed = seed;
+    const auto d = Diagnoses(RunFrom(sc, 17.3));
+    ASSERT_EQ(d.size(), 2u) << "seed " << seed;
+    EXPECT_EQ(d[0].component, "ir_front");
+    EXPECT_GE(d[0].t_s, 28.0);
+    EXPECT_LE(d[0].t_s, 30.0);
+    EXPECT_EQ(d[1].component, "encoder_right");
+    EXPECT_LE(d[1].t_s, 55.0);
+  }
+}
+
+}  // namespace
+}  // namespace fdi::testing
