@@ -93,3 +93,9 @@ set_tests_properties(integration.bad_input PROPERTIES
   TIMEOUT 120
   LABELS integration
   ENVIRONMENT "FDI_BIN=${PROJECT_BINARY_DIR}/bin;FDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};FDI_TEST_PROFILE=default;TEST_NAME=bad_input")
+# The soak script (issue #13), 2 minutes: deploy/soak.sh --minutes 2 (20 agents at 100 Hz, the
+# monitor, the console and its page in chromium) passes with its CSV and plot; the bounds' failure
+# path on that CSV; a killed agent and a stopped monitor fail two short runs live. The longer
+# soaks are run by hand (docs/ROBUSTNESS.md, "Soak").
+fdi_add_dds_test(soak soak_test.sh)
+set_tests_properties(integration.soak PROPERTIES TIMEOUT 600 LABELS "integration;soak")

@@ -1,0 +1,119 @@
+#!/usr/bin/env bash
+# The soak script (issue #13), short: `deploy/soak.sh --minutes 2` (20 vehicle agents at 100 Hz,
+# the monitor, the console with its history, the page in headless chromium) passes, with a CSV
+# row for every process at every 10 s sample and the RSS plot; then its failure paths: the same
+# CSV judged with a bound of 0 fails whenever a process grew at all, a CSV whose console grows
+# 30 MiB (or whose agent opens 20 more files) fails naming it and the figures, and two short
+# 3-vehicle runs fail live — one whose agent is killed, one whose monitor is stopped (SIGSTOP):
+# each names the process, and leaves no process behind.
+source "$(dirname "$0")/lib.sh"
+build=$(dirname "$BIN")
+soak=$SRC/deploy/soak.sh
+
+# --- bad usage: status 2 and the reason ---
+usage_refused() {  # usage_refused PATTERN ARGS...
+  local pattern=$1 rc=0
+  shift
+  "$soak" "$@" >"$WORK/usage.log" 2>&1 || rc=$?
+  if [ $rc -ne 2 ] || ! grep -q -- "$pattern" "$WORK/usage.log"; then
+    fail "soak.sh $*: status $rc, expected 2 and '$pattern': $(cat "$WORK/usage.log")"
+  fi
+}
+usage_refused "--minutes M is required" --no-build
+usage_refused "no process kind 'browser'" --minutes 2 --max-rss-growth-mib browser=3
+usage_refused "--vehicles takes 2..100" --minutes 2 --vehicles 1
+help=$("$soak" --help)
+[[ $help == *"Fails (exit 1"*"Default bounds (MiB)"* ]] || fail "soak.sh --help does not say when it fails and its bounds"
+
+# --- the 2-minute soak ---
+out=$WORK/soak
+rc=0
+"$soak" --minutes 2 --build-dir "$build" --no-build --domain "$DOMAIN" --out "$out" >"$WORK/soak.log" 2>&1 || rc=$?
+cat "$WORK/soak.log"
+[ $rc -eq 0 ] || fail "soak.sh --minutes 2 exited with status $rc"
+csv=$out/soak.csv
+[ "$(head -n 1 "$csv")" = "time_s,process,rss_kib,cpu_pct,fds,threads,db_bytes" ] || fail "CSV header: $(head -n 1 "$csv")"
+# 20 agents, monitor, console, chromium, soak_page at t = 0, 10, ..., 120 s.
+for p in rsu_monitor host_console chromium soak_page vehicle_agent_0 vehicle_agent_19; do
+  n=$(grep -c ",$p," "$csv" || true)
+  [ "$n" -eq 13 ] || fail "$n samples of $p, expected 13"
+done
+[ "$(tail -n +2 "$csv" | wc -l)" -eq $((13 * 24)) ] || fail "expected 13 × 24 rows"
+awk -F, 'NR > 1 && ($3 <= 0 || $5 <= 0 || $6 <= 0) { exit 1 }' "$csv" || fail "a row without RSS, files or threads"
+awk -F, 'NR > 1 && $1 > 0 && $4 == "" { exit 1 }' "$csv" || fail "a row after the first without CPU %"
+[ "$(head -c 4 "$out/rss.png" | tail -c 3)" = PNG ] || fail "no rss.png"
+db_end=$(tail -n 1 "$csv" | cut -d, -f7)
+[ "$db_end" -gt 0 ] || fail "no history size in the CSV"
+grep -q "history (alarms.sqlite + -wal)" "$out/summary.txt" || fail "no history growth in the summary"
+"$BIN/host_console" history --db "$out/alarms.sqlite" --json | grep -q '"vehicle":7' ||
+  fail "the fault of vehicle 7 (40-70 s) is not in the history"
+# Nothing of it is left: no process started with its folder, no page driver on its URL.
+left=$(grep -laF -- "$out/" /proc/[0-9]*/cmdline 2>/dev/null || true)
+[ -z "$left" ] || fail "processes of the soak are left: $left"
+page_url=$(sed -n 's/^open //p' "$out/page.log")
+! pgrep -f "soak_page.mjs --url $page_url" >/dev/null || fail "the page driver on $page_url is left"
+
+# --- the failure path of the bounds, on that CSV ---
+rc=0
+"$soak" --check "$csv" --max-rss-growth-mib 0 >"$WORK/check0.log" 2>&1 || rc=$?
+cat "$WORK/check0.log"
+grew=$(awk '$4 ~ /^\+[0-9.]+$/ && $4 + 0 > 0 { n++ } END { print n + 0 }' "$WORK/check0.log")
+if [ "$grew" -gt 0 ]; then
+  [ $rc -eq 1 ] || fail "with a bound of 0 and $grew process(es) grown, --check exited $rc"
+  grep -qE "^soak: FAIL [a-z_0-9]+: RSS grew [0-9.]+ MiB \(baseline [0-9.]+ MiB" "$WORK/check0.log" ||
+    fail "no FAIL line naming the process and the figures"
+else
+  log "(no process grew at all in this run: a bound of 0 holds)"
+fi
+# A console that grows 30 MiB in its last 3 samples: over the default bound of 24 MiB.
+awk -F, -v OFS=, 'NR > 1 && $2 == "host_console" && $1 >= 100 { $3 += 30 * 1024 } { print }' "$csv" >"$WORK/grown.csv"
+rc=0
+"$soak" --check "$WORK/grown.csv" >"$WORK/grown.log" 2>&1 || rc=$?
+cat "$WORK/grown.log"
+[ $rc -eq 1 ] || fail "a console grown by 30 MiB passed the check (status $rc)"
+grep -qE "^soak: FAIL host_console: RSS grew 3[0-9][.][0-9] MiB .* > bound 24 MiB for host_console" "$WORK/grown.log" ||
+  fail "the check does not name the grown console with its figures"
+[ "$(grep -c '^soak: FAIL' "$WORK/grown.log")" -eq 1 ] || fail "more than the console failed"
+awk -F, -v OFS=, 'NR > 1 && $2 == "vehicle_agent_3" && $1 >= 100 { $5 += 20 } { print }' "$csv" >"$WORK/fds.csv"
+rc=0
+"$soak" --check "$WORK/fds.csv" >"$WORK/fds.log" 2>&1 || rc=$?
+if [ $rc -ne 1 ] || ! grep -qE "^soak: FAIL vehicle_agent_3: open files grew from [0-9]+ to [0-9]+ \(> 16 more\)" "$WORK/fds.log"; then
+  fail "20 more files of agent 3 not failed: $(cat "$WORK/fds.log")"
+fi
+
+# --- live failures: a killed agent, a stopped monitor ---
+# short_run NAME ACTION: a 3-vehicle soak; once it samples, ACTION on a service's pid; it must
+# fail (status 1) within 40 s naming the process.
+short_run() {
+  local name=$1 action=$2 pattern=$3 dir=$WORK/$1 rc=0
+  "$soak" --minutes 1 --vehicles 3 --max-stall-s 10 --build-dir "$build" --no-build --domain "$DOMAIN" \
+    --out "$dir" >"$WORK/$name.log" 2>&1 &
+  local pid=$!
+  PIDS+=("$pid")
+  wait_until 120 "the $name soak sampling" grep -q "^soak:    0 s" "$WORK/$name.log"
+  $action "$dir"
+  local end=$((SECONDS + 40))
+  while kill -0 "$pid" 2>/dev/null; do
+    [ $SECONDS -lt $end ] || fail "the $name soak did not fail within 40 s"
+    sleep 0.5
+  done
+  wait "$pid" || rc=$?
+  cat "$WORK/$name.log"
+  [ $rc -eq 1 ] || fail "the $name soak exited with status $rc, expected 1"
+  grep -qE "$pattern" "$WORK/$name.log" || fail "the $name soak did not say '$pattern'"
+  # Nothing of it is left: no service of its logs folder, no page driver (nor its browser).
+  local f url
+  for f in "$dir"/launch/*.pid; do
+    [ -f "$f" ] || continue
+    ! kill -0 "$(cat "$f")" 2>/dev/null || fail "$(basename "$f" .pid) still runs after the $name soak"
+  done
+  url=$(sed -n 's/^open //p' "$dir/page.log")
+  ! pgrep -f "soak_page.mjs --url $url" >/dev/null || fail "the page driver on $url is left after the $name soak"
+}
+kill_agent() { kill -KILL "$(cat "$1/launch/vehicle_agent_1.pid")"; }
+short_run killed kill_agent "^soak: FAIL vehicle_agent_1 \(pid [0-9]+\) is gone at [0-9]+ s"
+stop_monitor() { kill -STOP "$(cat "$1/launch/rsu_monitor.pid")"; }
+short_run stalled stop_monitor "^soak: FAIL rsu_monitor: no new frame for [0-9]+ s"
+# shellcheck disable=SC2034  # lib.sh's
+STATUS=0
+log "ok"
