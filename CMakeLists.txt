@@ -6,10 +6,17 @@ project(platoon_fdi VERSION 0.1.0 LANGUAGES CXX)
 #   FDI_BUILD_BENCHMARKS (ON)  Google Benchmark harnesses under benchmarks/.
 #   FDI_WARNINGS_AS_ERRORS (OFF) Treat -Wall -Wextra warnings as errors.
 #   FDI_BUILD_SERVICES (ON)    The DDS layer: idl/, services/ (needs Fast DDS 2.9, fastddsgen).
+#   FDI_SANITIZE ("")          Sanitizers for every target of the project, a -fsanitize= list
+#                              such as address,undefined (deploy/test_sanitized.sh; gcc or clang).
+#   FDI_BUILD_FUZZERS (OFF)    libFuzzer targets under tests/fuzz/, every target instrumented
+#                              with -fsanitize=fuzzer-no-link,address,undefined (clang only;
+#                              deploy/fuzz.sh).
 option(FDI_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FDI_BUILD_BENCHMARKS "Build the Google Benchmark harnesses" ON)
 option(FDI_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(FDI_BUILD_SERVICES "Build the DDS services" ON)
+set(FDI_SANITIZE "" CACHE STRING "Sanitizers for every target (-fsanitize= list), e.g. address,undefined")
+option(FDI_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -30,6 +37,32 @@ add_library(fdi_warnings INTERFACE)
 target_compile_options(fdi_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${FDI_WARNINGS_AS_ERRORS}>:-Werror>)
 
+# Sanitizers (docs/ROBUSTNESS.md, "Sanitizers"): on every target, so that a report names the
+# frame of ours that did it. An undefined-behaviour report ends the test (no recovery), as an
+# address report does.
+if(FDI_SANITIZE)
+  add_compile_options(-fsanitize=${FDI_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${FDI_SANITIZE})
+  if(FDI_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+# libFuzzer (docs/ROBUSTNESS.md, "Fuzzing"): the coverage instrumentation and the sanitizers on
+# every target; only the fuzzers' executables link libFuzzer's main (tests/fuzz).
+if(FDI_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FDI_BUILD_FUZZERS needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID} "
+                        "${CMAKE_CXX_COMPILER}: configure with -DCMAKE_CXX_COMPILER=clang++ "
+                        "(deploy/fuzz.sh does; Debian 12: apt-get install clang libclang-rt-14-dev)")
+  endif()
+  if(FDI_SANITIZE)
+    message(FATAL_ERROR "FDI_BUILD_FUZZERS brings its own sanitizers: leave FDI_SANITIZE empty")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(libfdi)
 # The DDS layer (idl/, services/) is added when present; it needs Fast DDS 2.9 and fastddsgen.
 if(FDI_BUILD_SERVICES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/services/CMakeLists.txt)
@@ -40,6 +73,10 @@ endif()
 if(FDI_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(FDI_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(FDI_BUILD_BENCHMARKS)
