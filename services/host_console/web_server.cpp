@@ -400,17 +400,84 @@ class GrowingThreadPool final : public httplib::TaskQueue {
   bool shutdown_ = false;
 };
 
+// The bytes of one connection in memory (WebServer::ServeBytes): reads take `input`, writes
+// append to `output`; no socket, no deadline (every byte is already there).
+class MemoryStream final : public httplib::Stream {
+ public:
+  MemoryStream(const std::string& input, std::string remote_addr, int local_port)
+      : input_(input), remote_addr_(std::move(remote_addr)), local_port_(local_port) {}
+
+  bool is_readable() const override { return offset_ < input_.size(); }
+  bool is_writable() const override { return true; }
+
+  ssize_t read(char* ptr, size_t size) override {
+    const std::size_t n = std::min(size, input_.size() - offset_);
+    std::memcpy(ptr, input_.data() + offset_, n);
+    offset_ += n;
+    return static_cast<ssize_t>(n);
+  }
+
+  ssize_t write(const char* ptr, size_t size) override {
+    output_.append(ptr, size);
+    return static_cast<ssize_t>(size);
+  }
+
+  void get_remote_ip_and_port(std::string& ip, int& port) const override {
+    ip = remote_addr_;
+    port = 40000;
+  }
+
+  void get_local_ip_and_port(std::string& ip, int& port) const override {
+    ip = "127.0.0.1";
+    port = local_port_;
+  }
+
+  socket_t socket() const override { return INVALID_SOCKET; }
+
+  std::string& output() { return output_; }
+
+ private:
+  const std::string& input_;
+  std::size_t offset_ = 0;
+  std::string output_;
+  std::string remote_addr_;
+  int local_port_;
+};
+
+// What WebServer::ServeBytes needs of a GuardedServer, whichever its base.
+class InMemoryServing {
+ public:
+  virtual ~InMemoryServing() = default;
+  virtual std::string ServeBytes(const std::string& bytes, const std::string& remote_addr,
+                                 int local_port) = 0;
+};
+
 bool IsLoopbackPeer(const std::string& address) {
   return address == "127.0.0.1" || address == "::1" || address == "::ffff:127.0.0.1";
 }
 
 // httplib::Server or httplib::SSLServer, its connections served under WebLimits.
 template <class Base>
-class GuardedServer final : public Base {
+class GuardedServer final : public Base, public InMemoryServing {
  public:
   template <class... Args>
   explicit GuardedServer(const WebLimits& limits, Args&&... args)
       : Base(std::forward<Args>(args)...), limits_(limits) {}
+
+  // The loop of process_and_close_socket over bytes in memory (no TLS, no deadlines).
+  std::string ServeBytes(const std::string& bytes, const std::string& remote_addr,
+                         int local_port) override {
+    MemoryStream stream(bytes, remote_addr, local_port);
+    for (int left = std::max(1, limits_.keep_alive_requests); left > 0; --left) {
+      if (!stream.is_readable()) break;
+      bool closed = false;
+      t_answer_closes = false;
+      const bool ret = this->process_request(stream, left == 1, closed,
+                                             [](httplib::Request& req) { req.ssl = nullptr; });
+      if (!ret || closed || t_answer_closes) break;
+    }
+    return std::move(stream.output());
+  }
 
  private:
   static constexpr bool kTls = std::is_same_v<Base, httplib::SSLServer>;
@@ -1065,6 +1132,12 @@ void WebServer::StopListener() {
 WebServer::~WebServer() {
   impl_->hub->CloseAll();
   StopListener();
+}
+
+std::string WebServer::ServeBytes(const std::string& bytes, const std::string& remote_addr) {
+  auto* serving = dynamic_cast<InMemoryServing*>(&impl_->server);
+  if (serving == nullptr) throw std::logic_error("WebServer::ServeBytes: not a GuardedServer");
+  return serving->ServeBytes(bytes, remote_addr, impl_->port);
 }
 
 int WebServer::port() const { return impl_->port; }

@@ -81,6 +81,13 @@ class WebServer {
   /// Whether a login is required (a users file was given).
   bool login_required() const;
 
+  /// Serves `bytes` as the requests of one connection from `remote_addr` would be served (the
+  /// same routes, checks and answers, keep-alive and `Connection: close` included, but no TLS
+  /// and no deadlines: every byte is there) and returns what the server writes back, without a
+  /// socket. For tests and fuzzing (tests/fuzz/web_request_fuzzer.cpp); the server keeps
+  /// serving its socket meanwhile.
+  std::string ServeBytes(const std::string& bytes, const std::string& remote_addr = "127.0.0.1");
+
  private:
   /// Stops the listening thread and joins it.
   void StopListener();

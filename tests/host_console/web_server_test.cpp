@@ -225,6 +225,32 @@ TEST_F(WebServerTest, ServesThePageOnLoopback) {
   EXPECT_EQ(js->get_header_value("Content-Type"), "text/javascript");
 }
 
+// ServeBytes (the fuzzer's way in, tests/fuzz/web_request_fuzzer.cpp) answers as a connection
+// does: the same status and body, requests kept alive one after the other, a refused framing
+// closing the connection (what follows it is not served).
+TEST_F(WebServerTest, ServeBytesAnswersAsAConnectionDoes) {
+  const std::string state = "GET /api/state HTTP/1.1\r\n\r\n";
+  const std::string over_socket =
+      Exchange(server_->port(), "GET /api/state HTTP/1.1\r\nConnection: close\r\n\r\n");
+  const std::string in_memory = server_->ServeBytes(state);
+  EXPECT_EQ(StatusOf(in_memory), 200);
+  EXPECT_EQ(StatusOf(over_socket), 200);
+  EXPECT_EQ(Json::parse(BodyOf(in_memory), nullptr, false)["alarms"],
+            Json::parse(BodyOf(over_socket), nullptr, false)["alarms"]);
+
+  const std::string two = server_->ServeBytes(state + "GET /index.html%00.js HTTP/1.1\r\n\r\n");
+  const auto second = two.find("HTTP/1.1 ", 1);
+  ASSERT_NE(second, std::string::npos) << two;
+  EXPECT_EQ(StatusOf(two.substr(second)), 400);
+
+  const std::string closed = server_->ServeBytes(
+      "POST /api/alarms/p0/system/r1/ack HTTP/1.1\r\nContent-Type: application/json\r\n"
+      "Content-Length: abc\r\n\r\n" +
+      state);
+  EXPECT_EQ(StatusOf(closed), 400);
+  EXPECT_EQ(closed.find("HTTP/1.1 ", 1), std::string::npos) << closed;
+}
+
 TEST_F(WebServerTest, StateHasTheBoardWithIsaStates) {
   auto r = Client().Get("/api/state");
   ASSERT_TRUE(r);
