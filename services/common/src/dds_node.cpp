@@ -42,11 +42,9 @@ void LoadProfiles(const std::string& file) {
   loaded.insert(file);
 }
 
-// The names of the data_writer and data_reader profiles in `file` (asking Fast DDS for one it
-// lacks logs an error, so the names are read first).
-struct EndpointProfiles {
-  std::set<std::string> writers, readers;
-};
+}  // namespace
+
+// Asking Fast DDS for an endpoint profile it lacks logs an error, so the names are read first.
 EndpointProfiles ReadEndpointProfiles(const std::string& file) {
   tinyxml2::XMLDocument doc;
   EndpointProfiles out;
@@ -66,6 +64,8 @@ EndpointProfiles ReadEndpointProfiles(const std::string& file) {
   }
   return out;
 }
+
+namespace {
 
 // ReadEndpointProfiles, once per file (std::map keeps its entries in place).
 const EndpointProfiles& EndpointProfilesOf(const std::string& file) {

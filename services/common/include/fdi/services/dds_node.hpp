@@ -11,6 +11,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <map>
 #include <memory>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -43,6 +44,15 @@ struct NodeConfig {
 
 /// $FDI_PROFILES_FILE, else the deploy/profiles/fdi_profiles.xml of the source tree.
 std::string DefaultProfilesFile();
+
+/// The names of the data_writer and publisher (`writers`), data_reader and subscriber
+/// (`readers`) profiles of a profiles file, as DdsNode reads them beside Fast DDS (tinyxml2):
+/// none for a file that cannot be read or parsed (Fast DDS's own load says why). Never throws
+/// for bad XML.
+struct EndpointProfiles {
+  std::set<std::string> writers, readers;
+};
+EndpointProfiles ReadEndpointProfiles(const std::string& file);
 
 /// Names of the participant profiles the shipped XML defines.
 /// "default" (shared memory + UDPv4), "udp_only" (UDPv4 only, every interface),
