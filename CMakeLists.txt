@@ -64,6 +64,13 @@ if(FDI_BUILD_FUZZERS)
 endif()
 
 add_subdirectory(libfdi)
+if(FDI_BUILD_FUZZERS)
+  # The DDS layer's and the fuzzers' translation units are mostly Fast DDS, httplib and JSON
+  # headers: at -O1 (what ASan's documentation advises) with line tables only (enough for a
+  # symbolized report) they compile much faster than at -O2 -g, which matters on a 2-core
+  # machine; libfdi's numerics keep the build type's flags.
+  add_compile_options(-O1 -gline-tables-only)
+endif()
 # The DDS layer (idl/, services/) is added when present; it needs Fast DDS 2.9 and fastddsgen.
 if(FDI_BUILD_SERVICES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/services/CMakeLists.txt)
   add_subdirectory(idl)

@@ -13,6 +13,9 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libsqlite3-dev libsqlitecpp-dev
   libcpp-httplib-dev libtinyxml2-dev chromium iproute2 iptables socat libnetfilter-queue-dev
   prometheus-cpp-dev prometheus curl jq libssl-dev openssl
+  # deploy/fuzz.sh: clang (clang-14) and libFuzzer with the sanitizer runtimes
+  # (libclang-rt-14-dev: libclang_rt.fuzzer-x86_64.a); /usr/bin/time for its CPU figures.
+  clang libclang-rt-14-dev time
 )
 # Node.js and npm for the front end: Debian's, unless the machine already has them (a
 # NodeSource nodejs bundles npm and conflicts with Debian's npm package).
