@@ -168,6 +168,22 @@ TEST(Subspace, ComplementIsOrthogonalAndCompletesTheSpace) {
   EXPECT_TRUE(IsOrthonormal(N));
 }
 
+// The complement of the whole space is empty (n×0). It used to make an n×0 matrix and take its
+// bottom 0 rows, a block n rows past a null data pointer: undefined behaviour that every
+// pipeline of 3 vehicles reached (UBSan: "applying non-zero offset 24 to null pointer",
+// found by tests/fuzz/run_csv_fuzzer; run under deploy/test_sanitized.sh it fails without the
+// fix).
+TEST(Subspace, ComplementOfTheWholeSpaceIsEmpty) {
+  std::mt19937 rng(5);
+  for (int n : {1, 3, 6}) {
+    const Eigen::MatrixXd N = Complement(Orth(RandomMatrix(n, n, rng)));
+    EXPECT_EQ(N.rows(), n);
+    EXPECT_EQ(N.cols(), 0);
+  }
+  const Eigen::MatrixXd N = Complement(Eigen::MatrixXd::Identity(3, 3));
+  EXPECT_EQ(N.cols(), 0);
+}
+
 TEST(Subspace, BadInputIsRejectedWithAMessage) {
   Eigen::MatrixXd X = Eigen::MatrixXd::Identity(2, 2);
   X(0, 1) = std::numeric_limits<double>::quiet_NaN();

@@ -108,6 +108,9 @@ Eigen::MatrixXd Complement(const Eigen::MatrixXd& V) {
   const Eigen::Index n = V.rows(), k = V.cols();
   if (k == 0) return Eigen::MatrixXd::Identity(n, n);
   if (k > n) throw InvalidArgument("Complement: V has more columns than rows");
+  // V spans the whole space: nothing is left. (E below would be n×0, without storage, and its
+  // bottomRows(0) a block at row n of no data: undefined behaviour, found by run_csv_fuzzer.)
+  if (k == n) return Eigen::MatrixXd(n, 0);
   Eigen::HouseholderQR<Eigen::MatrixXd> qr(V);
   Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, n - k);
   E.bottomRows(n - k).setIdentity();
