@@ -86,10 +86,12 @@ run_one() {
   mkdir -p "$out/corpus/$t" "$out/artifacts/$t" "$out/logs"
   local log=$out/logs/$t.log
   local rc=0
+  local seeds=()
+  [ -d "$top/tests/fuzz/corpus/$t" ] && seeds=("$top/tests/fuzz/corpus/$t")
   /usr/bin/time -f '%U %S %e' -o "$out/logs/$t.time" \
     "$bin" -max_total_time="$seconds" -max_len="$(max_len_of "$t")" -timeout=10 \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$out/artifacts/$t/" \
-    "$out/corpus/$t" "$top/tests/fuzz/corpus/$t" >"$log" 2>&1 || rc=$?
+    "$out/corpus/$t" "${seeds[@]}" >"$log" 2>&1 || rc=$?
   local user sys wall
   read -r user sys wall <<<"$(tail -1 "$out/logs/$t.time")"
   local execs rate cov ft corpus found

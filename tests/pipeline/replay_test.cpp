@@ -82,5 +82,48 @@ TEST(Replay, MalformedLogsAreRefusedWithFileAndLine) {
   }
 }
 
+// A tick or vehicle beyond what an integer holds (the inputs kept in
+// tests/fuzz/corpus/run_csv_fuzzer/tick_1e300 and vehicle_1e10) was converted anyway: undefined
+// behaviour (UBSan: "1e+300 is outside the range of representable values of type 'long'").
+// Now refused like any malformed field, naming the file, line and column.
+TEST(Replay, TicksAndVehiclesOutsideTheirRangeAreRefused) {
+  const std::string corpus = std::string(FDI_SOURCE_DIR) + "/tests/fuzz/corpus/run_csv_fuzzer/";
+  const std::pair<const char*, const char*> cases[] = {
+      {"tick_1e300", ":2: column 'tick' holds '1e300', not a whole number in [0, 2^53]"},
+      {"vehicle_1e10", ":2: column 'vehicle' holds '1e10', not a whole number in [0, 10000)"}};
+  for (const auto& [file, message] : cases) {
+    try {
+      io::RunCsvReader reader(corpus + file);
+      pipeline::MonitorFrame frame;
+      reader.Next(&frame);
+      ADD_FAILURE() << file << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(corpus + file + message), std::string::npos) << e.what();
+    }
+  }
+  const std::string path = ::testing::TempDir() + "/replay_fraction.csv";
+  std::ofstream(path) << io::RunCsvWriter::Header() << "\n0.5,0,0" << std::string(21, ',') << "\n";
+  EXPECT_THROW(io::RunCsvReader{path}, InputError);
+}
+
+// The seed of tests/fuzz/run_csv_fuzzer that found its first defect: one tick of three vehicles
+// written by `fdi simulate`, replayed as `fdi diagnose --log` does (DESIGN §7's parameters for
+// the log's vehicle count). Building the pipeline's bank took an empty block past a null
+// pointer (geometric::Complement of the whole space): undefined behaviour that UBSan reports,
+// so this test fails under deploy/test_sanitized.sh without the fix.
+TEST(Replay, AOneTickLogRunsThroughThePipeline) {
+  io::RunCsvReader reader(std::string(FDI_SOURCE_DIR) +
+                          "/tests/fuzz/corpus/run_csv_fuzzer/simulate_one_tick");
+  pipeline::MonitorFrame frame;
+  ASSERT_TRUE(reader.Next(&frame));
+  EXPECT_EQ(reader.vehicles(), 3);
+  pipeline::PipelineOptions options;
+  options.platoon = model::PlatoonParams::Uniform(reader.vehicles());
+  pipeline::FdiPipeline fdi(options);
+  std::vector<FdiEvent> events;
+  fdi.Step(frame, &events);
+  EXPECT_FALSE(reader.Next(&frame));
+}
+
 }  // namespace
 }  // namespace fdi::testing

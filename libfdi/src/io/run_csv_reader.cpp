@@ -44,6 +44,11 @@ constexpr const char* kFieldNames[kFieldCount] = {"tick",
                                                   "v_ref_m_s",
                                                   "roadside_gap_front_m"};
 
+// The largest tick (2^53: every whole number up to it is a double) and vehicle count a row may
+// name (the scenario files' bound on vehicles).
+constexpr double kMaxTick = 9007199254740992.0;
+constexpr int kMaxVehicles = 10000;
+
 bool ReadLine(std::FILE* f, std::string* line) {
   line->clear();
   int c;
@@ -112,6 +117,18 @@ bool RunCsvReader::ReadRow() {
   if (!std::isfinite(row_[kTick]) || !std::isfinite(row_[kVehicle]) ||
       !std::isfinite(row_[kTime])) {
     Fail("tick, t_s and vehicle must be present");
+  }
+  // Next() converts them to integers: a value beyond the integer's range made that conversion
+  // undefined behaviour (tick 1e300, vehicle 1e10; found with tests/fuzz/run_csv_fuzzer).
+  // RunCsvWriter writes whole ticks from 0 and vehicle indices below the scenario's 10000.
+  const double tick = row_[kTick], vehicle = row_[kVehicle];
+  if (tick < 0 || tick > kMaxTick || tick != std::floor(tick)) {
+    Fail("column 'tick' holds '" + fields[static_cast<size_t>(column_[kTick])] +
+         "', not a whole number in [0, 2^53]");
+  }
+  if (vehicle < 0 || vehicle >= kMaxVehicles || vehicle != std::floor(vehicle)) {
+    Fail("column 'vehicle' holds '" + fields[static_cast<size_t>(column_[kVehicle])] +
+         "', not a whole number in [0, " + std::to_string(kMaxVehicles) + ")");
   }
   return true;
 }
