@@ -20,6 +20,7 @@ find_package(prometheus-cpp REQUIRED)
 add_library(fdi_services_common STATIC
   common/src/alarm_id.cpp
   common/src/dds_node.cpp
+  common/src/shm_janitor.cpp
   common/src/discovered_writers.cpp
   common/src/listeners.cpp
   common/src/metrics.cpp

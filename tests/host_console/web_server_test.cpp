@@ -780,8 +780,10 @@ TEST(EventStream, ASlowReaderIsClosedRatherThanLosingEvents) {
   std::shared_ptr<EventStream> s = hub.OpenStream();
   ASSERT_TRUE(s);
   AlarmBoard board;
-  const auto& e = board.Apply({1, Change("p0/system/r1", msg::LEVEL_SYSTEM, true, 1), 1, false});
-  for (int i = 0; i < 20; ++i) hub.UpdateAlarm(e);
+  const BoardEntry* e =
+      board.Apply({1, Change("p0/system/r1", msg::LEVEL_SYSTEM, true, 1), 1, false});
+  ASSERT_NE(e, nullptr);
+  for (int i = 0; i < 20; ++i) hub.UpdateAlarm(*e);
   std::string frame;
   // Closed, with nothing half-delivered: its page reconnects and gets a snapshot.
   EXPECT_EQ(s->Wait(&frame, 10ms), EventStream::Next::kClosed);

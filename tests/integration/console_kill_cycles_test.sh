@@ -17,9 +17,14 @@ for ((c = 1; c <= cycles; ++c)); do
   pid_var="PID_console$c"
   pid=${!pid_var}
   # An acknowledgement from the page in every other cycle, of whatever the board holds.
-  if ((c % 2 == 0)) && url=$(grep -m1 -oE "http://[0-9.:]+" <(timeout 5 tail -F "$WORK/console$c.log" 2>/dev/null)); then
+  if ((c % 2 == 0)) && url=$(web_url "console$c") && url=${url%/}; then
+    # Whatever the board holds once this console has caught up with the history.
+    for ((k = 0; k < 20; ++k)); do
+      curl -sf --max-time 1 "$url/api/state" | jq -e '.alarms | length > 0' >/dev/null && break
+      sleep 0.05
+    done
     id=$(curl -sf --max-time 2 "$url/api/state" | jq -r '[.alarms[] | select(.acknowledged | not)][0].alarm_id // empty' || true)
-    if [ -n "$id" ] && curl -sf --max-time 2 -X POST -d '{"operator":"cycle'"$c"'"}' \
+    if [ -n "$id" ] && curl -sf --max-time 2 -X POST -H 'Content-Type: application/json' -d '{"operator":"cycle'"$c"'"}' \
       "$url/api/alarms/$(jq -rn --arg i "$id" '$i | @uri')/ack" >/dev/null; then
       echo "$id cycle$c" >>"$WORK/acks.txt"
       acks=$((acks + 1))

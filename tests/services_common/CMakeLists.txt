@@ -21,3 +21,6 @@ target_link_libraries(metrics_test PRIVATE fdi::services_common PkgConfig::HTTPL
 # The shared options' checks, LoadRun and the wall-clock bound (no participant).
 fdi_add_test(runtime_test runtime_test.cpp)
 target_link_libraries(runtime_test PRIVATE fdi::services_common)
+# Shared-memory files of dead participants removed, live ones kept (a temporary folder).
+fdi_add_test(shm_janitor_test shm_janitor_test.cpp)
+target_link_libraries(shm_janitor_test PRIVATE fdi::services_common)

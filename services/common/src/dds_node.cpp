@@ -1,5 +1,6 @@
 #include "fdi/services/dds_node.hpp"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <spdlog/spdlog.h>
 #include <tinyxml2.h>
 
@@ -13,6 +14,7 @@
 
 #include "fdi/common/error.hpp"
 #include "fdi/services/security.hpp"
+#include "fdi/services/shm_janitor.hpp"
 #include "fdi/services/topics.hpp"
 
 namespace fdi::services {
@@ -109,12 +111,23 @@ DdsNode::DdsNode(const NodeConfig& config) : config_(config) {
     throw DdsError("no participant profile '" + config_.profile + "' in " + config_.profiles_file);
   }
   qos.name(config_.name);
+  if (config_.no_shared_memory && qos.transport().use_builtin_transports) {
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  }
   if (secure()) {
     // Checked here: Fast DDS 2.9.1 mostly says "initialization error" without a reason.
     const SecurityFiles files = SecurityFilesOf(config_.secure_dir, config_.identity);
     const std::string subject = CheckSecurityFiles(files);
     AddSecurityProperties(files, &qos.properties());
     spdlog::info("security: identity {} ({}), PKI {}", files.identity, subject, config_.secure_dir);
+  }
+  // What participants killed hard left in shared memory (a restarted one could stay deaf).
+  const ShmCleanup shm = RemoveZombieShmFiles();
+  if (shm.ports + shm.segments > 0) {
+    spdlog::info("shared memory: removed {} port(s) and {} segment(s) left by processes that died",
+                 shm.ports, shm.segments);
   }
   // The listener hears of writers before they match (DiscoveredWriters); no entity callbacks.
   participant_ = factory->create_participant(config_.domain, qos, &writers_, StatusMask::none());

@@ -40,6 +40,11 @@ struct NodeConfig {
   /// in it (identities/NAME). Empty: no security.
   std::string secure_dir;
   std::string identity;  ///< Empty: the service's own (p<P>_vehicle_<V>, p<P>_monitor, ...).
+  /// Without shared memory: a profile with Fast DDS's built-in transports (shared memory and
+  /// UDPv4) gets UDPv4 alone. The console's choice (issue #13): restarted after `kill -9` on the
+  /// shared-memory transport, it stayed deaf (matched, nothing received) in 1 run of 3 and in 1
+  /// of 2 kill-cycle runs, while its few alarms per second need no shared memory.
+  bool no_shared_memory = false;
 };
 
 /// $FDI_PROFILES_FILE, else the deploy/profiles/fdi_profiles.xml of the source tree.
