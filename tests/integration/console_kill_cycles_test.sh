@@ -9,7 +9,8 @@ source "$(dirname "$0")/lib.sh"
 
 db=$WORK/alarms.sqlite
 cycles=${KILL_CYCLES:-20}
-start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 2 62
+# The whole of paper C (50 s at time-scale 2): longer than the 20 cycles, even on a loaded machine.
+start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 2 100
 RANDOM=13  # the moments are random, the run reproducible
 acks=0
 for ((c = 1; c <= cycles; ++c)); do
@@ -35,6 +36,7 @@ for ((c = 1; c <= cycles; ++c)); do
   wait "$pid" 2>/dev/null || true
 done
 log "$cycles consoles killed, $acks acknowledgement(s) answered"
+kill -0 "$PID_monitor" 2>/dev/null || fail "the run ended before the kill cycles did (too loaded a machine)"
 start_console console "$db"
 wait_until 20 "the last console matching the monitor" grep -q "1 alarm writer(s) matched" "$WORK/console.log"
 wait_exit monitor 90
@@ -46,12 +48,7 @@ wait_until 20 "all $published changes in the history" has_changes "$published"
 kill -INT "$PID_console"
 wait_exit console 10
 log "$summary"
-history_json >"$WORK/history.jsonl"
-stored=$(wc -l <"$WORK/history.jsonl")
-unique=$(jq -r '"\(.monitor_run) \(.alarm_id) \(.seq)"' "$WORK/history.jsonl" | sort -u | wc -l)
-log "published $published, stored $stored, unique $unique"
-[ "$stored" -eq "$published" ] || fail "stored $stored changes, the monitor published $published"
-[ "$unique" -eq "$stored" ] || fail "duplicated changes in the history"
+expect_history_is_published "$published"
 no_duplicate_changes || fail "a change lost or stored twice (a gap or a repeat in an alarm's seq)"
 [ "$(sqlite3 "$db" 'PRAGMA integrity_check;')" = ok ] || fail "integrity_check: $(sqlite3 "$db" 'PRAGMA integrity_check;')"
 if [ -f "$WORK/acks.txt" ]; then

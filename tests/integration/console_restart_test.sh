@@ -33,12 +33,7 @@ wait_until 15 "all $published changes in the history" has_changes "$published"
 kill -INT "$PID_console3"
 wait_exit console3 10
 log "$summary"
-history_json >"$WORK/history.jsonl"
-stored=$(wc -l <"$WORK/history.jsonl")
-unique=$(grep -oE '"alarm_id":"[^"]*","state":"[a-z]*","seq":[0-9]+' "$WORK/history.jsonl" | sort -u | wc -l)
-log "published $published, stored $stored, unique $unique"
-[ "$stored" -eq "$published" ] || fail "stored $stored changes, the monitor published $published"
-[ "$unique" -eq "$stored" ] || fail "duplicated changes in the history"
+expect_history_is_published "$published"
 [ "$(grep -c '"event":"diagnosis"' "$WORK/history.jsonl")" -eq 2 ] || fail "expected 2 diagnoses"
 "$BIN/host_console" history --db "$db" | head -3 >/dev/null || fail "text history failed"
 STATUS=0

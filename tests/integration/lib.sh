@@ -193,6 +193,18 @@ end_paper_c_run() {
   wait_exit console 10
 }
 
+# expect_history_is_published PUBLISHED: the history (dumped to $WORK/history.jsonl) holds
+# exactly PUBLISHED changes, each (monitor run, alarm id, seq) once.
+expect_history_is_published() {
+  local published=$1 stored unique
+  history_json >"$WORK/history.jsonl"
+  stored=$(wc -l <"$WORK/history.jsonl")
+  unique=$(jq -r '"\(.monitor_run) \(.alarm_id) \(.seq)"' "$WORK/history.jsonl" | sort -u | wc -l)
+  log "published $published, stored $stored, unique $unique"
+  [ "$stored" -eq "$published" ] || fail "stored $stored changes, the monitor published $published"
+  [ "$unique" -eq "$stored" ] || fail "duplicated changes in the history"
+}
+
 # has_changes N [PATTERN]: at least N stored changes match PATTERN (for wait_until).
 has_changes() { [ "$(count_json "${2:-.}")" -ge "$1" ]; }
 
