@@ -102,13 +102,19 @@ run_one() {
   corpus=$(find "$out/corpus/$t" -type f | wc -l)
   found=$(find "$out/artifacts/$t" -type f -newer "$out/logs/$t.start" 2>/dev/null | head -1)
   local result="ok"
-  if [ "$rc" -ne 0 ] || [ -n "$found" ]; then
-    result="FOUND (status $rc): ${found:-see $log}"
+  if [ -n "$found" ]; then
+    result="FOUND (status $rc): $found"
+  elif grep -q "libFuzzer: run interrupted" "$log"; then
+    # SIGINT or SIGTERM (libFuzzer's -interrupted_exitcode 72): stopped, nothing found.
+    result="interrupted after ${wall%.*} s: nothing found"
+    rc=0
+  elif [ "$rc" -ne 0 ]; then
+    result="FOUND (status $rc): see $log"
   fi
   printf '%-20s %5s s, cpu %7.1f s, %9s execs (%6s/s), cov %5s, ft %6s, corpus %5s: %s\n' \
     "$t" "${wall%.*}" "$(awk -v u="$user" -v s="$sys" 'BEGIN { print u + s }')" "${execs:-?}" "${rate:-?}" "${cov:-?}" \
     "${ft:-?}" "$corpus" "$result" | tee "$out/logs/$t.summary"
-  [ "$result" = ok ]
+  [ "$rc" -eq 0 ] && [ -z "$found" ]
 }
 
 echo "fuzz.sh: ${#targets[@]} target(s), $seconds s each, $parallel at a time; logs in build-fuzz/logs"
