@@ -56,8 +56,10 @@ diagnoses=$(jq -rc --arg r "$run2" 'select(.monitor_run == $r and (.event | star
   | "\(.vehicle) \(.component)"' "$WORK/history.jsonl" | sort -u)
 log "diagnoses of the new run: $(echo $diagnoses)"
 [ "$diagnoses" = $'1 ir_front\n2 encoder_right' ] || fail "the new run's diagnoses: $diagnoses"
-# Its first frame: the first tick it heard (each vehicle's first sample is logged).
-first_tick=$(grep -oE "heard from at tick [0-9]+" "$WORK/monitor2.log" | grep -oE "[0-9]+$" | sort -n | head -1)
+# Its first frame: the first tick it heard (each vehicle's first sample is logged) or assembled
+# before any sample (frames of the platoon's truth alone: the first incomplete ones are logged).
+first_tick=$(grep -oE "heard from at tick [0-9]+|frame [0-9]+ assembled" "$WORK/monitor2.log" |
+  grep -oE "[0-9]+" | sort -n | head -1)
 t_first=$(awk -v k="$first_tick" 'BEGIN { printf "%.2f", k * 0.01 }')
 log "the new run's first frame: tick $first_tick (t = $t_first s)"
 early=$(jq -c --arg r "$run2" --argjson t "$t_first" 'select(.monitor_run == $r and .seq > 0
