@@ -257,8 +257,9 @@ void FdiPipeline::StepComponentFlags(double t_s, bool warm, std::vector<FdiEvent
 void FdiPipeline::Step(const MonitorFrame& frame, std::vector<FdiEvent>* events) {
   CheckFrame(frame);
   const double t = frame.t_s;
-  if (std::isnan(first_t_s_)) first_t_s_ = t;
-  // No decision before warmup_s of frames: the bank's and the filters' start transients.
+  if (std::isnan(first_t_s_) && HasSampleData(frame)) first_t_s_ = t;
+  // No decision before warmup_s of frames with data: the bank's and the filters' start
+  // transients (before the first such frame first_t_s_ is NaN and nothing is warm).
   const bool warm = t - first_t_s_ >= o_.fdi.warmup_s;
   StepRoadside(frame, events);
   StepComponentResiduals(frame, events);

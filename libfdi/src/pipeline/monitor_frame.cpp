@@ -1,5 +1,7 @@
 #include "fdi/pipeline/monitor_frame.hpp"
 
+#include <cmath>
+
 namespace fdi::pipeline {
 
 void ToMonitorFrame(const sim::Frame& frame, MonitorFrame* out) {
@@ -13,6 +15,16 @@ MonitorFrame ToMonitorFrame(const sim::Frame& frame) {
   MonitorFrame f;
   ToMonitorFrame(frame, &f);
   return f;
+}
+
+bool HasSampleData(const MonitorFrame& frame) {
+  for (const sim::SensorSample& s : frame.samples) {
+    for (double reading : {s.ir_front_m, s.ir_rear_m, s.wheel_left_rad_s, s.wheel_right_rad_s,
+                           s.gyro_rad_s, s.accel_m_s2, s.gps_lat_deg, s.gps_lon_deg}) {
+      if (std::isfinite(reading)) return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace fdi::pipeline

@@ -24,7 +24,7 @@ inline constexpr double kSpacingPlotBand_m = 0.05;
 /// The monitor's state after the last frame, for status lines and plots.
 struct PipelineSnapshot {
   double t_s = 0.0;
-  double first_t_s = NAN;  ///< The first frame's time: the warm-up counts from it.
+  double first_t_s = NAN;  ///< The first frame with sample data: the warm-up counts from it.
   bool warm = false;       ///< Past the warm-up: the pipeline decides.
   double desired_gap_m = 0.0;
   Eigen::VectorXd spacing_m;  ///< n−1, the roadside spacings used.
@@ -95,8 +95,10 @@ class FdiPipeline {
   Eigen::VectorXd z_, O_, e_, r_;
   double v_ref_ = 0.0;
   std::vector<double> z_refused_at_, o_refused_at_;
-  /// The time of the first frame [s]: the warm-up and the noise estimation count from it, so a
-  /// pipeline started mid-run (a restarted monitor, a log cut anywhere) warms up as at t = 0.
+  /// The time of the first frame with sample data (HasSampleData) [s]: the warm-up and the
+  /// noise estimation count from it, so a pipeline started mid-run (a restarted monitor, a log
+  /// cut anywhere) warms up as at t = 0, and frames of missing samples before (a restarted
+  /// monitor that hears the truth first) do not shorten it. NaN before.
   double first_t_s_ = NAN;
   PipelineSnapshot snapshot_;
 };
