@@ -134,6 +134,47 @@ TEST_F(IsolatorTest, EveryResidualInAlarmIsTheLeader) {
   EXPECT_NE(d[0].message.find("every residual"), std::string::npos);
 }
 
+// Every residual crossing together with a follower's own signature behind each one (vehicle 1's
+// front IR, vehicle 2's right encoder) is two faults, not the leader: what a monitor started
+// mid-run sees when two faults are present at its first decision (issue #13: it said "vehicle 0
+// actuator" beside the two right diagnoses).
+TEST_F(IsolatorTest, EveryResidualExplainedByItsOwnFollowerIsNoLeaderCase) {
+  RaiseSystem(0);
+  RaiseSystem(1);
+  iso_.OnComponentFlag(1, kR1IrFront, true, t_);
+  iso_.OnComponentFlag(2, kR2WheelGyro, true, t_);
+  iso_.OnComponentFlag(2, residual::kR3RightIncrement, true, t_);
+  StepUntil(10.3);
+  iso_.OnComponentFlag(2, kR5Gps, true, t_);
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 2u) << d.size();
+  for (const FdiEvent& e : d) {
+    EXPECT_EQ(e.type, EventType::kDiagnosis);
+    EXPECT_NE(e.vehicle, 0) << e.message;
+  }
+  EXPECT_EQ(d[0].vehicle, 1);
+  EXPECT_EQ(d[0].component, "ir_front");
+  EXPECT_EQ(d[1].vehicle, 2);
+  EXPECT_EQ(d[1].component, "encoder_right");
+}
+
+// One residual without a follower's signature keeps the leader case (vehicle 0 actuator): r1's
+// follower (vehicle 1) has none, vehicle 2's right encoder explains r2 only.
+TEST_F(IsolatorTest, EveryResidualInAlarmWithOneUnexplainedIsStillTheLeader) {
+  RaiseSystem(0);
+  RaiseSystem(1);
+  iso_.OnComponentFlag(2, kR2WheelGyro, true, t_);
+  iso_.OnComponentFlag(2, residual::kR3RightIncrement, true, t_);
+  iso_.OnComponentFlag(2, kR5Gps, true, t_);
+  StepUntil(20.0);
+  bool leader = false;
+  for (const FdiEvent& e : Conclusions()) {
+    leader |= e.vehicle == 0 && e.component == "actuator";
+  }
+  EXPECT_TRUE(leader) << Conclusions().size();
+}
+
 // A leader fault reaches every residual with the same response: residuals raised further apart
 // than the decision wait are two followers' faults (or one fault and the platoon's reaction),
 // not the leader.

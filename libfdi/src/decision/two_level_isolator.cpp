@@ -42,16 +42,35 @@ void TwoLevelIsolator::OnComponentFlag(int vehicle, int r, bool active, double t
   }
 }
 
-void TwoLevelIsolator::OnSystemRaised(int channel, double t_s) {
+TwoLevelIsolator::Pending TwoLevelIsolator::ChannelPending(int channel, double t_alarm) const {
   const int vehicle = channel_vehicle_[channel];
-  raised_at_[channel] = t_s;
   // One channel per follower; the residual of follower j watches spacing d_{j−1}.
   Pending p;
-  p.t_alarm = t_s;
+  p.t_alarm = t_alarm;
   p.channel = channel;
   p.spacing = vehicle - 1;
   p.candidates = {vehicle, vehicle - 1};
-  pending_.push_back(p);
+  return p;
+}
+
+void TwoLevelIsolator::OnSystemRaised(int channel, double t_s) {
+  raised_at_[channel] = t_s;
+  pending_.push_back(ChannelPending(channel, t_s));
+}
+
+bool TwoLevelIsolator::EveryChannelExplainedByItsOwnCandidates() const {
+  for (size_t j = 0; j < channel_vehicle_.size(); ++j) {
+    const int vehicle = channel_vehicle_[j];
+    if (vehicle < 0) continue;
+    bool explained = false;
+    for (int v : {vehicle, vehicle - 1}) {
+      if (v > 0 && MatchSignature(FlagsRaisedSince(v, raised_at_[j] - o_.window_s))) {
+        explained = true;
+      }
+    }
+    if (!explained) return false;
+  }
+  return true;
 }
 
 FdiEvent TwoLevelIsolator::Conclusion(const Pending& p, int vehicle, const std::string& component,
@@ -151,6 +170,20 @@ void TwoLevelIsolator::ResolvePendings(double t_s, std::vector<FdiEvent>* events
         done = true;
         break;
       }
+    }
+    if (!done && !p.provisional && t_s >= p.t_alarm + o_.decision_wait_s && p.channel < 0 &&
+        EveryChannelExplainedByItsOwnCandidates()) {
+      // No leader signature, but every residual's alarm has a follower's signature of its own:
+      // several faults at once (residuals already in alarm when a monitor starts mid-run all
+      // cross their thresholds at its first decision), not the leader. One pending per channel
+      // again, resolved below in this step.
+      pending_.erase(pending_.begin() + static_cast<long>(k));
+      for (size_t j = 0; j < channel_vehicle_.size(); ++j) {
+        if (channel_vehicle_[j] >= 0) {
+          pending_.push_back(ChannelPending(static_cast<int>(j), raised_at_[j]));
+        }
+      }
+      continue;
     }
     if (!done && !p.provisional && t_s >= p.t_alarm + o_.decision_wait_s) {
       // Every component residual has had time to respond (decision_wait_s covers the slowest):

@@ -36,6 +36,10 @@ struct IsolatorOptions {
 /// reported as a kDiagnosisCorrected event naming what it replaces. Flags raised long before
 /// (a fault already diagnosed) do not count. Component flags of a vehicle that no system
 /// diagnosis covers are diagnosed on their own once their signature matches and holds.
+/// Every residual in alarm without a leader signature, where each residual's alarm has a
+/// signature of one of its own candidates (vehicle j or j−1, not the leader), is several faults
+/// at once, not the leader: each channel is resolved on its own (issue #13: a monitor started
+/// mid-run sees every residual already in alarm cross its threshold at its first decision).
 class TwoLevelIsolator {
  public:
   /// @param channel_vehicle for each system channel, the vehicle it isolates (−1: infeasible).
@@ -73,6 +77,11 @@ class TwoLevelIsolator {
 
   /// Flags raised at or after `since` (the window of DESIGN §6), active or not.
   ResidualMask FlagsRaisedSince(int vehicle, double since) const;
+  /// The pending of an alarm of `channel` raised at `t_alarm`.
+  Pending ChannelPending(int channel, double t_alarm) const;
+  /// Whether every feasible channel's last alarm has a matching signature on one of its
+  /// candidates other than the leader (raised within the window before it, or since).
+  bool EveryChannelExplainedByItsOwnCandidates() const;
   /// Replaces the channel pendings by one leader pending when every residual is in alarm.
   void DetectLeaderCase(double t_s, const std::vector<bool>& system_active);
   /// Resolves the pendings: a signature match, the provisional actuator conclusion, the end
