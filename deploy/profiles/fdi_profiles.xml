@@ -162,7 +162,7 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
-    <!-- fdi/vehicle_truth: neighbours step in lock with it: a lost truth would cost a bounded wait. -->
+    <!-- fdi/vehicle_truth: neighbours step in lock with it: a lost truth would cost a bounded wait. The samples' liveliness and deadline: a neighbour whose agent died loses its liveliness within 1 s, which hands the vehicle to its restarted agent's writer at once. -->
     <data_writer profile_name="fdi/vehicle_truth">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
@@ -176,6 +176,8 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>1</sec></lease_duration><announcement_period><nanosec>250000000</nanosec></announcement_period></liveliness>
+        <deadline><period><nanosec>500000000</nanosec></period></deadline>
       </qos>
       <times><heartbeatPeriod><nanosec>50000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -193,6 +195,8 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
+        <deadline><period><nanosec>500000000</nanosec></period></deadline>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>

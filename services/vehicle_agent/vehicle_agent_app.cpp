@@ -205,6 +205,16 @@ int VehicleAgentApp::Run() { return config_.replay ? RunReplay() : RunSimulation
 
 void VehicleAgentApp::DrainTruth() {
   if (truth_reader_ == nullptr) return;
+  // A neighbour whose truth writer lost its liveliness (its agent died): the writer of its
+  // restarted agent takes it over at once, not after kOwnerTakeover of extrapolation.
+  for (const auto& lost : truth_reader_events_.TakeLostWriters()) {
+    for (Neighbour& nb : neighbours_) {
+      if (nb.owner.ReleaseParticipantOf(lost)) {
+        spdlog::info("vehicle {}'s truth writer lost its liveliness: a new writer may take it over",
+                     nb.vehicle);
+      }
+    }
+  }
   msg::VehicleTruth t;
   SampleInfo info;
   while (truth_reader_->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
@@ -216,9 +226,10 @@ void VehicleAgentApp::DrainTruth() {
           !node_->discovered_writers().WritesOnlyIn(info.publication_handle, nb.partition)) {
         break;
       }
-      if (nb.owner.Accept(info.publication_handle, Clock::now()) ==
-          WriterOwnership::Verdict::kForeign) {
-        break;  // a second writer claims this vehicle: ignore it
+      const auto verdict = nb.owner.Accept(info.publication_handle, Clock::now());
+      if (verdict == WriterOwnership::Verdict::kForeign) break;  // a second writer: ignored
+      if (verdict == WriterOwnership::Verdict::kTakenOver) {
+        spdlog::info("a new writer took over vehicle {}'s truth at tick {}", nb.vehicle, t.tick());
       }
       if (!std::isfinite(t.position_m()) || !std::isfinite(t.speed_m_s()) || t.tick() < 0 ||
           t.tick() > ticks_) {

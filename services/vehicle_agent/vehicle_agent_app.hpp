@@ -109,7 +109,8 @@ class VehicleAgentApp {
   std::int64_t ticks_ = 0;
   std::unique_ptr<DdsNode> node_;
   Waker waker_;
-  DataWaker truth_reader_events_{&waker_};
+  // Also the neighbours' truth writers that lost their liveliness (their agent died).
+  LivelinessWaker truth_reader_events_{&waker_};
   eprosima::fastdds::dds::DataWriter* sample_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* truth_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* truth_reader_ = nullptr;

@@ -10,15 +10,15 @@ start_platoon "$scenario" 5 40
 wait_until 20 "the monitor hears vehicle 2" grep -q "vehicle 2 heard from" "$WORK/monitor.log"
 sleep 2
 kill -STOP "$PID_agent2"
-t_stop=$(date +%s%3N)
+t_stop=$(clock_ms)
 wait_until 5 "communication_lost for vehicle 2" grep -q "communication/v2 #1 communication_lost" "$WORK/monitor.log"
-t_alarm=$(date +%s%3N)
 sleep 1
 kill -CONT "$PID_agent2"
 wait_until 10 "communication_restored for vehicle 2" \
   grep -q "communication/v2 #2 communication_restored" "$WORK/monitor.log"
 sleep 1
 kill -KILL "$PID_agent2"
+t_kill=$(clock_ms)
 wait_until 5 "communication_lost again for vehicle 2" \
   grep -q "communication/v2 #3 communication_lost" "$WORK/monitor.log"
 wait_exit monitor 60
@@ -27,7 +27,12 @@ wait_exit agent1 20
 sleep 1
 kill -INT "$PID_console"
 wait_exit console 10
-log "$(monitor_summary); alarm $((t_alarm - t_stop)) ms after SIGSTOP (0.1 s polling)"
+# How soon: the monitor's own stamp of the alarm line against the moment of the signal.
+stop_ms=$(ms_between "$t_stop" "$(logged_ms "$WORK/monitor.log" "communication/v2 #1 communication_lost")")
+kill_ms=$(ms_between "$t_kill" "$(logged_ms "$WORK/monitor.log" "communication/v2 #3 communication_lost")")
+log "$(monitor_summary); alarm $stop_ms ms after SIGSTOP, $kill_ms ms after SIGKILL"
+[ "$stop_ms" -le 500 ] || fail "the alarm came $stop_ms ms after SIGSTOP (promised: within 500 ms)"
+[ "$kill_ms" -le 500 ] || fail "the alarm came $kill_ms ms after SIGKILL (promised: within 500 ms)"
 history_json >"$WORK/history.jsonl"
 cat "$WORK/history.jsonl"
 [ "$(grep -c '"alarm_id":"p0/communication/v2"' "$WORK/history.jsonl")" -eq 3 ] ||

@@ -205,6 +205,16 @@ expect_history_is_published() {
   [ "$unique" -eq "$stored" ] || fail "duplicated changes in the history"
 }
 
+# clock_ms: now, in milliseconds of the day (local time, as the services stamp their lines).
+clock_ms() { date +%H:%M:%S.%3N | awk -F'[:.]' '{ print (($1 * 60 + $2) * 60 + $3) * 1000 + $4 }'; }
+# logged_ms FILE REGEX: when the first line of a service's log FILE matching REGEX was written,
+# in milliseconds of the day (its "%H:%M:%S.%e" stamp); empty if no line matches.
+logged_ms() {
+  grep -m1 -E "$2" "$1" | awk '{ split($1, a, /[:.]/); print ((a[1] * 60 + a[2]) * 60 + a[3]) * 1000 + a[4] }'
+}
+# ms_between FROM TO: TO − FROM in ms, both milliseconds of the day (across midnight too).
+ms_between() { echo $(((($2 - $1) % 86400000 + 86400000) % 86400000)); }
+
 # has_changes N [PATTERN]: at least N stored changes match PATTERN (for wait_until).
 has_changes() { [ "$(count_json "${2:-.}")" -ge "$1" ]; }
 

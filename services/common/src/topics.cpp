@@ -13,7 +13,7 @@ namespace {
 // Deadline of the periodic vehicle topics: a writer that misses it for an instance it has
 // written is reported by the reader (diagnostics only; the monitor's own timer decides).
 const Duration_t kSampleDeadline(0, 500000000);
-// Lease of the MANUAL_BY_TOPIC liveliness of the sample topic.
+// Lease of the MANUAL_BY_TOPIC liveliness of the sample and truth topics.
 const Duration_t kSampleLease(1, 0);
 // Per-vehicle history of the 100 Hz topics: KEEP_LAST, deep enough to ride out a reader that
 // is busy for a few hundred ms at time-scale 10 without losing samples.
@@ -37,9 +37,11 @@ struct TopicSpec {
 const TopicSpec kSensorSampleSpec{
     RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth, kMaxInstances, true, 50};
 // Reliable (DESIGN suggests best effort): neighbours step in lock with this topic, so a lost
-// sample would cost a bounded wait.
+// sample would cost a bounded wait. The samples' liveliness (issue #13): a neighbour whose
+// agent died loses it within the lease, which releases the vehicle to its restarted agent's
+// writer at once instead of extrapolating it until the silence take-over (5 s).
 const TopicSpec kVehicleTruthSpec{
-    RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth, kMaxInstances, false, 50};
+    RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth, kMaxInstances, true, 50};
 const TopicSpec kAlarmSpec{RELIABLE_RELIABILITY_QOS,
                            TRANSIENT_LOCAL_DURABILITY_QOS,
                            kAlarmDepth,
@@ -97,7 +99,11 @@ DataWriterQos SensorSampleWriterQos() {
   return q;
 }
 DataReaderQos SensorSampleReaderQos() { return Reader(kSensorSampleSpec); }
-DataWriterQos VehicleTruthWriterQos() { return Writer(kVehicleTruthSpec); }
+DataWriterQos VehicleTruthWriterQos() {
+  DataWriterQos q = Writer(kVehicleTruthSpec);
+  q.liveliness().announcement_period = Duration_t(0, 250000000);
+  return q;
+}
 DataReaderQos VehicleTruthReaderQos() { return Reader(kVehicleTruthSpec); }
 DataWriterQos AlarmWriterQos() { return Writer(kAlarmSpec); }
 DataReaderQos AlarmReaderQos() { return Reader(kAlarmSpec); }
