@@ -86,7 +86,6 @@ HostConsoleApp::HostConsoleApp(HostConsoleConfig config)
   metrics_ = std::make_unique<ConsoleMetrics>(metrics_endpoint_->registry());
   if (metrics_endpoint_->serving()) spdlog::info("metrics: {}", metrics_endpoint_->url());
   config_.node.name = "host_console";
-  config_.node.no_shared_memory = true;  // a console restarted after kill -9 stays deaf on it
   node_ = std::make_unique<DdsNode>(config_.node);
   alarm_reader_ = node_->CreateReader(node_->topic<msg::AlarmPubSubType>(kAlarmTopic),
                                       AlarmReaderQos(), &alarm_events_);

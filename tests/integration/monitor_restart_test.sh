@@ -17,7 +17,7 @@ wait_until 20 "t ≥ 35 s on the console" grep -qE "status platoon 0 t= +(3[5-9]
 log "killing the monitor (pid $PID_monitor) with SIGKILL"
 kill -KILL "$PID_monitor"
 wait "$PID_monitor" 2>/dev/null || true
-fastdds shm clean >/dev/null 2>&1 || true
+# No clean-up by hand: a supervised restart gets none either.
 start monitor2 "$BIN/rsu_monitor" --scenario "$SRC/deploy/scenarios/paper_c.yaml" --duration 62 \
   "${DDS_ARGS[@]}"
 wait_until 20 "the console following the new run" grep -q "replaced run" "$WORK/console.log"
@@ -56,12 +56,14 @@ diagnoses=$(jq -rc --arg r "$run2" 'select(.monitor_run == $r and (.event | star
   | "\(.vehicle) \(.component)"' "$WORK/history.jsonl" | sort -u)
 log "diagnoses of the new run: $(echo $diagnoses)"
 [ "$diagnoses" = $'1 ir_front\n2 encoder_right' ] || fail "the new run's diagnoses: $diagnoses"
-# Its first frame: the first tick it heard (each vehicle's first sample is logged) or assembled
-# before any sample (frames of the platoon's truth alone: the first incomplete ones are logged).
-first_tick=$(grep -oE "heard from at tick [0-9]+|frame [0-9]+ assembled" "$WORK/monitor2.log" |
-  grep -oE "[0-9]+" | sort -n | head -1)
+# Its warm-up counts from its first frame with data: not before the first sample it heard (each
+# vehicle's first sample is logged). Frames it assembled before, of the platoon's truth alone,
+# do not count (counted, frames from tick 4518 and a first sample at 4785 left 2.3 s of data).
+first_tick=$(grep -oE "heard from at tick [0-9]+" "$WORK/monitor2.log" | grep -oE "[0-9]+" |
+  sort -n | head -1)
+[ -n "$first_tick" ] || fail "the new run heard no sample"
 t_first=$(awk -v k="$first_tick" 'BEGIN { printf "%.2f", k * 0.01 }')
-log "the new run's first frame: tick $first_tick (t = $t_first s)"
+log "the new run's first sample: tick $first_tick (t = $t_first s)"
 early=$(jq -c --arg r "$run2" --argjson t "$t_first" 'select(.monitor_run == $r and .seq > 0
   and (.level == "system" or .level == "component") and .t_s < $t + 4.99)' "$WORK/history.jsonl")
 [ -z "$early" ] || fail "decisions within the new run's warm-up: $early"

@@ -111,7 +111,7 @@ DdsNode::DdsNode(const NodeConfig& config) : config_(config) {
     throw DdsError("no participant profile '" + config_.profile + "' in " + config_.profiles_file);
   }
   qos.name(config_.name);
-  if (config_.no_shared_memory && qos.transport().use_builtin_transports) {
+  if (!config_.shared_memory && qos.transport().use_builtin_transports) {
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.push_back(
         std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());

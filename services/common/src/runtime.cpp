@@ -108,6 +108,10 @@ void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level) {
   app.add_option("--profile", node->profile,
                  "participant profile: default, udp_only, udp_loopback, discovery_client "
                  "(default: default)");
+  app.add_flag("--shared-memory", node->shared_memory,
+               "keep the shared-memory transport of a profile with Fast DDS's built-in ones "
+               "(default: UDPv4 alone; a process restarted after kill -9 on shared memory can "
+               "stay deaf to its live peers, docs/ROBUSTNESS.md)");
   app.add_option("--profiles-file", node->profiles_file,
                  "XML profiles (default: $FDI_PROFILES_FILE or deploy/profiles/fdi_profiles.xml)");
   app.add_option("--qos-variant", node->qos_variant,

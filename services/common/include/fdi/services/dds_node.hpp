@@ -40,11 +40,14 @@ struct NodeConfig {
   /// in it (identities/NAME). Empty: no security.
   std::string secure_dir;
   std::string identity;  ///< Empty: the service's own (p<P>_vehicle_<V>, p<P>_monitor, ...).
-  /// Without shared memory: a profile with Fast DDS's built-in transports (shared memory and
-  /// UDPv4) gets UDPv4 alone. The console's choice (issue #13): restarted after `kill -9` on the
-  /// shared-memory transport, it stayed deaf (matched, nothing received) in 1 run of 3 and in 1
-  /// of 2 kill-cycle runs, while its few alarms per second need no shared memory.
-  bool no_shared_memory = false;
+  /// Shared memory: a profile with Fast DDS's built-in transports (shared memory and UDPv4)
+  /// keeps both; without it (the default, `--shared-memory` turns it on) it gets UDPv4 alone.
+  /// Why off (issue #13): a process restarted after `kill -9` on the shared-memory transport
+  /// stays deaf to its live peers now and then (they go on writing to the dead process's port):
+  /// a restarted console in 1 run of 3 (and 3 of the first 4 kill-cycle runs failed, one with
+  /// the zombie janitor already in), a restarted monitor in 2 of 11 runs of
+  /// integration.monitor_restart (samples=0), none of 8 on UDPv4.
+  bool shared_memory = false;
 };
 
 /// $FDI_PROFILES_FILE, else the deploy/profiles/fdi_profiles.xml of the source tree.
@@ -60,7 +63,8 @@ struct EndpointProfiles {
 EndpointProfiles ReadEndpointProfiles(const std::string& file);
 
 /// Names of the participant profiles the shipped XML defines.
-/// "default" (shared memory + UDPv4), "udp_only" (UDPv4 only, every interface),
+/// "default" (Fast DDS's built-ins: UDPv4, and shared memory with NodeConfig::shared_memory),
+/// "udp_only" (UDPv4 only, every interface),
 /// "udp_loopback" (UDPv4 on 127.0.0.1 only: network tests on one host),
 /// "discovery_client" (client of a Discovery Server at 127.0.0.1:11811).
 
