@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "fdi/services/alarm_id.hpp"
 #include "fdi/services/conversions.hpp"
 
 namespace fdi::services {
@@ -90,24 +91,18 @@ std::vector<msg::Alarm> AlarmBoard::BeginRun(std::uint32_t platoon, const std::s
               "); was: " + e.latest.alarm.message());
     closing.push_back(std::move(a));
   }
+  decision::FdiEvent e;
+  e.t_s = t_s;
+  e.type = decision::EventType::kMonitorRestarted;
+  e.level = decision::EventLevel::kSystem;
+  e.reason = "monitor_restart";
+  e.message = "monitor run " + run + " replaced run " + old_run + ": " +
+              std::to_string(closing.size()) + " active alarm(s) of the old run closed";
   msg::Alarm restart;
-  restart.alarm_id("p" + std::to_string(platoon) + "/monitor");
+  FillAlarm(e, platoon, &restart);
+  restart.alarm_id(AlarmIdOf(static_cast<int>(platoon), e));
   restart.monitor_run(run);
   restart.seq(0);
-  restart.event(msg::EVENT_MONITOR_RESTARTED);
-  restart.level(msg::LEVEL_SYSTEM);
-  restart.state(msg::STATE_CLEARED);
-  restart.platoon_id(platoon);
-  restart.spacing(-1);
-  restart.vehicle(-1);
-  restart.value(NAN);
-  restart.threshold(NAN);
-  restart.onset_s(NAN);
-  restart.t_s(t_s);
-  restart.reason("monitor_restart");
-  restart.corrects_vehicle(-1);
-  restart.message("monitor run " + run + " replaced run " + old_run + ": " +
-                  std::to_string(closing.size()) + " active alarm(s) of the old run closed");
   closing.insert(closing.begin(), std::move(restart));
   SwitchRun(platoon, run);
   return closing;

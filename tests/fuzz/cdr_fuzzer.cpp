@@ -129,9 +129,10 @@ void OnAlarm(const msg::Alarm& a) {
   (void)LevelName(a.level());
   (void)EventName(a.event());
   (void)StateName(a.state());
-  const BoardEntry& entry = c.board->Apply(change);
-  (void)AlarmEntryJson(entry);
-  c.hub->UpdateAlarm(entry);
+  const BoardEntry* entry = c.board->Apply(change);  // nullptr: a change of an ended run
+  if (entry == nullptr) return;
+  (void)AlarmEntryJson(*entry);
+  c.hub->UpdateAlarm(*entry);
 }
 
 void OnStatus(const msg::FleetStatus& s) {

@@ -146,7 +146,9 @@ TEST(AlarmBoard, ARestartedMonitorsRunClosesTheOldRunsActiveAlarms) {
   }
   // Nothing of the dead run is active; what no operator acknowledged stays to be acknowledged.
   for (const auto& [id, e] : b.entries()) {
-    if (e.latest.alarm.platoon_id() == 0) EXPECT_FALSE(e.active()) << id;
+    if (e.latest.alarm.platoon_id() == 0) {
+      EXPECT_FALSE(e.active()) << id;
+    }
   }
   EXPECT_EQ(StateOf(b, "p0/system/r1"), IsaState::kClearedUnacknowledged);
   EXPECT_EQ(StateOf(b, "p0/diagnosis/v1/ir_front"), IsaState::kCleared);  // acknowledged before
