@@ -33,6 +33,7 @@
 #include "fdi/common/error.hpp"
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/alarm_id.hpp"
+#include "fdi/services/checked_type.hpp"
 #include "fdi/services/conversions.hpp"
 #include "fdi/sim/fault.hpp"
 #include "fdi/sim/sensor_fault_injector.hpp"
@@ -55,10 +56,11 @@ constexpr std::int64_t kTicks = 6000;  // its run's length
 constexpr double kPeriodS = 0.01;
 constexpr std::int64_t kTickSlack = 1000000;  // as in rsu_monitor_app.cpp
 
-// Decodes `payload` as Fast DDS does on reception; false: dropped.
+// Decodes `payload` as Fast DDS does on reception with the services' type support (DdsNode
+// registers CheckedPubSubType); false: dropped.
 template <class PubSubType, class Message>
 bool Decode(const std::uint8_t* data, std::size_t size, Message* out) {
-  PubSubType type;
+  CheckedPubSubType<PubSubType> type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
   if (size > 0) std::memcpy(payload.data, data, size);
   payload.length = static_cast<std::uint32_t>(size);

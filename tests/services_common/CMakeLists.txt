@@ -24,3 +24,6 @@ target_link_libraries(runtime_test PRIVATE fdi::services_common)
 # Shared-memory files of dead participants removed, live ones kept (a temporary folder).
 fdi_add_test(shm_janitor_test shm_janitor_test.cpp)
 target_link_libraries(shm_janitor_test PRIVATE fdi::services_common)
+# Malformed payloads refused by the services' type support (CheckedPubSubType; no participant).
+fdi_add_test(checked_type_test checked_type_test.cpp)
+target_link_libraries(checked_type_test PRIVATE fdi::services_common)

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "fdi/services/checked_type.hpp"
 #include "fdi/services/discovered_writers.hpp"
 
 namespace fdi::services {
@@ -79,10 +80,11 @@ class DdsNode {
   DdsNode(const DdsNode&) = delete;
   DdsNode& operator=(const DdsNode&) = delete;
 
-  /// The topic `name` of type T (a fastddsgen PubSubType), registered on first use.
+  /// The topic `name` of type T (a fastddsgen PubSubType), registered on first use, with a
+  /// deserialize() that refuses malformed payloads (CheckedPubSubType).
   template <class PubSubType>
   eprosima::fastdds::dds::Topic* topic(const std::string& name) {
-    eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+    eprosima::fastdds::dds::TypeSupport type(new CheckedPubSubType<PubSubType>());
     return Topic(name, type);
   }
 
