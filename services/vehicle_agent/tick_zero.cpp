@@ -64,4 +64,43 @@ StartVerdict CheckStart(const StartAnnouncement& a, const LocalRun& run, std::in
   return v;
 }
 
+StartVerdict CheckEpochOption(std::int64_t epoch_unix_ms, const LocalRun& run,
+                              std::int64_t now_unix_ms) {
+  using Kind = StartVerdict::Kind;
+  if (epoch_unix_ms < kMinEpochUnixMs || epoch_unix_ms > kMaxEpochUnixMs) {
+    return {Kind::kRefuse,
+            fmt::format("--epoch {} is not a time between 2000 and 3000 in Unix milliseconds "
+                        "(now is {}; seconds need three more digits)",
+                        epoch_unix_ms, now_unix_ms)};
+  }
+  const std::int64_t ahead_ms = epoch_unix_ms - now_unix_ms;
+  if (-ahead_ms > RunWallMs(run)) {
+    return {Kind::kRefuse,
+            fmt::format("--epoch {} started the run {:.1f} s ago and it lasts {:.1f} s: it is "
+                        "over (or this host's clock is apart)",
+                        epoch_unix_ms, static_cast<double>(-ahead_ms) / 1000.0,
+                        static_cast<double>(RunWallMs(run)) / 1000.0)};
+  }
+  if (static_cast<double>(ahead_ms) > kMaxEpochLeadS * 1000.0) {
+    return {
+        Kind::kRefuse,
+        fmt::format("--epoch {} is {:.1f} h ahead of this host's clock (at most {:.0f} h): a "
+                    "mistyped value?",
+                    epoch_unix_ms, static_cast<double>(ahead_ms) / 3.6e6, kMaxEpochLeadS / 3600.0)};
+  }
+  if (static_cast<double>(ahead_ms) > kMaxStartLeadS * 1000.0) {
+    return {Kind::kAdoptWithWarning,
+            fmt::format("--epoch {} is {:.1f} s ahead: waiting for tick 0", epoch_unix_ms,
+                        static_cast<double>(ahead_ms) / 1000.0)};
+  }
+  if (ahead_ms < 0) {
+    const double period_ms = run.period_s / run.time_scale * 1000.0;
+    return {Kind::kAdoptWithWarning,
+            fmt::format("--epoch {} was {:.2f} s ago: catching up {} ticks (their samples late)",
+                        epoch_unix_ms, static_cast<double>(-ahead_ms) / 1000.0,
+                        static_cast<std::int64_t>(static_cast<double>(-ahead_ms) / period_ms))};
+  }
+  return {};
+}
+
 }  // namespace fdi::services

@@ -66,4 +66,19 @@ StartVerdict CheckStart(const StartAnnouncement& a, const LocalRun& run, std::in
 /// Wall-clock length of a run [ms].
 std::int64_t RunWallMs(const LocalRun& run);
 
+/// The span of an --epoch: Unix ms from 2000-01-01 to 3000-01-01 UTC (a value below is most
+/// likely seconds, or a typo; beyond, the agent's clock arithmetic would overflow).
+inline constexpr std::int64_t kMinEpochUnixMs = 946'684'800'000;
+inline constexpr std::int64_t kMaxEpochUnixMs = 32'503'680'000'000;
+/// How far ahead an --epoch may put tick 0: a day (the hosts of a site may be started by hand
+/// minutes apart; a day more is a mistyped value, and the agent would wait for it silently).
+inline constexpr double kMaxEpochLeadS = 86400.0;
+
+/// Checks this agent's own --epoch at `now_unix_ms`: refused outside [kMinEpochUnixMs,
+/// kMaxEpochUnixMs], for a run already over (every tick would be published at once, all of
+/// them late), and more than kMaxEpochLeadS ahead; a warning more than kMaxStartLeadS ahead
+/// (the agent waits) or once tick 0 is past (it catches up, its early samples late).
+StartVerdict CheckEpochOption(std::int64_t epoch_unix_ms, const LocalRun& run,
+                              std::int64_t now_unix_ms);
+
 }  // namespace fdi::services

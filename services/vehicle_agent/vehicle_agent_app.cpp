@@ -39,6 +39,13 @@ VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config) : config_(std::move(
     throw InvalidArgument("--vehicle " + std::to_string(config_.vehicle) + " is not in 0.." +
                           std::to_string(n_ - 1) + " (scenario " + config_.run.scenario + ")");
   }
+  if (config_.epoch_unix_ms) {
+    const StartVerdict v =
+        CheckEpochOption(*config_.epoch_unix_ms,
+                         LocalRun{config_.time_scale, ticks_, scenario_.sim.period_s}, UnixMs());
+    if (v.kind == StartVerdict::Kind::kRefuse) throw InvalidArgument(v.message);
+    if (v.kind == StartVerdict::Kind::kAdoptWithWarning) spdlog::warn("{}", v.message);
+  }
   own_length_m_ = scenario_.sim.platoon.length_m[config_.vehicle];
   replay_faults_ = std::make_unique<sim::SensorFaultInjector>(scenario_.sim.seed, config_.vehicle);
 

@@ -95,6 +95,14 @@ expect_refused "--neighbour-wait: must be a finite number" \
   "${AGENT[@]}" --scenario "$SCENARIO" --neighbour-wait -1
 expect_refused "--discovery-timeout: must be a finite number" \
   "${AGENT[@]}" --scenario "$SCENARIO" --discovery-timeout inf
+# --epoch: seconds instead of milliseconds, a run already over, a tick 0 a year ahead.
+now_ms=$(date +%s%3N)
+expect_refused "is not a time between 2000 and 3000 in Unix milliseconds" \
+  "${AGENT[@]}" --scenario "$SCENARIO" --epoch "$((now_ms / 1000))"
+expect_refused "s ago and it lasts 100.0 s: it is over" \
+  "${AGENT[@]}" --scenario "$SCENARIO" --epoch "$((now_ms - 200000))"
+expect_refused "h ahead of this host's clock (at most 24 h)" \
+  "${AGENT[@]}" --scenario "$SCENARIO" --epoch "$((now_ms + 365 * 86400000))"
 for option in --frame-wait --max-frame-wait --silence-timeout --network-window; do
   expect_refused "$option: must be a finite number" "${MONITOR[@]}" --scenario "$SCENARIO" "$option" nan
 done

@@ -93,5 +93,39 @@ TEST(TickZeroTest, AnotherRunLengthIsWarnedOfNotRefused) {
   EXPECT_NE(v.message.find("3000 ticks, this agent 6000"), std::string::npos) << v.message;
 }
 
+// --epoch (issue #13): a value that cannot be this run's tick 0 is refused before the agent
+// makes its participant, with what is wrong; one that makes it wait or catch up is said.
+TEST(TickZeroTest, AnEpochOutsideTwoThousandToThreeThousandIsRefused) {
+  for (std::int64_t epoch :
+       {std::int64_t{0}, std::int64_t{-5}, kNow / 1000, std::int64_t{9'223'372'036'854'775'807}}) {
+    const StartVerdict v = CheckEpochOption(epoch, kRun, kNow);
+    EXPECT_EQ(v.kind, Kind::kRefuse) << epoch;
+    EXPECT_NE(v.message.find("between 2000 and 3000 in Unix milliseconds"), std::string::npos)
+        << v.message;
+  }
+}
+
+TEST(TickZeroTest, AnEpochWhoseRunIsOverIsRefused) {
+  const StartVerdict v = CheckEpochOption(kNow - RunWallMs(kRun) - 1, kRun, kNow);
+  EXPECT_EQ(v.kind, Kind::kRefuse);
+  EXPECT_NE(v.message.find("it is over"), std::string::npos) << v.message;
+  EXPECT_NE(CheckEpochOption(kNow - RunWallMs(kRun), kRun, kNow).kind, Kind::kRefuse);
+}
+
+TEST(TickZeroTest, AnEpochMoreThanADayAheadIsRefusedLessIsWaitedFor) {
+  const auto day_ms = static_cast<std::int64_t>(kMaxEpochLeadS * 1000);
+  EXPECT_EQ(CheckEpochOption(kNow + day_ms + 1, kRun, kNow).kind, Kind::kRefuse);
+  const StartVerdict wait = CheckEpochOption(kNow + day_ms, kRun, kNow);
+  EXPECT_EQ(wait.kind, Kind::kAdoptWithWarning);
+  EXPECT_NE(wait.message.find("waiting for tick 0"), std::string::npos) << wait.message;
+  EXPECT_EQ(CheckEpochOption(kNow + 3000, kRun, kNow).kind, Kind::kAdopt);
+}
+
+TEST(TickZeroTest, AnEpochJustPastIsAdoptedWithTheTicksToCatchUp) {
+  const StartVerdict v = CheckEpochOption(kNow - 1000, kRun, kNow);
+  EXPECT_EQ(v.kind, Kind::kAdoptWithWarning);
+  EXPECT_NE(v.message.find("catching up 1000 ticks"), std::string::npos) << v.message;
+}
+
 }  // namespace
 }  // namespace fdi::services
