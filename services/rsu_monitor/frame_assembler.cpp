@@ -99,6 +99,24 @@ bool FrameAssembler::PopReady(Clock::time_point now, const std::function<bool(in
     settled = Settled(p, static_cast<std::size_t>(v));
   }
   if (!settled && now - p.first_arrival < wait_) return false;
+  const std::int64_t gap = last_released_ >= 0 ? it->first - last_released_ - 1 : 0;
+  if (gap > 0 && gap <= kMaxFilledTicks) {
+    // A tick between the last released and this one got no piece at all: released first,
+    // empty (every piece missing), as the tick it is.
+    const auto n = static_cast<std::size_t>(n_);
+    *out = PendingFrame{};
+    out->tick = last_released_ + 1;
+    out->first_arrival = p.first_arrival;
+    out->samples.resize(n);
+    out->have.assign(n, 0);
+    out->position_m.assign(n, std::nan(""));
+    out->have_truth.assign(n, 0);
+    out->nothing_arrived = true;
+    last_released_ = out->tick;
+    ++filled_ticks_;
+    return true;
+  }
+  if (gap > kMaxFilledTicks) skipped_ticks_ += static_cast<std::uint64_t>(gap);
   released_.emplace_back(it->first, p.first_arrival);
   if (released_.size() > kReleasedKept) released_.pop_front();
   *out = std::move(it->second);

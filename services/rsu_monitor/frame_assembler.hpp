@@ -23,6 +23,8 @@ struct PendingFrame {
   std::vector<double> position_m;  ///< n; simulation truth, meaningful where `have_truth`.
   std::vector<char> have_truth;
   std::int64_t newest_stamp_ns = 0;  ///< Publication stamp of the newest sample.
+  /// A tick of which no piece of any vehicle arrived (FrameAssembler fills the gap with it).
+  bool nothing_arrived = false;
 
   /// The vehicles whose sample is missing, " 1 3" (for logs).
   std::string MissingList() const;
@@ -38,6 +40,14 @@ struct PendingFrame {
 /// second sample of one vehicle and tick a duplicate (both refused and counted by the caller). No
 /// DDS: time is given.
 ///
+/// A tick of which no piece at all arrived between two released ones (every vehicle's sample
+/// and truth lost, or a stall longer than the readers' history) is still a tick: it is
+/// released as a frame of missing pieces (nothing_arrived) just before the next tick that did
+/// get pieces, once that one is ready, so that the FDI steps once per tick (its discrete-time
+/// filters assume it) and the gap shows as missing data rather than silently (issue #13: a
+/// monitor once skipped 336 ticks, 3.4 s, with no alarm). At most kMaxFilledTicks in a row;
+/// a longer gap is left out (the FDI's state jumps).
+///
 /// The frame wait adapts to the network (issue #11): it is 1.5 × the largest lag seen over the
 /// last `kLagWindow` samples — a sample's lag is how long after the first piece of its frame it
 /// arrived, late ones included — within [frame_wait, max_frame_wait]. A network that delays and
@@ -50,6 +60,8 @@ class FrameAssembler {
 
   /// Samples over which the largest lag is taken.
   static constexpr int kLagWindow = 3000;
+  /// The longest gap of ticks without any piece that is filled with missing frames.
+  static constexpr std::int64_t kMaxFilledTicks = 10000;
 
   /// @param with_truth wait for each vehicle's truth too (simulation: the emulated roadside
   ///        sensor needs it).
@@ -70,6 +82,9 @@ class FrameAssembler {
 
   /// The newest tick released (−1 before any).
   std::int64_t last_released() const { return last_released_; }
+  /// Frames released with nothing in them (gaps filled), and ticks left out (gaps too long).
+  std::uint64_t filled_ticks() const { return filled_ticks_; }
+  std::uint64_t skipped_ticks() const { return skipped_ticks_; }
   /// The frame wait now.
   Clock::duration frame_wait() const { return wait_; }
   bool with_truth() const { return with_truth_; }
@@ -91,6 +106,7 @@ class FrameAssembler {
   // First arrival of the recently released ticks (for the lag of a late sample), oldest first.
   std::deque<std::pair<std::int64_t, Clock::time_point>> released_;
   decision::SlidingMax lag_s_{kLagWindow};
+  std::uint64_t filled_ticks_ = 0, skipped_ticks_ = 0;
 };
 
 /// The pipeline's frame of a released tick: each vehicle's sample (every reading NaN where it

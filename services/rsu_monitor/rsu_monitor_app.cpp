@@ -247,9 +247,19 @@ void RsuMonitorApp::ProcessFrame(const PendingFrame& p, Clock::time_point now) {
   roadside_->Measure(p, &frame_);
   bridge_->Bridge(p, assembler_->with_truth(), &frame_);
   ++counters_.frames;
+  if (p.nothing_arrived && empty_since_tick_ < 0) empty_since_tick_ = p.tick;
+  if (!p.nothing_arrived && empty_since_tick_ >= 0) {
+    spdlog::warn(
+        "ticks {}..{} ({}): no sample or truth of any vehicle arrived (lost, or a stall beyond "
+        "the readers' history); processed as missing data",
+        empty_since_tick_, p.tick - 1, p.tick - empty_since_tick_);
+    empty_since_tick_ = -1;
+  }
   if (!complete) {
     ++counters_.incomplete_frames;
-    if (counters_.incomplete_frames <= 5 || spdlog::should_log(spdlog::level::debug)) {
+    if (p.nothing_arrived) {
+      // said once per gap, above
+    } else if (counters_.incomplete_frames <= 5 || spdlog::should_log(spdlog::level::debug)) {
       spdlog::info("frame {} assembled without vehicle(s){}", p.tick, p.MissingList());
     }
   }
@@ -346,11 +356,12 @@ int RsuMonitorApp::Run() {
     restarts += l.restarts;
   }
   spdlog::info(
-      "summary: frames={} incomplete={} samples={} late={} duplicate={} unknown={} "
-      "foreign_writer={} invalid={} bridged={} suppressed={} alarms={} lost={} seq_restarts={} "
-      "cpu_s={:.3f} cpu_us_per_sample={:.1f}",
-      c.frames, c.incomplete_frames, c.samples, c.late, c.duplicate, c.unknown, c.foreign_writer,
-      c.invalid, c.bridged_samples, c.suppressed_events, c.alarms_published, lost, restarts, cpu,
+      "summary: frames={} incomplete={} empty={} skipped_ticks={} samples={} late={} duplicate={} "
+      "unknown={} foreign_writer={} invalid={} bridged={} suppressed={} alarms={} lost={} "
+      "seq_restarts={} cpu_s={:.3f} cpu_us_per_sample={:.1f}",
+      c.frames, c.incomplete_frames, assembler_->filled_ticks(), assembler_->skipped_ticks(),
+      c.samples, c.late, c.duplicate, c.unknown, c.foreign_writer, c.invalid, c.bridged_samples,
+      c.suppressed_events, c.alarms_published, lost, restarts, cpu,
       c.samples ? 1e6 * cpu / static_cast<double>(c.samples) : 0.0);
   // Each vehicle's stream over the last window (one line each: the figures FleetStatus had).
   for (int v = 0; v < n_; ++v) {

@@ -112,6 +112,8 @@ class RsuMonitorApp {
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
 
   std::int64_t last_processed_tick_ = -1;
+  // The first tick of the current run of frames of which nothing arrived (−1: none).
+  std::int64_t empty_since_tick_ = -1;
   double logged_frame_wait_s_ = 0.0;
   std::vector<decision::FdiEvent> events_, changes_;
   pipeline::MonitorFrame frame_;

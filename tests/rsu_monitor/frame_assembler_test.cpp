@@ -189,6 +189,52 @@ TEST(FrameAssembler, TheFrameWaitAdaptsToLatePiecesWithinItsBounds) {
   EXPECT_EQ(a.frame_wait(), 100ms);
 }
 
+// Ticks of which nothing at all arrived are still ticks (issue #13: 336 ticks skipped with no
+// alarm): released empty, in order, once the next tick with pieces is ready.
+TEST(FrameAssembler, TicksOfWhichNothingArrivedAreReleasedEmptyInOrder) {
+  FrameAssembler a(2, false, 100ms);
+  const auto t0 = Clock::now();
+  PendingFrame f;
+  for (int v = 0; v < 2; ++v) a.AddSample(Sample(v, 10), 0, t0);
+  ASSERT_TRUE(a.PopReady(t0, kNobodySilent, &f));
+  EXPECT_EQ(f.tick, 10);
+  EXPECT_FALSE(f.nothing_arrived);
+  // Ticks 11..13 lost for both vehicles; 14 arrives from vehicle 0 only.
+  a.AddSample(Sample(0, 14), 0, t0);
+  EXPECT_FALSE(a.PopReady(t0 + 50ms, kNobodySilent, &f)) << "14 is not ready: neither are 11..13";
+  for (std::int64_t tick = 11; tick <= 13; ++tick) {
+    ASSERT_TRUE(a.PopReady(t0 + 100ms, kNobodySilent, &f));
+    EXPECT_EQ(f.tick, tick);
+    EXPECT_TRUE(f.nothing_arrived);
+    EXPECT_EQ(f.MissingList(), " 0 1");
+    pipeline::MonitorFrame m;
+    EXPECT_FALSE(FillSamples(f, 0.01, &m));
+    EXPECT_TRUE(std::isnan(m.samples[0].accel_m_s2));
+  }
+  ASSERT_TRUE(a.PopReady(t0 + 100ms, kNobodySilent, &f));
+  EXPECT_EQ(f.tick, 14);
+  EXPECT_FALSE(f.nothing_arrived);
+  EXPECT_EQ(f.MissingList(), " 1");
+  EXPECT_EQ(a.filled_ticks(), 3u);
+  EXPECT_EQ(a.skipped_ticks(), 0u);
+  EXPECT_EQ(a.AddSample(Sample(1, 12), 0, t0 + 110ms), Added::kLate);
+}
+
+TEST(FrameAssembler, TheFirstFrameIsNotPrecededByEmptyOnesNorIsAGapBeyondTheBound) {
+  FrameAssembler a(1, false, 100ms);
+  const auto t0 = Clock::now();
+  PendingFrame f;
+  a.AddSample(Sample(0, 4500), 0, t0);  // a monitor started mid-run
+  ASSERT_TRUE(a.PopReady(t0, kNobodySilent, &f));
+  EXPECT_EQ(f.tick, 4500);
+  const std::int64_t far = 4500 + FrameAssembler::kMaxFilledTicks + 2;
+  a.AddSample(Sample(0, far), 0, t0);
+  ASSERT_TRUE(a.PopReady(t0, kNobodySilent, &f));
+  EXPECT_EQ(f.tick, far);
+  EXPECT_EQ(a.filled_ticks(), 0u);
+  EXPECT_EQ(a.skipped_ticks(), static_cast<std::uint64_t>(FrameAssembler::kMaxFilledTicks + 1));
+}
+
 TEST(FrameAssembler, WithoutAMostTheWaitStaysPut) {
   FrameAssembler a(2, false, 100ms);
   const auto t = Clock::now();
