@@ -49,6 +49,17 @@ std::vector<FdiEvent> RunFrom(const scenario::Scenario& sc, double start_s,
   return events;
 }
 
+// The diagnoses are paper C's two faults, in order (vehicle 1 ir_front, vehicle 2 encoder_right),
+// and nothing else.
+void ExpectThePaperCFaultsOnly(const std::vector<FdiEvent>& events, int seed) {
+  const auto d = Diagnoses(events);
+  ASSERT_EQ(d.size(), 2u) << "seed " << seed << "\n" << Describe(events);
+  EXPECT_EQ(d[0].vehicle, 1);
+  EXPECT_EQ(d[0].component, "ir_front");
+  EXPECT_EQ(d[1].vehicle, 2);
+  EXPECT_EQ(d[1].component, "encoder_right");
+}
+
 TEST(MidRunStart, NoDecisionInTheFirstWarmUpAfterTheFirstFrame) {
   scenario::Scenario sc = PaperScenario("paper_c");
   for (int seed = 1; seed <= kSeeds; ++seed) {
@@ -94,12 +105,7 @@ TEST(MidRunStart, FramesWithoutSamplesFirstDoNotShortenTheWarmUp) {
       if (e.level == EventLevel::kData) continue;
       EXPECT_GE(e.t_s, 42.67 + sc.fdi.warmup_s) << "seed " << seed << "\n" << Describe(events);
     }
-    const auto d = Diagnoses(events);
-    ASSERT_EQ(d.size(), 2u) << "seed " << seed << "\n" << Describe(events);
-    EXPECT_EQ(d[0].vehicle, 1);
-    EXPECT_EQ(d[0].component, "ir_front");
-    EXPECT_EQ(d[1].vehicle, 2);
-    EXPECT_EQ(d[1].component, "encoder_right");
+    ExpectThePaperCFaultsOnly(events, seed);
   }
 }
 
@@ -112,12 +118,7 @@ TEST(MidRunStart, TwoFaultsAtItsFirstDecisionAreNotTheLeader) {
   for (int seed = 1; seed <= kSeeds; ++seed) {
     sc.sim.seed = seed;
     const auto events = RunFrom(sc, 48.41, 50.25);
-    const auto d = Diagnoses(events);
-    ASSERT_EQ(d.size(), 2u) << "seed " << seed << "\n" << Describe(events);
-    EXPECT_EQ(d[0].vehicle, 1);
-    EXPECT_EQ(d[0].component, "ir_front");
-    EXPECT_EQ(d[1].vehicle, 2);
-    EXPECT_EQ(d[1].component, "encoder_right");
+    ExpectThePaperCFaultsOnly(events, seed);
   }
 }
 
