@@ -22,6 +22,12 @@ StartVerdict CheckStart(const StartAnnouncement& a, const LocalRun& run, std::in
                                        "--time-scale)",
                                        who, a.time_scale, run.time_scale)};
   }
+  if (a.epoch_unix_ms < kMinEpochUnixMs || a.epoch_unix_ms > kMaxEpochUnixMs) {
+    // Checked first: the differences below would overflow (cdr_fuzzer: an epoch near −2^63).
+    return {Kind::kRefuse, fmt::format("{} announces tick 0 at {} Unix ms: not a time between "
+                                       "2000 and 3000",
+                                       who, a.epoch_unix_ms)};
+  }
   const std::int64_t ahead_ms = a.epoch_unix_ms - now_unix_ms;
   if (static_cast<double>(ahead_ms) > kMaxStartLeadS * 1000.0) {
     return {Kind::kRefuse,

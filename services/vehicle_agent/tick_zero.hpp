@@ -55,7 +55,8 @@ inline constexpr double kMaxStartLeadS = 60.0;
 inline constexpr std::int64_t kClockWarnMs = 50;
 
 /// Checks `a` against this agent's run at `now_unix_ms`:
-/// - refused: another time scale (the agents would drift apart at once); a tick 0 so far past
+/// - refused: another time scale (the agents would drift apart at once); a tick 0 outside
+///   [kMinEpochUnixMs, kMaxEpochUnixMs]; a tick 0 so far past
 ///   that the whole run is over; a tick 0 more than kMaxStartLeadS ahead (clocks apart).
 /// - warning: another run length (the agents stop at different ticks); a reception more than
 ///   kClockWarnMs away from the source timestamp (clock offset + one-way delay; checked only

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace fdi::services {
 namespace {
 
@@ -91,6 +93,18 @@ TEST(TickZeroTest, AnotherRunLengthIsWarnedOfNotRefused) {
   const StartVerdict v = CheckStart(a, kRun, kNow);
   EXPECT_EQ(v.kind, Kind::kAdoptWithWarning);
   EXPECT_NE(v.message.find("3000 ticks, this agent 6000"), std::string::npos) << v.message;
+}
+
+// cdr_fuzzer: an announced tick 0 near −2^63 overflowed CheckStart's difference with now (UBSan).
+TEST(TickZeroTest, AnAnnouncedTickZeroOutsideTwoThousandToThreeThousandIsRefused) {
+  for (std::int64_t epoch : {std::numeric_limits<std::int64_t>::min(), std::int64_t{-1700000000000},
+                             std::numeric_limits<std::int64_t>::max(), kNow / 1000}) {
+    StartAnnouncement a = Fresh();
+    a.epoch_unix_ms = epoch;
+    const StartVerdict v = CheckStart(a, kRun, kNow);
+    EXPECT_EQ(v.kind, Kind::kRefuse) << epoch;
+    EXPECT_NE(v.message.find("not a time between 2000 and 3000"), std::string::npos) << v.message;
+  }
 }
 
 // --epoch (issue #13): a value that cannot be this run's tick 0 is refused before the agent
