@@ -1,7 +1,5 @@
 #include "alarm_board.hpp"
 
-#include <cmath>
-
 #include "fdi/services/alarm_id.hpp"
 #include "fdi/services/conversions.hpp"
 

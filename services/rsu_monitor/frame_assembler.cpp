@@ -41,19 +41,23 @@ void FrameAssembler::RecordLag(Clock::duration lag) {
   wait_ = std::clamp(wanted, min_wait_, max_wait_);
 }
 
+void FrameAssembler::StartFrame(std::int64_t tick, Clock::time_point first_arrival,
+                                PendingFrame* p) const {
+  const auto n = static_cast<std::size_t>(n_);
+  p->tick = tick;
+  p->first_arrival = first_arrival;
+  p->samples.assign(n, sim::SensorSample{});
+  p->have.assign(n, 0);
+  p->position_m.assign(n, std::nan(""));
+  p->have_truth.assign(n, 0);
+  p->newest_stamp_ns = 0;
+  p->nothing_arrived = false;
+}
+
 PendingFrame& FrameAssembler::PendingFor(std::int64_t tick, Clock::time_point now) {
   auto [it, inserted] = pending_.try_emplace(tick);
-  PendingFrame& p = it->second;
-  if (inserted) {
-    const auto n = static_cast<std::size_t>(n_);
-    p.tick = tick;
-    p.first_arrival = now;
-    p.samples.resize(n);
-    p.have.assign(n, 0);
-    p.position_m.assign(n, std::nan(""));
-    p.have_truth.assign(n, 0);
-  }
-  return p;
+  if (inserted) StartFrame(tick, now, &it->second);
+  return it->second;
 }
 
 FrameAssembler::Added FrameAssembler::AddSample(const sim::SensorSample& s, std::int64_t stamp_ns,
@@ -103,14 +107,7 @@ bool FrameAssembler::PopReady(Clock::time_point now, const std::function<bool(in
   if (gap > 0 && gap <= kMaxFilledTicks) {
     // A tick between the last released and this one got no piece at all: released first,
     // empty (every piece missing), as the tick it is.
-    const auto n = static_cast<std::size_t>(n_);
-    *out = PendingFrame{};
-    out->tick = last_released_ + 1;
-    out->first_arrival = p.first_arrival;
-    out->samples.resize(n);
-    out->have.assign(n, 0);
-    out->position_m.assign(n, std::nan(""));
-    out->have_truth.assign(n, 0);
+    StartFrame(last_released_ + 1, p.first_arrival, out);
     out->nothing_arrived = true;
     last_released_ = out->tick;
     ++filled_ticks_;

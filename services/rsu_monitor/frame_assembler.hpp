@@ -91,6 +91,8 @@ class FrameAssembler {
 
  private:
   PendingFrame& PendingFor(std::int64_t tick, Clock::time_point now);
+  /// Makes `*p` the frame of `tick` with every piece missing.
+  void StartFrame(std::int64_t tick, Clock::time_point first_arrival, PendingFrame* p) const;
   /// Vehicle v's piece of `p` is there or will never come (a newer one came).
   bool Settled(const PendingFrame& p, std::size_t v) const;
   /// A piece of tick `tick` arrived `lag` after the first piece of its frame.

@@ -257,9 +257,9 @@ void RsuMonitorApp::ProcessFrame(const PendingFrame& p, Clock::time_point now) {
   }
   if (!complete) {
     ++counters_.incomplete_frames;
-    if (p.nothing_arrived) {
-      // said once per gap, above
-    } else if (counters_.incomplete_frames <= 5 || spdlog::should_log(spdlog::level::debug)) {
+    // A frame of which nothing arrived is said once per gap, above.
+    if (!p.nothing_arrived &&
+        (counters_.incomplete_frames <= 5 || spdlog::should_log(spdlog::level::debug))) {
       spdlog::info("frame {} assembled without vehicle(s){}", p.tick, p.MissingList());
     }
   }

@@ -8,6 +8,18 @@
 
 namespace fdi::services {
 
+namespace {
+// A tick 0 CheckStart and CheckEpochOption may compute with (no overflow against now).
+bool IsPlausibleEpoch(std::int64_t unix_ms) {
+  return unix_ms >= kMinEpochUnixMs && unix_ms <= kMaxEpochUnixMs;
+}
+// The ticks of `run` in `wall_ms` of wall clock (what a late joiner catches up).
+std::int64_t TicksIn(std::int64_t wall_ms, const LocalRun& run) {
+  const double period_ms = run.period_s / run.time_scale * 1000.0;
+  return static_cast<std::int64_t>(static_cast<double>(wall_ms) / period_ms);
+}
+}  // namespace
+
 std::int64_t RunWallMs(const LocalRun& run) {
   return static_cast<std::int64_t>(
       std::llround(static_cast<double>(run.ticks) * run.period_s / run.time_scale * 1000.0));
@@ -22,7 +34,7 @@ StartVerdict CheckStart(const StartAnnouncement& a, const LocalRun& run, std::in
                                        "--time-scale)",
                                        who, a.time_scale, run.time_scale)};
   }
-  if (a.epoch_unix_ms < kMinEpochUnixMs || a.epoch_unix_ms > kMaxEpochUnixMs) {
+  if (!IsPlausibleEpoch(a.epoch_unix_ms)) {
     // Checked first: the differences below would overflow (cdr_fuzzer: an epoch near −2^63).
     return {Kind::kRefuse, fmt::format("{} announces tick 0 at {} Unix ms: not a time between "
                                        "2000 and 3000",
@@ -62,10 +74,8 @@ StartVerdict CheckStart(const StartAnnouncement& a, const LocalRun& run, std::in
                     who, std::llabs(offset_ms), offset_ms > 0 ? "earlier" : "later"));
   }
   if (late_ms > 0) {
-    const double period_ms = run.period_s / run.time_scale * 1000.0;
     warn(fmt::format("joining {:.2f} s after tick 0: catching up {} ticks (their samples late)",
-                     static_cast<double>(late_ms) / 1000.0,
-                     static_cast<std::int64_t>(static_cast<double>(late_ms) / period_ms)));
+                     static_cast<double>(late_ms) / 1000.0, TicksIn(late_ms, run)));
   }
   return v;
 }
@@ -73,7 +83,7 @@ StartVerdict CheckStart(const StartAnnouncement& a, const LocalRun& run, std::in
 StartVerdict CheckEpochOption(std::int64_t epoch_unix_ms, const LocalRun& run,
                               std::int64_t now_unix_ms) {
   using Kind = StartVerdict::Kind;
-  if (epoch_unix_ms < kMinEpochUnixMs || epoch_unix_ms > kMaxEpochUnixMs) {
+  if (!IsPlausibleEpoch(epoch_unix_ms)) {
     return {Kind::kRefuse,
             fmt::format("--epoch {} is not a time between 2000 and 3000 in Unix milliseconds "
                         "(now is {}; seconds need three more digits)",
@@ -100,11 +110,10 @@ StartVerdict CheckEpochOption(std::int64_t epoch_unix_ms, const LocalRun& run,
                         static_cast<double>(ahead_ms) / 1000.0)};
   }
   if (ahead_ms < 0) {
-    const double period_ms = run.period_s / run.time_scale * 1000.0;
     return {Kind::kAdoptWithWarning,
             fmt::format("--epoch {} was {:.2f} s ago: catching up {} ticks (their samples late)",
                         epoch_unix_ms, static_cast<double>(-ahead_ms) / 1000.0,
-                        static_cast<std::int64_t>(static_cast<double>(-ahead_ms) / period_ms))};
+                        TicksIn(-ahead_ms, run))};
   }
   return {};
 }

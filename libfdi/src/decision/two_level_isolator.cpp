@@ -60,13 +60,11 @@ void TwoLevelIsolator::OnSystemRaised(int channel, double t_s) {
 
 bool TwoLevelIsolator::EveryChannelExplainedByItsOwnCandidates() const {
   for (size_t j = 0; j < channel_vehicle_.size(); ++j) {
-    const int vehicle = channel_vehicle_[j];
-    if (vehicle < 0) continue;
+    if (channel_vehicle_[j] < 0) continue;
+    const Pending p = ChannelPending(static_cast<int>(j), raised_at_[j]);
     bool explained = false;
-    for (int v : {vehicle, vehicle - 1}) {
-      if (v > 0 && MatchSignature(FlagsRaisedSince(v, raised_at_[j] - o_.window_s))) {
-        explained = true;
-      }
+    for (int v : p.candidates) {
+      explained |= v > 0 && MatchSignature(FlagsRaisedSince(v, p.t_alarm - o_.window_s));
     }
     if (!explained) return false;
   }

@@ -85,6 +85,7 @@ Qos Apply(Qos q, const TopicSpec& t) {
 
 DataWriterQos Writer(const TopicSpec& t) {
   DataWriterQos q = Apply(DataWriterQos(DATAWRITER_QOS_DEFAULT), t);
+  if (t.vehicle_liveliness) q.liveliness().announcement_period = Duration_t(0, 250000000);
   q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(
       t.heartbeat_ms / 1000, static_cast<std::uint32_t>(t.heartbeat_ms % 1000) * 1000000u);
   return q;
@@ -93,17 +94,9 @@ DataReaderQos Reader(const TopicSpec& t) { return Apply(DataReaderQos(DATAREADER
 
 }  // namespace
 
-DataWriterQos SensorSampleWriterQos() {
-  DataWriterQos q = Writer(kSensorSampleSpec);
-  q.liveliness().announcement_period = Duration_t(0, 250000000);
-  return q;
-}
+DataWriterQos SensorSampleWriterQos() { return Writer(kSensorSampleSpec); }
 DataReaderQos SensorSampleReaderQos() { return Reader(kSensorSampleSpec); }
-DataWriterQos VehicleTruthWriterQos() {
-  DataWriterQos q = Writer(kVehicleTruthSpec);
-  q.liveliness().announcement_period = Duration_t(0, 250000000);
-  return q;
-}
+DataWriterQos VehicleTruthWriterQos() { return Writer(kVehicleTruthSpec); }
 DataReaderQos VehicleTruthReaderQos() { return Reader(kVehicleTruthSpec); }
 DataWriterQos AlarmWriterQos() { return Writer(kAlarmSpec); }
 DataReaderQos AlarmReaderQos() { return Reader(kAlarmSpec); }
