@@ -46,6 +46,11 @@ if(FDI_SANITIZE)
   if(FDI_SANITIZE MATCHES "undefined")
     add_compile_options(-fno-sanitize-recover=undefined)
   endif()
+  # gcc's flow analysis under ASan reports -Wmaybe-uninitialized inside libstdc++'s <regex>
+  # (std::function moves, GCC bug 105562): not a finding of ours, and noise in every build log.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 # libFuzzer (docs/ROBUSTNESS.md, "Fuzzing"): the coverage instrumentation and the sanitizers on
 # every target; only the fuzzers' executables link libFuzzer's main (tests/fuzz).

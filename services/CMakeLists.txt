@@ -42,10 +42,17 @@ function(fdi_add_service name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endfunction()
 
+# The platoon's tick clock (agents and monitor), without DDS.
+add_library(fdi_platoon_schedule STATIC common/src/platoon_schedule.cpp)
+target_include_directories(fdi_platoon_schedule PUBLIC common/include)
+target_link_libraries(fdi_platoon_schedule PUBLIC fdi::fdi spdlog::spdlog PRIVATE fdi_warnings)
+target_link_libraries(fdi_services_common PUBLIC fdi_platoon_schedule)
+
 # The agent's start agreement is a library so that tests can use it without DDS.
 add_library(fdi_vehicle_agent_lib STATIC vehicle_agent/tick_zero.cpp)
 target_include_directories(fdi_vehicle_agent_lib PUBLIC vehicle_agent)
-target_link_libraries(fdi_vehicle_agent_lib PUBLIC spdlog::spdlog PRIVATE fdi_warnings)
+target_link_libraries(fdi_vehicle_agent_lib PUBLIC fdi_platoon_schedule spdlog::spdlog
+                      PRIVATE fdi_warnings)
 fdi_add_service(vehicle_agent vehicle_agent/main.cpp vehicle_agent/vehicle_agent_app.cpp)
 target_link_libraries(vehicle_agent PRIVATE fdi_vehicle_agent_lib)
 # The monitor's parts are a library so that tests can use them without DDS.

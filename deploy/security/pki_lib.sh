@@ -170,7 +170,8 @@ pki_grant() {
 # service instance. Roles:
 #   vehicle  publishes its own samples and truth (partition p<P>_veh_<V>) and the platoon's tick
 #            0; reads its neighbours' truth, tick 0 announcements and fault commands
-#   monitor  reads every vehicle's samples and truth (p<P>_veh_*); publishes alarms and status
+#   monitor  reads every vehicle's samples and truth (p<P>_veh_*) and the tick 0 announcements
+#            (it refuses pieces ahead of the platoon's schedule); publishes alarms and status
 #   console  reads alarms, status and acks; publishes acks and fault commands
 #   bench    the latency harness (benchmarks/): its own bench/* topics, and reads alarms
 pki_role_grant() {
@@ -192,7 +193,7 @@ pki_role_grant() {
     monitor)
       pki_grant "$name" "$from" "$to" \
         "$(pki_rule - - "fdi/sensor_sample fdi/vehicle_truth" "p${platoon}_veh_*")" \
-        "$(pki_rule "fdi/alarm fdi/fleet_status" - -  -)"
+        "$(pki_rule "fdi/alarm fdi/fleet_status" - "fdi/platoon_start" -)"
       ;;
     console)
       pki_grant "$name" "$from" "$to" \

@@ -14,6 +14,8 @@ struct MonitorCounters {
   std::uint64_t unknown = 0;            ///< Samples of a vehicle id outside the roster.
   std::uint64_t foreign_writer = 0;     ///< Samples of a second writer claiming a vehicle.
   std::uint64_t invalid = 0;            ///< Samples with an impossible tick or time.
+  std::uint64_t ahead = 0;              ///< Samples of a tick ahead of the platoon's schedule.
+  std::uint64_t unscheduled = 0;        ///< Samples before any tick 0 was announced.
   std::uint64_t suppressed_events = 0;  ///< Events of a silent vehicle not published.
   std::uint64_t bridged_samples = 0;    ///< Missing samples bridged by GapBridge.
   std::uint64_t alarms_published = 0;

@@ -74,6 +74,8 @@ MonitorMetrics::MonitorMetrics(prometheus::Registry& r, int vehicles)
   unknown_ = CounterMirror(&rejected.Add({{"reason", "unknown_vehicle"}}));
   foreign_ = CounterMirror(&rejected.Add({{"reason", "foreign_writer"}}));
   invalid_ = CounterMirror(&rejected.Add({{"reason", "invalid"}}));
+  ahead_ = CounterMirror(&rejected.Add({{"reason", "ahead_of_schedule"}}));
+  unscheduled_ = CounterMirror(&rejected.Add({{"reason", "unscheduled"}}));
   auto& writers = prometheus::BuildGauge()
                       .Name("fdi_monitor_dds_matched_writers")
                       .Help("DDS writers matched to the monitor's readers, by topic")
@@ -118,6 +120,8 @@ void MonitorMetrics::Update(const MonitorCounters& c, const std::vector<LinkStat
   unknown_.Set(c.unknown);
   foreign_.Set(c.foreign_writer);
   invalid_.Set(c.invalid);
+  ahead_.Set(c.ahead);
+  unscheduled_.Set(c.unscheduled);
   sample_writers_->Set(m.sample_writers);
   truth_writers_->Set(m.truth_writers);
   alarm_readers_->Set(m.alarm_readers);

@@ -49,7 +49,8 @@ class MonitorMetrics {
     prometheus::Histogram* latency = nullptr;
   };
   std::vector<Vehicle> vehicles_;
-  CounterMirror frames_, incomplete_, bridged_, suppressed_, unknown_, foreign_, invalid_;
+  CounterMirror frames_, incomplete_, bridged_, suppressed_, unknown_, foreign_, invalid_, ahead_,
+      unscheduled_;
   AlarmChangeCounter alarms_;
   prometheus::Gauge *sample_writers_, *truth_writers_, *alarm_readers_, *status_readers_;
   prometheus::Gauge* frame_wait_;

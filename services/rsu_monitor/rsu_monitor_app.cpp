@@ -80,6 +80,7 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
       n_,
       static_cast<int>(std::min(hold_ticks, static_cast<double>(std::numeric_limits<int>::max()))));
   liveness_ = std::make_unique<VehicleLiveness>(n_, config_.liveness);
+  schedule_ = std::make_unique<PlatoonSchedule>(period_s_);
   // This run's id: in every alarm and status, so consoles tell a restarted monitor's run.
   const std::string run_id = NewRunId();
   status_ =
@@ -115,6 +116,8 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
         node_->CreateReader(node_->topic<msg::VehicleTruthPubSubType>(kVehicleTruthTopic),
                             VehicleTruthReaderQos(), &truth_events_, vehicles);
   }
+  start_reader_ = node_->CreateReader(node_->topic<msg::PlatoonStartPubSubType>(kPlatoonStartTopic),
+                                      PlatoonStartReaderQos(), &start_events_);
   alarm_writer_ =
       node_->CreateWriter(node_->topic<msg::AlarmPubSubType>(kAlarmTopic), AlarmWriterQos());
   status_writer_ = node_->CreateWriter(node_->topic<msg::FleetStatusPubSubType>(kFleetStatusTopic),
@@ -127,6 +130,61 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
 
 // The node goes first: its readers still point at the listener members.
 RsuMonitorApp::~RsuMonitorApp() { node_.reset(); }
+
+void RsuMonitorApp::DrainStarts() {
+  msg::PlatoonStart m;
+  SampleInfo info;
+  // A flood of announcements is said a few times, not once each.
+  const auto warn = [&](const std::string& line) {
+    if (++schedule_warnings_ <= 5) spdlog::warn("{}", line);
+  };
+  while (start_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data || static_cast<int>(m.platoon_id()) != config_.run.platoon) continue;
+    const std::uint32_t who = m.vehicle_id();
+    if (const auto why = PlatoonSchedule::WhyNotFollowable(m.epoch_unix_ms(), m.time_scale())) {
+      warn(fmt::format("vehicle {} announces a schedule that cannot be followed ({}): ignored", who,
+                       *why));
+      continue;
+    }
+    if (!schedule_->known()) {
+      schedule_->Follow(m.epoch_unix_ms(), m.time_scale());
+      spdlog::info(
+          "the platoon's tick 0 is at {} (Unix ms, announced by vehicle {}), time-scale {}: "
+          "pieces more than {} s ahead of this schedule are refused",
+          m.epoch_unix_ms(), who, m.time_scale(), kScheduleSkewS);
+      if (m.ticks() != ticks_) {
+        spdlog::warn("vehicle {} runs {} ticks, this monitor {}", who, m.ticks(), ticks_);
+      }
+    } else if (m.epoch_unix_ms() != schedule_->epoch_unix_ms() ||
+               m.time_scale() != schedule_->time_scale()) {
+      warn(fmt::format(
+          "vehicle {} announces tick 0 at {} (time-scale {}), but this monitor follows tick 0 "
+          "at {} (time-scale {}): ignored (two runs of one platoon id on this domain?)",
+          who, m.epoch_unix_ms(), m.time_scale(), schedule_->epoch_unix_ms(),
+          schedule_->time_scale()));
+    }
+  }
+}
+
+bool RsuMonitorApp::OnSchedule(int v, std::int64_t tick, const WriterOwnership::Handle& writer,
+                               WriterOwnership* owner, const char* what, std::uint64_t* unscheduled,
+                               std::uint64_t* ahead) {
+  if (!schedule_->known()) {
+    if (unscheduled != nullptr && (*unscheduled)++ == 0) {
+      spdlog::warn(
+          "samples of vehicle {} arrive before any tick 0 is announced on {}: ignored until one "
+          "is (a publisher that is not a vehicle agent of this platoon?)",
+          v, kPlatoonStartTopic);
+    }
+    return false;
+  }
+  if (!schedule_->Ahead(tick, now_unix_ms_)) return true;
+  if (ahead != nullptr) ++*ahead;
+  if (owner->Disqualify(writer)) {
+    spdlog::warn("{}", schedule_->AheadMessage(v, what, tick, now_unix_ms_));
+  }
+  return false;
+}
 
 void RsuMonitorApp::DrainSamples(Clock::time_point now) {
   // A sample from a writer that may not speak for vehicle `id`: counted, never fused, and the
@@ -163,6 +221,11 @@ void RsuMonitorApp::DrainSamples(Clock::time_point now) {
             node_->discovered_writers().PartitionsOf(info.publication_handle), id,
             vehicle_partition_[v]);
       });
+      continue;
+    }
+    // Before ownership: a writer ahead of the platoon's schedule never takes the vehicle.
+    if (!OnSchedule(static_cast<int>(id), m.tick(), info.publication_handle, &sample_owner_[v],
+                    "samples", &counters_.unscheduled, &counters_.ahead)) {
       continue;
     }
     const auto verdict = sample_owner_[v].Accept(info.publication_handle, now);
@@ -222,6 +285,10 @@ void RsuMonitorApp::DrainTruth(Clock::time_point now) {
     if (!truth_owner_[v].Owns(info.publication_handle) &&
         !node_->discovered_writers().WritesOnlyIn(info.publication_handle, vehicle_partition_[v])) {
       continue;  // another vehicle's writer (its samples are reported by DrainSamples)
+    }
+    if (!OnSchedule(static_cast<int>(id), t.tick(), info.publication_handle, &truth_owner_[v],
+                    "truth", nullptr, nullptr)) {
+      continue;
     }
     if (truth_owner_[v].Accept(info.publication_handle, now) ==
         WriterOwnership::Verdict::kForeign) {
@@ -313,6 +380,8 @@ int RsuMonitorApp::Run() {
   while (!ShutdownRequested()) {
     waker_.WaitUntil(Clock::now() + std::chrono::milliseconds(10));
     const auto now = Clock::now();
+    now_unix_ms_ = UnixMs();
+    DrainStarts();
     // A vehicle whose sample writer lost its liveliness (its agent died): a restarted agent's
     // new writers take its samples and truth over at once.
     for (const auto& lost : sample_events_.TakeLostWriters()) {
@@ -357,12 +426,13 @@ int RsuMonitorApp::Run() {
   }
   spdlog::info(
       "summary: frames={} incomplete={} empty={} skipped_ticks={} samples={} late={} duplicate={} "
-      "unknown={} foreign_writer={} invalid={} bridged={} suppressed={} alarms={} lost={} "
+      "unknown={} foreign_writer={} invalid={} ahead={} unscheduled={} bridged={} suppressed={} "
+      "alarms={} lost={} "
       "seq_restarts={} cpu_s={:.3f} cpu_us_per_sample={:.1f}",
       c.frames, c.incomplete_frames, assembler_->filled_ticks(), assembler_->skipped_ticks(),
-      c.samples, c.late, c.duplicate, c.unknown, c.foreign_writer, c.invalid, c.bridged_samples,
-      c.suppressed_events, c.alarms_published, lost, restarts, cpu,
-      c.samples ? 1e6 * cpu / static_cast<double>(c.samples) : 0.0);
+      c.samples, c.late, c.duplicate, c.unknown, c.foreign_writer, c.invalid, c.ahead,
+      c.unscheduled, c.bridged_samples, c.suppressed_events, c.alarms_published, lost, restarts,
+      cpu, c.samples ? 1e6 * cpu / static_cast<double>(c.samples) : 0.0);
   // Each vehicle's stream over the last window (one line each: the figures FleetStatus had).
   for (int v = 0; v < n_; ++v) {
     const LinkStats& l = links_[static_cast<std::size_t>(v)];

@@ -13,6 +13,7 @@
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/listeners.hpp"
 #include "fdi/services/metrics.hpp"
+#include "fdi/services/platoon_schedule.hpp"
 #include "fdi/services/runtime.hpp"
 #include "fdi/services/writer_ownership.hpp"
 #include "fdiPubSubTypes.h"
@@ -73,6 +74,15 @@ class RsuMonitorApp {
  private:
   using Clock = std::chrono::steady_clock;
 
+  /// Follows the first announced tick 0 of the platoon (fdi/platoon_start); says so of others.
+  void DrainStarts();
+  /// Whether a piece of vehicle `v` for `tick` from `writer` may be used by the schedule: not
+  /// before one is known (counted in `*unscheduled`, if given), not ahead of it (counted in
+  /// `*ahead`, if given; the writer is disqualified from `owner`; `what` names the stream in
+  /// the log line).
+  bool OnSchedule(int v, std::int64_t tick, const WriterOwnership::Handle& writer,
+                  WriterOwnership* owner, const char* what, std::uint64_t* unscheduled,
+                  std::uint64_t* ahead);
   void DrainSamples(Clock::time_point now);
   void DrainTruth(Clock::time_point now);
   /// Publishes communication changes, stamped with the time of the last frame processed.
@@ -99,6 +109,10 @@ class RsuMonitorApp {
   std::unique_ptr<MonitorMetrics> metrics_;
   std::vector<LinkStats> links_;
   std::vector<WriterOwnership> sample_owner_, truth_owner_;
+  // The platoon's tick clock (fdi/platoon_start): no vehicle's piece ahead of it is used.
+  std::unique_ptr<PlatoonSchedule> schedule_;
+  std::int64_t now_unix_ms_ = 0;  // this host's clock at the loop's wake-up
+  int schedule_warnings_ = 0;     // announcements not followed, logged so far
   // Each vehicle's partition (VehiclePartition): only a writer in it may speak for the vehicle.
   std::vector<std::string> vehicle_partition_;
 
@@ -106,8 +120,10 @@ class RsuMonitorApp {
   Waker waker_;
   LivelinessWaker sample_events_{&waker_};
   DataWaker truth_events_{&waker_};
+  DataWaker start_events_{&waker_};
   eprosima::fastdds::dds::DataReader* sample_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* truth_reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* start_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* alarm_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
 

@@ -11,8 +11,10 @@
 #include <vector>
 
 #include "fdi/cli/option_checks.hpp"
+#include "fdi/common/error.hpp"
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/conversions.hpp"
+#include "fdi/services/platoon_schedule.hpp"
 #include "fdi/services/runtime.hpp"
 #include "fdi/sim/platoon_simulator.hpp"
 #include "vehicle_stream_writers.hpp"
@@ -45,6 +47,11 @@ int main(int argc, char** argv) {
   SetupLogging("platoon_publisher", log_level);
   InstallShutdownHandlers();
   return RunLogged([&] {
+    if (epoch_unix_ms) {
+      if (const auto why = PlatoonSchedule::WhyNotFollowable(*epoch_unix_ms, time_scale)) {
+        throw fdi::InvalidArgument("--epoch: " + *why);
+      }
+    }
     fdi::scenario::Scenario scenario = fdi::scenario::LoadScenarioFile(scenario_path);
     if (duration_s) scenario.sim.duration_s = *duration_s;
     fdi::sim::PlatoonSimulator simulator(scenario.sim);
@@ -60,8 +67,25 @@ int main(int argc, char** argv) {
       writers.emplace_back(node, VehiclePartition(platoon, i),
                            i == 0 ? std::chrono::seconds(10) : std::chrono::seconds(2));
     }
-    Clock::time_point epoch = Clock::now();
-    if (epoch_unix_ms) epoch += std::chrono::milliseconds(*epoch_unix_ms - UnixMs());
+    // Tick 0 announced as the agents' vehicle 0 does (fdi/platoon_start): the monitor refuses
+    // samples before it knows the platoon's schedule. Now by default, once the monitor has the
+    // announcement.
+    auto* start_writer = node.CreateWriter(
+        node.topic<fdi::msg::PlatoonStartPubSubType>(kPlatoonStartTopic), PlatoonStartWriterQos());
+    if (!WaitForMatch(start_writer, 1, std::chrono::seconds(2))) {
+      spdlog::warn("no reader of {} matched within 2 s; announcing anyway", kPlatoonStartTopic);
+    }
+    fdi::msg::PlatoonStart start;
+    start.platoon_id(static_cast<std::uint32_t>(platoon));
+    start.vehicle_id(0);
+    start.epoch_unix_ms(epoch_unix_ms.value_or(UnixMs() + 200));
+    start.time_scale(time_scale);
+    start.ticks(scenario.sim.ticks());
+    start_writer->write(&start);
+    start_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+    const Clock::time_point epoch =
+        Clock::now() + std::chrono::milliseconds(start.epoch_unix_ms() - UnixMs());
+    spdlog::info("tick 0 at {} (Unix ms)", start.epoch_unix_ms());
     const double wall_period_s = scenario.sim.period_s / time_scale;
     spdlog::info("platoon {} ({} vehicles): {} ticks of {} s at time-scale {}", platoon, n,
                  scenario.sim.ticks(), scenario.sim.period_s, time_scale);

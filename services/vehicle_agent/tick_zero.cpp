@@ -9,10 +9,6 @@
 namespace fdi::services {
 
 namespace {
-// A tick 0 CheckStart and CheckEpochOption may compute with (no overflow against now).
-bool IsPlausibleEpoch(std::int64_t unix_ms) {
-  return unix_ms >= kMinEpochUnixMs && unix_ms <= kMaxEpochUnixMs;
-}
 // The ticks of `run` in `wall_ms` of wall clock (what a late joiner catches up).
 std::int64_t TicksIn(std::int64_t wall_ms, const LocalRun& run) {
   const double period_ms = run.period_s / run.time_scale * 1000.0;

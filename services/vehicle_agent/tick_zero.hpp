@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <string>
 
+#include "fdi/services/platoon_schedule.hpp"
+
 namespace fdi::services {
 
 /// How the agents of one platoon agree on the wall-clock time of tick 0 (fdi/platoon_start).
@@ -67,10 +69,6 @@ StartVerdict CheckStart(const StartAnnouncement& a, const LocalRun& run, std::in
 /// Wall-clock length of a run [ms].
 std::int64_t RunWallMs(const LocalRun& run);
 
-/// The span of an --epoch: Unix ms from 2000-01-01 to 3000-01-01 UTC (a value below is most
-/// likely seconds, or a typo; beyond, the agent's clock arithmetic would overflow).
-inline constexpr std::int64_t kMinEpochUnixMs = 946'684'800'000;
-inline constexpr std::int64_t kMaxEpochUnixMs = 32'503'680'000'000;
 /// How far ahead an --epoch may put tick 0: a day (the hosts of a site may be started by hand
 /// minutes apart; a day more is a mistyped value, and the agent would wait for it silently).
 inline constexpr double kMaxEpochLeadS = 86400.0;

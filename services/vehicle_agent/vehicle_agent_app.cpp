@@ -47,6 +47,7 @@ VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config) : config_(std::move(
     if (v.kind == StartVerdict::Kind::kAdoptWithWarning) spdlog::warn("{}", v.message);
   }
   own_length_m_ = scenario_.sim.platoon.length_m[config_.vehicle];
+  schedule_ = std::make_unique<PlatoonSchedule>(scenario_.sim.period_s);
   replay_faults_ = std::make_unique<sim::SensorFaultInjector>(scenario_.sim.seed, config_.vehicle);
 
   config_.node.name = "vehicle_agent_" + std::to_string(config_.run.platoon) + "_" +
@@ -156,7 +157,9 @@ std::optional<StartAnnouncement> VehicleAgentApp::AwaitAnnouncement(Clock::time_
 }
 
 Clock::time_point VehicleAgentApp::AgreeOnTickZero() {
-  const auto to_steady = [](std::int64_t unix_ms) {
+  // Tick 0 at `unix_ms` (this host's clock): the schedule this agent follows from now on.
+  const auto to_steady = [this](std::int64_t unix_ms) {
+    schedule_->Follow(unix_ms, config_.time_scale);
     return Clock::now() + std::chrono::milliseconds(unix_ms - UnixMs());
   };
   if (config_.epoch_unix_ms) {
@@ -224,6 +227,7 @@ void VehicleAgentApp::DrainTruth() {
   }
   msg::VehicleTruth t;
   SampleInfo info;
+  const std::int64_t now_unix_ms = UnixMs();
   while (truth_reader_->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data || static_cast<int>(t.platoon_id()) != config_.run.platoon) continue;
     for (Neighbour& nb : neighbours_) {
@@ -231,6 +235,14 @@ void VehicleAgentApp::DrainTruth() {
       // Written in the neighbour's partition (not another vehicle speaking for it).
       if (!nb.owner.Owns(info.publication_handle) &&
           !node_->discovered_writers().WritesOnlyIn(info.publication_handle, nb.partition)) {
+        break;
+      }
+      // Before ownership: a writer ahead of the platoon's schedule never speaks for the vehicle
+      // (a rogue publisher started before the agents).
+      if (schedule_->known() && schedule_->Ahead(t.tick(), now_unix_ms)) {
+        if (nb.owner.Disqualify(info.publication_handle)) {
+          spdlog::warn("{}", schedule_->AheadMessage(nb.vehicle, "truth", t.tick(), now_unix_ms));
+        }
         break;
       }
       const auto verdict = nb.owner.Accept(info.publication_handle, Clock::now());

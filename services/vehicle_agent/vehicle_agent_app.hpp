@@ -107,6 +107,8 @@ class VehicleAgentApp {
   sim::SimulatedVehicle* simulated_ = nullptr;  // the running simulation, if not replaying
   int n_ = 0;
   std::int64_t ticks_ = 0;
+  // The platoon's tick clock once tick 0 is agreed: a neighbour's truth ahead of it is refused.
+  std::unique_ptr<PlatoonSchedule> schedule_;
   std::unique_ptr<DdsNode> node_;
   Waker waker_;
   // Also the neighbours' truth writers that lost their liveliness (their agent died).

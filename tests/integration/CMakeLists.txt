@@ -29,6 +29,7 @@ fdi_add_dds_test(scenario_a scenario_a_test.sh)
 fdi_add_dds_test(agent_silence agent_silence_test.sh)
 fdi_add_dds_test(twelve_vehicles twelve_vehicles_test.sh)
 fdi_add_dds_test(rogue_participant rogue_participant_test.sh)
+fdi_add_dds_test(rogue_before_start rogue_before_start_test.sh)
 fdi_add_dds_test(console_restart console_restart_test.sh)
 # A monitor killed and restarted mid-run: the old run's alarms closed, the restart recorded, the
 # new run warmed up from its first frame (issue #13).

@@ -140,9 +140,15 @@ web_url() {
 # MONITOR_ARGS, if set), then N agents on a common epoch.
 MONITOR_ARGS=()
 start_platoon() {
-  local scenario=$1 scale=$2 duration=$3 n=${4:-3} lead_ms=${EPOCH_LEAD_MS:-3000}
-  start monitor "$BIN/rsu_monitor" --scenario "$scenario" --duration "$duration" "${DDS_ARGS[@]}" \
+  start monitor "$BIN/rsu_monitor" --scenario "$1" --duration "$3" "${DDS_ARGS[@]}" \
     "${MONITOR_ARGS[@]}"
+  start_agents "$@"
+}
+
+# start_agents SCENARIO TIME_SCALE DURATION [N]: N agents (agent0 … agentN-1) on a common
+# epoch EPOCH_LEAD_MS (default 3000) ahead.
+start_agents() {
+  local scenario=$1 scale=$2 duration=$3 n=${4:-3} lead_ms=${EPOCH_LEAD_MS:-3000}
   local epoch=$(($(date +%s%3N) + lead_ms))
   local i
   for ((i = 0; i < n; ++i)); do

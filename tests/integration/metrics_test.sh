@@ -135,7 +135,7 @@ wait_exit monitor 20
 summary=$(monitor_summary)
 log "$summary"
 grep -o 'network: vehicle .*' "$WORK/monitor.log" | while read -r line; do log "$line"; done
-[[ $summary =~ frames=([0-9]+)\ incomplete=([0-9]+)\ empty=[0-9]+\ skipped_ticks=[0-9]+\ samples=([0-9]+)\ late=([0-9]+)\ duplicate=([0-9]+)\ unknown=([0-9]+)\ foreign_writer=([0-9]+)\ invalid=([0-9]+)\ bridged=([0-9]+)\ suppressed=([0-9]+)\ alarms=([0-9]+)\ lost=([0-9]+) ]] ||
+[[ $summary =~ frames=([0-9]+)\ incomplete=([0-9]+)\ empty=[0-9]+\ skipped_ticks=[0-9]+\ samples=([0-9]+)\ late=([0-9]+)\ duplicate=([0-9]+)\ unknown=([0-9]+)\ foreign_writer=([0-9]+)\ invalid=([0-9]+)\ ahead=[0-9]+\ unscheduled=[0-9]+\ bridged=([0-9]+)\ suppressed=([0-9]+)\ alarms=([0-9]+)\ lost=([0-9]+) ]] ||
   fail "no monitor summary"
 s_frames=${BASH_REMATCH[1]} s_incomplete=${BASH_REMATCH[2]} s_samples=${BASH_REMATCH[3]}
 s_late=${BASH_REMATCH[4]} s_duplicate=${BASH_REMATCH[5]} s_invalid=${BASH_REMATCH[8]}

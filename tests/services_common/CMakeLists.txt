@@ -27,3 +27,6 @@ target_link_libraries(shm_janitor_test PRIVATE fdi::services_common)
 # Malformed payloads refused by the services' type support (CheckedPubSubType; no participant).
 fdi_add_test(checked_type_test checked_type_test.cpp)
 target_link_libraries(checked_type_test PRIVATE fdi::services_common)
+# The platoon's tick clock: which ticks a vehicle may have written by now (no DDS).
+fdi_add_test(platoon_schedule_test platoon_schedule_test.cpp)
+target_link_libraries(platoon_schedule_test PRIVATE fdi_platoon_schedule)

@@ -105,5 +105,51 @@ TEST(WriterOwnership, AReleasedOwnerThatSpeaksAgainKeepsItsStream) {
   EXPECT_EQ(o.Accept(WriterOf(2, 3), t0 + 2100ms), Verdict::kForeign);
 }
 
+// A writer ahead of the platoon's schedule (PlatoonSchedule) is disqualified: a rogue publisher
+// that took the vehicle before the agents started loses it at once to the real agent, and
+// never gets it back, silent owner or not.
+TEST(WriterOwnership, ADisqualifiedOwnerLosesTheStreamAtOnceAndForGood) {
+  WriterOwnership o(5s);
+  const auto t0 = WriterOwnership::Clock::time_point{};
+  EXPECT_EQ(o.Accept(MakeHandle(9), t0), Verdict::kOwner);
+  EXPECT_TRUE(o.Disqualify(MakeHandle(9)));
+  EXPECT_FALSE(o.Disqualify(MakeHandle(9)));  // said once
+  EXPECT_FALSE(o.has_owner());
+  EXPECT_EQ(o.Accept(MakeHandle(1), t0 + 10ms), Verdict::kOwner);
+  EXPECT_EQ(o.Accept(MakeHandle(9), t0 + 20ms), Verdict::kForeign);
+  EXPECT_EQ(o.Accept(MakeHandle(9), t0 + 60s), Verdict::kForeign);  // the owner silent 60 s
+  EXPECT_TRUE(o.Owns(MakeHandle(1)));
+}
+
+TEST(WriterOwnership, ADisqualifiedWriterNeverBecomesTheFirstOwner) {
+  WriterOwnership o(5s);
+  const auto t0 = WriterOwnership::Clock::time_point{};
+  EXPECT_TRUE(o.Disqualify(MakeHandle(9)));
+  EXPECT_FALSE(o.has_owner());
+  EXPECT_EQ(o.Accept(MakeHandle(9), t0), Verdict::kForeign);
+  EXPECT_FALSE(o.has_owner());
+  EXPECT_EQ(o.Accept(MakeHandle(1), t0 + 1ms), Verdict::kOwner);
+}
+
+TEST(WriterOwnership, DisqualifyingAnotherWriterLeavesTheOwnerAlone) {
+  WriterOwnership o(5s);
+  const auto t0 = WriterOwnership::Clock::time_point{};
+  o.Accept(MakeHandle(1), t0);
+  EXPECT_TRUE(o.Disqualify(MakeHandle(2)));
+  EXPECT_TRUE(o.Owns(MakeHandle(1)));
+  EXPECT_EQ(o.Accept(MakeHandle(1), t0 + 10ms), Verdict::kOwner);
+}
+
+TEST(WriterOwnership, OnlyTheNewestDisqualifiedWritersAreRemembered) {
+  WriterOwnership o(5s);
+  for (int k = 0; k < static_cast<int>(WriterOwnership::kMaxDisqualified) + 1; ++k) {
+    EXPECT_TRUE(o.Disqualify(MakeHandle(static_cast<unsigned char>(k))));
+  }
+  EXPECT_FALSE(o.IsDisqualified(MakeHandle(0)));  // the oldest, forgotten
+  EXPECT_TRUE(o.IsDisqualified(MakeHandle(1)));
+  EXPECT_TRUE(
+      o.IsDisqualified(MakeHandle(static_cast<unsigned char>(WriterOwnership::kMaxDisqualified))));
+}
+
 }  // namespace
 }  // namespace fdi::services

@@ -2,7 +2,9 @@
 
 #include <fastdds/rtps/common/InstanceHandle.h>
 
+#include <algorithm>
 #include <chrono>
+#include <vector>
 
 namespace fdi::services {
 
@@ -30,6 +32,7 @@ class WriterOwnership {
 
   /// Judges one sample of `writer` received at `now`.
   Verdict Accept(const Handle& writer, Clock::time_point now) {
+    if (IsDisqualified(writer)) return Verdict::kForeign;
     if (has_owner_ && owner_ == writer) {
       last_ = now;
       released_ = false;  // it was only late (a stopped process that resumed)
@@ -46,6 +49,26 @@ class WriterOwnership {
   bool has_owner() const { return has_owner_; }
   /// Whether `writer` owns the stream now.
   bool Owns(const Handle& writer) const { return has_owner_ && owner_ == writer; }
+
+  /// `writer` wrote what no agent of the platoon's run writes (a tick ahead of its schedule,
+  /// PlatoonSchedule): it never owns this stream from now on, and if it owned it, the next
+  /// writer heard takes the stream over at once. A rogue publisher started before the agents
+  /// does not keep the vehicle. At most kMaxDisqualified writers are remembered (the oldest
+  /// forgotten first). @return true the first time for `writer` (to be logged).
+  bool Disqualify(const Handle& writer) {
+    if (IsDisqualified(writer)) return false;
+    if (disqualified_.size() >= kMaxDisqualified) disqualified_.erase(disqualified_.begin());
+    disqualified_.push_back(writer);
+    if (Owns(writer)) {
+      has_owner_ = false;
+      released_ = false;
+    }
+    return true;
+  }
+  bool IsDisqualified(const Handle& writer) const {
+    return std::find(disqualified_.begin(), disqualified_.end(), writer) != disqualified_.end();
+  }
+  static constexpr std::size_t kMaxDisqualified = 64;
 
   /// The participant of `writer` (any writer of it: a DDS GUID prefix names the participant)
   /// is gone — its sample writer lost its liveliness: if it owns this stream, the next writer
@@ -72,6 +95,7 @@ class WriterOwnership {
   bool released_ = false;
   Handle owner_{};
   Clock::time_point last_{};
+  std::vector<Handle> disqualified_;
 };
 
 }  // namespace fdi::services
