@@ -1,7 +1,9 @@
 // `fdi diagnose` and `fdi evaluate` as a user runs them.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -87,6 +89,58 @@ TEST(DiagnoseCommand, BadInputExitsWithStatus2) {
   const CommandResult r = RunCommand(FdiBinary() + " diagnose --log " + bad);
   EXPECT_EQ(r.exit_code, 2) << "a malformed log is bad input";
   EXPECT_NE(r.output.find("no column 'ir_front_m'"), std::string::npos) << r.output;
+}
+
+// A copy of the recorded log `from` with each row's t_s replaced by retime(tick, t_s).
+void Retimed(const std::string& from, const std::string& to,
+             const std::function<double(long, double)>& retime) {
+  std::ifstream in(from);
+  std::ofstream out(to);
+  std::string line;
+  std::getline(in, line);
+  out << line << "\n";  // the header
+  while (std::getline(in, line)) {
+    const auto c1 = line.find(','), c2 = line.find(',', c1 + 1);
+    const long tick = std::stol(line.substr(0, c1));
+    const double t = std::stod(line.substr(c1 + 1, c2 - c1 - 1));
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", retime(tick, t));
+    out << line.substr(0, c1 + 1) << buf << line.substr(c2) << "\n";
+  }
+}
+
+// The period of a log is one for all its rows: from the scenario, else from its first two
+// ticks (which must give a period the scenarios allow). A row off that clock is refused, named.
+TEST(DiagnoseCommand, ALogWhoseTimesLeaveItsPeriodIsRefusedNamingTheTick) {
+  const std::string csv = Temp("run.csv");
+  ASSERT_EQ(
+      RunCommand(FdiBinary() + " simulate --scenario " + ScenarioPath("paper_a") + " --out " + csv)
+          .exit_code,
+      0);
+  const std::string shifted = Temp("shifted.csv");
+  Retimed(csv, shifted, [](long tick, double t) { return tick == 500 ? t + 0.05 : t; });
+  CommandResult r = RunCommand(FdiBinary() + " diagnose --log " + shifted);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("tick 500 is at t_s 5.05 s, but the period 0.01 s (of the log's first "
+                          "two ticks) puts it at 5 s"),
+            std::string::npos)
+      << r.output;
+
+  const std::string slow = Temp("slow.csv");  // a log of period 0.02 s
+  Retimed(csv, slow, [](long, double t) { return 2 * t; });
+  r = RunCommand(FdiBinary() + " diagnose --log " + slow + " --scenario " +
+                 ScenarioPath("paper_a"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("tick 1 is at t_s 0.02 s, but the period 0.01 s (of the scenario)"),
+            std::string::npos)
+      << r.output;
+
+  const std::string absurd = Temp("absurd.csv");  // 5 s per tick
+  Retimed(csv, absurd, [](long tick, double) { return 5.0 * static_cast<double>(tick); });
+  r = RunCommand(FdiBinary() + " diagnose --log " + absurd);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("give a period of 5 s, outside [0.0001, 1] s"), std::string::npos)
+      << r.output;
 }
 
 TEST(EvaluateCommand, JsonHasTheMetricsOfEveryDetector) {
