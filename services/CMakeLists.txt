@@ -48,8 +48,9 @@ target_include_directories(fdi_platoon_schedule PUBLIC common/include)
 target_link_libraries(fdi_platoon_schedule PUBLIC fdi::fdi spdlog::spdlog PRIVATE fdi_warnings)
 target_link_libraries(fdi_services_common PUBLIC fdi_platoon_schedule)
 
-# The agent's start agreement is a library so that tests can use it without DDS.
-add_library(fdi_vehicle_agent_lib STATIC vehicle_agent/tick_zero.cpp)
+# The agent's start agreement and its replay of the past are a library so that tests can use
+# them without DDS.
+add_library(fdi_vehicle_agent_lib STATIC vehicle_agent/tick_zero.cpp vehicle_agent/neighbour_replay.cpp)
 target_include_directories(fdi_vehicle_agent_lib PUBLIC vehicle_agent)
 target_link_libraries(fdi_vehicle_agent_lib PUBLIC fdi_platoon_schedule spdlog::spdlog
                       PRIVATE fdi_warnings)

@@ -298,6 +298,10 @@ double VehicleAgentApp::NeighbourPosition(const Neighbour& nb, std::int64_t tick
                                           double t_s) const {
   const TruthEntry& e = nb.ring[static_cast<std::size_t>(tick % kRing)];
   if (e.tick == tick) return e.position_m;
+  // A tick before this agent joined, not received: the local replay of the platoon has it.
+  if (replay_ != nullptr) {
+    if (const auto p = replay_->Position(nb.vehicle, tick)) return *p;
+  }
   // Missing: extrapolate the nearest earlier state at constant speed (the newest one if the
   // neighbour is behind), never backwards from a state far ahead.
   const TruthEntry* from = &nb.latest;
@@ -311,6 +315,27 @@ double VehicleAgentApp::NeighbourPosition(const Neighbour& nb, std::int64_t tick
     }
   }
   return from->position_m + from->speed_m_s * (t_s - from->t_s);
+}
+
+void VehicleAgentApp::ReplayThePast(std::int64_t late_ticks, double wall_period_s) {
+  if (late_ticks <= 0 || neighbours_.empty()) return;
+  // Beyond the ticks already past, those that pass until the neighbours' live truth arrives
+  // (the replay itself, a discovery): 5 s of wall clock.
+  const auto margin = static_cast<std::int64_t>(5.0 / wall_period_s);
+  std::vector<int> ids;
+  for (const Neighbour& nb : neighbours_) ids.push_back(nb.vehicle);
+  const auto start = Clock::now();
+  replay_ = std::make_unique<NeighbourReplay>(scenario_.sim, ids, late_ticks + margin);
+  spdlog::info(
+      "joined {} ticks after tick 0: the neighbours' past from a local run of the scenario "
+      "({} ticks in {:.2f} s; faults commanded at run time before the join are not in it)",
+      late_ticks, replay_->ticks(), std::chrono::duration<double>(Clock::now() - start).count());
+  if (late_ticks + margin > NeighbourReplay::kMaxTicks) {
+    spdlog::warn(
+        "ticks after {} are extrapolated at constant speed until the neighbours' truth "
+        "arrives",
+        NeighbourReplay::kMaxTicks);
+  }
 }
 
 void VehicleAgentApp::DrainFaultCommands(double t_s) {
@@ -397,15 +422,38 @@ int VehicleAgentApp::RunSimulation() {
   const double wall_period_s = sc.period_s / config_.time_scale;
   spdlog::info("vehicle {} of platoon {} ({} vehicles): {} ticks of {} s at time-scale {}",
                config_.vehicle, config_.run.platoon, n_, ticks_, sc.period_s, config_.time_scale);
+  const auto late = std::chrono::duration<double>(Clock::now() - epoch).count();
+  const bool joined_late = late > wall_period_s;
+  if (joined_late) ReplayThePast(static_cast<std::int64_t>(late / wall_period_s), wall_period_s);
+  bool behind = joined_late;
+  std::int64_t unpublished = 0;
   for (std::int64_t k = 0; k < ticks_; ++k) {
     const Clock::time_point due = epoch + Seconds(static_cast<double>(k) * wall_period_s);
+    const auto now = Clock::now();
+    if (behind && due >= now) {
+      behind = false;
+      spdlog::info(
+          "caught up with the platoon at tick {}: position {:.9f} m, speed {:.9f} m/s ({} ticks "
+          "more than {} s behind their schedule simulated, not published)",
+          k, vehicle.truth().position_m, vehicle.truth().speed_m_s, unpublished, kStaleTickS);
+    }
+    // A tick far behind its schedule (this agent joined late, or was stopped) is simulated but
+    // not published: the monitor released its frame long ago (it waits at most
+    // --max-frame-wait, 1 s) and the neighbours are past it. Catching up is then simulation
+    // alone, not a burst of thousands of late samples on the network.
+    const bool stale = now - due > Seconds(kStaleTickS);
     if (!SleepUntil(due)) break;
     const double t = static_cast<double>(k) * sc.period_s;
     const sim::VehicleTruth& truth = vehicle.truth();
     own_position_m_ = truth.position_m;
     FillTruthState(truth, &truth_msg_);
-    PublishTruth(k, t);
-    WaitForNeighbours(k, due);
+    if (stale) {
+      ++unpublished;
+      DrainTruth();  // the neighbours' live truth, into the ring
+    } else {
+      PublishTruth(k, t);
+      WaitForNeighbours(k, due);
+    }
     DrainFaultCommands(t);
 
     double front = sim::kNoReading, rear = sim::kNoReading;
@@ -419,7 +467,7 @@ int VehicleAgentApp::RunSimulation() {
     }
     const double v_ref = reference.SpeedAt(t);
     sim::SensorSample s = vehicle.Sense(k, t, v_ref, front, rear);
-    PublishSample(s);
+    if (!stale) PublishSample(s);
     vehicle.Control(sc.platoon.DesiredGap(v_ref));
     vehicle.Advance(road);
   }

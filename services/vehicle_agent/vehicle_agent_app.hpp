@@ -19,6 +19,7 @@
 #include "fdi/sim/sensor_sample.hpp"
 #include "fdi/sim/simulated_vehicle.hpp"
 #include "fdiPubSubTypes.h"
+#include "neighbour_replay.hpp"
 #include "tick_zero.hpp"
 
 namespace fdi::services {
@@ -61,6 +62,8 @@ class VehicleAgentApp {
 
  private:
   static constexpr std::int64_t kRing = 2048;
+  /// A tick this far [s of wall clock] behind its schedule is simulated but not published.
+  static constexpr double kStaleTickS = 2.0;
   struct TruthEntry {
     std::int64_t tick = -1;
     double t_s = 0.0;
@@ -88,6 +91,9 @@ class VehicleAgentApp {
   /// neighbour_wait_s; a neighbour whose truth has not come by then is extrapolated.
   void WaitForNeighbours(std::int64_t tick, std::chrono::steady_clock::time_point due);
   double NeighbourPosition(const Neighbour& n, std::int64_t tick, double t_s) const;
+  /// An agent that starts `late_ticks` after tick 0 (restarted, or started late): replays the
+  /// platoon locally for the neighbours' past (NeighbourReplay), said in the log.
+  void ReplayThePast(std::int64_t late_ticks, double wall_period_s);
   void PublishTruth(std::int64_t tick, double t_s);
   void PublishSample(const sim::SensorSample& s);
   int RunSimulation();
@@ -124,6 +130,8 @@ class VehicleAgentApp {
   // agent's once it has adopted a tick 0.
   eprosima::fastdds::dds::DataWriter* start_writer_ = nullptr;
   std::vector<Neighbour> neighbours_;  // front first, then rear
+  // Joined late (tick 0 already past): the neighbours' past from a local run of the platoon.
+  std::unique_ptr<NeighbourReplay> replay_;
   // Run-time faults of a replayed vehicle, applied to the recorded readings (a simulated
   // vehicle takes them itself: SimulatedVehicle::AddFault, so its controller sees them too).
   std::unique_ptr<sim::SensorFaultInjector> replay_faults_;

@@ -4,3 +4,6 @@ endif()
 # The vehicle agent's parts in process, without DDS.
 fdi_add_test(tick_zero_test tick_zero_test.cpp)
 target_link_libraries(tick_zero_test PRIVATE fdi_vehicle_agent_lib)
+# A late agent's replay of its neighbours' past (a local run of the scenario, no DDS).
+fdi_add_test(neighbour_replay_test neighbour_replay_test.cpp)
+target_link_libraries(neighbour_replay_test PRIVATE fdi_vehicle_agent_lib fdi::fdi)

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# A restarted agent rejoins a platoon whose leader changed speed before the restart (issue
+# #13): paper A (the leader's speed dips between 67 s and 71 s) at time-scale 8; agent 1 is
+# killed at ≈ 73 s and started again at once, without --epoch: it adopts the running schedule,
+# re-simulates its vehicle from tick 0 against its neighbours' past from a local run of the
+# scenario (NeighbourReplay) and catches up. Its state at the tick it caught up is the
+# uninterrupted run's (`fdi simulate`), to what the neighbours did differently while it was
+# away; its communication alarm is raised and cleared, and the crash causes no other alarm.
+source "$(dirname "$0")/lib.sh"
+
+scenario=$SRC/deploy/scenarios/paper_a.yaml
+"$BIN/fdi" simulate --scenario "$scenario" --out "$WORK/run.csv" >/dev/null
+start_console console
+EPOCH_LEAD_MS=3000
+epoch_ms=$(($(date +%s%3N) + EPOCH_LEAD_MS))
+start monitor "$BIN/rsu_monitor" --scenario "$scenario" --duration 100 "${DDS_ARGS[@]}"
+for i in 0 1 2; do
+  start "agent$i" "$BIN/vehicle_agent" --scenario "$scenario" --vehicle "$i" --time-scale 8 \
+    --duration 100 --epoch "$epoch_ms" "${DDS_ARGS[@]}"
+done
+# 73 s of simulated time at time-scale 8: 9.125 s of wall clock after tick 0.
+sleep "$(awk -v e="$epoch_ms" -v now="$(date +%s%3N)" 'BEGIN { printf "%.3f", (e + 9125 - now) / 1000 }')"
+kill -KILL "$PID_agent1"
+wait "$PID_agent1" 2>/dev/null || true
+log "agent 1 killed"
+start agent1b "$BIN/vehicle_agent" --scenario "$scenario" --vehicle 1 --time-scale 8 \
+  --duration 100 "${DDS_ARGS[@]}"
+wait_exit monitor 60
+for i in 0 2 1b; do wait_exit "agent$i" 20; done
+sleep 1
+kill -INT "$PID_console"
+wait_exit console 10
+grep -q "joined [0-9]* ticks after tick 0: the neighbours' past from a local run" "$WORK/agent1b.log" ||
+  fail "the restarted agent did not replay the platoon's past"
+line=$(grep -o "caught up with the platoon at tick [0-9]*: position [0-9.]* m" "$WORK/agent1b.log") ||
+  fail "the restarted agent did not catch up"
+tick=$(echo "$line" | awk '{ print $8 }' | tr -d :)
+position=$(echo "$line" | awk '{ print $10 }')
+expected=$(awk -F, -v k="$tick" 'NR == 1 { for (c = 1; c <= NF; ++c) if ($c == "position_m") p = c }
+  NR > 1 && $1 == k && $3 == 1 { print $p }' "$WORK/run.csv")
+[ -n "$expected" ] || fail "no row of tick $tick, vehicle 1 in the simulated run"
+off=$(awk -v a="$position" -v b="$expected" 'BEGIN { d = a - b; if (d < 0) d = -d; printf "%.6f", d }')
+log "caught up at tick $tick: position $position m, uninterrupted run $expected m (off by $off m)"
+awk -v d="$off" 'BEGIN { exit !(d <= 0.01) }' ||
+  fail "the restarted vehicle is $off m from the uninterrupted run's state (at most 0.01 m)"
+history_json >"$WORK/history.jsonl"
+cat "$WORK/history.jsonl"
+grep -q '"alarm_id":"p0/communication/v1".*"communication_lost"\|"communication_lost".*"alarm_id":"p0/communication/v1"' "$WORK/history.jsonl" ||
+  fail "no communication alarm for vehicle 1"
+if grep -v '"alarm_id":"p0/communication/v1"' "$WORK/history.jsonl" | grep -q .; then
+  fail "the crash and rejoin caused another alarm than vehicle 1's communication alarm"
+fi
+STATUS=0
+log "ok"
