@@ -7,7 +7,8 @@ project(platoon_fdi VERSION 0.1.0 LANGUAGES CXX)
 #   FDI_WARNINGS_AS_ERRORS (OFF) Treat -Wall -Wextra warnings as errors.
 #   FDI_BUILD_SERVICES (ON)    The DDS layer: idl/, services/ (needs Fast DDS 2.9, fastddsgen).
 #   FDI_SANITIZE ("")          Sanitizers for every target of the project, a -fsanitize= list
-#                              such as address,undefined (deploy/test_sanitized.sh; gcc or clang).
+#                              such as address,undefined (gcc or clang; deploy/test_sanitized.sh
+#                              uses the fuzzers' build below instead).
 #   FDI_BUILD_FUZZERS (OFF)    libFuzzer targets under tests/fuzz/, every target instrumented
 #                              with -fsanitize=fuzzer-no-link,address,undefined (clang only;
 #                              deploy/fuzz.sh).

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets of tests/fuzz with clang (build-fuzz/, FDI_BUILD_FUZZERS=ON:
-# AddressSanitizer, UndefinedBehaviorSanitizer and libFuzzer's coverage on the project's code)
+# AddressSanitizer, UndefinedBehaviorSanitizer and libFuzzer's coverage on the project's code;
+# the build deploy/test_sanitized.sh runs the unit tests of, deploy/lib/sanitized_build.sh)
 # and runs each for SECONDS (default 60) from its seed corpus (docs/ROBUSTNESS.md, "Fuzzing").
 #
 #   deploy/fuzz.sh [SECONDS] [--target NAME]... [--parallel 1|2] [--no-setup] [--no-build]
@@ -61,8 +62,9 @@ done
 [ "$setup" = 1 ] && ./deploy/setup.sh
 out=$top/build-fuzz
 if [ "$build" = 1 ]; then
-  cmake -S . -B "$out" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DFDI_BUILD_FUZZERS=ON -DFDI_BUILD_TESTS=OFF -DFDI_BUILD_BENCHMARKS=OFF >/dev/null
+  # shellcheck source=lib/sanitized_build.sh
+  . "$top/deploy/lib/sanitized_build.sh"
+  configure_sanitized_build "$top" "$out"
   cmake --build "$out" --target fuzzers -j"$(nproc)"
 fi
 

@@ -1,19 +1,23 @@
 #!/usr/bin/env bash
 # The unit tests under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer
-# (docs/ROBUSTNESS.md, "Sanitizers"). Configures build-asan with FDI_SANITIZE=address,undefined
-# (every target of the project instrumented, no benchmarks), builds it and runs the GoogleTest
-# suite with CTest. The multi-process scripts of tests/integration (CTest names integration.*
-# and deploy.*) are left out: they need real multi-process runs at real time, which the
-# sanitizers slow down beyond their timing. A sanitizer report fails its test.
+# (docs/ROBUSTNESS.md, "Sanitizers"), in the sanitized build that the fuzzers use (build-fuzz/,
+# deploy/lib/sanitized_build.sh: clang, ASan + UBSan without recovery on every target): builds
+# it and runs the GoogleTest suite with CTest. The multi-process scripts of tests/integration
+# (CTest names integration.* and deploy.*) are left out: they need real-time runs of several
+# processes, which the sanitizers slow down beyond their timing. A sanitizer report fails its
+# test. CI runs this after deploy/fuzz.sh (.ci/run).
 #
 #   deploy/test_sanitized.sh [--no-setup] [--jobs N] [CTEST ARGS...]
 #
 #   --no-setup  do not call deploy/setup.sh first
 #   --jobs N    parallel compile and test jobs (default: the number of CPUs)
-#   the rest goes to ctest (e.g. -R web_server to run some tests only)
+#   the rest goes to ctest (e.g. -R WebServer to run some tests only)
 #
-# Leaks: Fast DDS 2.9 frees some of its singletons' memory after LeakSanitizer looks;
-# deploy/lsan.supp names those frames (and nothing of ours). Exit status: ctest's.
+# Options: ASAN_OPTIONS new_delete_type_mismatch=0 — Fast DDS 2.9 (Debian's library) deletes a
+# participant's RTPSReader through a base of another size (RTPSReader::~RTPSReader from
+# WLP::~WLP), which ASan reports and which ends every test that deletes a participant; that
+# one check is off, nothing else. Leaks: deploy/lsan.supp names Fast DDS frames whose memory is
+# still held at exit (never a frame of ours). Exit status: ctest's.
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
@@ -22,7 +26,7 @@ jobs=$(nproc)
 while [ $# -gt 0 ]; do
   case "$1" in
     -h | --help)
-      sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'
+      sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'
       exit 0
       ;;
     --no-setup) setup=0 ;;
@@ -34,11 +38,20 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
+[[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "test_sanitized.sh: --jobs takes a positive integer (got '$jobs')" >&2; exit 2; }
 [ "$setup" = 1 ] && ./deploy/setup.sh
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DFDI_SANITIZE=address,undefined -DFDI_BUILD_BENCHMARKS=OFF -DFDI_BUILD_TESTS=ON
-cmake --build build-asan -j"$jobs"
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1
+# shellcheck source=lib/sanitized_build.sh
+. "$top/deploy/lib/sanitized_build.sh"
+out=$top/build-fuzz
+configure_sanitized_build "$top" "$out"
+start=$SECONDS
+cmake --build "$out" -j"$jobs"
+echo "test_sanitized.sh: built in $((SECONDS - start)) s"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:new_delete_type_mismatch=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$top/deploy/lsan.supp:print_suppressions=0
-ctest --test-dir build-asan --output-on-failure -j"$jobs" -E '^(integration|deploy)\.' "$@"
+start=$SECONDS
+rc=0
+ctest --test-dir "$out" --output-on-failure -j"$jobs" --timeout 600 -E '^(integration|deploy)\.' "$@" || rc=$?
+echo "test_sanitized.sh: tests ran in $((SECONDS - start)) s, status $rc"
+exit $rc

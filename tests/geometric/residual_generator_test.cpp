@@ -11,17 +11,33 @@
 #include "fdi/geometric/monitor_bank.hpp"
 #include "test_support.hpp"
 
+// AddressSanitizer owns malloc (deploy/test_sanitized.sh): there the count below is not taken.
+#if defined(__SANITIZE_ADDRESS__)
+#define FDI_TEST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FDI_TEST_UNDER_ASAN 1
+#endif
+#endif
+
 // Counts calls to malloc while g_counting is set (glibc: the executable's malloc interposes the
 // library's). Eigen allocates through malloc, operator new does too.
-extern "C" void* __libc_malloc(size_t size);
 namespace {
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_mallocs{0};
+#ifdef FDI_TEST_UNDER_ASAN
+constexpr bool kCountsMallocs = false;
+#else
+constexpr bool kCountsMallocs = true;
+#endif
 }  // namespace
+#ifndef FDI_TEST_UNDER_ASAN
+extern "C" void* __libc_malloc(size_t size);
 extern "C" void* malloc(size_t size) {
   if (g_counting.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
   return __libc_malloc(size);
 }
+#endif
 
 namespace fdi::geometric {
 namespace {
@@ -164,7 +180,9 @@ TEST(ResidualGenerator, MatchesTheBankAndAllocatesNothingPerStep) {
     bank.Step(z, O, e, r);
     const double rj = gen.Step(z, O, e);
     g_counting = false;
-    EXPECT_EQ(g_mallocs.load(), 0) << "step " << k;
+    if (kCountsMallocs) {
+      EXPECT_EQ(g_mallocs.load(), 0) << "step " << k;
+    }
     EXPECT_NEAR(rj, r(3), 1e-12);
     plant.Advance(O, e, f);
   }
@@ -175,7 +193,9 @@ TEST(ResidualGenerator, MatchesTheBankAndAllocatesNothingPerStep) {
   Eigen::VectorXd probe(1000);
   g_counting = false;
   probe.setZero();
-  EXPECT_GT(g_mallocs.load(), 0);
+  if (kCountsMallocs) {
+    EXPECT_GT(g_mallocs.load(), 0);
+  }
 }
 
 TEST(ResidualGenerator, RejectsContinuousDesignsInfeasibleChannelsAndWrongSizes) {
