@@ -36,7 +36,9 @@ int main(int argc, char** argv) {
       ->check(fdi::cli::PositiveFinite());
   app.add_option("--duration", duration_s, "simulated seconds (default: the scenario's)")
       ->check(fdi::cli::PositiveSeconds());
-  app.add_option("--epoch", epoch_unix_ms, "Unix ms of tick 0 (default: now)");
+  app.add_option("--epoch", epoch_unix_ms,
+                 "Unix ms of tick 0, announced on fdi/platoon_start (default: 1 s after it is "
+                 "announced, as the agents' --start-lead)");
   app.add_option("--platoon", platoon, "platoon id (default 0)");
   AddCommonOptions(app, &node_config, &log_level);
   try {
@@ -68,8 +70,8 @@ int main(int argc, char** argv) {
                            i == 0 ? std::chrono::seconds(10) : std::chrono::seconds(2));
     }
     // Tick 0 announced as the agents' vehicle 0 does (fdi/platoon_start): the monitor refuses
-    // samples before it knows the platoon's schedule. Now by default, once the monitor has the
-    // announcement.
+    // samples before it knows the platoon's schedule. By default 1 s ahead (the agents' start
+    // lead), which the announcement reaches the monitor within.
     auto* start_writer = node.CreateWriter(
         node.topic<fdi::msg::PlatoonStartPubSubType>(kPlatoonStartTopic), PlatoonStartWriterQos());
     if (!WaitForMatch(start_writer, 1, std::chrono::seconds(2))) {
@@ -78,7 +80,7 @@ int main(int argc, char** argv) {
     fdi::msg::PlatoonStart start;
     start.platoon_id(static_cast<std::uint32_t>(platoon));
     start.vehicle_id(0);
-    start.epoch_unix_ms(epoch_unix_ms.value_or(UnixMs() + 200));
+    start.epoch_unix_ms(epoch_unix_ms.value_or(UnixMs() + 1000));
     start.time_scale(time_scale);
     start.ticks(scenario.sim.ticks());
     start_writer->write(&start);
