@@ -317,6 +317,16 @@ double VehicleAgentApp::NeighbourPosition(const Neighbour& nb, std::int64_t tick
   return from->position_m + from->speed_m_s * (t_s - from->t_s);
 }
 
+void VehicleAgentApp::AwaitTickZero(Clock::time_point epoch) {
+  // The neighbours' truth is judged before tick 0 too: a writer publishing already is ahead of
+  // the schedule (a rogue publisher started before the agents) and is disqualified before it
+  // could own a neighbour at tick 0 with a tick that happens to lie within the allowance.
+  while (Clock::now() < epoch && !ShutdownRequested()) {
+    DrainTruth();
+    waker_.WaitUntil(epoch);
+  }
+}
+
 void VehicleAgentApp::ReplayThePast(std::int64_t late_ticks, double wall_period_s) {
   if (late_ticks <= 0 || neighbours_.empty()) return;
   // Beyond the ticks already past, those that pass until the neighbours' live truth arrives
@@ -425,6 +435,7 @@ int VehicleAgentApp::RunSimulation() {
   const auto late = std::chrono::duration<double>(Clock::now() - epoch).count();
   const bool joined_late = late > wall_period_s;
   if (joined_late) ReplayThePast(static_cast<std::int64_t>(late / wall_period_s), wall_period_s);
+  AwaitTickZero(epoch);
   bool behind = joined_late;
   std::int64_t unpublished = 0;
   for (std::int64_t k = 0; k < ticks_; ++k) {

@@ -91,6 +91,9 @@ class VehicleAgentApp {
   /// neighbour_wait_s; a neighbour whose truth has not come by then is extrapolated.
   void WaitForNeighbours(std::int64_t tick, std::chrono::steady_clock::time_point due);
   double NeighbourPosition(const Neighbour& n, std::int64_t tick, double t_s) const;
+  /// Until tick 0 at `epoch`: drains the neighbours' truth (PlatoonSchedule disqualifies a
+  /// writer already publishing).
+  void AwaitTickZero(std::chrono::steady_clock::time_point epoch);
   /// An agent that starts `late_ticks` after tick 0 (restarted, or started late): replays the
   /// platoon locally for the neighbours' past (NeighbourReplay), said in the log.
   void ReplayThePast(std::int64_t late_ticks, double wall_period_s);

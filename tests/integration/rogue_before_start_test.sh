@@ -29,10 +29,14 @@ grep -q "vehicle 1's samples wrote tick" "$WORK/monitor.log" ||
   fail "the monitor did not disqualify the rogue's sample writer"
 grep -q "vehicle 1's truth wrote tick" "$WORK/monitor.log" ||
   fail "the monitor did not disqualify the rogue's truth writer"
+# Before tick 0 (the schedule's tick negative): the rogue never spoke for vehicle 1, not even
+# with a tick within the clock-skew allowance at the platoon's start.
+before_tick_zero() { grep -qE "vehicle 1's $2 wrote tick -?[0-9]+ while the platoon's schedule is at tick -[0-9]+:" "$WORK/$1.log"; }
 for i in 0 2; do
-  grep -q "vehicle 1's truth wrote tick" "$WORK/agent$i.log" ||
-    fail "agent $i did not disqualify the rogue's truth of vehicle 1"
+  before_tick_zero "agent$i" truth ||
+    fail "agent $i did not disqualify the rogue's truth of vehicle 1 before tick 0: $(grep "truth wrote tick" "$WORK/agent$i.log")"
 done
+before_tick_zero monitor samples || fail "the monitor did not disqualify the rogue's samples before tick 0"
 grep -q "vehicle 1 heard from at tick 0$" "$WORK/monitor.log" ||
   fail "vehicle 1 was not heard from the real run's tick 0: $(grep 'vehicle 1 heard' "$WORK/monitor.log")"
 [[ $summary =~ frames=2000\ incomplete=0 ]] || fail "not every frame of the real run was complete"
