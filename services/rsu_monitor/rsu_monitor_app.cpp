@@ -191,10 +191,6 @@ void RsuMonitorApp::DrainSamples(Clock::time_point now) {
   // vehicle's duplicate-source alarm raised (`log_first` says why, when it is raised).
   const auto reject_foreign = [&](std::int64_t id, const auto& log_first) {
     ++counters_.foreign_writer;
-    // While the owner is silent (communication lost: its agent died, and the restarted one
-    // speaks before the old writer's liveliness lease ran out) two writers do not claim the
-    // vehicle at once: the new one's samples wait for the release, without an alarm.
-    if (liveness_->stale(static_cast<int>(id))) return;
     const std::size_t before = changes_.size();
     liveness_->ForeignWriter(static_cast<int>(id), now, &changes_);
     if (changes_.size() > before) log_first();

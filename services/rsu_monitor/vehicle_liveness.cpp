@@ -40,6 +40,10 @@ void VehicleLiveness::Heard(int v, std::int64_t tick, Clock::time_point now,
 void VehicleLiveness::ForeignWriter(int v, Clock::time_point now,
                                     std::vector<decision::FdiEvent>* changes) {
   Vehicle& x = vehicles_[static_cast<std::size_t>(v)];
+  // While the owner is silent (communication lost: its agent died, and the restarted one speaks
+  // before the old writer's liveliness lease ran out) two writers do not claim the vehicle at
+  // once: the new one's samples wait for the release, without an alarm.
+  if (x.stale) return;
   x.foreign_last = now;
   if (x.duplicate) return;
   x.duplicate = true;

@@ -35,7 +35,9 @@ class VehicleLiveness {
   /// A valid sample of vehicle `v` (in the roster) for `tick` arrived at `now`.
   void Heard(int v, std::int64_t tick, Clock::time_point now,
              std::vector<decision::FdiEvent>* changes);
-  /// A sample of vehicle `v` from a writer that is not its owner arrived.
+  /// A sample of vehicle `v` from a writer that is not its owner arrived: a duplicate source,
+  /// unless `v` is silent (lost) — then the other writer is a restarted agent waiting for the
+  /// old writer's release, not a second one talking at once.
   void ForeignWriter(int v, Clock::time_point now, std::vector<decision::FdiEvent>* changes);
   /// A sample of a vehicle id outside the roster arrived. Returns true the first time for
   /// this id (to be logged); the alarm is raised once per run.

@@ -91,6 +91,21 @@ TEST_F(VehicleLivenessTest, ASecondWriterIsADuplicateSourceUntilItStops) {
                                              EventType::kDuplicateSourceCleared}));
 }
 
+// A restarted agent heard before its old writer's liveliness lease ran out: the owner is silent,
+// so the new writer is no duplicate source (its communication alarm says what happened).
+TEST_F(VehicleLivenessTest, AnotherWriterOfASilentVehicleIsNoDuplicateSource) {
+  Run(-1, 1s);
+  Run(1, 500ms);
+  ASSERT_EQ(Types(), std::vector<EventType>{EventType::kCommunicationLost});
+  l_.ForeignWriter(1, now_, &changes_);
+  EXPECT_EQ(Types(), std::vector<EventType>{EventType::kCommunicationLost});
+  Run(-1, 10ms);  // its owner back: a second writer now is a duplicate source
+  l_.ForeignWriter(1, now_, &changes_);
+  EXPECT_EQ(Types(), (std::vector<EventType>{EventType::kCommunicationLost,
+                                             EventType::kCommunicationRestored,
+                                             EventType::kDuplicateSource}));
+}
+
 TEST_F(VehicleLivenessTest, UnknownVehicleIdsRaiseOneAlarmAndAreEachReportedOnce) {
   EXPECT_TRUE(l_.UnknownVehicle(7, &changes_));
   EXPECT_FALSE(l_.UnknownVehicle(7, &changes_));

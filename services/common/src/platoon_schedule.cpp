@@ -56,8 +56,7 @@ std::int64_t PlatoonSchedule::DueTick(std::int64_t now_unix_ms) const {
 }
 
 std::int64_t PlatoonSchedule::LatestPossibleTick(std::int64_t now_unix_ms) const {
-  const double wall_s = 1e-3 * static_cast<double>(now_unix_ms - epoch_unix_ms_) + kScheduleSkewS;
-  return SaturatedTicks(wall_s * time_scale_ / period_s_);
+  return DueTick(now_unix_ms + static_cast<std::int64_t>(kScheduleSkewS * 1000.0));
 }
 
 std::string PlatoonSchedule::AheadMessage(int vehicle, const std::string& stream, std::int64_t tick,
