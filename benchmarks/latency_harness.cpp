@@ -7,6 +7,8 @@
 //       fdi/alarm from the publication of the newest sample of the frame that raised it
 //       (Alarm.source_stamp_ns, CLOCK_MONOTONIC) to its arrival here, subscribed like the
 //       host console. One host: one monotonic clock.
+//   latency_harness alarms  [--duration S] ...  only the alarms' timing, as in `measure`
+//       (benchmarks/monitor_throughput.sh: no relay beside a loaded monitor).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -64,6 +66,40 @@ int Relay(const NodeConfig& nc) {
   return 0;
 }
 
+// The alarms of `reader` raised after `start_ns`, each timed from its newest sample's
+// publication (Alarm.source_stamp_ns) to now [µs].
+void TakeAlarmLatencies(eprosima::fastdds::dds::DataReader* reader, std::int64_t start_ns,
+                        std::vector<double>* alarm_us) {
+  fdi::msg::Alarm a;
+  SampleInfo info;
+  while (reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
+    // Only alarms raised during this run (not the TRANSIENT_LOCAL history of an earlier one).
+    if (info.valid_data && a.source_stamp_ns() > start_ns) {
+      alarm_us->push_back(1e-3 * static_cast<double>(MonotonicNs() - a.source_stamp_ns()));
+    }
+  }
+}
+
+int Alarms(const NodeConfig& nc, double duration_s) {
+  Waker waker;
+  DataWaker alarm_events(&waker);
+  DdsNode node(nc);
+  auto* alarms = node.CreateReader(node.topic<fdi::msg::AlarmPubSubType>(kAlarmTopic),
+                                   AlarmReaderQos(), &alarm_events);
+  const std::int64_t start_ns = MonotonicNs();
+  const auto end = std::chrono::steady_clock::now() +
+                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                       std::chrono::duration<double>(duration_s));
+  std::vector<double> alarm_us;
+  while (!ShutdownRequested() && std::chrono::steady_clock::now() < end) {
+    waker.WaitUntil(end);
+    TakeAlarmLatencies(alarms, start_ns, &alarm_us);
+  }
+  Report("sample -> alarm at console", alarm_us);
+  std::fflush(stdout);
+  return 0;
+}
+
 int Measure(const NodeConfig& nc, double duration_s, double rate_hz) {
   Waker waker;  // the listeners outlive the node, whose readers point at them
   DataWaker relay_events(&waker), alarm_events(&waker);
@@ -79,7 +115,6 @@ int Measure(const NodeConfig& nc, double duration_s, double rate_hz) {
   const std::int64_t start_ns = MonotonicNs();
   std::vector<double> relay_us, alarm_us;
   fdi::msg::SensorSample m, r;
-  fdi::msg::Alarm a;
   SampleInfo info;
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(1.0 / rate_hz));
@@ -104,12 +139,7 @@ int Measure(const NodeConfig& nc, double duration_s, double rate_hz) {
       if (info.valid_data)
         relay_us.push_back(1e-3 * static_cast<double>(MonotonicNs() - r.stamp_ns()));
     }
-    while (alarms->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
-      // Only alarms raised during this run (not the TRANSIENT_LOCAL history of an earlier one).
-      if (info.valid_data && a.source_stamp_ns() > start_ns) {
-        alarm_us.push_back(1e-3 * static_cast<double>(MonotonicNs() - a.source_stamp_ns()));
-      }
-    }
+    TakeAlarmLatencies(alarms, start_ns, &alarm_us);
   }
   Report("raw two-hop relay", relay_us);
   Report("sample -> alarm at console", alarm_us);
@@ -132,6 +162,9 @@ int main(int argc, char** argv) {
       ->check(fdi::cli::PositiveSeconds());
   measure->add_option("--rate", rate_hz, "relay samples per second (default 300, at most 1e5)")
       ->check(fdi::cli::FiniteRange(1.0, 1e5));
+  CLI::App* alarms = app.add_subcommand("alarms", "time the alarms only (no relay)");
+  alarms->add_option("--duration", duration_s, "seconds (default 30)")
+      ->check(fdi::cli::PositiveSeconds());
   app.require_subcommand(1);
   try {
     app.parse(argc, argv);
@@ -142,6 +175,7 @@ int main(int argc, char** argv) {
   InstallShutdownHandlers();
   try {
     nc.name = *relay ? "latency_relay" : "latency_measure";
+    if (*alarms) return Alarms(nc, duration_s);
     return *relay ? Relay(nc) : Measure(nc, duration_s, rate_hz);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

@@ -121,4 +121,6 @@ set_target_properties(fdi_site PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BIN
 if(FDI_BUILD_BENCHMARKS)
   # Not a test: benchmarks/latency_harness.sh runs it (docs/PERFORMANCE.md).
   fdi_add_service(latency_harness ${PROJECT_SOURCE_DIR}/benchmarks/latency_harness.cpp)
+  # Not a test: the floor of benchmarks/monitor_throughput.sh (docs/PERFORMANCE.md).
+  fdi_add_service(bare_subscriber ${PROJECT_SOURCE_DIR}/benchmarks/bare_subscriber.cpp)
 endif()

@@ -1,0 +1,160 @@
+#!/usr/bin/env bash
+# Monitor throughput harness (not a test; docs/PERFORMANCE.md). For each load point — one
+# platoon of N vehicles at 100 Hz × time-scale S, published by one platoon_publisher process —
+# it runs, in the same run and beside each other, the real rsu_monitor and a bare Fast DDS
+# subscriber of fdi/sensor_sample with the same QoS (bare_subscriber), plus a console-like
+# subscriber that times every alarm (latency_harness alarms). It prints per point: samples/s
+# offered and taken, frames complete / incomplete, CPU per sample of the monitor and of the
+# bare subscriber and their ratio, sample → alarm latency p50 / p99; then a table, and last:
+#   monitor/bare CPU per sample: R at S samples/s
+# for the heaviest load at which every frame was complete.
+#
+#   benchmarks/monitor_throughput.sh [BUILD_DIR] [--quick] [--seconds W] [--points LIST]
+#       [--qos-variant V] [--csv FILE] [--logs DIR] [-- EXTRA MONITOR OPTIONS]
+# --quick: three load points of 15 s (a few minutes). --points: N×S pairs, e.g. 10x1,100x2.
+# --seconds: wall seconds of load per point (default 30). --csv: one row per point.
+# --logs: keep every process's log there (DIR/POINT/*.log; default: removed at the end).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; }
+build=$root/build
+quick=0 seconds="" points="" variant=() csv="" logs="" monitor_extra=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --quick) quick=1 ;;
+    --seconds) seconds=${2:?--seconds needs a value}; shift ;;
+    --points) points=${2:?--points needs a value}; shift ;;
+    --qos-variant) variant=(--qos-variant "${2:?--qos-variant needs a value}"); shift ;;
+    --csv) csv=${2:?--csv needs a file}; shift ;;
+    --logs) logs=${2:?--logs needs a folder}; shift ;;
+    -h | --help) usage; exit 0 ;;
+    --) shift; monitor_extra=("$@"); break ;;
+    -*) echo "monitor_throughput: unknown option $1" >&2; usage >&2; exit 2 ;;
+    *) build=$1 ;;
+  esac
+  shift
+done
+if [ $quick -eq 1 ]; then
+  points=${points:-10x1,50x1,100x1}
+  seconds=${seconds:-15}
+else
+  points=${points:-10x1,20x1,50x1,100x1,100x1.5,100x2,100x2.5,100x3}
+  seconds=${seconds:-30}
+fi
+[[ "$seconds" =~ ^[0-9]+$ ]] && [ "$seconds" -ge 5 ] ||
+  { echo "monitor_throughput: --seconds must be a whole number ≥ 5, not '$seconds'" >&2; exit 2; }
+IFS=, read -r -a point_list <<<"$points"
+for p in "${point_list[@]}"; do
+  [[ "$p" =~ ^([0-9]+)x([0-9]+(\.[0-9]+)?)$ ]] && [ "${BASH_REMATCH[1]}" -ge 2 ] ||
+    { echo "monitor_throughput: a point is VEHICLESxTIME_SCALE with ≥ 2 vehicles, not '$p'" >&2; exit 2; }
+done
+bin=$build/bin
+cmake --build "$build" --target rsu_monitor platoon_publisher bare_subscriber latency_harness >/dev/null
+out=$(mktemp -d "${TMPDIR:-/tmp}/monitor_throughput.XXXXXX")
+pids=()
+stop_all() {
+  for p in "${pids[@]+"${pids[@]}"}"; do kill -INT "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+}
+trap 'stop_all; if [ -n "$logs" ]; then mkdir -p "$logs" && cp -r "$out"/. "$logs"/; fi; rm -rf "$out"' EXIT
+domain=$((150 + $$ % 50))
+dds=(--domain "$domain" "${variant[@]+"${variant[@]}"}")
+echo "monitor_throughput: $(nproc) cores, domain $domain, ${seconds} s per point," \
+  "QoS ${variant[1]:-built-in (reliable)}, points $points"
+
+# The scenario of a point: N vehicles at 100 Hz, long enough for the warm-up and `seconds` of
+# load; follower 1's front IR reads 8 cm short every other second from 6 s (alarms to time).
+write_scenario() {
+  local n=$1 duration=$2 f=$3 t
+  {
+    echo "name: throughput_$n"
+    echo "duration_s: $duration"
+    echo "period_s: 0.01"
+    echo "seed: 5"
+    echo "platoon:"
+    echo "  vehicles: $n"
+    echo "faults:"
+    for ((t = 6; t + 1 < duration; t += 2)); do
+      echo "  - {vehicle: 1, component: ir_front, kind: bias, value: -0.08, start_s: $t, end_s: $((t + 1))}"
+    done
+  } >"$f"
+}
+
+field() { grep -o "$1=[^ ]*" <<<"$2" | head -n1 | cut -d= -f2; }
+[ -z "$csv" ] || echo "vehicles,time_scale,offered_per_s,taken_per_s,frames,incomplete,monitor_us,bare_us,ratio,bare_lost,alarm_p50_us,alarm_p99_us" >"$csv"
+rows=()
+best=""
+for p in "${point_list[@]}"; do
+  n=${p%x*} scale=${p#*x}
+  # Simulated seconds: the load's wall seconds × scale, plus the 5 s warm-up.
+  duration=$(awk -v s="$seconds" -v k="$scale" 'BEGIN { printf "%d", s * k + 6 }')
+  scenario=$out/throughput_$n.yaml
+  write_scenario "$n" "$duration" "$scenario"
+  log=$out/$p
+  mkdir -p "$log"
+  pids=()
+  "$bin/rsu_monitor" --scenario "$scenario" "${dds[@]}" "${monitor_extra[@]+"${monitor_extra[@]}"}" \
+    >"$log/monitor.log" 2>&1 &
+  monitor=$!
+  pids+=($monitor)
+  "$bin/bare_subscriber" --idle 3 "${dds[@]}" >"$log/bare.log" 2>&1 &
+  bare=$!
+  pids+=($bare)
+  wall=$(awk -v d="$duration" -v k="$scale" 'BEGIN { printf "%d", d / k + 0.999 }')
+  "$bin/latency_harness" alarms --duration $((wall + 8)) "${dds[@]}" >"$log/alarms.log" 2>&1 &
+  alarms=$!
+  pids+=($alarms)
+  # Tick 0 after the publisher's 2 N writers are discovered (≈ 20 ms each here) and 2 s more.
+  lead_ms=$((3000 + 20 * n))
+  "$bin/platoon_publisher" --scenario "$scenario" --time-scale "$scale" \
+    --epoch $(($(date +%s%3N) + lead_ms)) "${dds[@]}" >"$log/publisher.log" 2>&1 &
+  publisher=$!
+  pids+=($publisher)
+  echo "point ${n} vehicles × ${scale}: $((100 * n)) × $scale samples/s for ${wall} s (+ $((lead_ms / 1000)) s lead)"
+  t_end=$((SECONDS + wall + lead_ms / 1000 + 30))
+  # The monitor ends at the last tick; if the stream collapsed it never does.
+  while kill -0 "$monitor" 2>/dev/null && [ $SECONDS -lt $t_end ]; do sleep 1; done
+  kill -INT "$monitor" "$publisher" 2>/dev/null || true
+  wait "$monitor" "$publisher" 2>/dev/null || true
+  wait "$bare" 2>/dev/null || true
+  wait "$alarms" 2>/dev/null || true
+  pids=()
+  summary=$(grep -o 'summary: .*' "$log/monitor.log" || true)
+  bare_line=$(grep -o 'bare_subscriber: .*' "$log/bare.log" || true)
+  if [ -z "$summary" ] || [ -z "$bare_line" ]; then
+    echo "  no summary from the monitor or the bare subscriber; last lines:"
+    tail -n 5 "$log/monitor.log" "$log/bare.log" "$log/publisher.log" | sed 's/^/  /'
+    continue
+  fi
+  frames=$(field frames "$summary") incomplete=$(field incomplete "$summary")
+  samples=$(field samples "$summary") m_us=$(field cpu_us_per_sample "$summary")
+  b_us=$(field cpu_us_per_sample "$bare_line") b_lost=$(field lost "$bare_line")
+  alarm_line=$(grep 'sample -> alarm' "$log/alarms.log" || true)
+  a50=$(sed -n 's/.*p50= *\([0-9.]*\).*/\1/p' <<<"$alarm_line")
+  a99=$(sed -n 's/.*p99= *\([0-9.]*\).*/\1/p' <<<"$alarm_line")
+  offered=$(awk -v n="$n" -v k="$scale" 'BEGIN { printf "%d", 100 * n * k }')
+  # Taken per second of load: the samples over the run's wall time (ticks / (100 × scale)).
+  ticks=$(awk -v d="$duration" 'BEGIN { printf "%d", d * 100 }')
+  taken=$(awk -v s="$samples" -v t="$ticks" -v o="$offered" -v n="$n" \
+    'BEGIN { printf "%d", s / (t * n) * o }')
+  ratio=$(awk -v m="$m_us" -v b="$b_us" 'BEGIN { printf "%.2f", (b > 0 ? m / b : 0) }')
+  echo "  offered $offered/s, taken $taken/s; frames $frames, incomplete $incomplete;" \
+    "CPU per sample: monitor $m_us µs, bare $b_us µs (ratio $ratio; bare lost $b_lost);" \
+    "sample → alarm p50 ${a50:-–} µs, p99 ${a99:-–} µs"
+  rows+=("| $n × $scale | $offered | $taken | $frames | $incomplete | $m_us | $b_us | $ratio | $b_lost | ${a50:-–} | ${a99:-–} |")
+  [ -z "$csv" ] || echo "$n,$scale,$offered,$taken,$frames,$incomplete,$m_us,$b_us,$ratio,$b_lost,${a50:-},${a99:-}" >>"$csv"
+  if [ "$incomplete" = 0 ] && [ "$frames" -ge "$ticks" ]; then
+    if [ -z "$best" ] || [ "$offered" -ge "${best#* at }" ]; then best="$ratio at $offered"; fi
+  fi
+done
+echo
+echo "| vehicles × time-scale | offered [samples/s] | taken [samples/s] | frames | incomplete | monitor CPU/sample [µs] | bare CPU/sample [µs] | monitor/bare | bare lost | sample → alarm p50 [µs] | p99 [µs] |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
+printf '%s\n' "${rows[@]+"${rows[@]}"}"
+echo
+if [ -n "$best" ]; then
+  echo "monitor/bare CPU per sample: ${best% at *} at ${best#* at } samples/s"
+else
+  echo "monitor/bare CPU per sample: no load point had every frame complete"
+  exit 1
+fi
