@@ -10,15 +10,18 @@
 # for the heaviest load at which every frame was complete.
 #
 #   benchmarks/monitor_throughput.sh [BUILD_DIR] [--quick] [--seconds W] [--points LIST]
-#       [--qos-variant V] [--csv FILE] [--logs DIR] [-- EXTRA MONITOR OPTIONS]
+#       [--roadside scan|truth] [--qos-variant V] [--csv FILE] [--logs DIR]
+#       [-- EXTRA MONITOR OPTIONS]
 # --quick: three load points of 15 s (a few minutes). --points: N×S pairs, e.g. 10x1,100x2.
 # --seconds: wall seconds of load per point (default 30). --csv: one row per point.
 # --logs: keep every process's log there (DIR/POINT/*.log; default: removed at the end).
+# --roadside: the monitor's spacings from one fdi/roadside_scan per tick (scan, default) or from
+# every vehicle's fdi/vehicle_truth (truth: the emulation the agents' platoons use).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; }
 build=$root/build
-quick=0 seconds="" points="" variant=() csv="" logs="" monitor_extra=()
+quick=0 seconds="" points="" variant=() csv="" logs="" roadside=scan monitor_extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) quick=1 ;;
@@ -27,6 +30,7 @@ while [ $# -gt 0 ]; do
     --qos-variant) variant=(--qos-variant "${2:?--qos-variant needs a value}"); shift ;;
     --csv) csv=${2:?--csv needs a file}; shift ;;
     --logs) logs=${2:?--logs needs a folder}; shift ;;
+    --roadside) roadside=${2:?--roadside needs scan or truth}; shift ;;
     -h | --help) usage; exit 0 ;;
     --) shift; monitor_extra=("$@"); break ;;
     -*) echo "monitor_throughput: unknown option $1" >&2; usage >&2; exit 2 ;;
@@ -34,11 +38,14 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
+case "$roadside" in scan | truth) ;; *)
+  echo "monitor_throughput: --roadside is scan or truth, not '$roadside'" >&2; exit 2 ;;
+esac
 if [ $quick -eq 1 ]; then
-  points=${points:-10x1,50x1,100x1}
+  points=${points:-10x1,40x1,80x1}
   seconds=${seconds:-15}
 else
-  points=${points:-10x1,20x1,50x1,100x1,100x1.5,100x2,100x2.5,100x3}
+  points=${points:-10x1,20x1,40x1,60x1,80x1,100x1,100x1.25}
   seconds=${seconds:-30}
 fi
 [[ "$seconds" =~ ^[0-9]+$ ]] && [ "$seconds" -ge 5 ] ||
@@ -60,7 +67,7 @@ trap 'stop_all; if [ -n "$logs" ]; then mkdir -p "$logs" && cp -r "$out"/. "$log
 domain=$((150 + $$ % 50))
 dds=(--domain "$domain" "${variant[@]+"${variant[@]}"}")
 echo "monitor_throughput: $(nproc) cores, domain $domain, ${seconds} s per point," \
-  "QoS ${variant[1]:-built-in (reliable)}, points $points"
+  "QoS ${variant[1]:-built-in (reliable)}, roadside $roadside, points $points"
 
 # The scenario of a point: N vehicles at 100 Hz, long enough for the warm-up and `seconds` of
 # load; follower 1's front IR reads 8 cm short every other second from 6 s (alarms to time).
@@ -93,7 +100,7 @@ for p in "${point_list[@]}"; do
   log=$out/$p
   mkdir -p "$log"
   pids=()
-  "$bin/rsu_monitor" --scenario "$scenario" "${dds[@]}" "${monitor_extra[@]+"${monitor_extra[@]}"}" \
+  "$bin/rsu_monitor" --scenario "$scenario" --roadside "$roadside" "${dds[@]}" "${monitor_extra[@]+"${monitor_extra[@]}"}" \
     >"$log/monitor.log" 2>&1 &
   monitor=$!
   pids+=($monitor)
@@ -106,7 +113,7 @@ for p in "${point_list[@]}"; do
   pids+=($alarms)
   # Tick 0 after the publisher's 2 N writers are discovered (≈ 20 ms each here) and 2 s more.
   lead_ms=$((3000 + 20 * n))
-  "$bin/platoon_publisher" --scenario "$scenario" --time-scale "$scale" \
+  "$bin/platoon_publisher" --scenario "$scenario" --time-scale "$scale" --roadside "$roadside" \
     --epoch $(($(date +%s%3N) + lead_ms)) "${dds[@]}" >"$log/publisher.log" 2>&1 &
   publisher=$!
   pids+=($publisher)

@@ -370,6 +370,44 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
+    <!-- fdi/roadside_scan: the roadside sensor's spacings, one message per tick; as the samples. -->
+    <data_writer profile_name="fdi/roadside_scan">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>640000</max_samples>
+          <max_instances>10000</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+          <allocated_samples>256</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>1</sec></lease_duration><announcement_period><nanosec>250000000</nanosec></announcement_period></liveliness>
+        <deadline><period><nanosec>500000000</nanosec></period></deadline>
+      </qos>
+      <times><heartbeatPeriod><nanosec>50000000</nanosec></heartbeatPeriod></times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="fdi/roadside_scan">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>640000</max_samples>
+          <max_instances>10000</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+          <allocated_samples>256</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
+        <deadline><period><nanosec>500000000</nanosec></period></deadline>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
     <!-- fdi/sensor_sample.best_effort (option qos-variant best_effort): ROS 2's sensor-data QoS;
          a lost sample stays lost (the monitor's GapBridge holds the vehicle's last one). -->
     <data_writer profile_name="fdi/sensor_sample.best_effort">

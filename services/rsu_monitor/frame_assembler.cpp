@@ -18,10 +18,10 @@ namespace {
 constexpr std::size_t kReleasedKept = 4096;
 }  // namespace
 
-FrameAssembler::FrameAssembler(int vehicles, bool with_truth, Clock::duration frame_wait,
+FrameAssembler::FrameAssembler(int vehicles, RoadsidePiece roadside, Clock::duration frame_wait,
                                Clock::duration max_frame_wait)
     : n_(vehicles),
-      with_truth_(with_truth),
+      roadside_(roadside),
       min_wait_(frame_wait),
       max_wait_(std::max(frame_wait, max_frame_wait)),
       wait_(frame_wait),
@@ -30,8 +30,13 @@ FrameAssembler::FrameAssembler(int vehicles, bool with_truth, Clock::duration fr
 
 bool FrameAssembler::Settled(const PendingFrame& p, std::size_t v) const {
   const bool sample = p.have[v] || newest_sample_[v] > p.tick;
-  const bool truth = !with_truth_ || p.have_truth[v] || newest_truth_[v] > p.tick;
+  const bool truth =
+      roadside_ != RoadsidePiece::kVehicleTruth || p.have_truth[v] || newest_truth_[v] > p.tick;
   return sample && truth;
+}
+
+bool FrameAssembler::ScanSettled(const PendingFrame& p) const {
+  return roadside_ != RoadsidePiece::kScan || p.have_scan || newest_scan_ > p.tick;
 }
 
 void FrameAssembler::RecordLag(Clock::duration lag) {
@@ -50,6 +55,8 @@ void FrameAssembler::StartFrame(std::int64_t tick, Clock::time_point first_arriv
   p->have.assign(n, 0);
   p->position_m.assign(n, std::nan(""));
   p->have_truth.assign(n, 0);
+  p->scan_gap_m.assign(n > 0 ? n - 1 : 0, std::nan(""));
+  p->have_scan = false;
   p->newest_stamp_ns = 0;
   p->nothing_arrived = false;
 }
@@ -92,12 +99,23 @@ bool FrameAssembler::AddTruth(int vehicle, std::int64_t tick, double position_m,
   return true;
 }
 
+bool FrameAssembler::AddScan(std::int64_t tick, const std::vector<double>& gap_m,
+                             Clock::time_point now) {
+  if (tick <= last_released_) return false;
+  PendingFrame& p = PendingFor(tick, now);
+  newest_scan_ = std::max(newest_scan_, tick);
+  if (p.have_scan) return false;
+  p.scan_gap_m = gap_m;
+  p.have_scan = true;
+  return true;
+}
+
 bool FrameAssembler::PopReady(Clock::time_point now, const std::function<bool(int)>& not_expected,
                               PendingFrame* out) {
   if (pending_.empty()) return false;
   auto it = pending_.begin();
   const PendingFrame& p = it->second;
-  bool settled = true;  // every expected piece there, or never to come
+  bool settled = ScanSettled(p);  // every expected piece there, or never to come
   for (int v = 0; v < n_ && settled; ++v) {
     if (not_expected && not_expected(v)) continue;
     settled = Settled(p, static_cast<std::size_t>(v));

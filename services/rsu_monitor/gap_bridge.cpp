@@ -13,7 +13,7 @@ GapBridge::GapBridge(int vehicles, int max_gap_ticks)
       z_gap_(last_z_.size(), 0),
       absent_(static_cast<std::size_t>(vehicles), 0) {}
 
-void GapBridge::Bridge(const PendingFrame& p, bool truth_spacings, pipeline::MonitorFrame* f) {
+void GapBridge::Bridge(const PendingFrame& p, RoadsidePiece roadside, pipeline::MonitorFrame* f) {
   const std::size_t n = last_sample_.size();
   for (std::size_t v = 0; v < n; ++v) {
     absent_[v] = 0;
@@ -37,11 +37,13 @@ void GapBridge::Bridge(const PendingFrame& p, bool truth_spacings, pipeline::Mon
       absent_[v] = 1;
     }
   }
-  if (!truth_spacings) return;
+  if (roadside == RoadsidePiece::kNone) return;
   std::vector<double>& z = f->roadside_gap_m;
   for (std::size_t j = 0; j < z.size() && j < last_z_.size(); ++j) {
-    const bool truth_missing = !p.have_truth[j] || !p.have_truth[j + 1];
-    if (!truth_missing) {
+    const bool missing = roadside == RoadsidePiece::kScan
+                             ? !p.have_scan || !std::isfinite(p.scan_gap_m[j])
+                             : !p.have_truth[j] || !p.have_truth[j + 1];
+    if (!missing) {
       last_z_[j] = z[j];
       z_gap_[j] = 0;
       continue;

@@ -12,8 +12,8 @@ namespace fdi::services {
 /// Bridges short network gaps (issue #11: a missing or late sample is a gap, never data, and
 /// one missing vehicle must not throw the whole frame away). A vehicle whose sample is missing
 /// from a released frame gets its last received sample again (its GPS fix not repeated), and a
-/// roadside spacing that is missing because a vehicle's truth is (simulation) gets its last
-/// value — for at most `max_gap_ticks` frames in a row. A longer gap is left missing: NaN
+/// roadside spacing that is missing because a vehicle's truth or the roadside scan is gets its
+/// last value — for at most `max_gap_ticks` frames in a row. A longer gap is left missing: NaN
 /// readings, which the pipeline refuses as a dropout, and the alarms beside the vehicle are
 /// suppressed (absent()).
 ///
@@ -27,9 +27,9 @@ class GapBridge {
   GapBridge(int vehicles, int max_gap_ticks);
 
   /// Fills the gaps of frame `f` (samples and roadside spacings already filled from `p`).
-  /// @param truth_spacings whether the spacings come from truth (then a missing truth is a gap;
-  ///        replayed spacings are data and never bridged).
-  void Bridge(const PendingFrame& p, bool truth_spacings, pipeline::MonitorFrame* f);
+  /// @param roadside where the spacings come from: a missing truth or scan is a gap; replayed
+  ///        spacings (kNone) are data and never bridged.
+  void Bridge(const PendingFrame& p, RoadsidePiece roadside, pipeline::MonitorFrame* f);
 
   /// Vehicle v's data is absent from the last bridged frame (missing beyond the bridge).
   bool absent(int v) const { return absent_[static_cast<std::size_t>(v)] != 0; }

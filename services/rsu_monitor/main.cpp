@@ -12,7 +12,7 @@
 int main(int argc, char** argv) {
   using namespace fdi::services;
   RsuMonitorConfig config;
-  std::string log_level = "info";
+  std::string log_level = "info", roadside = "truth";
   bool run_forever = false;
   CLI::App app{"rsu_monitor: assembles frames, runs the FDI pipeline, publishes alarms"};
   AddRunOptions(app, &config.run);
@@ -33,6 +33,12 @@ int main(int argc, char** argv) {
                  "a vehicle never heard is lost this long after the first traffic [s] (default 5)")
       ->check(fdi::cli::NonNegativeSeconds());
   app.add_option("--replay", config.replay, "take the roadside spacings from this recorded log");
+  app.add_option("--roadside", roadside,
+                 "where the roadside spacings come from: truth (the RSU's sensor emulated from "
+                 "every vehicle's fdi/vehicle_truth, default) or scan (a roadside sensor's "
+                 "fdi/roadside_scan, one message per tick: platoon_publisher --roadside scan)")
+      ->check(CLI::IsMember({"truth", "scan"}))
+      ->excludes("--replay");
   app.add_flag("--forever", run_forever, "keep running after the last tick of the scenario");
   app.add_option("--network-window", config.network_window_s,
                  "wall-clock window of each vehicle's loss and latency in FleetStatus [s] "
@@ -46,6 +52,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
   config.exit_at_end = !run_forever;
+  config.roadside_scan = roadside == "scan";
   SetupLogging("rsu_monitor", log_level);
   InstallShutdownHandlers();
   return RunLogged([&] {

@@ -7,10 +7,15 @@
 namespace fdi::services {
 
 RoadsideSource::RoadsideSource(const scenario::Scenario& s,
-                               const std::optional<std::string>& replay)
-    : length_m_(s.sim.platoon.length_m),
+                               const std::optional<std::string>& replay, bool scan)
+    : piece_(replay ? RoadsidePiece::kNone
+                    : (scan ? RoadsidePiece::kScan : RoadsidePiece::kVehicleTruth)),
+      length_m_(s.sim.platoon.length_m),
       sensor_(s.sim.seed, s.sim.platoon.vehicles() - 1, s.sim.noise.roadside_m),
       true_gap_m_(static_cast<std::size_t>(s.sim.platoon.vehicles() - 1)) {
+  if (replay && scan) {
+    throw InvalidArgument("a replayed log holds its roadside spacings: no roadside scan with it");
+  }
   if (!replay) return;
   replay_ = std::make_unique<io::RunCsvReader>(*replay);
   replay_has_frame_ = replay_->Next(&replay_frame_);
@@ -32,6 +37,10 @@ void RoadsideSource::Measure(const PendingFrame& p, pipeline::MonitorFrame* fram
     for (std::size_t j = 0; j < z.size(); ++j) {
       z[j] = row ? replay_frame_.roadside_gap_m[j] : std::nan("");
     }
+    return;
+  }
+  if (piece_ == RoadsidePiece::kScan) {
+    for (std::size_t j = 0; j < z.size(); ++j) z[j] = p.have_scan ? p.scan_gap_m[j] : std::nan("");
     return;
   }
   // d_j = P_j − P_{j+1} − L_{j+1}; NaN where a vehicle's truth is missing.

@@ -65,13 +65,12 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
   n_ = scenario_.sim.platoon.vehicles();
   period_s_ = scenario_.sim.period_s;
   pipeline_ = std::make_unique<pipeline::FdiPipeline>(pipeline::OptionsFor(scenario_));
-  roadside_ = std::make_unique<RoadsideSource>(scenario_, config_.replay);
+  roadside_ = std::make_unique<RoadsideSource>(scenario_, config_.replay, config_.roadside_scan);
   if (!(config_.max_frame_wait_s >= config_.frame_wait_s)) {
     throw InvalidArgument("--max-frame-wait must be ≥ --frame-wait");
   }
-  assembler_ =
-      std::make_unique<FrameAssembler>(n_, roadside_->needs_truth(), Seconds(config_.frame_wait_s),
-                                       Seconds(config_.max_frame_wait_s));
+  assembler_ = std::make_unique<FrameAssembler>(
+      n_, roadside_->piece(), Seconds(config_.frame_wait_s), Seconds(config_.max_frame_wait_s));
   logged_frame_wait_s_ = config_.frame_wait_s;
   if (!(config_.gap_hold_s >= 0.0)) throw InvalidArgument("--gap-hold must be ≥ 0");
   // In double first: a long hold (up to 1e9 s) over a short period does not fit an int.
@@ -111,10 +110,18 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
   sample_reader_ =
       node_->CreateReader(node_->topic<msg::SensorSamplePubSubType>(kSensorSampleTopic),
                           SensorSampleReaderQos(), &sample_events_, vehicles);
-  if (roadside_->needs_truth()) {
+  if (roadside_->piece() == RoadsidePiece::kVehicleTruth) {
     truth_reader_ =
         node_->CreateReader(node_->topic<msg::VehicleTruthPubSubType>(kVehicleTruthTopic),
                             VehicleTruthReaderQos(), &truth_events_, vehicles);
+  }
+  roadside_partition_ = RoadsidePartition(config_.run.platoon);
+  if (roadside_->piece() == RoadsidePiece::kScan) {
+    scan_reader_ =
+        node_->CreateReader(node_->topic<msg::RoadsideScanPubSubType>(kRoadsideScanTopic),
+                            RoadsideScanReaderQos(), &scan_events_, {roadside_partition_});
+    spdlog::info("roadside spacings from {} (partition {})", kRoadsideScanTopic,
+                 roadside_partition_);
   }
   start_reader_ = node_->CreateReader(node_->topic<msg::PlatoonStartPubSubType>(kPlatoonStartTopic),
                                       PlatoonStartReaderQos(), &start_events_);
@@ -299,6 +306,38 @@ void RsuMonitorApp::DrainTruth(Clock::time_point now) {
   }
 }
 
+void RsuMonitorApp::DrainScans(Clock::time_point now) {
+  if (scan_reader_ == nullptr) return;
+  msg::RoadsideScan m;
+  SampleInfo info;
+  const auto spacings = static_cast<std::size_t>(n_ - 1);
+  while (scan_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data || static_cast<int>(m.platoon_id()) != config_.run.platoon) continue;
+    if (m.tick() < 0 || m.tick() >= ticks_ + kTickSlack) continue;
+    if (!scan_owner_.Owns(info.publication_handle) &&
+        !node_->discovered_writers().WritesOnlyIn(info.publication_handle, roadside_partition_)) {
+      continue;  // a writer outside the roadside partition
+    }
+    if (!OnSchedule(-1, m.tick(), info.publication_handle, &scan_owner_, "roadside scans", nullptr,
+                    nullptr)) {
+      continue;
+    }
+    if (scan_owner_.Accept(info.publication_handle, now) == WriterOwnership::Verdict::kForeign) {
+      continue;
+    }
+    if (m.gap_m().size() != spacings) {
+      ++counters_.invalid;
+      if (!scan_size_logged_) {
+        spdlog::warn("a roadside scan of {} spacings for a platoon of {} vehicles: ignored",
+                     m.gap_m().size(), n_);
+        scan_size_logged_ = true;
+      }
+      continue;
+    }
+    assembler_->AddScan(m.tick(), m.gap_m(), now);
+  }
+}
+
 void RsuMonitorApp::PublishCommunication() {
   const double t = static_cast<double>(std::max<std::int64_t>(last_processed_tick_, 0)) * period_s_;
   for (decision::FdiEvent& e : changes_) {
@@ -312,7 +351,7 @@ void RsuMonitorApp::ProcessFrame(const PendingFrame& p, Clock::time_point now) {
   const bool complete = FillSamples(p, period_s_, &frame_);
   network_->Frame(complete, now);
   roadside_->Measure(p, &frame_);
-  bridge_->Bridge(p, assembler_->with_truth(), &frame_);
+  bridge_->Bridge(p, assembler_->roadside(), &frame_);
   ++counters_.frames;
   if (p.nothing_arrived && empty_since_tick_ < 0) empty_since_tick_ = p.tick;
   if (!p.nothing_arrived && empty_since_tick_ >= 0) {
@@ -390,6 +429,7 @@ int RsuMonitorApp::Run() {
       }
     }
     DrainTruth(now);
+    DrainScans(now);
     DrainSamples(now);
     liveness_->Check(now, &changes_);
     PublishCommunication();

@@ -36,10 +36,11 @@ namespace fdi::services {
 ///   gap_hold_s 0.2 (simulated time a vehicle's missing samples are bridged, GapBridge);
 ///   liveness: LivenessOptions (silence 0.3 s, startup grace 5 s); status_period_s 0.1
 ///   (FleetStatus, ~10 Hz); replay none (roadside spacings from the vehicle truth; with a log:
-///   its recorded roadside column); exit_at_end true (stop after the last tick of the run);
-///   linger_s 2 (time left to deliver the last alarms); network_window_s 10 (the wall-clock
-///   window of each vehicle's loss and latency, NetworkStats); metrics: MetricsOptions (off;
-///   loopback when on).
+///   its recorded roadside column); roadside_scan false (true: the spacings from a roadside
+///   sensor's fdi/roadside_scan instead of the vehicles' truth); exit_at_end true (stop after the
+///   last tick of the run); linger_s 2 (time left to deliver the last alarms); network_window_s 10
+///   (the wall-clock window of each vehicle's loss and latency, NetworkStats); metrics:
+///   MetricsOptions (off; loopback when on).
 struct RsuMonitorConfig {
   NodeConfig node;
   RunSelection run;
@@ -49,6 +50,7 @@ struct RsuMonitorConfig {
   LivenessOptions liveness;
   double status_period_s = 0.1;
   std::optional<std::string> replay;
+  bool roadside_scan = false;
   bool exit_at_end = true;
   double linger_s = 2.0;
   double network_window_s = 10.0;
@@ -85,6 +87,7 @@ class RsuMonitorApp {
                   std::uint64_t* ahead);
   void DrainSamples(Clock::time_point now);
   void DrainTruth(Clock::time_point now);
+  void DrainScans(Clock::time_point now);
   /// Publishes communication changes, stamped with the time of the last frame processed.
   void PublishCommunication();
   void ProcessFrame(const PendingFrame& p, Clock::time_point now);
@@ -109,6 +112,9 @@ class RsuMonitorApp {
   std::unique_ptr<MonitorMetrics> metrics_;
   std::vector<LinkStats> links_;
   std::vector<WriterOwnership> sample_owner_, truth_owner_;
+  WriterOwnership scan_owner_;
+  std::string roadside_partition_;
+  bool scan_size_logged_ = false;
   // The platoon's tick clock (fdi/platoon_start): no vehicle's piece ahead of it is used.
   std::unique_ptr<PlatoonSchedule> schedule_;
   std::int64_t now_unix_ms_ = 0;  // this host's clock at the loop's wake-up
@@ -120,9 +126,11 @@ class RsuMonitorApp {
   Waker waker_;
   LivelinessWaker sample_events_{&waker_};
   DataWaker truth_events_{&waker_};
+  DataWaker scan_events_{&waker_};
   DataWaker start_events_{&waker_};
   eprosima::fastdds::dds::DataReader* sample_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* truth_reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* scan_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* start_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* alarm_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;

@@ -4,6 +4,9 @@
 // services' own QoS — what n vehicle_agent processes publish, from one participant instead of
 // n (the monitor cannot tell the difference, and 20 vehicles fit on two cores beside a browser).
 // Run-time faults (fdi/fault_command) are not supported: use vehicle_agent for those.
+// --roadside scan: instead of every vehicle's truth, one fdi/roadside_scan per tick with the
+// simulator's roadside spacings z (the roadside sensor as its own publisher; the monitor then
+// runs with --roadside scan).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -28,6 +31,7 @@ int main(int argc, char** argv) {
   std::optional<double> duration_s;
   std::optional<std::int64_t> epoch_unix_ms;
   int platoon = 0;
+  std::string roadside = "truth";
   CLI::App app{"platoon_publisher: every vehicle of a simulated platoon from one process"};
   app.add_option("--scenario", scenario_path, "scenario YAML (deploy/scenarios/...)")
       ->required()
@@ -40,6 +44,11 @@ int main(int argc, char** argv) {
                  "Unix ms of tick 0, announced on fdi/platoon_start (default: 1 s after it is "
                  "announced, as the agents' --start-lead)");
   app.add_option("--platoon", platoon, "platoon id (default 0)");
+  app.add_option("--roadside", roadside,
+                 "publish every vehicle's fdi/vehicle_truth (truth, default: what the agents do) "
+                 "or one fdi/roadside_scan per tick (scan: the roadside sensor's spacings, for "
+                 "rsu_monitor --roadside scan)")
+      ->check(CLI::IsMember({"truth", "scan"}));
   AddCommonOptions(app, &node_config, &log_level);
   try {
     app.parse(argc, argv);
@@ -65,9 +74,19 @@ int main(int argc, char** argv) {
     DdsNode node(node_config);
     // One pair of writers per vehicle, each in its vehicle's partition.
     std::vector<VehicleStreamWriters> writers;
+    const bool scan = roadside == "scan";
     for (int i = 0; i < n; ++i) {
       writers.emplace_back(node, VehiclePartition(platoon, i),
-                           i == 0 ? std::chrono::seconds(10) : std::chrono::seconds(2));
+                           i == 0 ? std::chrono::seconds(10) : std::chrono::seconds(2), !scan);
+    }
+    eprosima::fastdds::dds::DataWriter* scan_writer = nullptr;
+    if (scan) {
+      scan_writer =
+          node.CreateWriter(node.topic<fdi::msg::RoadsideScanPubSubType>(kRoadsideScanTopic),
+                            RoadsideScanWriterQos(), nullptr, RoadsidePartition(platoon));
+      if (!WaitForMatch(scan_writer, 1, std::chrono::seconds(2))) {
+        spdlog::warn("no reader of {} matched within 2 s; publishing anyway", kRoadsideScanTopic);
+      }
     }
     // Tick 0 announced as the agents' vehicle 0 does (fdi/platoon_start): the monitor refuses
     // samples before it knows the platoon's schedule. By default 1 s ahead (the agents' start
@@ -94,6 +113,8 @@ int main(int argc, char** argv) {
     std::vector<std::uint64_t> seq(static_cast<std::size_t>(n), 0);
     fdi::msg::SensorSample m;
     fdi::msg::VehicleTruth t;
+    fdi::msg::RoadsideScan z;
+    z.platoon_id(static_cast<std::uint32_t>(platoon));
     std::int64_t late_ticks = 0;
     while (!simulator.done() && !ShutdownRequested()) {
       const std::int64_t k = simulator.tick();
@@ -103,15 +124,24 @@ int main(int argc, char** argv) {
       if (Clock::now() > due + std::chrono::milliseconds(50)) ++late_ticks;
       if (!SleepUntil(due)) break;
       const fdi::sim::Frame& f = simulator.Step();
+      if (scan_writer != nullptr) {
+        z.tick(f.tick);
+        z.t_s(f.t_s);
+        z.stamp_ns(MonotonicNs());
+        z.gap_m(f.roadside_gap_m);
+        scan_writer->write(&z);
+      }
       for (int i = 0; i < n; ++i) {
         const auto v = static_cast<std::size_t>(i);
-        t.platoon_id(static_cast<std::uint32_t>(platoon));
-        t.vehicle_id(static_cast<std::uint32_t>(i));
-        t.tick(f.tick);
-        t.t_s(f.t_s);
-        t.length_m(length[v]);
-        FillTruthState(f.truth[v], &t);
-        writers[v].truth->write(&t);
+        if (writers[v].truth != nullptr) {
+          t.platoon_id(static_cast<std::uint32_t>(platoon));
+          t.vehicle_id(static_cast<std::uint32_t>(i));
+          t.tick(f.tick);
+          t.t_s(f.t_s);
+          t.length_m(length[v]);
+          FillTruthState(f.truth[v], &t);
+          writers[v].truth->write(&t);
+        }
         ToMessage(f.samples[v], static_cast<std::uint32_t>(platoon), seq[v]++, MonotonicNs(), &m);
         writers[v].samples->write(&m);
       }
@@ -120,7 +150,11 @@ int main(int argc, char** argv) {
     // participant goes.
     for (const VehicleStreamWriters& w : writers) {
       w.samples->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-      w.truth->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+      if (w.truth != nullptr)
+        w.truth->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+    }
+    if (scan_writer != nullptr) {
+      scan_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
     }
     spdlog::info("published {} ticks of {} vehicles ({} more than 50 ms late)", simulator.tick(), n,
                  late_ticks);

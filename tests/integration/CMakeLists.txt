@@ -38,6 +38,8 @@ fdi_add_dds_test(monitor_restart monitor_restart_test.sh)
 # The console killed hard 20 times during paper C: nothing lost, nothing twice (issue #13).
 fdi_add_dds_test(console_kill_cycles console_kill_cycles_test.sh)
 fdi_add_dds_test(replay replay_test.sh)
+# The roadside sensor as its own publisher: one scan per tick instead of every truth (issue #14).
+fdi_add_dds_test(roadside_scan roadside_scan_test.sh)
 fdi_add_dds_test(fault_command fault_command_test.sh)
 fdi_add_dds_test(tick_zero tick_zero_test.sh)
 # The web console in headless chromium (Playwright): scenario C end to end, and 20 vehicles at

@@ -1,7 +1,7 @@
 // FrameAssembler: a frame is released once complete (or its missing pieces overtaken by newer
 // ones of the same vehicle) or after the frame wait, in tick order;
 // late and duplicate samples are refused; a silent vehicle is not waited for; truth counts
-// towards completeness only in simulation.
+// towards completeness only in simulation, a roadside scan only when the spacings come from one.
 #include "frame_assembler.hpp"
 
 #include <gtest/gtest.h>
@@ -27,7 +27,7 @@ sim::SensorSample Sample(int vehicle, std::int64_t tick) {
 const auto kNobodySilent = [](int) { return false; };
 
 TEST(FrameAssembler, ACompleteFrameIsReleasedAtOnce) {
-  FrameAssembler a(3, false, 100ms);
+  FrameAssembler a(3, RoadsidePiece::kNone, 100ms);
   const auto t0 = Clock::now();
   PendingFrame f;
   for (int v = 0; v < 3; ++v) {
@@ -44,7 +44,7 @@ TEST(FrameAssembler, ACompleteFrameIsReleasedAtOnce) {
 // DDS delivers one writer's samples in order: once vehicle 1's tick 2 came, its tick 1 never
 // will, and frame 1 goes at once (not after the frame wait) without it.
 TEST(FrameAssembler, AVehiclesNewerSampleMeansItsMissingOlderOneIsNotWaitedFor) {
-  FrameAssembler a(3, false, 100ms);
+  FrameAssembler a(3, RoadsidePiece::kNone, 100ms);
   const auto t0 = Clock::now();
   for (int v : {0, 2}) a.AddSample(Sample(v, 1), 0, t0);
   PendingFrame f;
@@ -57,8 +57,38 @@ TEST(FrameAssembler, AVehiclesNewerSampleMeansItsMissingOlderOneIsNotWaitedFor) 
   EXPECT_FALSE(a.PopReady(t0 + 3ms, kNobodySilent, &f));
 }
 
+// With a roadside sensor of its own (fdi/roadside_scan) a frame waits for the one scan of its
+// tick, not for any truth; a newer scan means the older will never come.
+TEST(FrameAssembler, WithARoadsideScanAFrameWaitsForTheScanOfItsTick) {
+  FrameAssembler a(3, RoadsidePiece::kScan, 100ms);
+  const auto t0 = Clock::now();
+  for (int v = 0; v < 3; ++v) a.AddSample(Sample(v, 1), 0, t0);
+  PendingFrame f;
+  EXPECT_FALSE(a.PopReady(t0 + 1ms, kNobodySilent, &f)) << "every sample, no scan yet";
+  EXPECT_TRUE(a.AddScan(1, {0.5, 0.6}, t0 + 2ms));
+  EXPECT_FALSE(a.AddScan(1, {9.0, 9.0}, t0 + 2ms)) << "a second scan of the tick";
+  ASSERT_TRUE(a.PopReady(t0 + 2ms, kNobodySilent, &f));
+  EXPECT_EQ(f.tick, 1);
+  ASSERT_TRUE(f.have_scan);
+  EXPECT_EQ(f.scan_gap_m, (std::vector<double>{0.5, 0.6}));
+  EXPECT_FALSE(a.AddScan(1, {0.5, 0.6}, t0 + 3ms)) << "tick 1 is released";
+  // Tick 2: the scan was lost, tick 3's came: frame 2 goes without waiting for the frame wait.
+  for (int v = 0; v < 3; ++v) a.AddSample(Sample(v, 2), 0, t0 + 4ms);
+  EXPECT_FALSE(a.PopReady(t0 + 4ms, kNobodySilent, &f));
+  a.AddScan(3, {0.5, 0.6}, t0 + 5ms);
+  ASSERT_TRUE(a.PopReady(t0 + 5ms, kNobodySilent, &f));
+  EXPECT_EQ(f.tick, 2);
+  EXPECT_FALSE(f.have_scan);
+  EXPECT_TRUE(std::isnan(f.scan_gap_m[0]) && std::isnan(f.scan_gap_m[1]));
+  // Tick 3 has its scan but no sample: released after the frame wait.
+  EXPECT_FALSE(a.PopReady(t0 + 50ms, kNobodySilent, &f));
+  ASSERT_TRUE(a.PopReady(t0 + 106ms, kNobodySilent, &f));
+  EXPECT_EQ(f.tick, 3);
+  EXPECT_EQ(f.MissingList(), " 0 1 2");
+}
+
 TEST(FrameAssembler, InSimulationANewerTruthSettlesOnlyTheTruth) {
-  FrameAssembler a(2, true, 100ms);
+  FrameAssembler a(2, RoadsidePiece::kVehicleTruth, 100ms);
   const auto t0 = Clock::now();
   for (int v : {0, 1}) {
     a.AddSample(Sample(v, 1), 0, t0);
@@ -79,7 +109,7 @@ TEST(FrameAssembler, InSimulationANewerTruthSettlesOnlyTheTruth) {
 }
 
 TEST(FrameAssembler, AnIncompleteFrameWaitsForTheFrameWaitThenGoesWithoutTheMissing) {
-  FrameAssembler a(3, false, 100ms);
+  FrameAssembler a(3, RoadsidePiece::kNone, 100ms);
   const auto t0 = Clock::now();
   a.AddSample(Sample(0, 1), 0, t0);
   a.AddSample(Sample(2, 1), 0, t0 + 10ms);
@@ -100,7 +130,7 @@ TEST(FrameAssembler, AnIncompleteFrameWaitsForTheFrameWaitThenGoesWithoutTheMiss
 // One writer's samples come in order (DDS), but vehicles run apart: vehicle 0's ticks 1 and 2
 // arrive before vehicle 1's tick 1. Frames still go in tick order, each once complete.
 TEST(FrameAssembler, VehiclesRunningApartAreReleasedInTickOrderAndLateOnesRefused) {
-  FrameAssembler a(2, false, 100ms);
+  FrameAssembler a(2, RoadsidePiece::kNone, 100ms);
   const auto t0 = Clock::now();
   a.AddSample(Sample(0, 1), 0, t0);
   a.AddSample(Sample(0, 2), 0, t0);
@@ -120,7 +150,7 @@ TEST(FrameAssembler, VehiclesRunningApartAreReleasedInTickOrderAndLateOnesRefuse
 }
 
 TEST(FrameAssembler, ASecondSampleOfOneVehicleAndTickIsADuplicate) {
-  FrameAssembler a(2, false, 100ms);
+  FrameAssembler a(2, RoadsidePiece::kNone, 100ms);
   const auto t0 = Clock::now();
   EXPECT_EQ(a.AddSample(Sample(0, 3), 0, t0), Added::kAccepted);
   sim::SensorSample other = Sample(0, 3);
@@ -133,7 +163,7 @@ TEST(FrameAssembler, ASecondSampleOfOneVehicleAndTickIsADuplicate) {
 }
 
 TEST(FrameAssembler, ASilentVehicleIsNotWaitedFor) {
-  FrameAssembler a(3, false, 100ms);
+  FrameAssembler a(3, RoadsidePiece::kNone, 100ms);
   const auto t0 = Clock::now();
   a.AddSample(Sample(0, 4), 0, t0);
   a.AddSample(Sample(1, 4), 0, t0);
@@ -145,7 +175,7 @@ TEST(FrameAssembler, ASilentVehicleIsNotWaitedFor) {
 }
 
 TEST(FrameAssembler, InSimulationAFrameWaitsForEveryTruthToo) {
-  FrameAssembler a(2, true, 100ms);
+  FrameAssembler a(2, RoadsidePiece::kVehicleTruth, 100ms);
   const auto t0 = Clock::now();
   a.AddSample(Sample(0, 5), 0, t0);
   a.AddSample(Sample(1, 5), 0, t0);
@@ -159,7 +189,7 @@ TEST(FrameAssembler, InSimulationAFrameWaitsForEveryTruthToo) {
 }
 
 TEST(FrameAssembler, TheFrameWaitAdaptsToLatePiecesWithinItsBounds) {
-  FrameAssembler a(2, false, 100ms, 1000ms);
+  FrameAssembler a(2, RoadsidePiece::kNone, 100ms, 1000ms);
   EXPECT_EQ(a.frame_wait(), 100ms);
   auto t = Clock::now();
   PendingFrame f;
@@ -192,7 +222,7 @@ TEST(FrameAssembler, TheFrameWaitAdaptsToLatePiecesWithinItsBounds) {
 // Ticks of which nothing at all arrived are still ticks (issue #13: 336 ticks skipped with no
 // alarm): released empty, in order, once the next tick with pieces is ready.
 TEST(FrameAssembler, TicksOfWhichNothingArrivedAreReleasedEmptyInOrder) {
-  FrameAssembler a(2, false, 100ms);
+  FrameAssembler a(2, RoadsidePiece::kNone, 100ms);
   const auto t0 = Clock::now();
   PendingFrame f;
   for (int v = 0; v < 2; ++v) a.AddSample(Sample(v, 10), 0, t0);
@@ -221,7 +251,7 @@ TEST(FrameAssembler, TicksOfWhichNothingArrivedAreReleasedEmptyInOrder) {
 }
 
 TEST(FrameAssembler, TheFirstFrameIsNotPrecededByEmptyOnesNorIsAGapBeyondTheBound) {
-  FrameAssembler a(1, false, 100ms);
+  FrameAssembler a(1, RoadsidePiece::kNone, 100ms);
   const auto t0 = Clock::now();
   PendingFrame f;
   a.AddSample(Sample(0, 4500), 0, t0);  // a monitor started mid-run
@@ -236,7 +266,7 @@ TEST(FrameAssembler, TheFirstFrameIsNotPrecededByEmptyOnesNorIsAGapBeyondTheBoun
 }
 
 TEST(FrameAssembler, WithoutAMostTheWaitStaysPut) {
-  FrameAssembler a(2, false, 100ms);
+  FrameAssembler a(2, RoadsidePiece::kNone, 100ms);
   const auto t = Clock::now();
   a.AddSample(Sample(0, 1), 0, t);
   a.AddSample(Sample(1, 1), 0, t + 900ms);

@@ -16,7 +16,7 @@ using namespace eprosima::fastdds::dds;
 
 const char* const kTopics[] = {kSensorSampleTopic, kVehicleTruthTopic, kAlarmTopic,
                                kFleetStatusTopic,  kAlarmAckTopic,     kFaultCommandTopic,
-                               kPlatoonStartTopic};
+                               kPlatoonStartTopic, kRoadsideScanTopic};
 
 NodeConfig TestNode(const std::string& profiles_file = "", const std::string& variant = "") {
   NodeConfig c;

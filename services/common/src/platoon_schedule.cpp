@@ -62,10 +62,11 @@ std::int64_t PlatoonSchedule::LatestPossibleTick(std::int64_t now_unix_ms) const
 std::string PlatoonSchedule::AheadMessage(int vehicle, const std::string& stream, std::int64_t tick,
                                           std::int64_t now_unix_ms) const {
   return fmt::format(
-      "a writer of vehicle {}'s {} wrote tick {} while the platoon's schedule is at tick {}: it "
-      "does not follow the platoon's tick 0 (a rogue publisher, or a host clock more than {} s "
-      "ahead); it may not speak for the vehicle",
-      vehicle, stream, tick, DueTick(now_unix_ms), kScheduleSkewS);
+      "a writer of {} {} wrote tick {} while the platoon's schedule is at tick {}: it does not "
+      "follow the platoon's tick 0 (a rogue publisher, or a host clock more than {} s ahead); it "
+      "may not speak for {}",
+      vehicle >= 0 ? fmt::format("vehicle {}'s", vehicle) : std::string("the roadside's"), stream,
+      tick, DueTick(now_unix_ms), kScheduleSkewS, vehicle >= 0 ? "the vehicle" : "the roadside");
 }
 
 }  // namespace fdi::services

@@ -57,6 +57,11 @@ const TopicSpec kAlarmAckSpec{RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS,
 const TopicSpec kFaultCommandSpec{
     RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS, 8, kMaxInstances, false, 100};
 
+// As the samples: the monitor's frames wait for the scan of their tick (a lost one is asked for
+// again within 50 ms), and the scanner's liveliness says when it stopped.
+const TopicSpec kRoadsideScanSpec{
+    RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth, kMaxInstances, true, 50};
+
 // TRANSIENT_LOCAL, one per announcing agent: an agent that starts late still gets the
 // platoon's tick 0 from any agent already running.
 const TopicSpec kPlatoonStartSpec{
@@ -108,6 +113,8 @@ DataWriterQos FaultCommandWriterQos() { return Writer(kFaultCommandSpec); }
 DataReaderQos FaultCommandReaderQos() { return Reader(kFaultCommandSpec); }
 DataWriterQos PlatoonStartWriterQos() { return Writer(kPlatoonStartSpec); }
 DataReaderQos PlatoonStartReaderQos() { return Reader(kPlatoonStartSpec); }
+DataWriterQos RoadsideScanWriterQos() { return Writer(kRoadsideScanSpec); }
+DataReaderQos RoadsideScanReaderQos() { return Reader(kRoadsideScanSpec); }
 
 std::optional<TopicQos> BuiltinTopicQos(const std::string& topic) {
   const std::pair<const char*, TopicQos (*)()> table[] = {
@@ -138,6 +145,10 @@ std::optional<TopicQos> BuiltinTopicQos(const std::string& topic) {
       {kPlatoonStartTopic,
        [] {
          return TopicQos{PlatoonStartWriterQos(), PlatoonStartReaderQos()};
+       }},
+      {kRoadsideScanTopic,
+       [] {
+         return TopicQos{RoadsideScanWriterQos(), RoadsideScanReaderQos()};
        }},
   };
   for (const auto& [name, make] : table) {

@@ -49,8 +49,8 @@ class PlatoonSchedule {
   bool Ahead(std::int64_t tick, std::int64_t now_unix_ms) const {
     return tick > LatestPossibleTick(now_unix_ms);
   }
-  /// The log line for a writer of vehicle `vehicle`'s `stream` (samples, truth) that wrote
-  /// `tick` ahead of the schedule at `now_unix_ms`.
+  /// The log line for a writer of vehicle `vehicle`'s `stream` (samples, truth; vehicle −1: the
+  /// roadside's scans) that wrote `tick` ahead of the schedule at `now_unix_ms`.
   std::string AheadMessage(int vehicle, const std::string& stream, std::int64_t tick,
                            std::int64_t now_unix_ms) const;
 

@@ -15,6 +15,7 @@ inline constexpr const char* kFleetStatusTopic = "fdi/fleet_status";
 inline constexpr const char* kAlarmAckTopic = "fdi/alarm_ack";
 inline constexpr const char* kFaultCommandTopic = "fdi/fault_command";
 inline constexpr const char* kPlatoonStartTopic = "fdi/platoon_start";
+inline constexpr const char* kRoadsideScanTopic = "fdi/roadside_scan";
 
 /// The partition of vehicle `vehicle`'s samples and truth in platoon `platoon`: "p<P>_veh_<V>".
 /// DDS Security grants it to that vehicle's identity alone (deploy/security/pki_lib.sh), and
@@ -26,6 +27,11 @@ inline std::string VehiclePartition(int platoon, int vehicle) {
 /// Every vehicle partition of a platoon (a Fast DDS partition wildcard): "p<P>_veh_*".
 inline std::string VehiclePartitionPattern(int platoon) {
   return "p" + std::to_string(platoon) + "_veh_*";
+}
+
+/// The partition of platoon `platoon`'s roadside scans (fdi/roadside_scan): "p<P>_roadside".
+inline std::string RoadsidePartition(int platoon) {
+  return "p" + std::to_string(platoon) + "_roadside";
 }
 
 /// Resource limits: Fast DDS keeps at most 10 instances per reader by default, which breaks an
@@ -51,6 +57,8 @@ eprosima::fastdds::dds::DataWriterQos FaultCommandWriterQos();
 eprosima::fastdds::dds::DataReaderQos FaultCommandReaderQos();
 eprosima::fastdds::dds::DataWriterQos PlatoonStartWriterQos();
 eprosima::fastdds::dds::DataReaderQos PlatoonStartReaderQos();
+eprosima::fastdds::dds::DataWriterQos RoadsideScanWriterQos();
+eprosima::fastdds::dds::DataReaderQos RoadsideScanReaderQos();
 
 /// The writer and reader QoS of one topic.
 struct TopicQos {
