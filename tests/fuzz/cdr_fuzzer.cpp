@@ -1,9 +1,9 @@
 // libFuzzer target: a sample of every wire type of idl/fdi.idl as it arrives from the network.
 // The first byte picks the type (SensorSample, VehicleTruth, Alarm, FleetStatus, AlarmAck,
-// FaultCommand, PlatoonStart); the rest is the serialized payload (encapsulation header, then
-// CDR), decoded by the fastddsgen-generated PubSubType::deserialize as Fast DDS decodes a
-// received sample (a payload it refuses is dropped: normal). Then what the services do with a
-// decoded sample (services/common/src/conversions.cpp and the consumers):
+// FaultCommand, PlatoonStart, RoadsideScan); the rest is the serialized payload (encapsulation
+// header, then CDR), decoded by the fastddsgen-generated PubSubType::deserialize as Fast DDS
+// decodes a received sample (a payload it refuses is dropped: normal). Then what the services do
+// with a decoded sample (services/common/src/conversions.cpp and the consumers):
 //   SensorSample   the RSU monitor's checks (rsu_monitor_app.cpp DrainSamples: vehicle, tick and
 //                  time), FromMessage, FrameAssembler::AddSample / PopReady / FillSamples;
 //   VehicleTruth   the monitor's checks (DrainTruth), FrameAssembler::AddTruth;
@@ -14,7 +14,9 @@
 //   FaultCommand   the vehicle agent (vehicle_agent_app.cpp DrainFaultCommands): the component
 //                  and kind parsed, the fault added to a simulated vehicle (or, replaying, to a
 //                  SensorFaultInjector applied to a sample), sim::Describe;
-//   PlatoonStart   the agent's tick-0 check (tick_zero.hpp CheckStart).
+//   PlatoonStart   the agent's tick-0 check (tick_zero.hpp CheckStart);
+//   RoadsideScan   the monitor's checks (DrainScans: tick, size), FrameAssembler::AddScan /
+//                  PopReady, FillSamples and GapBridge::Bridge of its spacings.
 // The checks the apps make inline are repeated here (marked "as in ...").
 //
 // A documented refusal (fdi::InvalidArgument) is a normal outcome; anything else that escapes,
@@ -40,6 +42,7 @@
 #include "fdi/sim/simulated_vehicle.hpp"
 #include "fdiPubSubTypes.h"
 #include "frame_assembler.hpp"
+#include "gap_bridge.hpp"
 #include "host_console_app.hpp"
 #include "tick_zero.hpp"
 #include "web_hub.hpp"
@@ -73,6 +76,8 @@ struct Consumers {
   // The state a run accumulates, made again every kInputsPerState inputs so that a long
   // campaign's memory stays bounded (an input still meets what the ones before it left).
   std::unique_ptr<FrameAssembler> assembler;
+  std::unique_ptr<FrameAssembler> scan_assembler;  // a monitor run with --roadside scan
+  std::unique_ptr<GapBridge> bridge;
   std::unique_ptr<AlarmBoard> board;
   std::unique_ptr<WebHub> hub;
   int inputs = 0;
@@ -80,8 +85,11 @@ struct Consumers {
 
   void Next() {
     if (inputs++ % kInputsPerState != 0) return;
-    assembler = std::make_unique<FrameAssembler>(kVehicles, /*with_truth=*/true,
+    assembler = std::make_unique<FrameAssembler>(kVehicles, RoadsidePiece::kVehicleTruth,
                                                  std::chrono::milliseconds(50));
+    scan_assembler = std::make_unique<FrameAssembler>(kVehicles, RoadsidePiece::kScan,
+                                                      std::chrono::milliseconds(50));
+    bridge = std::make_unique<GapBridge>(kVehicles, 20);
     board = std::make_unique<AlarmBoard>();
     hub = std::make_unique<WebHub>(WebHubOptions{});
   }
@@ -118,6 +126,23 @@ void OnTruth(const msg::VehicleTruth& t) {
   if (id >= kVehicles || t.tick() < 0 || t.tick() >= kTicks + kTickSlack) return;
   if (!std::isfinite(t.position_m())) return;
   TheConsumers().assembler->AddTruth(static_cast<int>(id), t.tick(), t.position_m(), Clock::now());
+}
+
+void OnScan(const msg::RoadsideScan& m) {
+  Consumers& c = TheConsumers();
+  // As in RsuMonitorApp::DrainScans.
+  if (m.tick() < 0 || m.tick() >= kTicks + kTickSlack) return;
+  if (m.gap_m().size() != static_cast<std::size_t>(kVehicles - 1)) return;
+  const Clock::time_point now = Clock::now();
+  c.scan_assembler->AddScan(m.tick(), m.gap_m(), now);
+  PendingFrame p;
+  pipeline::MonitorFrame frame;
+  while (c.scan_assembler->PopReady(
+      now + std::chrono::seconds(1), [](int) { return false; }, &p)) {
+    FillSamples(p, kPeriodS, &frame);
+    frame.roadside_gap_m = p.scan_gap_m;  // as RoadsideSource::Measure with a scan
+    c.bridge->Bridge(p, RoadsidePiece::kScan, &frame);
+  }
 }
 
 void OnAlarm(const msg::Alarm& a) {
@@ -228,7 +253,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   TheConsumers().Next();
   const std::uint8_t* payload = data + 1;
   const std::size_t n = size - 1;
-  switch (data[0] % 7) {
+  switch (data[0] % 8) {
     case 0:
       Run<msg::SensorSamplePubSubType, msg::SensorSample>(payload, n, OnSample);
       break;
@@ -249,6 +274,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     case 6:
       Run<msg::PlatoonStartPubSubType, msg::PlatoonStart>(payload, n, OnStart);
+      break;
+    case 7:
+      Run<msg::RoadsideScanPubSubType, msg::RoadsideScan>(payload, n, OnScan);
       break;
   }
   return 0;

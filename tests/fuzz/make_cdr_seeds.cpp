@@ -159,6 +159,14 @@ int main(int argc, char** argv) {
   p.time_scale(1.0);
   p.ticks(6000);
   Write<msg::PlatoonStartPubSubType>(6, "platoon_start", p);
+
+  msg::RoadsideScan z;
+  z.platoon_id(0);
+  z.tick(12);
+  z.t_s(0.12);
+  z.stamp_ns(1000);
+  z.gap_m({0.52, std::nan(""), 0.49});
+  Write<msg::RoadsideScanPubSubType>(7, "roadside_scan", z);
   std::printf("make_cdr_seeds: %d samples in %s\n", g_count, g_dir.c_str());
   return 0;
 }
