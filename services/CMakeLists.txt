@@ -59,15 +59,17 @@ target_link_libraries(vehicle_agent PRIVATE fdi_vehicle_agent_lib)
 # The monitor's parts are a library so that tests can use them without DDS.
 add_library(fdi_rsu_monitor_lib STATIC
   rsu_monitor/alarm_publisher.cpp
+  rsu_monitor/fleet_file.cpp
   rsu_monitor/fleet_status_builder.cpp
   rsu_monitor/frame_assembler.cpp
   rsu_monitor/gap_bridge.cpp
   rsu_monitor/monitor_metrics.cpp
   rsu_monitor/network_stats.cpp
+  rsu_monitor/platoon_monitor.cpp
   rsu_monitor/roadside_source.cpp
   rsu_monitor/vehicle_liveness.cpp)
 target_include_directories(fdi_rsu_monitor_lib PUBLIC rsu_monitor)
-target_link_libraries(fdi_rsu_monitor_lib PUBLIC fdi::services_common PRIVATE fdi_warnings)
+target_link_libraries(fdi_rsu_monitor_lib PUBLIC fdi::services_common PRIVATE yaml-cpp fdi_warnings)
 fdi_add_service(rsu_monitor rsu_monitor/main.cpp rsu_monitor/rsu_monitor_app.cpp)
 target_link_libraries(rsu_monitor PRIVATE fdi_rsu_monitor_lib)
 # The console's store and JSON form are a library so that tests can use them.

@@ -2,11 +2,13 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 
 #include "fdi/cli/option_checks.hpp"
 #include "fdi/common/error.hpp"
 #include "fdi/services/metrics.hpp"
 #include "fdi/services/runtime.hpp"
+#include "fleet_file.hpp"
 #include "rsu_monitor_app.hpp"
 
 int main(int argc, char** argv) {
@@ -16,31 +18,42 @@ int main(int argc, char** argv) {
   bool run_forever = false;
   CLI::App app{"rsu_monitor: assembles frames, runs the FDI pipeline, publishes alarms"};
   AddRunOptions(app, &config.run);
-  app.add_option("--frame-wait", config.frame_wait_s,
+  std::string fleet_file;
+  // Either the one platoon of --scenario, or the platoons of a fleet file.
+  app.get_option("--scenario")->required(false);
+  auto* fleet = app.add_option("--fleet", fleet_file,
+                               "the platoons this monitor serves, each with its scenario "
+                               "(deploy/fleets/*.yaml; instead of --scenario)");
+  for (const char* one : {"--scenario", "--platoon", "--seed", "--vehicles", "--duration"}) {
+    fleet->excludes(one);
+  }
+  app.add_option("--frame-wait", config.options.frame_wait_s,
                  "least wall-clock wait for the rest of a frame [s] (default 0.1)")
       ->check(fdi::cli::PositiveSeconds());
-  app.add_option("--max-frame-wait", config.max_frame_wait_s,
+  app.add_option("--max-frame-wait", config.options.max_frame_wait_s,
                  "the most the frame wait adapts to when pieces arrive late [s] (default 1)")
       ->check(fdi::cli::PositiveSeconds());
-  app.add_option("--gap-hold", config.gap_hold_s,
+  app.add_option("--gap-hold", config.options.gap_hold_s,
                  "simulated time a vehicle's missing samples are bridged with its last one [s] "
                  "(default 0.2; 0: never)")
       ->check(fdi::cli::NonNegativeSeconds());
-  app.add_option("--silence-timeout", config.liveness.silence_timeout_s,
+  app.add_option("--silence-timeout", config.options.liveness.silence_timeout_s,
                  "a vehicle silent this long is lost [s] (default 0.3)")
       ->check(fdi::cli::PositiveSeconds());
-  app.add_option("--startup-grace", config.liveness.startup_grace_s,
+  app.add_option("--startup-grace", config.options.liveness.startup_grace_s,
                  "a vehicle never heard is lost this long after the first traffic [s] (default 5)")
       ->check(fdi::cli::NonNegativeSeconds());
-  app.add_option("--replay", config.replay, "take the roadside spacings from this recorded log");
+  app.add_option("--replay", config.options.replay,
+                 "take the roadside spacings from this recorded log");
   app.add_option("--roadside", roadside,
                  "where the roadside spacings come from: truth (the RSU's sensor emulated from "
                  "every vehicle's fdi/vehicle_truth, default) or scan (a roadside sensor's "
                  "fdi/roadside_scan, one message per tick: platoon_publisher --roadside scan)")
       ->check(CLI::IsMember({"truth", "scan"}))
       ->excludes("--replay");
+  app.get_option("--replay")->excludes(fleet);
   app.add_flag("--forever", run_forever, "keep running after the last tick of the scenario");
-  app.add_option("--network-window", config.network_window_s,
+  app.add_option("--network-window", config.options.network_window_s,
                  "wall-clock window of each vehicle's loss and latency in FleetStatus [s] "
                  "(default 10)")
       ->check(fdi::cli::PositiveSeconds());
@@ -51,11 +64,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
-  config.exit_at_end = !run_forever;
-  config.roadside_scan = roadside == "scan";
+  if (fleet_file.empty() && config.run.scenario.empty()) {
+    std::fprintf(stderr, "rsu_monitor: --scenario or --fleet is required (--help)\n");
+    return kExitBadInput;
+  }
+  config.options.exit_at_end = !run_forever;
+  config.options.roadside_scan = roadside == "scan";
   SetupLogging("rsu_monitor", log_level);
   InstallShutdownHandlers();
   return RunLogged([&] {
+    if (!fleet_file.empty()) config.fleet = LoadFleetFile(fleet_file);
     RsuMonitorApp monitor(config);
     return monitor.Run();
   });

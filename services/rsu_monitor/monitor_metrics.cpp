@@ -26,7 +26,7 @@ const std::vector<double>& MonitorMetrics::LatencyBuckets() {
   return b;
 }
 
-MonitorMetrics::MonitorMetrics(prometheus::Registry& r, int vehicles)
+MonitorMetrics::MonitorMetrics(prometheus::Registry& r, int vehicles, int platoon)
     : alarms_(r, "fdi_monitor_alarms_published_total",
               "Alarm changes published on fdi/alarm, by level and event") {
   auto& accepted =
@@ -46,9 +46,10 @@ MonitorMetrics::MonitorMetrics(prometheus::Registry& r, int vehicles)
                           "writer's DDS source_timestamp (needs synchronised clocks across "
                           "hosts), per vehicle")
                       .Register(r);
+  const std::string p = std::to_string(platoon);
   vehicles_.resize(static_cast<std::size_t>(vehicles));
   for (int v = 0; v < vehicles; ++v) {
-    const prometheus::Labels l{{"vehicle", std::to_string(v)}};
+    const prometheus::Labels l{{"platoon", p}, {"vehicle", std::to_string(v)}};
     Vehicle& x = vehicles_[static_cast<std::size_t>(v)];
     x.accepted = CounterMirror(&accepted.Add(l));
     x.late = CounterMirror(&late.Add(l));
@@ -58,24 +59,25 @@ MonitorMetrics::MonitorMetrics(prometheus::Registry& r, int vehicles)
     x.latency = &latency.Add(l, LatencyBuckets());
   }
   frames_ = CounterMirror(
-      &Counters(r, "fdi_monitor_frames_total", "Frames assembled and given to the FDI").Add({}));
+      &Counters(r, "fdi_monitor_frames_total", "Frames assembled and given to the FDI")
+           .Add({{"platoon", p}}));
   incomplete_ = CounterMirror(&Counters(r, "fdi_monitor_frames_incomplete_total",
                                         "Frames assembled with some vehicle's sample missing")
-                                   .Add({}));
+                                   .Add({{"platoon", p}}));
   bridged_ = CounterMirror(&Counters(r, "fdi_monitor_samples_bridged_total",
                                      "Missing samples bridged with the vehicle's last one "
                                      "(GapBridge)")
-                                .Add({}));
+                                .Add({{"platoon", p}}));
   suppressed_ = CounterMirror(&Counters(r, "fdi_monitor_events_suppressed_total",
                                         "FDI events not published: a vehicle beside them absent")
-                                   .Add({}));
+                                   .Add({{"platoon", p}}));
   auto& rejected = Counters(r, "fdi_monitor_samples_rejected_total",
                             "Samples refused before assembly, by reason");
-  unknown_ = CounterMirror(&rejected.Add({{"reason", "unknown_vehicle"}}));
-  foreign_ = CounterMirror(&rejected.Add({{"reason", "foreign_writer"}}));
-  invalid_ = CounterMirror(&rejected.Add({{"reason", "invalid"}}));
-  ahead_ = CounterMirror(&rejected.Add({{"reason", "ahead_of_schedule"}}));
-  unscheduled_ = CounterMirror(&rejected.Add({{"reason", "unscheduled"}}));
+  unknown_ = CounterMirror(&rejected.Add({{"platoon", p}, {"reason", "unknown_vehicle"}}));
+  foreign_ = CounterMirror(&rejected.Add({{"platoon", p}, {"reason", "foreign_writer"}}));
+  invalid_ = CounterMirror(&rejected.Add({{"platoon", p}, {"reason", "invalid"}}));
+  ahead_ = CounterMirror(&rejected.Add({{"platoon", p}, {"reason", "ahead_of_schedule"}}));
+  unscheduled_ = CounterMirror(&rejected.Add({{"platoon", p}, {"reason", "unscheduled"}}));
   auto& writers = prometheus::BuildGauge()
                       .Name("fdi_monitor_dds_matched_writers")
                       .Help("DDS writers matched to the monitor's readers, by topic")
@@ -92,7 +94,7 @@ MonitorMetrics::MonitorMetrics(prometheus::Registry& r, int vehicles)
                      .Name("fdi_monitor_frame_wait_seconds")
                      .Help("The frame wait now (adapts to late pieces, FrameAssembler)")
                      .Register(r)
-                     .Add({});
+                     .Add({{"platoon", p}});
 }
 
 void MonitorMetrics::ObserveLatency(int v, double latency_s) {

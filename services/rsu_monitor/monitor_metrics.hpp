@@ -32,7 +32,9 @@ class MonitorMetrics {
   /// Latency buckets [s]: 0.5 ms … 5 s.
   static const std::vector<double>& LatencyBuckets();
 
-  MonitorMetrics(prometheus::Registry& registry, int vehicles);
+  /// Every series of the platoon's is labelled platoon="P" (several platoons share the
+  /// registry); the DDS matches are the process's (no label).
+  MonitorMetrics(prometheus::Registry& registry, int vehicles, int platoon = 0);
 
   /// One sample of vehicle v judged (accepted, late or duplicate), `latency_s` after it was
   /// written (NaN: not observed).

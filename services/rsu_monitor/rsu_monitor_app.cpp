@@ -2,15 +2,12 @@
 
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
-#include <cmath>
 #include <ctime>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <limits>
 #include <random>
+#include <set>
 
 #include "fdi/common/error.hpp"
-#include "fdi/services/conversions.hpp"
 #include "fdi/services/runtime.hpp"
 #include "fdi/services/topics.hpp"
 
@@ -25,25 +22,10 @@ std::chrono::steady_clock::duration Seconds(double s) {
       std::chrono::duration<double>(s));
 }
 
-// Ticks beyond the run by more than this are impossible (a corrupt or foreign sample).
-constexpr std::int64_t kTickSlack = 1000000;
-
 double CpuSeconds() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-// A DDS time (seconds and nanoseconds since the epoch) in nanoseconds; 0 if invalid.
-std::int64_t UnixNs(const eprosima::fastrtps::rtps::Time_t& t) {
-  if (t.seconds() <= 0) return 0;  // invalid (−1) or unset
-  return static_cast<std::int64_t>(t.seconds()) * 1000000000 + t.nanosec();
-}
-
-std::int64_t RealtimeNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
 }
 
 std::string NewRunId() {
@@ -56,72 +38,57 @@ std::string NewRunId() {
 }  // namespace
 
 RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config)) {
-  SelectedRun run = LoadRun(config_.run);
-  scenario_ = std::move(run.scenario);
-  ticks_ = run.ticks;
-  if (!(config_.frame_wait_s > 0) || !(config_.liveness.silence_timeout_s > 0)) {
-    throw InvalidArgument("--frame-wait and --silence-timeout must be > 0");
+  if (config_.fleet.empty()) config_.fleet.push_back(config_.run);
+  std::set<int> ids;
+  for (const RunSelection& r : config_.fleet) {
+    if (!ids.insert(r.platoon).second) {
+      throw InvalidArgument("platoon " + std::to_string(r.platoon) + " is listed twice");
+    }
   }
-  n_ = scenario_.sim.platoon.vehicles();
-  period_s_ = scenario_.sim.period_s;
-  pipeline_ = std::make_unique<pipeline::FdiPipeline>(pipeline::OptionsFor(scenario_));
-  roadside_ = std::make_unique<RoadsideSource>(scenario_, config_.replay, config_.roadside_scan);
-  if (!(config_.max_frame_wait_s >= config_.frame_wait_s)) {
-    throw InvalidArgument("--max-frame-wait must be ≥ --frame-wait");
+  const bool fleet = config_.fleet.size() > 1;
+  if (fleet && config_.options.replay) {
+    throw InvalidArgument("--replay is for a monitor of one platoon");
   }
-  assembler_ = std::make_unique<FrameAssembler>(
-      n_, roadside_->piece(), Seconds(config_.frame_wait_s), Seconds(config_.max_frame_wait_s));
-  logged_frame_wait_s_ = config_.frame_wait_s;
-  if (!(config_.gap_hold_s >= 0.0)) throw InvalidArgument("--gap-hold must be ≥ 0");
-  // In double first: a long hold (up to 1e9 s) over a short period does not fit an int.
-  const double hold_ticks = std::round(config_.gap_hold_s / period_s_);
-  bridge_ = std::make_unique<GapBridge>(
-      n_,
-      static_cast<int>(std::min(hold_ticks, static_cast<double>(std::numeric_limits<int>::max()))));
-  liveness_ = std::make_unique<VehicleLiveness>(n_, config_.liveness);
-  schedule_ = std::make_unique<PlatoonSchedule>(period_s_);
-  // This run's id: in every alarm and status, so consoles tell a restarted monitor's run.
-  const std::string run_id = NewRunId();
-  status_ =
-      std::make_unique<FleetStatusBuilder>(config_.run.platoon, *pipeline_, run_id,
-                                           std::chrono::duration_cast<std::chrono::milliseconds>(
-                                               std::chrono::system_clock::now().time_since_epoch())
-                                               .count());
-  if (!(config_.network_window_s > 0)) throw InvalidArgument("--network-window must be > 0");
-  network_ = std::make_unique<NetworkStats>(n_, Seconds(config_.network_window_s));
-  links_.resize(static_cast<std::size_t>(n_));
   // Before DDS: a taken metrics port fails at once.
   metrics_endpoint_ = std::make_unique<MetricsEndpoint>(config_.metrics);
-  metrics_ = std::make_unique<MonitorMetrics>(metrics_endpoint_->registry(), n_);
   if (metrics_endpoint_->serving()) spdlog::info("metrics: {}", metrics_endpoint_->url());
-  sample_owner_.assign(static_cast<std::size_t>(n_), WriterOwnership());
-  truth_owner_ = sample_owner_;
-  for (int v = 0; v < n_; ++v)
-    vehicle_partition_.push_back(VehiclePartition(config_.run.platoon, v));
-  events_.reserve(64);
-
-  config_.node.name = "rsu_monitor_" + std::to_string(config_.run.platoon);
-  if (config_.node.identity.empty()) {
-    config_.node.identity = "p" + std::to_string(config_.run.platoon) + "_monitor";
-  }
+  const int first = config_.fleet.front().platoon;
+  config_.node.name = fleet ? "rsu_monitor_fleet" : "rsu_monitor_" + std::to_string(first);
+  if (config_.node.identity.empty())
+    config_.node.identity = "p" + std::to_string(first) + "_monitor";
+  // The node before the platoons (they check writers against its discovery), its readers
+  // after them (the platoons' partitions).
   node_ = std::make_unique<DdsNode>(config_.node);
-  // Every vehicle partition of the platoon (unknown vehicle ids included).
-  const std::vector<std::string> vehicles{VehiclePartitionPattern(config_.run.platoon)};
+  // This run's id: in every alarm and status, so consoles tell a restarted monitor's run.
+  monitor_run_ = NewRunId();
+  PlatoonMonitor::Sinks sinks{[this](msg::Alarm& a) { alarm_writer_->write(&a); },
+                              [this](msg::FleetStatus& s) { status_writer_->write(&s); }};
+  std::vector<std::string> vehicles, roadside;
+  for (const RunSelection& r : config_.fleet) {
+    platoons_.push_back(std::make_unique<PlatoonMonitor>(
+        config_.options, r, monitor_run_, node_->discovered_writers(),
+        metrics_endpoint_->registry(), sinks,
+        fleet ? "platoon " + std::to_string(r.platoon) + ": " : ""));
+    by_id_[static_cast<std::uint32_t>(r.platoon)] = platoons_.back().get();
+    // Every vehicle partition of the platoon (unknown vehicle ids included).
+    vehicles.push_back(VehiclePartitionPattern(r.platoon));
+    roadside.push_back(RoadsidePartition(r.platoon));
+  }
+  const RoadsidePiece piece = platoons_.front()->roadside();
   sample_reader_ =
       node_->CreateReader(node_->topic<msg::SensorSamplePubSubType>(kSensorSampleTopic),
                           SensorSampleReaderQos(), &sample_events_, vehicles);
-  if (roadside_->piece() == RoadsidePiece::kVehicleTruth) {
+  if (piece == RoadsidePiece::kVehicleTruth) {
     truth_reader_ =
         node_->CreateReader(node_->topic<msg::VehicleTruthPubSubType>(kVehicleTruthTopic),
                             VehicleTruthReaderQos(), &truth_events_, vehicles);
   }
-  roadside_partition_ = RoadsidePartition(config_.run.platoon);
-  if (roadside_->piece() == RoadsidePiece::kScan) {
+  if (piece == RoadsidePiece::kScan) {
     scan_reader_ =
         node_->CreateReader(node_->topic<msg::RoadsideScanPubSubType>(kRoadsideScanTopic),
-                            RoadsideScanReaderQos(), &scan_events_, {roadside_partition_});
-    spdlog::info("roadside spacings from {} (partition {})", kRoadsideScanTopic,
-                 roadside_partition_);
+                            RoadsideScanReaderQos(), &scan_events_, roadside);
+    spdlog::info("roadside spacings from {} (partition {}{})", kRoadsideScanTopic, roadside.front(),
+                 roadside.size() > 1 ? " …" : "");
   }
   start_reader_ = node_->CreateReader(node_->topic<msg::PlatoonStartPubSubType>(kPlatoonStartTopic),
                                       PlatoonStartReaderQos(), &start_events_);
@@ -129,154 +96,31 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
       node_->CreateWriter(node_->topic<msg::AlarmPubSubType>(kAlarmTopic), AlarmWriterQos());
   status_writer_ = node_->CreateWriter(node_->topic<msg::FleetStatusPubSubType>(kFleetStatusTopic),
                                        FleetStatusWriterQos());
-  publisher_ = std::make_unique<AlarmPublisher>(config_.run.platoon, run_id, [this](msg::Alarm& a) {
-    alarm_writer_->write(&a);
-    metrics_->AlarmPublished(a);
-  });
 }
 
 // The node goes first: its readers still point at the listener members.
 RsuMonitorApp::~RsuMonitorApp() { node_.reset(); }
 
+PlatoonMonitor* RsuMonitorApp::Of(std::uint32_t platoon_id) {
+  const auto it = by_id_.find(platoon_id);
+  return it == by_id_.end() ? nullptr : it->second;
+}
+
 void RsuMonitorApp::DrainStarts() {
   msg::PlatoonStart m;
   SampleInfo info;
-  // A flood of announcements is said a few times, not once each.
-  const auto warn = [&](const std::string& line) {
-    if (++schedule_warnings_ <= 5) spdlog::warn("{}", line);
-  };
   while (start_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data || static_cast<int>(m.platoon_id()) != config_.run.platoon) continue;
-    const std::uint32_t who = m.vehicle_id();
-    if (const auto why = PlatoonSchedule::WhyNotFollowable(m.epoch_unix_ms(), m.time_scale())) {
-      warn(fmt::format("vehicle {} announces a schedule that cannot be followed ({}): ignored", who,
-                       *why));
-      continue;
-    }
-    if (!schedule_->known()) {
-      schedule_->Follow(m.epoch_unix_ms(), m.time_scale());
-      spdlog::info(
-          "the platoon's tick 0 is at {} (Unix ms, announced by vehicle {}), time-scale {}: "
-          "pieces more than {} s ahead of this schedule are refused",
-          m.epoch_unix_ms(), who, m.time_scale(), kScheduleSkewS);
-      if (m.ticks() != ticks_) {
-        spdlog::warn("vehicle {} runs {} ticks, this monitor {}", who, m.ticks(), ticks_);
-      }
-    } else if (m.epoch_unix_ms() != schedule_->epoch_unix_ms() ||
-               m.time_scale() != schedule_->time_scale()) {
-      warn(fmt::format(
-          "vehicle {} announces tick 0 at {} (time-scale {}), but this monitor follows tick 0 "
-          "at {} (time-scale {}): ignored (two runs of one platoon id on this domain?)",
-          who, m.epoch_unix_ms(), m.time_scale(), schedule_->epoch_unix_ms(),
-          schedule_->time_scale()));
-    }
+    if (!info.valid_data) continue;
+    if (PlatoonMonitor* p = Of(m.platoon_id())) p->OnStart(m);
   }
-}
-
-bool RsuMonitorApp::OnSchedule(int v, std::int64_t tick, const WriterOwnership::Handle& writer,
-                               WriterOwnership* owner, const char* what, std::uint64_t* unscheduled,
-                               std::uint64_t* ahead) {
-  if (!schedule_->known()) {
-    if (unscheduled != nullptr && (*unscheduled)++ == 0) {
-      spdlog::warn(
-          "samples of vehicle {} arrive before any tick 0 is announced on {}: ignored until one "
-          "is (a publisher that is not a vehicle agent of this platoon?)",
-          v, kPlatoonStartTopic);
-    }
-    return false;
-  }
-  if (!schedule_->Ahead(tick, now_unix_ms_)) return true;
-  if (ahead != nullptr) ++*ahead;
-  if (owner->Disqualify(writer)) {
-    spdlog::warn("{}", schedule_->AheadMessage(v, what, tick, now_unix_ms_));
-  }
-  return false;
 }
 
 void RsuMonitorApp::DrainSamples(Clock::time_point now) {
-  // A sample from a writer that may not speak for vehicle `id`: counted, never fused, and the
-  // vehicle's duplicate-source alarm raised (`log_first` says why, when it is raised).
-  const auto reject_foreign = [&](std::int64_t id, const auto& log_first) {
-    ++counters_.foreign_writer;
-    const std::size_t before = changes_.size();
-    liveness_->ForeignWriter(static_cast<int>(id), now, &changes_);
-    if (changes_.size() > before) log_first();
-  };
   msg::SensorSample m;
   SampleInfo info;
   while (sample_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
-    if (static_cast<int>(m.platoon_id()) != config_.run.platoon) continue;  // another platoon
-    const std::int64_t id = m.vehicle_id();
-    if (id >= n_) {
-      ++counters_.unknown;
-      if (liveness_->UnknownVehicle(id, &changes_)) {
-        spdlog::warn("sample of vehicle {} which is not in the roster of {} vehicles: ignored", id,
-                     n_);
-      }
-      continue;
-    }
-    const auto v = static_cast<std::size_t>(id);
-    // A writer outside the vehicle's partition speaks for another vehicle (under DDS Security:
-    // another identity): never fused.
-    if (!sample_owner_[v].Owns(info.publication_handle) &&
-        !node_->discovered_writers().WritesOnlyIn(info.publication_handle, vehicle_partition_[v])) {
-      reject_foreign(id, [&] {
-        spdlog::warn(
-            "a writer in the partition {} claims vehicle {} (partition {}): its samples "
-            "are ignored",
-            node_->discovered_writers().PartitionsOf(info.publication_handle), id,
-            vehicle_partition_[v]);
-      });
-      continue;
-    }
-    // Before ownership: a writer ahead of the platoon's schedule never takes the vehicle.
-    if (!OnSchedule(static_cast<int>(id), m.tick(), info.publication_handle, &sample_owner_[v],
-                    "samples", &counters_.unscheduled, &counters_.ahead)) {
-      continue;
-    }
-    const auto verdict = sample_owner_[v].Accept(info.publication_handle, now);
-    if (verdict == WriterOwnership::Verdict::kForeign) {
-      reject_foreign(id, [id] {
-        spdlog::warn("a second writer claims vehicle {}: its samples are ignored", id);
-      });
-      continue;
-    }
-    if (verdict == WriterOwnership::Verdict::kTakenOver) {
-      spdlog::info("a new writer took over vehicle {} after the old one went silent", id);
-    }
-    // The network's view of the owner's stream (kLatencyMethod): every sample that arrived,
-    // invalid ones too (their numbers are not lost).
-    const std::int64_t written_ns = UnixNs(info.source_timestamp);
-    const double latency_s =
-        written_ns > 0 ? 1e-9 * static_cast<double>(RealtimeNs() - written_ns) : std::nan("");
-    network_->Received(static_cast<int>(id), m.seq(), latency_s,
-                       verdict == WriterOwnership::Verdict::kTakenOver, now);
-    metrics_->ObserveLatency(static_cast<int>(id), latency_s);
-    const std::int64_t tick = m.tick();
-    if (tick < 0 || tick >= ticks_ + kTickSlack || !std::isfinite(m.t_s()) ||
-        std::abs(m.t_s() - static_cast<double>(tick) * period_s_) > 0.5 * period_s_) {
-      ++counters_.invalid;
-      continue;
-    }
-    if (!liveness_->heard(static_cast<int>(id))) {
-      spdlog::info("vehicle {} heard from at tick {}", id, tick);
-    }
-    liveness_->Heard(static_cast<int>(id), tick, now, &changes_);
-    switch (assembler_->AddSample(FromMessage(m), m.stamp_ns(), now)) {
-      case FrameAssembler::Added::kAccepted:
-        ++counters_.samples;
-        network_->Accepted(static_cast<int>(id));
-        break;
-      case FrameAssembler::Added::kLate:
-        ++counters_.late;
-        network_->Late(static_cast<int>(id));
-        break;
-      case FrameAssembler::Added::kDuplicate:
-        ++counters_.duplicate;
-        network_->Duplicate(static_cast<int>(id));
-        break;
-    }
+    if (PlatoonMonitor* p = Of(m.platoon_id())) p->OnSample(m, info, now);
   }
 }
 
@@ -285,24 +129,8 @@ void RsuMonitorApp::DrainTruth(Clock::time_point now) {
   msg::VehicleTruth t;
   SampleInfo info;
   while (truth_reader_->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data || static_cast<int>(t.platoon_id()) != config_.run.platoon) continue;
-    const std::int64_t id = t.vehicle_id();
-    if (id >= n_ || t.tick() < 0 || t.tick() >= ticks_ + kTickSlack) continue;
-    const auto v = static_cast<std::size_t>(id);
-    if (!truth_owner_[v].Owns(info.publication_handle) &&
-        !node_->discovered_writers().WritesOnlyIn(info.publication_handle, vehicle_partition_[v])) {
-      continue;  // another vehicle's writer (its samples are reported by DrainSamples)
-    }
-    if (!OnSchedule(static_cast<int>(id), t.tick(), info.publication_handle, &truth_owner_[v],
-                    "truth", nullptr, nullptr)) {
-      continue;
-    }
-    if (truth_owner_[v].Accept(info.publication_handle, now) ==
-        WriterOwnership::Verdict::kForeign) {
-      continue;
-    }
-    if (!std::isfinite(t.position_m())) continue;
-    assembler_->AddTruth(static_cast<int>(id), t.tick(), t.position_m(), now);
+    if (!info.valid_data) continue;
+    if (PlatoonMonitor* p = Of(t.platoon_id())) p->OnTruth(t, info, now);
   }
 }
 
@@ -310,179 +138,63 @@ void RsuMonitorApp::DrainScans(Clock::time_point now) {
   if (scan_reader_ == nullptr) return;
   msg::RoadsideScan m;
   SampleInfo info;
-  const auto spacings = static_cast<std::size_t>(n_ - 1);
   while (scan_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data || static_cast<int>(m.platoon_id()) != config_.run.platoon) continue;
-    if (m.tick() < 0 || m.tick() >= ticks_ + kTickSlack) continue;
-    if (!scan_owner_.Owns(info.publication_handle) &&
-        !node_->discovered_writers().WritesOnlyIn(info.publication_handle, roadside_partition_)) {
-      continue;  // a writer outside the roadside partition
-    }
-    if (!OnSchedule(-1, m.tick(), info.publication_handle, &scan_owner_, "roadside scans", nullptr,
-                    nullptr)) {
-      continue;
-    }
-    if (scan_owner_.Accept(info.publication_handle, now) == WriterOwnership::Verdict::kForeign) {
-      continue;
-    }
-    if (m.gap_m().size() != spacings) {
-      ++counters_.invalid;
-      if (!scan_size_logged_) {
-        spdlog::warn("a roadside scan of {} spacings for a platoon of {} vehicles: ignored",
-                     m.gap_m().size(), n_);
-        scan_size_logged_ = true;
-      }
-      continue;
-    }
-    assembler_->AddScan(m.tick(), m.gap_m(), now);
+    if (!info.valid_data) continue;
+    if (PlatoonMonitor* p = Of(m.platoon_id())) p->OnScan(m, info, now);
   }
 }
 
-void RsuMonitorApp::PublishCommunication() {
-  const double t = static_cast<double>(std::max<std::int64_t>(last_processed_tick_, 0)) * period_s_;
-  for (decision::FdiEvent& e : changes_) {
-    e.t_s = t;
-    publisher_->PublishCommunication(e);
-  }
-  changes_.clear();
-}
-
-void RsuMonitorApp::ProcessFrame(const PendingFrame& p, Clock::time_point now) {
-  const bool complete = FillSamples(p, period_s_, &frame_);
-  network_->Frame(complete, now);
-  roadside_->Measure(p, &frame_);
-  bridge_->Bridge(p, assembler_->roadside(), &frame_);
-  ++counters_.frames;
-  if (p.nothing_arrived && empty_since_tick_ < 0) empty_since_tick_ = p.tick;
-  if (!p.nothing_arrived && empty_since_tick_ >= 0) {
-    spdlog::warn(
-        "ticks {}..{} ({}): no sample or truth of any vehicle arrived (lost, or a stall beyond "
-        "the readers' history); processed as missing data",
-        empty_since_tick_, p.tick - 1, p.tick - empty_since_tick_);
-    empty_since_tick_ = -1;
-  }
-  if (!complete) {
-    ++counters_.incomplete_frames;
-    // A frame of which nothing arrived is said once per gap, above.
-    if (!p.nothing_arrived &&
-        (counters_.incomplete_frames <= 5 || spdlog::should_log(spdlog::level::debug))) {
-      spdlog::info("frame {} assembled without vehicle(s){}", p.tick, p.MissingList());
-    }
-  }
-  events_.clear();
-  try {
-    pipeline_->Step(frame_, &events_);
-  } catch (const std::exception& e) {
-    spdlog::error("pipeline refused frame {}: {}", p.tick, e.what());
-    return;
-  }
-  last_processed_tick_ = p.tick;
-  // A vehicle silent, or missing from this frame beyond what the bridge holds (its sample, or
-  // in simulation its truth), has absent data: the alarms beside it are suppressed.
-  auto absent = [&](int v) {
-    if (v < 0 || v >= n_) return false;
-    return liveness_->stale(v) || bridge_->absent(v);
-  };
-  for (const decision::FdiEvent& e : events_) {
-    publisher_->PublishEvent(e, absent, p.newest_stamp_ns);
-  }
-}
-
-void RsuMonitorApp::PublishStatus() {
-  const auto now = Clock::now();
-  UpdateCounts(now);
-  status_writer_->write(&status_->Build(
-      last_processed_tick_, [&](int v) { return liveness_->stale(v); }, counters_, links_,
-      network_->Frames(now), network_->window_s()));
-}
-
-void RsuMonitorApp::UpdateCounts(Clock::time_point now) {
-  counters_.alarms_published = publisher_->published();
-  counters_.suppressed_events = publisher_->suppressed();
-  counters_.bridged_samples = bridge_->bridged_samples();
-  for (int v = 0; v < n_; ++v) links_[static_cast<std::size_t>(v)] = network_->Link(v, now);
+MonitorMatches RsuMonitorApp::Matches() const {
   MonitorMatches m;
   m.sample_writers = MatchedWriters(sample_reader_);
   m.truth_writers = truth_reader_ ? MatchedWriters(truth_reader_) : 0;
   m.alarm_readers = MatchedReaders(alarm_writer_);
   m.status_readers = MatchedReaders(status_writer_);
-  metrics_->Update(counters_, links_, m,
-                   std::chrono::duration<double>(assembler_->frame_wait()).count());
+  return m;
 }
 
 int RsuMonitorApp::Run() {
-  spdlog::info("monitor of platoon {} ({} vehicles, {} ticks), run {}", config_.run.platoon, n_,
-               ticks_, publisher_->monitor_run());
+  for (const auto& p : platoons_) {
+    spdlog::info("monitor of platoon {} ({} vehicles, {} ticks), run {}", p->platoon(),
+                 p->vehicles(), p->ticks(), monitor_run_);
+  }
   const double cpu0 = CpuSeconds();
   auto next_status = Clock::now();
-  auto not_expected = [&](int v) { return liveness_->stale(v); };
+  const auto all_finished = [&] {
+    for (const auto& p : platoons_) {
+      if (!p->finished()) return false;
+    }
+    return true;
+  };
   while (!ShutdownRequested()) {
     waker_.WaitUntil(Clock::now() + std::chrono::milliseconds(10));
     const auto now = Clock::now();
-    now_unix_ms_ = UnixMs();
+    const std::int64_t now_unix_ms = UnixMs();
+    for (const auto& p : platoons_) p->SetWallClock(now_unix_ms);
     DrainStarts();
     // A vehicle whose sample writer lost its liveliness (its agent died): a restarted agent's
     // new writers take its samples and truth over at once.
     for (const auto& lost : sample_events_.TakeLostWriters()) {
-      for (std::size_t v = 0; v < sample_owner_.size(); ++v) {
-        if (sample_owner_[v].ReleaseParticipantOf(lost)) truth_owner_[v].ReleaseParticipantOf(lost);
-      }
+      for (const auto& p : platoons_) p->ReleaseLostWriter(lost);
     }
     DrainTruth(now);
     DrainScans(now);
     DrainSamples(now);
-    liveness_->Check(now, &changes_);
-    PublishCommunication();
-    while (assembler_->PopReady(now, not_expected, &released_)) ProcessFrame(released_, now);
-    // Say when the frame wait adapted (by a fifth or more) to what the network does.
-    const double wait_s = std::chrono::duration<double>(assembler_->frame_wait()).count();
-    if (std::abs(wait_s - logged_frame_wait_s_) > 0.2 * logged_frame_wait_s_) {
-      spdlog::info(
-          "frame wait {:.3f} s → {:.3f} s (1.5 × the latest pieces' lag behind the "
-          "first of their frame)",
-          logged_frame_wait_s_, wait_s);
-      logged_frame_wait_s_ = wait_s;
-    }
+    for (const auto& p : platoons_) p->Step(now);
     if (now >= next_status) {
-      // Before the first frame there is no status, but the metrics (DDS matches above all:
-      // is anyone heard?) are kept current.
-      if (last_processed_tick_ >= 0) {
-        PublishStatus();
-      } else {
-        UpdateCounts(now);
-      }
+      const MonitorMatches m = Matches();
+      for (const auto& p : platoons_) p->PublishStatus(now, m);
       next_status = now + Seconds(config_.status_period_s);
     }
-    if (config_.exit_at_end && assembler_->last_released() >= ticks_ - 1) break;
+    if (all_finished()) break;
   }
-  if (last_processed_tick_ >= 0) PublishStatus();
+  const MonitorMatches m = Matches();
+  for (const auto& p : platoons_) p->PublishStatus(Clock::now(), m, /*run_ended=*/true);
   alarm_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(config_.linger_s));
   const double cpu = CpuSeconds() - cpu0;
-  const MonitorCounters& c = counters_;
-  std::uint64_t lost = 0, restarts = 0;
-  for (const LinkStats& l : links_) {
-    lost += l.lost;
-    restarts += l.restarts;
-  }
-  spdlog::info(
-      "summary: frames={} incomplete={} empty={} skipped_ticks={} samples={} late={} duplicate={} "
-      "unknown={} foreign_writer={} invalid={} ahead={} unscheduled={} bridged={} suppressed={} "
-      "alarms={} lost={} "
-      "seq_restarts={} cpu_s={:.3f} cpu_us_per_sample={:.1f}",
-      c.frames, c.incomplete_frames, assembler_->filled_ticks(), assembler_->skipped_ticks(),
-      c.samples, c.late, c.duplicate, c.unknown, c.foreign_writer, c.invalid, c.ahead,
-      c.unscheduled, c.bridged_samples, c.suppressed_events, c.alarms_published, lost, restarts,
-      cpu, c.samples ? 1e6 * cpu / static_cast<double>(c.samples) : 0.0);
-  // Each vehicle's stream over the last window (one line each: the figures FleetStatus had).
-  for (int v = 0; v < n_; ++v) {
-    const LinkStats& l = links_[static_cast<std::size_t>(v)];
-    spdlog::info(
-        "network: vehicle {} received={} lost={} late={} duplicate={} restarts={} | last {:.0f} "
-        "s: loss={:.2f}% latency p50={:.3f} ms p99={:.3f} ms (one-way, needs clock sync across "
-        "hosts)",
-        v, l.samples, l.lost, l.late, l.duplicate, l.restarts, network_->window_s(), l.loss_pct,
-        l.latency_p50_ms, l.latency_p99_ms);
-  }
+  std::uint64_t samples = 0;
+  for (const auto& p : platoons_) samples += p->counters().samples;
+  for (const auto& p : platoons_) p->LogSummary(cpu, samples);
   return kExitOk;
 }
 

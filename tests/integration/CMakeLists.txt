@@ -40,6 +40,10 @@ fdi_add_dds_test(console_kill_cycles console_kill_cycles_test.sh)
 fdi_add_dds_test(replay replay_test.sh)
 # The roadside sensor as its own publisher: one scan per tick instead of every truth (issue #14).
 fdi_add_dds_test(roadside_scan roadside_scan_test.sh)
+# One monitor for three platoons (rsu_monitor --fleet, issue #14).
+fdi_add_dds_test(fleet_monitor fleet_monitor_test.sh)
+# Two monitors share three platoons; one is killed and reported for its platoon (issue #14).
+fdi_add_dds_test(fleet_two_monitors fleet_two_monitors_test.sh)
 fdi_add_dds_test(fault_command fault_command_test.sh)
 fdi_add_dds_test(tick_zero tick_zero_test.sh)
 # The web console in headless chromium (Playwright): scenario C end to end, and 20 vehicles at

@@ -110,6 +110,16 @@ expect_refused "--gap-hold: must be a finite number" \
   "${MONITOR[@]}" --scenario "$SCENARIO" --gap-hold -0.1
 expect_refused "--startup-grace: must be a finite number" \
   "${MONITOR[@]}" --scenario "$SCENARIO" --startup-grace inf
+# A monitor of several platoons (issue #14): the fleet file's mistakes name its line and key;
+# neither --scenario nor --fleet, or both, are refused.
+printf 'platoons:\n  - {platoon: 0, scenario: %s}\n  - {platoon: 0, scenario: %s}\n' \
+  "$SCENARIO" "$SCENARIO" >"$WORK/fleet_twice.yaml"
+expect_refused "fleet_twice.yaml:3: platoons[1].platoon: platoon 0 is listed twice" \
+  "${MONITOR[@]}" --fleet "$WORK/fleet_twice.yaml"
+printf 'platoons:\n  - {platoon: 0, scenario: nowhere.yaml}\n' >"$WORK/fleet_missing.yaml"
+expect_refused "platoons[0].scenario: no such file" "${MONITOR[@]}" --fleet "$WORK/fleet_missing.yaml"
+expect_refused "--scenario or --fleet is required" "${MONITOR[@]}"
+expect_refused "excludes" "${MONITOR[@]}" --fleet "$WORK/fleet_twice.yaml" --scenario "$SCENARIO"
 expect_refused "--web-rate: must be a finite number in [0.1, 100], got 'nan'" \
   "${CONSOLE[@]}" --web-rate nan
 expect_refused "--exit-after: must be a finite number" "${CONSOLE[@]}" --exit-after nan

@@ -86,9 +86,9 @@ curl -fsS "http://127.0.0.1:$monitor_port/metrics" >"$WORK/monitor_metrics.txt" 
   fail "GET /metrics of the monitor failed"
 curl -fsS "http://127.0.0.1:$console_port/metrics" >"$WORK/console_metrics.txt" ||
   fail "GET /metrics of the console failed"
-for series in 'fdi_monitor_samples_total{vehicle="0"}' 'fdi_monitor_samples_total{vehicle="2"}' \
-  'fdi_monitor_frames_incomplete_total' 'fdi_monitor_sample_latency_seconds_bucket{vehicle="1",le="0.005"}' \
-  'fdi_monitor_samples_bridged_total' 'fdi_monitor_dds_matched_readers{topic="fdi/alarm"}'; do
+for series in 'fdi_monitor_samples_total{platoon="0",vehicle="0"}' 'fdi_monitor_samples_total{platoon="0",vehicle="2"}' \
+  'fdi_monitor_frames_incomplete_total{platoon="0"}' 'fdi_monitor_sample_latency_seconds_bucket{platoon="0",vehicle="1",le="0.005"}' \
+  'fdi_monitor_samples_bridged_total{platoon="0"}' 'fdi_monitor_dds_matched_readers{topic="fdi/alarm"}'; do
   grep -qF "$series " "$WORK/monitor_metrics.txt" || fail "the monitor's /metrics has no $series"
 done
 grep -q '^# TYPE fdi_monitor_sample_latency_seconds histogram' "$WORK/monitor_metrics.txt" ||

@@ -51,29 +51,60 @@ TEST(MonitorMetrics, MirrorsTheCountsOnce) {
   // Updating again with the same counts adds nothing.
   m.Update(c, links, matches, 0.15);
   const std::string text = SerializeMetrics(r);
-  EXPECT_EQ(Value(text, "fdi_monitor_samples_total{vehicle=\"1\"}"), 9.0) << text;
-  EXPECT_EQ(Value(text, "fdi_monitor_samples_total{vehicle=\"0\"}"), 0.0);
-  EXPECT_EQ(Value(text, "fdi_monitor_samples_late_total{vehicle=\"1\"}"), 1.0);
-  EXPECT_EQ(Value(text, "fdi_monitor_samples_duplicate_total{vehicle=\"1\"}"), 0.0);
-  EXPECT_EQ(Value(text, "fdi_monitor_samples_lost_total{vehicle=\"1\"}"), 1.0);
-  EXPECT_EQ(Value(text, "fdi_monitor_frames_total"), 12.0);
-  EXPECT_EQ(Value(text, "fdi_monitor_frames_incomplete_total"), 2.0);
-  EXPECT_EQ(Value(text, "fdi_monitor_samples_bridged_total"), 3.0);
-  EXPECT_EQ(Value(text, "fdi_monitor_samples_rejected_total{reason=\"invalid\"}"), 1.0);
+  EXPECT_EQ(Value(text, "fdi_monitor_samples_total{platoon=\"0\",vehicle=\"1\"}"), 9.0) << text;
+  EXPECT_EQ(Value(text, "fdi_monitor_samples_total{platoon=\"0\",vehicle=\"0\"}"), 0.0);
+  EXPECT_EQ(Value(text, "fdi_monitor_samples_late_total{platoon=\"0\",vehicle=\"1\"}"), 1.0);
+  EXPECT_EQ(Value(text, "fdi_monitor_samples_duplicate_total{platoon=\"0\",vehicle=\"1\"}"), 0.0);
+  EXPECT_EQ(Value(text, "fdi_monitor_samples_lost_total{platoon=\"0\",vehicle=\"1\"}"), 1.0);
+  EXPECT_EQ(Value(text, "fdi_monitor_frames_total{platoon=\"0\"}"), 12.0);
+  EXPECT_EQ(Value(text, "fdi_monitor_frames_incomplete_total{platoon=\"0\"}"), 2.0);
+  EXPECT_EQ(Value(text, "fdi_monitor_samples_bridged_total{platoon=\"0\"}"), 3.0);
+  EXPECT_EQ(Value(text, "fdi_monitor_samples_rejected_total{platoon=\"0\",reason=\"invalid\"}"),
+            1.0);
   EXPECT_EQ(Value(text, "fdi_monitor_dds_matched_writers{topic=\"fdi/sensor_sample\"}"), 3.0);
   EXPECT_EQ(Value(text, "fdi_monitor_dds_matched_readers{topic=\"fdi/fleet_status\"}"), 2.0);
-  EXPECT_EQ(Value(text, "fdi_monitor_frame_wait_seconds"), 0.15);
+  EXPECT_EQ(Value(text, "fdi_monitor_frame_wait_seconds{platoon=\"0\"}"), 0.15);
   // The histogram: 9 samples at 3 ms, 1 at 200 ms.
-  EXPECT_EQ(Value(text, "fdi_monitor_sample_latency_seconds_count{vehicle=\"1\"}"), 10.0);
-  EXPECT_EQ(Value(text, "fdi_monitor_sample_latency_seconds_bucket{vehicle=\"1\",le=\"0.005\"}"),
-            9.0);
-  EXPECT_EQ(Value(text, "fdi_monitor_sample_latency_seconds_bucket{vehicle=\"1\",le=\"0.2\"}"),
+  EXPECT_EQ(Value(text, "fdi_monitor_sample_latency_seconds_count{platoon=\"0\",vehicle=\"1\"}"),
             10.0);
-  EXPECT_NEAR(Value(text, "fdi_monitor_sample_latency_seconds_sum{vehicle=\"1\"}"), 0.227, 1e-9);
+  EXPECT_EQ(
+      Value(text,
+            "fdi_monitor_sample_latency_seconds_bucket{platoon=\"0\",vehicle=\"1\",le=\"0.005\"}"),
+      9.0);
+  EXPECT_EQ(
+      Value(text,
+            "fdi_monitor_sample_latency_seconds_bucket{platoon=\"0\",vehicle=\"1\",le=\"0.2\"}"),
+      10.0);
+  EXPECT_NEAR(Value(text, "fdi_monitor_sample_latency_seconds_sum{platoon=\"0\",vehicle=\"1\"}"),
+              0.227, 1e-9);
   // Counts grow by what they grew by.
   c.frames = 20;
   m.Update(c, links, matches, 0.15);
-  EXPECT_EQ(Value(SerializeMetrics(r), "fdi_monitor_frames_total"), 20.0);
+  EXPECT_EQ(Value(SerializeMetrics(r), "fdi_monitor_frames_total{platoon=\"0\"}"), 20.0);
+}
+
+// Several platoons of one monitor share the registry: each has its own series (platoon="P"),
+// none adds to another's.
+TEST(MonitorMetrics, TwoPlatoonsInOneRegistryKeepTheirOwnSeries) {
+  prometheus::Registry r;
+  MonitorMetrics p0(r, 2, 0), p7(r, 3, 7);
+  MonitorCounters c0, c7;
+  c0.frames = 5;
+  c7.frames = 40;
+  std::vector<LinkStats> l0(2), l7(3);
+  l7[2].accepted = 11;
+  MonitorMatches matches{5, 0, 1, 1};
+  p0.Update(c0, l0, matches, 0.1);
+  p7.Update(c7, l7, matches, 0.2);
+  p7.Update(c7, l7, matches, 0.2);
+  const std::string text = SerializeMetrics(r);
+  EXPECT_EQ(Value(text, "fdi_monitor_frames_total{platoon=\"0\"}"), 5.0) << text;
+  EXPECT_EQ(Value(text, "fdi_monitor_frames_total{platoon=\"7\"}"), 40.0);
+  EXPECT_EQ(Value(text, "fdi_monitor_samples_total{platoon=\"7\",vehicle=\"2\"}"), 11.0);
+  EXPECT_TRUE(std::isnan(Value(text, "fdi_monitor_samples_total{platoon=\"0\",vehicle=\"2\"}")))
+      << "platoon 0 has 2 vehicles";
+  EXPECT_EQ(Value(text, "fdi_monitor_frame_wait_seconds{platoon=\"7\"}"), 0.2);
+  EXPECT_EQ(Value(text, "fdi_monitor_dds_matched_writers{topic=\"fdi/sensor_sample\"}"), 5.0);
 }
 
 TEST(MonitorMetrics, AlarmsByLevelAndEvent) {

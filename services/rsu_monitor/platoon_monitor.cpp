@@ -1,0 +1,391 @@
+#include "platoon_monitor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "fdi/common/error.hpp"
+#include "fdi/services/conversions.hpp"
+#include "fdi/services/topics.hpp"
+
+namespace fdi::services {
+
+namespace {
+
+std::chrono::steady_clock::duration Seconds(double s) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(s));
+}
+
+// Ticks beyond the run by more than this are impossible (a corrupt or foreign sample).
+constexpr std::int64_t kTickSlack = 1000000;
+
+// A DDS time (seconds and nanoseconds since the epoch) in nanoseconds; 0 if invalid.
+std::int64_t UnixNs(const eprosima::fastrtps::rtps::Time_t& t) {
+  if (t.seconds() <= 0) return 0;  // invalid (−1) or unset
+  return static_cast<std::int64_t>(t.seconds()) * 1000000000 + t.nanosec();
+}
+
+std::int64_t RealtimeNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+PlatoonMonitor::PlatoonMonitor(const PlatoonMonitorOptions& o, const RunSelection& run,
+                               const std::string& monitor_run, const DiscoveredWriters& writers,
+                               prometheus::Registry& registry, Sinks sinks, std::string log_prefix)
+    : platoon_(run.platoon),
+      exit_at_end_(o.exit_at_end),
+      writers_(writers),
+      sinks_(std::move(sinks)),
+      prefix_(std::move(log_prefix)) {
+  SelectedRun selected = LoadRun(run);
+  scenario_ = std::move(selected.scenario);
+  ticks_ = selected.ticks;
+  if (!(o.frame_wait_s > 0) || !(o.liveness.silence_timeout_s > 0)) {
+    throw InvalidArgument("--frame-wait and --silence-timeout must be > 0");
+  }
+  n_ = scenario_.sim.platoon.vehicles();
+  period_s_ = scenario_.sim.period_s;
+  pipeline_ = std::make_unique<pipeline::FdiPipeline>(pipeline::OptionsFor(scenario_));
+  roadside_ = std::make_unique<RoadsideSource>(scenario_, o.replay, o.roadside_scan);
+  if (!(o.max_frame_wait_s >= o.frame_wait_s)) {
+    throw InvalidArgument("--max-frame-wait must be ≥ --frame-wait");
+  }
+  assembler_ = std::make_unique<FrameAssembler>(n_, roadside_->piece(), Seconds(o.frame_wait_s),
+                                                Seconds(o.max_frame_wait_s));
+  logged_frame_wait_s_ = o.frame_wait_s;
+  if (!(o.gap_hold_s >= 0.0)) throw InvalidArgument("--gap-hold must be ≥ 0");
+  // In double first: a long hold (up to 1e9 s) over a short period does not fit an int.
+  const double hold_ticks = std::round(o.gap_hold_s / period_s_);
+  bridge_ = std::make_unique<GapBridge>(
+      n_,
+      static_cast<int>(std::min(hold_ticks, static_cast<double>(std::numeric_limits<int>::max()))));
+  liveness_ = std::make_unique<VehicleLiveness>(n_, o.liveness);
+  schedule_ = std::make_unique<PlatoonSchedule>(period_s_);
+  status_ =
+      std::make_unique<FleetStatusBuilder>(platoon_, *pipeline_, monitor_run,
+                                           std::chrono::duration_cast<std::chrono::milliseconds>(
+                                               std::chrono::system_clock::now().time_since_epoch())
+                                               .count());
+  if (!(o.network_window_s > 0)) throw InvalidArgument("--network-window must be > 0");
+  network_ = std::make_unique<NetworkStats>(n_, Seconds(o.network_window_s));
+  links_.resize(static_cast<std::size_t>(n_));
+  metrics_ = std::make_unique<MonitorMetrics>(registry, n_, platoon_);
+  sample_owner_.assign(static_cast<std::size_t>(n_), WriterOwnership());
+  truth_owner_ = sample_owner_;
+  for (int v = 0; v < n_; ++v) vehicle_partition_.push_back(VehiclePartition(platoon_, v));
+  roadside_partition_ = RoadsidePartition(platoon_);
+  events_.reserve(64);
+  publisher_ = std::make_unique<AlarmPublisher>(platoon_, monitor_run, [this](msg::Alarm& a) {
+    sinks_.alarm(a);
+    metrics_->AlarmPublished(a);
+  });
+}
+
+void PlatoonMonitor::ReleaseLostWriter(const WriterOwnership::Handle& lost) {
+  for (std::size_t v = 0; v < sample_owner_.size(); ++v) {
+    if (sample_owner_[v].ReleaseParticipantOf(lost)) truth_owner_[v].ReleaseParticipantOf(lost);
+  }
+}
+
+void PlatoonMonitor::OnStart(const msg::PlatoonStart& m) {
+  // A flood of announcements is said a few times, not once each.
+  const auto warn = [&](const std::string& line) {
+    if (++schedule_warnings_ <= 5) Log(spdlog::level::warn, "{}", line);
+  };
+  const std::uint32_t who = m.vehicle_id();
+  if (const auto why = PlatoonSchedule::WhyNotFollowable(m.epoch_unix_ms(), m.time_scale())) {
+    warn(fmt::format("vehicle {} announces a schedule that cannot be followed ({}): ignored", who,
+                     *why));
+    return;
+  }
+  if (!schedule_->known()) {
+    schedule_->Follow(m.epoch_unix_ms(), m.time_scale());
+    Log(spdlog::level::info,
+        "the platoon's tick 0 is at {} (Unix ms, announced by vehicle {}), time-scale {}: "
+        "pieces more than {} s ahead of this schedule are refused",
+        m.epoch_unix_ms(), who, m.time_scale(), kScheduleSkewS);
+    if (m.ticks() != ticks_) {
+      Log(spdlog::level::warn, "vehicle {} runs {} ticks, this monitor {}", who, m.ticks(), ticks_);
+    }
+  } else if (m.epoch_unix_ms() != schedule_->epoch_unix_ms() ||
+             m.time_scale() != schedule_->time_scale()) {
+    warn(fmt::format(
+        "vehicle {} announces tick 0 at {} (time-scale {}), but this monitor follows tick 0 "
+        "at {} (time-scale {}): ignored (two runs of one platoon id on this domain?)",
+        who, m.epoch_unix_ms(), m.time_scale(), schedule_->epoch_unix_ms(),
+        schedule_->time_scale()));
+  }
+}
+
+bool PlatoonMonitor::OnSchedule(int v, std::int64_t tick, const WriterOwnership::Handle& writer,
+                                WriterOwnership* owner, const char* what,
+                                std::uint64_t* unscheduled, std::uint64_t* ahead) {
+  if (!schedule_->known()) {
+    if (unscheduled != nullptr && (*unscheduled)++ == 0) {
+      Log(spdlog::level::warn,
+          "samples of vehicle {} arrive before any tick 0 is announced on {}: ignored until one "
+          "is (a publisher that is not a vehicle agent of this platoon?)",
+          v, kPlatoonStartTopic);
+    }
+    return false;
+  }
+  if (!schedule_->Ahead(tick, now_unix_ms_)) return true;
+  if (ahead != nullptr) ++*ahead;
+  if (owner->Disqualify(writer)) {
+    Log(spdlog::level::warn, "{}", schedule_->AheadMessage(v, what, tick, now_unix_ms_));
+  }
+  return false;
+}
+
+void PlatoonMonitor::OnSample(const msg::SensorSample& m, const SampleInfo& info,
+                              Clock::time_point now) {
+  // A sample from a writer that may not speak for vehicle `id`: counted, never fused, and the
+  // vehicle's duplicate-source alarm raised (`log_first` says why, when it is raised).
+  const auto reject_foreign = [&](std::int64_t id, const auto& log_first) {
+    ++counters_.foreign_writer;
+    const std::size_t before = changes_.size();
+    liveness_->ForeignWriter(static_cast<int>(id), now, &changes_);
+    if (changes_.size() > before) log_first();
+  };
+  const std::int64_t id = m.vehicle_id();
+  if (id >= n_) {
+    ++counters_.unknown;
+    if (liveness_->UnknownVehicle(id, &changes_)) {
+      Log(spdlog::level::warn,
+          "sample of vehicle {} which is not in the roster of {} vehicles: ignored", id, n_);
+    }
+    return;
+  }
+  const auto v = static_cast<std::size_t>(id);
+  // A writer outside the vehicle's partition speaks for another vehicle (under DDS Security:
+  // another identity): never fused.
+  if (!sample_owner_[v].Owns(info.publication_handle) &&
+      !writers_.WritesOnlyIn(info.publication_handle, vehicle_partition_[v])) {
+    reject_foreign(id, [&] {
+      Log(spdlog::level::warn,
+          "a writer in the partition {} claims vehicle {} (partition {}): its samples "
+          "are ignored",
+          writers_.PartitionsOf(info.publication_handle), id, vehicle_partition_[v]);
+    });
+    return;
+  }
+  // Before ownership: a writer ahead of the platoon's schedule never takes the vehicle.
+  if (!OnSchedule(static_cast<int>(id), m.tick(), info.publication_handle, &sample_owner_[v],
+                  "samples", &counters_.unscheduled, &counters_.ahead)) {
+    return;
+  }
+  const auto verdict = sample_owner_[v].Accept(info.publication_handle, now);
+  if (verdict == WriterOwnership::Verdict::kForeign) {
+    reject_foreign(id, [this, id] {
+      Log(spdlog::level::warn, "a second writer claims vehicle {}: its samples are ignored", id);
+    });
+    return;
+  }
+  if (verdict == WriterOwnership::Verdict::kTakenOver) {
+    Log(spdlog::level::info, "a new writer took over vehicle {} after the old one went silent", id);
+  }
+  // The network's view of the owner's stream (kLatencyMethod): every sample that arrived,
+  // invalid ones too (their numbers are not lost).
+  const std::int64_t written_ns = UnixNs(info.source_timestamp);
+  const double latency_s =
+      written_ns > 0 ? 1e-9 * static_cast<double>(RealtimeNs() - written_ns) : std::nan("");
+  network_->Received(static_cast<int>(id), m.seq(), latency_s,
+                     verdict == WriterOwnership::Verdict::kTakenOver, now);
+  metrics_->ObserveLatency(static_cast<int>(id), latency_s);
+  const std::int64_t tick = m.tick();
+  if (tick < 0 || tick >= ticks_ + kTickSlack || !std::isfinite(m.t_s()) ||
+      std::abs(m.t_s() - static_cast<double>(tick) * period_s_) > 0.5 * period_s_) {
+    ++counters_.invalid;
+    return;
+  }
+  if (!liveness_->heard(static_cast<int>(id))) {
+    Log(spdlog::level::info, "vehicle {} heard from at tick {}", id, tick);
+  }
+  liveness_->Heard(static_cast<int>(id), tick, now, &changes_);
+  switch (assembler_->AddSample(FromMessage(m), m.stamp_ns(), now)) {
+    case FrameAssembler::Added::kAccepted:
+      ++counters_.samples;
+      network_->Accepted(static_cast<int>(id));
+      break;
+    case FrameAssembler::Added::kLate:
+      ++counters_.late;
+      network_->Late(static_cast<int>(id));
+      break;
+    case FrameAssembler::Added::kDuplicate:
+      ++counters_.duplicate;
+      network_->Duplicate(static_cast<int>(id));
+      break;
+  }
+}
+
+void PlatoonMonitor::OnTruth(const msg::VehicleTruth& t, const SampleInfo& info,
+                             Clock::time_point now) {
+  if (roadside_->piece() != RoadsidePiece::kVehicleTruth) return;
+  const std::int64_t id = t.vehicle_id();
+  if (id >= n_ || t.tick() < 0 || t.tick() >= ticks_ + kTickSlack) return;
+  const auto v = static_cast<std::size_t>(id);
+  if (!truth_owner_[v].Owns(info.publication_handle) &&
+      !writers_.WritesOnlyIn(info.publication_handle, vehicle_partition_[v])) {
+    return;  // another vehicle's writer (its samples are reported by DrainSamples)
+  }
+  if (!OnSchedule(static_cast<int>(id), t.tick(), info.publication_handle, &truth_owner_[v],
+                  "truth", nullptr, nullptr)) {
+    return;
+  }
+  if (truth_owner_[v].Accept(info.publication_handle, now) == WriterOwnership::Verdict::kForeign) {
+    return;
+  }
+  if (!std::isfinite(t.position_m())) return;
+  assembler_->AddTruth(static_cast<int>(id), t.tick(), t.position_m(), now);
+}
+
+void PlatoonMonitor::OnScan(const msg::RoadsideScan& m, const SampleInfo& info,
+                            Clock::time_point now) {
+  if (roadside_->piece() != RoadsidePiece::kScan) return;
+  const auto spacings = static_cast<std::size_t>(n_ - 1);
+  if (m.tick() < 0 || m.tick() >= ticks_ + kTickSlack) return;
+  if (!scan_owner_.Owns(info.publication_handle) &&
+      !writers_.WritesOnlyIn(info.publication_handle, roadside_partition_)) {
+    return;  // a writer outside the roadside partition
+  }
+  if (!OnSchedule(-1, m.tick(), info.publication_handle, &scan_owner_, "roadside scans", nullptr,
+                  nullptr)) {
+    return;
+  }
+  if (scan_owner_.Accept(info.publication_handle, now) == WriterOwnership::Verdict::kForeign) {
+    return;
+  }
+  if (m.gap_m().size() != spacings) {
+    ++counters_.invalid;
+    if (!scan_size_logged_) {
+      Log(spdlog::level::warn,
+          "a roadside scan of {} spacings for a platoon of {} vehicles: ignored", m.gap_m().size(),
+          n_);
+      scan_size_logged_ = true;
+    }
+    return;
+  }
+  assembler_->AddScan(m.tick(), m.gap_m(), now);
+}
+
+void PlatoonMonitor::PublishCommunication() {
+  const double t = static_cast<double>(std::max<std::int64_t>(last_processed_tick_, 0)) * period_s_;
+  for (decision::FdiEvent& e : changes_) {
+    e.t_s = t;
+    publisher_->PublishCommunication(e);
+  }
+  changes_.clear();
+}
+
+void PlatoonMonitor::ProcessFrame(const PendingFrame& p, Clock::time_point now) {
+  const bool complete = FillSamples(p, period_s_, &frame_);
+  network_->Frame(complete, now);
+  roadside_->Measure(p, &frame_);
+  bridge_->Bridge(p, assembler_->roadside(), &frame_);
+  ++counters_.frames;
+  if (p.nothing_arrived && empty_since_tick_ < 0) empty_since_tick_ = p.tick;
+  if (!p.nothing_arrived && empty_since_tick_ >= 0) {
+    Log(spdlog::level::warn,
+        "ticks {}..{} ({}): no sample or truth of any vehicle arrived (lost, or a stall beyond "
+        "the readers' history); processed as missing data",
+        empty_since_tick_, p.tick - 1, p.tick - empty_since_tick_);
+    empty_since_tick_ = -1;
+  }
+  if (!complete) {
+    ++counters_.incomplete_frames;
+    // A frame of which nothing arrived is said once per gap, above.
+    if (!p.nothing_arrived &&
+        (counters_.incomplete_frames <= 5 || spdlog::should_log(spdlog::level::debug))) {
+      Log(spdlog::level::info, "frame {} assembled without vehicle(s){}", p.tick, p.MissingList());
+    }
+  }
+  events_.clear();
+  try {
+    pipeline_->Step(frame_, &events_);
+  } catch (const std::exception& e) {
+    Log(spdlog::level::err, "pipeline refused frame {}: {}", p.tick, e.what());
+    return;
+  }
+  last_processed_tick_ = p.tick;
+  // A vehicle silent, or missing from this frame beyond what the bridge holds (its sample, or
+  // in simulation its truth), has absent data: the alarms beside it are suppressed.
+  auto absent = [&](int v) {
+    if (v < 0 || v >= n_) return false;
+    return liveness_->stale(v) || bridge_->absent(v);
+  };
+  for (const decision::FdiEvent& e : events_) {
+    publisher_->PublishEvent(e, absent, p.newest_stamp_ns);
+  }
+}
+
+void PlatoonMonitor::Step(Clock::time_point now) {
+  liveness_->Check(now, &changes_);
+  PublishCommunication();
+  const auto not_expected = [&](int v) { return liveness_->stale(v); };
+  while (assembler_->PopReady(now, not_expected, &released_)) ProcessFrame(released_, now);
+  // Say when the frame wait adapted (by a fifth or more) to what the network does.
+  const double wait_s = std::chrono::duration<double>(assembler_->frame_wait()).count();
+  if (std::abs(wait_s - logged_frame_wait_s_) > 0.2 * logged_frame_wait_s_) {
+    Log(spdlog::level::info,
+        "frame wait {:.3f} s → {:.3f} s (1.5 × the latest pieces' lag behind the first of their "
+        "frame)",
+        logged_frame_wait_s_, wait_s);
+    logged_frame_wait_s_ = wait_s;
+  }
+}
+
+void PlatoonMonitor::PublishStatus(Clock::time_point now, const MonitorMatches& matches,
+                                   bool run_ended) {
+  UpdateCounts(now, matches);
+  // Before the first frame there is no status, but the metrics (DDS matches above all: is
+  // anyone heard?) are kept current.
+  if (last_processed_tick_ < 0) return;
+  msg::FleetStatus& s = status_->Build(
+      last_processed_tick_, [&](int v) { return liveness_->stale(v); }, counters_, links_,
+      network_->Frames(now), network_->window_s());
+  s.run_ended(run_ended);
+  sinks_.status(s);
+}
+
+void PlatoonMonitor::UpdateCounts(Clock::time_point now, const MonitorMatches& matches) {
+  counters_.alarms_published = publisher_->published();
+  counters_.suppressed_events = publisher_->suppressed();
+  counters_.bridged_samples = bridge_->bridged_samples();
+  for (int v = 0; v < n_; ++v) links_[static_cast<std::size_t>(v)] = network_->Link(v, now);
+  metrics_->Update(counters_, links_, matches,
+                   std::chrono::duration<double>(assembler_->frame_wait()).count());
+}
+
+void PlatoonMonitor::LogSummary(double cpu_s, std::uint64_t samples) const {
+  const MonitorCounters& c = counters_;
+  std::uint64_t lost = 0, restarts = 0;
+  for (const LinkStats& l : links_) {
+    lost += l.lost;
+    restarts += l.restarts;
+  }
+  Log(spdlog::level::info,
+      "summary: frames={} incomplete={} empty={} skipped_ticks={} samples={} late={} "
+      "duplicate={} unknown={} foreign_writer={} invalid={} ahead={} unscheduled={} bridged={} "
+      "suppressed={} alarms={} lost={} seq_restarts={} cpu_s={:.3f} cpu_us_per_sample={:.1f}",
+      c.frames, c.incomplete_frames, assembler_->filled_ticks(), assembler_->skipped_ticks(),
+      c.samples, c.late, c.duplicate, c.unknown, c.foreign_writer, c.invalid, c.ahead,
+      c.unscheduled, c.bridged_samples, c.suppressed_events, c.alarms_published, lost, restarts,
+      cpu_s, samples ? 1e6 * cpu_s / static_cast<double>(samples) : 0.0);
+  // Each vehicle's stream over the last window (one line each: the figures FleetStatus had).
+  for (int v = 0; v < n_; ++v) {
+    const LinkStats& l = links_[static_cast<std::size_t>(v)];
+    Log(spdlog::level::info,
+        "network: vehicle {} received={} lost={} late={} duplicate={} restarts={} | last {:.0f} "
+        "s: loss={:.2f}% latency p50={:.3f} ms p99={:.3f} ms (one-way, needs clock sync across "
+        "hosts)",
+        v, l.samples, l.lost, l.late, l.duplicate, l.restarts, network_->window_s(), l.loss_pct,
+        l.latency_p50_ms, l.latency_p99_ms);
+  }
+}
+
+}  // namespace fdi::services

@@ -1,0 +1,162 @@
+#pragma once
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdint>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "alarm_publisher.hpp"
+#include "fdi/pipeline/fdi_pipeline.hpp"
+#include "fdi/scenario/scenario.hpp"
+#include "fdi/services/discovered_writers.hpp"
+#include "fdi/services/platoon_schedule.hpp"
+#include "fdi/services/runtime.hpp"
+#include "fdi/services/writer_ownership.hpp"
+#include "fdiPubSubTypes.h"
+#include "fleet_status_builder.hpp"
+#include "frame_assembler.hpp"
+#include "gap_bridge.hpp"
+#include "monitor_counters.hpp"
+#include "monitor_metrics.hpp"
+#include "network_stats.hpp"
+#include "roadside_source.hpp"
+#include "vehicle_liveness.hpp"
+
+namespace prometheus {
+class Registry;
+}
+
+namespace fdi::services {
+
+/// What every platoon of one monitor shares (RsuMonitorConfig's per-platoon part; the defaults
+/// are documented there).
+struct PlatoonMonitorOptions {
+  double frame_wait_s = 0.1;
+  double max_frame_wait_s = 1.0;
+  double gap_hold_s = 0.2;
+  LivenessOptions liveness;
+  std::optional<std::string> replay;
+  bool roadside_scan = false;
+  bool exit_at_end = true;
+  double network_window_s = 10.0;
+};
+
+/// One platoon of the roadside unit (DESIGN §1; issue #14: a monitor serves several, each with
+/// its own roster, schedule, pipeline and alarms): the checks of each piece that arrives
+/// (roster, owner writer, the platoon's schedule, tick and time), the FrameAssembler and the
+/// VehicleLiveness, the roadside spacings of each released frame (RoadsideSource), the libfdi
+/// pipeline, its events through the AlarmPublisher and its status through the
+/// FleetStatusBuilder. Every sample of a roster vehicle from its owner writer is measured
+/// (NetworkStats). No DDS entities of its own: RsuMonitorApp takes the pieces from its readers
+/// and hands each to the monitor of its platoon, and writes what the sinks are given.
+class PlatoonMonitor {
+ public:
+  using Clock = std::chrono::steady_clock;
+  using SampleInfo = eprosima::fastdds::dds::SampleInfo;
+  struct Sinks {
+    std::function<void(msg::Alarm&)> alarm;
+    std::function<void(msg::FleetStatus&)> status;
+  };
+
+  /// @param writers the partitions of the writers the participant discovered (a piece of
+  ///        vehicle V is used only from a writer in V's partition).
+  /// @param registry where the platoon's metrics go (labelled platoon="P").
+  /// @param log_prefix before each of its log lines ("" for a monitor of one platoon).
+  /// @throws scenario::ScenarioError, fdi::InvalidArgument for bad input.
+  PlatoonMonitor(const PlatoonMonitorOptions& options, const RunSelection& run,
+                 const std::string& monitor_run, const DiscoveredWriters& writers,
+                 prometheus::Registry& registry, Sinks sinks, std::string log_prefix = "");
+
+  int platoon() const { return platoon_; }
+  int vehicles() const { return n_; }
+  std::int64_t ticks() const { return ticks_; }
+  RoadsidePiece roadside() const { return roadside_->piece(); }
+  const MonitorCounters& counters() const { return counters_; }
+  /// Every tick of the run released (and exit_at_end).
+  bool finished() const { return exit_at_end_ && assembler_->last_released() >= ticks_ - 1; }
+  bool processed_any() const { return last_processed_tick_ >= 0; }
+
+  /// This host's clock at the loop's wake-up, for the schedule checks of the pieces after it.
+  void SetWallClock(std::int64_t now_unix_ms) { now_unix_ms_ = now_unix_ms; }
+  /// Follows the first announced tick 0 of the platoon (fdi/platoon_start); says so of others.
+  void OnStart(const msg::PlatoonStart& m);
+  /// A writer whose liveliness was lost (its agent died): its vehicles are free for another.
+  void ReleaseLostWriter(const WriterOwnership::Handle& lost);
+  void OnSample(const msg::SensorSample& m, const SampleInfo& info, Clock::time_point now);
+  void OnTruth(const msg::VehicleTruth& t, const SampleInfo& info, Clock::time_point now);
+  void OnScan(const msg::RoadsideScan& m, const SampleInfo& info, Clock::time_point now);
+  /// After the pieces of a wake-up: who went silent, the communication alarms, the frames ready.
+  void Step(Clock::time_point now);
+  /// The FleetStatus (once a frame was processed) and the metrics, up to `now`; `run_ended`:
+  /// the last status of the run (FleetStatus.run_ended).
+  void PublishStatus(Clock::time_point now, const MonitorMatches& matches, bool run_ended = false);
+  /// The summary and network lines at exit (after a last PublishStatus); `cpu_s`: the
+  /// process's CPU time, over `samples` (all its platoons') for the CPU per sample.
+  void LogSummary(double cpu_s, std::uint64_t samples) const;
+
+ private:
+  /// Whether a piece of vehicle `v` (−1: the roadside's) for `tick` from `writer` may be used
+  /// by the schedule: not before one is known (counted in `*unscheduled`, if given), not ahead
+  /// of it (counted in `*ahead`, if given; the writer is disqualified from `owner`; `what`
+  /// names the stream in the log line).
+  bool OnSchedule(int v, std::int64_t tick, const WriterOwnership::Handle& writer,
+                  WriterOwnership* owner, const char* what, std::uint64_t* unscheduled,
+                  std::uint64_t* ahead);
+  /// Publishes communication changes, stamped with the time of the last frame processed.
+  void PublishCommunication();
+  void ProcessFrame(const PendingFrame& p, Clock::time_point now);
+  /// Brings the counters, each vehicle's network figures and the metrics up to `now`.
+  void UpdateCounts(Clock::time_point now, const MonitorMatches& matches);
+  template <class... Args>
+  void Log(spdlog::level::level_enum level, fmt::format_string<Args...> format,
+           Args&&... args) const {
+    spdlog::log(level, "{}{}", prefix_, fmt::format(format, std::forward<Args>(args)...));
+  }
+
+  int platoon_;
+  bool exit_at_end_;
+  const DiscoveredWriters& writers_;
+  Sinks sinks_;
+  std::string prefix_;
+  scenario::Scenario scenario_;
+  int n_ = 0;
+  double period_s_ = 0.01;
+  std::int64_t ticks_ = 0;
+  std::unique_ptr<pipeline::FdiPipeline> pipeline_;
+  std::unique_ptr<RoadsideSource> roadside_;
+  std::unique_ptr<FrameAssembler> assembler_;
+  std::unique_ptr<GapBridge> bridge_;
+  std::unique_ptr<VehicleLiveness> liveness_;
+  std::unique_ptr<AlarmPublisher> publisher_;
+  std::unique_ptr<FleetStatusBuilder> status_;
+  std::unique_ptr<NetworkStats> network_;
+  std::unique_ptr<MonitorMetrics> metrics_;
+  std::vector<LinkStats> links_;
+  std::vector<WriterOwnership> sample_owner_, truth_owner_;
+  WriterOwnership scan_owner_;
+  // Each vehicle's partition (VehiclePartition): only a writer in it may speak for the vehicle;
+  // the roadside scans' likewise (RoadsidePartition).
+  std::vector<std::string> vehicle_partition_;
+  std::string roadside_partition_;
+  bool scan_size_logged_ = false;
+  // The platoon's tick clock (fdi/platoon_start): no vehicle's piece ahead of it is used.
+  std::unique_ptr<PlatoonSchedule> schedule_;
+  std::int64_t now_unix_ms_ = 0;
+  int schedule_warnings_ = 0;  // announcements not followed, logged so far
+
+  std::int64_t last_processed_tick_ = -1;
+  // The first tick of the current run of frames of which nothing arrived (−1: none).
+  std::int64_t empty_since_tick_ = -1;
+  double logged_frame_wait_s_ = 0.0;
+  std::vector<decision::FdiEvent> events_, changes_;
+  pipeline::MonitorFrame frame_;
+  PendingFrame released_;
+  MonitorCounters counters_;
+};
+
+}  // namespace fdi::services
