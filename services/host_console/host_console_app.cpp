@@ -170,13 +170,48 @@ void HostConsoleApp::DrainStatus() {
   while (status_reader_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
     FollowRun(s.platoon_id(), s.monitor_run(), s.t_s());
+    PlatoonMonitorSeen& seen = monitors_seen_[s.platoon_id()];
+    if (seen.silent) {
+      spdlog::info("platoon {}: its monitor is heard again (run {})", s.platoon_id(),
+                   s.monitor_run());
+    }
+    seen = {Clock::now(), s.monitor_run(), s.run_ended(), false};
+    if (s.run_ended()) {
+      spdlog::info("platoon {}: its monitor ended run {} at t = {:.2f} s", s.platoon_id(),
+                   s.monitor_run(), s.t_s());
+    }
+    // One platoon's status is shown (a monitor of a fleet publishes one per platoon).
+    if (!shown_platoon_) shown_platoon_ = config_.platoon.value_or(s.platoon_id());
+    if (s.platoon_id() != *shown_platoon_) {
+      if (other_platoons_.insert(s.platoon_id()).second) {
+        spdlog::info(
+            "statuses of platoon {} arrive too: this console's status line and web page show "
+            "platoon {} (--platoon); the alarms of every platoon are stored and on the board",
+            s.platoon_id(), *shown_platoon_);
+      }
+      continue;
+    }
     status_ = s;
     have_status_ = true;
     status_received_ = Clock::now();
     metrics_->StatusReceived();
     if (hub_) hub_->UpdateStatus(status_, UnixMs(), Clock::now());
   }
+  CheckMonitorsSeen(Clock::now());
   if (hub_) hub_->CheckMonitor(Clock::now());
+}
+
+void HostConsoleApp::CheckMonitorsSeen(Clock::time_point now) {
+  for (auto& [platoon, seen] : monitors_seen_) {
+    if (seen.ended || seen.silent) continue;
+    const double age = std::chrono::duration<double>(now - seen.last).count();
+    if (age <= kMonitorSilentAfter_s) continue;
+    seen.silent = true;
+    spdlog::warn(
+        "platoon {}: no status from its monitor for {:.1f} s (run {}, which did not say it "
+        "ended): the monitor stopped or is cut off",
+        platoon, age, seen.run);
+  }
 }
 
 bool HostConsoleApp::ApplyAck(const StoredAck& ack) {

@@ -1,8 +1,11 @@
 #pragma once
 
+#include <chrono>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "alarm_board.hpp"
@@ -31,6 +34,9 @@ struct HostConsoleConfig {
   bool web = true;
   WebServerOptions http;  ///< http.db is set from db.
   double web_status_rate_hz = 5.0;
+  /// The platoon whose FleetStatus the status line and the web page's plots show (none: the
+  /// first one heard). Alarms of every platoon are stored and on the board whatever it is.
+  std::optional<std::uint32_t> platoon;
   MetricsOptions metrics;
 };
 
@@ -86,6 +92,18 @@ class HostConsoleApp {
   std::unique_ptr<WebServer> web_;
   bool tty_ = false;
   bool have_status_ = false;
+  std::optional<std::uint32_t> shown_platoon_;  // whose statuses are shown (config or first)
+  std::set<std::uint32_t> other_platoons_;      // statuses of other platoons, said once each
+  // Each platoon's monitor as its statuses show it: when the last came, of which run, and
+  // whether that run ended or its monitor went silent (issue #14: a monitor of a fleet that
+  // stops is reported for every platoon it held).
+  struct PlatoonMonitorSeen {
+    std::chrono::steady_clock::time_point last{};
+    std::string run;
+    bool ended = false, silent = false;
+  };
+  std::map<std::uint32_t, PlatoonMonitorSeen> monitors_seen_;
+  void CheckMonitorsSeen(std::chrono::steady_clock::time_point now);
   msg::FleetStatus status_;
   std::chrono::steady_clock::time_point status_received_;
   std::int64_t received_ = 0, stored_ = 0;

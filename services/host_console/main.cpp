@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
   app.add_option("--users", config.http.users_file,
                  "operator accounts (host_console user add): a login is required for the web "
                  "console");
+  app.add_option("--platoon", config.platoon,
+                 "the platoon whose status the status line and the web page show (default: "
+                 "the first heard); alarms of every platoon are stored and shown");
   AddMetricsOptions(app, &config.metrics);
   AddCommonOptions(app, &config.node, &log_level);
   app.fallthrough();
