@@ -106,44 +106,6 @@ PlatoonMonitor* RsuMonitorApp::Of(std::uint32_t platoon_id) {
   return it == by_id_.end() ? nullptr : it->second;
 }
 
-void RsuMonitorApp::DrainStarts() {
-  msg::PlatoonStart m;
-  SampleInfo info;
-  while (start_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
-    if (PlatoonMonitor* p = Of(m.platoon_id())) p->OnStart(m);
-  }
-}
-
-void RsuMonitorApp::DrainSamples(Clock::time_point now) {
-  msg::SensorSample m;
-  SampleInfo info;
-  while (sample_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
-    if (PlatoonMonitor* p = Of(m.platoon_id())) p->OnSample(m, info, now);
-  }
-}
-
-void RsuMonitorApp::DrainTruth(Clock::time_point now) {
-  if (truth_reader_ == nullptr) return;
-  msg::VehicleTruth t;
-  SampleInfo info;
-  while (truth_reader_->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
-    if (PlatoonMonitor* p = Of(t.platoon_id())) p->OnTruth(t, info, now);
-  }
-}
-
-void RsuMonitorApp::DrainScans(Clock::time_point now) {
-  if (scan_reader_ == nullptr) return;
-  msg::RoadsideScan m;
-  SampleInfo info;
-  while (scan_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
-    if (PlatoonMonitor* p = Of(m.platoon_id())) p->OnScan(m, info, now);
-  }
-}
-
 MonitorMatches RsuMonitorApp::Matches() const {
   MonitorMatches m;
   m.sample_writers = MatchedWriters(sample_reader_);
@@ -171,15 +133,22 @@ int RsuMonitorApp::Run() {
     const auto now = Clock::now();
     const std::int64_t now_unix_ms = UnixMs();
     for (const auto& p : platoons_) p->SetWallClock(now_unix_ms);
-    DrainStarts();
+    Drain<msg::PlatoonStart>(start_reader_, [](PlatoonMonitor& p, const msg::PlatoonStart& m,
+                                               const SampleInfo&) { p.OnStart(m); });
     // A vehicle whose sample writer lost its liveliness (its agent died): a restarted agent's
     // new writers take its samples and truth over at once.
     for (const auto& lost : sample_events_.TakeLostWriters()) {
       for (const auto& p : platoons_) p->ReleaseLostWriter(lost);
     }
-    DrainTruth(now);
-    DrainScans(now);
-    DrainSamples(now);
+    Drain<msg::VehicleTruth>(truth_reader_, [&](PlatoonMonitor& p, const auto& m, const auto& i) {
+      p.OnTruth(m, i, now);
+    });
+    Drain<msg::RoadsideScan>(scan_reader_, [&](PlatoonMonitor& p, const auto& m, const auto& i) {
+      p.OnScan(m, i, now);
+    });
+    Drain<msg::SensorSample>(sample_reader_, [&](PlatoonMonitor& p, const auto& m, const auto& i) {
+      p.OnSample(m, i, now);
+    });
     for (const auto& p : platoons_) p->Step(now);
     if (now >= next_status) {
       const MonitorMatches m = Matches();

@@ -63,10 +63,19 @@ class RsuMonitorApp {
 
   /// The monitor of platoon `platoon_id`, or nullptr if this monitor does not serve it.
   PlatoonMonitor* Of(std::uint32_t platoon_id);
-  void DrainStarts();
-  void DrainSamples(Clock::time_point now);
-  void DrainTruth(Clock::time_point now);
-  void DrainScans(Clock::time_point now);
+  /// Takes every sample of `reader` (none if it is nullptr) and hands each valid one of a
+  /// platoon this monitor serves to `on(platoon_monitor, message, info)`.
+  template <class Message, class On>
+  void Drain(eprosima::fastdds::dds::DataReader* reader, On on) {
+    if (reader == nullptr) return;
+    Message m;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader->take_next_sample(&m, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (PlatoonMonitor* p = Of(m.platoon_id())) on(*p, m, info);
+    }
+  }
   MonitorMatches Matches() const;
 
   RsuMonitorConfig config_;
