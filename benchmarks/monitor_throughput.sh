@@ -10,18 +10,19 @@
 # for the heaviest load at which every frame was complete.
 #
 #   benchmarks/monitor_throughput.sh [BUILD_DIR] [--quick] [--seconds W] [--points LIST]
-#       [--roadside scan|truth] [--qos-variant V] [--csv FILE] [--logs DIR]
+#       [--roadside scan|truth] [--qos-variant V] [--csv FILE] [--plot FILE.png] [--logs DIR]
 #       [-- EXTRA MONITOR OPTIONS]
 # --quick: three load points of 15 s (a few minutes). --points: N×S pairs, e.g. 10x1,100x2.
 # --seconds: wall seconds of load per point (default 30). --csv: one row per point.
+# --plot: CPU per sample (monitor, bare) and incomplete frames against the offered load (gnuplot).
 # --logs: keep every process's log there (DIR/POINT/*.log; default: removed at the end).
 # --roadside: the monitor's spacings from one fdi/roadside_scan per tick (scan, default) or from
 # every vehicle's fdi/vehicle_truth (truth: the emulation the agents' platoons use).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; }
 build=$root/build
-quick=0 seconds="" points="" variant=() csv="" logs="" roadside=scan monitor_extra=()
+quick=0 seconds="" points="" variant=() csv="" plot="" logs="" roadside=scan monitor_extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) quick=1 ;;
@@ -30,6 +31,7 @@ while [ $# -gt 0 ]; do
     --qos-variant) variant=(--qos-variant "${2:?--qos-variant needs a value}"); shift ;;
     --csv) csv=${2:?--csv needs a file}; shift ;;
     --logs) logs=${2:?--logs needs a folder}; shift ;;
+    --plot) plot=${2:?--plot needs a file}; shift ;;
     --roadside) roadside=${2:?--roadside needs scan or truth}; shift ;;
     -h | --help) usage; exit 0 ;;
     --) shift; monitor_extra=("$@"); break ;;
@@ -55,6 +57,9 @@ for p in "${point_list[@]}"; do
   [[ "$p" =~ ^([0-9]+)x([0-9]+(\.[0-9]+)?)$ ]] && [ "${BASH_REMATCH[1]}" -ge 2 ] ||
     { echo "monitor_throughput: a point is VEHICLESxTIME_SCALE with ≥ 2 vehicles, not '$p'" >&2; exit 2; }
 done
+if [ -n "$plot" ]; then
+  command -v gnuplot >/dev/null || { echo "monitor_throughput: --plot needs gnuplot (deploy/setup.sh)" >&2; exit 2; }
+fi
 bin=$build/bin
 cmake --build "$build" --target rsu_monitor platoon_publisher bare_subscriber latency_harness >/dev/null
 out=$(mktemp -d "${TMPDIR:-/tmp}/monitor_throughput.XXXXXX")
@@ -87,6 +92,8 @@ write_scenario() {
   } >"$f"
 }
 
+# The rows go to --csv, or for --plot alone to a file of the run's own.
+[ -n "$csv" ] || [ -z "$plot" ] || csv=$out/points.csv
 field() { grep -o "$1=[^ ]*" <<<"$2" | head -n1 | cut -d= -f2; }
 [ -z "$csv" ] || echo "vehicles,time_scale,offered_per_s,taken_per_s,frames,incomplete,monitor_us,bare_us,ratio,bare_lost,alarm_p50_us,alarm_p99_us" >"$csv"
 rows=()
@@ -158,6 +165,27 @@ echo
 echo "| vehicles × time-scale | offered [samples/s] | taken [samples/s] | frames | incomplete | monitor CPU/sample [µs] | bare CPU/sample [µs] | monitor/bare | bare lost | sample → alarm p50 [µs] | p99 [µs] |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 printf '%s\n' "${rows[@]+"${rows[@]}"}"
+if [ -n "$plot" ]; then
+  # Incomplete frames in % of the frames the run should have had.
+  awk -F, 'NR > 1 { print $3, $7, $8, ($5 > 0 ? 100 * $6 / $5 : 100) }' "$csv" |
+    sort -n >"$out/plot.dat"
+  gnuplot <<GP
+set terminal pngcairo size 900,700 font ",10"
+set output "$plot"
+set multiplot layout 2,1 title "rsu_monitor beside a bare subscriber (roadside $roadside, $(nproc) cores)"
+set grid
+set xlabel "offered load [samples/s]"
+set ylabel "CPU per sample [µs]"
+set key top right
+plot "$out/plot.dat" using 1:2 with linespoints title "rsu_monitor", \
+     "$out/plot.dat" using 1:3 with linespoints title "bare subscriber"
+set ylabel "incomplete frames [%]"
+set yrange [0:100]
+plot "$out/plot.dat" using 1:4 with linespoints title "rsu_monitor" lc rgb "red"
+unset multiplot
+GP
+  echo "plot: $plot"
+fi
 echo
 if [ -n "$best" ]; then
   echo "monitor/bare CPU per sample: ${best% at *} at ${best#* at } samples/s"

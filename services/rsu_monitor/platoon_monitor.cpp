@@ -144,13 +144,12 @@ bool PlatoonMonitor::OnSchedule(int v, std::int64_t tick, const WriterOwnership:
 
 void PlatoonMonitor::OnSample(const msg::SensorSample& m, const SampleInfo& info,
                               Clock::time_point now) {
-  // A sample from a writer that may not speak for vehicle `id`: counted, never fused, and the
-  // vehicle's duplicate-source alarm raised (`log_first` says why, when it is raised).
+  // A sample from a writer that may not speak for vehicle `id`: counted, never fused, and told
+  // to the liveness (a duplicate source once the owner is heard too; `log_first` says why, at
+  // the first sample of a claim).
   const auto reject_foreign = [&](std::int64_t id, const auto& log_first) {
     ++counters_.foreign_writer;
-    const std::size_t before = changes_.size();
-    liveness_->ForeignWriter(static_cast<int>(id), now, &changes_);
-    if (changes_.size() > before) log_first();
+    if (liveness_->ForeignWriter(static_cast<int>(id), now)) log_first();
   };
   const std::int64_t id = m.vehicle_id();
   if (id >= n_) {

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <ctime>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <random>
@@ -159,7 +160,13 @@ int RsuMonitorApp::Run() {
   }
   const MonitorMatches m = Matches();
   for (const auto& p : platoons_) p->PublishStatus(Clock::now(), m, /*run_ended=*/true);
+  // The last alarms and the statuses that say the run ended reach the consoles before the
+  // participant goes (within linger_s for both).
+  const auto linger_end = Clock::now() + Seconds(config_.linger_s);
   alarm_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(config_.linger_s));
+  const double left_s =
+      std::max(0.0, std::chrono::duration<double>(linger_end - Clock::now()).count());
+  status_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(left_s));
   const double cpu = CpuSeconds() - cpu0;
   std::uint64_t samples = 0;
   for (const auto& p : platoons_) samples += p->counters().samples;

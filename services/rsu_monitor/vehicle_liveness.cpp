@@ -35,20 +35,31 @@ void VehicleLiveness::Heard(int v, std::int64_t tick, Clock::time_point now,
         CommunicationChange(0.0, EventType::kCommunicationRestored, v,
                             "vehicle " + std::to_string(v) + " is heard from again"));
   }
+  // The owner talks while another writer claims the vehicle: two writers at once.
+  if (x.foreign_pending && !x.duplicate) RaiseDuplicate(v, changes);
 }
 
-void VehicleLiveness::ForeignWriter(int v, Clock::time_point now,
-                                    std::vector<decision::FdiEvent>* changes) {
+void VehicleLiveness::RaiseDuplicate(int v, std::vector<decision::FdiEvent>* changes) {
+  Vehicle& x = vehicles_[static_cast<std::size_t>(v)];
+  x.duplicate = true;
+  x.foreign_pending = false;
+  changes->push_back(CommunicationChange(0.0, EventType::kDuplicateSource, v,
+                                         "two writers claim vehicle " + std::to_string(v)));
+}
+
+bool VehicleLiveness::ForeignWriter(int v, Clock::time_point now) {
   Vehicle& x = vehicles_[static_cast<std::size_t>(v)];
   // While the owner is silent (communication lost: its agent died, and the restarted one speaks
   // before the old writer's liveliness lease ran out) two writers do not claim the vehicle at
   // once: the new one's samples wait for the release, without an alarm.
-  if (x.stale) return;
+  if (x.stale) return false;
   x.foreign_last = now;
-  if (x.duplicate) return;
-  x.duplicate = true;
-  changes->push_back(CommunicationChange(0.0, EventType::kDuplicateSource, v,
-                                         "two writers claim vehicle " + std::to_string(v)));
+  if (x.duplicate || x.foreign_pending) return false;
+  // Not yet two writers at once: an agent restarted within the silence timeout speaks before
+  // its old writer is called silent. The alarm is raised when the owner is heard after this
+  // (Heard); if the owner stays silent, it is lost instead.
+  x.foreign_pending = true;
+  return true;
 }
 
 bool VehicleLiveness::UnknownVehicle(std::int64_t id, std::vector<decision::FdiEvent>* changes) {
@@ -84,6 +95,9 @@ void VehicleLiveness::Check(Clock::time_point now, std::vector<decision::FdiEven
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
     Vehicle& x = vehicles_[i];
     const int v = static_cast<int>(i);
+    if (x.foreign_pending && now - x.foreign_last > Seconds(o_.duplicate_clear_s)) {
+      x.foreign_pending = false;  // the other writer stopped before the owner was heard again
+    }
     if (x.duplicate && now - x.foreign_last > Seconds(o_.duplicate_clear_s)) {
       x.duplicate = false;
       changes->push_back(

@@ -35,10 +35,13 @@ class VehicleLiveness {
   /// A valid sample of vehicle `v` (in the roster) for `tick` arrived at `now`.
   void Heard(int v, std::int64_t tick, Clock::time_point now,
              std::vector<decision::FdiEvent>* changes);
-  /// A sample of vehicle `v` from a writer that is not its owner arrived: a duplicate source,
-  /// unless `v` is silent (lost) — then the other writer is a restarted agent waiting for the
-  /// old writer's release, not a second one talking at once.
-  void ForeignWriter(int v, Clock::time_point now, std::vector<decision::FdiEvent>* changes);
+  /// A sample of vehicle `v` from a writer that is not its owner arrived. It is a duplicate
+  /// source once the owner is heard after it (within duplicate_clear_s): two writers talking at
+  /// once. A restarted agent speaks while its dead predecessor still owns the vehicle; that
+  /// owner is never heard again, so no duplicate source is raised (the vehicle is lost, then
+  /// heard from the new writer). Nothing while `v` is silent (lost) either.
+  /// @return true when this starts a new claim by another writer (to be logged).
+  bool ForeignWriter(int v, Clock::time_point now);
   /// A sample of a vehicle id outside the roster arrived. Returns true the first time for
   /// this id (to be logged); the alarm is raised once per run.
   bool UnknownVehicle(std::int64_t id, std::vector<decision::FdiEvent>* changes);
@@ -59,9 +62,11 @@ class VehicleLiveness {
     std::int64_t last_tick = -1;
     bool stale = false;
     bool duplicate = false;
+    bool foreign_pending = false;  // another writer claims it; the owner not heard since
     Clock::time_point foreign_last{};
   };
   void MeasureTickRate(Clock::time_point now);
+  void RaiseDuplicate(int v, std::vector<decision::FdiEvent>* changes);
 
   LivenessOptions o_;
   std::vector<Vehicle> vehicles_;

@@ -3,7 +3,8 @@
 # its own platoon_publisher (--platoon P, one roadside scan per tick), each with its own roster,
 # schedule, pipeline and alarms. The console's history has each platoon's diagnoses under that
 # platoon and no other: platoon 0 paper C's two, platoon 1 (paper A, fault-free) none,
-# platoon 2 (paper C cut at 40 s) the first one only; every frame of every platoon complete.
+# platoon 2 (paper C cut at 40 s) the first one only; every frame of every platoon complete;
+# the console sees each platoon's run end (not its monitor lost).
 source "$(dirname "$0")/lib.sh"
 
 fleet=$SRC/tests/integration/scenarios/fleet_three.yaml
@@ -21,8 +22,18 @@ done
 wait_exit monitor 60
 for p in 0 1 2; do wait_exit "publisher$p" 20; done
 wait_until 20 "three diagnoses in the console's history" has_changes 3 '"event":"diagnosis"'
+# Longer than the console's 2 s of silence before it calls a platoon's monitor lost: a monitor
+# that ended its runs said so in its last statuses (FleetStatus.run_ended).
+sleep 3
 kill -INT "$PID_console"
 wait_exit console 10
+for p in 0 1 2; do
+  grep -q "platoon $p: its monitor ended run" "$WORK/console.log" ||
+    fail "the console did not see platoon $p's run end"
+done
+if grep -q "no status from its monitor" "$WORK/console.log"; then
+  fail "the console called a monitor that ended its runs lost: $(grep 'no status from its monitor' "$WORK/console.log")"
+fi
 grep -o 'platoon [0-9]: summary: .*' "$WORK/monitor.log" | while read -r line; do log "$line"; done
 for expected in "platoon 0: summary: frames=5800 incomplete=0 " \
   "platoon 1: summary: frames=5800 incomplete=0 " "platoon 2: summary: frames=4000 incomplete=0 "; do

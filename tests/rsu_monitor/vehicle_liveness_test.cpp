@@ -81,8 +81,10 @@ TEST_F(VehicleLivenessTest, AVehicleNeverHeardIsLostAfterTheStartupGrace) {
 
 TEST_F(VehicleLivenessTest, ASecondWriterIsADuplicateSourceUntilItStops) {
   Run(-1, 100ms);
-  l_.ForeignWriter(0, now_, &changes_);
-  l_.ForeignWriter(0, now_ + 10ms, &changes_);
+  EXPECT_TRUE(l_.ForeignWriter(0, now_)) << "a new claim, to be logged";
+  EXPECT_FALSE(l_.ForeignWriter(0, now_ + 10ms)) << "the same claim";
+  EXPECT_TRUE(changes_.empty()) << "not before the owner is heard beside it";
+  Run(-1, 10ms);  // the owner talks on: two writers at once
   ASSERT_EQ(Types(), std::vector<EventType>{EventType::kDuplicateSource});
   Run(-1, 900ms);
   EXPECT_EQ(changes_.size(), 1u) << "cleared before 1 s without the second writer";
@@ -97,13 +99,32 @@ TEST_F(VehicleLivenessTest, AnotherWriterOfASilentVehicleIsNoDuplicateSource) {
   Run(-1, 1s);
   Run(1, 500ms);
   ASSERT_EQ(Types(), std::vector<EventType>{EventType::kCommunicationLost});
-  l_.ForeignWriter(1, now_, &changes_);
+  EXPECT_FALSE(l_.ForeignWriter(1, now_));
+  Run(1, 100ms);
   EXPECT_EQ(Types(), std::vector<EventType>{EventType::kCommunicationLost});
   Run(-1, 10ms);  // its owner back: a second writer now is a duplicate source
-  l_.ForeignWriter(1, now_, &changes_);
+  EXPECT_TRUE(l_.ForeignWriter(1, now_));
+  Run(-1, 10ms);
   EXPECT_EQ(Types(), (std::vector<EventType>{EventType::kCommunicationLost,
                                              EventType::kCommunicationRestored,
                                              EventType::kDuplicateSource}));
+}
+
+// An agent restarted faster than the silence timeout (issue #13, seen in agent_rejoin: its first
+// sample 0.19 s after the kill): the new writer speaks while the dead owner is not yet called
+// silent. The owner is never heard again, so no duplicate source; the vehicle is lost as it is.
+TEST_F(VehicleLivenessTest, AWriterThatSpeaksAfterTheOwnerFellSilentIsNoDuplicateSource) {
+  Run(-1, 1s);
+  Run(1, 200ms);  // the owner killed: 0.2 s of silence, inside the 0.3 s timeout
+  EXPECT_TRUE(changes_.empty());
+  for (int i = 0; i < 30; ++i) {
+    EXPECT_EQ(l_.ForeignWriter(1, now_), i == 0);
+    Run(1, 10ms);
+  }
+  EXPECT_EQ(Types(), std::vector<EventType>{EventType::kCommunicationLost});
+  Run(1, 2s);
+  EXPECT_EQ(Types(), std::vector<EventType>{EventType::kCommunicationLost})
+      << "the claim ended without the owner: nothing more";
 }
 
 TEST_F(VehicleLivenessTest, UnknownVehicleIdsRaiseOneAlarmAndAreEachReportedOnce) {
