@@ -115,6 +115,9 @@ void VehicleLiveness::Check(Clock::time_point now, std::vector<decision::FdiEven
     }
     if (!lost) continue;
     x.stale = true;
+    // Another writer that spoke while the owner fell silent is its restarted agent, not a
+    // second one talking at once: once it owns the vehicle, its samples are no duplicate.
+    x.foreign_pending = false;
     changes->push_back(
         CommunicationChange(0.0, EventType::kCommunicationLost, v,
                             x.heard ? "vehicle " + std::to_string(v) + " went silent after tick " +

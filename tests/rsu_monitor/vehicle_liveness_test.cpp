@@ -122,9 +122,19 @@ TEST_F(VehicleLivenessTest, AWriterThatSpeaksAfterTheOwnerFellSilentIsNoDuplicat
     Run(1, 10ms);
   }
   EXPECT_EQ(Types(), std::vector<EventType>{EventType::kCommunicationLost});
+  // The new writer takes the vehicle over (its old writer's liveliness lost): it is the owner
+  // heard now, right after its own claim — still no duplicate source (seen in agent_rejoin).
+  Run(-1, 1s);
+  EXPECT_EQ(Types(), (std::vector<EventType>{EventType::kCommunicationLost,
+                                             EventType::kCommunicationRestored}));
+}
+
+TEST_F(VehicleLivenessTest, AClaimThatEndsWithoutTheOwnerRaisesNothing) {
+  Run(-1, 1s);
+  Run(1, 200ms);
+  l_.ForeignWriter(1, now_);
   Run(1, 2s);
-  EXPECT_EQ(Types(), std::vector<EventType>{EventType::kCommunicationLost})
-      << "the claim ended without the owner: nothing more";
+  EXPECT_EQ(Types(), std::vector<EventType>{EventType::kCommunicationLost});
 }
 
 TEST_F(VehicleLivenessTest, UnknownVehicleIdsRaiseOneAlarmAndAreEachReportedOnce) {
