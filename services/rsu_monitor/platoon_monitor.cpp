@@ -230,7 +230,7 @@ void PlatoonMonitor::OnTruth(const msg::VehicleTruth& t, const SampleInfo& info,
   const auto v = static_cast<std::size_t>(id);
   if (!truth_owner_[v].Owns(info.publication_handle) &&
       !writers_.WritesOnlyIn(info.publication_handle, vehicle_partition_[v])) {
-    return;  // another vehicle's writer (its samples are reported by DrainSamples)
+    return;  // another vehicle's writer (its samples are reported by OnSample)
   }
   if (!OnSchedule(static_cast<int>(id), t.tick(), info.publication_handle, &truth_owner_[v],
                   "truth", nullptr, nullptr)) {

@@ -4,9 +4,9 @@
 // header, then CDR), decoded by the fastddsgen-generated PubSubType::deserialize as Fast DDS
 // decodes a received sample (a payload it refuses is dropped: normal). Then what the services do
 // with a decoded sample (services/common/src/conversions.cpp and the consumers):
-//   SensorSample   the RSU monitor's checks (rsu_monitor_app.cpp DrainSamples: vehicle, tick and
+//   SensorSample   the RSU monitor's checks (platoon_monitor.cpp OnSample: vehicle, tick and
 //                  time), FromMessage, FrameAssembler::AddSample / PopReady / FillSamples;
-//   VehicleTruth   the monitor's checks (DrainTruth), FrameAssembler::AddTruth;
+//   VehicleTruth   the monitor's checks (PlatoonMonitor::OnTruth), FrameAssembler::AddTruth;
 //   Alarm          the console: ToFdiEvent, the history's JSON line (ChangeJsonLine), the alarm
 //                  board (AlarmBoard::Apply) and its web JSON (AlarmEntryJson), the names;
 //   FleetStatus    the console's web hub (WebHub::UpdateStatus, StateJson), StatusPointJson;
@@ -15,8 +15,9 @@
 //                  and kind parsed, the fault added to a simulated vehicle (or, replaying, to a
 //                  SensorFaultInjector applied to a sample), sim::Describe;
 //   PlatoonStart   the agent's tick-0 check (tick_zero.hpp CheckStart);
-//   RoadsideScan   the monitor's checks (DrainScans: tick, size), FrameAssembler::AddScan /
-//                  PopReady, FillSamples and GapBridge::Bridge of its spacings.
+//   RoadsideScan   the monitor's checks (PlatoonMonitor::OnScan: tick, size),
+//                  FrameAssembler::AddScan / PopReady, FillSamples and GapBridge::Bridge of its
+//                  spacings.
 // The checks the apps make inline are repeated here (marked "as in ...").
 //
 // A documented refusal (fdi::InvalidArgument) is a normal outcome; anything else that escapes,
@@ -102,7 +103,7 @@ Consumers& TheConsumers() {
 
 void OnSample(const msg::SensorSample& m) {
   Consumers& c = TheConsumers();
-  // As in RsuMonitorApp::DrainSamples: the vehicle in the roster, a plausible tick and time.
+  // As in PlatoonMonitor::OnSample: the vehicle in the roster, a plausible tick and time.
   const std::int64_t id = m.vehicle_id();
   if (id >= kVehicles) return;
   const std::int64_t tick = m.tick();
@@ -121,7 +122,7 @@ void OnSample(const msg::SensorSample& m) {
 }
 
 void OnTruth(const msg::VehicleTruth& t) {
-  // As in RsuMonitorApp::DrainTruth.
+  // As in PlatoonMonitor::OnTruth.
   const std::int64_t id = t.vehicle_id();
   if (id >= kVehicles || t.tick() < 0 || t.tick() >= kTicks + kTickSlack) return;
   if (!std::isfinite(t.position_m())) return;
@@ -130,7 +131,7 @@ void OnTruth(const msg::VehicleTruth& t) {
 
 void OnScan(const msg::RoadsideScan& m) {
   Consumers& c = TheConsumers();
-  // As in RsuMonitorApp::DrainScans.
+  // As in PlatoonMonitor::OnScan.
   if (m.tick() < 0 || m.tick() >= kTicks + kTickSlack) return;
   if (m.gap_m().size() != static_cast<std::size_t>(kVehicles - 1)) return;
   const Clock::time_point now = Clock::now();
