@@ -131,25 +131,23 @@ int RsuMonitorApp::Run() {
   };
   while (!ShutdownRequested()) {
     waker_.WaitUntil(Clock::now() + std::chrono::milliseconds(10));
-    const auto now = Clock::now();
-    const std::int64_t now_unix_ms = UnixMs();
-    for (const auto& p : platoons_) p->SetWallClock(now_unix_ms);
-    Drain<msg::PlatoonStart>(start_reader_, [](PlatoonMonitor& p, const msg::PlatoonStart& m,
-                                               const SampleInfo&) { p.OnStart(m); });
+    Drain<msg::PlatoonStart>(start_reader_,
+                             [](PlatoonMonitor& p, const msg::PlatoonStart& m, const SampleInfo&,
+                                Clock::time_point) { p.OnStart(m); });
     // A vehicle whose sample writer lost its liveliness (its agent died): a restarted agent's
     // new writers take its samples and truth over at once.
     for (const auto& lost : sample_events_.TakeLostWriters()) {
       for (const auto& p : platoons_) p->ReleaseLostWriter(lost);
     }
-    Drain<msg::VehicleTruth>(truth_reader_, [&](PlatoonMonitor& p, const auto& m, const auto& i) {
-      p.OnTruth(m, i, now);
-    });
-    Drain<msg::RoadsideScan>(scan_reader_, [&](PlatoonMonitor& p, const auto& m, const auto& i) {
-      p.OnScan(m, i, now);
-    });
-    Drain<msg::SensorSample>(sample_reader_, [&](PlatoonMonitor& p, const auto& m, const auto& i) {
-      p.OnSample(m, i, now);
-    });
+    Drain<msg::VehicleTruth>(truth_reader_, [](PlatoonMonitor& p, const auto& m, const auto& i,
+                                               Clock::time_point t) { p.OnTruth(m, i, t); });
+    Drain<msg::RoadsideScan>(scan_reader_, [](PlatoonMonitor& p, const auto& m, const auto& i,
+                                              Clock::time_point t) { p.OnScan(m, i, t); });
+    Drain<msg::SensorSample>(sample_reader_, [](PlatoonMonitor& p, const auto& m, const auto& i,
+                                                Clock::time_point t) { p.OnSample(m, i, t); });
+    const auto now = Clock::now();
+    const std::int64_t now_unix_ms = UnixMs();
+    for (const auto& p : platoons_) p->SetWallClock(now_unix_ms);
     for (const auto& p : platoons_) p->Step(now);
     if (now >= next_status) {
       const MonitorMatches m = Matches();

@@ -64,7 +64,12 @@ class RsuMonitorApp {
   /// The monitor of platoon `platoon_id`, or nullptr if this monitor does not serve it.
   PlatoonMonitor* Of(std::uint32_t platoon_id);
   /// Takes every sample of `reader` (none if it is nullptr) and hands each valid one of a
-  /// platoon this monitor serves to `on(platoon_monitor, message, info)`.
+  /// platoon this monitor serves to `on(platoon_monitor, message, info, now)`, with the clocks
+  /// read as it is taken: a drain that lasts (a starved process catching up on a backlog while
+  /// the publishers go on) judges its last samples by the time they are taken, not by the
+  /// loop's wake-up — against a stale clock an honest writer's newest ticks looked more than
+  /// kScheduleSkewS ahead of the schedule and the writer was disqualified for good (seen: 10
+  /// platoons beside a browser on 2 cores, every vehicle lost at once).
   template <class Message, class On>
   void Drain(eprosima::fastdds::dds::DataReader* reader, On on) {
     if (reader == nullptr) return;
@@ -73,7 +78,10 @@ class RsuMonitorApp {
     while (reader->take_next_sample(&m, &info) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (PlatoonMonitor* p = Of(m.platoon_id())) on(*p, m, info);
+      if (PlatoonMonitor* p = Of(m.platoon_id())) {
+        p->SetWallClock(UnixMs());
+        on(*p, m, info, Clock::now());
+      }
     }
   }
   MonitorMatches Matches() const;
