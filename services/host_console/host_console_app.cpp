@@ -73,6 +73,7 @@ HostConsoleApp::HostConsoleApp(HostConsoleConfig config)
   if (config_.web) {
     WebHubOptions hub;
     hub.status_rate_hz = config_.web_status_rate_hz;
+    hub.default_platoon = config_.platoon;
     hub.db = config_.db;
     hub.wake_console = [this] { waker_.Notify(); };
     hub_ = std::make_unique<WebHub>(hub);
@@ -180,13 +181,17 @@ void HostConsoleApp::DrainStatus() {
       spdlog::info("platoon {}: its monitor ended run {} at t = {:.2f} s", s.platoon_id(),
                    s.monitor_run(), s.t_s());
     }
-    // One platoon's status is shown (a monitor of a fleet publishes one per platoon).
+    metrics_->StatusReceived();
+    // The web console has every platoon (its fleet list); the terminal's status line shows one
+    // (a monitor of a fleet publishes one status per platoon).
+    if (hub_) hub_->UpdateStatus(s, UnixMs(), Clock::now());
     if (!shown_platoon_) shown_platoon_ = config_.platoon.value_or(s.platoon_id());
     if (s.platoon_id() != *shown_platoon_) {
       if (other_platoons_.insert(s.platoon_id()).second) {
         spdlog::info(
-            "statuses of platoon {} arrive too: this console's status line and web page show "
-            "platoon {} (--platoon); the alarms of every platoon are stored and on the board",
+            "statuses of platoon {} arrive too: this console's status line shows platoon {} "
+            "(--platoon), the web page lists every platoon; the alarms of every platoon are "
+            "stored and on the board",
             s.platoon_id(), *shown_platoon_);
       }
       continue;
@@ -194,8 +199,6 @@ void HostConsoleApp::DrainStatus() {
     status_ = s;
     have_status_ = true;
     status_received_ = Clock::now();
-    metrics_->StatusReceived();
-    if (hub_) hub_->UpdateStatus(status_, UnixMs(), Clock::now());
   }
   CheckMonitorsSeen(Clock::now());
   if (hub_) hub_->CheckMonitor(Clock::now());

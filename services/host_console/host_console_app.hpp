@@ -34,8 +34,9 @@ struct HostConsoleConfig {
   bool web = true;
   WebServerOptions http;  ///< http.db is set from db.
   double web_status_rate_hz = 5.0;
-  /// The platoon whose FleetStatus the status line and the web page's plots show (none: the
-  /// first one heard). Alarms of every platoon are stored and on the board whatever it is.
+  /// The platoon whose FleetStatus the status line shows and the web page opens on (none: the
+  /// first one heard; the page lists every platoon). Alarms of every platoon are stored and on
+  /// the board whatever it is.
   std::optional<std::uint32_t> platoon;
   MetricsOptions metrics;
 };

@@ -45,8 +45,9 @@ int main(int argc, char** argv) {
                  "operator accounts (host_console user add): a login is required for the web "
                  "console");
   app.add_option("--platoon", config.platoon,
-                 "the platoon whose status the status line and the web page show (default: "
-                 "the first heard); alarms of every platoon are stored and shown");
+                 "the platoon whose status the status line shows and the web page opens on "
+                 "(default: the first heard; the page lists every platoon and drills down to "
+                 "any); alarms of every platoon are stored and shown");
   AddMetricsOptions(app, &config.metrics);
   AddCommonOptions(app, &config.node, &log_level);
   app.fallthrough();

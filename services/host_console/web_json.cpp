@@ -121,6 +121,40 @@ std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_uni
   return Dump(j);
 }
 
+std::string PlatoonSummaryJson(const msg::FleetStatus& s) {
+  Json states{{"OK", 0}, {"WARN", 0}, {"ERROR", 0}, {"STALE", 0}};
+  double worst = -1.0;
+  std::int64_t worst_vehicle = -1;
+  for (const msg::VehicleStatus& v : s.vehicles()) {
+    const std::string& st = states.contains(v.state()) ? v.state() : std::string("STALE");
+    states[st] = states[st].get<int>() + 1;
+    for (double r : v.component_ratio()) {
+      if (std::isfinite(r) && r > worst) {
+        worst = r;
+        worst_vehicle = v.vehicle_id();
+      }
+    }
+  }
+  double worst_system = -1.0;
+  for (std::size_t c = 0; c < s.residual().size() && c < s.threshold().size(); ++c) {
+    const double r = std::abs(s.residual()[c]) / s.threshold()[c];
+    if (std::isfinite(r)) worst_system = std::max(worst_system, r);
+  }
+  Json j;
+  j["t_s"] = Number(s.t_s());
+  j["monitor_run"] = s.monitor_run();
+  j["run_ended"] = s.run_ended();
+  j["warmed_up"] = s.warmed_up();
+  j["vehicles"] = s.vehicles().size();
+  j["states"] = std::move(states);
+  j["worst_ratio"] = worst >= 0 ? PlotNumber(worst) : Json(nullptr);
+  j["worst_ratio_vehicle"] = worst_vehicle;
+  j["worst_system_ratio"] = worst_system >= 0 ? PlotNumber(worst_system) : Json(nullptr);
+  j["frames"] = s.frames();
+  j["incomplete_frames"] = s.incomplete_frames();
+  return Dump(j);
+}
+
 std::string ErrorJson(int status, const std::string& message) {
   return Dump(Json{{"error", message}, {"status", status}});
 }

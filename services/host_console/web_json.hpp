@@ -20,6 +20,10 @@ enum class StatusDetail { kFull, kPlotted };
 std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_unix_ms,
                             StatusDetail detail = StatusDetail::kFull);
 
+/// A platoon's FleetStatus in the terms of the fleet list (web/API.md, PlatoonSummary): its
+/// time, monitor run, vehicles by state, the worst component ratio, frames.
+std::string PlatoonSummaryJson(const msg::FleetStatus& s);
+
 /// {"error": message, "status": status}.
 std::string ErrorJson(int status, const std::string& message);
 

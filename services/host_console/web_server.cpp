@@ -20,6 +20,7 @@
 #include <deque>
 #include <filesystem>
 #include <future>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -57,11 +58,14 @@ struct Route {
   std::regex pattern;
 };
 const std::vector<Route>& Routes() {
-  static const std::vector<Route> routes{
-      {"GET", std::regex("/api/state")},   {"GET", std::regex("/api/events")},
-      {"GET", std::regex("/api/history")}, {"POST", std::regex("/api/alarms/(.+)/ack")},
-      {"POST", std::regex("/api/login")},  {"POST", std::regex("/api/logout")},
-      {"GET", std::regex("/api/session")}};
+  static const std::vector<Route> routes{{"GET", std::regex("/api/state")},
+                                         {"GET", std::regex("/api/events")},
+                                         {"GET", std::regex("/api/fleet")},
+                                         {"GET", std::regex("/api/history")},
+                                         {"POST", std::regex("/api/alarms/(.+)/ack")},
+                                         {"POST", std::regex("/api/login")},
+                                         {"POST", std::regex("/api/logout")},
+                                         {"GET", std::regex("/api/session")}};
   return routes;
 }
 
@@ -74,6 +78,32 @@ bool IsRoute(const std::string& path) {
 void SetError(httplib::Response& res, int status, const std::string& message) {
   res.status = status;
   res.set_content(ErrorJson(status, message), kJson);
+}
+
+// The `platoon` query of /api/state and /api/events (the only one they take): `*platoon` set
+// from it, or left empty without one. False (and a 400 set) for another parameter or a value
+// that is not a platoon id (0 .. 2^32 - 1).
+bool ReadPlatoonQuery(const httplib::Request& req, httplib::Response& res,
+                      std::optional<std::uint32_t>* platoon) {
+  for (const auto& [name, value] : req.params) {
+    if (name != "platoon") {
+      SetError(res, 400, "unknown query parameter '" + name.substr(0, 64) + "' (platoon)");
+      return false;
+    }
+  }
+  if (!req.has_param("platoon")) return true;
+  const std::string text = req.get_param_value("platoon");
+  const bool digits =
+      !text.empty() && text.size() <= 10 &&
+      std::all_of(text.begin(), text.end(), [](unsigned char c) { return c >= '0' && c <= '9'; });
+  if (!digits || std::stoull(text) > std::numeric_limits<std::uint32_t>::max()) {
+    SetError(res, 400,
+             "platoon '" + text.substr(0, 32) + "': expected a platoon id, an integer in 0.." +
+                 std::to_string(std::numeric_limits<std::uint32_t>::max()));
+    return false;
+  }
+  *platoon = static_cast<std::uint32_t>(std::stoull(text));
+  return true;
 }
 
 // The operator named in an acknowledgement's body ({"operator": "..."}, optional).
@@ -646,7 +676,9 @@ struct WebServer::Impl {
 };
 
 void WebServer::Impl::ServeEvents(const httplib::Request& req, httplib::Response& res) {
-  std::shared_ptr<EventStream> stream = hub->OpenStream();
+  std::optional<std::uint32_t> platoon;
+  if (!ReadPlatoonQuery(req, res, &platoon)) return;
+  std::shared_ptr<EventStream> stream = hub->OpenStream(platoon);
   if (!stream) {
     SetError(res, 503, "too many live streams are open; close a console tab");
     return;
@@ -948,8 +980,16 @@ void WebServer::Impl::AddRoutes() {
   server.Get("/api/session", [this](const httplib::Request& req, httplib::Response& res) {
     ServeSession(req, res);
   });
-  server.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
-    res.set_content(hub->StateJson(), kJson);
+  server.Get("/api/state", [this](const httplib::Request& req, httplib::Response& res) {
+    std::optional<std::uint32_t> platoon;
+    if (ReadPlatoonQuery(req, res, &platoon)) res.set_content(hub->StateJson(platoon), kJson);
+  });
+  server.Get("/api/fleet", [this](const httplib::Request& req, httplib::Response& res) {
+    if (!req.params.empty()) {
+      SetError(res, 400, "/api/fleet takes no query parameters");
+      return;
+    }
+    res.set_content(hub->FleetJson(), kJson);
   });
   server.Get("/api/events", [this](const httplib::Request& req, httplib::Response& res) {
     ServeEvents(req, res);

@@ -36,6 +36,7 @@ std::string TempDb(const std::string& name) {
 msg::Alarm Change(const std::string& id, msg::AlarmLevel level, bool raised, std::uint64_t seq) {
   msg::Alarm a;
   a.alarm_id(id);
+  a.platoon_id(static_cast<std::uint32_t>(std::stoul(id.substr(1))));  // p<P>/...
   a.monitor_run("run1");
   a.seq(seq);
   a.level(level);
@@ -385,6 +386,120 @@ TEST_F(WebServerTest, StatusesAreDecimatedAndKeptAsTrend) {
   // Silent for longer than the timeout: the monitor is reported silent.
   hub_->CheckMonitor(t0 + 5s);
   EXPECT_FALSE(Json::parse(Client().Get("/api/state")->body)["monitor"]["live"].get<bool>());
+}
+
+msg::FleetStatus StatusOf(std::uint32_t platoon, double t_s, int vehicles) {
+  msg::FleetStatus s = Status(t_s, vehicles);
+  s.platoon_id(platoon);
+  s.monitor_run("run_p" + std::to_string(platoon));
+  return s;
+}
+
+// Issue #14: one console for a fleet. /api/fleet lists every platoon heard, by status or by
+// alarm, each with its monitor's liveness, vehicle states and alarm counts; a platoon's monitor
+// that falls silent is silent there, the others live.
+TEST_F(WebServerTest, TheFleetListsEveryPlatoonWithItsMonitorStatesAndAlarms) {
+  const auto t0 = WebHub::Clock::now();
+  msg::FleetStatus p3 = StatusOf(3, 1.0, 4);
+  p3.vehicles()[2].state("ERROR");
+  p3.vehicles()[2].component_ratio({0.1, 2.5, 0.3, 0.4, 0.5, 0.2});
+  hub_->UpdateStatus(StatusOf(0, 1.0, 5), 0, t0);
+  hub_->UpdateStatus(p3, 0, t0);
+  // Platoon 7 only has an alarm (its monitor's statuses not heard).
+  Insert(Change("p7/communication/v2", msg::LEVEL_COMMUNICATION, true, 1), 4000);
+  hub_->SetBoard(board_);
+  const Json fleet = Json::parse(Client().Get("/api/fleet")->body);
+  EXPECT_EQ(fleet["default_platoon"], 0) << "the first platoon heard";
+  ASSERT_EQ(fleet["platoons"].size(), 3u) << fleet.dump();
+  const Json& a = fleet["platoons"][0];
+  EXPECT_EQ(a["platoon"], 0);
+  EXPECT_TRUE(a["monitor"]["live"].get<bool>());
+  EXPECT_EQ(a["status"]["vehicles"], 5);
+  EXPECT_EQ(a["status"]["states"]["OK"], 5);
+  EXPECT_EQ(a["status"]["monitor_run"], "run_p0");
+  // SetUp's board: p0/system/r1 raised, p0/component/v1/R1 raised and cleared, none acked.
+  EXPECT_EQ(a["alarms"]["active"], 1);
+  EXPECT_EQ(a["alarms"]["unacknowledged"], 2);
+  EXPECT_EQ(a["alarms"]["worst_severity"], "high");
+  const Json& b = fleet["platoons"][1];
+  EXPECT_EQ(b["platoon"], 3);
+  EXPECT_EQ(b["status"]["states"]["ERROR"], 1);
+  EXPECT_EQ(b["status"]["states"]["OK"], 3);
+  EXPECT_DOUBLE_EQ(b["status"]["worst_ratio"].get<double>(), 2.5);
+  EXPECT_EQ(b["status"]["worst_ratio_vehicle"], 2);
+  EXPECT_EQ(b["alarms"]["unacknowledged"], 0);
+  EXPECT_TRUE(b["alarms"]["worst_severity"].is_null());
+  const Json& c = fleet["platoons"][2];
+  EXPECT_EQ(c["platoon"], 7);
+  EXPECT_TRUE(c["status"].is_null());
+  EXPECT_FALSE(c["monitor"]["live"].get<bool>());
+  EXPECT_EQ(c["alarms"]["worst_severity"], "critical");
+  // Platoon 3's monitor goes on, platoon 0's falls silent.
+  hub_->UpdateStatus(StatusOf(3, 4.0, 4), 0, t0 + 3s);
+  hub_->CheckMonitor(t0 + 3s);
+  const Json later = Json::parse(Client().Get("/api/fleet")->body);
+  EXPECT_FALSE(later["platoons"][0]["monitor"]["live"].get<bool>());
+  EXPECT_TRUE(later["platoons"][1]["monitor"]["live"].get<bool>());
+  EXPECT_TRUE(
+      Json::parse(Client().Get("/api/state?platoon=3")->body)["monitor"]["live"].get<bool>());
+  EXPECT_FALSE(Json::parse(Client().Get("/api/state")->body)["monitor"]["live"].get<bool>());
+  ErrorOf(Client().Get("/api/fleet?platoon=1"), 400);
+}
+
+// Drill-down: /api/state and /api/events of one platoon carry its status and trend only (the
+// alarms of every platoon, as before); without `platoon`, the default one.
+TEST_F(WebServerTest, StateAndEventsFollowTheAskedPlatoon) {
+  const auto t0 = WebHub::Clock::now();
+  for (int k = 0; k < 10; ++k) {
+    hub_->UpdateStatus(StatusOf(0, k * 0.5, 5), 0, t0 + k * 500ms);
+    hub_->UpdateStatus(StatusOf(2, 100 + k * 0.5, 3), 0, t0 + k * 500ms);
+  }
+  const Json p2 = Json::parse(Client().Get("/api/state?platoon=2")->body);
+  EXPECT_EQ(p2["platoon"], 2);
+  EXPECT_EQ(p2["status"]["platoon"], 2);
+  EXPECT_EQ(p2["status"]["vehicles"].size(), 3u);
+  ASSERT_EQ(p2["trend"].size(), 10u);
+  for (const Json& point : p2["trend"]) EXPECT_EQ(point["platoon"], 2);
+  EXPECT_EQ(p2["alarms"].size(), 2u) << "the alarms of every platoon";
+  EXPECT_EQ(p2["fleet"]["platoons"].size(), 2u);
+  const Json dflt = Json::parse(Client().Get("/api/state")->body);
+  EXPECT_EQ(dflt["platoon"], 0);
+  EXPECT_EQ(dflt["status"]["platoon"], 0);
+  // A platoon not heard (yet): its page waits for its first status.
+  const Json none = Json::parse(Client().Get("/api/state?platoon=9")->body);
+  EXPECT_EQ(none["platoon"], 9);
+  EXPECT_TRUE(none["status"].is_null());
+  EXPECT_TRUE(none["trend"].empty());
+  for (const char* bad :
+       {"/api/state?platoon=x", "/api/state?platoon=-1", "/api/state?platoon=4294967296",
+        "/api/state?platoon=", "/api/state?vehicle=1", "/api/events?platoon=1e3"}) {
+    EXPECT_NE(ErrorOf(Client().Get(bad), 400), "") << bad;
+  }
+  // A stream of platoon 2 gets platoon 2's statuses, never platoon 0's; the fleet summary
+  // goes to every stream.
+  std::shared_ptr<EventStream> s2 = hub_->OpenStream(2), s0 = hub_->OpenStream();
+  ASSERT_TRUE(s2 && s0);
+  hub_->UpdateStatus(StatusOf(0, 20.0, 5), 0, t0 + 20s);
+  hub_->UpdateStatus(StatusOf(2, 120.0, 3), 0, t0 + 20s);
+  auto statuses = [](EventStream& s, int* fleets, int snapshot_platoon) {
+    std::vector<int> platoons;
+    std::string frame;
+    while (s.Wait(&frame, 50ms) == EventStream::Next::kFrame) {
+      if (frame.rfind("event: snapshot", 0) == 0) {
+        EXPECT_EQ(Json::parse(frame.substr(frame.find("data: ") + 6))["platoon"], snapshot_platoon);
+      }
+      if (frame.rfind("event: fleet", 0) == 0) ++*fleets;
+      if (frame.rfind("event: status", 0) == 0) {
+        platoons.push_back(Json::parse(frame.substr(frame.find("data: ") + 6))["platoon"]);
+      }
+    }
+    return platoons;
+  };
+  int fleets2 = 0, fleets0 = 0;
+  EXPECT_EQ(statuses(*s2, &fleets2, 2), std::vector<int>{2});
+  EXPECT_EQ(statuses(*s0, &fleets0, 0), std::vector<int>{0});
+  EXPECT_EQ(fleets2, 1);
+  EXPECT_EQ(fleets0, 1);
 }
 
 TEST_F(WebServerTest, HistoryFiltersByTimeLevelAndLimit) {

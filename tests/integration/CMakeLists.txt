@@ -50,6 +50,9 @@ fdi_add_dds_test(tick_zero tick_zero_test.sh)
 # 100 Hz. Screenshots in build/artifacts/web_console.
 fdi_add_dds_test(web_console web_console_test.sh)
 fdi_add_dds_test(web_console_load web_console_load_test.sh)
+# The console of a fleet: 10 platoons × 20 vehicles from one monitor, the fleet list, the
+# drill-down to the faulty platoon, its heat map and compact view (issue #14).
+fdi_add_dds_test(web_console_fleet web_console_fleet_test.sh)
 # The web console over HTTPS with an operator login (issue #12): accounts, refusals beyond
 # loopback, scenario C in chromium logged in, plain HTTP on the TLS port refused.
 fdi_add_dds_test(web_console_tls web_console_tls_test.sh)

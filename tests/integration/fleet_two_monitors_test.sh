@@ -50,7 +50,7 @@ for p in 0 1; do
     fail "the console did not see platoon $p's run end"
 done
 for p in 0 2; do
-  grep -q "statuses of platoon $p arrive too: this console's status line and web page show platoon 1" \
+  grep -q "statuses of platoon $p arrive too: this console's status line shows platoon 1" \
     "$WORK/console.log" || fail "the console did not say it shows platoon 1, not $p"
 done
 if grep -E "^status platoon [02] " "$WORK/console.log" | grep -q .; then

@@ -31,7 +31,17 @@ const state = {
   vehicleFilter: null,    // vehicle id from a tile click, or null
   session: null,          // GET /api/session: {login, user}; with a login, acks are the user's
   windowS: 120,
+  platoon: null,          // the platoon asked for (?platoon=P, a fleet row's click), or null: the default
+  shownPlatoon: null,     // the platoon the server feeds this page (the snapshot's platoon)
+  fleet: null,            // the latest Fleet (every platoon heard: /api/fleet, `fleet` events)
+  events: null,           // the EventSource
+  viewMode: 'auto',       // plots: one per residual and vehicle; compact: grouped and heat map
+  drillStartedAt: null,   // performance.now() of the latest platoon switch (for tests)
 };
+
+// Above this many vehicles the plots are compact in view mode 'auto' (issue #14): one plot of
+// every |r|/TA, and the heat map instead of one ratio plot per vehicle.
+const COMPACT_ABOVE = 20;
 
 // Rolling columnar buffers behind the plots; one entry per StatusPoint.
 const buf = {
@@ -48,7 +58,7 @@ const buf = {
 };
 
 const plots = {};  // name -> uPlot
-const dirty = { plots: false, alarms: false, tiles: false, header: false, network: false };
+const dirty = { plots: false, alarms: false, tiles: false, header: false, network: false, fleet: false };
 let frameRequested = false;
 
 // ---------------------------------------------------------------------------------------------
@@ -92,6 +102,7 @@ function render() {
   if (dirty.tiles) { dirty.tiles = false; renderTiles(); }
   if (dirty.network) { dirty.network = false; renderNetwork(); }
   if (dirty.alarms) { dirty.alarms = false; renderAlarms(); }
+  if (dirty.fleet) { dirty.fleet = false; renderFleet(); }
   if (dirty.plots && !$('#live').hidden) { dirty.plots = false; renderPlots(); }
 }
 
@@ -128,7 +139,7 @@ function renderMonitorRun(run) {
 function renderHeader() {
   const s = state.status;
   renderMonitorRun(s?.monitor_run);
-  $('#platoon-id').textContent = s && isNum(s.platoon) ? String(s.platoon) : '—';
+  $('#platoon-id').textContent = isNum(state.shownPlatoon) ? String(state.shownPlatoon) : '—';
   $('#sim-time').textContent = s && isNum(s.t_s) ? `${s.t_s.toFixed(1)} s` : '—';
   $('#frames').textContent = s && isNum(s.frames)
     ? (s.incomplete_frames ? `${s.frames} (${s.incomplete_frames} incomplete)` : String(s.frames)) : '—';
@@ -189,6 +200,145 @@ function renderTiles() {
   for (const [id, tile] of existing) if (!keep.has(id)) tile.remove();
   // Keep DOM order = status order.
   vehicles.forEach((v, i) => { const t = box.querySelector(`[data-vehicle="${CSS.escape(String(v?.id ?? i))}"]`); if (t) box.append(t); });
+  renderHeatmap();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Heat map: |R_k|/threshold of every vehicle (rows) and component residual (columns), now; the
+// compact view of a large platoon, where one plot per vehicle would not fit (issue #14).
+
+/** Cell colour of a ratio: green far below the threshold, through amber, red at and above 1. */
+function heatColor(r) {
+  if (!isNum(r)) return '';
+  const x = Math.max(0, Math.min(1, r));
+  return r >= 1 ? 'hsl(0 75% 45%)' : `hsl(${Math.round(120 * (1 - x))} 65% ${Math.round(88 - 30 * x)}%)`;
+}
+
+let heatShape = null;
+function renderHeatmap() {
+  const table = $('#heatmap');
+  const s = state.status;
+  const names = componentResiduals(s);
+  const vehicles = s?.vehicles ?? [];
+  const shape = `${vehicles.map((v, i) => v?.id ?? i).join(',')}|${names.map(n => n.name).join(',')}`;
+  if (shape !== heatShape) {
+    heatShape = shape;
+    const head = el('tr');
+    head.append(el('th', { text: 'vehicle' }), ...names.map(n => el('th', { cls: 'num', text: n.name, attrs: { title: n.label } })));
+    table.tHead.replaceChildren(head);
+    table.tBodies[0].replaceChildren(...vehicles.map((v, i) => {
+      const id = String(v?.id ?? i);
+      const tr = el('tr', { cls: 'heat-row', attrs: { 'data-vehicle': id } });
+      tr.append(el('th', { text: `v${id}` }), ...names.map((n, k) => el('td', { cls: 'heat', attrs: { 'data-k': k } })));
+      tr.addEventListener('click', () => toggleVehicleFilter(Number(id)));
+      return tr;
+    }));
+  }
+  const rows = table.tBodies[0].rows;
+  vehicles.forEach((v, i) => {
+    const tr = rows[i];
+    if (!tr) return;
+    tr.dataset.state = ['OK', 'WARN', 'ERROR', 'STALE'].includes(v?.state) ? v.state : 'STALE';
+    tr.classList.toggle('selected', state.vehicleFilter === Number(tr.dataset.vehicle));
+    names.forEach((n, k) => {
+      const td = tr.cells[k + 1];
+      const r = v?.ratio?.[k];
+      const text = isNum(r) ? r.toFixed(2) : '—';
+      if (td.textContent === text) return;
+      td.textContent = text;
+      td.dataset.ratio = isNum(r) ? String(r) : '';
+      td.dataset.over = String(isNum(r) && r >= 1);
+      td.style.background = heatColor(r);
+      td.title = `v${tr.dataset.vehicle} ${n.name} ${n.label}: |R|/threshold ${isNum(r) ? r.toFixed(3) : 'not valid'}`;
+    });
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Fleet: every platoon the console hears (each from its monitor's FleetStatus, Fleet in
+// API.md), with its alarms counted here from the board; a row's click drills down to it.
+
+const SEVERITY_RANK = { low: 1, medium: 2, high: 3, critical: 4 };
+
+/** Per platoon: unacknowledged, needing attention (not cleared) and the worst severity of those. */
+function alarmCountsByPlatoon() {
+  const out = new Map();
+  for (const a of state.alarms.values()) {
+    if (!isNum(a.platoon)) continue;
+    const c = out.get(a.platoon) ?? { unacknowledged: 0, attention: 0, worst: null };
+    if (notAcked(a)) c.unacknowledged++;
+    if (a.isa_state !== 'cleared') {
+      c.attention++;
+      if ((SEVERITY_RANK[a.severity] ?? 0) > (SEVERITY_RANK[c.worst] ?? 0)) c.worst = a.severity;
+    }
+    out.set(a.platoon, c);
+  }
+  return out;
+}
+
+/** What a platoon's monitor is doing, in one word, from its Fleet entry. */
+function monitorWord(p) {
+  if (!p.status) return 'none';
+  if (p.status.run_ended) return 'ended';
+  if (!p.monitor?.live) return 'silent';
+  return p.status.warmed_up === false ? 'warming' : 'live';
+}
+
+function renderFleet() {
+  const counts = alarmCountsByPlatoon();
+  const byId = new Map((state.fleet?.platoons ?? []).filter(p => isNum(p?.platoon)).map(p => [p.platoon, p]));
+  for (const id of counts.keys()) if (!byId.has(id)) byId.set(id, { platoon: id, status: null, monitor: { live: false } });
+  const platoons = Array.from(byId.values()).sort((a, b) => a.platoon - b.platoon);
+  $('#fleet-card').hidden = platoons.length < 2 && state.platoon === null;
+  const live = platoons.filter(p => monitorWord(p) === 'live' || monitorWord(p) === 'warming').length;
+  $('#fleet-count').textContent = `${platoons.length} platoon${platoons.length === 1 ? '' : 's'} · ${live} with a live monitor`;
+  const rows = platoons.map(p => {
+    const c = counts.get(p.platoon) ?? { unacknowledged: 0, attention: 0, worst: null };
+    const st = p.status;
+    const word = monitorWord(p);
+    const tr = el('tr', { cls: 'fleet-row', attrs: {
+      'data-platoon': p.platoon, 'data-monitor': word, 'data-severity': c.worst ?? 'none',
+      'data-selected': String(p.platoon === state.shownPlatoon), role: 'button', tabindex: '0' } });
+    const monitorText = {
+      none: 'no status yet', ended: 'run ended', warming: 'warming up', live: 'live',
+      silent: `silent ${fmt(p.monitor?.age_s, 0)} s`,
+    }[word];
+    const states = st?.states ?? {};
+    const bad = ['ERROR', 'WARN', 'STALE'].filter(k => states[k] > 0).map(k => `${states[k]} ${k}`);
+    tr.append(
+      el('td', { cls: 'sev', attrs: { title: c.worst ?? 'no alarm needing attention' } }),
+      el('td', { text: `p${p.platoon}${p.platoon === state.shownPlatoon ? ' · shown' : ''}` }),
+      el('td', { cls: 'monitor-cell', text: monitorText, attrs: { title: st?.monitor_run ? `monitor run ${st.monitor_run}` : null } }),
+      el('td', { cls: 'num', text: fmt(st?.t_s, 1) }),
+      el('td', { cls: 'vehicles', text: st ? `${st.vehicles}${bad.length ? ` · ${bad.join(' · ')}` : ' · all OK'}` : '—',
+        attrs: { 'data-error': states.ERROR ?? 0 } }),
+      el('td', { cls: 'num', text: isNum(st?.worst_ratio) ? `${st.worst_ratio.toFixed(2)} (v${st.worst_ratio_vehicle})` : '—' }),
+      el('td', { cls: 'num', text: String(c.unacknowledged), attrs: { 'data-col': 'unacknowledged' } }),
+      el('td', { cls: 'num', text: String(c.attention), attrs: { 'data-col': 'attention' } }),
+      el('td', { cls: 'num', text: st ? `${st.frames}${st.incomplete_frames ? ` (${st.incomplete_frames})` : ''}` : '—' }),
+    );
+    return tr;
+  });
+  $('#fleet tbody').replaceChildren(...rows);
+}
+
+/** Drill-down: the rest of the page follows platoon `p` (the URL says which: ?platoon=p). */
+function selectPlatoon(p) {
+  if (!isNum(p) || p === state.shownPlatoon) return;
+  state.platoon = p;
+  state.drillStartedAt = performance.now();
+  const url = new URL(window.location.href);
+  url.searchParams.set('platoon', String(p));
+  window.history.replaceState(null, '', url);
+  state.events?.close();
+  // Nothing of the previous platoon stays on the page: its plots, tiles and filter go.
+  state.status = null;
+  state.vehicleFilter = null;
+  $('#filter-vehicle').hidden = true;
+  resetBuffers([], [], []);
+  buildPlots();
+  ['alarms', 'tiles', 'header', 'network', 'fleet'].forEach(schedule);
+  connect();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -257,7 +407,9 @@ function alarmFilter() {
   const mode = $('#filter-state').value;
   const levels = new Set($$('input.filter-level:checked').map(c => c.value));
   const text = $('#filter-text').value.trim().toLowerCase();
+  const platoon = $('#filter-platoon').value === 'shown' ? state.shownPlatoon : null;
   return a => {
+    if (isNum(platoon) && a.platoon !== platoon) return false;
     if (mode === 'attention' && a.isa_state === 'cleared') return false;
     if (mode === 'active' && !(a.active ?? (a.isa_state === 'unacknowledged' || a.isa_state === 'acknowledged'))) return false;
     if (!levels.has(a.level)) return false;
@@ -320,6 +472,7 @@ function putAlarm(a) {
   if (!a || typeof a.alarm_id !== 'string') return;
   state.alarms.set(a.alarm_id, a);
   schedule('alarms');
+  schedule('fleet');
 }
 
 async function acknowledge(id) {
@@ -461,8 +614,15 @@ function makePlot(name, container, title, series, height, yRange) {
 /** Ratio y range: at least [0, 1.2] so the threshold line is always in view. */
 const ratioRange = (u, min, max) => [0, Math.max(1.2, isNum(max) ? Math.ceil(max * 1.1 * 2) / 2 : 1.2)];
 
+/** Whether the plots are compact: grouped residuals, the heat map instead of per-vehicle ratios. */
+const isCompact = () => state.viewMode === 'compact' || (state.viewMode === 'auto' && buf.vehicleIds.length > COMPACT_ABOVE);
+
 function buildPlots() {
   for (const [name, u] of Object.entries(plots)) { u.destroy(); delete plots[name]; }
+  const compact = isCompact();
+  $('#residuals-title').firstChild.textContent = compact ? 'Residuals, grouped |r|/TA ' : 'Residuals ';
+  $('#residuals-title .hint').textContent = compact ? 'every system residual over its adaptive threshold; 1 is the threshold' : 'r and ±TA';
+  $('#ratios-title').hidden = compact;
   renderRatioKey();
   const wide = $('#plot-spacings');
   const resBox = $('#plots-residuals');
@@ -477,6 +637,19 @@ function buildPlots() {
     { label: 'd*', stroke: '#374151', width: 1, points: { show: false } },
     { label: 'd*+band', ...band }, { label: 'd*−band', ...band },
   ], 260);
+  if (compact) {
+    // One plot of every residual (issue #14: residuals grouped), and no plot per vehicle: the
+    // heat map above shows their ratios.
+    const box = el('div', { cls: 'plot-cell plot-cell-wide' });
+    resBox.append(box);
+    const n = buf.residualNames.length;
+    makePlot('residuals:grouped', box, `${n} residuals |r|/TA`, [
+      ...buf.residualNames.map((name, c) => ({ label: name, stroke: palette(c, n), width: 1, points: { show: false } })),
+      { label: 'threshold', stroke: '#dc2626', width: 1, dash: [5, 3], points: { show: false } },
+    ], 220, ratioRange);
+    schedule('plots');
+    return;
+  }
   buf.residualNames.forEach(name => {
     const box = el('div', { cls: 'plot-cell' });
     resBox.append(box);
@@ -504,6 +677,11 @@ function renderPlots() {
   const sl = a => a.slice(i0);
   const x = sl(buf.x);
   plots.spacings?.setData([x, ...buf.spacing.map(sl), sl(buf.dStar), sl(buf.dHi), sl(buf.dLo)]);
+  if (plots['residuals:grouped']) {
+    const over = (r, t) => (r === null || t === null || !(t > 0) ? null : Math.abs(r) / t);
+    plots['residuals:grouped'].setData([x, ...buf.res.map((a, c) => sl(a).map((r, i) => over(r, buf.thr[c][i0 + i]))), sl(buf.ones)]);
+    return;
+  }
   buf.residualNames.forEach((name, c) =>
     plots[`residual:${name}`]?.setData([x, sl(buf.res[c]), sl(buf.thr[c]), sl(buf.negThr[c])]));
   buf.vehicleIds.forEach((id, v) => plots[`ratios:v${id}`]?.setData([x, ...buf.ratio[v].map(sl), sl(buf.ones)]));
@@ -528,8 +706,16 @@ function renderRatioKey() {
 // ---------------------------------------------------------------------------------------------
 // Live data (SSE)
 
+function onFleet(fleet) {
+  if (!fleet || !Array.isArray(fleet.platoons)) return;
+  state.fleet = fleet;
+  schedule('fleet');
+}
+
 function onSnapshot(snap) {
   state.lastSnapshotAt = performance.now();
+  state.shownPlatoon = isNum(snap?.platoon) ? snap.platoon : null;
+  onFleet(snap?.fleet);
   state.alarms = new Map();
   for (const a of snap?.alarms ?? []) if (a && typeof a.alarm_id === 'string') state.alarms.set(a.alarm_id, a);
   // The plots: a snapshot that continues what the page has (a reconnection, or a restarted
@@ -546,7 +732,7 @@ function onSnapshot(snap) {
   if (!state.status && !haveData) { resetBuffers([], [], []); buildPlots(); }
   setMonitor(snap?.monitor?.live ?? true);
   setConnection('live');
-  ['alarms', 'tiles', 'header', 'plots', 'network'].forEach(schedule);
+  ['alarms', 'tiles', 'header', 'plots', 'network', 'fleet'].forEach(schedule);
 }
 
 function onStatus(s) {
@@ -565,17 +751,19 @@ function parse(ev) {
 }
 
 function connect() {
-  const es = new EventSource('/api/events');
+  const es = new EventSource(state.platoon === null ? '/api/events' : `/api/events?platoon=${state.platoon}`);
+  state.events = es;
   es.addEventListener('snapshot', ev => onSnapshot(parse(ev)));
   es.addEventListener('status', ev => onStatus(parse(ev)));
   es.addEventListener('alarm', ev => putAlarm(parse(ev)));
   es.addEventListener('monitor', ev => setMonitor(parse(ev)?.live));
+  es.addEventListener('fleet', ev => onFleet(parse(ev)));
   es.addEventListener('error', () => {
     setConnection('reconnecting');
     // EventSource retries by itself unless the answer was not an event stream (e.g. 503, or
     // 401 once the session has ended: then to the login page).
-    if (es.readyState === EventSource.CLOSED) {
-      setTimeout(async () => { if (await checkSession()) connect(); }, 2000);
+    if (es.readyState === EventSource.CLOSED && state.events === es) {
+      setTimeout(async () => { if (state.events === es && await checkSession()) connect(); }, 2000);
     }
   });
 }
@@ -687,7 +875,14 @@ function wire() {
     const btn = ev.target.closest('button.ack');
     if (btn) acknowledge(btn.dataset.alarmId);
   });
-  ['#filter-state', '#filter-text'].forEach(s => $(s).addEventListener('input', () => schedule('alarms')));
+  ['#filter-state', '#filter-text', '#filter-platoon'].forEach(s => $(s).addEventListener('input', () => schedule('alarms')));
+  const fleetRow = ev => ev.target.closest('tr.fleet-row');
+  $('#fleet').addEventListener('click', ev => { const r = fleetRow(ev); if (r) selectPlatoon(Number(r.dataset.platoon)); });
+  $('#fleet').addEventListener('keydown', ev => {
+    const r = fleetRow(ev);
+    if (r && (ev.key === 'Enter' || ev.key === ' ')) { ev.preventDefault(); selectPlatoon(Number(r.dataset.platoon)); }
+  });
+  $('#view-mode').addEventListener('change', ev => { state.viewMode = ev.target.value; buildPlots(); });
   $$('input.filter-level').forEach(c => c.addEventListener('change', () => schedule('alarms')));
   $('#filter-vehicle').addEventListener('click', () => toggleVehicleFilter(state.vehicleFilter));
   $('#window').addEventListener('change', ev => { state.windowS = Number(ev.target.value) || 120; schedule('plots'); });
@@ -714,6 +909,10 @@ function exposeHook() {
     status: () => state.status,
     monitorLive: () => state.monitorLive,
     session: () => state.session,
+    fleet: () => state.fleet,
+    shownPlatoon: () => state.shownPlatoon,
+    compact: () => isCompact(),
+    drillStartedAt: () => state.drillStartedAt,
   };
   for (const [k, get] of Object.entries(getters)) Object.defineProperty(hook, k, { get, enumerable: true });
   Object.defineProperty(window, 'fdiConsole', { value: Object.freeze(hook), writable: false });
@@ -721,6 +920,8 @@ function exposeHook() {
 
 async function main() {
   exposeHook();
+  const asked = new URLSearchParams(window.location.search).get('platoon');
+  if (asked !== null && /^\d{1,10}$/.test(asked)) state.platoon = Number(asked);
   wire();
   if (!hasUPlot()) $('#banner-uplot').hidden = false;
   setConnection('connecting');
