@@ -43,11 +43,16 @@ struct Counts {
   std::uint64_t samples = 0, truths = 0, lost = 0;
 };
 
-int Run(const NodeConfig& nc, int platoon, bool truth, double idle_s) {
+int Run(const NodeConfig& nc, int platoon, int platoons, bool truth, double idle_s) {
   Waker waker;  // the listeners outlive the node, whose readers point at them
   DataWaker sample_events(&waker), truth_events(&waker);
   DdsNode node(nc);
-  const std::vector<std::string> partitions{VehiclePartitionPattern(platoon)};
+  std::vector<std::string> partitions;
+  for (int p = platoon; p < platoon + platoons; ++p)
+    partitions.push_back(VehiclePartitionPattern(p));
+  const auto served = [&](std::uint32_t id) {
+    return static_cast<int>(id) >= platoon && static_cast<int>(id) < platoon + platoons;
+  };
   auto* samples =
       node.CreateReader(node.topic<fdi::msg::SensorSamplePubSubType>(kSensorSampleTopic),
                         SensorSampleReaderQos(), &sample_events, partitions);
@@ -58,7 +63,8 @@ int Run(const NodeConfig& nc, int platoon, bool truth, double idle_s) {
   }
   const double cpu0 = CpuSeconds();
   Counts c;
-  std::map<std::uint32_t, std::uint64_t> next_seq;  // per vehicle: the seq expected next
+  // Per (platoon, vehicle): the seq expected next.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint64_t> next_seq;
   fdi::msg::SensorSample m;
   fdi::msg::VehicleTruth t;
   SampleInfo info;
@@ -70,17 +76,17 @@ int Run(const NodeConfig& nc, int platoon, bool truth, double idle_s) {
     waker.WaitUntil(Clock::now() + std::chrono::milliseconds(100));
     bool any = false;
     while (samples->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data || static_cast<int>(m.platoon_id()) != platoon) continue;
+      if (!info.valid_data || !served(m.platoon_id())) continue;
       any = true;
       ++c.samples;
-      auto [it, first] = next_seq.try_emplace(m.vehicle_id(), m.seq() + 1);
+      auto [it, first] = next_seq.try_emplace({m.platoon_id(), m.vehicle_id()}, m.seq() + 1);
       if (!first) {
         if (m.seq() > it->second) c.lost += m.seq() - it->second;
         it->second = std::max(it->second, m.seq() + 1);
       }
     }
     while (truths != nullptr && truths->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && static_cast<int>(t.platoon_id()) == platoon) ++c.truths;
+      if (info.valid_data && served(t.platoon_id())) ++c.truths;
     }
     if (any) {
       heard = true;
@@ -102,14 +108,19 @@ int Run(const NodeConfig& nc, int platoon, bool truth, double idle_s) {
 int main(int argc, char** argv) {
   NodeConfig nc;
   std::string log_level = "warn";
-  int platoon = 0;
+  int platoon = 0, platoons = 1;
   bool truth = false;
   double idle_s = 3.0;
   CLI::App app{
-      "bare_subscriber: takes one platoon's samples with the monitor's QoS and does nothing else "
+      "bare_subscriber: takes the samples of a platoon (or of several: --platoons) with the "
+      "monitor's QoS and does nothing else "
       "(the floor of benchmarks/monitor_throughput.sh)"};
   AddCommonOptions(app, &nc, &log_level);
   app.add_option("--platoon", platoon, "platoon id (default 0)")->check(CLI::NonNegativeNumber);
+  app.add_option("--platoons", platoons,
+                 "take the platoons --platoon .. --platoon + N - 1, as a monitor of a fleet "
+                 "(default 1)")
+      ->check(CLI::Range(1, 1000));
   app.add_flag("--truth", truth, "take fdi/vehicle_truth too (the monitor's roadside emulation)");
   app.add_option("--idle", idle_s, "end this many seconds after the last sample (default 3)")
       ->check(fdi::cli::PositiveSeconds());
@@ -121,5 +132,5 @@ int main(int argc, char** argv) {
   SetupLogging("bare_subscriber", log_level);
   InstallShutdownHandlers();
   nc.name = "bare_subscriber";
-  return RunLogged([&] { return Run(nc, platoon, truth, idle_s); });
+  return RunLogged([&] { return Run(nc, platoon, platoons, truth, idle_s); });
 }

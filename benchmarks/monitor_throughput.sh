@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Monitor throughput harness (not a test; docs/PERFORMANCE.md). For each load point — one
-# platoon of N vehicles at 100 Hz × time-scale S, published by one platoon_publisher process —
+# Monitor throughput harness (not a test; docs/PERFORMANCE.md). For each load point — P
+# platoons of N vehicles at 100 Hz × time-scale S, each published by its platoon_publisher
+# process, served by one monitor (with P > 1 a monitor of a fleet, rsu_monitor --fleet) —
 # it runs, in the same run and beside each other, the real rsu_monitor and a bare Fast DDS
 # subscriber of fdi/sensor_sample with the same QoS (bare_subscriber), plus a console-like
 # subscriber that times every alarm (latency_harness alarms). It prints per point: samples/s
@@ -12,7 +13,8 @@
 #   benchmarks/monitor_throughput.sh [BUILD_DIR] [--quick] [--seconds W] [--points LIST]
 #       [--roadside scan|truth] [--qos-variant V] [--csv FILE] [--plot FILE.png] [--logs DIR]
 #       [-- EXTRA MONITOR OPTIONS]
-# --quick: three load points of 15 s (a few minutes). --points: N×S pairs, e.g. 10x1,100x2.
+# --quick: three load points of 15 s (a few minutes). --points: N×S pairs (one platoon) or
+# P×N×S triples (P platoons), e.g. 10x1,100x2,4x20x1.
 # --seconds: wall seconds of load per point (default 30). --csv: one row per point.
 # --plot: CPU per sample (monitor, bare) and incomplete frames against the offered load (gnuplot).
 # --logs: keep every process's log there (DIR/POINT/*.log; default: removed at the end).
@@ -20,7 +22,7 @@
 # every vehicle's fdi/vehicle_truth (truth: the emulation the agents' platoons use).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; }
 build=$root/build
 quick=0 seconds="" points="" variant=() csv="" plot="" logs="" roadside=scan monitor_extra=()
 while [ $# -gt 0 ]; do
@@ -54,8 +56,9 @@ fi
   { echo "monitor_throughput: --seconds must be a whole number ≥ 5, not '$seconds'" >&2; exit 2; }
 IFS=, read -r -a point_list <<<"$points"
 for p in "${point_list[@]}"; do
-  [[ "$p" =~ ^([0-9]+)x([0-9]+(\.[0-9]+)?)$ ]] && [ "${BASH_REMATCH[1]}" -ge 2 ] ||
-    { echo "monitor_throughput: a point is VEHICLESxTIME_SCALE with ≥ 2 vehicles, not '$p'" >&2; exit 2; }
+  [[ "$p" =~ ^(([0-9]+)x)?([0-9]+)x([0-9]+(\.[0-9]+)?)$ ]] && [ "${BASH_REMATCH[3]}" -ge 2 ] &&
+    [ "${BASH_REMATCH[2]:-1}" -ge 1 ] ||
+    { echo "monitor_throughput: a point is [PLATOONSx]VEHICLESxTIME_SCALE with ≥ 2 vehicles and ≥ 1 platoon, not '$p'" >&2; exit 2; }
 done
 if [ -n "$plot" ]; then
   command -v gnuplot >/dev/null || { echo "monitor_throughput: --plot needs gnuplot (deploy/setup.sh)" >&2; exit 2; }
@@ -95,11 +98,12 @@ write_scenario() {
 # The rows go to --csv, or for --plot alone to a file of the run's own.
 [ -n "$csv" ] || [ -z "$plot" ] || csv=$out/points.csv
 field() { grep -o "$1=[^ ]*" <<<"$2" | head -n1 | cut -d= -f2; }
-[ -z "$csv" ] || echo "vehicles,time_scale,offered_per_s,taken_per_s,frames,incomplete,monitor_us,bare_us,ratio,bare_lost,alarm_p50_us,alarm_p99_us" >"$csv"
+[ -z "$csv" ] || echo "platoons,vehicles,time_scale,offered_per_s,taken_per_s,frames,incomplete,monitor_us,bare_us,ratio,bare_lost,alarm_p50_us,alarm_p99_us" >"$csv"
 rows=()
 best=""
 for p in "${point_list[@]}"; do
-  n=${p%x*} scale=${p#*x}
+  [[ "$p" =~ ^(([0-9]+)x)?([0-9]+)x([0-9.]+)$ ]]
+  np=${BASH_REMATCH[2]:-1} n=${BASH_REMATCH[3]} scale=${BASH_REMATCH[4]}
   # Simulated seconds: the load's wall seconds × scale, plus the 5 s warm-up.
   duration=$(awk -v s="$seconds" -v k="$scale" 'BEGIN { printf "%d", s * k + 6 }')
   scenario=$out/throughput_$n.yaml
@@ -107,67 +111,82 @@ for p in "${point_list[@]}"; do
   log=$out/$p
   mkdir -p "$log"
   pids=()
-  "$bin/rsu_monitor" --scenario "$scenario" --roadside "$roadside" "${dds[@]}" "${monitor_extra[@]+"${monitor_extra[@]}"}" \
+  if [ "$np" -eq 1 ]; then
+    served=(--scenario "$scenario")
+  else
+    {
+      echo "platoons:"
+      for ((k = 0; k < np; ++k)); do echo "  - {platoon: $k, scenario: $scenario}"; done
+    } >"$log/fleet.yaml"
+    served=(--fleet "$log/fleet.yaml")
+  fi
+  "$bin/rsu_monitor" "${served[@]}" --roadside "$roadside" "${dds[@]}" "${monitor_extra[@]+"${monitor_extra[@]}"}" \
     >"$log/monitor.log" 2>&1 &
   monitor=$!
   pids+=($monitor)
-  "$bin/bare_subscriber" --idle 3 "${dds[@]}" >"$log/bare.log" 2>&1 &
+  "$bin/bare_subscriber" --idle 3 --platoons "$np" "${dds[@]}" >"$log/bare.log" 2>&1 &
   bare=$!
   pids+=($bare)
   wall=$(awk -v d="$duration" -v k="$scale" 'BEGIN { printf "%d", d / k + 0.999 }')
   "$bin/latency_harness" alarms --duration $((wall + 8)) "${dds[@]}" >"$log/alarms.log" 2>&1 &
   alarms=$!
   pids+=($alarms)
-  # Tick 0 after the publisher's 2 N writers are discovered (≈ 20 ms each here) and 2 s more.
-  lead_ms=$((3000 + 20 * n))
-  "$bin/platoon_publisher" --scenario "$scenario" --time-scale "$scale" --roadside "$roadside" \
-    --epoch $(($(date +%s%3N) + lead_ms)) "${dds[@]}" >"$log/publisher.log" 2>&1 &
-  publisher=$!
-  pids+=($publisher)
-  echo "point ${n} vehicles × ${scale}: $((100 * n)) × $scale samples/s for ${wall} s (+ $((lead_ms / 1000)) s lead)"
+  # Tick 0 after the publishers' 2 N P writers are discovered (≈ 20 ms each here) and 2 s more.
+  lead_ms=$((3000 + 20 * n * np))
+  epoch=$(($(date +%s%3N) + lead_ms))
+  publishers=()
+  for ((k = 0; k < np; ++k)); do
+    "$bin/platoon_publisher" --scenario "$scenario" --platoon "$k" --time-scale "$scale" \
+      --roadside "$roadside" --epoch "$epoch" "${dds[@]}" >"$log/publisher$k.log" 2>&1 &
+    publishers+=($!)
+    pids+=($!)
+  done
+  echo "point ${np} platoon(s) × ${n} vehicles × ${scale}: $((100 * n * np)) × $scale samples/s for ${wall} s (+ $((lead_ms / 1000)) s lead)"
   t_end=$((SECONDS + wall + lead_ms / 1000 + 30))
   # The monitor ends at the last tick; if the stream collapsed it never does.
   while kill -0 "$monitor" 2>/dev/null && [ $SECONDS -lt $t_end ]; do sleep 1; done
-  kill -INT "$monitor" "$publisher" 2>/dev/null || true
-  wait "$monitor" "$publisher" 2>/dev/null || true
+  kill -INT "$monitor" "${publishers[@]}" 2>/dev/null || true
+  wait "$monitor" "${publishers[@]}" 2>/dev/null || true
   wait "$bare" 2>/dev/null || true
   wait "$alarms" 2>/dev/null || true
   pids=()
+  # One summary line a platoon; the CPU (the process's) is on each.
   summary=$(grep -o 'summary: .*' "$log/monitor.log" || true)
   bare_line=$(grep -o 'bare_subscriber: .*' "$log/bare.log" || true)
   if [ -z "$summary" ] || [ -z "$bare_line" ]; then
     echo "  no summary from the monitor or the bare subscriber; last lines:"
-    tail -n 5 "$log/monitor.log" "$log/bare.log" "$log/publisher.log" | sed 's/^/  /'
+    tail -n 5 "$log/monitor.log" "$log/bare.log" "$log/publisher0.log" | sed 's/^/  /'
     continue
   fi
-  frames=$(field frames "$summary") incomplete=$(field incomplete "$summary")
-  samples=$(field samples "$summary") m_us=$(field cpu_us_per_sample "$summary")
+  sum_of() { grep -o " $1=[0-9]*" <<<"$summary" | cut -d= -f2 | awk '{ s += $1 } END { print s + 0 }'; }
+  frames=$(sum_of frames) incomplete=$(sum_of incomplete) samples=$(sum_of samples)
+  m_us=$(field cpu_us_per_sample "$summary")
   b_us=$(field cpu_us_per_sample "$bare_line") b_lost=$(field lost "$bare_line")
   alarm_line=$(grep 'sample -> alarm' "$log/alarms.log" || true)
   a50=$(sed -n 's/.*p50= *\([0-9.]*\).*/\1/p' <<<"$alarm_line")
   a99=$(sed -n 's/.*p99= *\([0-9.]*\).*/\1/p' <<<"$alarm_line")
-  offered=$(awk -v n="$n" -v k="$scale" 'BEGIN { printf "%d", 100 * n * k }')
+  offered=$(awk -v n="$n" -v k="$scale" -v p="$np" 'BEGIN { printf "%d", 100 * n * k * p }')
   # Taken per second of load: the samples over the run's wall time (ticks / (100 × scale)).
-  ticks=$(awk -v d="$duration" 'BEGIN { printf "%d", d * 100 }')
+  ticks=$(awk -v d="$duration" -v p="$np" 'BEGIN { printf "%d", d * 100 * p }')
   taken=$(awk -v s="$samples" -v t="$ticks" -v o="$offered" -v n="$n" \
     'BEGIN { printf "%d", s / (t * n) * o }')
   ratio=$(awk -v m="$m_us" -v b="$b_us" 'BEGIN { printf "%.2f", (b > 0 ? m / b : 0) }')
   echo "  offered $offered/s, taken $taken/s; frames $frames, incomplete $incomplete;" \
     "CPU per sample: monitor $m_us µs, bare $b_us µs (ratio $ratio; bare lost $b_lost);" \
     "sample → alarm p50 ${a50:-–} µs, p99 ${a99:-–} µs"
-  rows+=("| $n × $scale | $offered | $taken | $frames | $incomplete | $m_us | $b_us | $ratio | $b_lost | ${a50:-–} | ${a99:-–} |")
-  [ -z "$csv" ] || echo "$n,$scale,$offered,$taken,$frames,$incomplete,$m_us,$b_us,$ratio,$b_lost,${a50:-},${a99:-}" >>"$csv"
+  rows+=("| $np × $n × $scale | $offered | $taken | $frames | $incomplete | $m_us | $b_us | $ratio | $b_lost | ${a50:-–} | ${a99:-–} |")
+  [ -z "$csv" ] || echo "$np,$n,$scale,$offered,$taken,$frames,$incomplete,$m_us,$b_us,$ratio,$b_lost,${a50:-},${a99:-}" >>"$csv"
   if [ "$incomplete" = 0 ] && [ "$frames" -ge "$ticks" ]; then
     if [ -z "$best" ] || [ "$offered" -ge "${best#* at }" ]; then best="$ratio at $offered"; fi
   fi
 done
 echo
-echo "| vehicles × time-scale | offered [samples/s] | taken [samples/s] | frames | incomplete | monitor CPU/sample [µs] | bare CPU/sample [µs] | monitor/bare | bare lost | sample → alarm p50 [µs] | p99 [µs] |"
+echo "| platoons × vehicles × time-scale | offered [samples/s] | taken [samples/s] | frames | incomplete | monitor CPU/sample [µs] | bare CPU/sample [µs] | monitor/bare | bare lost | sample → alarm p50 [µs] | p99 [µs] |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 printf '%s\n' "${rows[@]+"${rows[@]}"}"
 if [ -n "$plot" ]; then
   # Incomplete frames in % of the frames the run should have had.
-  awk -F, 'NR > 1 { print $3, $7, $8, ($5 > 0 ? 100 * $6 / $5 : 100) }' "$csv" |
+  awk -F, 'NR > 1 { print $4, $8, $9, ($6 > 0 ? 100 * $7 / $6 : 100) }' "$csv" |
     sort -n >"$out/plot.dat"
   gnuplot <<GP
 set terminal pngcairo size 900,700 font ",10"

@@ -110,6 +110,11 @@ bool FrameAssembler::AddScan(std::int64_t tick, const std::vector<double>& gap_m
   return true;
 }
 
+std::optional<FrameAssembler::Clock::time_point> FrameAssembler::NextDeadline() const {
+  if (pending_.empty()) return std::nullopt;
+  return pending_.begin()->second.first_arrival + wait_;
+}
+
 bool FrameAssembler::PopReady(Clock::time_point now, const std::function<bool(int)>& not_expected,
                               PendingFrame* out) {
   if (pending_.empty()) return false;

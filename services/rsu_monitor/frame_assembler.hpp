@@ -5,6 +5,7 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,11 @@ class FrameAssembler {
   /// which `not_expected(v)` holds (a silent one) is not waited for.
   bool PopReady(Clock::time_point now, const std::function<bool(int)>& not_expected,
                 PendingFrame* out);
+
+  /// When the oldest pending frame is released whatever else arrives (its first piece's
+  /// arrival + the frame wait); none while nothing is pending. The monitor sleeps until then
+  /// unless a piece wakes it (no polling).
+  std::optional<Clock::time_point> NextDeadline() const;
 
   /// The newest tick released (−1 before any).
   std::int64_t last_released() const { return last_released_; }

@@ -338,6 +338,14 @@ void PlatoonMonitor::Step(Clock::time_point now) {
   }
 }
 
+std::optional<PlatoonMonitor::Clock::time_point> PlatoonMonitor::NextDeadline(
+    Clock::time_point now) const {
+  const std::optional<Clock::time_point> frame = assembler_->NextDeadline();
+  const std::optional<Clock::time_point> silence = liveness_->NextDeadline(now);
+  if (frame && silence) return std::min(*frame, *silence);
+  return frame ? frame : silence;
+}
+
 void PlatoonMonitor::PublishStatus(Clock::time_point now, const MonitorMatches& matches,
                                    bool run_ended) {
   UpdateCounts(now, matches);

@@ -92,6 +92,9 @@ class PlatoonMonitor {
   void OnScan(const msg::RoadsideScan& m, const SampleInfo& info, Clock::time_point now);
   /// After the pieces of a wake-up: who went silent, the communication alarms, the frames ready.
   void Step(Clock::time_point now);
+  /// When Step next has something to do if no piece arrives first (a frame's wait ends, a
+  /// vehicle's silence timeout): the monitor sleeps until then, or until a piece wakes it.
+  std::optional<Clock::time_point> NextDeadline(Clock::time_point now) const;
   /// The FleetStatus (once a frame was processed) and the metrics, up to `now`; `run_ended`:
   /// the last status of the run (FleetStatus.run_ended).
   void PublishStatus(Clock::time_point now, const MonitorMatches& matches, bool run_ended = false);

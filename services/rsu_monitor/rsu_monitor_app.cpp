@@ -129,8 +129,12 @@ int RsuMonitorApp::Run() {
     }
     return true;
   };
+  // No polling (issue #14): the loop sleeps until a piece arrives (the readers' listeners wake
+  // it) or the next thing due without one — a frame's wait, a vehicle's silence timeout
+  // (PlatoonMonitor::NextDeadline), the next status.
+  auto wake_at = Clock::now();
   while (!ShutdownRequested()) {
-    waker_.WaitUntil(Clock::now() + std::chrono::milliseconds(10));
+    waker_.WaitUntil(wake_at);
     Drain<msg::PlatoonStart>(start_reader_,
                              [](PlatoonMonitor& p, const msg::PlatoonStart& m, const SampleInfo&,
                                 Clock::time_point) { p.OnStart(m); });
@@ -155,6 +159,11 @@ int RsuMonitorApp::Run() {
       next_status = now + Seconds(config_.status_period_s);
     }
     if (all_finished()) break;
+    wake_at = next_status;
+    const auto after = Clock::now();
+    for (const auto& p : platoons_) {
+      if (const auto due = p->NextDeadline(after)) wake_at = std::min(wake_at, *due);
+    }
   }
   const MonitorMatches m = Matches();
   for (const auto& p : platoons_) p->PublishStatus(Clock::now(), m, /*run_ended=*/true);

@@ -84,6 +84,29 @@ void VehicleLiveness::MeasureTickRate(Clock::time_point now) {
   }
 }
 
+std::optional<VehicleLiveness::Clock::time_point> VehicleLiveness::NextDeadline(
+    Clock::time_point now) const {
+  if (!traffic_) return std::nullopt;
+  const auto timeout = Seconds(o_.silence_timeout_s);
+  std::optional<Clock::time_point> next;
+  const auto consider = [&](Clock::time_point t) {
+    if (t > now && (!next || t < *next)) next = t;
+  };
+  for (const Vehicle& x : vehicles_) {
+    if (x.foreign_pending || x.duplicate) consider(x.foreign_last + Seconds(o_.duplicate_clear_s));
+    if (x.stale) continue;
+    if (x.heard) {
+      // Past the timeout, a vehicle is lost once the others go on (a piece wakes the monitor)
+      // or at 4 × the timeout at the latest (Check).
+      consider(x.last_heard + timeout);
+      consider(x.last_heard + 4 * timeout);
+    } else {
+      consider(first_traffic_ + Seconds(o_.startup_grace_s));
+    }
+  }
+  return next;
+}
+
 void VehicleLiveness::Check(Clock::time_point now, std::vector<decision::FdiEvent>* changes) {
   if (!traffic_) return;
   MeasureTickRate(now);

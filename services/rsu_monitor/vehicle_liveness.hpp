@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -47,6 +48,12 @@ class VehicleLiveness {
   bool UnknownVehicle(std::int64_t id, std::vector<decision::FdiEvent>* changes);
   /// Who went silent, and which duplicate sources ended, by `now`.
   void Check(Clock::time_point now, std::vector<decision::FdiEvent>* changes);
+
+  /// The earliest time at which Check may find something new without another piece arriving
+  /// (a heard vehicle's silence timeout, or its 4 × timeout when the others have not gone on
+  /// since; the startup grace of one never heard; the end of a claim by another writer); none
+  /// before any traffic.
+  std::optional<Clock::time_point> NextDeadline(Clock::time_point now) const;
 
   bool stale(int v) const { return vehicles_[static_cast<std::size_t>(v)].stale; }
   bool heard(int v) const { return vehicles_[static_cast<std::size_t>(v)].heard; }

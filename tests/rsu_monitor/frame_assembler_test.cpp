@@ -114,9 +114,13 @@ TEST(FrameAssembler, AnIncompleteFrameWaitsForTheFrameWaitThenGoesWithoutTheMiss
   a.AddSample(Sample(0, 1), 0, t0);
   a.AddSample(Sample(2, 1), 0, t0 + 10ms);
   PendingFrame f;
+  // The monitor sleeps until the frame wait of the oldest pending frame ends (no polling).
+  ASSERT_TRUE(a.NextDeadline().has_value());
+  EXPECT_EQ(*a.NextDeadline(), t0 + 100ms);
   EXPECT_FALSE(a.PopReady(t0 + 99ms, kNobodySilent, &f));
   ASSERT_TRUE(a.PopReady(t0 + 100ms, kNobodySilent, &f));
   EXPECT_EQ(f.MissingList(), " 1");
+  EXPECT_FALSE(a.NextDeadline().has_value()) << "nothing pending, nothing due";
   pipeline::MonitorFrame m;
   EXPECT_FALSE(FillSamples(f, 0.01, &m));
   ASSERT_EQ(m.samples.size(), 3u);

@@ -56,6 +56,22 @@ TEST_F(VehicleLivenessTest, AVehicleSilentWhileTheOthersGoOnIsLostOnceAndRestore
   EXPECT_FALSE(l_.stale(1));
 }
 
+// The monitor sleeps until the next thing Check may find (no polling): a heard vehicle's
+// silence timeout; at that deadline (the others gone on) the silent one is lost.
+TEST_F(VehicleLivenessTest, TheNextDeadlineIsTheEarliestSilenceTimeout) {
+  EXPECT_FALSE(l_.NextDeadline(now_).has_value()) << "no traffic yet";
+  Run(-1, 1s);
+  const auto last = now_ - 10ms;  // every vehicle's latest sample
+  ASSERT_TRUE(l_.NextDeadline(now_).has_value());
+  EXPECT_EQ(*l_.NextDeadline(now_), last + 300ms);
+  Run(1, 150ms);  // vehicle 1 silent since `last`; the others go on
+  EXPECT_EQ(*l_.NextDeadline(now_), last + 300ms);
+  Run(1, 160ms);
+  EXPECT_TRUE(l_.stale(1)) << "lost at its deadline";
+  // The others' timeouts remain (0.3 s after their latest sample).
+  EXPECT_EQ(*l_.NextDeadline(now_), now_ - 10ms + 300ms);
+}
+
 TEST_F(VehicleLivenessTest, AStallOfTheWholeMachineIsNoVehicleLoss) {
   Run(-1, 2s);
   // Nobody publishes for 1 s (< 4 timeouts): nobody went on, so nobody is lost.
