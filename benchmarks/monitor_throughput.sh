@@ -189,13 +189,13 @@ if [ -n "$plot" ]; then
   awk -F, 'NR > 1 { print $4, $8, $9, ($6 > 0 ? 100 * $7 / $6 : 100) }' "$csv" |
     sort -n >"$out/plot.dat"
   gnuplot <<GP
-set terminal pngcairo size 900,700 font ",10"
+set terminal pngcairo size 900,700 font ",10" noenhanced
 set output "$plot"
 set multiplot layout 2,1 title "rsu_monitor beside a bare subscriber (roadside $roadside, $(nproc) cores)"
 set grid
 set xlabel "offered load [samples/s]"
 set ylabel "CPU per sample [µs]"
-set key top right
+set key top left
 plot "$out/plot.dat" using 1:2 with linespoints title "rsu_monitor", \
      "$out/plot.dat" using 1:3 with linespoints title "bare subscriber"
 set ylabel "incomplete frames [%]"

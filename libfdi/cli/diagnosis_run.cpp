@@ -58,7 +58,10 @@ DiagnosisResult RunDiagnosis(const DiagnosisSource& source, const FrameObserver&
   if (source.scenario) {
     scenario::ScenarioOverrides overrides;
     overrides.seed = source.seed;
+    overrides.vehicles = source.vehicles;
     sc = scenario::LoadScenarioFile(*source.scenario, overrides);
+    if (source.duration_s) sc->sim.duration_s = *source.duration_s;
+    if (source.faults) sc->sim.faults = *source.faults;
     options = pipeline::OptionsFor(*sc, source.detector);
     result.name = sc->name;
   }

@@ -17,6 +17,10 @@ struct DiagnosisSource {
   std::optional<std::string> log;       ///< Replay this recorded CSV instead of simulating.
   std::optional<std::uint64_t> seed;
   decision::DetectorKind detector = decision::DetectorKind::kAdaptive;
+  // Replacing the scenario's own (a campaign run, `fdi evaluate --campaign`):
+  std::optional<int> vehicles;
+  std::optional<double> duration_s;
+  std::optional<std::vector<sim::FaultSpec>> faults;
 };
 
 /// Called after every frame with the pipeline's state (for plots and progress).

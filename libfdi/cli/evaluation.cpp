@@ -24,36 +24,62 @@ double EvaluationMetrics::DelayPercentile(const std::vector<double>& delays, dou
   return d[std::clamp<size_t>(rank, 1, d.size()) - 1];
 }
 
+FaultFreeTime::FaultFreeTime(const std::vector<sim::FaultSpec>& faults, double duration_s,
+                             double settle_s) {
+  first_onset_ = duration_s;
+  for (const sim::FaultSpec& f : faults) {
+    first_onset_ = std::min(first_onset_, f.start_s);
+    if (std::isfinite(f.end_s))
+      all_clear_ = std::max(all_clear_, f.end_s + settle_s);
+    else
+      permanent_ = true;
+  }
+  seconds = first_onset_;
+  if (!permanent_ && all_clear_ >= 0 && all_clear_ < duration_s) seconds += duration_s - all_clear_;
+}
+
+bool FaultFreeTime::Contains(double t_s) const {
+  if (t_s < first_onset_) return true;
+  return !permanent_ && all_clear_ >= 0 && t_s >= all_clear_;
+}
+
+bool FaultScore::correct(const sim::FaultSpec& f) const {
+  return diagnosed && diagnosed_vehicle == f.vehicle &&
+         diagnosed_component == sim::ComponentName(f.component);
+}
+
+FaultScore ScoreFault(const std::vector<decision::FdiEvent>& events, const sim::FaultSpec& f,
+                      double window_end) {
+  FaultScore s;
+  for (const decision::FdiEvent& e : events) {
+    if (e.t_s < f.start_s || e.t_s >= window_end) continue;
+    if (!s.detected && IsAlarm(e)) {
+      s.detected = true;
+      s.detection_delay_s = e.t_s - f.start_s;
+    }
+    if (!s.diagnosed && decision::IsDiagnosis(e.type)) {
+      s.diagnosed = true;
+      s.diagnosed_vehicle = e.vehicle;
+      s.diagnosed_component = e.component;
+      s.isolation_delay_s = e.t_s - f.start_s;
+      if (std::isfinite(e.onset_s)) s.after_alarm_s = e.t_s - e.onset_s;
+    }
+  }
+  return s;
+}
+
 void ScoreRun(const DiagnosisResult& run, double horizon_s, double settle_s, EvaluationMetrics* m) {
   ++m->seeds;
   std::vector<sim::FaultSpec> faults = run.faults;
   std::sort(faults.begin(), faults.end(),
             [](const sim::FaultSpec& a, const sim::FaultSpec& b) { return a.start_s < b.start_s; });
-
-  // Fault-free intervals: before the first onset, and after the last fault ended + settle.
-  const double first_onset =
-      faults.empty() ? run.duration_s : std::min(faults.front().start_s, run.duration_s);
-  double all_clear = -1.0;  // time from which no fault is active or settling any more
-  bool permanent = false;
-  for (const sim::FaultSpec& f : faults) {
-    if (std::isfinite(f.end_s))
-      all_clear = std::max(all_clear, f.end_s + settle_s);
-    else
-      permanent = true;
-  }
-  auto fault_free = [&](double t) {
-    if (t < first_onset) return true;
-    return !permanent && all_clear >= 0 && t >= all_clear;
-  };
-  double free_s = first_onset;
-  if (!permanent && all_clear >= 0 && all_clear < run.duration_s)
-    free_s += run.duration_s - all_clear;
-  m->fault_free_hours += free_s / 3600.0;
+  const FaultFreeTime fault_free(faults, run.duration_s, settle_s);
+  m->fault_free_hours += fault_free.seconds / 3600.0;
 
   for (const decision::FdiEvent& e : run.events) {
-    if (IsAlarm(e) && fault_free(e.t_s)) ++m->false_alarms;
+    if (IsAlarm(e) && fault_free.Contains(e.t_s)) ++m->false_alarms;
     if (e.type == decision::EventType::kDiagnosisCorrected) ++m->corrections;
-    if (decision::IsDiagnosis(e.type) && fault_free(e.t_s)) {
+    if (decision::IsDiagnosis(e.type) && fault_free.Contains(e.t_s)) {
       ++m->confusion["none"][Label(e.vehicle, e.component)];
     }
   }
@@ -64,26 +90,22 @@ void ScoreRun(const DiagnosisResult& run, double horizon_s, double settle_s, Eva
     double window_end = f.start_s + horizon_s;
     if (k + 1 < faults.size()) window_end = std::min(window_end, faults[k + 1].start_s);
     const std::string truth = Label(f.vehicle, std::string(sim::ComponentName(f.component)));
-    bool detected = false, diagnosed = false;
-    for (const decision::FdiEvent& e : run.events) {
-      if (e.t_s < f.start_s || e.t_s >= window_end) continue;
-      if (!detected && IsAlarm(e)) {
-        detected = true;
-        m->detection_delays_s.push_back(e.t_s - f.start_s);
-      }
-      if (!diagnosed && decision::IsDiagnosis(e.type)) {
-        diagnosed = true;
-        const std::string said = Label(e.vehicle, e.component);
-        ++m->confusion[truth][said];
-        if (said == truth) {
-          ++m->correctly_isolated;
-          m->isolation_delays_s.push_back(e.t_s - f.start_s);
-          if (std::isfinite(e.onset_s)) m->after_alarm_delays_s.push_back(e.t_s - e.onset_s);
-        }
-      }
+    const FaultScore s = ScoreFault(run.events, f, window_end);
+    if (s.detected) {
+      m->detection_delays_s.push_back(s.detection_delay_s);
+    } else {
+      ++m->missed;
     }
-    if (!detected) ++m->missed;
-    if (!diagnosed) ++m->confusion[truth]["none"];
+    if (!s.diagnosed) {
+      ++m->confusion[truth]["none"];
+      continue;
+    }
+    ++m->confusion[truth][Label(s.diagnosed_vehicle, s.diagnosed_component)];
+    if (s.correct(f)) {
+      ++m->correctly_isolated;
+      m->isolation_delays_s.push_back(s.isolation_delay_s);
+      if (std::isfinite(s.after_alarm_s)) m->after_alarm_delays_s.push_back(s.after_alarm_s);
+    }
   }
 }
 

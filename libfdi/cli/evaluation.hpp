@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -35,6 +36,35 @@ struct EvaluationMetrics {
   /// Nearest-rank percentile p of `delays`; NaN when empty.
   static double DelayPercentile(const std::vector<double>& delays, double p);
 };
+
+/// The fault-free time of a run: before the first onset, and from `settle_s` after the last
+/// fault ended (none if a fault is permanent).
+struct FaultFreeTime {
+  FaultFreeTime(const std::vector<sim::FaultSpec>& faults, double duration_s, double settle_s);
+  bool Contains(double t_s) const;
+  double seconds = 0.0;  ///< Its length within the run.
+
+ private:
+  double first_onset_ = 0.0, all_clear_ = -1.0;
+  bool permanent_ = false;
+};
+
+/// What a run's events say of one fault within [its onset, window_end): the first alarm
+/// (detection) and the first diagnosis (isolation), whoever it names.
+struct FaultScore {
+  bool detected = false;
+  double detection_delay_s = std::numeric_limits<double>::quiet_NaN();
+  bool diagnosed = false;
+  int diagnosed_vehicle = -1;
+  std::string diagnosed_component;
+  double isolation_delay_s = std::numeric_limits<double>::quiet_NaN();  ///< Onset → diagnosis.
+  /// The diagnosis's first alarm (its onset_s) → the diagnosis; NaN if it has none.
+  double after_alarm_s = std::numeric_limits<double>::quiet_NaN();
+  /// Whether the diagnosis names the fault's vehicle and component.
+  bool correct(const sim::FaultSpec& f) const;
+};
+FaultScore ScoreFault(const std::vector<decision::FdiEvent>& events, const sim::FaultSpec& f,
+                      double window_end);
 
 /// Scores one diagnosis run against the faults it injected. A fault's window runs from its
 /// onset to the next fault's onset (or `horizon_s` after its own, whichever is first);

@@ -1,0 +1,223 @@
+// `fdi evaluate --campaign` (issue #15) as a user runs it, on a tiny grid: the rows written (one
+// per run, deterministic whatever the number of jobs), a resumed campaign running only what it
+// lacks (a row cut short included), the summary recomputed here from the rows equal to the
+// printed one, what the theory promises of the runs (a fault-free platoon raises nothing, a
+// large front-IR bias is isolated to its vehicle and component), and bad campaign files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "run_command.hpp"
+
+namespace fdi::testing {
+namespace {
+
+std::string Temp(const std::string& name) {
+  return ::testing::TempDir() + "/" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void WriteFile(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string line; std::getline(ss, line);) out.push_back(line);
+  return out;
+}
+
+std::vector<std::string> Fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+// The rows of a CSV as column → value maps, without wall_s (the only field that may differ
+// between two runs of one campaign).
+std::vector<std::map<std::string, std::string>> Rows(const std::string& csv) {
+  const std::vector<std::string> lines = Lines(ReadFile(csv));
+  std::vector<std::map<std::string, std::string>> rows;
+  if (lines.empty()) return rows;
+  const std::vector<std::string> header = Fields(lines[0]);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> f = Fields(lines[i]);
+    EXPECT_EQ(f.size(), header.size()) << lines[i];
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < header.size() && k < f.size(); ++k) {
+      if (header[k] != "wall_s") row[header[k]] = f[k];
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// A 3-vehicle platoon at cruise, 20 s, and a campaign of 2 fault classes × 2 seeds: 4 runs.
+class CampaignTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scenario_ = Temp("base.yaml");
+    WriteFile(scenario_,
+              "name: tiny\nduration_s: 20\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 3}\n");
+    campaign_ = Temp("campaign.yaml");
+    rows_ = Temp("rows.csv");
+    std::remove(rows_.c_str());
+    WriteFile(campaign_, "name: tiny_grid\nscenarios: [" + scenario_ +
+                             "]\nseeds: 2\nhorizon_s: 8\nfaults:\n  - none\n"
+                             "  - {component: ir_front, kind: bias, magnitude: -0.08, vehicle: 1, "
+                             "start_s: 10}\n");
+  }
+  CommandResult Evaluate(const std::string& extra) const {
+    return RunCommand(
+        FdiBinary() + " evaluate --campaign " + campaign_ + " --rows " + rows_ + " --json " + extra,
+        /*merge_stderr=*/false);
+  }
+  std::string scenario_, campaign_, rows_;
+};
+
+TEST_F(CampaignTest, RowsAreWrittenOncePerRunAndAResumeRunsOnlyWhatIsMissing) {
+  CommandResult r = Evaluate("--jobs 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["runs"], 4);
+  EXPECT_EQ(j["ran"], 4);
+  EXPECT_EQ(j["rows"], 4);
+  const auto first = Rows(rows_);
+  ASSERT_EQ(first.size(), 4u);
+  std::map<std::string, int> keys;
+  for (const auto& row : first) ++keys[row.at("key")];
+  EXPECT_EQ(keys.size(), 4u) << "one row per run";
+
+  // Everything done: nothing runs again, the file stays as it is.
+  const std::string before = ReadFile(rows_);
+  r = Evaluate("--jobs 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(r.output)["ran"], 0);
+  EXPECT_EQ(ReadFile(rows_), before);
+
+  // An interruption: the last row lost, the one before cut short. Both runs again, no more.
+  std::vector<std::string> lines = Lines(before);
+  ASSERT_EQ(lines.size(), 5u);
+  WriteFile(rows_, lines[0] + "\n" + lines[1] + "\n" + lines[2] + "\n" + lines[3].substr(0, 20));
+  r = Evaluate("--jobs 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(r.output)["ran"], 2);
+  auto resumed = Rows(rows_);
+  ASSERT_EQ(resumed.size(), 4u) << ReadFile(rows_);
+  // The same results whatever the order and the number of jobs (deterministic runs).
+  auto by_key = [](std::vector<std::map<std::string, std::string>> rows) {
+    std::map<std::string, std::map<std::string, std::string>> m;
+    for (auto& row : rows) m[row.at("key")] = row;
+    return m;
+  };
+  EXPECT_EQ(by_key(resumed), by_key(first));
+}
+
+TEST_F(CampaignTest, TheSummaryIsWhatTheRowsSayAndWhatTheTheoryPromises) {
+  const CommandResult r = Evaluate("");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  const auto rows = Rows(rows_);
+  ASSERT_EQ(rows.size(), 4u);
+  // Recomputed here from the rows.
+  int faulty = 0, missed = 0, correct = 0, false_alarms = 0;
+  double fault_free_s = 0;
+  std::vector<double> delays;
+  for (const auto& row : rows) {
+    false_alarms += std::stoi(row.at("false_alarms"));
+    fault_free_s += std::stod(row.at("fault_free_s"));
+    if (row.at("component") == "none") {
+      EXPECT_EQ(row.at("outcome"), "fault_free");
+      EXPECT_EQ(row.at("false_alarms"), "0") << "a fault-free platoon at cruise raises nothing";
+      continue;
+    }
+    ++faulty;
+    if (row.at("detected") == "0") ++missed;
+    if (row.at("outcome") == "correct") {
+      ++correct;
+      delays.push_back(std::stod(row.at("isolation_delay_s")));
+    }
+    // An 8 cm bias of vehicle 1's front range finder: seen and blamed on it (paper C's first
+    // fault, DESIGN §7).
+    EXPECT_EQ(row.at("outcome"), "correct") << row.at("key");
+    EXPECT_EQ(row.at("diagnosed_vehicle"), "1");
+    EXPECT_EQ(row.at("diagnosed_component"), "ir_front");
+  }
+  ASSERT_EQ(j["summary"].size(), 2u) << j.dump();
+  // One entry per (detector, fault class), sorted so.
+  const nlohmann::json& bias = j["summary"][0];
+  const nlohmann::json& none = j["summary"][1];
+  EXPECT_EQ(bias["fault_class"], "ir_front/bias");
+  EXPECT_EQ(none["fault_class"], "none");
+  EXPECT_EQ(bias["detector"], "adaptive");
+  EXPECT_EQ(bias["runs"], faulty);
+  EXPECT_EQ(bias["missed"], missed);
+  EXPECT_EQ(bias["correct"], correct);
+  EXPECT_EQ(none["false_alarms"].get<int>() + bias["false_alarms"].get<int>(), false_alarms);
+  EXPECT_NEAR(none["fault_free_hours"].get<double>() + bias["fault_free_hours"].get<double>(),
+              fault_free_s / 3600.0, 1e-9);
+  std::sort(delays.begin(), delays.end());
+  ASSERT_EQ(delays.size(), 2u);
+  EXPECT_DOUBLE_EQ(bias["isolation_delay_p50_s"].get<double>(), delays[0]);  // nearest rank
+  EXPECT_DOUBLE_EQ(bias["isolation_delay_p95_s"].get<double>(), delays[1]);
+  EXPECT_EQ(bias["confusion"]["vehicle 1 ir_front"]["vehicle 1 ir_front"], 2);
+  // Re-analysed from the rows alone: the same summary.
+  const CommandResult again = Evaluate("--report-only");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(nlohmann::json::parse(again.output)["summary"], j["summary"]);
+}
+
+TEST_F(CampaignTest, BadCampaignsAreRefusedNamingTheLineAndKey) {
+  const std::string bad = Temp("bad.yaml");
+  const auto refused = [&](const std::string& text, const std::string& says) {
+    WriteFile(bad, text);
+    const CommandResult r =
+        RunCommand(FdiBinary() + " evaluate --campaign " + bad + " --rows " + Temp("bad.csv"));
+    EXPECT_EQ(r.exit_code, 2) << text << "\n" << r.output;
+    EXPECT_NE(r.output.find(says), std::string::npos) << text << "\n" << r.output;
+  };
+  const std::string base = "scenarios: [" + scenario_ + "]\nseeds: 1\n";
+  refused(base + "faults: [none]\ncolour: red\n", ":4: colour: unknown key");
+  refused(
+      base + "faults:\n  - {component: radar, kind: bias, magnitude: 1, vehicle: 1, start_s: 5}\n",
+      ":4: faults[0].component: one of ");
+  refused(base + "faults:\n  - {component: gps, kind: bias, vehicle: 1, start_s: 5}\n",
+          "faults[0].magnitude: is required for a bias fault");
+  refused(
+      base + "faults:\n  - {component: gps, kind: bias, magnitude: 1, vehicle: 1, start_s: 50}\n",
+      "beyond the 20 s");
+  refused(
+      base + "faults:\n  - {component: gps, kind: bias, magnitude: 1, vehicle: 7, start_s: 5}\n",
+      "no run: every fault's vehicle is beyond the sizes");
+  refused("scenarios: [nowhere.yaml]\nseeds: 1\nfaults: [none]\n", "scenarios[0]: no such file");
+  refused(base + "faults: [none]\ndetectors: [magic]\n",
+          "detectors[0]: adaptive, fixed, cusum or glr");
+  refused(base + "faults: [none, none]\n", "in the grid twice");
+  // A rows file that is not a campaign's.
+  WriteFile(Temp("other.csv"), "a,b,c\n1,2,3\n");
+  const CommandResult r = RunCommand(FdiBinary() + " evaluate --campaign " + campaign_ +
+                                     " --rows " + Temp("other.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("other.csv:1: not a campaign's rows"), std::string::npos) << r.output;
+  EXPECT_EQ(RunCommand(FdiBinary() + " evaluate --campaign " + campaign_ + " --seeds 3").exit_code,
+            2)
+      << "--seeds is --scenario's";
+}
+
+}  // namespace
+}  // namespace fdi::testing
