@@ -50,10 +50,13 @@ void Progress(const std::string& detector, int done, int total) {
   }
 }
 
+// A figure, or null where it is NaN or infinite (an empty percentile).
+nlohmann::json Figure(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
+
 nlohmann::ordered_json ToJson(const EvaluationMetrics& m) {
-  auto number = [](double x) {
-    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
-  };
+  const auto number = Figure;
   nlohmann::ordered_json j;
   j["detector"] = m.detector;
   j["seeds"] = m.seeds;
@@ -144,9 +147,7 @@ void CampaignProgress(int done, int total, int ran, double elapsed_s, bool final
 }
 
 nlohmann::ordered_json SummaryJson(const CampaignClassSummary& c) {
-  auto number = [](double x) {
-    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
-  };
+  const auto number = Figure;
   nlohmann::ordered_json j;
   j["detector"] = c.detector;
   j["fault_class"] = c.fault_class;
@@ -203,9 +204,7 @@ void PrintCampaignTable(const std::vector<CampaignClassSummary>& all) {
 }
 
 nlohmann::ordered_json SensitivityJson(const CampaignSensitivityPoint& p) {
-  auto number = [](double x) {
-    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
-  };
+  const auto number = Figure;
   nlohmann::ordered_json j;
   j["detector"] = p.detector;
   j["fault_class"] = p.fault_class;

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "fdi/common/error.hpp"
+#include "fdi/io/yaml_scalars.hpp"
 
 namespace fdi::services {
 
@@ -17,15 +18,7 @@ class FleetReader {
   explicit FleetReader(std::string path) : path_(std::move(path)) {}
 
   std::vector<RunSelection> Read() {
-    YAML::Node root;
-    try {
-      root = YAML::LoadFile(path_);
-    } catch (const YAML::BadFile&) {
-      throw InvalidArgument(path_ + ": cannot be read");
-    } catch (const YAML::Exception& e) {
-      throw InvalidArgument(path_ + ":" + std::to_string(e.mark.line + 1) + ": not YAML (" + e.msg +
-                            ")");
-    }
+    const YAML::Node root = io::LoadYamlFile<InvalidArgument>(path_);
     if (!root.IsMap()) Fail(root, "", "a fleet file is a map with the key platoons");
     for (const auto& kv : root) {
       if (kv.first.as<std::string>() != "platoons") {

@@ -12,18 +12,6 @@
 namespace fdi::testing {
 namespace {
 
-std::string Temp(const std::string& name) {
-  return ::testing::TempDir() + "/" +
-         ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name;
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 TEST(DiagnoseCommand, ScenarioCPrintsBothDiagnosesAndWritesEventsAndPlots) {
   const std::string events = Temp("events.jsonl"), plots = Temp("plots");
   const CommandResult r =

@@ -122,6 +122,18 @@ wait_exit() {
   [ $rc -eq 0 ] || fail "$name exited with status $rc"
 }
 
+# require_browser: node, Debian's chromium and playwright-core (deploy/setup.sh installs them),
+# or the test fails saying which is missing; sets ARTIFACTS, the folder for screenshots
+# ($FDI_ARTIFACTS_DIR, default build/artifacts/web_console).
+require_browser() {
+  command -v node >/dev/null || fail "node is not installed (deploy/setup.sh)"
+  [ -x /usr/bin/chromium ] || fail "/usr/bin/chromium is not installed (deploy/setup.sh)"
+  [ -d "$SRC/services/host_console/web/node_modules/playwright-core" ] ||
+    fail "playwright-core is not installed (deploy/setup.sh runs npm ci)"
+  ARTIFACTS=${FDI_ARTIFACTS_DIR:-$BIN/../artifacts/web_console}
+  mkdir -p "$ARTIFACTS"
+}
+
 # start_console NAME [DB [HTTP_PORT]]: a host console storing into $WORK/alarms.sqlite, its web
 # console on a free port (or HTTP_PORT) of the loopback.
 start_console() {

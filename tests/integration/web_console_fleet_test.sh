@@ -11,11 +11,8 @@
 # would be told to on such a host; this test is of the console, not of those timeouts.
 source "$(dirname "$0")/lib.sh"
 
-command -v node >/dev/null || fail "node is not installed (deploy/setup.sh)"
-[ -d "$SRC/services/host_console/web/node_modules/playwright-core" ] ||
-  fail "playwright-core is not installed (deploy/setup.sh runs npm ci)"
-artifacts=${FDI_ARTIFACTS_DIR:-$BIN/../artifacts/web_console}
-mkdir -p "$artifacts"
+require_browser
+artifacts=$ARTIFACTS
 platoons=10 faulty=4
 ok=$SRC/tests/integration/scenarios/fleet20.yaml
 bad=$SRC/tests/integration/scenarios/fleet20_fault.yaml

@@ -8,11 +8,8 @@
 # a filter change. Figures are printed; the screenshot goes to $FDI_ARTIFACTS_DIR.
 source "$(dirname "$0")/lib.sh"
 
-command -v node >/dev/null || fail "node is not installed (deploy/setup.sh)"
-[ -d "$SRC/services/host_console/web/node_modules/playwright-core" ] ||
-  fail "playwright-core is not installed (deploy/setup.sh runs npm ci)"
-artifacts=${FDI_ARTIFACTS_DIR:-$BIN/../artifacts/web_console}
-mkdir -p "$artifacts"
+require_browser
+artifacts=$ARTIFACTS
 
 start_console console
 url=$(web_url console)

@@ -10,12 +10,8 @@
 # Screenshots: $FDI_ARTIFACTS_DIR (default build/artifacts/web_console).
 source "$(dirname "$0")/lib.sh"
 
-command -v node >/dev/null || fail "node is not installed (deploy/setup.sh)"
-[ -x /usr/bin/chromium ] || fail "/usr/bin/chromium is not installed (deploy/setup.sh)"
-[ -d "$SRC/services/host_console/web/node_modules/playwright-core" ] ||
-  fail "playwright-core is not installed (deploy/setup.sh runs npm ci)"
-artifacts=${FDI_ARTIFACTS_DIR:-$BIN/../artifacts/web_console}
-mkdir -p "$artifacts"
+require_browser
+artifacts=$ARTIFACTS
 
 db=$WORK/alarms.sqlite
 start_console console "$db"

@@ -11,14 +11,10 @@
 # gets no HTTP answer. Screenshots: $FDI_ARTIFACTS_DIR (default build/artifacts/web_console).
 source "$(dirname "$0")/lib.sh"
 
-command -v node >/dev/null || fail "node is not installed (deploy/setup.sh)"
 command -v openssl >/dev/null || fail "openssl is not installed (deploy/setup.sh)"
 command -v curl >/dev/null || fail "curl is not installed (deploy/setup.sh)"
-[ -x /usr/bin/chromium ] || fail "/usr/bin/chromium is not installed (deploy/setup.sh)"
-[ -d "$SRC/services/host_console/web/node_modules/playwright-core" ] ||
-  fail "playwright-core is not installed (deploy/setup.sh runs npm ci)"
-artifacts=${FDI_ARTIFACTS_DIR:-$BIN/../artifacts/web_console}
-mkdir -p "$artifacts"
+require_browser
+artifacts=$ARTIFACTS
 HC=$BIN/host_console
 
 # expect_exit CODE PATTERN NAME CMD...: CMD exits CODE and its output matches PATTERN.

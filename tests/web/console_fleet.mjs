@@ -14,7 +14,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 
-import { fail, launchChromium, makeSteps, parseArgs } from './e2e_lib.mjs';
+import { fail, instrumentPage, launchChromium, makeSteps, parseArgs, pct, round } from './e2e_lib.mjs';
 
 const LIMITS = { lagP95Ms: 150, longTaskMaxMs: 500, drillDownMs: 2000 };
 
@@ -37,24 +37,6 @@ let browser = null;
 let page = null;
 const { step } = makeSteps({ summary, pageErrors, artifacts: opts.artifacts, shot: 'web_console_fleet_failure.png', state: () => ({ browser, page }) });
 
-/** Installed before the page's scripts: event-loop lag, long tasks and frame counters. */
-function instrument() {
-  const perf = { lags: [], longTasks: [], frames: 0, since: performance.now() };
-  perf.reset = () => { perf.lags = []; perf.longTasks = []; perf.frames = 0; perf.since = performance.now(); };
-  let expected = performance.now() + 50;
-  setInterval(() => { const now = performance.now(); perf.lags.push(Math.max(0, now - expected)); expected = now + 50; }, 50);
-  try {
-    new PerformanceObserver(list => { for (const e of list.getEntries()) perf.longTasks.push(e.duration); })
-      .observe({ type: 'longtask', buffered: false });
-  } catch { perf.noLongTask = true; }
-  const frame = () => { perf.frames++; requestAnimationFrame(frame); };
-  requestAnimationFrame(frame);
-  window.__perf = perf;
-}
-
-const pct = (xs, p) => (xs.length ? [...xs].sort((a, b) => a - b)[Math.min(xs.length - 1, Math.floor((p / 100) * xs.length))] : null);
-const round = v => (v === null || v === undefined ? null : Math.round(v * 10) / 10);
-
 /** The fleet table as the page shows it. */
 const fleetRows = () => page.evaluate(() => Array.from(document.querySelectorAll('#fleet tr.fleet-row')).map(r => ({
   platoon: Number(r.dataset.platoon), monitor: r.dataset.monitor, severity: r.dataset.severity,
@@ -68,7 +50,7 @@ async function main() {
   page = await browser.newPage({ viewport: { width: 1600, height: 1000 } });
   page.on('pageerror', e => pageErrors.push(`pageerror: ${e.message}`));
   page.on('console', m => { if (m.type() === 'error') pageErrors.push(`console.error: ${m.text()}`); });
-  await page.addInitScript(instrument);
+  await page.addInitScript(instrumentPage);
   console.log(`open ${opts.url}`);
   await page.goto(opts.url, { waitUntil: 'domcontentloaded', timeout: 30000 });
 

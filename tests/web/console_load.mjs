@@ -11,7 +11,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 
-import { launchChromium, parseArgs } from './e2e_lib.mjs';
+import { instrumentPage, launchChromium, parseArgs, pct, round } from './e2e_lib.mjs';
 
 const LIMITS = { lagP95Ms: 150, longTaskMaxMs: 500, interactionMs: 250, minRateHz: 1, rateSlack: 1.5 };
 
@@ -26,25 +26,6 @@ function options(argv) {
     if (!(opts[k] > 0)) usage(`--${k}: expected a number > 0`);
   }
   return opts;
-}
-
-/** Installed before the page's scripts: event-loop lag, long tasks and frame counters. */
-function instrument() {
-  const perf = { lags: [], longTasks: [], frames: 0, since: performance.now() };
-  perf.reset = () => { perf.lags = []; perf.longTasks = []; perf.frames = 0; perf.since = performance.now(); };
-  let expected = performance.now() + 50;
-  setInterval(() => {
-    const now = performance.now();
-    perf.lags.push(Math.max(0, now - expected));
-    expected = now + 50;
-  }, 50);
-  try {
-    new PerformanceObserver(list => { for (const e of list.getEntries()) perf.longTasks.push(e.duration); })
-      .observe({ type: 'longtask', buffered: false });
-  } catch { perf.noLongTask = true; }
-  const frame = () => { perf.frames++; requestAnimationFrame(frame); };
-  requestAnimationFrame(frame);
-  window.__perf = perf;
 }
 
 /** In the page: change #filter-state and time until the alarm table has re-rendered and painted. */
@@ -64,13 +45,6 @@ async function filterLatency(value) {
   return { ms: performance.now() - t0, rendered_ms: mutatedAt === null ? null : mutatedAt - t0 };
 }
 
-const pct = (xs, p) => {
-  if (!xs.length) return null;
-  const s = [...xs].sort((a, b) => a - b);
-  return s[Math.min(s.length - 1, Math.floor((p / 100) * s.length))];
-};
-const round = v => (v === null || v === undefined ? null : Math.round(v * 10) / 10);
-
 async function main() {
   const opts = options(process.argv.slice(2));
   fs.mkdirSync(opts.artifacts, { recursive: true });
@@ -81,7 +55,7 @@ async function main() {
     const page = await browser.newPage({ viewport: { width: 1600, height: 1000 } });
     page.on('pageerror', e => pageErrors.push(`pageerror: ${e.message}`));
     page.on('console', m => { if (m.type() === 'error') pageErrors.push(`console.error: ${m.text()}`); });
-    await page.addInitScript(instrument);
+    await page.addInitScript(instrumentPage);
 
     console.log(`open ${opts.url}`);
     await page.goto(opts.url, { waitUntil: 'domcontentloaded', timeout: 30000 });

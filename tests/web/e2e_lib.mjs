@@ -40,6 +40,36 @@ export function parseArgs(argv, { name, required, defaults = {}, usageLine }) {
   return { opts, usage };
 }
 
+/**
+ * Installed before a page's scripts (page.addInitScript): event-loop lag (a 50 ms timer's
+ * lateness), long tasks and animation frames, in window.__perf (reset() starts again).
+ */
+export function instrumentPage() {
+  const perf = { lags: [], longTasks: [], frames: 0, since: performance.now() };
+  perf.reset = () => { perf.lags = []; perf.longTasks = []; perf.frames = 0; perf.since = performance.now(); };
+  let expected = performance.now() + 50;
+  setInterval(() => {
+    const now = performance.now();
+    perf.lags.push(Math.max(0, now - expected));
+    expected = now + 50;
+  }, 50);
+  try {
+    new PerformanceObserver(list => { for (const e of list.getEntries()) perf.longTasks.push(e.duration); })
+      .observe({ type: 'longtask', buffered: false });
+  } catch { perf.noLongTask = true; }
+  const frame = () => { perf.frames++; requestAnimationFrame(frame); };
+  requestAnimationFrame(frame);
+  window.__perf = perf;
+}
+
+/** Nearest-rank percentile p of xs (null when empty), and a figure to one decimal. */
+export const pct = (xs, p) => {
+  if (!xs.length) return null;
+  const s = [...xs].sort((a, b) => a - b);
+  return s[Math.min(s.length - 1, Math.floor((p / 100) * s.length))];
+};
+export const round = v => (v === null || v === undefined ? null : Math.round(v * 10) / 10);
+
 export class CheckFailed extends Error {}
 export const fail = msg => { throw new CheckFailed(msg); };
 

@@ -26,6 +26,20 @@ inline std::string FormatFileError(const std::string& file, int line, const std:
   return os.str();
 }
 
+/// Parses the YAML file `path`. @throws Error (the loader's: constructed from one message) for
+/// a file that cannot be read ("PATH: cannot be read") or is not YAML ("PATH:LINE: not YAML
+/// (...)").
+template <class Error>
+YAML::Node LoadYamlFile(const std::string& path) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw Error(path + ": cannot be read");
+  } catch (const YAML::Exception& e) {
+    throw Error(FormatFileError(path, e.mark.line + 1, "", "not YAML (" + e.msg + ")"));
+  }
+}
+
 /// A finite number.
 template <class Fail>
 double YamlNumber(const YAML::Node& node, Fail&& fail) {
