@@ -48,15 +48,15 @@ class CampaignReader {
           io::FormatFileError(path_, e.mark.line + 1, "", "not YAML (" + e.msg + ")"));
     }
     if (!root.IsMap()) Fail(root, "", "a campaign is a map (scenarios, faults, seeds, ...)");
-    static const std::set<std::string> kKeys{"name",   "scenarios",   "vehicles",  "detectors",
-                                             "seeds",  "duration_s",  "horizon_s", "faults",
-                                             "sample", "sample_seed", "comment"};
+    static const std::set<std::string> kKeys{
+        "name",       "scenarios", "vehicles", "detectors", "threshold_scales", "seeds",
+        "duration_s", "horizon_s", "faults",   "sample",    "sample_seed",      "comment"};
     for (const auto& kv : root) {
       const std::string key = kv.first.as<std::string>();
       if (kKeys.count(key) == 0) {
         Fail(kv.first, key,
-             "unknown key (name, scenarios, vehicles, detectors, seeds, duration_s, horizon_s, "
-             "faults, sample, sample_seed, comment)");
+             "unknown key (name, scenarios, vehicles, detectors, threshold_scales, seeds, "
+             "duration_s, horizon_s, faults, sample, sample_seed, comment)");
       }
     }
     Campaign c;
@@ -85,6 +85,12 @@ class CampaignReader {
             if (!decision::ParseDetectorKind(d)) Fail(n, at, "adaptive, fixed, cusum or glr");
             return d;
           });
+    }
+    std::vector<double> scales{1.0};
+    if (root["threshold_scales"]) {
+      scales =
+          List<double>(root["threshold_scales"], "threshold_scales",
+                       [&](const YAML::Node& n, const std::string& at) { return Positive(n, at); });
     }
     std::vector<std::uint64_t> seeds;
     const YAML::Node s = root["seeds"];
@@ -146,16 +152,19 @@ class CampaignReader {
           faults_here.push_back(f);
         }
         for (const std::string& d : detectors) {
-          for (const std::optional<sim::FaultSpec>& f : faults_here) {
-            for (std::uint64_t seed : seeds) {
-              CampaignRun r;
-              r.scenario = scenario;
-              r.scenario_name = std::filesystem::path(scenario).stem().string();
-              r.vehicles = n;
-              r.detector = d;
-              r.fault = f;
-              r.seed = seed;
-              c.runs.push_back(std::move(r));
+          for (double x : scales) {
+            for (const std::optional<sim::FaultSpec>& f : faults_here) {
+              for (std::uint64_t seed : seeds) {
+                CampaignRun r;
+                r.scenario = scenario;
+                r.scenario_name = std::filesystem::path(scenario).stem().string();
+                r.vehicles = n;
+                r.detector = d;
+                r.threshold_scale = x;
+                r.fault = f;
+                r.seed = seed;
+                c.runs.push_back(std::move(r));
+              }
             }
           }
         }
@@ -335,6 +344,7 @@ const char* const kColumns[] = {"key",
                                 "scenario",
                                 "vehicles",
                                 "detector",
+                                "threshold_scale",
                                 "component",
                                 "kind",
                                 "magnitude",
@@ -344,8 +354,11 @@ const char* const kColumns[] = {"key",
                                 "duration_s",
                                 "fault_free_s",
                                 "false_alarms",
+                                "system_false_alarms",
                                 "detected",
                                 "detection_delay_s",
+                                "system_detected",
+                                "system_detection_delay_s",
                                 "diagnosed_vehicle",
                                 "diagnosed_component",
                                 "isolation_delay_s",
@@ -373,7 +386,8 @@ std::string CampaignRun::Key() const {
         std::to_string(fault->vehicle) + "/" + Number(fault->start_s) + "-" +
         (std::isfinite(fault->end_s) ? Number(fault->end_s) : std::string("inf"));
   }
-  return scenario_name + "|n=" + std::to_string(vehicles) + "|" + detector + "|" + f +
+  const std::string scale = threshold_scale == 1.0 ? "" : "|x=" + Number(threshold_scale);
+  return scenario_name + "|n=" + std::to_string(vehicles) + "|" + detector + scale + "|" + f +
          "|seed=" + std::to_string(seed);
 }
 
@@ -385,6 +399,7 @@ CampaignRow RunCampaignRun(const Campaign& campaign, const CampaignRun& run) {
   source.scenario = run.scenario;
   source.seed = run.seed;
   source.detector = *decision::ParseDetectorKind(run.detector);
+  source.threshold_scale = run.threshold_scale;
   source.vehicles = run.vehicles;
   source.duration_s = campaign.duration_s;
   source.faults =
@@ -396,13 +411,23 @@ CampaignRow RunCampaignRun(const Campaign& campaign, const CampaignRun& run) {
   row.scenario = run.scenario_name;
   row.vehicles = run.vehicles;
   row.detector = run.detector;
+  row.threshold_scale = run.threshold_scale;
   row.seed = run.seed;
   row.duration_s = result.duration_s;
   const FaultFreeTime fault_free(result.faults, result.duration_s, campaign.horizon_s);
   row.fault_free_s = fault_free.seconds;
+  const double window_end = run.fault ? run.fault->start_s + campaign.horizon_s
+                                      : -std::numeric_limits<double>::infinity();
   for (const decision::FdiEvent& e : result.events) {
-    if (e.type == decision::EventType::kAlarmRaised && fault_free.Contains(e.t_s)) {
+    if (e.type != decision::EventType::kAlarmRaised) continue;
+    const bool system = e.level == decision::EventLevel::kSystem;
+    if (fault_free.Contains(e.t_s)) {
       ++row.false_alarms;
+      row.system_false_alarms += system;
+    } else if (system && !row.system_detected && run.fault && e.t_s >= run.fault->start_s &&
+               e.t_s < window_end) {
+      row.system_detected = true;
+      row.system_detection_delay_s = e.t_s - run.fault->start_s;
     }
   }
   if (!run.fault) {
@@ -440,12 +465,14 @@ std::string CampaignCsvHeader() {
 
 std::string CampaignCsvLine(const CampaignRow& r) {
   std::ostringstream o;
-  o << r.key << ',' << r.scenario << ',' << r.vehicles << ',' << r.detector << ',' << r.component
-    << ',' << r.kind << ',' << Number(r.magnitude) << ',' << r.fault_vehicle << ','
-    << Number(r.onset_s) << ',' << r.seed << ',' << Number(r.duration_s) << ','
-    << Number(r.fault_free_s) << ',' << r.false_alarms << ',' << (r.detected ? 1 : 0) << ','
-    << Number(r.detection_delay_s) << ',' << r.diagnosed_vehicle << ',' << r.diagnosed_component
-    << ',' << Number(r.isolation_delay_s) << ',' << r.outcome << ',' << Number(r.wall_s);
+  o << r.key << ',' << r.scenario << ',' << r.vehicles << ',' << r.detector << ','
+    << Number(r.threshold_scale) << ',' << r.component << ',' << r.kind << ','
+    << Number(r.magnitude) << ',' << r.fault_vehicle << ',' << Number(r.onset_s) << ',' << r.seed
+    << ',' << Number(r.duration_s) << ',' << Number(r.fault_free_s) << ',' << r.false_alarms << ','
+    << r.system_false_alarms << ',' << (r.detected ? 1 : 0) << ',' << Number(r.detection_delay_s)
+    << ',' << (r.system_detected ? 1 : 0) << ',' << Number(r.system_detection_delay_s) << ','
+    << r.diagnosed_vehicle << ',' << r.diagnosed_component << ',' << Number(r.isolation_delay_s)
+    << ',' << r.outcome << ',' << Number(r.wall_s);
   return o.str();
 }
 
@@ -496,22 +523,27 @@ std::vector<CampaignRow> ReadCampaignRows(const std::string& path) {
     r.scenario = c[1];
     r.vehicles = static_cast<int>(integer(2));
     r.detector = c[3];
-    r.component = c[4];
-    r.kind = c[5];
-    r.magnitude = real(6);
-    r.fault_vehicle = static_cast<int>(integer(7));
-    r.onset_s = real(8);
-    r.seed = static_cast<std::uint64_t>(integer(9));
-    r.duration_s = real(10);
-    r.fault_free_s = real(11);
-    r.false_alarms = static_cast<int>(integer(12));
-    r.detected = integer(13) != 0;
-    r.detection_delay_s = real(14);
-    r.diagnosed_vehicle = static_cast<int>(integer(15));
-    r.diagnosed_component = c[16];
-    r.isolation_delay_s = real(17);
-    r.outcome = c[18];
-    r.wall_s = real(19);
+    r.threshold_scale = real(4);
+    if (!(r.threshold_scale > 0)) throw bad("threshold_scale '" + c[4] + "'");
+    r.component = c[5];
+    r.kind = c[6];
+    r.magnitude = real(7);
+    r.fault_vehicle = static_cast<int>(integer(8));
+    r.onset_s = real(9);
+    r.seed = static_cast<std::uint64_t>(integer(10));
+    r.duration_s = real(11);
+    r.fault_free_s = real(12);
+    r.false_alarms = static_cast<int>(integer(13));
+    r.system_false_alarms = static_cast<int>(integer(14));
+    r.detected = integer(15) != 0;
+    r.detection_delay_s = real(16);
+    r.system_detected = integer(17) != 0;
+    r.system_detection_delay_s = real(18);
+    r.diagnosed_vehicle = static_cast<int>(integer(19));
+    r.diagnosed_component = c[20];
+    r.isolation_delay_s = real(21);
+    r.outcome = c[22];
+    r.wall_s = real(23);
     static const std::set<std::string> kOutcomes{"correct", "wrong_vehicle", "wrong_component",
                                                  "none", "fault_free"};
     if (kOutcomes.count(r.outcome) == 0) throw bad("outcome '" + r.outcome + "'");
@@ -532,10 +564,11 @@ double CampaignClassSummary::false_alarms_per_hour() const {
 }
 
 std::vector<CampaignClassSummary> SummarizeCampaign(const std::vector<CampaignRow>& rows) {
-  std::map<std::pair<std::string, std::string>, CampaignClassSummary> by;
+  std::map<std::tuple<std::string, double, std::string>, CampaignClassSummary> by;
   for (const CampaignRow& r : rows) {
-    CampaignClassSummary& s = by[{r.detector, r.FaultClass()}];
+    CampaignClassSummary& s = by[{r.detector, r.threshold_scale, r.FaultClass()}];
     s.detector = r.detector;
+    s.threshold_scale = r.threshold_scale;
     s.fault_class = r.FaultClass();
     ++s.runs;
     s.false_alarms += r.false_alarms;
@@ -576,13 +609,16 @@ double FaultSize(const std::string& kind, double magnitude) {
 std::vector<CampaignSensitivityPoint> CampaignSensitivity(const std::vector<CampaignRow>& rows) {
   // Keyed by |magnitude| so that the points of a class come in order of size; a kind without a
   // magnitude (stuck, dropout) has one point, NaN.
-  std::map<std::tuple<std::string, std::string, double, double>, CampaignSensitivityPoint> by;
+  std::map<std::tuple<std::string, double, std::string, double, double>, CampaignSensitivityPoint>
+      by;
   for (const CampaignRow& r : rows) {
     if (r.component == "none") continue;
     const double size = std::isnan(r.magnitude) ? -1.0 : FaultSize(r.kind, r.magnitude);
     const double signed_m = std::isnan(r.magnitude) ? 0.0 : r.magnitude;
-    CampaignSensitivityPoint& p = by[{r.detector, r.FaultClass(), size, signed_m}];
+    CampaignSensitivityPoint& p =
+        by[{r.detector, r.threshold_scale, r.FaultClass(), size, signed_m}];
     p.detector = r.detector;
+    p.threshold_scale = r.threshold_scale;
     p.fault_class = r.FaultClass();
     p.magnitude = r.magnitude;
     p.kind = r.kind;
@@ -602,17 +638,53 @@ std::vector<CampaignSensitivityPoint> CampaignSensitivity(const std::vector<Camp
 }
 
 double SmallestReliablyDetected(const std::vector<CampaignSensitivityPoint>& points,
-                                const std::string& detector, const std::string& fault_class,
-                                double rate) {
+                                const std::string& detector, double threshold_scale,
+                                const std::string& fault_class, double rate) {
   // From the largest magnitude down, while every one so far is detected often enough.
   double smallest = std::numeric_limits<double>::quiet_NaN();
   for (auto it = points.rbegin(); it != points.rend(); ++it) {
-    if (it->detector != detector || it->fault_class != fault_class) continue;
+    if (it->detector != detector || it->threshold_scale != threshold_scale ||
+        it->fault_class != fault_class) {
+      continue;
+    }
     if (std::isnan(it->magnitude)) continue;
     if (it->detected_rate() < rate) break;
     smallest = it->size();
   }
   return smallest;
+}
+
+double CampaignRocPoint::false_alarms_per_hour() const {
+  return fault_free_hours > 0 ? false_alarms / fault_free_hours
+                              : std::numeric_limits<double>::quiet_NaN();
+}
+
+double CampaignRocPoint::missed_rate() const {
+  return faulty_runs > 0 ? static_cast<double>(missed) / faulty_runs
+                         : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::vector<CampaignRocPoint> CampaignRoc(const std::vector<CampaignRow>& rows) {
+  std::map<std::pair<std::string, double>, CampaignRocPoint> by;
+  for (const CampaignRow& r : rows) {
+    CampaignRocPoint& p = by[{r.detector, r.threshold_scale}];
+    p.detector = r.detector;
+    p.threshold_scale = r.threshold_scale;
+    // Every run's fault-free time counts (before a fault's onset too), as in SummarizeCampaign;
+    // the system level's alarms only.
+    p.false_alarms += r.system_false_alarms;
+    p.fault_free_hours += r.fault_free_s / 3600.0;
+    if (r.component == "none") continue;
+    ++p.faulty_runs;
+    if (r.system_detected) {
+      p.detection_delays_s.push_back(r.system_detection_delay_s);
+    } else {
+      ++p.missed;
+    }
+  }
+  std::vector<CampaignRocPoint> out;
+  for (auto& [key, p] : by) out.push_back(std::move(p));
+  return out;
 }
 
 }  // namespace fdi::cli

@@ -19,12 +19,14 @@ struct CampaignRun {
   std::string scenario;       ///< The base scenario file.
   std::string scenario_name;  ///< Its file name without .yaml (rows and keys name it so).
   int vehicles = 0;
-  std::string detector;  ///< adaptive, fixed, cusum, glr
+  std::string detector;          ///< adaptive, fixed, cusum, glr
+  double threshold_scale = 1.0;  ///< The detector's threshold × this (an ROC's operating point).
   std::optional<sim::FaultSpec> fault;
   std::uint64_t seed = 1;
 
   /// What identifies the run among the rows (a resumed campaign skips the runs it has):
-  /// "paper_a|n=5|adaptive|ir_front/bias/-0.08/v1/20-inf|seed=3".
+  /// "paper_a|n=5|adaptive|ir_front/bias/-0.08/v1/20-inf|seed=3" (with "|x=2" after the
+  /// detector for a threshold scale other than 1).
   std::string Key() const;
 };
 
@@ -51,6 +53,7 @@ struct CampaignRow {
   std::string scenario;
   int vehicles = 0;
   std::string detector;
+  double threshold_scale = 1.0;
   std::string component = "none";  ///< The fault's; "none" for a fault-free run.
   std::string kind;
   double magnitude = std::numeric_limits<double>::quiet_NaN();
@@ -62,6 +65,10 @@ struct CampaignRow {
   int false_alarms = 0;  ///< Alarms raised in fault-free time.
   bool detected = false;
   double detection_delay_s = std::numeric_limits<double>::quiet_NaN();
+  // The same of the system level alone (the spacing bank's detector; what an ROC compares):
+  int system_false_alarms = 0;
+  bool system_detected = false;
+  double system_detection_delay_s = std::numeric_limits<double>::quiet_NaN();
   int diagnosed_vehicle = -1;
   std::string diagnosed_component;
   double isolation_delay_s = std::numeric_limits<double>::quiet_NaN();
@@ -91,6 +98,7 @@ std::vector<CampaignRow> ReadCampaignRows(const std::string& path);
 /// re-analysed without running it again).
 struct CampaignClassSummary {
   std::string detector;
+  double threshold_scale = 1.0;
   std::string fault_class;
   int runs = 0;
   int missed = 0;  ///< Faulty runs with no alarm within the horizon.
@@ -114,6 +122,7 @@ double FaultSize(const std::string& kind, double magnitude);
 /// sensitivity): how often, and how fast.
 struct CampaignSensitivityPoint {
   std::string detector;
+  double threshold_scale = 1.0;
   std::string fault_class;
   double magnitude = std::numeric_limits<double>::quiet_NaN();  ///< NaN: a kind without one.
   std::string kind;
@@ -129,7 +138,24 @@ std::vector<CampaignSensitivityPoint> CampaignSensitivity(const std::vector<Camp
 /// The smallest size (FaultSize) of `points` (one detector and class) detected in ≥ `rate` of
 /// its runs, every larger one too (NaN if none is).
 double SmallestReliablyDetected(const std::vector<CampaignSensitivityPoint>& points,
-                                const std::string& detector, const std::string& fault_class,
-                                double rate = 0.95);
+                                const std::string& detector, double threshold_scale,
+                                const std::string& fault_class, double rate = 0.95);
+
+/// One operating point of an ROC (issue #15): a detector at one threshold scale, its false
+/// alarms per hour over the fault-free time of every run, and over the faulty runs the missed
+/// share and the detection delay — of the system level alone: the component residuals, whose
+/// fixed thresholds are the same whatever the detector, would blur the comparison.
+struct CampaignRocPoint {
+  std::string detector;
+  double threshold_scale = 1.0;
+  int false_alarms = 0;
+  double fault_free_hours = 0.0;
+  int faulty_runs = 0, missed = 0;
+  std::vector<double> detection_delays_s;
+  double false_alarms_per_hour() const;
+  double missed_rate() const;
+};
+/// One point per (detector, threshold scale), sorted so.
+std::vector<CampaignRocPoint> CampaignRoc(const std::vector<CampaignRow>& rows);
 
 }  // namespace fdi::cli

@@ -63,6 +63,7 @@ DiagnosisResult RunDiagnosis(const DiagnosisSource& source, const FrameObserver&
     if (source.duration_s) sc->sim.duration_s = *source.duration_s;
     if (source.faults) sc->sim.faults = *source.faults;
     options = pipeline::OptionsFor(*sc, source.detector);
+    options.threshold_scale = source.threshold_scale;
     result.name = sc->name;
   }
   std::vector<decision::FdiEvent>& events = result.events;

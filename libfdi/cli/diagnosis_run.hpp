@@ -21,6 +21,7 @@ struct DiagnosisSource {
   std::optional<int> vehicles;
   std::optional<double> duration_s;
   std::optional<std::vector<sim::FaultSpec>> faults;
+  double threshold_scale = 1.0;  ///< PipelineOptions::threshold_scale.
 };
 
 /// Called after every frame with the pipeline's state (for plots and progress).

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "campaign.hpp"
+#include "campaign_plots.hpp"
 #include "commands.hpp"
 #include "evaluation.hpp"
 #include "fdi/cli/option_checks.hpp"
@@ -35,6 +36,7 @@ struct EvaluateOptions {
   std::string rows;  ///< Default: <campaign name>.rows.csv in the current folder.
   int jobs = 0;      ///< 0: one per core.
   bool report_only = false;
+  std::string plots;  ///< With --campaign: draw the ROC and sensitivity figures here.
 };
 
 void Progress(const std::string& detector, int done, int total) {
@@ -146,10 +148,19 @@ void CampaignProgress(int done, int total, int ran, double elapsed_s, bool final
   }
 }
 
+// "adaptive", or "adaptive x2" for a threshold scale other than 1.
+std::string DetectorLabel(const std::string& detector, double threshold_scale) {
+  if (threshold_scale == 1.0) return detector;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, " x%g", threshold_scale);
+  return detector + buf;
+}
+
 nlohmann::ordered_json SummaryJson(const CampaignClassSummary& c) {
   const auto number = Figure;
   nlohmann::ordered_json j;
   j["detector"] = c.detector;
+  j["threshold_scale"] = c.threshold_scale;
   j["fault_class"] = c.fault_class;
   j["runs"] = c.runs;
   j["missed"] = c.missed;
@@ -176,15 +187,16 @@ void PrintCampaignTable(const std::vector<CampaignClassSummary>& all) {
     std::snprintf(buf, sizeof buf, std::isfinite(s) ? "%.2fs" : "-", s);
     return std::string(buf);
   };
-  std::printf("%-9s %-26s %5s %7s %8s %9s %9s %9s %9s %7s %7s %7s %5s\n", "detector", "fault class",
-              "runs", "missed", "FA/hour", "det. p50", "det. p95", "isol. p50", "isol. p95",
-              "correct", "wrong v", "wrong c", "none");
+  std::printf("%-12s %-26s %5s %7s %8s %9s %9s %9s %9s %7s %7s %7s %5s\n", "detector",
+              "fault class", "runs", "missed", "FA/hour", "det. p50", "det. p95", "isol. p50",
+              "isol. p95", "correct", "wrong v", "wrong c", "none");
   for (const CampaignClassSummary& c : all) {
     char missed[16];
     std::snprintf(missed, sizeof missed, std::isfinite(c.missed_rate()) ? "%.0f%%" : "-",
                   100.0 * c.missed_rate());
-    std::printf("%-9s %-26s %5d %7s %8.1f %9s %9s %9s %9s %7d %7d %7d %5d\n", c.detector.c_str(),
-                c.fault_class.c_str(), c.runs, missed, c.false_alarms_per_hour(),
+    std::printf("%-12s %-26s %5d %7s %8.1f %9s %9s %9s %9s %7d %7d %7d %5d\n",
+                DetectorLabel(c.detector, c.threshold_scale).c_str(), c.fault_class.c_str(), c.runs,
+                missed, c.false_alarms_per_hour(),
                 seconds(EvaluationMetrics::DelayPercentile(c.detection_delays_s, 50)).c_str(),
                 seconds(EvaluationMetrics::DelayPercentile(c.detection_delays_s, 95)).c_str(),
                 seconds(EvaluationMetrics::DelayPercentile(c.isolation_delays_s, 50)).c_str(),
@@ -193,8 +205,8 @@ void PrintCampaignTable(const std::vector<CampaignClassSummary>& all) {
   }
   for (const CampaignClassSummary& c : all) {
     if (c.confusion.empty()) continue;
-    std::printf("\nconfusion (%s, %s): true → diagnosed [count]\n", c.detector.c_str(),
-                c.fault_class.c_str());
+    std::printf("\nconfusion (%s, %s): true → diagnosed [count]\n",
+                DetectorLabel(c.detector, c.threshold_scale).c_str(), c.fault_class.c_str());
     for (const auto& [row, cells] : c.confusion) {
       for (const auto& [col, count] : cells) {
         std::printf("  %-26s → %-26s %d\n", row.c_str(), col.c_str(), count);
@@ -207,6 +219,7 @@ nlohmann::ordered_json SensitivityJson(const CampaignSensitivityPoint& p) {
   const auto number = Figure;
   nlohmann::ordered_json j;
   j["detector"] = p.detector;
+  j["threshold_scale"] = p.threshold_scale;
   j["fault_class"] = p.fault_class;
   j["magnitude"] = number(p.magnitude);
   j["size"] = number(p.size());
@@ -227,13 +240,17 @@ void PrintSensitivity(const std::vector<CampaignClassSummary>& classes,
       "\nsensitivity: magnitude: detected %% / correctly isolated %% / detection delay p50\n");
   for (const CampaignClassSummary& c : classes) {
     if (c.fault_class == "none") continue;
-    const double smallest = SmallestReliablyDetected(points, c.detector, c.fault_class);
+    const double smallest =
+        SmallestReliablyDetected(points, c.detector, c.threshold_scale, c.fault_class);
     char head[160];
     std::snprintf(head, sizeof head, std::isfinite(smallest) ? "%.4g" : "none", smallest);
-    std::printf("%-9s %-26s smallest size detected in >= 95 %% of runs: %s\n", c.detector.c_str(),
-                c.fault_class.c_str(), head);
+    std::printf("%-12s %-26s smallest size detected in >= 95 %% of runs: %s\n",
+                DetectorLabel(c.detector, c.threshold_scale).c_str(), c.fault_class.c_str(), head);
     for (const CampaignSensitivityPoint& p : points) {
-      if (p.detector != c.detector || p.fault_class != c.fault_class) continue;
+      if (p.detector != c.detector || p.threshold_scale != c.threshold_scale ||
+          p.fault_class != c.fault_class) {
+        continue;
+      }
       const double d = EvaluationMetrics::DelayPercentile(p.detection_delays_s, 50);
       char m[32], delay[32];
       std::snprintf(m, sizeof m, std::isnan(p.magnitude) ? "-" : "%.4g", p.magnitude);
@@ -241,6 +258,41 @@ void PrintSensitivity(const std::vector<CampaignClassSummary>& classes,
       std::printf("    %8s: %3.0f%% / %3.0f%% / %s (%d runs)\n", m, 100 * p.detected_rate(),
                   100 * p.correct_rate(), delay, p.runs);
     }
+  }
+}
+
+nlohmann::ordered_json RocJson(const CampaignRocPoint& p) {
+  const auto number = Figure;
+  nlohmann::ordered_json j;
+  j["detector"] = p.detector;
+  j["threshold_scale"] = p.threshold_scale;
+  j["false_alarms"] = p.false_alarms;
+  j["fault_free_hours"] = p.fault_free_hours;
+  j["false_alarms_per_hour"] = number(p.false_alarms_per_hour());
+  j["faulty_runs"] = p.faulty_runs;
+  j["missed"] = p.missed;
+  j["missed_rate"] = number(p.missed_rate());
+  j["detection_delay_p50_s"] = number(EvaluationMetrics::DelayPercentile(p.detection_delays_s, 50));
+  j["detection_delay_p95_s"] = number(EvaluationMetrics::DelayPercentile(p.detection_delays_s, 95));
+  return j;
+}
+
+// One line per detector and threshold scale: false alarms per hour against missed detections
+// and detection delay (issue #15: the detectors compared at equal false-alarm rates).
+void PrintRoc(const std::vector<CampaignRocPoint>& roc) {
+  std::printf("\nROC: operating points (threshold scale) over every run\n");
+  std::printf("%-9s %6s %9s %7s %9s %9s %6s\n", "detector", "scale", "FA/hour", "missed",
+              "det. p50", "det. p95", "runs");
+  for (const CampaignRocPoint& p : roc) {
+    char missed[16], d50[16], d95[16];
+    std::snprintf(missed, sizeof missed, std::isfinite(p.missed_rate()) ? "%.1f%%" : "-",
+                  100.0 * p.missed_rate());
+    const double a = EvaluationMetrics::DelayPercentile(p.detection_delays_s, 50);
+    const double b = EvaluationMetrics::DelayPercentile(p.detection_delays_s, 95);
+    std::snprintf(d50, sizeof d50, std::isfinite(a) ? "%.2fs" : "-", a);
+    std::snprintf(d95, sizeof d95, std::isfinite(b) ? "%.2fs" : "-", b);
+    std::printf("%-9s %6g %9.1f %7s %9s %9s %6d\n", p.detector.c_str(), p.threshold_scale,
+                p.false_alarms_per_hour(), missed, d50, d95, p.faulty_runs);
   }
 }
 
@@ -336,6 +388,9 @@ int RunCampaign(const EvaluateOptions& o) {
   }
   const std::vector<CampaignClassSummary> summary = SummarizeCampaign(rows);
   const std::vector<CampaignSensitivityPoint> sensitivity = CampaignSensitivity(rows);
+  const std::vector<CampaignRocPoint> roc = CampaignRoc(rows);
+  std::vector<std::string> pngs;
+  if (!o.plots.empty()) pngs = WriteCampaignPlots(o.plots, roc, sensitivity);
   if (o.json) {
     nlohmann::ordered_json j;
     j["campaign"] = campaign.name;
@@ -347,11 +402,15 @@ int RunCampaign(const EvaluateOptions& o) {
     j["summary"] = nlohmann::ordered_json::array();
     for (const CampaignClassSummary& c : summary) {
       nlohmann::ordered_json e = SummaryJson(c);
-      const double smallest = SmallestReliablyDetected(sensitivity, c.detector, c.fault_class);
+      const double smallest =
+          SmallestReliablyDetected(sensitivity, c.detector, c.threshold_scale, c.fault_class);
       e["smallest_size_detected_95"] =
           std::isfinite(smallest) ? nlohmann::json(smallest) : nlohmann::json(nullptr);
       j["summary"].push_back(e);
     }
+    j["plots"] = pngs;
+    j["roc"] = nlohmann::ordered_json::array();
+    for (const CampaignRocPoint& p : roc) j["roc"].push_back(RocJson(p));
     j["sensitivity"] = nlohmann::ordered_json::array();
     for (const CampaignSensitivityPoint& p : sensitivity) {
       j["sensitivity"].push_back(SensitivityJson(p));
@@ -362,6 +421,8 @@ int RunCampaign(const EvaluateOptions& o) {
                 rows.size(), total, rows_path.c_str(), campaign.horizon_s);
     PrintCampaignTable(summary);
     PrintSensitivity(summary, sensitivity);
+    PrintRoc(roc);
+    for (const std::string& png : pngs) std::printf("plot: %s\n", png.c_str());
   }
   return static_cast<int>(rows.size()) == total ? kExitOk : kExitFailure;
 }
@@ -433,6 +494,12 @@ void AddEvaluateCommand(CLI::App& app, int* exit_code) {
       ->needs(campaign);
   cmd->add_option("--jobs", o->jobs, "With --campaign: runs at once (default: one per core)")
       ->check(CLI::Range(1, 1024))
+      ->needs(campaign);
+  cmd->add_option("--plots", o->plots,
+                  "With --campaign: draw roc.png (delay and missed detections against false "
+                  "alarms per hour, per detector over its threshold scales) and "
+                  "sensitivity_<fault>.png (delay and detected share against the fault size) "
+                  "into this folder (gnuplot)")
       ->needs(campaign);
   cmd->add_flag("--report-only", o->report_only,
                 "With --campaign: summarise the rows there are, run nothing")

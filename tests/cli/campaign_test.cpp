@@ -170,6 +170,83 @@ TEST_F(CampaignTest, TheSummaryIsWhatTheRowsSayAndWhatTheTheoryPromises) {
   EXPECT_EQ(nlohmann::json::parse(again.output)["summary"], j["summary"]);
 }
 
+// The ROC's operating points (threshold_scales): a higher threshold can only make the first
+// alarm later or never — every detector's statistic is the same trajectory against a threshold
+// scaled up, and an alarm needs it above for N_c samples — so a fault-free run with no system
+// alarm at one scale has none at a larger one, and over a faulty run with no system alarm
+// before the onset (none active when the fault starts) the detection delay never shrinks as the
+// scale grows. (A run alarming before the onset at a low scale can show a later first alarm in
+// the window than at a higher one: the early alarm must clear before another is raised.)
+TEST_F(CampaignTest, AHigherThresholdScaleNeverDetectsEarlierNorRaisesWhatALowerOneDidNot) {
+  // The leader's speed dip at 8–12 s: alarms at the low scales.
+  WriteFile(
+      scenario_,
+      "name: dip\nduration_s: 30\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 4}\n"
+      "leader:\n  profile:\n    - {kind: speed_dip, start_s: 8, duration_s: 4, depth_m_s: 0.10}\n");
+  WriteFile(campaign_, "name: roc\nscenarios: [" + scenario_ +
+                           "]\ndetectors: [adaptive, fixed, cusum, glr]\n"
+                           "threshold_scales: [0.25, 0.5, 1, 2, 4, 8, 16]\nseeds: 2\nhorizon_s: 8\n"
+                           "faults:\n  - none\n  - {component: ir_front, kind: bias, magnitude: "
+                           "-0.04, vehicle: 2, start_s: 20}\n");
+  const std::string plots = Temp("plots");
+  const CommandResult r = Evaluate("--plots " + plots);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  ASSERT_EQ(j["roc"].size(), 28u) << "4 detectors × 7 scales";
+  ASSERT_EQ(j["plots"].size(), 2u) << j["plots"].dump();  // roc.png, sensitivity_ir_front_bias.png
+  for (const auto& png : j["plots"]) {
+    EXPECT_GT(ReadFile(png.get<std::string>()).size(), 1000u) << png;
+  }
+  // run (detector, fault, seed) → scale → row
+  std::map<std::string, std::map<double, std::map<std::string, std::string>>> by_run;
+  for (const auto& row : Rows(rows_)) {
+    by_run[row.at("detector") + "|" + row.at("component") + "|" + row.at("seed")]
+          [std::stod(row.at("threshold_scale"))] = row;
+  }
+  ASSERT_EQ(by_run.size(), 16u);
+  int fa_low = 0, fa_high = 0, compared = 0;
+  for (const auto& [run, scales] : by_run) {
+    ASSERT_EQ(scales.size(), 7u) << run;
+    double last_delay = -1;
+    bool quiet = false;  // a lower scale had no false alarm
+    for (const auto& [scale, row] : scales) {
+      if (row.at("component") == "none") {
+        const bool alarms = std::stoi(row.at("system_false_alarms")) > 0;
+        EXPECT_FALSE(quiet && alarms) << run << " at ×" << scale << ": raises what ×lower did not";
+        quiet = quiet || !alarms;
+        (scale < 1 ? fa_low : fa_high) += std::stoi(row.at("system_false_alarms"));
+        continue;
+      }
+      if (std::stoi(row.at("system_false_alarms")) > 0) {
+        EXPECT_LT(last_delay, 0) << run << " at ×" << scale << ": alarms before the onset "
+                                 << "where a lower scale did not";
+        continue;  // alarmed before the onset: its window's first alarm says nothing
+      }
+      if (row.at("system_detected") == "0") {
+        last_delay = 1e9;  // never detected from here on
+        continue;
+      }
+      const double d = std::stod(row.at("system_detection_delay_s"));
+      EXPECT_GE(d, last_delay) << run << " at ×" << scale << ": detected earlier";
+      last_delay = d;
+      ++compared;
+    }
+  }
+  // The sweep spans something: more false alarms at the low scales than at the high ones, and
+  // detections to compare.
+  EXPECT_GT(fa_low, fa_high);
+  EXPECT_GE(compared, 4);
+  // The printed ROC is the rows' (the system level's alarms in every run's fault-free time).
+  for (const auto& p : j["roc"]) {
+    int fa = 0;
+    for (const auto& [run, scales] : by_run) {
+      if (run.rfind(p["detector"].get<std::string>() + "|", 0) != 0) continue;
+      fa += std::stoi(scales.at(p["threshold_scale"].get<double>()).at("system_false_alarms"));
+    }
+    EXPECT_EQ(p["false_alarms"], fa) << p.dump();
+  }
+}
+
 TEST_F(CampaignTest, BadCampaignsAreRefusedNamingTheLineAndKey) {
   const std::string bad = Temp("bad.yaml");
   const auto refused = [&](const std::string& text, const std::string& says) {

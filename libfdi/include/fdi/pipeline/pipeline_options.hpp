@@ -16,6 +16,10 @@ struct PipelineOptions {
   double period_s = 0.01;
   scenario::FdiParams fdi;
   decision::DetectorKind detector = decision::DetectorKind::kAdaptive;
+  /// Multiplies the system-level detector's decision threshold — the adaptive threshold's θ and
+  /// ε (TA scales with both), the fixed θ, CUSUM's h, GLR's h — and nothing else: the knob an
+  /// ROC sweeps (`fdi evaluate --campaign`, threshold_scales). 1: the parameters as given.
+  double threshold_scale = 1.0;
   double gps_rate_hz = 10.0;  ///< Fix rate: R5 counts its confirmation in fixes.
   /// After a refused roadside spacing or accelerometer reading, the system residuals that use
   /// it make no decision for this long [s].
