@@ -416,18 +416,10 @@ CampaignRow RunCampaignRun(const Campaign& campaign, const CampaignRun& run) {
   row.duration_s = result.duration_s;
   const FaultFreeTime fault_free(result.faults, result.duration_s, campaign.horizon_s);
   row.fault_free_s = fault_free.seconds;
-  const double window_end = run.fault ? run.fault->start_s + campaign.horizon_s
-                                      : -std::numeric_limits<double>::infinity();
   for (const decision::FdiEvent& e : result.events) {
-    if (e.type != decision::EventType::kAlarmRaised) continue;
-    const bool system = e.level == decision::EventLevel::kSystem;
-    if (fault_free.Contains(e.t_s)) {
+    if (e.type == decision::EventType::kAlarmRaised && fault_free.Contains(e.t_s)) {
       ++row.false_alarms;
-      row.system_false_alarms += system;
-    } else if (system && !row.system_detected && run.fault && e.t_s >= run.fault->start_s &&
-               e.t_s < window_end) {
-      row.system_detected = true;
-      row.system_detection_delay_s = e.t_s - run.fault->start_s;
+      row.system_false_alarms += e.level == decision::EventLevel::kSystem;
     }
   }
   if (!run.fault) {
@@ -439,7 +431,12 @@ CampaignRow RunCampaignRun(const Campaign& campaign, const CampaignRun& run) {
     row.magnitude = f.value.value_or(std::numeric_limits<double>::quiet_NaN());
     row.fault_vehicle = f.vehicle;
     row.onset_s = f.start_s;
-    const FaultScore s = ScoreFault(result.events, f, f.start_s + campaign.horizon_s);
+    const double window_end = f.start_s + campaign.horizon_s;
+    const FaultScore s = ScoreFault(result.events, f, window_end);
+    const FaultScore system =
+        ScoreFault(result.events, f, window_end, decision::EventLevel::kSystem);
+    row.system_detected = system.detected;
+    row.system_detection_delay_s = system.detection_delay_s;
     row.detected = s.detected;
     row.detection_delay_s = s.detection_delay_s;
     row.diagnosed_vehicle = s.diagnosed_vehicle;

@@ -57,6 +57,13 @@ nlohmann::json Figure(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
 
+// `name`_p50_s and `name`_p95_s of `delays` (nearest rank; null when empty).
+void AddDelayPercentiles(nlohmann::ordered_json* j, const std::string& name,
+                         const std::vector<double>& delays) {
+  (*j)[name + "_p50_s"] = Figure(EvaluationMetrics::DelayPercentile(delays, 50));
+  (*j)[name + "_p95_s"] = Figure(EvaluationMetrics::DelayPercentile(delays, 95));
+}
+
 nlohmann::ordered_json ToJson(const EvaluationMetrics& m) {
   const auto number = Figure;
   nlohmann::ordered_json j;
@@ -168,10 +175,8 @@ nlohmann::ordered_json SummaryJson(const CampaignClassSummary& c) {
   j["false_alarms"] = c.false_alarms;
   j["fault_free_hours"] = c.fault_free_hours;
   j["false_alarms_per_hour"] = number(c.false_alarms_per_hour());
-  j["detection_delay_p50_s"] = number(EvaluationMetrics::DelayPercentile(c.detection_delays_s, 50));
-  j["detection_delay_p95_s"] = number(EvaluationMetrics::DelayPercentile(c.detection_delays_s, 95));
-  j["isolation_delay_p50_s"] = number(EvaluationMetrics::DelayPercentile(c.isolation_delays_s, 50));
-  j["isolation_delay_p95_s"] = number(EvaluationMetrics::DelayPercentile(c.isolation_delays_s, 95));
+  AddDelayPercentiles(&j, "detection_delay", c.detection_delays_s);
+  AddDelayPercentiles(&j, "isolation_delay", c.isolation_delays_s);
   j["correct"] = c.correct;
   j["wrong_vehicle"] = c.wrong_vehicle;
   j["wrong_component"] = c.wrong_component;
@@ -226,9 +231,8 @@ nlohmann::ordered_json SensitivityJson(const CampaignSensitivityPoint& p) {
   j["runs"] = p.runs;
   j["detected"] = p.detected;
   j["correct"] = p.correct;
-  j["detection_delay_p50_s"] = number(EvaluationMetrics::DelayPercentile(p.detection_delays_s, 50));
-  j["detection_delay_p95_s"] = number(EvaluationMetrics::DelayPercentile(p.detection_delays_s, 95));
-  j["isolation_delay_p50_s"] = number(EvaluationMetrics::DelayPercentile(p.isolation_delays_s, 50));
+  AddDelayPercentiles(&j, "detection_delay", p.detection_delays_s);
+  AddDelayPercentiles(&j, "isolation_delay", p.isolation_delays_s);
   return j;
 }
 
@@ -272,8 +276,7 @@ nlohmann::ordered_json RocJson(const CampaignRocPoint& p) {
   j["faulty_runs"] = p.faulty_runs;
   j["missed"] = p.missed;
   j["missed_rate"] = number(p.missed_rate());
-  j["detection_delay_p50_s"] = number(EvaluationMetrics::DelayPercentile(p.detection_delays_s, 50));
-  j["detection_delay_p95_s"] = number(EvaluationMetrics::DelayPercentile(p.detection_delays_s, 95));
+  AddDelayPercentiles(&j, "detection_delay", p.detection_delays_s);
   return j;
 }
 

@@ -49,11 +49,11 @@ bool FaultScore::correct(const sim::FaultSpec& f) const {
 }
 
 FaultScore ScoreFault(const std::vector<decision::FdiEvent>& events, const sim::FaultSpec& f,
-                      double window_end) {
+                      double window_end, std::optional<decision::EventLevel> alarm_level) {
   FaultScore s;
   for (const decision::FdiEvent& e : events) {
     if (e.t_s < f.start_s || e.t_s >= window_end) continue;
-    if (!s.detected && IsAlarm(e)) {
+    if (!s.detected && IsAlarm(e) && (!alarm_level || e.level == *alarm_level)) {
       s.detected = true;
       s.detection_delay_s = e.t_s - f.start_s;
     }

@@ -2,6 +2,7 @@
 
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,8 +64,11 @@ struct FaultScore {
   /// Whether the diagnosis names the fault's vehicle and component.
   bool correct(const sim::FaultSpec& f) const;
 };
+/// `alarm_level`: count only the alarms of that level as the detection (the system level's own,
+/// for an ROC); none: either level.
 FaultScore ScoreFault(const std::vector<decision::FdiEvent>& events, const sim::FaultSpec& f,
-                      double window_end);
+                      double window_end,
+                      std::optional<decision::EventLevel> alarm_level = std::nullopt);
 
 /// Scores one diagnosis run against the faults it injected. A fault's window runs from its
 /// onset to the next fault's onset (or `horizon_s` after its own, whichever is first);

@@ -63,20 +63,27 @@ void WebHub::BroadcastLocked(const std::string& frame) {
 
 namespace {
 
-// An alarm's severity as a rank (SeverityName's words), 0 for none.
+// SeverityName's words, least urgent first: an alarm's rank is its index + 1 (0: none).
+constexpr const char* kSeverities[] = {"low", "medium", "high", "critical"};
+
 int SeverityRank(const std::string& name) {
-  static const char* const kOrder[] = {"low", "medium", "high", "critical"};
   for (int k = 0; k < 4; ++k)
-    if (name == kOrder[k]) return k + 1;
+    if (name == kSeverities[k]) return k + 1;
   return 0;
 }
 
 const char* SeverityOfRank(int rank) {
-  static const char* const kOrder[] = {"low", "medium", "high", "critical"};
-  return rank >= 1 && rank <= 4 ? kOrder[rank - 1] : nullptr;
+  return rank >= 1 && rank <= 4 ? kSeverities[rank - 1] : nullptr;
 }
 
 }  // namespace
+
+WebHub::AlarmFacts WebHub::FactsOf(const BoardEntry& entry) {
+  const IsaState st = entry.state();
+  return {entry.latest.alarm.platoon_id(), entry.active(),
+          st == IsaState::kUnacknowledged || st == IsaState::kClearedUnacknowledged,
+          st == IsaState::kCleared, SeverityRank(SeverityName(entry.latest.alarm))};
+}
 
 std::optional<std::uint32_t> WebHub::DefaultPlatoonLocked() const {
   return options_.default_platoon ? options_.default_platoon : first_heard_;
@@ -87,7 +94,8 @@ void WebHub::SendToFollowersLocked(std::uint32_t platoon, const std::string& fra
   for (const std::weak_ptr<EventStream>& w : streams_) {
     std::shared_ptr<EventStream> s = w.lock();
     if (!s) continue;
-    if (s->platoon_.value_or(fallback.value_or(platoon + 1)) == platoon) {
+    const std::optional<std::uint32_t> followed = s->platoon_ ? s->platoon_ : fallback;
+    if (followed == platoon) {
       s->Push(frame, options_.stream_backlog);
     }
   }
@@ -113,24 +121,18 @@ void WebHub::SetBoard(const AlarmBoard& board) {
   alarm_facts_.clear();
   for (const auto& [id, entry] : board.entries()) {
     alarms_[id] = AlarmEntryJson(entry);
-    const IsaState st = entry.state();
-    alarm_facts_[id] = {entry.latest.alarm.platoon_id(), entry.active(),
-                        st == IsaState::kUnacknowledged || st == IsaState::kClearedUnacknowledged,
-                        st == IsaState::kCleared, SeverityRank(SeverityName(entry.latest.alarm))};
+    alarm_facts_[id] = FactsOf(entry);
   }
   BroadcastSnapshotsLocked();
 }
 
 void WebHub::UpdateAlarm(const BoardEntry& entry) {
   std::string json = AlarmEntryJson(entry);
-  const IsaState st = entry.state();
   std::lock_guard<std::mutex> lock(mutex_);
   BroadcastLocked(SseFrame("alarm", json));
   const std::string& id = entry.latest.alarm.alarm_id();
   alarms_[id] = std::move(json);
-  alarm_facts_[id] = {entry.latest.alarm.platoon_id(), entry.active(),
-                      st == IsaState::kUnacknowledged || st == IsaState::kClearedUnacknowledged,
-                      st == IsaState::kCleared, SeverityRank(SeverityName(entry.latest.alarm))};
+  alarm_facts_[id] = FactsOf(entry);
 }
 
 void WebHub::UpdateStatus(const msg::FleetStatus& status, std::int64_t received_unix_ms,

@@ -131,6 +131,7 @@ class WebHub {
     bool active = false, unacknowledged = false, cleared = false;
     int severity = 0;  ///< 1 low .. 4 critical
   };
+  static AlarmFacts FactsOf(const BoardEntry& entry);
   std::string StateJsonLocked(std::optional<std::uint32_t> platoon) const;
   std::string FleetJsonLocked() const;
   /// The platoon a stream or request without one follows: the configured or first heard.

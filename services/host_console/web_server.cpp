@@ -75,6 +75,13 @@ bool IsRoute(const std::string& path) {
                      [&](const Route& r) { return std::regex_match(path, r.pattern); });
 }
 
+// Whether `text` is 1 to `max_size` decimal digits and nothing else (no sign, no space).
+bool IsDigits(const std::string& text, std::size_t max_size) {
+  return !text.empty() && text.size() <= max_size &&
+         std::all_of(text.begin(), text.end(),
+                     [](unsigned char c) { return c >= '0' && c <= '9'; });
+}
+
 void SetError(httplib::Response& res, int status, const std::string& message) {
   res.status = status;
   res.set_content(ErrorJson(status, message), kJson);
@@ -93,10 +100,7 @@ bool ReadPlatoonQuery(const httplib::Request& req, httplib::Response& res,
   }
   if (!req.has_param("platoon")) return true;
   const std::string text = req.get_param_value("platoon");
-  const bool digits =
-      !text.empty() && text.size() <= 10 &&
-      std::all_of(text.begin(), text.end(), [](unsigned char c) { return c >= '0' && c <= '9'; });
-  if (!digits || std::stoull(text) > std::numeric_limits<std::uint32_t>::max()) {
+  if (!IsDigits(text, 10) || std::stoull(text) > std::numeric_limits<std::uint32_t>::max()) {
     SetError(res, 400,
              "platoon '" + text.substr(0, 32) + "': expected a platoon id, an integer in 0.." +
                  std::to_string(std::numeric_limits<std::uint32_t>::max()));
@@ -166,10 +170,7 @@ std::string MalformedFraming(const httplib::Request& req) {
   const auto range = req.headers.equal_range("Content-Length");
   for (auto it = range.first; it != range.second; ++it) {
     const std::string& v = it->second;
-    const bool digits =
-        !v.empty() && v.size() <= 18 &&
-        std::all_of(v.begin(), v.end(), [](unsigned char c) { return c >= '0' && c <= '9'; });
-    if (!digits) {
+    if (!IsDigits(v, 18)) {
       std::string shown = v.substr(0, 32);
       for (char& ch : shown) {
         if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
@@ -738,10 +739,7 @@ void WebServer::Impl::ServeHistory(const httplib::Request& req, httplib::Respons
   // At most kMaxHistoryRows a request: a larger limit is refused, not cut short unseen.
   std::int64_t limit = kMaxHistoryRows;
   if (const std::optional<std::string> text = param("limit")) {
-    const bool digits = !text->empty() && text->size() <= 6 &&
-                        std::all_of(text->begin(), text->end(),
-                                    [](unsigned char c) { return c >= '0' && c <= '9'; });
-    limit = digits ? std::stoll(*text) : 0;
+    limit = IsDigits(*text, 6) ? std::stoll(*text) : 0;
     if (limit < 1 || limit > kMaxHistoryRows) {
       SetError(res, 400,
                "limit '" + text->substr(0, 32) + "': expected an integer in 1.." +

@@ -70,10 +70,13 @@ class CampaignTest : public ::testing::Test {
                              "  - {component: ir_front, kind: bias, magnitude: -0.08, vehicle: 1, "
                              "start_s: 10}\n");
   }
+  // One run at a time unless a test asks for more: the suite's real-time integration tests run
+  // beside the unit tests, and a campaign takes every core by default.
   CommandResult Evaluate(const std::string& extra) const {
-    return RunCommand(
-        FdiBinary() + " evaluate --campaign " + campaign_ + " --rows " + rows_ + " --json " + extra,
-        /*merge_stderr=*/false);
+    return RunCommand(FdiBinary() + " evaluate --campaign " + campaign_ + " --rows " + rows_ +
+                          " --json " +
+                          (extra.find("--jobs") == std::string::npos ? "--jobs 1 " : "") + extra,
+                      /*merge_stderr=*/false);
   }
   std::string scenario_, campaign_, rows_;
 };
