@@ -34,7 +34,7 @@
 # command above for its host; the console host's alarms shown here, its page forwarded.
 #
 # Defaults: SCENARIO deploy/scenarios/paper_c.yaml; time-scale 1 (real time; 10 runs paper C
-# in 10 s); duration the scenario's; profile default (shared memory + UDP); domain 0;
+# in 10 s); duration the scenario's; profile default (UDPv4, multicast discovery); domain 0;
 # db out/alarms.sqlite (kept across runs); build dir build/; web console on port 8080 of the
 # loopback; tick 0 agreed by the agents (--epoch sets it). --keep-console leaves the console (and its page)
 # running after the run, until Ctrl-C. Logs go to out/launch/ (with --site: out/launch/HOST/),
@@ -46,7 +46,10 @@
 # --secure: DDS Security for every process (authenticated, encrypted, access control by role;
 # docs/SECURITY.md), with the PKI in out/security or --pki DIR, made by
 # deploy/security/make_pki.sh when it lacks an identity the run needs (the CA is kept). With
-# --site --host, copy the same folder to every machine first.
+# --site --host, copy the same folder to every machine first. Discovery is then unicast: to
+# 127.0.0.1 on this machine, to every emulated host with --lab (--peers; a site inventory says
+# `discovery: unicast`): Debian's Fast DDS 2.9.1 races when secure participants that start
+# together find each other over multicast (docs/SECURITY.md).
 # Supervision: a console, monitor or agent that crashes (a signal, or an exit status other than
 # 0 and 2) is started again after 1, 2, 4 … 30 s, up to 5 times a minute, with a line on the
 # terminal and in LOGS/restarts.log (deploy/lib/supervise.sh; systemd units for real machines
@@ -312,7 +315,18 @@ else
   ensure_pki "$n"
 fi
 dds_extra+=(${qos_variant:+--qos-variant "$qos_variant"} "${secure_args[@]+"${secure_args[@]}"}")
-dds=(--domain "$domain" --profile "$profile" "${dds_extra[@]+"${dds_extra[@]}"}")
+# secure_discovery PEERS: under DDS Security a multicast profile's participants announce
+# themselves to PEERS instead (unicast discovery, docs/SECURITY.md).
+secure_peers=()
+secure_discovery() {
+  [ $secure -eq 1 ] && [ -z "$site" ] || return 0
+  case $profile in
+    default|udp_only) secure_peers=(--peers "$1")
+      echo "launch_platoon: discovery unicast to $1 (multicast discovery races under DDS Security in Fast DDS 2.9.1)" ;;
+  esac
+}
+[ -n "$lab" ] || secure_discovery 127.0.0.1
+dds=(--domain "$domain" --profile "$profile" "${dds_extra[@]+"${dds_extra[@]}"}" "${secure_peers[@]+"${secure_peers[@]}"}")
 run_args=(--scenario "$scenario")
 [ -n "$duration" ] && run_args+=(--duration "$duration")
 
@@ -355,9 +369,10 @@ if [ -n "$lab" ]; then
     exit 2
   fi
   profile=udp_only
-  dds=(--domain "$domain" --profile "$profile" ${qos_variant:+--qos-variant "$qos_variant"}
-    "${secure_args[@]+"${secure_args[@]}"}")
   "$root/deploy/netlab.sh" up --name "$lab" --agents "$n" --owner $$
+  secure_discovery "$("$root/deploy/netlab.sh" hosts --name "$lab" | awk '{print $2}' | paste -sd,)"
+  dds=(--domain "$domain" --profile "$profile" ${qos_variant:+--qos-variant "$qos_variant"}
+    "${secure_args[@]+"${secure_args[@]}"}" "${secure_peers[@]+"${secure_peers[@]}"}")
 fi
 
 # alive_for PID TENTHS WHAT: PID still runs after TENTHS × 0.1 s, else stop with its message.

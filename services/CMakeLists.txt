@@ -26,6 +26,7 @@ add_library(fdi_services_common STATIC
   common/src/metrics.cpp
   common/src/runtime.cpp
   common/src/security.cpp
+  common/src/unicast_discovery.cpp
   common/src/topics.cpp
   common/src/conversions.cpp)
 add_library(fdi::services_common ALIAS fdi_services_common)

@@ -45,6 +45,13 @@ if [ ${#secure[@]} -gt 0 ]; then
   grep -q "host_console info security: identity console_main" "$WORK/launch.log" ||
     fail "the console did not run secure"
   [ "$(stat -c %a "$WORK/pki/identities/p0_monitor/key.pem")" = 600 ] || fail "a key is not 0600"
+  # Unicast discovery to every emulated host (Fast DDS 2.9.1's race over multicast), and no
+  # service warned of multicast discovery under security.
+  grep -qE "discovery unicast to 10\.213\.[0-9]+\.[0-9]+(,10\.213\.[0-9]+\.[0-9]+){4}" \
+    "$WORK/launch.log" || fail "the launcher did not make the lab's discovery unicast to its 5 hosts"
+  if grep -q "security: .*multicast group" "$WORK/launch.log" "$WORK"/launch/*.log; then
+    fail "a service warned of multicast discovery under security"
+  fi
 fi
 if ip netns list | grep -q "^$lab-"; then fail "namespaces of $lab left after the run"; fi
 STATUS=0

@@ -128,5 +128,21 @@ permissions_of "$d" "$(pki_stamp -1)" "$(pki_stamp 1)" p0_vehicle_0
 expect_refused "subject not granted" "$d" permissions.p7s "grants nothing to CN="
 
 log "$CASES cases refused by every service"
+
+# The good PKI over multicast discovery is warned of (Fast DDS 2.9.1's SecurityManager race,
+# docs/SECURITY.md); over unicast discovery (--peers) it is not; a bad peer address exits 2.
+timeout 20 "$BIN/dds_spy" --duration 0.5 "${DDS_ARGS[@]}" --secure "$GOOD" --identity p0_monitor >"$WORK/multicast.txt" 2>&1 ||
+  fail "a secure dds_spy failed: $(tail -3 "$WORK/multicast.txt")"
+grep -q "security: its discovery announces to the multicast group" "$WORK/multicast.txt" ||
+  fail "no warning of multicast discovery under security: $(tail -3 "$WORK/multicast.txt")"
+timeout 20 "$BIN/dds_spy" --duration 0.5 "${DDS_ARGS[@]}" --secure "$GOOD" --identity p0_monitor --peers 127.0.0.1 \
+  >"$WORK/unicast.txt" 2>&1 || fail "a secure dds_spy with --peers failed: $(tail -3 "$WORK/unicast.txt")"
+if grep -q "multicast group" "$WORK/unicast.txt"; then fail "warned of multicast discovery with --peers"; fi
+rc=0
+timeout 20 "$BIN/rsu_monitor" --scenario "$SRC/deploy/scenarios/paper_c.yaml" "${DDS_ARGS[@]}" \
+  --peers 127.0.0.1,10.0.0.300 >"$WORK/bad_peer.txt" 2>&1 || rc=$?
+[ $rc -eq 2 ] && grep -q "'10.0.0.300' is not an IPv4 address" "$WORK/bad_peer.txt" ||
+  fail "a bad --peers address: status $rc, $(tail -2 "$WORK/bad_peer.txt")"
+log "multicast discovery under security warned of; --peers not; a bad peer refused"
 STATUS=0
 log "ok"

@@ -31,6 +31,10 @@ pki_governance >"$INTRUDER/governance.xml"
 pki_sign "$OTHER" "$INTRUDER/permissions.xml" "$INTRUDER/permissions.p7s"
 pki_sign "$OTHER" "$INTRUDER/governance.xml" "$INTRUDER/governance.p7s"
 
+# Unicast discovery, as deploy/run.sh --secure has it: over multicast, Fast DDS 2.9.1's
+# SecurityManager races when participants that start together find each other (docs/SECURITY.md:
+# a vehicle its monitor never authenticates, or an abort).
+DDS_ARGS+=(--peers 127.0.0.1)
 PLAIN_ARGS=("${DDS_ARGS[@]}")
 DDS_ARGS+=(--secure "$GOOD")
 SCENARIO=$SRC/deploy/scenarios/paper_c.yaml
@@ -65,6 +69,9 @@ for r in rogue_plain rogue_other rogue_intruder forge_intruder; do wait_exit "$r
 
 log "$(monitor_summary)"
 expect_paper_c_diagnoses
+if grep -q "security: .*multicast group" "$WORK"/*.log; then
+  fail "a participant warned of multicast discovery under --peers"
+fi
 for s in "${SPIES[@]}"; do
   line=$(grep -o "spy: [0-9]* readers, matched writers total [0-9]*, samples total [0-9]*" \
     "$WORK/$s.log") || fail "$s printed no total"

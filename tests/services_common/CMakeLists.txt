@@ -30,3 +30,7 @@ target_link_libraries(checked_type_test PRIVATE fdi::services_common)
 # The platoon's tick clock: which ticks a vehicle may have written by now (no DDS).
 fdi_add_test(platoon_schedule_test platoon_schedule_test.cpp)
 target_link_libraries(platoon_schedule_test PRIVATE fdi_platoon_schedule)
+# --peers (unicast discovery) and which participant profiles expose DDS Security to Fast DDS
+# 2.9.1's discovery race (the shipped profiles file; no participant).
+fdi_add_test(unicast_discovery_test unicast_discovery_test.cpp)
+target_link_libraries(unicast_discovery_test PRIVATE fdi::services_common)

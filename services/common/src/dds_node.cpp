@@ -16,6 +16,7 @@
 #include "fdi/services/security.hpp"
 #include "fdi/services/shm_janitor.hpp"
 #include "fdi/services/topics.hpp"
+#include "fdi/services/unicast_discovery.hpp"
 
 namespace fdi::services {
 
@@ -116,12 +117,22 @@ DdsNode::DdsNode(const NodeConfig& config) : config_(config) {
     qos.transport().user_transports.push_back(
         std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   }
+  if (!config_.peers.empty()) SetUnicastPeers(config_.peers, &qos);
   if (secure()) {
     // Checked here: Fast DDS 2.9.1 mostly says "initialization error" without a reason.
     const SecurityFiles files = SecurityFilesOf(config_.secure_dir, config_.identity);
     const std::string subject = CheckSecurityFiles(files);
     AddSecurityProperties(files, &qos.properties());
     spdlog::info("security: identity {} ({}), PKI {}", files.identity, subject, config_.secure_dir);
+    if (kFastDdsSecureDiscoveryRace) {
+      if (const std::string why = MulticastDiscoveryHazard(qos); !why.empty()) {
+        spdlog::warn(
+            "security: {}: with Fast DDS {} two participants that start together may never "
+            "authenticate, or a process may abort (a race fixed upstream in 2.9.2; "
+            "docs/SECURITY.md)",
+            why, FASTRTPS_VERSION_STR);
+      }
+    }
   }
   // What participants killed hard left in shared memory (a restarted one could stay deaf).
   const ShmCleanup shm = RemoveZombieShmFiles();

@@ -112,6 +112,11 @@ void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level) {
                "keep the shared-memory transport of a profile with Fast DDS's built-in ones "
                "(default: UDPv4 alone; a process restarted after kill -9 on shared memory can "
                "stay deaf to its live peers, docs/ROBUSTNESS.md)");
+  app.add_option("--peers", node->peers,
+                 "unicast discovery: IPv4 addresses (comma-separated) to announce this "
+                 "participant to, instead of the multicast group (every participant of those "
+                 "hosts is found; use it under --secure, docs/SECURITY.md)")
+      ->delimiter(',');
   app.add_option("--profiles-file", node->profiles_file,
                  "XML profiles (default: $FDI_PROFILES_FILE or deploy/profiles/fdi_profiles.xml)");
   app.add_option("--qos-variant", node->qos_variant,

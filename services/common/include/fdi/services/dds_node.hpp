@@ -49,6 +49,9 @@ struct NodeConfig {
   /// the zombie janitor already in), a restarted monitor in 2 of 11 runs of
   /// integration.monitor_restart (samples=0), none of 8 on UDPv4.
   bool shared_memory = false;
+  /// Unicast discovery (`--peers`): the IPv4 addresses this participant announces itself to,
+  /// instead of the multicast group (SetUnicastPeers). Empty: the profile's discovery.
+  std::vector<std::string> peers;
 };
 
 /// $FDI_PROFILES_FILE, else the deploy/profiles/fdi_profiles.xml of the source tree.
