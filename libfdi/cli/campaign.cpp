@@ -417,7 +417,7 @@ CampaignRow RunCampaignRun(const Campaign& campaign, const CampaignRun& run) {
   const FaultFreeTime fault_free(result.faults, result.duration_s, campaign.horizon_s);
   row.fault_free_s = fault_free.seconds;
   for (const decision::FdiEvent& e : result.events) {
-    if (e.type == decision::EventType::kAlarmRaised && fault_free.Contains(e.t_s)) {
+    if (IsAlarm(e) && fault_free.Contains(e.t_s)) {
       ++row.false_alarms;
       row.system_false_alarms += e.level == decision::EventLevel::kSystem;
     }

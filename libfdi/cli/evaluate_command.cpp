@@ -246,8 +246,18 @@ void PrintSensitivity(const std::vector<CampaignClassSummary>& classes,
     if (c.fault_class == "none") continue;
     const double smallest =
         SmallestReliablyDetected(points, c.detector, c.threshold_scale, c.fault_class);
+    // A stuck reading or a dropout has no size: "none" would read as "never detected".
+    bool sized = false;
+    for (const CampaignSensitivityPoint& p : points) {
+      sized = sized || (p.detector == c.detector && p.threshold_scale == c.threshold_scale &&
+                        p.fault_class == c.fault_class && !std::isnan(p.magnitude));
+    }
     char head[160];
-    std::snprintf(head, sizeof head, std::isfinite(smallest) ? "%.4g" : "none", smallest);
+    std::snprintf(head, sizeof head,
+                  !sized                    ? "- (a fault without a size)"
+                  : std::isfinite(smallest) ? "%.4g"
+                                            : "none",
+                  smallest);
     std::printf("%-12s %-26s smallest size detected in >= 95 %% of runs: %s\n",
                 DetectorLabel(c.detector, c.threshold_scale).c_str(), c.fault_class.c_str(), head);
     for (const CampaignSensitivityPoint& p : points) {

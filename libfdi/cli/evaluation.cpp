@@ -11,9 +11,12 @@ std::string Label(int vehicle, const std::string& component) {
   return "vehicle " + std::to_string(vehicle) + " " + component;
 }
 
-bool IsAlarm(const decision::FdiEvent& e) { return e.type == decision::EventType::kAlarmRaised; }
-
 }  // namespace
+
+bool IsAlarm(const decision::FdiEvent& e) {
+  return e.type == decision::EventType::kAlarmRaised ||
+         (decision::IsDiagnosis(e.type) && e.level == decision::EventLevel::kData);
+}
 
 double EvaluationMetrics::DelayPercentile(const std::vector<double>& delays, double p) {
   if (delays.empty()) return std::numeric_limits<double>::quiet_NaN();

@@ -64,6 +64,11 @@ struct FaultScore {
   /// Whether the diagnosis names the fault's vehicle and component.
   bool correct(const sim::FaultSpec& f) const;
 };
+/// What tells an operator that something is wrong, for detection and false alarms: a raised
+/// alarm, or the diagnosis of a sensor that gives no valid reading (decision::DataFaultDiagnoser,
+/// level data: no alarm comes before it).
+bool IsAlarm(const decision::FdiEvent& e);
+
 /// `alarm_level`: count only the alarms of that level as the detection (the system level's own,
 /// for an ROC); none: either level.
 FaultScore ScoreFault(const std::vector<decision::FdiEvent>& events, const sim::FaultSpec& f,

@@ -133,7 +133,20 @@ TEST_P(InvalidData, IsReportedAndBlamesNoOtherVehicle) {
     }
   });
   bool reported = false, restored = false;
+  int data_diagnoses = 0;
   for (const FdiEvent& e : events) {
+    if (e.type == EventType::kDiagnosis && e.level == EventLevel::kData) {
+      // Refused for the whole 3 s while the vehicle's other sensors are valid: the sensor is
+      // diagnosed once, pipeline::PipelineOptions::data_fault_s after its first refusal.
+      ++data_diagnoses;
+      EXPECT_EQ(e.vehicle, kVehicle) << Describe(events);
+      EXPECT_EQ(e.component, FieldName(c.field)) << Describe(events);
+      EXPECT_GE(e.onset_s, kFrom);
+      EXPECT_NEAR(e.t_s - e.onset_s, 1.0, 0.011);
+      EXPECT_LT(e.t_s, kTo + 0.2);
+      EXPECT_FALSE(e.reason.empty());
+      continue;
+    }
     const bool about_field =
         e.component == FieldName(c.field) &&
         (c.field == Field::kRoadside ? e.spacing == kVehicle - 1 : e.vehicle == kVehicle);
@@ -155,6 +168,10 @@ TEST_P(InvalidData, IsReportedAndBlamesNoOtherVehicle) {
     EXPECT_TRUE(reported) << Describe(events);
     EXPECT_TRUE(restored) << Describe(events);
   }
+  // A vehicle's own sensor is diagnosed; the roadside sensor is the RSU's (its data events
+  // say it) and v_ref no sensor's.
+  const bool vehicle_sensor = c.field != Field::kVRef && c.field != Field::kRoadside;
+  EXPECT_EQ(data_diagnoses, vehicle_sensor ? 1 : 0) << Describe(events);
 }
 
 std::vector<Case> AllCases() {

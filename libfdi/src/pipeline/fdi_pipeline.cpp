@@ -119,6 +119,7 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
   }
   component_thresholds_ = ComponentThresholds(o_.fdi);
   isolator_ = decision::TwoLevelIsolator(n_, channel_vehicle_, channel_name_, IsolatorFrom(o_));
+  data_faults_ = decision::DataFaultDiagnoser(n_, o_.data_fault_s);
   roadside_validators_.assign(
       n_ - 1, residual::SensorValidator(0.0, kMaxSpacing_m,
                                         residual::ComponentResidualOptions{}.stuck_samples));
@@ -142,16 +143,20 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
   snapshot_.component_flags.assign(n_, 0);
 }
 
-void FdiPipeline::EmitDataEvents(int vehicle, double t_s, std::vector<FdiEvent>* events) {
+void FdiPipeline::EmitDataEvents(int vehicle, double t_s, bool arrived,
+                                 std::vector<FdiEvent>* events) {
+  decision::SensorStatuses status;
   for (int k = 0; k < residual::kMonitoredSensorCount; ++k) {
     const sim::Component c = residual::kMonitoredSensorTable[k].component;
     const residual::DataStatus now = components_[vehicle].data_status(c);
+    status[k] = now;
     residual::DataStatus& before = reported_status_[vehicle][k];
     if (now == before) continue;
     events->push_back(
         decision::SensorDataChange(t_s, vehicle, sim::ComponentName(c), ReasonOf(now)));
     before = now;
   }
+  data_faults_.Step(vehicle, t_s, arrived, status, events);
 }
 
 void FdiPipeline::CheckFrame(const MonitorFrame& frame) const {
@@ -185,7 +190,7 @@ void FdiPipeline::StepComponentResiduals(const MonitorFrame& frame, std::vector<
     const bool front_ok = i > 0 && reported_roadside_[i - 1] == residual::DataStatus::kValid;
     const bool rear_ok = i < n_ - 1 && reported_roadside_[i] == residual::DataStatus::kValid;
     components_[i].Step(frame.samples[i], front_ok ? z_(i - 1) : NAN, rear_ok ? z_(i) : NAN);
-    EmitDataEvents(i, frame.t_s, events);
+    EmitDataEvents(i, frame.t_s, HasReading(frame.samples[i]), events);
     if (components_[i].data_status(sim::Component::kAccelerometer) ==
         residual::DataStatus::kValid) {
       O_(i) = frame.samples[i].accel_m_s2;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "fdi/decision/data_fault_diagnoser.hpp"
 #include "fdi/decision/fdi_event.hpp"
 #include "fdi/decision/persistence_check.hpp"
 #include "fdi/decision/residual_evaluator.hpp"
@@ -73,7 +74,10 @@ class FdiPipeline {
   void StepSystemLevel(double t_s, bool warm, std::vector<decision::FdiEvent>* events);
   /// The component flags of every vehicle (component-level alarms).
   void StepComponentFlags(double t_s, bool warm, std::vector<decision::FdiEvent>* events);
-  void EmitDataEvents(int vehicle, double t_s, std::vector<decision::FdiEvent>* events);
+  /// The data events of a vehicle's sensors and their diagnosis (`arrived`: its sample carries
+  /// a reading).
+  void EmitDataEvents(int vehicle, double t_s, bool arrived,
+                      std::vector<decision::FdiEvent>* events);
 
   PipelineOptions o_;
   int n_;
@@ -87,6 +91,7 @@ class FdiPipeline {
   std::vector<std::array<decision::PersistenceCheck, residual::kComponentResidualCount>> flaggers_;
   std::array<double, residual::kComponentResidualCount> component_thresholds_;
   decision::TwoLevelIsolator isolator_;
+  decision::DataFaultDiagnoser data_faults_;  ///< Sensors that give no valid reading.
   std::vector<residual::SensorValidator> roadside_validators_;
   // Per vehicle and monitored sensor (kMonitoredSensorTable), the status last reported.
   std::vector<std::array<residual::DataStatus, residual::kMonitoredSensorCount>> reported_status_;

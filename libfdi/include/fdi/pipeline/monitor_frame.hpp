@@ -21,6 +21,9 @@ struct MonitorFrame {
 MonitorFrame ToMonitorFrame(const sim::Frame& frame);
 void ToMonitorFrame(const sim::Frame& frame, MonitorFrame* out);  ///< Allocation-free reuse.
 
+/// Whether the sample carries a reading (a vehicle absent from a frame has none).
+bool HasReading(const sim::SensorSample& s);
+
 /// Whether some vehicle's sample in `frame` has a reading: a frame of missing samples only
 /// (a restarted monitor hears the platoon's truth, hence its roadside spacings, before its
 /// samples) carries no data to warm the filters up on.

@@ -31,6 +31,9 @@ struct PipelineOptions {
   double component_clear_fraction = 0.8;
   /// A component-only signature must hold this long before it is diagnosed [s].
   double component_settle_s = 1.0;
+  /// A sensor whose readings are all refused this long, while its vehicle's other sensors give
+  /// valid ones, is diagnosed faulty (decision::DataFaultDiagnoser) [s].
+  double data_fault_s = 1.0;
   /// The GLR learns the residuals' noise from here to the end of the warm-up: the bank's start
   /// transient has decayed below 1 % by then (ln(100)/2 s for λ = −2 s⁻¹, DESIGN §4) [s].
   double noise_estimation_start_s = 2.5;
