@@ -287,5 +287,25 @@ TEST_F(CampaignTest, BadCampaignsAreRefusedNamingTheLineAndKey) {
       << "--seeds is --scenario's";
 }
 
+// The shipped campaigns load and expand to the run counts docs/EVALUATION.md gives for them (a
+// report of no rows runs nothing, and exits 1: the campaign is not complete).
+TEST(ShippedCampaigns, LoadWithTheRunCountsTheDocsGive) {
+  const std::map<std::string, int> documented = {
+      {"small", 56}, {"large", 4920}, {"roc", 4320}, {"sensitivity", 414}};
+  for (const auto& [name, runs] : documented) {
+    const std::string file = std::string(FDI_SOURCE_DIR) + "/deploy/campaigns/" + name + ".yaml";
+    const std::string rows = Temp("shipped_" + name + ".csv");
+    std::remove(rows.c_str());
+    const CommandResult r = RunCommand(FdiBinary() + " evaluate --campaign " + file + " --rows " +
+                                       rows + " --report-only");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("campaign " + name + ": " + std::to_string(runs) + " runs"),
+              std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("0 of " + std::to_string(runs) + " runs"), std::string::npos)
+        << r.output;
+  }
+}
+
 }  // namespace
 }  // namespace fdi::testing
