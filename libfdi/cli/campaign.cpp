@@ -49,14 +49,15 @@ class CampaignReader {
     }
     if (!root.IsMap()) Fail(root, "", "a campaign is a map (scenarios, faults, seeds, ...)");
     static const std::set<std::string> kKeys{
-        "name",       "scenarios", "vehicles", "detectors", "threshold_scales", "seeds",
-        "duration_s", "horizon_s", "faults",   "sample",    "sample_seed",      "comment"};
+        "name",         "scenarios",   "vehicles",   "detectors", "threshold_scales",
+        "gain_spreads", "seeds",       "duration_s", "horizon_s", "faults",
+        "sample",       "sample_seed", "comment"};
     for (const auto& kv : root) {
       const std::string key = kv.first.as<std::string>();
       if (kKeys.count(key) == 0) {
         Fail(kv.first, key,
-             "unknown key (name, scenarios, vehicles, detectors, threshold_scales, seeds, "
-             "duration_s, horizon_s, faults, sample, sample_seed, comment)");
+             "unknown key (name, scenarios, vehicles, detectors, threshold_scales, "
+             "gain_spreads, seeds, duration_s, horizon_s, faults, sample, sample_seed, comment)");
       }
     }
     Campaign c;
@@ -91,6 +92,16 @@ class CampaignReader {
       scales =
           List<double>(root["threshold_scales"], "threshold_scales",
                        [&](const YAML::Node& n, const std::string& at) { return Positive(n, at); });
+    }
+    // Unequal gains: each run's k_i spread by ± this share (model::SpreadGains).
+    std::vector<double> spreads{0.0};
+    if (root["gain_spreads"]) {
+      spreads = List<double>(root["gain_spreads"], "gain_spreads",
+                             [&](const YAML::Node& n, const std::string& at) {
+                               const double x = Real(n, at);
+                               if (!(x >= 0.0 && x < 1.0)) Fail(n, at, "a share within [0, 1)");
+                               return x;
+                             });
     }
     std::vector<std::uint64_t> seeds;
     const YAML::Node s = root["seeds"];
@@ -151,19 +162,22 @@ class CampaignReader {
           }
           faults_here.push_back(f);
         }
-        for (const std::string& d : detectors) {
-          for (double x : scales) {
-            for (const std::optional<sim::FaultSpec>& f : faults_here) {
-              for (std::uint64_t seed : seeds) {
-                CampaignRun r;
-                r.scenario = scenario;
-                r.scenario_name = std::filesystem::path(scenario).stem().string();
-                r.vehicles = n;
-                r.detector = d;
-                r.threshold_scale = x;
-                r.fault = f;
-                r.seed = seed;
-                c.runs.push_back(std::move(r));
+        for (double g : spreads) {
+          for (const std::string& d : detectors) {
+            for (double x : scales) {
+              for (const std::optional<sim::FaultSpec>& f : faults_here) {
+                for (std::uint64_t seed : seeds) {
+                  CampaignRun r;
+                  r.scenario = scenario;
+                  r.scenario_name = std::filesystem::path(scenario).stem().string();
+                  r.vehicles = n;
+                  r.gain_spread = g;
+                  r.detector = d;
+                  r.threshold_scale = x;
+                  r.fault = f;
+                  r.seed = seed;
+                  c.runs.push_back(std::move(r));
+                }
               }
             }
           }
@@ -363,7 +377,8 @@ const char* const kColumns[] = {"key",
                                 "diagnosed_component",
                                 "isolation_delay_s",
                                 "outcome",
-                                "wall_s"};
+                                "wall_s",
+                                "gain_spread"};
 constexpr std::size_t kColumnCount = sizeof kColumns / sizeof kColumns[0];
 
 std::vector<std::string> Split(const std::string& line) {
@@ -387,8 +402,9 @@ std::string CampaignRun::Key() const {
         (std::isfinite(fault->end_s) ? Number(fault->end_s) : std::string("inf"));
   }
   const std::string scale = threshold_scale == 1.0 ? "" : "|x=" + Number(threshold_scale);
-  return scenario_name + "|n=" + std::to_string(vehicles) + "|" + detector + scale + "|" + f +
-         "|seed=" + std::to_string(seed);
+  const std::string spread = gain_spread == 0.0 ? "" : "|g=" + Number(gain_spread);
+  return scenario_name + "|n=" + std::to_string(vehicles) + spread + "|" + detector + scale + "|" +
+         f + "|seed=" + std::to_string(seed);
 }
 
 Campaign LoadCampaign(const std::string& path) { return CampaignReader(path).Read(); }
@@ -400,6 +416,7 @@ CampaignRow RunCampaignRun(const Campaign& campaign, const CampaignRun& run) {
   source.seed = run.seed;
   source.detector = *decision::ParseDetectorKind(run.detector);
   source.threshold_scale = run.threshold_scale;
+  source.gain_spread = run.gain_spread;
   source.vehicles = run.vehicles;
   source.duration_s = campaign.duration_s;
   source.faults =
@@ -412,6 +429,7 @@ CampaignRow RunCampaignRun(const Campaign& campaign, const CampaignRun& run) {
   row.vehicles = run.vehicles;
   row.detector = run.detector;
   row.threshold_scale = run.threshold_scale;
+  row.gain_spread = run.gain_spread;
   row.seed = run.seed;
   row.duration_s = result.duration_s;
   const FaultFreeTime fault_free(result.faults, result.duration_s, campaign.horizon_s);
@@ -469,7 +487,7 @@ std::string CampaignCsvLine(const CampaignRow& r) {
     << r.system_false_alarms << ',' << (r.detected ? 1 : 0) << ',' << Number(r.detection_delay_s)
     << ',' << (r.system_detected ? 1 : 0) << ',' << Number(r.system_detection_delay_s) << ','
     << r.diagnosed_vehicle << ',' << r.diagnosed_component << ',' << Number(r.isolation_delay_s)
-    << ',' << r.outcome << ',' << Number(r.wall_s);
+    << ',' << r.outcome << ',' << Number(r.wall_s) << ',' << Number(r.gain_spread);
   return o.str();
 }
 
@@ -541,6 +559,8 @@ std::vector<CampaignRow> ReadCampaignRows(const std::string& path) {
     r.isolation_delay_s = real(21);
     r.outcome = c[22];
     r.wall_s = real(23);
+    r.gain_spread = real(24);
+    if (!(r.gain_spread >= 0.0 && r.gain_spread < 1.0)) throw bad("gain_spread '" + c[24] + "'");
     static const std::set<std::string> kOutcomes{"correct", "wrong_vehicle", "wrong_component",
                                                  "none", "fault_free"};
     if (kOutcomes.count(r.outcome) == 0) throw bad("outcome '" + r.outcome + "'");

@@ -23,10 +23,11 @@ struct CampaignRun {
   double threshold_scale = 1.0;  ///< The detector's threshold × this (an ROC's operating point).
   std::optional<sim::FaultSpec> fault;
   std::uint64_t seed = 1;
+  double gain_spread = 0.0;  ///< Unequal gains (model::SpreadGains); 0: the scenario's.
 
   /// What identifies the run among the rows (a resumed campaign skips the runs it has):
   /// "paper_a|n=5|adaptive|ir_front/bias/-0.08/v1/20-inf|seed=3" (with "|x=2" after the
-  /// detector for a threshold scale other than 1).
+  /// detector for a threshold scale other than 1, "|g=0.3" after the size for a gain spread).
   std::string Key() const;
 };
 
@@ -54,6 +55,7 @@ struct CampaignRow {
   int vehicles = 0;
   std::string detector;
   double threshold_scale = 1.0;
+  double gain_spread = 0.0;        ///< Unequal gains of the run (CampaignRun::gain_spread).
   std::string component = "none";  ///< The fault's; "none" for a fault-free run.
   std::string kind;
   double magnitude = std::numeric_limits<double>::quiet_NaN();

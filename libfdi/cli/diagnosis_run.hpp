@@ -22,6 +22,9 @@ struct DiagnosisSource {
   std::optional<double> duration_s;
   std::optional<std::vector<sim::FaultSpec>> faults;
   double threshold_scale = 1.0;  ///< PipelineOptions::threshold_scale.
+  /// Unequal gains: the scenario's k_i spread by model::SpreadGains with the run's seed (0: as
+  /// the scenario gives them). The FDI knows the gains it runs with, as the RSU would.
+  double gain_spread = 0.0;
 };
 
 /// Called after every frame with the pipeline's state (for plots and progress).

@@ -173,6 +173,43 @@ TEST_F(CampaignTest, TheSummaryIsWhatTheRowsSayAndWhatTheTheoryPromises) {
   EXPECT_EQ(nlohmann::json::parse(again.output)["summary"], j["summary"]);
 }
 
+// Unequal gains (gain_spreads): the same grid at each spread, its rows marked with it; at
+// ±30 % gains the FDI, which knows them, still raises nothing fault-free at cruise and still
+// isolates the 8 cm front IR bias to vehicle 1.
+TEST_F(CampaignTest, UnequalGainsAreOneMoreAxisAndTheFdiStillHolds) {
+  WriteFile(campaign_, ReadFile(campaign_) + "gain_spreads: [0, 0.3]\n");
+  const CommandResult r = Evaluate("--jobs 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rows = Rows(rows_);
+  ASSERT_EQ(rows.size(), 8u);
+  int spread = 0;
+  for (const auto& row : rows) {
+    const bool unequal = row.at("gain_spread") == "0.3";
+    EXPECT_TRUE(unequal || row.at("gain_spread") == "0") << row.at("gain_spread");
+    EXPECT_EQ(row.at("key").find("|g=0.3|") != std::string::npos, unequal) << row.at("key");
+    spread += unequal;
+    if (row.at("component") == "none") {
+      EXPECT_EQ(row.at("false_alarms"), "0") << row.at("key");
+    } else {
+      EXPECT_EQ(row.at("outcome"), "correct") << row.at("key");
+      EXPECT_EQ(row.at("diagnosed_vehicle"), "1");
+    }
+  }
+  EXPECT_EQ(spread, 4);
+  // The spread changes the platoon: its runs do not reproduce the equal-gain ones.
+  std::map<std::string, std::string> delay_by_run;
+  int differ = 0;
+  for (const auto& row : rows) {
+    if (row.at("component") == "none") continue;
+    std::string key = row.at("key");
+    const auto g = key.find("|g=0.3");
+    if (g != std::string::npos) key.erase(g, 6);
+    auto [it, first] = delay_by_run.emplace(key, row.at("isolation_delay_s"));
+    if (!first) differ += it->second != row.at("isolation_delay_s");
+  }
+  EXPECT_GT(differ, 0) << "gain_spreads changed nothing";
+}
+
 // The ROC's operating points (threshold_scales): a higher threshold can only make the first
 // alarm later or never — every detector's statistic is the same trajectory against a threshold
 // scaled up, and an alarm needs it above for N_c samples — so a fault-free run with no system
@@ -276,6 +313,8 @@ TEST_F(CampaignTest, BadCampaignsAreRefusedNamingTheLineAndKey) {
   refused(base + "faults: [none]\ndetectors: [magic]\n",
           "detectors[0]: adaptive, fixed, cusum or glr");
   refused(base + "faults: [none, none]\n", "in the grid twice");
+  refused(base + "faults: [none]\ngain_spreads: [0, 1.2]\n",
+          ":4: gain_spreads[1]: a share within [0, 1)");
   // A rows file that is not a campaign's.
   WriteFile(Temp("other.csv"), "a,b,c\n1,2,3\n");
   const CommandResult r = RunCommand(FdiBinary() + " evaluate --campaign " + campaign_ +
@@ -291,7 +330,7 @@ TEST_F(CampaignTest, BadCampaignsAreRefusedNamingTheLineAndKey) {
 // report of no rows runs nothing, and exits 1: the campaign is not complete).
 TEST(ShippedCampaigns, LoadWithTheRunCountsTheDocsGive) {
   const std::map<std::string, int> documented = {
-      {"small", 56}, {"large", 4920}, {"roc", 4320}, {"sensitivity", 414}};
+      {"small", 56}, {"large", 4920}, {"roc", 4320}, {"sensitivity", 414}, {"unequal_gains", 414}};
   for (const auto& [name, runs] : documented) {
     const std::string file = std::string(FDI_SOURCE_DIR) + "/deploy/campaigns/" + name + ".yaml";
     const std::string rows = Temp("shipped_" + name + ".csv");

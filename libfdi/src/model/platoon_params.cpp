@@ -64,4 +64,28 @@ void PlatoonParams::Validate() const {
   if (!std::isfinite(origin.heading_deg)) Fail("origin.heading_deg", "finite", origin.heading_deg);
 }
 
+namespace {
+
+// splitmix64 (Steele, Lea, Flood 2014): a fixed, portable mix of one 64-bit word.
+std::uint64_t SplitMix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+void SpreadGains(double spread, std::uint64_t seed, PlatoonParams* platoon) {
+  if (!(spread >= 0.0 && spread < 1.0)) {
+    throw InvalidArgument("a gain spread must be within [0, 1) (got " + std::to_string(spread) +
+                          ")");
+  }
+  for (std::size_t i = 0; i < platoon->gains.size(); ++i) {
+    const std::uint64_t bits = SplitMix64(SplitMix64(seed) ^ (i + 1));
+    const double u = 2.0 * static_cast<double>(bits >> 11) * 0x1.0p-53 - 1.0;  // [−1, 1)
+    platoon->gains[i] *= 1.0 + spread * u;
+  }
+}
+
 }  // namespace fdi::model

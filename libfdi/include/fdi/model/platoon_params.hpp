@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -43,5 +44,11 @@ struct PlatoonParams {
   ///         positive (got -1)".
   void Validate() const;
 };
+
+/// Unequal controller gains (a campaign's `gain_spreads`): each k_i multiplied by 1 + s·u_i,
+/// u_i uniform in [−1, 1), drawn from `seed` and i alone (splitmix64, the same on every
+/// platform and for any number of jobs). s = 0 leaves the gains as they are.
+/// @throws fdi::InvalidArgument unless 0 ≤ spread < 1 (every gain stays positive).
+void SpreadGains(double spread, std::uint64_t seed, PlatoonParams* platoon);
 
 }  // namespace fdi::model
