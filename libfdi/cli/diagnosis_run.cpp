@@ -62,9 +62,7 @@ DiagnosisResult RunDiagnosis(const DiagnosisSource& source, const FrameObserver&
     sc = scenario::LoadScenarioFile(*source.scenario, overrides);
     if (source.duration_s) sc->sim.duration_s = *source.duration_s;
     if (source.faults) sc->sim.faults = *source.faults;
-    if (source.gain_spread != 0.0) {
-      model::SpreadGains(source.gain_spread, sc->sim.seed, &sc->sim.platoon);
-    }
+    model::SpreadGains(source.gain_spread, sc->sim.seed, &sc->sim.platoon);  // 0: unchanged
     options = pipeline::OptionsFor(*sc, source.detector);
     options.threshold_scale = source.threshold_scale;
     result.name = sc->name;

@@ -31,8 +31,6 @@ class DataFaultDiagnoser {
   void Step(int vehicle, double t_s, bool arrived, const SensorStatuses& status,
             std::vector<FdiEvent>* events);
 
-  double confirm_s() const { return confirm_s_; }
-
  private:
   struct Sensor {
     double refused_since = 0.0;
