@@ -51,9 +51,10 @@ target_link_libraries(fdi_services_common PUBLIC fdi_platoon_schedule)
 
 # The agent's start agreement and its replay of the past are a library so that tests can use
 # them without DDS.
-add_library(fdi_vehicle_agent_lib STATIC vehicle_agent/tick_zero.cpp vehicle_agent/neighbour_replay.cpp)
+add_library(fdi_vehicle_agent_lib STATIC vehicle_agent/tick_zero.cpp vehicle_agent/neighbour_replay.cpp
+            vehicle_agent/fault_log.cpp)
 target_include_directories(fdi_vehicle_agent_lib PUBLIC vehicle_agent)
-target_link_libraries(fdi_vehicle_agent_lib PUBLIC fdi_platoon_schedule spdlog::spdlog
+target_link_libraries(fdi_vehicle_agent_lib PUBLIC fdi_platoon_schedule fdi::idl spdlog::spdlog
                       PRIVATE fdi_warnings)
 fdi_add_service(vehicle_agent vehicle_agent/main.cpp vehicle_agent/vehicle_agent_app.cpp)
 target_link_libraries(vehicle_agent PRIVATE fdi_vehicle_agent_lib)

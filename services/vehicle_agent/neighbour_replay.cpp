@@ -9,7 +9,8 @@
 namespace fdi::services {
 
 NeighbourReplay::NeighbourReplay(const sim::SimulationConfig& config,
-                                 const std::vector<int>& neighbours, std::int64_t ticks)
+                                 const std::vector<int>& neighbours, std::int64_t ticks,
+                                 const std::vector<LoggedFault>& faults)
     : vehicles_(neighbours) {
   const int n = config.platoon.vehicles();
   for (int v : vehicles_) {
@@ -21,7 +22,23 @@ NeighbourReplay::NeighbourReplay(const sim::SimulationConfig& config,
   sim::PlatoonSimulator simulator(config);
   ticks_ = std::max<std::int64_t>(0, std::min({ticks, kMaxTicks, config.ticks()}));
   position_m_.assign(vehicles_.size(), std::vector<double>(static_cast<std::size_t>(ticks_)));
+  std::vector<LoggedFault> pending = faults;
+  std::stable_sort(pending.begin(), pending.end(),
+                   [](const LoggedFault& a, const LoggedFault& b) { return a.tick < b.tick; });
+  auto next = pending.begin();
   for (std::int64_t k = 0; k < ticks_; ++k) {
+    for (; next != pending.end() && next->tick <= k; ++next) {
+      if (next->vehicle < 0 || next->vehicle >= n) {
+        problems_.push_back(Describe(*next) + ": no such vehicle");
+        continue;
+      }
+      try {
+        Apply(next->action, &simulator.vehicle(next->vehicle));
+        ++faults_replayed_;
+      } catch (const InvalidArgument& e) {
+        problems_.push_back(e.what());
+      }
+    }
     const sim::Frame& f = simulator.Step();
     for (std::size_t i = 0; i < vehicles_.size(); ++i) {
       position_m_[i][static_cast<std::size_t>(k)] =

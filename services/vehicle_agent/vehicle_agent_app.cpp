@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -129,7 +130,57 @@ void VehicleAgentApp::Announce(std::int64_t epoch_unix_ms) {
   m.epoch_unix_ms(epoch_unix_ms);
   m.time_scale(config_.time_scale);
   m.ticks(ticks_);
+  ToMessage(fault_log_, &m);
+  announced_epoch_ms_ = epoch_unix_ms;
   start_writer_->write(&m);
+}
+
+void VehicleAgentApp::MergeFaults(const msg::PlatoonStart& m) {
+  // A flood of bad announcements is said a few times, not once each.
+  const auto warn = [&](const std::string& line) {
+    if (++fault_log_warnings_ <= 5) spdlog::warn("{}", line);
+  };
+  std::vector<std::string> problems;
+  bool learned = false;
+  for (const LoggedFault& e : FromMessage(m, n_, &problems)) {
+    switch (fault_log_.Add(e)) {
+      case FaultLog::Merge::kAdded:
+        learned = true;
+        if (e.vehicle == config_.vehicle) own_past_.push_back(e);
+        break;
+      case FaultLog::Merge::kKnown:
+        break;
+      case FaultLog::Merge::kConflict:
+        warn(
+            fmt::format("vehicle {} announces '{}' as vehicle {}'s run-time fault {}, unlike the "
+                        "one known: ignored",
+                        m.vehicle_id(), Describe(e), e.vehicle, e.index));
+        break;
+      case FaultLog::Merge::kFull:
+        warn(fmt::format("the platoon's fault log holds {} entries already: '{}' not kept",
+                         FaultLog::kCapacity, Describe(e)));
+        break;
+    }
+  }
+  for (const std::string& p : problems) {
+    warn(fmt::format("vehicle {} announces {}: left out", m.vehicle_id(), p));
+  }
+  std::stable_sort(own_past_.begin(), own_past_.end(),
+                   [](const LoggedFault& a, const LoggedFault& b) { return a.tick < b.tick; });
+  // Every agent holds the whole log: it outlives the agent that applied a command.
+  if (learned && announced_epoch_ms_) Announce(*announced_epoch_ms_);
+}
+
+void VehicleAgentApp::DrainAnnouncements() {
+  msg::PlatoonStart m;
+  SampleInfo info;
+  while (start_reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data || static_cast<int>(m.platoon_id()) != config_.run.platoon ||
+        static_cast<int>(m.vehicle_id()) == config_.vehicle) {
+      continue;
+    }
+    MergeFaults(m);
+  }
 }
 
 std::optional<StartAnnouncement> VehicleAgentApp::AwaitAnnouncement(Clock::time_point deadline) {
@@ -149,6 +200,7 @@ std::optional<StartAnnouncement> VehicleAgentApp::AwaitAnnouncement(Clock::time_
       a.source_unix_ms = static_cast<std::int64_t>(info.source_timestamp.seconds()) * 1000 +
                          info.source_timestamp.nanosec() / 1000000;
       a.received_unix_ms = UnixMs();
+      MergeFaults(m);
       return a;
     }
     if (Clock::now() >= deadline || ShutdownRequested()) return std::nullopt;
@@ -328,18 +380,31 @@ void VehicleAgentApp::AwaitTickZero(Clock::time_point epoch) {
 }
 
 void VehicleAgentApp::ReplayThePast(std::int64_t late_ticks, double wall_period_s) {
-  if (late_ticks <= 0 || neighbours_.empty()) return;
+  if (late_ticks <= 0) return;
+  std::string faults;
+  for (const LoggedFault& e : fault_log_.entries()) {
+    faults +=
+        fmt::format("{}{} (applied at tick {})", faults.empty() ? "" : "; ", Describe(e), e.tick);
+  }
+  spdlog::info("run-time faults of the platoon before this join: {} ({} of this vehicle){}{}",
+               fault_log_.entries().size(), own_past_.size(), faults.empty() ? "" : ": ", faults);
+  if (neighbours_.empty()) return;
   // Beyond the ticks already past, those that pass until the neighbours' live truth arrives
   // (the replay itself, a discovery): 5 s of wall clock.
   const auto margin = static_cast<std::int64_t>(5.0 / wall_period_s);
   std::vector<int> ids;
   for (const Neighbour& nb : neighbours_) ids.push_back(nb.vehicle);
   const auto start = Clock::now();
-  replay_ = std::make_unique<NeighbourReplay>(scenario_.sim, ids, late_ticks + margin);
+  replay_ = std::make_unique<NeighbourReplay>(scenario_.sim, ids, late_ticks + margin,
+                                              fault_log_.entries());
   spdlog::info(
       "joined {} ticks after tick 0: the neighbours' past from a local run of the scenario "
-      "({} ticks in {:.2f} s; faults commanded at run time before the join are not in it)",
-      late_ticks, replay_->ticks(), std::chrono::duration<double>(Clock::now() - start).count());
+      "({} ticks in {:.2f} s, {} run-time faults replayed)",
+      late_ticks, replay_->ticks(), std::chrono::duration<double>(Clock::now() - start).count(),
+      replay_->faults_replayed());
+  for (const std::string& p : replay_->problems()) {
+    spdlog::warn("a run-time fault not replayed: {}", p);
+  }
   if (late_ticks + margin > NeighbourReplay::kMaxTicks) {
     spdlog::warn(
         "ticks after {} are extrapolated at constant speed until the neighbours' truth "
@@ -348,7 +413,35 @@ void VehicleAgentApp::ReplayThePast(std::int64_t late_ticks, double wall_period_
   }
 }
 
-void VehicleAgentApp::DrainFaultCommands(double t_s) {
+void VehicleAgentApp::Apply(const FaultAction& a) {
+  if (simulated_ != nullptr) {
+    services::Apply(a, simulated_);
+  } else {
+    services::Apply(a, replay_faults_.get());
+  }
+}
+
+void VehicleAgentApp::ApplyOwnPast(std::int64_t tick) {
+  std::size_t applied = 0;
+  for (; applied < own_past_.size() && own_past_[applied].tick <= tick; ++applied) {
+    const LoggedFault& e = own_past_[applied];
+    try {
+      Apply(e.action);
+    } catch (const InvalidArgument& ex) {
+      spdlog::warn("a run-time fault of this vehicle's past not applied: {}", ex.what());
+      continue;
+    }
+    if (e.tick < tick) {
+      spdlog::warn("{}: learned late, applied at tick {} instead of tick {}", Describe(e), tick,
+                   e.tick);
+    } else {
+      spdlog::info("fault of this vehicle's past, applied again at tick {}: {}", tick, Describe(e));
+    }
+  }
+  own_past_.erase(own_past_.begin(), own_past_.begin() + static_cast<std::ptrdiff_t>(applied));
+}
+
+void VehicleAgentApp::DrainFaultCommands(std::int64_t tick, double t_s) {
   msg::FaultCommand c;
   SampleInfo info;
   while (fault_reader_->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
@@ -356,53 +449,63 @@ void VehicleAgentApp::DrainFaultCommands(double t_s) {
         static_cast<int>(c.vehicle_id()) != config_.vehicle) {
       continue;
     }
+    if (fault_log_.full()) {
+      spdlog::warn(
+          "fault command refused: the platoon has had {} run-time fault commands, the most "
+          "its fault log keeps for an agent that restarts",
+          FaultLog::kCapacity);
+      continue;
+    }
+    FaultAction action;
+    action.clear = c.clear();
     std::optional<sim::Component> comp;
     if (!c.component_name().empty()) comp = sim::ParseComponent(c.component_name());
-    if (c.clear() && simulated_) {
-      simulated_->ClearFaults(comp);
-      spdlog::info("fault command: cleared the faults of {}",
+    if (action.clear) {
+      if (!c.component_name().empty() && !comp) {
+        spdlog::warn("fault command refused: unknown component '{}' (components: {})",
+                     c.component_name(), sim::ComponentNames());
+        continue;
+      }
+      action.component = comp;
+      Apply(action);
+      spdlog::info("fault command: cleared the {}faults of {}",
+                   simulated_ != nullptr ? "" : "run-time ",
                    comp ? std::string(sim::ComponentName(*comp)) : "every component");
-      continue;
-    }
-    if (c.clear()) {
-      replay_faults_->Clear(comp);
-      spdlog::info("fault command: cleared the run-time faults of {}",
-                   comp ? std::string(sim::ComponentName(*comp)) : "every component");
-      continue;
-    }
-    const std::optional<sim::FaultKind> kind = sim::ParseFaultKind(c.kind());
-    const bool replay_only_unsupported =
-        !simulated_ && comp &&
-        (*comp == sim::Component::kGps || *comp == sim::Component::kActuator);
-    if (!comp || !kind || replay_only_unsupported) {
-      spdlog::warn(
-          "fault command refused: component '{}' kind '{}' (components: {}; a replayed vehicle "
-          "takes no gps or actuator fault; kinds: {})",
-          c.component_name(), c.kind(), sim::ComponentNames(), sim::FaultKindNames());
-      continue;
-    }
-    sim::FaultSpec f;
-    f.vehicle = config_.vehicle;
-    f.component = *comp;
-    f.kind = *kind;
-    if (std::isfinite(c.value())) f.value = c.value();
-    if ((f.kind != sim::FaultKind::kStuck && f.kind != sim::FaultKind::kDropout) && !f.value) {
-      spdlog::warn("fault command refused: kind {} needs a value", c.kind());
-      continue;
-    }
-    f.start_s = std::isfinite(c.start_s()) ? c.start_s() : t_s;
-    f.end_s = std::isfinite(c.end_s()) ? c.end_s() : sim::kForever;
-    if (simulated_) {
+    } else {
+      const std::optional<sim::FaultKind> kind = sim::ParseFaultKind(c.kind());
+      const bool replay_only_unsupported =
+          !simulated_ && comp &&
+          (*comp == sim::Component::kGps || *comp == sim::Component::kActuator);
+      if (!comp || !kind || replay_only_unsupported) {
+        spdlog::warn(
+            "fault command refused: component '{}' kind '{}' (components: {}; a replayed vehicle "
+            "takes no gps or actuator fault; kinds: {})",
+            c.component_name(), c.kind(), sim::ComponentNames(), sim::FaultKindNames());
+        continue;
+      }
+      sim::FaultSpec& f = action.fault;
+      f.vehicle = config_.vehicle;
+      f.component = *comp;
+      f.kind = *kind;
+      if (std::isfinite(c.value())) f.value = c.value();
+      if ((f.kind != sim::FaultKind::kStuck && f.kind != sim::FaultKind::kDropout) && !f.value) {
+        spdlog::warn("fault command refused: kind {} needs a value", c.kind());
+        continue;
+      }
+      f.start_s = std::isfinite(c.start_s()) ? c.start_s() : t_s;
+      f.end_s = std::isfinite(c.end_s()) ? c.end_s() : sim::kForever;
       try {
-        simulated_->AddFault(f);
-        spdlog::info("fault command: {}", sim::Describe(f));
+        Apply(action);
       } catch (const InvalidArgument& e) {
         spdlog::warn("fault command refused: {}", e.what());
+        continue;
       }
-      continue;
+      spdlog::info("fault command: {}", sim::Describe(f));
     }
-    replay_faults_->Add(f);
-    spdlog::info("fault command: {}", sim::Describe(f));
+    // Logged and announced: an agent restarted later replays it at this tick.
+    fault_log_.Add(
+        LoggedFault{config_.vehicle, fault_log_.NextIndex(config_.vehicle), tick, action});
+    if (announced_epoch_ms_) Announce(*announced_epoch_ms_);
   }
 }
 
@@ -434,6 +537,7 @@ int VehicleAgentApp::RunSimulation() {
                config_.vehicle, config_.run.platoon, n_, ticks_, sc.period_s, config_.time_scale);
   const auto late = std::chrono::duration<double>(Clock::now() - epoch).count();
   const bool joined_late = late > wall_period_s;
+  DrainAnnouncements();
   if (joined_late) ReplayThePast(static_cast<std::int64_t>(late / wall_period_s), wall_period_s);
   AwaitTickZero(epoch);
   bool behind = joined_late;
@@ -465,7 +569,11 @@ int VehicleAgentApp::RunSimulation() {
       PublishTruth(k, t);
       WaitForNeighbours(k, due);
     }
-    DrainFaultCommands(t);
+    DrainAnnouncements();
+    ApplyOwnPast(k);
+    // A command that arrives while this agent catches up is applied once it is live, "now"
+    // being the platoon's current tick.
+    if (!stale) DrainFaultCommands(k, t);
 
     double front = sim::kNoReading, rear = sim::kNoReading;
     for (const Neighbour& nb : neighbours_) {
@@ -498,6 +606,7 @@ int VehicleAgentApp::RunReplay() {
   WaitForDiscovery(0);
   const Clock::time_point epoch = AgreeOnTickZero();
   const double wall_period_s = scenario_.sim.period_s / config_.time_scale;
+  DrainAnnouncements();
   while (reader.Next(&frame)) {
     if (frame.tick >= ticks_) break;
     if (reader.vehicles() != n_) {
@@ -505,7 +614,9 @@ int VehicleAgentApp::RunReplay() {
                             " vehicles, the scenario " + std::to_string(n_));
     }
     if (!SleepUntil(epoch + Seconds(static_cast<double>(frame.tick) * wall_period_s))) break;
-    DrainFaultCommands(frame.t_s);
+    DrainAnnouncements();
+    ApplyOwnPast(frame.tick);
+    DrainFaultCommands(frame.tick, frame.t_s);
     sim::SensorSample s = frame.samples[static_cast<std::size_t>(config_.vehicle)];
     s.vehicle = config_.vehicle;
     replay_faults_->ApplyTo(&s, frame.t_s);

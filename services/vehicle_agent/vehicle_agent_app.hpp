@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "fault_log.hpp"
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/listeners.hpp"
@@ -86,7 +87,15 @@ class VehicleAgentApp {
   };
 
   void DrainTruth();
-  void DrainFaultCommands(double t_s);
+  /// The fault commands for this vehicle, applied at `tick` (time t_s) and logged.
+  void DrainFaultCommands(std::int64_t tick, double t_s);
+  /// The other agents' announcements that arrived: their fault logs merged into this one.
+  void DrainAnnouncements();
+  void MergeFaults(const msg::PlatoonStart& m);
+  /// This vehicle's faults applied by its agent before this one started (restarted), each at
+  /// the tick it was applied then, before that tick's readings.
+  void ApplyOwnPast(std::int64_t tick);
+  void Apply(const FaultAction& a);
   /// Waits for the neighbours' truth of `tick` until `due` (the tick's scheduled start) plus
   /// neighbour_wait_s; a neighbour whose truth has not come by then is extrapolated.
   void WaitForNeighbours(std::int64_t tick, std::chrono::steady_clock::time_point due);
@@ -109,6 +118,7 @@ class VehicleAgentApp {
   /// The first acceptable announcement of another agent that arrives by `deadline`.
   std::optional<StartAnnouncement> AwaitAnnouncement(
       std::chrono::steady_clock::time_point deadline);
+  /// Announces tick 0 with this agent's fault log (again whenever the log grows).
   void Announce(std::int64_t epoch_unix_ms);
 
   VehicleAgentConfig config_;
@@ -138,6 +148,12 @@ class VehicleAgentApp {
   // Run-time faults of a replayed vehicle, applied to the recorded readings (a simulated
   // vehicle takes them itself: SimulatedVehicle::AddFault, so its controller sees them too).
   std::unique_ptr<sim::SensorFaultInjector> replay_faults_;
+  // The platoon's run-time faults (every agent holds and announces the whole log), and this
+  // vehicle's of them not applied yet by this agent (applied by the agent it replaces).
+  FaultLog fault_log_;
+  std::vector<LoggedFault> own_past_;
+  int fault_log_warnings_ = 0;
+  std::optional<std::int64_t> announced_epoch_ms_;
   std::uint64_t seq_ = 0;
   msg::SensorSample sample_msg_;
   msg::VehicleTruth truth_msg_;

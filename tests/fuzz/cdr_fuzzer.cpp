@@ -14,7 +14,9 @@
 //   FaultCommand   the vehicle agent (vehicle_agent_app.cpp DrainFaultCommands): the component
 //                  and kind parsed, the fault added to a simulated vehicle (or, replaying, to a
 //                  SensorFaultInjector applied to a sample), sim::Describe;
-//   PlatoonStart   the agent's tick-0 check (tick_zero.hpp CheckStart);
+//   PlatoonStart   the agent's tick-0 check (tick_zero.hpp CheckStart); its fault log read
+//                  (fault_log.hpp FromMessage), merged (FaultLog::Add) and replayed on a
+//                  platoon (NeighbourReplay);
 //   RoadsideScan   the monitor's checks (PlatoonMonitor::OnScan: tick, size),
 //                  FrameAssembler::AddScan / PopReady, FillSamples and GapBridge::Bridge of its
 //                  spacings.
@@ -33,6 +35,7 @@
 
 #include "alarm_board.hpp"
 #include "alarm_store.hpp"
+#include "fault_log.hpp"
 #include "fdi/common/error.hpp"
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/alarm_id.hpp"
@@ -45,6 +48,7 @@
 #include "frame_assembler.hpp"
 #include "gap_bridge.hpp"
 #include "host_console_app.hpp"
+#include "neighbour_replay.hpp"
 #include "tick_zero.hpp"
 #include "web_hub.hpp"
 #include "web_json.hpp"
@@ -229,6 +233,15 @@ void OnStart(const msg::PlatoonStart& m) {
   run.period_s = kPeriodS;
   (void)CheckStart(a, run, 1700000000000);
   (void)RunWallMs(run);
+  // As in VehicleAgentApp::MergeFaults and ReplayThePast (a short replay).
+  const sim::SimulationConfig& sc = TheConsumers().scenario.sim;
+  std::vector<std::string> problems;
+  FaultLog log;
+  for (const LoggedFault& e : FromMessage(m, sc.platoon.vehicles(), &problems)) {
+    (void)log.Add(e);
+    (void)Describe(e);
+  }
+  if (!log.entries().empty()) (void)NeighbourReplay(sc, {0, 1}, 50, log.entries());
 }
 
 template <class PubSubType, class Message, class Consume>

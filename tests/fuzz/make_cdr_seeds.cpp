@@ -159,6 +159,26 @@ int main(int argc, char** argv) {
   p.time_scale(1.0);
   p.ticks(6000);
   Write<msg::PlatoonStartPubSubType>(6, "platoon_start", p);
+  // With a fault log: a fault applied at tick 2800, a clear of every component at 4000.
+  msg::LoggedFault applied;
+  applied.vehicle_id(1);
+  applied.tick(2800);
+  applied.component_name("ir_front");
+  applied.kind("bias");
+  applied.value(-0.08);
+  applied.start_s(28.0);
+  applied.end_s(std::nan(""));
+  p.faults().push_back(applied);
+  msg::LoggedFault cleared;
+  cleared.vehicle_id(1);
+  cleared.index(1);
+  cleared.tick(4000);
+  cleared.clear(true);
+  cleared.value(std::nan(""));
+  cleared.start_s(std::nan(""));
+  cleared.end_s(std::nan(""));
+  p.faults().push_back(cleared);
+  Write<msg::PlatoonStartPubSubType>(6, "platoon_start", p);
 
   msg::RoadsideScan z;
   z.platoon_id(0);

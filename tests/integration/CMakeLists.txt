@@ -28,6 +28,8 @@ fdi_add_dds_test(scenario_c scenario_c_test.sh)
 fdi_add_dds_test(scenario_a scenario_a_test.sh)
 fdi_add_dds_test(agent_silence agent_silence_test.sh)
 fdi_add_dds_test(agent_rejoin agent_rejoin_test.sh)
+# A restarted agent replays the faults commanded at run time before its restart (issue #13).
+fdi_add_dds_test(agent_rejoin_faults agent_rejoin_faults_test.sh)
 fdi_add_dds_test(twelve_vehicles twelve_vehicles_test.sh)
 fdi_add_dds_test(rogue_participant rogue_participant_test.sh)
 fdi_add_dds_test(rogue_before_start rogue_before_start_test.sh)

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -88,6 +89,61 @@ TEST(NeighbourReplay, ARestartAfterASpeedDipRejoinsInTheStateOfTheUninterruptedR
   });
   EXPECT_GT(std::fabs(extrapolated - expected), 1e-3)
       << "the dip should leave the extrapolated re-simulation visibly off";
+}
+
+// Paper C's two faults, as `host_console fault` commands their agents applied: vehicle 1's
+// front IR reads 8 cm short from 28 s, vehicle 2's right encoder half its speed from 53 s; the
+// IR fault is cleared at 60 s.
+std::vector<LoggedFault> CommandedAtRunTime() {
+  LoggedFault ir;
+  ir.vehicle = 1;
+  ir.tick = 2800;
+  ir.action.fault = {1, sim::Component::kIrFront, sim::FaultKind::kBias, -0.08, 28.0};
+  LoggedFault encoder;
+  encoder.vehicle = 2;
+  encoder.tick = 5300;
+  encoder.action.fault = {2, sim::Component::kEncoderRight, sim::FaultKind::kGain, 0.5, 53.0};
+  LoggedFault clear;
+  clear.vehicle = 1;
+  clear.index = 1;
+  clear.tick = 6000;
+  clear.action.clear = true;
+  clear.action.component = sim::Component::kIrFront;
+  return {encoder, clear, ir};  // the replay takes them in any order
+}
+
+TEST(NeighbourReplay, AppliesTheRunTimeFaultsAtTheTicksTheirAgentsDid) {
+  const sim::SimulationConfig config = PaperA();
+  // The uninterrupted run: the same faults in the scenario (the IR fault ends at the clear).
+  sim::SimulationConfig scripted = config;
+  scripted.faults = {{1, sim::Component::kIrFront, sim::FaultKind::kBias, -0.08, 28.0, 60.0},
+                     {2, sim::Component::kEncoderRight, sim::FaultKind::kGain, 0.5, 53.0}};
+  const NeighbourReplay replay(config, {0, 1, 2}, 7000, CommandedAtRunTime());
+  EXPECT_EQ(replay.faults_replayed(), 3);
+  EXPECT_TRUE(replay.problems().empty());
+  sim::PlatoonSimulator with_faults(scripted), fault_free(config);
+  double off_without = 0.0;
+  for (std::int64_t k = 0; k < 7000; ++k) {
+    const sim::Frame& f = with_faults.Step();
+    const sim::Frame& g = fault_free.Step();
+    for (int v : {0, 1, 2}) {
+      ASSERT_EQ(replay.Position(v, k), f.truth[static_cast<std::size_t>(v)].position_m)
+          << "vehicle " << v << " tick " << k;
+    }
+    off_without = std::max(off_without, std::fabs(f.truth[1].position_m - g.truth[1].position_m));
+  }
+  EXPECT_GT(off_without, 0.05) << "the faults should move vehicle 1 visibly";
+}
+
+TEST(NeighbourReplay, AFaultOfASensorTheVehicleLacksIsNamedNotReplayed) {
+  LoggedFault rear;
+  rear.vehicle = 2;  // the last vehicle has no rear IR
+  rear.tick = 100;
+  rear.action.fault = {2, sim::Component::kIrRear, sim::FaultKind::kBias, 0.1, 1.0};
+  const NeighbourReplay replay(PaperA(), {1}, 200, {rear});
+  EXPECT_EQ(replay.faults_replayed(), 0);
+  ASSERT_EQ(replay.problems().size(), 1u);
+  EXPECT_NE(replay.problems()[0].find("no such sensor"), std::string::npos) << replay.problems()[0];
 }
 
 }  // namespace

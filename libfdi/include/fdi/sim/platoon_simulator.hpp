@@ -37,6 +37,9 @@ class PlatoonSimulator {
   bool done() const { return tick_ >= config_.ticks(); }
   std::int64_t tick() const { return tick_; }
   const SimulationConfig& config() const { return config_; }
+  /// Vehicle `index` (0 = leader), for a fault injected between steps (AddFault before the
+  /// Step of the tick it is applied at, as a vehicle agent applies a fault command).
+  SimulatedVehicle& vehicle(int index) { return vehicles_.at(static_cast<std::size_t>(index)); }
 
  private:
   SimulationConfig config_;
