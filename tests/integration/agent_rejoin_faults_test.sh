@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # A restarted agent replays the faults commanded at run time before its restart (issue #13):
-# paper A at time-scale 4 is given paper C's two faults by `host_console fault` at 2 s of
+# paper A at time-scale 2 is given paper C's two faults by `host_console fault` at 2 s of
 # simulated time (vehicle 1's front IR 8 cm short from 28 s, vehicle 2's right encoder half its
 # speed from 53 s), run for 66 s (before its speed dip: with both faults active the dip adds
 # three actuator diagnoses even uninterrupted). Agent 1 is killed at 58 s and started again at
-# once: it learns the
-# platoon's fault log from the other agents' fdi/platoon_start announcements (its own vehicle's
-# fault was applied by the agent that died), re-simulates its vehicle with its own fault and its
-# neighbours' past with vehicle 2's, and catches up in the state of the uninterrupted run with
-# both faults in the scenario (`fdi simulate`). Without the log it would be 0.07–0.8 m off (at
-# 59 s the IR fault has moved vehicle 1 by 0.8 m, vehicle 2's fault by 0.07 m). Paper C's two
-# diagnoses are the only ones: the restart loses neither fault.
+# once: it learns the platoon's fault log from the other agents' fdi/platoon_start
+# announcements (its own vehicle's fault was applied by the agent that died), re-simulates its
+# vehicle with its own fault and its neighbours' past with vehicle 2's, and catches up in the
+# state of the uninterrupted run with both faults in the scenario (`fdi simulate`), within
+# 0.01 m (what the neighbours did differently while it was away grows with the absence: at
+# time-scale 4, 1–3.5 s of simulated absence left it 0.007–6 mm off). Without the log it is
+# 0.27 m off (at 59 s the IR fault has moved vehicle 1 by 0.8 m, vehicle 2's fault by 0.07 m).
+# Paper C's two diagnoses are the only ones: the restart loses neither fault.
 source "$(dirname "$0")/lib.sh"
 
 scenario=$SRC/deploy/scenarios/paper_a.yaml
@@ -26,13 +27,13 @@ EPOCH_LEAD_MS=3000
 epoch_ms=$(($(date +%s%3N) + EPOCH_LEAD_MS))
 start monitor "$BIN/rsu_monitor" --scenario "$scenario" --duration 66 "${DDS_ARGS[@]}"
 for i in 0 1 2; do
-  start "agent$i" "$BIN/vehicle_agent" --scenario "$scenario" --vehicle "$i" --time-scale 4 \
+  start "agent$i" "$BIN/vehicle_agent" --scenario "$scenario" --vehicle "$i" --time-scale 2 \
     --duration 66 --epoch "$epoch_ms" "${DDS_ARGS[@]}"
 done
 sleep_until() { sleep "$(awk -v e="$epoch_ms" -v d="$1" -v now="$(date +%s%3N)" \
   'BEGIN { s = (e + d - now) / 1000; printf "%.3f", (s > 0 ? s : 0) }')"; }
-# 2 s of simulated time: 0.5 s of wall clock after tick 0.
-sleep_until 500
+# 2 s of simulated time: 1 s of wall clock after tick 0.
+sleep_until 1000
 "$BIN/host_console" fault 1 ir_front bias --value -0.08 --start 28 "${DDS_ARGS[@]}" \
   >"$WORK/fault1.out" 2>&1 &
 f1=$!
@@ -42,12 +43,12 @@ f2=$!
 wait "$f1" || fail "fault command 1 failed: $(cat "$WORK/fault1.out")"
 wait "$f2" || fail "fault command 2 failed: $(cat "$WORK/fault2.out")"
 log "$(cat "$WORK/fault1.out" "$WORK/fault2.out")"
-# 58 s of simulated time: 14.5 s of wall clock after tick 0.
-sleep_until 14500
+# 58 s of simulated time: 29 s of wall clock after tick 0.
+sleep_until 29000
 kill -KILL "$PID_agent1"
 wait "$PID_agent1" 2>/dev/null || true
 log "agent 1 killed"
-start agent1b "$BIN/vehicle_agent" --scenario "$scenario" --vehicle 1 --time-scale 4 \
+start agent1b "$BIN/vehicle_agent" --scenario "$scenario" --vehicle 1 --time-scale 2 \
   --duration 66 "${DDS_ARGS[@]}"
 wait_exit monitor 60
 for i in 0 2 1b; do wait_exit "agent$i" 20; done
@@ -72,17 +73,7 @@ grep -q "fault of this vehicle's past, applied again at tick [0-9]*: vehicle 1 i
   "$WORK/agent1b.log" || fail "the restarted agent did not apply its vehicle's fault again"
 grep -q "joined [0-9]* ticks after tick 0: .* 2 run-time faults replayed" "$WORK/agent1b.log" ||
   fail "the neighbours' past was not replayed with the run-time faults"
-line=$(grep -o "caught up with the platoon at tick [0-9]*: position [0-9.]* m" "$WORK/agent1b.log") ||
-  fail "the restarted agent did not catch up"
-tick=$(echo "$line" | awk '{ print $8 }' | tr -d :)
-position=$(echo "$line" | awk '{ print $10 }')
-expected=$(awk -F, -v k="$tick" 'NR == 1 { for (c = 1; c <= NF; ++c) if ($c == "position_m") p = c }
-  NR > 1 && $1 == k && $3 == 1 { print $p }' "$WORK/run.csv")
-[ -n "$expected" ] || fail "no row of tick $tick, vehicle 1 in the simulated run"
-off=$(awk -v a="$position" -v b="$expected" 'BEGIN { d = a - b; if (d < 0) d = -d; printf "%.6f", d }')
-log "caught up at tick $tick: position $position m, uninterrupted run $expected m (off by $off m)"
-awk -v d="$off" 'BEGIN { exit !(d <= 0.01) }' ||
-  fail "the restarted vehicle is $off m from the uninterrupted run's state (at most 0.01 m)"
+expect_caught_up_with "$WORK/agent1b.log" "$WORK/run.csv" 1
 has_changes 1 '"alarm_id":"p0/communication/v1".*"state":"raised"' ||
   fail "no communication alarm for the killed vehicle 1"
 expect_paper_c_diagnoses

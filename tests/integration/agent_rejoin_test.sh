@@ -32,17 +32,7 @@ kill -INT "$PID_console"
 wait_exit console 10
 grep -q "joined [0-9]* ticks after tick 0: the neighbours' past from a local run" "$WORK/agent1b.log" ||
   fail "the restarted agent did not replay the platoon's past"
-line=$(grep -o "caught up with the platoon at tick [0-9]*: position [0-9.]* m" "$WORK/agent1b.log") ||
-  fail "the restarted agent did not catch up"
-tick=$(echo "$line" | awk '{ print $8 }' | tr -d :)
-position=$(echo "$line" | awk '{ print $10 }')
-expected=$(awk -F, -v k="$tick" 'NR == 1 { for (c = 1; c <= NF; ++c) if ($c == "position_m") p = c }
-  NR > 1 && $1 == k && $3 == 1 { print $p }' "$WORK/run.csv")
-[ -n "$expected" ] || fail "no row of tick $tick, vehicle 1 in the simulated run"
-off=$(awk -v a="$position" -v b="$expected" 'BEGIN { d = a - b; if (d < 0) d = -d; printf "%.6f", d }')
-log "caught up at tick $tick: position $position m, uninterrupted run $expected m (off by $off m)"
-awk -v d="$off" 'BEGIN { exit !(d <= 0.01) }' ||
-  fail "the restarted vehicle is $off m from the uninterrupted run's state (at most 0.01 m)"
+expect_caught_up_with "$WORK/agent1b.log" "$WORK/run.csv" 1
 history_json >"$WORK/history.jsonl"
 cat "$WORK/history.jsonl"
 grep -q '"alarm_id":"p0/communication/v1".*"communication_lost"\|"communication_lost".*"alarm_id":"p0/communication/v1"' "$WORK/history.jsonl" ||

@@ -233,6 +233,24 @@ logged_ms() {
 # ms_between FROM TO: TO − FROM in ms, both milliseconds of the day (across midnight too).
 ms_between() { echo $(((($2 - $1) % 86400000 + 86400000) % 86400000)); }
 
+# expect_caught_up_with AGENT_LOG RUN_CSV VEHICLE: a restarted agent caught up with the platoon
+# in the state of the uninterrupted run RUN_CSV (`fdi simulate --out`), within 0.01 m of its
+# position at the tick the agent says it caught up.
+expect_caught_up_with() {
+  local line tick position expected off
+  line=$(grep -o "caught up with the platoon at tick [0-9]*: position [0-9.]* m" "$1") ||
+    fail "the restarted agent did not catch up"
+  tick=$(echo "$line" | awk '{ print $8 }' | tr -d :)
+  position=$(echo "$line" | awk '{ print $10 }')
+  expected=$(awk -F, -v k="$tick" -v v="$3" 'NR == 1 { for (c = 1; c <= NF; ++c) if ($c == "position_m") p = c }
+    NR > 1 && $1 == k && $3 == v { print $p }' "$2")
+  [ -n "$expected" ] || fail "no row of tick $tick, vehicle $3 in the simulated run"
+  off=$(awk -v a="$position" -v b="$expected" 'BEGIN { d = a - b; if (d < 0) d = -d; printf "%.6f", d }')
+  log "caught up at tick $tick: position $position m, uninterrupted run $expected m (off by $off m)"
+  awk -v d="$off" 'BEGIN { exit !(d <= 0.01) }' ||
+    fail "the restarted vehicle is $off m from the uninterrupted run's state (at most 0.01 m)"
+}
+
 # has_changes N [PATTERN]: at least N stored changes match PATTERN (for wait_until).
 has_changes() { [ "$(count_json "${2:-.}")" -ge "$1" ]; }
 

@@ -33,6 +33,15 @@ LoggedFault Clear(int vehicle, int index, std::int64_t tick,
   return e;
 }
 
+// The log in an announcement, serialized as a writer sends it and decoded as a reader does.
+bool ThroughTheWire(const FaultLog& log, msg::PlatoonStart* back) {
+  msg::PlatoonStart m;
+  ToMessage(log, &m);
+  msg::PlatoonStartPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
+  return type.serialize(&m, &payload) && type.deserialize(&payload, back);
+}
+
 TEST(FaultLog, KeepsTheEntriesInTheOrderAppliedAndNumbersEachVehicle) {
   FaultLog log;
   EXPECT_EQ(log.NextIndex(1), 0);
@@ -69,13 +78,8 @@ TEST(FaultLog, HoldsAsManyEntriesAsAnAnnouncementCarries) {
   EXPECT_TRUE(log.full());
   EXPECT_EQ(log.Add(Bias(2, 0, 5000, 0.1)), FaultLog::Merge::kFull);
   // A full log still goes over the wire whole: the IDL's bound is the capacity.
-  msg::PlatoonStart m;
-  ToMessage(log, &m);
-  msg::PlatoonStartPubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
-  ASSERT_TRUE(type.serialize(&m, &payload));
   msg::PlatoonStart back;
-  ASSERT_TRUE(type.deserialize(&payload, &back));
+  ASSERT_TRUE(ThroughTheWire(log, &back));
   std::vector<std::string> problems;
   EXPECT_EQ(FromMessage(back, 3, &problems).size(), FaultLog::kCapacity);
   EXPECT_TRUE(problems.empty());
@@ -92,13 +96,8 @@ TEST(FaultLog, CrossesTheWireUnchanged) {
   log.Add(stuck);
   log.Add(Clear(1, 1, 5000, sim::Component::kIrFront));
   log.Add(Clear(2, 1, 6000, std::nullopt));
-  msg::PlatoonStart m;
-  ToMessage(log, &m);
-  msg::PlatoonStartPubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
-  ASSERT_TRUE(type.serialize(&m, &payload));
   msg::PlatoonStart back;
-  ASSERT_TRUE(type.deserialize(&payload, &back));
+  ASSERT_TRUE(ThroughTheWire(log, &back));
   std::vector<std::string> problems;
   const std::vector<LoggedFault> entries = FromMessage(back, 3, &problems);
   EXPECT_TRUE(problems.empty());

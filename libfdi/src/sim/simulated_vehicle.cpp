@@ -29,7 +29,6 @@ SimulatedVehicle::SimulatedVehicle(const SimulationConfig& config, int index,
       length_m_(config.platoon.length_m.at(index)),
       wheel_radius_m_(config.platoon.wheel_radius_m),
       wheelbase_m_(config.platoon.wheelbase_m),
-      period_s_(config.period_s),
       substeps_(config.substeps()),
       gps_every_ticks_(std::max<std::int64_t>(
           1, std::llround(1.0 / (config.noise.gps_rate_hz * config.period_s)))),

@@ -41,7 +41,6 @@ class RunCsvReader {
   std::string line_;
   std::vector<double> row_;  // parsed needed fields of the pending row
   bool have_pending_ = false;
-  bool eof_ = false;
 };
 
 }  // namespace fdi::io

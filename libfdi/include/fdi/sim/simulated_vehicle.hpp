@@ -71,7 +71,7 @@ class SimulatedVehicle {
 
   int index_;
   bool has_front_, has_rear_;
-  double length_m_, wheel_radius_m_, wheelbase_m_, period_s_;
+  double length_m_, wheel_radius_m_, wheelbase_m_;
   int substeps_;
   std::int64_t gps_every_ticks_;
   double gps_sigma_m_;
