@@ -51,10 +51,10 @@ supervise() {
     sleep "$delay" &
     wait $! || true
     [ $stopping -eq 1 ] && return "$rc"
-    # A killed participant leaves its shared-memory ports behind, unlocked; a restarted one may
-    # reuse a port number and stay deaf (issue #13: 1 console in 3 after kill -9). Fast DDS's
-    # own cleaner removes exactly the ports and segments no live process holds.
-    fastdds shm clean >/dev/null 2>&1 || true
+    # A killed participant leaves its shared-memory ports behind. The restarted service's own
+    # janitor removes them unless a live process still maps one (it writes to it: a participant
+    # re-created on that port would stay deaf; the service then runs on UDPv4 alone). Not
+    # `fastdds shm clean`, which removes them even then (docs/ROBUSTNESS.md).
     delay=$((delay * 2 > 30 ? 30 : delay * 2))
   done
 }

@@ -34,6 +34,8 @@ fdi_add_dds_test(twelve_vehicles twelve_vehicles_test.sh)
 fdi_add_dds_test(rogue_participant rogue_participant_test.sh)
 fdi_add_dds_test(rogue_before_start rogue_before_start_test.sh)
 fdi_add_dds_test(console_restart console_restart_test.sh)
+# A shared-memory participant killed hard and started again hears its live peers (issue #13).
+fdi_add_dds_test(shm_restart shm_restart_test.sh)
 # A monitor killed and restarted mid-run: the old run's alarms closed, the restart recorded, the
 # new run warmed up from its first frame (issue #13).
 fdi_add_dds_test(monitor_restart monitor_restart_test.sh)

@@ -112,7 +112,33 @@ DdsNode::DdsNode(const NodeConfig& config) : config_(config) {
     throw DdsError("no participant profile '" + config_.profile + "' in " + config_.profiles_file);
   }
   qos.name(config_.name);
-  if (!config_.shared_memory && qos.transport().use_builtin_transports) {
+  // What participants killed hard left in shared memory.
+  const ShmCleanup shm = RemoveZombieShmFiles();
+  if (shm.ports + shm.segments > 0) {
+    spdlog::info("shared memory: removed {} port(s) and {} segment(s) left by processes that died",
+                 shm.ports, shm.segments);
+  }
+  bool shared_memory = config_.shared_memory;
+  if (shared_memory && qos.transport().use_builtin_transports) {
+    std::string dead;
+    for (int port : shm.dead_ports_kept) {
+      if (PortOfDomain(port, config_.domain))
+        dead += (dead.empty() ? "" : ", ") + std::to_string(port);
+    }
+    if (!dead.empty()) {
+      // A participant that takes such a port over would not hear the processes that outlived
+      // its old owner (they write to the old port's memory): UDPv4 alone reaches them all.
+      spdlog::warn(
+          "shared memory: port(s) {} of domain {} belong to processes that died (kill -9?) and "
+          "live processes still map them: they write to them (Fast DDS {} keeps a port it "
+          "opened), so a participant re-created on such a port would not hear them. This "
+          "participant runs on UDPv4 alone, which reaches them all; the dead ports are removed "
+          "once no process maps them",
+          dead, config_.domain, FASTRTPS_VERSION_STR);
+      shared_memory = false;
+    }
+  }
+  if (!shared_memory && qos.transport().use_builtin_transports) {
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.push_back(
         std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
@@ -133,12 +159,6 @@ DdsNode::DdsNode(const NodeConfig& config) : config_(config) {
             why, FASTRTPS_VERSION_STR);
       }
     }
-  }
-  // What participants killed hard left in shared memory (a restarted one could stay deaf).
-  const ShmCleanup shm = RemoveZombieShmFiles();
-  if (shm.ports + shm.segments > 0) {
-    spdlog::info("shared memory: removed {} port(s) and {} segment(s) left by processes that died",
-                 shm.ports, shm.segments);
   }
   // The listener hears of writers before they match (DiscoveredWriters); no entity callbacks.
   participant_ = factory->create_participant(config_.domain, qos, &writers_, StatusMask::none());

@@ -110,8 +110,8 @@ void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level) {
                  "(default: default)");
   app.add_flag("--shared-memory", node->shared_memory,
                "keep the shared-memory transport of a profile with Fast DDS's built-in ones "
-               "(default: UDPv4 alone; a process restarted after kill -9 on shared memory can "
-               "stay deaf to its live peers, docs/ROBUSTNESS.md)");
+               "(default: UDPv4 alone; with it, UDPv4 alone too while ports of processes "
+               "killed hard are still written to, which it says: docs/ROBUSTNESS.md)");
   app.add_option("--peers", node->peers,
                  "unicast discovery: IPv4 addresses (comma-separated) to announce this "
                  "participant to, instead of the multicast group (every participant of those "

@@ -43,11 +43,11 @@ struct NodeConfig {
   std::string identity;  ///< Empty: the service's own (p<P>_vehicle_<V>, p<P>_monitor, ...).
   /// Shared memory: a profile with Fast DDS's built-in transports (shared memory and UDPv4)
   /// keeps both; without it (the default, `--shared-memory` turns it on) it gets UDPv4 alone.
-  /// Why off (issue #13): a process restarted after `kill -9` on the shared-memory transport
-  /// stays deaf to its live peers now and then (they go on writing to the dead process's port):
-  /// a restarted console in 1 run of 3 (and 3 of the first 4 kill-cycle runs failed, one with
-  /// the zombie janitor already in), a restarted monitor in 2 of 11 runs of
-  /// integration.monitor_restart (samples=0), none of 8 on UDPv4.
+  /// Why off by default (issue #13): a process restarted after `kill -9` on shared memory stayed
+  /// deaf to its live peers now and then (a restarted console in 1 run of 3, a restarted
+  /// monitor in 2 of 11 runs of integration.monitor_restart). With it on, a participant that
+  /// finds a dead port of its domain that a live process still maps (RemoveZombieShmFiles) runs
+  /// on UDPv4 alone, with a warning: on that port it would not hear that process.
   bool shared_memory = false;
   /// Unicast discovery (`--peers`): the IPv4 addresses this participant announces itself to,
   /// instead of the multicast group (SetUnicastPeers). Empty: the profile's discovery.

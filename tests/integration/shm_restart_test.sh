@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# A participant restarted after `kill -9` on the shared-memory transport hears its live peers
+# (issue #13). Fast DDS 2.9 caches a shared-memory port it opened by number: a process that
+# outlived a killed one writes to the dead port's memory until it happens to regenerate it, so
+# a participant that re-created the port on the same number at once heard nothing (measured
+# with the janitor that removed every dead port at start: 5 of 10 cycles deaf or nearly, some
+# not even matched). Now the janitor keeps a dead port while a live process holds shared
+# memory, and a participant that finds one of its domain runs on UDPv4 alone, with a warning.
+# Five cycles, each: a platoon's writers (platoon_publisher --shared-memory), a reader
+# (dds_spy --shared-memory) killed with SIGKILL after 1.5 s and another started at once: it
+# says it runs on UDPv4 alone and hears every writer (≥ 300 of the ≈ 900 samples of its 3 s).
+# The writers then end cleanly (Fast DDS removes the dead ports they had opened).
+source "$(dirname "$0")/lib.sh"
+
+scenario=$SRC/deploy/scenarios/paper_a.yaml
+for i in 1 2 3 4 5; do
+  # The reader first: the publisher waits for a reader of each topic before it starts.
+  start "killed$i" "$BIN/dds_spy" --shared-memory --duration 30 "${DDS_ARGS[@]}"
+  start "publisher$i" "$BIN/platoon_publisher" --scenario "$scenario" --shared-memory \
+    --duration 100 "${DDS_ARGS[@]}"
+  wait_until 20 "the publisher's first ticks" grep -q "platoon 0 (3 vehicles)" "$WORK/publisher$i.log"
+  sleep 1.5 # the writers write to the reader's ports
+  pid=PID_killed$i
+  kill -KILL "${!pid}"
+  wait "${!pid}" 2>/dev/null || true
+  "$BIN/dds_spy" --shared-memory --duration 3 "${DDS_ARGS[@]}" >"$WORK/spy$i.log" 2>&1 ||
+    fail "reader $i failed: $(tail -3 "$WORK/spy$i.log")"
+  heard=$(grep -o "fdi/sensor_sample in \*: matched [0-9]* writer(s), [0-9]* sample(s)" "$WORK/spy$i.log")
+  log "cycle $i, the reader started after the kill: $heard"
+  grep -q "runs on UDPv4 alone" "$WORK/spy$i.log" ||
+    fail "reader $i kept shared memory beside a dead port: $(grep -i 'shared memory' "$WORK/spy$i.log")"
+  writers=$(awk '{ print $5 }' <<<"$heard")
+  samples=$(awk '{ print $7 }' <<<"$heard")
+  [ "${writers:-0}" -eq 3 ] || fail "reader $i matched ${writers:-0} of the 3 writers"
+  [ "${samples:-0}" -ge 300 ] || fail "reader $i heard ${samples:-0} samples in 3 s (deaf)"
+  pid=PID_publisher$i
+  kill -INT "${!pid}"
+  wait_exit "publisher$i" 10
+done
+grep -m1 "runs on UDPv4 alone" "$WORK/spy1.log" | sed 's/^/    /'
+STATUS=0
+log "ok"
