@@ -23,17 +23,9 @@ grep -q "^duration_s: 66$" "$WORK/uninterrupted.yaml" || fail "paper A's duratio
 grep -q "encoder_right" "$WORK/uninterrupted.yaml" || fail "paper A's 'faults: []' line not found"
 "$BIN/fdi" simulate --scenario "$WORK/uninterrupted.yaml" --out "$WORK/run.csv" >/dev/null
 start_console console
-EPOCH_LEAD_MS=3000
-epoch_ms=$(($(date +%s%3N) + EPOCH_LEAD_MS))
-start monitor "$BIN/rsu_monitor" --scenario "$scenario" --duration 66 "${DDS_ARGS[@]}"
-for i in 0 1 2; do
-  start "agent$i" "$BIN/vehicle_agent" --scenario "$scenario" --vehicle "$i" --time-scale 2 \
-    --duration 66 --epoch "$epoch_ms" "${DDS_ARGS[@]}"
-done
-sleep_until() { sleep "$(awk -v e="$epoch_ms" -v d="$1" -v now="$(date +%s%3N)" \
-  'BEGIN { s = (e + d - now) / 1000; printf "%.3f", (s > 0 ? s : 0) }')"; }
+start_platoon "$scenario" 2 66
 # 2 s of simulated time: 1 s of wall clock after tick 0.
-sleep_until 1000
+sleep_past_epoch 1000
 "$BIN/host_console" fault 1 ir_front bias --value -0.08 --start 28 "${DDS_ARGS[@]}" \
   >"$WORK/fault1.out" 2>&1 &
 f1=$!
@@ -44,12 +36,8 @@ wait "$f1" || fail "fault command 1 failed: $(cat "$WORK/fault1.out")"
 wait "$f2" || fail "fault command 2 failed: $(cat "$WORK/fault2.out")"
 log "$(cat "$WORK/fault1.out" "$WORK/fault2.out")"
 # 58 s of simulated time: 29 s of wall clock after tick 0.
-sleep_until 29000
-kill -KILL "$PID_agent1"
-wait "$PID_agent1" 2>/dev/null || true
-log "agent 1 killed"
-start agent1b "$BIN/vehicle_agent" --scenario "$scenario" --vehicle 1 --time-scale 2 \
-  --duration 66 "${DDS_ARGS[@]}"
+sleep_past_epoch 29000
+restart_agent 1 "$scenario" 2 66
 wait_exit monitor 60
 for i in 0 2 1b; do wait_exit "agent$i" 20; done
 wait_until 20 "both diagnoses in the console's history" has_changes 2 '"event":"diagnosis"'

@@ -11,20 +11,10 @@ source "$(dirname "$0")/lib.sh"
 scenario=$SRC/deploy/scenarios/paper_a.yaml
 "$BIN/fdi" simulate --scenario "$scenario" --out "$WORK/run.csv" >/dev/null
 start_console console
-EPOCH_LEAD_MS=3000
-epoch_ms=$(($(date +%s%3N) + EPOCH_LEAD_MS))
-start monitor "$BIN/rsu_monitor" --scenario "$scenario" --duration 100 "${DDS_ARGS[@]}"
-for i in 0 1 2; do
-  start "agent$i" "$BIN/vehicle_agent" --scenario "$scenario" --vehicle "$i" --time-scale 8 \
-    --duration 100 --epoch "$epoch_ms" "${DDS_ARGS[@]}"
-done
+start_platoon "$scenario" 8 100
 # 73 s of simulated time at time-scale 8: 9.125 s of wall clock after tick 0.
-sleep "$(awk -v e="$epoch_ms" -v now="$(date +%s%3N)" 'BEGIN { printf "%.3f", (e + 9125 - now) / 1000 }')"
-kill -KILL "$PID_agent1"
-wait "$PID_agent1" 2>/dev/null || true
-log "agent 1 killed"
-start agent1b "$BIN/vehicle_agent" --scenario "$scenario" --vehicle 1 --time-scale 8 \
-  --duration 100 "${DDS_ARGS[@]}"
+sleep_past_epoch 9125
+restart_agent 1 "$scenario" 8 100
 wait_exit monitor 60
 for i in 0 2 1b; do wait_exit "agent$i" 20; done
 sleep 1

@@ -158,15 +158,33 @@ start_platoon() {
 }
 
 # start_agents SCENARIO TIME_SCALE DURATION [N]: N agents (agent0 … agentN-1) on a common
-# epoch EPOCH_LEAD_MS (default 3000) ahead.
+# epoch EPOCH_LEAD_MS (default 3000) ahead, kept in EPOCH_MS (Unix ms of tick 0).
+EPOCH_MS=""
 start_agents() {
   local scenario=$1 scale=$2 duration=$3 n=${4:-3} lead_ms=${EPOCH_LEAD_MS:-3000}
-  local epoch=$(($(date +%s%3N) + lead_ms))
+  EPOCH_MS=$(($(date +%s%3N) + lead_ms))
   local i
   for ((i = 0; i < n; ++i)); do
     start "agent$i" "$BIN/vehicle_agent" --scenario "$scenario" --vehicle "$i" \
-      --time-scale "$scale" --duration "$duration" --epoch "$epoch" "${DDS_ARGS[@]}"
+      --time-scale "$scale" --duration "$duration" --epoch "$EPOCH_MS" "${DDS_ARGS[@]}"
   done
+}
+
+# restart_agent VEHICLE SCENARIO TIME_SCALE DURATION: agent VEHICLE killed with SIGKILL and a
+# new one (agentVEHICLEb) started at once, without --epoch: it joins the running schedule.
+restart_agent() {
+  local v=$1 pid_var="PID_agent$1"
+  kill -KILL "${!pid_var}"
+  wait "${!pid_var}" 2>/dev/null || true
+  log "agent $v killed"
+  start "agent${v}b" "$BIN/vehicle_agent" --scenario "$2" --vehicle "$v" --time-scale "$3" \
+    --duration "$4" "${DDS_ARGS[@]}"
+}
+
+# sleep_past_epoch MS: sleeps until MS milliseconds of wall clock after tick 0 (EPOCH_MS).
+sleep_past_epoch() {
+  sleep "$(awk -v e="$EPOCH_MS" -v d="$1" -v now="$(date +%s%3N)" \
+    'BEGIN { s = (e + d - now) / 1000; printf "%.3f", (s > 0 ? s : 0) }')"
 }
 
 # free_port: a TCP port of the loopback that nothing listens on now (20000..59999, at random).
