@@ -57,14 +57,6 @@ int FaultLog::NextIndex(int vehicle) const {
   return next;
 }
 
-std::vector<LoggedFault> FaultLog::Of(int vehicle) const {
-  std::vector<LoggedFault> of;
-  for (const LoggedFault& e : entries_) {
-    if (e.vehicle == vehicle) of.push_back(e);
-  }
-  return of;
-}
-
 void Apply(const FaultAction& a, sim::SimulatedVehicle* vehicle) {
   if (a.clear) {
     vehicle->ClearFaults(a.component);

@@ -57,8 +57,6 @@ class FaultLog {
   bool full() const { return entries_.size() >= kCapacity; }
   /// In the order applied: by tick, then vehicle, then index.
   const std::vector<LoggedFault>& entries() const { return entries_; }
-  /// The entries of one vehicle, in the order applied.
-  std::vector<LoggedFault> Of(int vehicle) const;
 
  private:
   std::vector<LoggedFault> entries_;

@@ -141,12 +141,15 @@ void VehicleAgentApp::MergeFaults(const msg::PlatoonStart& m) {
     if (++fault_log_warnings_ <= 5) spdlog::warn("{}", line);
   };
   std::vector<std::string> problems;
-  bool learned = false;
+  bool learned = false, own = false;
   for (const LoggedFault& e : FromMessage(m, n_, &problems)) {
     switch (fault_log_.Add(e)) {
       case FaultLog::Merge::kAdded:
         learned = true;
-        if (e.vehicle == config_.vehicle) own_past_.push_back(e);
+        if (e.vehicle == config_.vehicle) {
+          own_past_.push_back(e);
+          own = true;
+        }
         break;
       case FaultLog::Merge::kKnown:
         break;
@@ -165,8 +168,10 @@ void VehicleAgentApp::MergeFaults(const msg::PlatoonStart& m) {
   for (const std::string& p : problems) {
     warn(fmt::format("vehicle {} announces {}: left out", m.vehicle_id(), p));
   }
-  std::stable_sort(own_past_.begin(), own_past_.end(),
-                   [](const LoggedFault& a, const LoggedFault& b) { return a.tick < b.tick; });
+  if (own) {
+    std::stable_sort(own_past_.begin(), own_past_.end(),
+                     [](const LoggedFault& a, const LoggedFault& b) { return a.tick < b.tick; });
+  }
   // Every agent holds the whole log: it outlives the agent that applied a command.
   if (learned && announced_epoch_ms_) Announce(*announced_epoch_ms_);
 }

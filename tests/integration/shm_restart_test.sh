@@ -3,9 +3,9 @@
 # (issue #13). Fast DDS 2.9 caches a shared-memory port it opened by number: a process that
 # outlived a killed one writes to the dead port's memory until it happens to regenerate it, so
 # a participant that re-created the port on the same number at once heard nothing (measured
-# with the janitor that removed every dead port at start: 5 of 10 cycles deaf or nearly, some
-# not even matched). Now the janitor keeps a dead port while a live process holds shared
-# memory, and a participant that finds one of its domain runs on UDPv4 alone, with a warning.
+# with the janitor that removed every dead port at start: 7 of 10 cycles under 300 samples, 5
+# under 100, 2 not even matched). Now the janitor keeps a dead port that a live process still
+# maps, and a participant that finds one of its domain runs on UDPv4 alone, with a warning.
 # Five cycles, each: a platoon's writers (platoon_publisher --shared-memory), a reader
 # (dds_spy --shared-memory) killed with SIGKILL after 1.5 s and another started at once: it
 # says it runs on UDPv4 alone and hears every writer (≥ 300 of the ≈ 900 samples of its 3 s).

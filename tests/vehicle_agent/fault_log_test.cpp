@@ -55,9 +55,8 @@ TEST(FaultLog, KeepsTheEntriesInTheOrderAppliedAndNumbersEachVehicle) {
   EXPECT_EQ(log.NextIndex(1), 2);
   EXPECT_EQ(log.NextIndex(2), 1);
   EXPECT_EQ(log.NextIndex(0), 0);
-  ASSERT_EQ(log.Of(1).size(), 2u);
-  EXPECT_TRUE(log.Of(1)[1].action.clear);
-  EXPECT_EQ(Describe(log.Of(1)[1]), "clear vehicle 1 every component");
+  EXPECT_TRUE(log.entries()[1].action.clear);
+  EXPECT_EQ(Describe(log.entries()[1]), "clear vehicle 1 every component");
 }
 
 TEST(FaultLog, TheSameEntryFromSeveralAnnouncersIsOneAndAnotherUnderItsKeyIsRefused) {
