@@ -69,6 +69,7 @@ add_library(fdi_rsu_monitor_lib STATIC
   rsu_monitor/network_stats.cpp
   rsu_monitor/platoon_monitor.cpp
   rsu_monitor/roadside_source.cpp
+  rsu_monitor/silence_cause.cpp
   rsu_monitor/vehicle_liveness.cpp)
 target_include_directories(fdi_rsu_monitor_lib PUBLIC rsu_monitor)
 target_link_libraries(fdi_rsu_monitor_lib PUBLIC fdi::services_common PRIVATE yaml-cpp fdi_warnings)

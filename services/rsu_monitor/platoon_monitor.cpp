@@ -193,8 +193,11 @@ void PlatoonMonitor::OnSample(const msg::SensorSample& m, const SampleInfo& info
   const std::int64_t written_ns = UnixNs(info.source_timestamp);
   const double latency_s =
       written_ns > 0 ? 1e-9 * static_cast<double>(RealtimeNs() - written_ns) : std::nan("");
-  network_->Received(static_cast<int>(id), m.seq(), latency_s,
-                     verdict == WriterOwnership::Verdict::kTakenOver, now);
+  SampleDelivery delivery;
+  delivery.new_writer = verdict == WriterOwnership::Verdict::kTakenOver;
+  delivery.lost =
+      network_->Received(static_cast<int>(id), m.seq(), latency_s, delivery.new_writer, now);
+  delivery.latency_s = latency_s;
   metrics_->ObserveLatency(static_cast<int>(id), latency_s);
   const std::int64_t tick = m.tick();
   if (tick < 0 || tick >= ticks_ + kTickSlack || !std::isfinite(m.t_s()) ||
@@ -205,7 +208,9 @@ void PlatoonMonitor::OnSample(const msg::SensorSample& m, const SampleInfo& info
   if (!liveness_->heard(static_cast<int>(id))) {
     Log(spdlog::level::info, "vehicle {} heard from at tick {}", id, tick);
   }
-  liveness_->Heard(static_cast<int>(id), tick, now, &changes_);
+  // The schedule is known here (OnSchedule): how late the agent wrote this tick.
+  if (written_ns > 0) delivery.written_late_s = schedule_->WrittenLateS(tick, written_ns);
+  liveness_->Heard(static_cast<int>(id), tick, now, &changes_, delivery);
   switch (assembler_->AddSample(FromMessage(m), m.stamp_ns(), now)) {
     case FrameAssembler::Added::kAccepted:
       ++counters_.samples;
@@ -383,6 +388,15 @@ void PlatoonMonitor::LogSummary(double cpu_s, std::uint64_t samples) const {
       c.samples, c.late, c.duplicate, c.unknown, c.foreign_writer, c.invalid, c.ahead,
       c.unscheduled, c.bridged_samples, c.suppressed_events, c.alarms_published, lost, restarts,
       cpu_s, samples ? 1e6 * cpu_s / static_cast<double>(samples) : 0.0);
+  // What ended each silence (communication_restored's cause), when any ended.
+  std::string silences;
+  for (int c = 0; c < kSilenceCauses; ++c) {
+    const auto cause = static_cast<SilenceCause>(c);
+    if (const std::uint64_t k = liveness_->silences(cause)) {
+      silences += fmt::format(" {}={}", SilenceCauseName(cause), k);
+    }
+  }
+  if (!silences.empty()) Log(spdlog::level::info, "silences ended by cause:{}", silences);
   // Each vehicle's stream over the last window (one line each: the figures FleetStatus had).
   for (int v = 0; v < n_; ++v) {
     const LinkStats& l = links_[static_cast<std::size_t>(v)];

@@ -1,5 +1,7 @@
 #include "vehicle_liveness.hpp"
 
+#include <spdlog/fmt/fmt.h>
+
 #include <algorithm>
 #include <string>
 
@@ -19,8 +21,29 @@ VehicleLiveness::VehicleLiveness(int vehicles, const LivenessOptions& options)
     : o_(options), vehicles_(static_cast<std::size_t>(vehicles)) {}
 
 void VehicleLiveness::Heard(int v, std::int64_t tick, Clock::time_point now,
-                            std::vector<decision::FdiEvent>* changes) {
+                            std::vector<decision::FdiEvent>* changes,
+                            const SampleDelivery& delivery) {
   Vehicle& x = vehicles_[static_cast<std::size_t>(v)];
+  if (x.stale) {
+    ReturnEvidence e;
+    e.last_tick = x.last_tick;
+    e.tick = tick;
+    e.silent_s = std::chrono::duration<double>(now - x.last_heard).count();
+    e.written_late_s = delivery.written_late_s;
+    e.latency_s = delivery.latency_s;
+    e.lost = delivery.lost;
+    e.new_writer = delivery.new_writer;
+    // An agent writes a tick up to its neighbour wait (0.1 s) after it is due: half the
+    // silence timeout is well above that and well below a silence.
+    const SilenceCause cause = ClassifySilence(e, 0.5 * o_.silence_timeout_s);
+    ++silences_[static_cast<std::size_t>(cause)];
+    x.stale = false;
+    changes->push_back(CommunicationChange(
+        0.0, EventType::kCommunicationRestored, v,
+        fmt::format("vehicle {} is heard from again at tick {} after {:.3f} s silent (last heard: "
+                    "tick {}): {}",
+                    v, tick, e.silent_s, e.last_tick, DescribeSilence(cause, e))));
+  }
   x.last_heard = now;
   x.heard = true;
   x.last_tick = std::max(x.last_tick, tick);
@@ -28,12 +51,6 @@ void VehicleLiveness::Heard(int v, std::int64_t tick, Clock::time_point now,
   if (!traffic_) {
     traffic_ = true;
     first_traffic_ = now;
-  }
-  if (x.stale) {
-    x.stale = false;
-    changes->push_back(
-        CommunicationChange(0.0, EventType::kCommunicationRestored, v,
-                            "vehicle " + std::to_string(v) + " is heard from again"));
   }
   // The owner talks while another writer claims the vehicle: two writers at once.
   if (x.foreign_pending && !x.duplicate) RaiseDuplicate(v, changes);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "fdi/decision/fdi_event.hpp"
+#include "silence_cause.hpp"
 
 namespace fdi::services {
 
@@ -20,11 +22,23 @@ struct LivenessOptions {
   double duplicate_clear_s = 1.0;
 };
 
+/// What a sample says of its delivery, beside its tick (ReturnEvidence's fields of the same
+/// names): VehicleLiveness reads it only when the sample ends a silence.
+struct SampleDelivery {
+  double written_late_s = ReturnEvidence::kUnknown;
+  double latency_s = ReturnEvidence::kUnknown;
+  std::uint64_t lost = 0;
+  bool new_writer = false;
+};
+
 /// The communication level of the RSU monitor (DESIGN §6): which roster vehicles are heard,
 /// which went silent (STALE, a communication alarm that suppresses the vehicle's other
 /// alarms), which are claimed by two writers, and whether samples of vehicles outside the
 /// roster arrive. Every change is returned as a communication event (decision::
 /// CommunicationChange; its t_s is left 0 for the caller to stamp). No DDS: time is given.
+/// A vehicle heard again after a silence is restored with the silence's cause, read from the
+/// sample that ends it (ClassifySilence: its agent behind, samples lost or delayed on the way,
+/// its agent restarted), counted per cause.
 ///
 /// A vehicle is lost only if the others went on meanwhile (the platoon's tick rate is
 /// measured) or it was silent for four timeouts: a machine-wide stall is not a vehicle loss.
@@ -35,7 +49,7 @@ class VehicleLiveness {
 
   /// A valid sample of vehicle `v` (in the roster) for `tick` arrived at `now`.
   void Heard(int v, std::int64_t tick, Clock::time_point now,
-             std::vector<decision::FdiEvent>* changes);
+             std::vector<decision::FdiEvent>* changes, const SampleDelivery& delivery = {});
   /// A sample of vehicle `v` from a writer that is not its owner arrived. It is a duplicate
   /// source once the owner is heard after it (within duplicate_clear_s): two writers talking at
   /// once. A restarted agent speaks while its dead predecessor still owns the vehicle; that
@@ -61,6 +75,8 @@ class VehicleLiveness {
   std::int64_t max_tick_seen() const { return max_tick_seen_; }
   /// The platoon's measured pace [ticks per wall-clock second] (0 until measured).
   double tick_rate() const { return tick_rate_; }
+  /// The silences ended so far with cause `c`.
+  std::uint64_t silences(SilenceCause c) const { return silences_[static_cast<std::size_t>(c)]; }
 
  private:
   struct Vehicle {
@@ -84,6 +100,7 @@ class VehicleLiveness {
   std::int64_t rate_tick_ = -1;
   Clock::time_point rate_time_{};
   std::set<std::int64_t> unknown_ids_;
+  std::array<std::uint64_t, kSilenceCauses> silences_{};
 };
 
 }  // namespace fdi::services

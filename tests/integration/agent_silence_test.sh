@@ -2,6 +2,8 @@
 # A vehicle that goes silent: agent 2 is stopped (SIGSTOP) for 1 s, resumed, then killed
 # (SIGKILL). The monitor raises a communication alarm for vehicle 2 each time (within 0.5 s of
 # wall time), clears it when the agent is heard again, and raises nothing for vehicles 0 and 1.
+# The restoration says why vehicle 2 was silent: its agent was behind its schedule (the tick it
+# resumed with was written about 1 s after it was due), not the network.
 source "$(dirname "$0")/lib.sh"
 
 scenario=$SRC/deploy/scenarios/paper_a.yaml
@@ -37,6 +39,13 @@ history_json >"$WORK/history.jsonl"
 cat "$WORK/history.jsonl"
 [ "$(grep -c '"alarm_id":"p0/communication/v2"' "$WORK/history.jsonl")" -eq 3 ] ||
   fail "expected 3 changes of p0/communication/v2 in the history"
+restored=$(grep '"event":"communication_restored"' "$WORK/history.jsonl" | head -n 1)
+case $restored in
+  *"its agent was behind its schedule"*"not the network"*) ;;
+  *) fail "the restoration does not say the agent was behind its schedule: $restored" ;;
+esac
+grep -q "silences ended by cause: agent_behind=1$" "$WORK/monitor.log" ||
+  fail "the monitor's summary does not count one silence of an agent behind its schedule"
 if grep -v '"vehicle":2' "$WORK/history.jsonl" | grep -q .; then
   fail "an alarm for another vehicle than 2"
 fi

@@ -2,7 +2,9 @@
 # A 5 s cut of vehicle 2's emulated host mid-run (paper C at time-scale 2, the cut at ≈35 s of
 # simulated time, between the two faults): a communication alarm for vehicle 2 reaches the
 # console within 0.5 s of the cut and clears after the heal; the cut causes no sensor or system
-# diagnosis; the later encoder fault of vehicle 2 is still diagnosed.
+# diagnosis; the later encoder fault of vehicle 2 is still diagnosed. The restoration says why
+# vehicle 2 was silent: samples its agent wrote during the cut never arrived (lost on the way,
+# not an agent behind its schedule).
 source "$(dirname "$0")/lib.sh"
 scale=2
 
@@ -33,4 +35,9 @@ expect_paper_c_diagnoses
 [ "$(count_json '"level":"communication".*"vehicle":[01],')" -eq 0 ] ||
   fail "a communication alarm for a vehicle that was not cut"
 no_duplicate_changes || fail "an alarm change stored twice or lost"
+restored=$(history_json | grep '"event":"communication_restored"' | head -n 1)
+case $restored in
+  *"its agent wrote meanwhile never arrived"*) ;;
+  *) fail "the restoration does not say the samples of the cut were lost on the way: $restored" ;;
+esac
 STATUS=0

@@ -56,6 +56,43 @@ TEST_F(VehicleLivenessTest, AVehicleSilentWhileTheOthersGoOnIsLostOnceAndRestore
   EXPECT_FALSE(l_.stale(1));
 }
 
+// The sample that ends a silence says why it was silent (issue #13: alarms under CPU load with
+// no fault): the restoration names the cause, and the silences are counted by cause.
+TEST_F(VehicleLivenessTest, TheRestorationSaysWhatTheSampleThatEndsTheSilenceShows) {
+  Run(-1, 1s);
+  const std::int64_t last = tick_ - 1;
+  Run(1, 500ms);
+  ASSERT_EQ(Types(), std::vector<EventType>{EventType::kCommunicationLost});
+  // Its agent was stalled: the tick after its last one comes now, written 0.5 s late.
+  SampleDelivery late;
+  late.written_late_s = 0.5;
+  late.latency_s = 0.001;
+  l_.Heard(1, last + 1, now_, &changes_, late);
+  ASSERT_EQ(changes_.size(), 2u);
+  EXPECT_EQ(changes_[1].type, EventType::kCommunicationRestored);
+  const std::string& m = changes_[1].message;
+  EXPECT_NE(m.find("heard from again at tick " + std::to_string(last + 1) + " after 0.5"),
+            std::string::npos)
+      << m;
+  EXPECT_NE(m.find("its agent was behind its schedule"), std::string::npos) << m;
+  EXPECT_EQ(l_.silences(SilenceCause::kAgentBehind), 1u);
+  // Silent again; this time its writer's numbers skipped: lost on the way.
+  Run(-1, 1s);
+  Run(1, 500ms);
+  SampleDelivery lost;
+  lost.written_late_s = 0.002;
+  lost.lost = 50;
+  l_.Heard(1, tick_, now_, &changes_, lost);
+  EXPECT_NE(changes_.back().message.find("50 sample(s) its agent wrote meanwhile never arrived"),
+            std::string::npos)
+      << changes_.back().message;
+  EXPECT_EQ(l_.silences(SilenceCause::kLostInDelivery), 1u);
+  EXPECT_EQ(l_.silences(SilenceCause::kAgentBehind), 1u);
+  // An ordinary sample of a heard vehicle is no silence's end, whatever it shows.
+  l_.Heard(0, tick_, now_, &changes_, late);
+  EXPECT_EQ(l_.silences(SilenceCause::kAgentBehind), 1u);
+}
+
 // The monitor sleeps until the next thing Check may find (no polling): a heard vehicle's
 // silence timeout; at that deadline (the others gone on) the silent one is lost.
 TEST_F(VehicleLivenessTest, TheNextDeadlineIsTheEarliestSilenceTimeout) {

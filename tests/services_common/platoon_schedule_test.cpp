@@ -40,6 +40,16 @@ TEST(PlatoonSchedule, ATickIsAheadOnlyBeyondTheClockSkewAllowance) {
   EXPECT_TRUE(s.Ahead(std::int64_t{1} << 60, now));
 }
 
+// A tick written after it was due is late by the difference, on the schedule's time scale.
+TEST(PlatoonSchedule, HowLateATickWasWrittenIsMeasuredFromItsDueTime) {
+  PlatoonSchedule s(0.01);
+  s.Follow(kEpoch, 2.0);  // tick k due at epoch + k · 5 ms
+  const std::int64_t epoch_ns = kEpoch * 1'000'000;
+  EXPECT_NEAR(s.WrittenLateS(200, epoch_ns + 1'000'000'000), 0.0, 1e-9);  // tick 200 due at 1 s
+  EXPECT_NEAR(s.WrittenLateS(200, epoch_ns + 1'512'000'000), 0.512, 1e-9);
+  EXPECT_NEAR(s.WrittenLateS(200, epoch_ns + 900'000'000), -0.1, 1e-9);
+}
+
 TEST(PlatoonSchedule, BeforeTickZeroEveryTickOfTheRunIsAhead) {
   // A rogue publisher started before the agents writes ticks 0, 1, 2, …: the schedule, known
   // 3 s ahead of tick 0, refuses all of them.

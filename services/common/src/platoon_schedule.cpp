@@ -55,6 +55,12 @@ std::int64_t PlatoonSchedule::DueTick(std::int64_t now_unix_ms) const {
   return SaturatedTicks(wall_s * time_scale_ / period_s_);
 }
 
+double PlatoonSchedule::WrittenLateS(std::int64_t tick, std::int64_t written_unix_ns) const {
+  const double since_epoch_s =
+      1e-9 * static_cast<double>(written_unix_ns - epoch_unix_ms_ * 1000000);
+  return since_epoch_s - static_cast<double>(tick) * period_s_ / time_scale_;
+}
+
 std::int64_t PlatoonSchedule::LatestPossibleTick(std::int64_t now_unix_ms) const {
   return DueTick(now_unix_ms + static_cast<std::int64_t>(kScheduleSkewS * 1000.0));
 }

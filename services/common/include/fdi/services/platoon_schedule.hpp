@@ -42,6 +42,10 @@ class PlatoonSchedule {
 
   /// The tick due at `now_unix_ms` (negative before tick 0). Requires known().
   std::int64_t DueTick(std::int64_t now_unix_ms) const;
+  /// How long after it was due tick `tick` was written at `written_unix_ns` (a writer's DDS
+  /// source timestamp) [s]; negative: early. Across hosts it holds the clocks' offset too.
+  /// Requires known().
+  double WrittenLateS(std::int64_t tick, std::int64_t written_unix_ns) const;
   /// The newest tick a vehicle may have written by `now_unix_ms`: the tick due
   /// kScheduleSkewS later. Requires known().
   std::int64_t LatestPossibleTick(std::int64_t now_unix_ms) const;
