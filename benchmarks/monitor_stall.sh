@@ -20,7 +20,7 @@ cmake --build "$build" --target rsu_monitor vehicle_agent >/dev/null
 scenario=$root/deploy/scenarios/paper_a.yaml
 work=$(mktemp -d)
 pids=()
-trap 'for p in "${pids[@]+"${pids[@]}"}"; do kill -CONT "$p" 2>/dev/null; kill -KILL "$p" 2>/dev/null || true; done; rm -rf "$work"' EXIT
+trap 'for p in "${pids[@]+"${pids[@]}"}"; do kill -CONT "$p" 2>/dev/null || true; kill -KILL "$p" 2>/dev/null || true; done; rm -rf "$work"' EXIT
 domain=$((150 + $$ % 50))
 "$bin/rsu_monitor" --scenario "$scenario" --duration 100 --domain "$domain" >"$work/monitor.log" 2>&1 &
 monitor=$!

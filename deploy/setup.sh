@@ -48,3 +48,28 @@ else
   echo "setup: npm ci in services/host_console/web"
   (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
 fi
+
+# UDP socket buffers: the services ask for 4 MiB (--socket-buffer; with the kernel's default
+# of 208 KiB a process starved of CPU drops datagrams and vehicles are called silent:
+# docs/ROBUSTNESS.md, "CPU overload"). The kernel caps what a process may ask for at
+# net.core.rmem_max / wmem_max: raised to 4 MiB where lower (never lowered), kept across
+# reboots in /etc/sysctl.d. Where it cannot be (no root, a container), the services say so.
+want=4194304
+low=()
+for key in rmem_max wmem_max; do
+  have=$(cat "/proc/sys/net/core/$key" 2>/dev/null || echo "$want")
+  [ "$have" -lt "$want" ] && low+=("net.core.$key=$want")
+done
+if [ ${#low[@]} -eq 0 ]; then
+  echo "setup: UDP socket buffer caps ≥ $want bytes"
+else
+  sudo_cmd=()
+  [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+  if printf '%s\n' "# platoon-fdi (deploy/setup.sh): UDP socket buffers of 4 MiB" "${low[@]}" |
+    "${sudo_cmd[@]}" tee /etc/sysctl.d/90-platoon-fdi.conf >/dev/null 2>&1 &&
+    "${sudo_cmd[@]}" sysctl -q -w "${low[@]}" >/dev/null 2>&1; then
+    echo "setup: raised ${low[*]} (/etc/sysctl.d/90-platoon-fdi.conf)"
+  else
+    echo "setup: could not raise ${low[*]}: the services' 4 MiB UDP buffers stay capped (they say so)" >&2
+  fi
+fi

@@ -21,6 +21,7 @@ add_library(fdi_services_common STATIC
   common/src/alarm_id.cpp
   common/src/dds_node.cpp
   common/src/shm_janitor.cpp
+  common/src/socket_buffers.cpp
   common/src/discovered_writers.cpp
   common/src/listeners.cpp
   common/src/metrics.cpp

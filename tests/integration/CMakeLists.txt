@@ -31,6 +31,9 @@ fdi_add_dds_test(agent_rejoin agent_rejoin_test.sh)
 # A restarted agent replays the faults commanded at run time before its restart (issue #13).
 fdi_add_dds_test(agent_rejoin_faults agent_rejoin_faults_test.sh)
 fdi_add_dds_test(twelve_vehicles twelve_vehicles_test.sh)
+# 20 agents in real time beside 16 busy loops: no communication alarm (about 50 s).
+fdi_add_dds_test(cpu_overload cpu_overload_test.sh)
+set_tests_properties(integration.cpu_overload PROPERTIES TIMEOUT 240)
 fdi_add_dds_test(rogue_participant rogue_participant_test.sh)
 fdi_add_dds_test(rogue_before_start rogue_before_start_test.sh)
 fdi_add_dds_test(console_restart console_restart_test.sh)

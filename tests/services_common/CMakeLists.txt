@@ -34,3 +34,6 @@ target_link_libraries(platoon_schedule_test PRIVATE fdi_platoon_schedule)
 # 2.9.1's discovery race (the shipped profiles file; no participant).
 fdi_add_test(unicast_discovery_test unicast_discovery_test.cpp)
 target_link_libraries(unicast_discovery_test PRIVATE fdi::services_common)
+# The UDP socket buffers of every transport and of a participant's sockets (domain 232).
+fdi_add_test(socket_buffers_test socket_buffers_test.cpp)
+target_link_libraries(socket_buffers_test PRIVATE fdi::services_common)

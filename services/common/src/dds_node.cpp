@@ -15,6 +15,7 @@
 #include "fdi/common/error.hpp"
 #include "fdi/services/security.hpp"
 #include "fdi/services/shm_janitor.hpp"
+#include "fdi/services/socket_buffers.hpp"
 #include "fdi/services/topics.hpp"
 #include "fdi/services/unicast_discovery.hpp"
 
@@ -144,6 +145,12 @@ DdsNode::DdsNode(const NodeConfig& config) : config_(config) {
         std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   }
   if (!config_.peers.empty()) SetUnicastPeers(config_.peers, &qos);
+  // Buffers that ride out a moment without CPU (socket_buffers.hpp); the kernel's caps said.
+  if (ApplySocketBuffers(config_.socket_buffer_bytes, &qos) > 0) {
+    const std::string cut =
+        SocketBufferCapWarning(config_.socket_buffer_bytes, ReadSocketBufferCaps());
+    if (!cut.empty()) spdlog::warn("{}", cut);
+  }
   if (secure()) {
     // Checked here: Fast DDS 2.9.1 mostly says "initialization error" without a reason.
     const SecurityFiles files = SecurityFilesOf(config_.secure_dir, config_.identity);

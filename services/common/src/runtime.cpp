@@ -112,6 +112,23 @@ void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level) {
                "keep the shared-memory transport of a profile with Fast DDS's built-in ones "
                "(default: UDPv4 alone; with it, UDPv4 alone too while ports of processes "
                "killed hard are still written to, which it says: docs/ROBUSTNESS.md)");
+  app.add_option("--socket-buffer", node->socket_buffer_bytes,
+                 "receive and send buffer of each UDP socket in bytes, 0 or 65536 .. 1073741824 "
+                 "(default 4194304; 0: the kernel's default, 208 KiB on Linux, with which a "
+                 "process starved of CPU drops datagrams: docs/ROBUSTNESS.md, \"CPU overload\"; "
+                 "the kernel caps it at net.core.rmem_max / wmem_max, which it says)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            const std::string range = cli::CheckFiniteRange(text, 0, 1073741824.0, false);
+            if (!range.empty()) return range;
+            const double v = std::stod(text);
+            if (v != std::floor(v)) return "a whole number of bytes, got " + text;
+            if (v != 0 && v < kMinSocketBufferBytes) {
+              return "0 (the kernel's default) or at least 65536 (one datagram), got " + text;
+            }
+            return "";
+          },
+          "BYTES"));
   app.add_option("--peers", node->peers,
                  "unicast discovery: IPv4 addresses (comma-separated) to announce this "
                  "participant to, instead of the multicast group (every participant of those "

@@ -18,6 +18,7 @@
 
 #include "fdi/services/checked_type.hpp"
 #include "fdi/services/discovered_writers.hpp"
+#include "fdi/services/socket_buffers.hpp"
 
 namespace fdi::services {
 
@@ -49,6 +50,10 @@ struct NodeConfig {
   /// finds a dead port of its domain that a live process still maps (RemoveZombieShmFiles) runs
   /// on UDPv4 alone, with a warning: on that port it would not hear that process.
   bool shared_memory = false;
+  /// The receive and send buffer of every UDP socket [bytes] (`--socket-buffer`; a size an
+  /// XML transport sets is kept): kDefaultSocketBufferBytes (4 MiB), so that a process starved
+  /// of CPU for a moment does not drop datagrams (socket_buffers.hpp); 0: the kernel's default.
+  std::uint32_t socket_buffer_bytes = kDefaultSocketBufferBytes;
   /// Unicast discovery (`--peers`): the IPv4 addresses this participant announces itself to,
   /// instead of the multicast group (SetUnicastPeers). Empty: the profile's discovery.
   std::vector<std::string> peers;
