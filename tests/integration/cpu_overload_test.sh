@@ -7,9 +7,9 @@
 # 4 MiB UDP socket buffers (socket_buffers.hpp), the kernel's 208 KiB ones overflowed whenever
 # a process went a moment without CPU: each dropped datagram stalls its writer's reliable
 # stream until it is repaired, a vehicle fell 0.3 s behind the others and was called silent,
-# and the repairs' load collapsed the streams (docs/ROBUSTNESS.md, "CPU overload": 77–207
-# communication alarm changes in 4 of 5 runs of 40 s). FDI_TEST_SOCKET_BUFFER=0 runs this test
-# with the kernel's buffers, to see it fail.
+# and the repairs' load collapsed the streams (docs/ROBUSTNESS.md, "CPU overload": with the
+# kernel's buffers this test failed in 4 of 5 runs). FDI_TEST_SOCKET_BUFFER=0 runs it with the
+# kernel's buffers, to see it fail.
 source "$(dirname "$0")/lib.sh"
 [ -n "${FDI_TEST_SOCKET_BUFFER:-}" ] && DDS_ARGS+=(--socket-buffer "$FDI_TEST_SOCKET_BUFFER")
 

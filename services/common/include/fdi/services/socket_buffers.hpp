@@ -9,12 +9,13 @@ namespace fdi::services {
 
 /// The UDP socket buffers the services ask for (issue #13: communication alarms under CPU
 /// load). With the kernel's default receive buffer (net.core.rmem_default, 208 KiB on Linux:
-/// ≈ 0.1 s of 20 vehicles' samples and truth) a process starved of CPU for a moment drops
+/// a few hundred small datagrams, under 0.1 s of the 4000/s of samples and truth a monitor of
+/// 20 vehicles receives) a process starved of CPU for a moment drops
 /// datagrams; each writer's reliable stream then waits for its repair (in order, head of line),
 /// one vehicle falls 0.3 s behind the others and is called silent, and the repairs add load
 /// until the stream collapses. Measured (docs/ROBUSTNESS.md, "CPU overload"): 20 agents at
-/// 100 Hz beside 16 busy loops on 2 cores, 40 s — default buffers: 77–192 communication alarm
-/// changes and 120 k–385 k datagrams dropped in 3 of 4 runs; 4 MiB: 0 and 0 in 4 of 4.
+/// 100 Hz beside 16 busy loops on 2 cores, 40 s — the kernel's buffers: 77–207 communication
+/// alarms and 97 k–385 k datagrams dropped in 7 of 8 runs; 4 MiB: 0 and 0 in 7 of 7.
 inline constexpr std::uint32_t kDefaultSocketBufferBytes = 4u << 20;
 /// The smallest buffer that holds one datagram of Fast DDS (its maxMessageSize, 65500 bytes).
 inline constexpr std::uint32_t kMinSocketBufferBytes = 65536;
