@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
-# The soak script (issue #13), short: `deploy/soak.sh --minutes 2 --vehicles 8` (8 vehicle agents
-# at 100 Hz — the 2-core CI machine does not carry 20: their 2-minute runs had 100 % of the frames
-# incomplete and once a monitor without a frame for 72 s; the 20-vehicle hour is run by hand,
-# docs/ROBUSTNESS.md —
+# The soak script (issue #13), short: `deploy/soak.sh --minutes 2` (20 vehicle agents at 100 Hz —
+# 8 until 2026-12-23: with the kernel's 208 KiB UDP buffers the 2-core CI machine did not carry
+# 20, 100 % of the frames incomplete; with the services' 4 MiB it does, docs/ROBUSTNESS.md —
 # the monitor, the console with its history, the page in headless chromium) passes, with a CSV
 # row for every process at every 10 s sample and the RSS plot; then its failure paths: the same
 # CSV judged with a bound of 0 fails whenever a process grew at all, a CSV whose console grows
@@ -31,17 +30,17 @@ help=$("$soak" --help)
 # --- the 2-minute soak ---
 out=$WORK/soak
 rc=0
-"$soak" --minutes 2 --vehicles 8 --build-dir "$build" --no-build --domain "$DOMAIN" --out "$out" >"$WORK/soak.log" 2>&1 || rc=$?
+"$soak" --minutes 2 --vehicles 20 --build-dir "$build" --no-build --domain "$DOMAIN" --out "$out" >"$WORK/soak.log" 2>&1 || rc=$?
 cat "$WORK/soak.log"
 [ $rc -eq 0 ] || fail "soak.sh --minutes 2 exited with status $rc"
 csv=$out/soak.csv
 [ "$(head -n 1 "$csv")" = "time_s,process,rss_kib,cpu_pct,fds,threads,db_bytes" ] || fail "CSV header: $(head -n 1 "$csv")"
-# 8 agents, monitor, console, chromium, soak_page at t = 0, 10, ..., 120 s.
-for p in rsu_monitor host_console chromium soak_page vehicle_agent_0 vehicle_agent_7; do
+# 20 agents, monitor, console, chromium, soak_page at t = 0, 10, ..., 120 s.
+for p in rsu_monitor host_console chromium soak_page vehicle_agent_0 vehicle_agent_7 vehicle_agent_19; do
   n=$(grep -c ",$p," "$csv" || true)
   [ "$n" -eq 13 ] || fail "$n samples of $p, expected 13"
 done
-[ "$(tail -n +2 "$csv" | wc -l)" -eq $((13 * 12)) ] || fail "expected 13 × 12 rows"
+[ "$(tail -n +2 "$csv" | wc -l)" -eq $((13 * 24)) ] || fail "expected 13 × 24 rows"
 awk -F, 'NR > 1 && ($3 <= 0 || $5 <= 0 || $6 <= 0) { exit 1 }' "$csv" || fail "a row without RSS, files or threads"
 awk -F, 'NR > 1 && $1 > 0 && $4 == "" { exit 1 }' "$csv" || fail "a row after the first without CPU %"
 [ "$(head -c 4 "$out/rss.png" | tail -c 3)" = PNG ] || fail "no rss.png"
