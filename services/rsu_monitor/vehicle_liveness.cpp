@@ -24,7 +24,15 @@ void VehicleLiveness::Heard(int v, std::int64_t tick, Clock::time_point now,
                             std::vector<decision::FdiEvent>* changes,
                             const SampleDelivery& delivery) {
   Vehicle& x = vehicles_[static_cast<std::size_t>(v)];
-  if (x.stale) {
+  if (x.stale && !x.heard) {
+    // Lost at the startup grace, never heard before: no silence of its own to explain.
+    x.stale = false;
+    changes->push_back(CommunicationChange(
+        0.0, EventType::kCommunicationRestored, v,
+        fmt::format("vehicle {} is heard from at last, at tick {} (not heard within the startup "
+                    "grace of {} s)",
+                    v, tick, o_.startup_grace_s)));
+  } else if (x.stale) {
     ReturnEvidence e;
     e.last_tick = x.last_tick;
     e.tick = tick;

@@ -132,6 +132,22 @@ TEST_F(VehicleLivenessTest, AVehicleNeverHeardIsLostAfterTheStartupGrace) {
   EXPECT_NE(changes_[0].message.find("never heard"), std::string::npos) << changes_[0].message;
 }
 
+// A vehicle lost at the startup grace has no silence of its own: heard at last, it is restored
+// saying so, and no cause is counted.
+TEST_F(VehicleLivenessTest, AVehicleHeardOnlyAfterTheStartupGraceIsRestoredWithoutACause) {
+  Run(2, 5200ms);
+  ASSERT_EQ(Types(), std::vector<EventType>{EventType::kCommunicationLost});
+  l_.Heard(2, tick_, now_, &changes_);
+  ASSERT_EQ(changes_.size(), 2u);
+  EXPECT_EQ(changes_[1].type, EventType::kCommunicationRestored);
+  EXPECT_NE(changes_[1].message.find("heard from at last, at tick " + std::to_string(tick_)),
+            std::string::npos)
+      << changes_[1].message;
+  for (int c = 0; c < kSilenceCauses; ++c) {
+    EXPECT_EQ(l_.silences(static_cast<SilenceCause>(c)), 0u);
+  }
+}
+
 TEST_F(VehicleLivenessTest, ASecondWriterIsADuplicateSourceUntilItStops) {
   Run(-1, 100ms);
   EXPECT_TRUE(l_.ForeignWriter(0, now_)) << "a new claim, to be logged";
