@@ -18,11 +18,9 @@ namespace fdi::services {
 /// - ticks were skipped with no number skipped: the agent did not write them (an agent more
 ///   than 2 s behind its schedule simulates ticks without publishing them);
 /// - a new writer took the vehicle over: its agent was restarted.
-struct ReturnEvidence {
+/// What each sample says of its delivery (VehicleLiveness reads it only at a silence's end):
+struct SampleDelivery {
   static constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
-  std::int64_t last_tick = -1;  ///< The newest tick heard before the silence.
-  std::int64_t tick = -1;       ///< The tick of the sample that ends it.
-  double silent_s = kUnknown;   ///< The silence on this monitor's clock [s].
   /// When the sample was written (its DDS source timestamp) minus when its tick was due on the
   /// platoon's schedule [s]; NaN: unknown (no schedule or no timestamp). Across hosts it holds
   /// the clocks' offset too (NTP leaves milliseconds).
@@ -30,6 +28,12 @@ struct ReturnEvidence {
   double latency_s = kUnknown;  ///< Arrival minus writing, one way [s]; NaN: unknown.
   std::uint64_t lost = 0;       ///< Sequence numbers written meanwhile that never arrived.
   bool new_writer = false;      ///< The first sample of a writer that took the vehicle over.
+};
+/// The sample that ends a silence, what its delivery says and where the silence lies.
+struct ReturnEvidence : SampleDelivery {
+  std::int64_t last_tick = -1;  ///< The newest tick heard before the silence.
+  std::int64_t tick = -1;       ///< The tick of the sample that ends it.
+  double silent_s = kUnknown;   ///< The silence on this monitor's clock [s].
 };
 
 enum class SilenceCause {

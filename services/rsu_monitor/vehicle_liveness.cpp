@@ -34,13 +34,10 @@ void VehicleLiveness::Heard(int v, std::int64_t tick, Clock::time_point now,
                     v, tick, o_.startup_grace_s)));
   } else if (x.stale) {
     ReturnEvidence e;
+    static_cast<SampleDelivery&>(e) = delivery;
     e.last_tick = x.last_tick;
     e.tick = tick;
     e.silent_s = std::chrono::duration<double>(now - x.last_heard).count();
-    e.written_late_s = delivery.written_late_s;
-    e.latency_s = delivery.latency_s;
-    e.lost = delivery.lost;
-    e.new_writer = delivery.new_writer;
     // An agent writes a tick up to its neighbour wait (0.1 s) after it is due: half the
     // silence timeout is well above that and well below a silence.
     const SilenceCause cause = ClassifySilence(e, 0.5 * o_.silence_timeout_s);

@@ -22,15 +22,6 @@ struct LivenessOptions {
   double duplicate_clear_s = 1.0;
 };
 
-/// What a sample says of its delivery, beside its tick (ReturnEvidence's fields of the same
-/// names): VehicleLiveness reads it only when the sample ends a silence.
-struct SampleDelivery {
-  double written_late_s = ReturnEvidence::kUnknown;
-  double latency_s = ReturnEvidence::kUnknown;
-  std::uint64_t lost = 0;
-  bool new_writer = false;
-};
-
 /// The communication level of the RSU monitor (DESIGN §6): which roster vehicles are heard,
 /// which went silent (STALE, a communication alarm that suppresses the vehicle's other
 /// alarms), which are claimed by two writers, and whether samples of vehicles outside the
