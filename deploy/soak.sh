@@ -28,7 +28,11 @@
 # (time_s,process,rss_kib,cpu_pct,fds,threads,db_bytes; cpu_pct empty in the first row),
 # OUT/progress.csv (time_s,frames,frames_incomplete,fleet_status,page_statuses), drawn by gnuplot
 # into OUT/rss.png; the verdict in OUT/summary.txt. Logs: OUT/launcher.log, OUT/launch/,
-# OUT/page.log.
+# OUT/page.log. And what the page itself holds, measured by the page driver every 10 s after a
+# full garbage collection (DevTools protocol), so that garbage awaiting collection is not
+# counted: OUT/page.csv (time_s,page_heap_kib,js_heap_kib,dom_heap_kib,backing_store_kib,
+# dom_nodes,event_listeners,documents; page_heap = the live JS heap + Blink's DOM heap +
+# ArrayBuffer stores).
 #
 # Fails (exit 1, "soak: FAIL PROCESS: ..." with the figures) when:
 #   - a process is gone (any sample), or the launcher or the page driver ended;
@@ -37,20 +41,28 @@
 #     (60 s, not less: on the shared 2-core machine the console received as few as 0.13
 #     FleetStatus/s of the monitor's 10/s; a hang shows as none at all);
 #   - RSS grew beyond the bound of its kind: growth = median RSS of the last 3 samples minus the
-#     baseline, the median RSS of the samples in [W, 2W) with W = min(60 s, run/4) (minutes 1-2
-#     of a long run; 30-60 s of a 2-minute one), so start-up allocations (DDS discovery, the
-#     SQLite cache, the page's first plots) are not counted;
+#     baseline, the median RSS of the samples in [B, B + W) with W = min(60 s, run/4) and B =
+#     max(W, the kind's warm-up) (minutes 1-2 of a long run; 30-60 s of a 2-minute one), so
+#     start-up allocations (DDS discovery, the SQLite cache) are not counted. chromium warms up
+#     for 360 s: its page keeps 330 s of trend for its plots (app.js RETAIN_S) and its renderer's
+#     memory outside the JS heap (raster tiles, caches) rises over the first minutes (+78 to
+#     +177 MiB in 2-minute runs, then level); a run that ends before 3 samples after 420 s
+#     reports chromium's RSS, not judged (the page's heap below is judged in every run);
+#   - the page's live heap (page_heap, after a full GC) grew beyond its bound, same baseline and
+#     end as the processes without a warm-up, or its event listeners by more than 64;
 #   - open files grew by more than N (default 16) from the same baseline to the same end.
-# Default bounds (MiB) per kind, each well above the growth measured in 2-minute runs
+# Default bounds (MiB) per kind, each well above the growth measured in healthy runs
 # (docs/ROBUSTNESS.md, "Soak") plus allocator and cache slack, and below what a leak of one
 # small allocation per sample or status reaches in an hour (100 Hz × 3600 s × 64 B ≈ 22 MiB
 # for an agent): vehicle_agent 8, rsu_monitor 24, host_console 24 (glibc arenas
 # of its HTTP workers, SQLite's page cache of ~2 MiB), chromium 128 (the summed processes' V8
-# heaps and compositor tiles swing by tens of MiB between garbage collections), soak_page 32.
+# heaps and compositor tiles swing by tens of MiB between garbage collections), soak_page 32,
+# page_heap 32 (the page's 330 s of trend fill it while the run is young).
 # --max-rss-growth-mib X sets every kind, KIND=X one kind (repeatable; 0 fails on any growth).
 #
 # --check CSV: only the verdict on a soak.csv written before (the growth and file bounds; not
-# deaths or stalls, which are judged live): exit 0 or 1 with the same lines. It is how the
+# deaths or stalls, which are judged live), and on the page.csv beside it when there is one:
+# exit 0 or 1 with the same lines. It is how the
 # failure path is tested (tests/integration/soak_test.sh: the 2-minute run's CSV with a bound of
 # 0 must fail).
 # --build-dir DIR (default build/): when it lacks vehicle_agent, rsu_monitor or host_console,
@@ -79,7 +91,9 @@ check_csv=""
 fd_bound=16
 stall_s=60
 interval=10
-declare -A bound=([vehicle_agent]=8 [rsu_monitor]=24 [host_console]=24 [chromium]=128 [soak_page]=32)
+declare -A bound=([vehicle_agent]=8 [rsu_monitor]=24 [host_console]=24 [chromium]=128 [soak_page]=32 [page_heap]=32)
+listener_bound=64
+chromium_warmup_s=360
 
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 bad_usage() { echo "soak: $*" >&2; exit 2; }
@@ -118,21 +132,34 @@ done
 { [[ $stall_s =~ ^[0-9]+$ ]] && [ "$stall_s" -ge "$interval" ]; } ||
   bad_usage "--max-stall-s takes whole seconds >= $interval (the sampling period), got '$stall_s'"
 
-# evaluate CSV: the growth verdict, one line per process and a FAIL line per violation; status 1
-# on a violation. Baseline: median of the samples in [W, 2W), W = min(60, T/4) with T the last
-# sample's time; end: median of the last 3 samples.
+# evaluate CSV [PAGE_CSV]: the growth verdict, one line per process and a FAIL line per
+# violation; status 1 on a violation. Baseline: median of the samples in [B, B + W), W = min(60,
+# T/4) with T the last sample's time, B = max(W, the kind's warm-up); end: median of the last 3
+# samples, all after the baseline's window (a kind whose warm-up the run does not outlast is
+# reported, not judged). PAGE_CSV (page.csv): the page's heap and event listeners, judged the
+# same way (warm-up 0).
 evaluate() {
-  local csv=$1 spec="" k
+  local csv=$1 page_csv=${2:-} spec="" k
   for k in "${!bound[@]}"; do spec+="$k=${bound[$k]} "; done
-  awk -F, -v spec="$spec" -v fdb="$fd_bound" '
+  awk -F, -v spec="$spec" -v fdb="$fd_bound" -v lsb="$listener_bound" -v warmspec="chromium=$chromium_warmup_s" \
+      -v page_csv="$page_csv" '
     function median(a, n,   i, j, t, b) {
       for (i = 1; i <= n; ++i) b[i] = a[i]
       for (i = 2; i <= n; ++i) { t = b[i]; for (j = i - 1; j >= 1 && b[j] > t; --j) b[j + 1] = b[j]; b[j + 1] = t }
       return n % 2 ? b[(n + 1) / 2] : (b[n / 2] + b[n / 2 + 1]) / 2
     }
     function kind(p) { sub(/_[0-9]+$/, "", p); return p }
-    BEGIN { n = split(spec, s, " "); for (i = 1; i <= n; ++i) { split(s[i], kv, "="); lim[kv[1]] = kv[2] } }
-    NR == 1 { next }
+    # judged(P, CNT, B): whether P has a baseline sample in [B, B + W) and its last 3 samples
+    # come after that window.
+    function judged(p, n, b,   c, nb) {
+      nb = 0; for (c = 1; c <= n; ++c) if (tt[p, c] >= b && tt[p, c] < b + W) ++nb
+      return nb > 0 && n >= 3 && tt[p, n - 2] >= b + W
+    }
+    BEGIN {
+      n = split(spec, s, " "); for (i = 1; i <= n; ++i) { split(s[i], kv, "="); lim[kv[1]] = kv[2] }
+      n = split(warmspec, s, " "); for (i = 1; i <= n; ++i) { split(s[i], kv, "="); warm[kv[1]] = kv[2] }
+    }
+    FNR == 1 { next }
     {
       t = $1 + 0; p = $2
       if (!(p in cnt)) order[++np] = p
@@ -147,21 +174,52 @@ evaluate() {
       bad = 0
       printf "%-18s %10s %10s %9s %7s %9s %9s %7s\n", "process", "base_MiB", "end_MiB", "growth", "bound", "fds_base", "fds_end", "cpu_%"
       for (i = 1; i <= np; ++i) {
-        p = order[i]; nb = 0; delete br; delete bf
-        for (c = 1; c <= cnt[p]; ++c) if (tt[p, c] >= W && tt[p, c] < 2 * W) { ++nb; br[nb] = rss[p, c]; bf[nb] = fds[p, c] }
-        if (nb == 0 || cnt[p] < 3) { printf "soak: FAIL %s: too few samples (%d) for a baseline over %g-%g s\n", p, cnt[p], W, 2 * W; bad = 1; continue }
+        p = order[i]; k = kind(p); nb = 0; delete br; delete bf
+        B = warm[k] + 0 > W ? warm[k] + 0 : W
+        if (B > W && !judged(p, cnt[p], B)) {
+          printf "%-18s %10s %10.1f %9s %7s %9s %9g %7.1f\n", p, "-", rss[p, cnt[p]] / 1024, "-", lim[k], "-", fds[p, cnt[p]], ncpu[p] ? cpu[p] / ncpu[p] : 0
+          notes[++nn] = sprintf("soak: note %s: RSS growth not judged: its baseline is the median over %g-%g s (it warms up for %g s) and this run ends at %g s", p, B, B + W, warm[k], T)
+          continue
+        }
+        for (c = 1; c <= cnt[p]; ++c) if (tt[p, c] >= B && tt[p, c] < B + W) { ++nb; br[nb] = rss[p, c]; bf[nb] = fds[p, c] }
+        if (nb == 0 || cnt[p] < 3) { printf "soak: FAIL %s: too few samples (%d) for a baseline over %g-%g s\n", p, cnt[p], B, B + W; bad = 1; continue }
         m = 0; for (c = cnt[p] - 2; c <= cnt[p]; ++c) { ++m; er[m] = rss[p, c]; ef[m] = fds[p, c] }
         b = median(br, nb) / 1024; e = median(er, 3) / 1024; g = e - b
         fb = median(bf, nb); fe = median(ef, 3)
-        L = lim[kind(p)]
+        L = lim[k]
         printf "%-18s %10.1f %10.1f %+9.1f %7s %9g %9g %7.1f\n", p, b, e, g, L, fb, fe, ncpu[p] ? cpu[p] / ncpu[p] : 0
-        if (L != "" && g > L + 0) { fails[++nf] = sprintf("soak: FAIL %s: RSS grew %.1f MiB (baseline %.1f MiB, median over %g-%g s; end %.1f MiB, median of the last 3 samples) > bound %s MiB for %s", p, g, b, W, 2 * W, e, L, kind(p)); bad = 1 }
+        if (L != "" && g > L + 0) { fails[++nf] = sprintf("soak: FAIL %s: RSS grew %.1f MiB (baseline %.1f MiB, median over %g-%g s; end %.1f MiB, median of the last 3 samples) > bound %s MiB for %s", p, g, b, B, B + W, e, L, k); bad = 1 }
         if (fe - fb > fdb + 0) { fails[++nf] = sprintf("soak: FAIL %s: open files grew from %g to %g (> %d more)", p, fb, fe, fdb); bad = 1 }
+      }
+      # The page, after a full garbage collection: its heap (JS + DOM + ArrayBuffer stores)
+      # and its event listeners. time_s,page_heap_kib,js_heap_kib,dom_heap_kib,backing_store_kib,dom_nodes,event_listeners,documents
+      if (page_csv != "") {
+        np2 = 0
+        while ((getline l < page_csv) > 0) {
+          split(l, f, ",")
+          if (f[1] == "time_s") continue
+          ++np2; pt[np2] = f[1] + 0; ph[np2] = f[2]; pn[np2] = f[6]; pl[np2] = f[7]
+        }
+        close(page_csv)
+        nb = 0; delete bh; delete bn; delete bl; bw = sprintf("%g-%g s", W, 2 * W)
+        for (c = 1; c <= np2; ++c) if (pt[c] >= W && pt[c] < 2 * W) { ++nb; bh[nb] = ph[c]; bn[nb] = pn[c]; bl[nb] = pl[c] }
+        # A page driver slowed by the load may have no line in the window: its first one after.
+        for (c = 1; nb == 0 && c <= np2 - 3; ++c) if (pt[c] >= W) { nb = 1; bh[1] = ph[c]; bn[1] = pn[c]; bl[1] = pl[c]; bw = sprintf("%g s", pt[c]) }
+        if (nb == 0) { fails[++nf] = sprintf("soak: FAIL page: too few samples of the page (%d) for a baseline from %g s and 3 after it", np2, W); bad = 1 }
+        else {
+          m = 0; for (c = np2 - 2; c <= np2; ++c) { ++m; eh[m] = ph[c]; en[m] = pn[c]; el[m] = pl[c] }
+          b = median(bh, nb) / 1024; e = median(eh, 3) / 1024; g = e - b
+          L = lim["page_heap"]
+          printf "%-18s %10.1f %10.1f %+9.1f %7s   (after a full GC; DOM nodes %g -> %g, event listeners %g -> %g)\n", "page_heap", b, e, g, L, median(bn, nb), median(en, 3), median(bl, nb), median(el, 3)
+          if (L != "" && g > L + 0) { fails[++nf] = sprintf("soak: FAIL page_heap: the page'"'"'s live heap grew %.1f MiB (baseline %.1f MiB, median over %s; end %.1f MiB, median of the last 3 samples) > bound %s MiB", g, b, bw, e, L); bad = 1 }
+          if (median(el, 3) - median(bl, nb) > lsb + 0) { fails[++nf] = sprintf("soak: FAIL page: event listeners grew from %g to %g (> %d more)", median(bl, nb), median(el, 3), lsb); bad = 1 }
+        }
       }
       # The history: bytes at W and at the end, per minute between them.
       for (j = 1; j <= nt; ++j) if (times[j] >= W) { d0 = dbat[times[j]]; t0 = times[j]; break }
       dT = dbat[T]
       if (T > t0) printf "history (alarms.sqlite + -wal): %d bytes at %g s, %d at %g s: %+.0f bytes/min\n", d0, t0, dT, T, (dT - d0) / ((T - t0) / 60)
+      for (j = 1; j <= nn; ++j) print notes[j]
       for (j = 1; j <= nf; ++j) print fails[j]
       exit bad
     }' "$csv"
@@ -170,7 +228,9 @@ evaluate() {
 if [ -n "$check_csv" ]; then
   [ -f "$check_csv" ] || bad_usage "no CSV file $check_csv"
   [ -z "$minutes" ] || bad_usage "--check judges a CSV written before: no --minutes"
-  evaluate "$check_csv" && { echo "soak: pass (bounds from the CSV only: deaths and stalls are judged live)"; exit 0; }
+  page_csv=$(dirname "$check_csv")/page.csv
+  [ -f "$page_csv" ] || page_csv=""
+  evaluate "$check_csv" "$page_csv" && { echo "soak: pass (bounds from the CSV only: deaths and stalls are judged live)"; exit 0; }
   exit 1
 fi
 
@@ -215,7 +275,7 @@ done
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
 rm -rf "$out/launch"
-rm -f "$out"/{soak.csv,progress.csv,rss.dat,rss.png,summary.txt,launcher.log,page.log,scenario.yaml} \
+rm -f "$out"/{soak.csv,page.csv,progress.csv,rss.dat,rss.png,summary.txt,launcher.log,page.log,scenario.yaml} \
   "$out"/alarms.sqlite{,-wal,-shm}
 db=$out/alarms.sqlite
 logs=$out/launch
@@ -425,6 +485,11 @@ sample() {
 last_wall=""
 echo "time_s,process,rss_kib,cpu_pct,fds,threads,db_bytes" >"$out/soak.csv"
 echo "time_s,frames,frames_incomplete,fleet_status,page_statuses" >"$out/progress.csv"
+echo "time_s,page_heap_kib,js_heap_kib,dom_heap_kib,backing_store_kib,dom_nodes,event_listeners,documents" >"$out/page.csv"
+# page_field KEY LINE: the number of "KEY": in the page driver's JSON line (empty if none).
+page_field() { sed -n "s/.*\"$1\":\([0-9.]*\).*/\1/p" <<<"$2"; }
+kib() { [ -n "$1" ] && awk -v b="$1" 'BEGIN { printf "%.0f", b / 1024 }'; }
+last_page_t=""
 last_frames=-1 last_fleet=-1 last_page=-1
 frames_at=0 fleet_at=0 page_at=0
 t0=$(date +%s%N)
@@ -447,6 +512,13 @@ while :; do
   sample soak_page "$page" || fail "soak_page (pid $page) is gone at $t s"
   printf '%s' "$rows" >>"$out/soak.csv"
   last_wall=$now
+  # The page's own figures, after a full garbage collection: its newest line (once).
+  page_line=$({ grep '^{' "$out/page.log" || true; } | tail -n 1)
+  page_t=$(page_field t_s "$page_line")
+  if [ -n "$page_t" ] && [ "$page_t" != "$last_page_t" ]; then
+    last_page_t=$page_t
+    echo "$t,$(kib "$(page_field page_heap_bytes "$page_line")"),$(kib "$(page_field js_heap_bytes "$page_line")"),$(kib "$(page_field dom_heap_bytes "$page_line")"),$(kib "$(page_field backing_store_bytes "$page_line")"),$(page_field dom_nodes "$page_line"),$(page_field event_listeners "$page_line"),$(page_field documents "$page_line")" >>"$out/page.csv"
+  fi
 
   # Progress: the monitor's frames, the console's statuses, the page's statuses.
   frames=$(metric "$metrics_port" fdi_monitor_frames_total)
@@ -523,7 +595,7 @@ awk -F, -v v="$vehicles" -v r="$rate" '$2 > 0 && $3 / $2 > 0.5 {
     printf "soak: WARNING %.1f %% of the frames incomplete (a vehicle'"'"'s sample missing): this machine did not carry %d agents at %g Hz; the figures are those of a degraded run\n", 100 * $3 / $2, v, r }' \
   <<<"$last" | tee -a "$out/summary.txt" >&2
 rc=0
-evaluate "$out/soak.csv" >>"$out/summary.txt" || rc=1
+evaluate "$out/soak.csv" "$out/page.csv" >>"$out/summary.txt" || rc=1
 cat "$out/summary.txt"
 if [ $rc -ne 0 ]; then
   echo "soak: FAILED (bounds above; CSV $out/soak.csv, plot $out/rss.png)" >&2

@@ -3,9 +3,13 @@
 # 8 until 2026-12-23: with the kernel's 208 KiB UDP buffers the 2-core CI machine did not carry
 # 20, 100 % of the frames incomplete; with the services' 4 MiB it does, docs/ROBUSTNESS.md —
 # the monitor, the console with its history, the page in headless chromium) passes, with a CSV
-# row for every process at every 10 s sample and the RSS plot; then its failure paths: the same
-# CSV judged with a bound of 0 fails whenever a process grew at all, a CSV whose console grows
-# 30 MiB (or whose agent opens 20 more files) fails naming it and the figures, and two short
+# row for every process at every 10 s sample, the page's heap after a full garbage collection in
+# page.csv, and the RSS plot; chromium's RSS is not judged in a run shorter than its warm-up (and
+# the summary says so); then its failure paths: the same CSV judged with a bound of 0 fails
+# whenever a process grew at all, a CSV whose console grows 30 MiB (or whose agent opens 20 more
+# files, or whose page's heap grows 40 MiB, or whose page gains 100 event listeners) fails naming
+# it and the figures, the CSV stretched to 10 minutes judges chromium from its 360-420 s baseline
+# (a chromium grown 200 MiB in its last samples fails, nothing else), and two short
 # 3-vehicle runs fail live — one whose agent is killed, one whose monitor is stopped (SIGSTOP):
 # each names the process, and leaves no process behind.
 source "$(dirname "$0")/lib.sh"
@@ -44,6 +48,18 @@ done
 awk -F, 'NR > 1 && ($3 <= 0 || $5 <= 0 || $6 <= 0) { exit 1 }' "$csv" || fail "a row without RSS, files or threads"
 awk -F, 'NR > 1 && $1 > 0 && $4 == "" { exit 1 }' "$csv" || fail "a row after the first without CPU %"
 [ "$(head -c 4 "$out/rss.png" | tail -c 3)" = PNG ] || fail "no rss.png"
+# The page, after a full GC: a row per sample of the page driver (every 10 s, its own clock), a
+# heap of JS + DOM, its listeners and one document.
+page_csv=$out/page.csv
+[ "$(head -n 1 "$page_csv")" = "time_s,page_heap_kib,js_heap_kib,dom_heap_kib,backing_store_kib,dom_nodes,event_listeners,documents" ] ||
+  fail "page.csv header: $(head -n 1 "$page_csv")"
+n=$(tail -n +2 "$page_csv" | wc -l)
+[ "$n" -ge 10 ] || fail "$n rows in page.csv, expected at least 10"
+awk -F, 'NR > 1 && !($2 > 1024 && $3 > 0 && $4 > 0 && $2 >= $3 + $4 && $6 > 0 && $7 > 0 && $8 == 1) { exit 1 }' "$page_csv" ||
+  fail "a page.csv row without a heap, nodes, listeners or one document: $(cat "$page_csv")"
+grep -qE "^page_heap +[0-9.]+ +[0-9.]+ +[+-][0-9.]+ +32 " "$out/summary.txt" || fail "no page_heap row in the summary"
+grep -q "^soak: note chromium: RSS growth not judged: its baseline is the median over 360-390 s" "$out/summary.txt" ||
+  fail "the 2-minute summary does not say that chromium's RSS is not judged"
 db_end=$(tail -n 1 "$csv" | cut -d, -f7)
 [ "$db_end" -gt 0 ] || fail "no history size in the CSV"
 grep -q "history (alarms.sqlite + -wal)" "$out/summary.txt" || fail "no history growth in the summary"
@@ -91,6 +107,42 @@ rc=0
 if [ $rc -ne 1 ] || ! grep -qE "^soak: FAIL vehicle_agent_3: open files grew from [0-9]+ to [0-9]+ \(> 16 more\)" "$WORK/fds.log"; then
   fail "20 more files of agent 3 not failed: $(cat "$WORK/fds.log")"
 fi
+
+# The page's heap grown 40 MiB in its last samples, or 100 more event listeners: over the bounds
+# (32 MiB, 64); --check reads page.csv beside the CSV.
+judge_page() {  # judge_page NAME AWK-EDIT PATTERN: a copy of the run whose page.csv is edited
+  local dir=$WORK/$1 rc=0
+  mkdir -p "$dir"
+  cp "$csv" "$dir/soak.csv"
+  awk -F, -v OFS=, "$2" "$page_csv" >"$dir/page.csv"
+  "$soak" --check "$dir/soak.csv" >"$dir/check.log" 2>&1 || rc=$?
+  cat "$dir/check.log"
+  [ $rc -eq 1 ] || fail "$1: --check exited $rc, expected 1"
+  grep -qE "$3" "$dir/check.log" || fail "$1: no line '$3'"
+  [ "$(grep -c '^soak: FAIL' "$dir/check.log")" -eq 1 ] || fail "$1: more than the page failed"
+}
+# shellcheck disable=SC2016  # awk programs, expanded by awk
+judge_page page_grown 'NR > 1 && $1 >= 100 { $2 += 40 * 1024 } { print }' \
+  "^soak: FAIL page_heap: the page's live heap grew 4[0-9][.][0-9] MiB .* > bound 32 MiB"
+# shellcheck disable=SC2016  # awk programs, expanded by awk
+judge_page page_listeners 'NR > 1 && $1 >= 100 { $7 += 100 } { print }' \
+  "^soak: FAIL page: event listeners grew from [0-9]+ to [0-9]+ \(> 64 more\)"
+# Stretched ×5 (a 10-minute run), chromium is judged from its 360-420 s baseline: as it is it
+# passes or fails on its figures; grown 200 MiB in its last 3 samples (500-600 s) it fails, and only it.
+mkdir -p "$WORK/long"
+awk -F, -v OFS=, 'NR > 1 { $1 *= 5 } { print }' "$csv" >"$WORK/long/soak.csv"
+rc=0
+"$soak" --check "$WORK/long/soak.csv" >"$WORK/long.log" 2>&1 || rc=$?
+grep -qE "^chromium +[0-9.]+ +[0-9.]+ +[+-][0-9.]+ +128 " "$WORK/long.log" || fail "chromium not judged over 10 minutes: $(cat "$WORK/long.log")"
+! grep -q "note chromium" "$WORK/long.log" || fail "a 10-minute run still says chromium is not judged"
+awk -F, -v OFS=, 'NR > 1 && $2 == "chromium" && $1 >= 500 { $3 += 200 * 1024 } { print }' "$WORK/long/soak.csv" >"$WORK/long/grown.csv"
+rc=0
+"$soak" --check "$WORK/long/grown.csv" >"$WORK/long_grown.log" 2>&1 || rc=$?
+cat "$WORK/long_grown.log"
+[ $rc -eq 1 ] || fail "a chromium grown 200 MiB after its warm-up passed (status $rc)"
+grep -qE "^soak: FAIL chromium: RSS grew [0-9.]+ MiB \(baseline [0-9.]+ MiB, median over 360-420 s" "$WORK/long_grown.log" ||
+  fail "the grown chromium is not named with its 360-420 s baseline"
+[ "$(grep -c '^soak: FAIL' "$WORK/long_grown.log")" -eq 1 ] || fail "more than chromium failed over 10 minutes"
 
 # --- live failures: a killed agent, a stopped monitor ---
 # short_run NAME ACTION: a 3-vehicle soak; once it samples, ACTION on a service's pid; it must
