@@ -92,15 +92,19 @@ if [ "$grew" -gt 0 ]; then
 else
   log "(no process grew at all in this run: a bound of 0 holds)"
 fi
+# fails_alone NAME CSV PATTERN: `--check CSV` exits 1 with a line matching PATTERN and no
+# other FAIL line.
+fails_alone() {
+  local name=$1 rc=0
+  "$soak" --check "$2" >"$WORK/$name.log" 2>&1 || rc=$?
+  cat "$WORK/$name.log"
+  [ $rc -eq 1 ] || fail "$name: --check exited $rc, expected 1"
+  grep -qE "$3" "$WORK/$name.log" || fail "$name: no line '$3'"
+  [ "$(grep -c '^soak: FAIL' "$WORK/$name.log")" -eq 1 ] || fail "$name: more than one FAIL line"
+}
 # A console that grows 30 MiB in its last 3 samples: over the default bound of 24 MiB.
 awk -F, -v OFS=, 'NR > 1 && $2 == "host_console" && $1 >= 100 { $3 += 30 * 1024 } { print }' "$csv" >"$WORK/grown.csv"
-rc=0
-"$soak" --check "$WORK/grown.csv" >"$WORK/grown.log" 2>&1 || rc=$?
-cat "$WORK/grown.log"
-[ $rc -eq 1 ] || fail "a console grown by 30 MiB passed the check (status $rc)"
-grep -qE "^soak: FAIL host_console: RSS grew 3[0-9][.][0-9] MiB .* > bound 24 MiB for host_console" "$WORK/grown.log" ||
-  fail "the check does not name the grown console with its figures"
-[ "$(grep -c '^soak: FAIL' "$WORK/grown.log")" -eq 1 ] || fail "more than the console failed"
+fails_alone grown "$WORK/grown.csv" "^soak: FAIL host_console: RSS grew 3[0-9][.][0-9] MiB .* > bound 24 MiB for host_console"
 awk -F, -v OFS=, 'NR > 1 && $2 == "vehicle_agent_3" && $1 >= 100 { $5 += 20 } { print }' "$csv" >"$WORK/fds.csv"
 rc=0
 "$soak" --check "$WORK/fds.csv" >"$WORK/fds.log" 2>&1 || rc=$?
@@ -111,15 +115,10 @@ fi
 # The page's heap grown 40 MiB in its last samples, or 100 more event listeners: over the bounds
 # (32 MiB, 64); --check reads page.csv beside the CSV.
 judge_page() {  # judge_page NAME AWK-EDIT PATTERN: a copy of the run whose page.csv is edited
-  local dir=$WORK/$1 rc=0
-  mkdir -p "$dir"
-  cp "$csv" "$dir/soak.csv"
-  awk -F, -v OFS=, "$2" "$page_csv" >"$dir/page.csv"
-  "$soak" --check "$dir/soak.csv" >"$dir/check.log" 2>&1 || rc=$?
-  cat "$dir/check.log"
-  [ $rc -eq 1 ] || fail "$1: --check exited $rc, expected 1"
-  grep -qE "$3" "$dir/check.log" || fail "$1: no line '$3'"
-  [ "$(grep -c '^soak: FAIL' "$dir/check.log")" -eq 1 ] || fail "$1: more than the page failed"
+  mkdir -p "$WORK/$1"
+  cp "$csv" "$WORK/$1/soak.csv"
+  awk -F, -v OFS=, "$2" "$page_csv" >"$WORK/$1/page.csv"
+  fails_alone "$1" "$WORK/$1/soak.csv" "$3"
 }
 # shellcheck disable=SC2016  # awk programs, expanded by awk
 judge_page page_grown 'NR > 1 && $1 >= 100 { $2 += 40 * 1024 } { print }' \
@@ -128,21 +127,16 @@ judge_page page_grown 'NR > 1 && $1 >= 100 { $2 += 40 * 1024 } { print }' \
 judge_page page_listeners 'NR > 1 && $1 >= 100 { $7 += 100 } { print }' \
   "^soak: FAIL page: event listeners grew from [0-9]+ to [0-9]+ \(> 64 more\)"
 # Stretched ×5 (a 10-minute run), chromium is judged from its 360-420 s baseline: as it is it
-# passes or fails on its figures; grown 200 MiB in its last 3 samples (500-600 s) it fails, and only it.
+# passes or fails on its figures; grown 200 MiB in its last 3 samples (500-600 s) it fails, and
+# only it.
 mkdir -p "$WORK/long"
 awk -F, -v OFS=, 'NR > 1 { $1 *= 5 } { print }' "$csv" >"$WORK/long/soak.csv"
-rc=0
-"$soak" --check "$WORK/long/soak.csv" >"$WORK/long.log" 2>&1 || rc=$?
+"$soak" --check "$WORK/long/soak.csv" >"$WORK/long.log" 2>&1 || true
 grep -qE "^chromium +[0-9.]+ +[0-9.]+ +[+-][0-9.]+ +128 " "$WORK/long.log" || fail "chromium not judged over 10 minutes: $(cat "$WORK/long.log")"
 ! grep -q "note chromium" "$WORK/long.log" || fail "a 10-minute run still says chromium is not judged"
 awk -F, -v OFS=, 'NR > 1 && $2 == "chromium" && $1 >= 500 { $3 += 200 * 1024 } { print }' "$WORK/long/soak.csv" >"$WORK/long/grown.csv"
-rc=0
-"$soak" --check "$WORK/long/grown.csv" >"$WORK/long_grown.log" 2>&1 || rc=$?
-cat "$WORK/long_grown.log"
-[ $rc -eq 1 ] || fail "a chromium grown 200 MiB after its warm-up passed (status $rc)"
-grep -qE "^soak: FAIL chromium: RSS grew [0-9.]+ MiB \(baseline [0-9.]+ MiB, median over 360-420 s" "$WORK/long_grown.log" ||
-  fail "the grown chromium is not named with its 360-420 s baseline"
-[ "$(grep -c '^soak: FAIL' "$WORK/long_grown.log")" -eq 1 ] || fail "more than chromium failed over 10 minutes"
+fails_alone long_grown "$WORK/long/grown.csv" \
+  "^soak: FAIL chromium: RSS grew [0-9.]+ MiB \(baseline [0-9.]+ MiB, median over 360-420 s"
 
 # --- live failures: a killed agent, a stopped monitor ---
 # short_run NAME ACTION: a 3-vehicle soak; once it samples, ACTION on a service's pid; it must
