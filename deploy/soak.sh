@@ -45,7 +45,7 @@
 #     max(W, the kind's warm-up) (minutes 1-2 of a long run; 30-60 s of a 2-minute one), so
 #     start-up allocations (DDS discovery, the SQLite cache) are not counted. chromium warms up
 #     for 360 s: its page keeps 330 s of trend for its plots (app.js RETAIN_S) and its renderer's
-#     memory outside the JS heap (raster tiles, caches) rises over the first minutes (+78 to
+#     memory outside the JS heap (of what, not measured) rises over the first minutes (+78 to
 #     +177 MiB in 2-minute runs, then level); a run that ends before 3 samples after 420 s
 #     reports chromium's RSS, not judged (the page's heap below is judged in every run);
 #   - the page's live heap (page_heap, after a full GC) grew beyond its bound, same baseline and
