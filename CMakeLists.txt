@@ -12,12 +12,22 @@ project(platoon_fdi VERSION 0.1.0 LANGUAGES CXX)
 #   FDI_BUILD_FUZZERS (OFF)    libFuzzer targets under tests/fuzz/, every target instrumented
 #                              with -fsanitize=fuzzer-no-link,address,undefined (clang only;
 #                              deploy/fuzz.sh).
+#   FDI_CCACHE (ON)            Compile through ccache when it is on the PATH (deploy/setup.sh
+#                              installs it): a rebuild of an unchanged file is a cache hit.
 option(FDI_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FDI_BUILD_BENCHMARKS "Build the Google Benchmark harnesses" ON)
 option(FDI_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(FDI_BUILD_SERVICES "Build the DDS services" ON)
 set(FDI_SANITIZE "" CACHE STRING "Sanitizers for every target (-fsanitize= list), e.g. address,undefined")
 option(FDI_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+option(FDI_CCACHE "Compile through ccache when it is installed" ON)
+
+if(FDI_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(FDI_CCACHE_PROGRAM ccache)
+  if(FDI_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${FDI_CCACHE_PROGRAM})
+  endif()
+endif()
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
