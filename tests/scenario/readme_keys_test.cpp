@@ -1,6 +1,6 @@
-// The README's scenario schema and the loader agree: the README's example, which lists every
-// key, loads as it is, with the values it shows; and every key the loader reads in the
-// table-driven sections is in the README.
+// The documented scenario schema (docs/FORMATS.md) and the loader agree: its example, which
+// lists every key, loads as it is, with the values it shows; and every key the loader reads in
+// the table-driven sections is documented.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -14,7 +14,7 @@ namespace {
 
 // The ```yaml block under "## Scenario files".
 std::string ReadmeSchema() {
-  std::ifstream in(std::string(FDI_SOURCE_DIR) + "/README.md");
+  std::ifstream in(std::string(FDI_SOURCE_DIR) + "/docs/FORMATS.md");
   std::ostringstream text;
   text << in.rdbuf();
   const std::string s = text.str();
@@ -29,12 +29,12 @@ std::string ReadmeSchema() {
 
 TEST(ReadmeScenarioKeys, TheReadmeExampleLoadsWithEveryKeyItLists) {
   const std::string yaml = ReadmeSchema();
-  ASSERT_FALSE(yaml.empty()) << "no ```yaml block under '## Scenario files' in README.md";
+  ASSERT_FALSE(yaml.empty()) << "no ```yaml block under '## Scenario files' in docs/FORMATS.md";
   Scenario s;
   try {
-    s = ParseScenario(yaml, "README.md (Scenario files)");
+    s = ParseScenario(yaml, "docs/FORMATS.md (Scenario files)");
   } catch (const ScenarioError& e) {
-    FAIL() << "the README's scenario keys are refused by the loader: " << e.what();
+    FAIL() << "the documented scenario keys are refused by the loader: " << e.what();
   }
   // A few values, to see that the keys were read rather than defaulted.
   EXPECT_EQ(s.name, "paper_c");
@@ -48,7 +48,7 @@ TEST(ReadmeScenarioKeys, EveryFdiKeyIsDocumented) {
   const std::string yaml = ReadmeSchema();
   for (const FdiKey& k : kFdiKeys) {
     EXPECT_NE(yaml.find(std::string(k.name) + ":"), std::string::npos)
-        << k.section << "." << k.name << " is read by the loader but not in the README";
+        << k.section << "." << k.name << " is read by the loader but not in docs/FORMATS.md";
   }
 }
 
