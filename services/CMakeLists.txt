@@ -23,6 +23,8 @@ add_library(fdi_services_common STATIC
   common/src/shm_janitor.cpp
   common/src/socket_buffers.cpp
   common/src/discovered_writers.cpp
+  common/src/fault_decoder.cpp
+  common/src/piece_gate.cpp
   common/src/listeners.cpp
   common/src/metrics.cpp
   common/src/runtime.cpp

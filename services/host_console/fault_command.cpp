@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "fdi/services/fault_decoder.hpp"
 #include "fdi/services/listeners.hpp"
 #include "fdi/services/runtime.hpp"
 #include "fdi/services/topics.hpp"
@@ -15,25 +16,13 @@ namespace fdi::services {
 
 namespace {
 
-// What is wrong with the options, or "" if nothing.
+// What is wrong with the options, or "" if nothing: what an agent's DecodeFault would refuse,
+// worded with the options (the agent resolves a start not given to its now, unknown here).
 std::string Problem(const FaultOptions& o) {
   if (o.vehicle < 0) return "the vehicle must be 0 or more";
   if (o.platoon < 0) return "--platoon must be 0 or more";
-  if (!o.component.empty() && !sim::ParseComponent(o.component)) {
-    return "unknown component '" + o.component + "' (" + sim::ComponentNames() + ")";
-  }
-  if (o.clear) return "";
-  if (o.component.empty()) return "a fault needs a component (" + sim::ComponentNames() + ")";
-  const std::optional<sim::FaultKind> kind = sim::ParseFaultKind(o.kind);
-  if (!kind) return "unknown fault kind '" + o.kind + "' (" + sim::FaultKindNames() + ")";
-  const bool needs_value = *kind != sim::FaultKind::kStuck && *kind != sim::FaultKind::kDropout;
-  if (needs_value && !o.value) return "a " + o.kind + " fault needs --value";
-  for (const auto& [name, v] :
-       {std::pair{"--value", o.value}, {"--start", o.start_s}, {"--end", o.end_s}}) {
-    if (v && !std::isfinite(*v)) return std::string(name) + " must be a finite number";
-  }
-  if (o.start_s && o.end_s && *o.end_s <= *o.start_s) return "--end must be after --start";
-  return "";
+  const FaultFields fields{o.clear, o.component, o.kind, o.value, o.start_s, o.end_s};
+  return DecodeFault(fields, o.vehicle, -sim::kForever, {"--value", "--start", "--end"}).error;
 }
 
 }  // namespace

@@ -75,10 +75,12 @@ PlatoonMonitor::PlatoonMonitor(const PlatoonMonitorOptions& o, const RunSelectio
   network_ = std::make_unique<NetworkStats>(n_, Seconds(o.network_window_s));
   links_.resize(static_cast<std::size_t>(n_));
   metrics_ = std::make_unique<MonitorMetrics>(registry, n_, platoon_);
-  sample_owner_.assign(static_cast<std::size_t>(n_), WriterOwnership());
-  truth_owner_ = sample_owner_;
-  for (int v = 0; v < n_; ++v) vehicle_partition_.push_back(VehiclePartition(platoon_, v));
-  roadside_partition_ = RoadsidePartition(platoon_);
+  for (int v = 0; v < n_; ++v) {
+    sample_gate_.emplace_back(v, "samples", VehiclePartition(platoon_, v), writers_, *schedule_);
+    truth_gate_.emplace_back(v, "truth", VehiclePartition(platoon_, v), writers_, *schedule_);
+  }
+  scan_gate_ = std::make_unique<PieceGate>(-1, "roadside scans", RoadsidePartition(platoon_),
+                                           writers_, *schedule_);
   events_.reserve(64);
   publisher_ = std::make_unique<AlarmPublisher>(platoon_, monitor_run, [this](msg::Alarm& a) {
     sinks_.alarm(a);
@@ -87,8 +89,8 @@ PlatoonMonitor::PlatoonMonitor(const PlatoonMonitorOptions& o, const RunSelectio
 }
 
 void PlatoonMonitor::ReleaseLostWriter(const WriterOwnership::Handle& lost) {
-  for (std::size_t v = 0; v < sample_owner_.size(); ++v) {
-    if (sample_owner_[v].ReleaseParticipantOf(lost)) truth_owner_[v].ReleaseParticipantOf(lost);
+  for (std::size_t v = 0; v < sample_gate_.size(); ++v) {
+    if (sample_gate_[v].ReleaseParticipantOf(lost)) truth_gate_[v].ReleaseParticipantOf(lost);
   }
 }
 
@@ -122,26 +124,6 @@ void PlatoonMonitor::OnStart(const msg::PlatoonStart& m) {
   }
 }
 
-bool PlatoonMonitor::OnSchedule(int v, std::int64_t tick, const WriterOwnership::Handle& writer,
-                                WriterOwnership* owner, const char* what,
-                                std::uint64_t* unscheduled, std::uint64_t* ahead) {
-  if (!schedule_->known()) {
-    if (unscheduled != nullptr && (*unscheduled)++ == 0) {
-      Log(spdlog::level::warn,
-          "samples of vehicle {} arrive before any tick 0 is announced on {}: ignored until one "
-          "is (a publisher that is not a vehicle agent of this platoon?)",
-          v, kPlatoonStartTopic);
-    }
-    return false;
-  }
-  if (!schedule_->Ahead(tick, now_unix_ms_)) return true;
-  if (ahead != nullptr) ++*ahead;
-  if (owner->Disqualify(writer)) {
-    Log(spdlog::level::warn, "{}", schedule_->AheadMessage(v, what, tick, now_unix_ms_));
-  }
-  return false;
-}
-
 void PlatoonMonitor::OnSample(const msg::SensorSample& m, const SampleInfo& info,
                               Clock::time_point now) {
   // A sample from a writer that may not speak for vehicle `id`: counted, never fused, and told
@@ -162,31 +144,34 @@ void PlatoonMonitor::OnSample(const msg::SensorSample& m, const SampleInfo& info
   }
   const auto v = static_cast<std::size_t>(id);
   // A writer outside the vehicle's partition speaks for another vehicle (under DDS Security:
-  // another identity): never fused.
-  if (!sample_owner_[v].Owns(info.publication_handle) &&
-      !writers_.WritesOnlyIn(info.publication_handle, vehicle_partition_[v])) {
-    reject_foreign(id, [&] {
-      Log(spdlog::level::warn,
-          "a writer in the partition {} claims vehicle {} (partition {}): its samples "
-          "are ignored",
-          writers_.PartitionsOf(info.publication_handle), id, vehicle_partition_[v]);
-    });
-    return;
-  }
-  // Before ownership: a writer ahead of the platoon's schedule never takes the vehicle.
-  if (!OnSchedule(static_cast<int>(id), m.tick(), info.publication_handle, &sample_owner_[v],
-                  "samples", &counters_.unscheduled, &counters_.ahead)) {
-    return;
-  }
-  const auto verdict = sample_owner_[v].Accept(info.publication_handle, now);
-  if (verdict == WriterOwnership::Verdict::kForeign) {
-    reject_foreign(id, [this, id] {
-      Log(spdlog::level::warn, "a second writer claims vehicle {}: its samples are ignored", id);
-    });
-    return;
-  }
-  if (verdict == WriterOwnership::Verdict::kTakenOver) {
-    Log(spdlog::level::info, "a new writer took over vehicle {} after the old one went silent", id);
+  // another identity), a second writer for a vehicle whose owner talks: counted, never fused.
+  // A writer ahead of the platoon's schedule never takes the vehicle.
+  PieceGate& gate = sample_gate_[v];
+  const PieceGate::Verdict verdict =
+      gate.Admit(info.publication_handle, m.tick(), now_unix_ms_, now);
+  const auto say = [&](spdlog::level::level_enum level) {
+    Log(level, "{}", gate.Message(verdict, info.publication_handle, m.tick(), now_unix_ms_));
+  };
+  switch (verdict) {
+    case PieceGate::Verdict::kOutsidePartition:
+    case PieceGate::Verdict::kForeign:
+      reject_foreign(id, [&] { say(spdlog::level::warn); });
+      return;
+    case PieceGate::Verdict::kUnscheduled:
+      if (counters_.unscheduled++ == 0) say(spdlog::level::warn);
+      return;
+    case PieceGate::Verdict::kDisqualified:
+      say(spdlog::level::warn);
+      ++counters_.ahead;
+      return;
+    case PieceGate::Verdict::kAhead:
+      ++counters_.ahead;
+      return;
+    case PieceGate::Verdict::kTakenOver:
+      say(spdlog::level::info);
+      break;
+    case PieceGate::Verdict::kUse:
+      break;
   }
   // The network's view of the owner's stream (kLatencyMethod): every sample that arrived,
   // invalid ones too (their numbers are not lost).
@@ -194,7 +179,7 @@ void PlatoonMonitor::OnSample(const msg::SensorSample& m, const SampleInfo& info
   const double latency_s =
       written_ns > 0 ? 1e-9 * static_cast<double>(RealtimeNs() - written_ns) : std::nan("");
   SampleDelivery delivery;
-  delivery.new_writer = verdict == WriterOwnership::Verdict::kTakenOver;
+  delivery.new_writer = verdict == PieceGate::Verdict::kTakenOver;
   delivery.lost =
       network_->Received(static_cast<int>(id), m.seq(), latency_s, delivery.new_writer, now);
   delivery.latency_s = latency_s;
@@ -208,7 +193,7 @@ void PlatoonMonitor::OnSample(const msg::SensorSample& m, const SampleInfo& info
   if (!liveness_->heard(static_cast<int>(id))) {
     Log(spdlog::level::info, "vehicle {} heard from at tick {}", id, tick);
   }
-  // The schedule is known here (OnSchedule): how late the agent wrote this tick.
+  // The schedule is known here (the gate): how late the agent wrote this tick.
   if (written_ns > 0) delivery.written_late_s = schedule_->WrittenLateS(tick, written_ns);
   liveness_->Heard(static_cast<int>(id), tick, now, &changes_, delivery);
   switch (assembler_->AddSample(FromMessage(m), m.stamp_ns(), now)) {
@@ -232,18 +217,16 @@ void PlatoonMonitor::OnTruth(const msg::VehicleTruth& t, const SampleInfo& info,
   if (roadside_->piece() != RoadsidePiece::kVehicleTruth) return;
   const std::int64_t id = t.vehicle_id();
   if (id >= n_ || t.tick() < 0 || t.tick() >= ticks_ + kTickSlack) return;
-  const auto v = static_cast<std::size_t>(id);
-  if (!truth_owner_[v].Owns(info.publication_handle) &&
-      !writers_.WritesOnlyIn(info.publication_handle, vehicle_partition_[v])) {
-    return;  // another vehicle's writer (its samples are reported by OnSample)
+  // Another vehicle's writer, a second one, one ahead of the schedule: its samples are
+  // reported by OnSample; only the disqualification is said here.
+  PieceGate& gate = truth_gate_[static_cast<std::size_t>(id)];
+  const PieceGate::Verdict verdict =
+      gate.Admit(info.publication_handle, t.tick(), now_unix_ms_, now);
+  if (verdict == PieceGate::Verdict::kDisqualified) {
+    Log(spdlog::level::warn, "{}",
+        gate.Message(verdict, info.publication_handle, t.tick(), now_unix_ms_));
   }
-  if (!OnSchedule(static_cast<int>(id), t.tick(), info.publication_handle, &truth_owner_[v],
-                  "truth", nullptr, nullptr)) {
-    return;
-  }
-  if (truth_owner_[v].Accept(info.publication_handle, now) == WriterOwnership::Verdict::kForeign) {
-    return;
-  }
+  if (!PieceGate::Usable(verdict)) return;
   if (!std::isfinite(t.position_m())) return;
   assembler_->AddTruth(static_cast<int>(id), t.tick(), t.position_m(), now);
 }
@@ -253,17 +236,13 @@ void PlatoonMonitor::OnScan(const msg::RoadsideScan& m, const SampleInfo& info,
   if (roadside_->piece() != RoadsidePiece::kScan) return;
   const auto spacings = static_cast<std::size_t>(n_ - 1);
   if (m.tick() < 0 || m.tick() >= ticks_ + kTickSlack) return;
-  if (!scan_owner_.Owns(info.publication_handle) &&
-      !writers_.WritesOnlyIn(info.publication_handle, roadside_partition_)) {
-    return;  // a writer outside the roadside partition
+  const PieceGate::Verdict verdict =
+      scan_gate_->Admit(info.publication_handle, m.tick(), now_unix_ms_, now);
+  if (verdict == PieceGate::Verdict::kDisqualified) {
+    Log(spdlog::level::warn, "{}",
+        scan_gate_->Message(verdict, info.publication_handle, m.tick(), now_unix_ms_));
   }
-  if (!OnSchedule(-1, m.tick(), info.publication_handle, &scan_owner_, "roadside scans", nullptr,
-                  nullptr)) {
-    return;
-  }
-  if (scan_owner_.Accept(info.publication_handle, now) == WriterOwnership::Verdict::kForeign) {
-    return;
-  }
+  if (!PieceGate::Usable(verdict)) return;
   if (m.gap_m().size() != spacings) {
     ++counters_.invalid;
     if (!scan_size_logged_) {

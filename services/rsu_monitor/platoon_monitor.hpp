@@ -14,6 +14,7 @@
 #include "fdi/pipeline/fdi_pipeline.hpp"
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/discovered_writers.hpp"
+#include "fdi/services/piece_gate.hpp"
 #include "fdi/services/platoon_schedule.hpp"
 #include "fdi/services/runtime.hpp"
 #include "fdi/services/writer_ownership.hpp"
@@ -103,13 +104,6 @@ class PlatoonMonitor {
   void LogSummary(double cpu_s, std::uint64_t samples) const;
 
  private:
-  /// Whether a piece of vehicle `v` (−1: the roadside's) for `tick` from `writer` may be used
-  /// by the schedule: not before one is known (counted in `*unscheduled`, if given), not ahead
-  /// of it (counted in `*ahead`, if given; the writer is disqualified from `owner`; `what`
-  /// names the stream in the log line).
-  bool OnSchedule(int v, std::int64_t tick, const WriterOwnership::Handle& writer,
-                  WriterOwnership* owner, const char* what, std::uint64_t* unscheduled,
-                  std::uint64_t* ahead);
   /// Publishes communication changes, stamped with the time of the last frame processed.
   void PublishCommunication();
   void ProcessFrame(const PendingFrame& p, Clock::time_point now);
@@ -140,12 +134,10 @@ class PlatoonMonitor {
   std::unique_ptr<NetworkStats> network_;
   std::unique_ptr<MonitorMetrics> metrics_;
   std::vector<LinkStats> links_;
-  std::vector<WriterOwnership> sample_owner_, truth_owner_;
-  WriterOwnership scan_owner_;
-  // Each vehicle's partition (VehiclePartition): only a writer in it may speak for the vehicle;
-  // the roadside scans' likewise (RoadsidePartition).
-  std::vector<std::string> vehicle_partition_;
-  std::string roadside_partition_;
+  // Each vehicle's samples and truth, and the roadside's scans, pass their gate (partition,
+  // the platoon's schedule, owner writer) before they are used.
+  std::vector<PieceGate> sample_gate_, truth_gate_;
+  std::unique_ptr<PieceGate> scan_gate_;
   bool scan_size_logged_ = false;
   // The platoon's tick clock (fdi/platoon_start): no vehicle's piece ahead of it is used.
   std::unique_ptr<PlatoonSchedule> schedule_;

@@ -37,3 +37,9 @@ target_link_libraries(unicast_discovery_test PRIVATE fdi::services_common)
 # The UDP socket buffers of every transport and of a participant's sockets (domain 232).
 fdi_add_test(socket_buffers_test socket_buffers_test.cpp)
 target_link_libraries(socket_buffers_test PRIVATE fdi::services_common)
+# The gate a piece of a stream passes before it is used: partition, schedule, owner writer.
+fdi_add_test(piece_gate_test piece_gate_test.cpp)
+target_link_libraries(piece_gate_test PRIVATE fdi::services_common)
+# A fault command's fields decoded into a fault or a clear, or the reason why not.
+fdi_add_test(fault_decoder_test fault_decoder_test.cpp)
+target_link_libraries(fault_decoder_test PRIVATE fdi::services_common)
