@@ -52,13 +52,18 @@ target_include_directories(fdi_platoon_schedule PUBLIC common/include)
 target_link_libraries(fdi_platoon_schedule PUBLIC fdi::fdi spdlog::spdlog PRIVATE fdi_warnings)
 target_link_libraries(fdi_services_common PUBLIC fdi_platoon_schedule)
 
-# The agent's start agreement and its replay of the past are a library so that tests can use
-# them without DDS.
-add_library(fdi_vehicle_agent_lib STATIC vehicle_agent/tick_zero.cpp vehicle_agent/neighbour_replay.cpp
-            vehicle_agent/fault_log.cpp)
+# The agent's parts are a library so that tests can use them (only StartAgreement needs a
+# participant).
+add_library(fdi_vehicle_agent_lib STATIC
+  vehicle_agent/fault_commands.cpp
+  vehicle_agent/fault_log.cpp
+  vehicle_agent/neighbour_replay.cpp
+  vehicle_agent/neighbour_truth.cpp
+  vehicle_agent/past_replay.cpp
+  vehicle_agent/start_agreement.cpp
+  vehicle_agent/tick_zero.cpp)
 target_include_directories(fdi_vehicle_agent_lib PUBLIC vehicle_agent)
-target_link_libraries(fdi_vehicle_agent_lib PUBLIC fdi_platoon_schedule fdi::idl spdlog::spdlog
-                      PRIVATE fdi_warnings)
+target_link_libraries(fdi_vehicle_agent_lib PUBLIC fdi::services_common PRIVATE fdi_warnings)
 fdi_add_service(vehicle_agent vehicle_agent/main.cpp vehicle_agent/vehicle_agent_app.cpp)
 target_link_libraries(vehicle_agent PRIVATE fdi_vehicle_agent_lib)
 # The monitor's parts are a library so that tests can use them without DDS.

@@ -119,40 +119,18 @@ std::vector<LoggedFault> FromMessage(const msg::PlatoonStart& m, int vehicles,
     e.vehicle = static_cast<int>(w.vehicle_id());
     e.index = static_cast<int>(w.index());
     e.tick = w.tick();
-    e.action.clear = w.clear();
-    const std::string component = w.component_name().to_string(), kind_name = w.kind().to_string();
-    std::optional<sim::Component> comp;
-    if (!component.empty()) {
-      comp = sim::ParseComponent(component);
-      if (!comp) {
-        refuse("unknown component '" + component + "'");
-        continue;
-      }
-    }
-    if (e.action.clear) {
-      e.action.component = comp;
-      entries.push_back(e);
+    const FaultFields fields = FieldsOf(w);
+    // A logged fault's start is resolved (the time it was applied from): none is refused below.
+    DecodedFault decoded = DecodeFault(fields, e.vehicle, -sim::kForever);
+    if (!decoded) {
+      refuse(decoded.error);
       continue;
     }
-    const std::optional<sim::FaultKind> kind = sim::ParseFaultKind(kind_name);
-    if (!comp || !kind) {
-      refuse("a fault needs a known component and kind, not '" + component + "' '" + kind_name +
-             "'");
+    if (!fields.clear && !fields.start_s) {
+      refuse("no start time (a logged fault starts at a time resolved when it was applied)");
       continue;
     }
-    sim::FaultSpec& f = e.action.fault;
-    f.vehicle = e.vehicle;
-    f.component = *comp;
-    f.kind = *kind;
-    if (std::isfinite(w.value())) f.value = w.value();
-    const bool needs_value = f.kind != sim::FaultKind::kStuck && f.kind != sim::FaultKind::kDropout;
-    if ((needs_value && !f.value) || !std::isfinite(w.start_s()) ||
-        (!std::isnan(w.end_s()) && !(w.end_s() > w.start_s()))) {
-      refuse("a missing value, or a start or end that is not a time");
-      continue;
-    }
-    f.start_s = w.start_s();
-    f.end_s = std::isnan(w.end_s()) ? sim::kForever : w.end_s();
+    e.action = *decoded.action;
     entries.push_back(e);
   }
   return entries;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "fdi/services/fault_decoder.hpp"
 #include "fdi/sim/fault.hpp"
 
 namespace fdi::msg {
@@ -18,14 +19,6 @@ class SimulatedVehicle;
 }  // namespace fdi::sim
 
 namespace fdi::services {
-
-/// What a fault command does once checked: add a fault (its start resolved to a time), or clear
-/// the faults of a component (every component when `component` is empty).
-struct FaultAction {
-  bool clear = false;
-  std::optional<sim::Component> component;  ///< clear only; a fault names its own
-  sim::FaultSpec fault;                     ///< !clear
-};
 
 /// A fault command as the agent of its vehicle applied it, at `tick` before that tick's
 /// readings: what a restarted agent needs to re-simulate the platoon's past.
@@ -71,8 +64,8 @@ void Apply(const FaultAction& a, sim::SensorFaultInjector* injector);
 /// Writes the log into an announcement.
 void ToMessage(const FaultLog& log, msg::PlatoonStart* m);
 /// The entries of an announcement of a platoon of `vehicles`; an entry that cannot be one (a
-/// vehicle outside the platoon, an unknown component or kind, a missing or non-finite value or
-/// start, a negative tick) is left out and named in `problems`.
+/// vehicle outside the platoon, an index or tick out of range, what DecodeFault refuses, a fault
+/// without its start) is left out and named in `problems`.
 std::vector<LoggedFault> FromMessage(const msg::PlatoonStart& m, int vehicles,
                                      std::vector<std::string>* problems);
 

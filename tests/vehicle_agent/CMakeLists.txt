@@ -10,3 +10,10 @@ target_link_libraries(neighbour_replay_test PRIVATE fdi_vehicle_agent_lib fdi::f
 # The platoon's run-time fault log: merging, its bound, and its trip over the wire.
 fdi_add_test(fault_log_test fault_log_test.cpp)
 target_link_libraries(fault_log_test PRIVATE fdi_vehicle_agent_lib fdi::fdi)
+# The neighbours' truth an agent uses for its true gaps: the gate, the ring, the wait, the
+# extrapolation (no participant).
+fdi_add_test(neighbour_truth_test neighbour_truth_test.cpp)
+target_link_libraries(neighbour_truth_test PRIVATE fdi_vehicle_agent_lib fdi::fdi)
+# The fault commands an agent takes, the logs it merges, its vehicle's past applied again.
+fdi_add_test(fault_commands_test fault_commands_test.cpp)
+target_link_libraries(fault_commands_test PRIVATE fdi_vehicle_agent_lib fdi::fdi)

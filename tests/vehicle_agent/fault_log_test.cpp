@@ -142,8 +142,8 @@ TEST(FaultLog, AnEntryThatCannotBeAFaultIsLeftOutAndNamed) {
   EXPECT_NE(problems[0].find("no such vehicle in a platoon of 3"), std::string::npos);
   EXPECT_NE(problems[1].find("unknown component 'radar'"), std::string::npos);
   EXPECT_NE(problems[2].find("'wobble'"), std::string::npos);
-  EXPECT_NE(problems[3].find("a missing value"), std::string::npos);
-  EXPECT_NE(problems[4].find("not a time"), std::string::npos);
+  EXPECT_NE(problems[3].find("a bias fault needs a value"), std::string::npos);
+  EXPECT_NE(problems[4].find("no start time"), std::string::npos);
   EXPECT_NE(problems[5].find("tick out of range"), std::string::npos);
 }
 
