@@ -7,27 +7,38 @@
 //   SensorSample   the RSU monitor's checks (platoon_monitor.cpp OnSample: vehicle, tick and
 //                  time), FromMessage, FrameAssembler::AddSample / PopReady / FillSamples;
 //   VehicleTruth   the monitor's checks (PlatoonMonitor::OnTruth), FrameAssembler::AddTruth;
+//                  a vehicle agent's intake of its neighbours' truth (NeighbourTruth::Take:
+//                  the PieceGate, the ring) and the true gaps from it (GapsAt);
 //   Alarm          the console: ToFdiEvent, the history's JSON line (ChangeJsonLine), the alarm
 //                  board (AlarmBoard::Apply) and its web JSON (AlarmEntryJson), the names;
 //   FleetStatus    the console's web hub (WebHub::UpdateStatus, StateJson), StatusPointJson;
 //   AlarmAck       the console's board (AlarmBoard::Acknowledge), IsWellFormedAlarmId;
-//   FaultCommand   the vehicle agent (vehicle_agent_app.cpp DrainFaultCommands): the component
-//                  and kind parsed, the fault added to a simulated vehicle (or, replaying, to a
-//                  SensorFaultInjector applied to a sample), sim::Describe;
-//   PlatoonStart   the agent's tick-0 check (tick_zero.hpp CheckStart); its fault log read
-//                  (fault_log.hpp FromMessage), merged (FaultLog::Add) and replayed on a
-//                  platoon (NeighbourReplay);
+//   FaultCommand   the vehicle agent's intake (FaultCommands::Take, as the agent calls it):
+//                  DecodeFault, the fault added to a simulated vehicle (or, replaying, to a
+//                  SensorFaultInjector applied to a sample), its log line and log entry;
+//   PlatoonStart   the agent's tick-0 check (tick_zero.hpp CheckStart); its fault log merged
+//                  as the agent merges it (FaultCommands::Merge: fault_log.hpp FromMessage,
+//                  FaultLog::Add) and replayed on a platoon (NeighbourReplay);
 //   RoadsideScan   the monitor's checks (PlatoonMonitor::OnScan: tick, size),
 //                  FrameAssembler::AddScan / PopReady, FillSamples and GapBridge::Bridge of its
 //                  spacings.
-// The checks the apps make inline are repeated here (marked "as in ...").
+// The vehicle agent's intake is its own code; the monitor's checks of a piece before the
+// assembler are repeated here (marked "as in ..."): its gate needs a discovered writer per
+// vehicle and a schedule that a fuzzed tick would disqualify at once.
+// Log lines are formatted and dropped (a null sink): a format error is a finding too.
 //
 // A documented refusal (fdi::InvalidArgument) is a normal outcome; anything else that escapes,
 // a crash, a sanitizer report, a hang are findings.
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
+#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
+#include <spdlog/sinks/null_sink.h>
+#include <spdlog/spdlog.h>
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -35,12 +46,17 @@
 
 #include "alarm_board.hpp"
 #include "alarm_store.hpp"
+#include "fault_commands.hpp"
 #include "fault_log.hpp"
 #include "fdi/common/error.hpp"
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/alarm_id.hpp"
 #include "fdi/services/checked_type.hpp"
 #include "fdi/services/conversions.hpp"
+#include "fdi/services/discovered_writers.hpp"
+#include "fdi/services/platoon_schedule.hpp"
+#include "fdi/services/runtime.hpp"
+#include "fdi/services/topics.hpp"
 #include "fdi/sim/fault.hpp"
 #include "fdi/sim/sensor_fault_injector.hpp"
 #include "fdi/sim/simulated_vehicle.hpp"
@@ -49,6 +65,7 @@
 #include "gap_bridge.hpp"
 #include "host_console_app.hpp"
 #include "neighbour_replay.hpp"
+#include "neighbour_truth.hpp"
 #include "tick_zero.hpp"
 #include "web_hub.hpp"
 #include "web_json.hpp"
@@ -75,6 +92,25 @@ bool Decode(const std::uint8_t* data, std::size_t size, Message* out) {
   return type.deserialize(&payload, out);
 }
 
+// The writer of vehicle `v`'s truth (a made-up GUID: no participant).
+eprosima::fastrtps::rtps::GUID_t NeighbourWriter(int v) {
+  eprosima::fastrtps::rtps::GUID_t g;
+  g.guidPrefix.value[0] = static_cast<std::uint8_t>(v + 1);
+  g.entityId.value[3] = 0x02;
+  return g;
+}
+
+// What Fast DDS tells the participant listener of a writer announced in `partition`.
+void Discover(DiscoveredWriters* writers, const eprosima::fastrtps::rtps::GUID_t& guid,
+              const std::string& partition) {
+  eprosima::fastrtps::rtps::WriterProxyData data(4, 4);
+  data.guid(guid);
+  data.m_qos.m_partition.push_back(partition.c_str());
+  eprosima::fastrtps::rtps::WriterDiscoveryInfo info(data);
+  info.status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER;
+  writers->on_publisher_discovery(nullptr, std::move(info));
+}
+
 struct Consumers {
   scenario::Scenario scenario =
       scenario::LoadScenarioFile(FDI_SOURCE_DIR "/deploy/scenarios/paper_c.yaml");
@@ -85,6 +121,11 @@ struct Consumers {
   std::unique_ptr<GapBridge> bridge;
   std::unique_ptr<AlarmBoard> board;
   std::unique_ptr<WebHub> hub;
+  // Vehicle 1's agent of platoon 0: its neighbours' writers discovered in their partitions, on
+  // a schedule whose tick 0 was 60 s ago at time-scale 1 (tick 6000 due).
+  DiscoveredWriters writers;
+  PlatoonSchedule schedule{kPeriodS};
+  std::unique_ptr<NeighbourTruth> neighbours;
   int inputs = 0;
   static constexpr int kInputsPerState = 1000;
 
@@ -97,6 +138,11 @@ struct Consumers {
     bridge = std::make_unique<GapBridge>(kVehicles, 20);
     board = std::make_unique<AlarmBoard>();
     hub = std::make_unique<WebHub>(WebHubOptions{});
+    if (!schedule.known()) {
+      schedule.Follow(UnixMs() - 60'000, 1.0);
+      for (int v : {0, 2}) Discover(&writers, NeighbourWriter(v), VehiclePartition(0, v));
+    }
+    neighbours = std::make_unique<NeighbourTruth>(scenario.sim, 0, 1, kTicks, writers, schedule);
   }
 };
 
@@ -126,11 +172,19 @@ void OnSample(const msg::SensorSample& m) {
 }
 
 void OnTruth(const msg::VehicleTruth& t) {
+  Consumers& c = TheConsumers();
+  // A vehicle agent's intake, from the writer of the vehicle the truth names (its neighbours'
+  // are discovered; another one is refused by the gate).
+  const Clock::time_point now = Clock::now();
+  c.neighbours->Take(t, NeighbourWriter(static_cast<int>(t.vehicle_id() % 4)), UnixMs(), now);
+  // The gaps of a tick of the run (the agent asks for its own ticks only: 0 ≤ k < ticks).
+  const std::int64_t k = t.tick() >= 0 && t.tick() < kTicks ? t.tick() : 0;
+  (void)c.neighbours->GapsAt(k, t.t_s(), 0.0, 0.25);
   // As in PlatoonMonitor::OnTruth.
   const std::int64_t id = t.vehicle_id();
   if (id >= kVehicles || t.tick() < 0 || t.tick() >= kTicks + kTickSlack) return;
   if (!std::isfinite(t.position_m())) return;
-  TheConsumers().assembler->AddTruth(static_cast<int>(id), t.tick(), t.position_m(), Clock::now());
+  c.assembler->AddTruth(static_cast<int>(id), t.tick(), t.position_m(), now);
 }
 
 void OnScan(const msg::RoadsideScan& m) {
@@ -184,38 +238,24 @@ void OnAck(const msg::AlarmAck& k) {
 }
 
 void OnFaultCommand(const msg::FaultCommand& cmd) {
-  // As in VehicleAgentApp::DrainFaultCommands, for a simulated and a replaying vehicle 1.
+  // The vehicle agent's intake (FaultCommands::Take) for a simulated and a replaying vehicle 1,
+  // the command addressed to it (its platoon and vehicle: the rest is what is fuzzed).
   const sim::SimulationConfig& sc = TheConsumers().scenario.sim;
-  std::optional<sim::Component> comp;
-  if (!cmd.component_name().empty()) comp = sim::ParseComponent(cmd.component_name());
+  msg::FaultCommand c = cmd;
+  c.platoon_id(0);
+  c.vehicle_id(1);
   sim::SimulatedVehicle simulated(sc, 1, sim::InitialStates(sc)[1]);
+  FaultCommands simulated_agent(0, 1, sc.platoon.vehicles());
+  if (simulated_agent.Take(c, 0, 0.0, FaultTarget{&simulated, nullptr})) {
+    (void)Describe(simulated_agent.log().entries().back());
+  }
   sim::SensorFaultInjector replay(sc.seed, 1);
-  if (cmd.clear()) {
-    simulated.ClearFaults(comp);
-    replay.Clear(comp);
-    return;
-  }
-  const std::optional<sim::FaultKind> kind = sim::ParseFaultKind(cmd.kind());
-  if (!comp || !kind) return;
-  sim::FaultSpec f;
-  f.vehicle = 1;
-  f.component = *comp;
-  f.kind = *kind;
-  if (std::isfinite(cmd.value())) f.value = cmd.value();
-  if ((f.kind != sim::FaultKind::kStuck && f.kind != sim::FaultKind::kDropout) && !f.value) return;
-  f.start_s = std::isfinite(cmd.start_s()) ? cmd.start_s() : 0.0;
-  f.end_s = std::isfinite(cmd.end_s()) ? cmd.end_s() : sim::kForever;
-  (void)sim::Describe(f);
-  try {
-    simulated.AddFault(f);
-  } catch (const InvalidArgument&) {
-    // "fault command refused: ..."
-  }
-  if (*comp == sim::Component::kGps || *comp == sim::Component::kActuator) return;
-  replay.Add(f);
+  FaultCommands replaying_agent(0, 1, sc.platoon.vehicles());
+  if (!replaying_agent.Take(c, 0, 0.0, FaultTarget{nullptr, &replay})) return;
+  const FaultAction& a = replaying_agent.log().entries().back().action;
   sim::SensorSample s;
   s.vehicle = 1;
-  for (double t : {0.0, f.start_s, f.end_s}) {
+  for (double t : {0.0, a.fault.start_s, a.fault.end_s}) {
     if (std::isfinite(t)) replay.ApplyTo(&s, t);
   }
 }
@@ -233,15 +273,15 @@ void OnStart(const msg::PlatoonStart& m) {
   run.period_s = kPeriodS;
   (void)CheckStart(a, run, 1700000000000);
   (void)RunWallMs(run);
-  // As in VehicleAgentApp::MergeFaults and ReplayThePast (a short replay).
+  // The agent's merge (FaultCommands::Merge) and its own past applied; a short replay of the
+  // platoon with the merged log (as ReplayThePast).
   const sim::SimulationConfig& sc = TheConsumers().scenario.sim;
-  std::vector<std::string> problems;
-  FaultLog log;
-  for (const LoggedFault& e : FromMessage(m, sc.platoon.vehicles(), &problems)) {
-    (void)log.Add(e);
-    (void)Describe(e);
-  }
-  if (!log.entries().empty()) (void)NeighbourReplay(sc, {0, 1}, 50, log.entries());
+  FaultCommands agent(0, 1, sc.platoon.vehicles());
+  if (!agent.Merge(m)) return;
+  for (const LoggedFault& e : agent.log().entries()) (void)Describe(e);
+  sim::SimulatedVehicle simulated(sc, 1, sim::InitialStates(sc)[1]);
+  agent.ApplyOwnPast(std::numeric_limits<std::int64_t>::max(), FaultTarget{&simulated, nullptr});
+  (void)NeighbourReplay(sc, {0, 1}, 50, agent.log().entries());
 }
 
 template <class PubSubType, class Message, class Consume>
@@ -258,6 +298,9 @@ void Run(const std::uint8_t* data, std::size_t size, Consume consume) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  spdlog::set_default_logger(
+      std::make_shared<spdlog::logger>("fuzz", std::make_shared<spdlog::sinks::null_sink_mt>()));
+  spdlog::set_level(spdlog::level::trace);
   TheConsumers();
   return 0;
 }
