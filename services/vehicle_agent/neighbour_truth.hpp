@@ -71,11 +71,11 @@ class NeighbourTruth {
   /// The neighbours' past from a local run of the platoon (an agent that joined late): the
   /// position of a tick before the join that never arrived.
   void UseReplay(std::unique_ptr<NeighbourReplay> replay) { replay_ = std::move(replay); }
-  /// Neighbour `vehicle`'s position at `tick` (time `t_s`): its truth of that tick, else the
+  /// Neighbour `vehicle`'s position at `tick` ≥ 0 (time `t_s`): its truth of that tick, else the
   /// replay's, else extrapolated at constant speed from its nearest earlier state (the newest
   /// one if the neighbour is behind), never backwards from a state far ahead.
   double Position(int vehicle, std::int64_t tick, double t_s) const;
-  /// The true gaps at `tick` (time `t_s`) of this vehicle at `own_position_m`, `own_length_m`
+  /// The true gaps at `tick` ≥ 0 (time `t_s`) of this vehicle at `own_position_m`, `own_length_m`
   /// long.
   Gaps GapsAt(std::int64_t tick, double t_s, double own_position_m, double own_length_m) const;
 
