@@ -68,9 +68,19 @@ async function main() {
   let alarmId = null;
 
   await step('1 page opens and goes live', async () => {
+    // The page's own scripts: app.js and the modules it imports from js/, each as JavaScript.
+    const scripts = [];
+    page.on('response', r => {
+      const p = new URL(r.url()).pathname;
+      if (p === '/app.js' || p.startsWith('/js/')) scripts.push({ path: p, status: r.status(), type: r.headers()['content-type'] });
+    });
     await page.goto(opts.url, { waitUntil: 'domcontentloaded', timeout: 30000 });
     await page.waitForSelector('#connection[data-state=live]', { timeout: 30000 })
       .catch(() => fail('#connection never reached data-state=live within 30 s'));
+    const bad = scripts.filter(s => s.status !== 200 || s.type !== 'text/javascript');
+    if (bad.length) fail(`scripts not served as JavaScript: ${JSON.stringify(bad)}`);
+    if (!scripts.some(s => s.path.startsWith('/js/'))) fail(`the page loaded no module from js/ (${JSON.stringify(scripts)})`);
+    summary.page_scripts = scripts.length;
   });
 
   await step('2 first alarm row appears, not acknowledged', async () => {

@@ -77,7 +77,7 @@ async function main() {
   let token = null;
 
   await step('1 without a session: API 401, the page sent to the login', async () => {
-    for (const route of ['/api/state', '/api/events', '/api/history', '/api/session', '/app.js']) {
+    for (const route of ['/api/state', '/api/events', '/api/history', '/api/session', '/app.js', '/js/plots.js']) {
       const why = await expectError(await context.request.get(api(route)), 401, `GET ${route}`);
       if (!/log in/.test(why)) fail(`GET ${route}: "${why}" does not say to log in`);
     }
