@@ -13,7 +13,7 @@
 #include <set>
 #include <sstream>
 
-#include "fdi/io/yaml_scalars.hpp"
+#include "fdi/io/yaml_reader.hpp"
 #include "fdi/scenario/scenario.hpp"
 
 namespace fdi::site {
@@ -25,86 +25,30 @@ std::string JoinNames(const std::vector<std::string>& names) {
   return out;
 }
 
-class InventoryReader {
+class InventoryReader : io::YamlReader {
  public:
   InventoryReader(std::string source, std::string base_dir, VehicleCounter count_vehicles)
-      : source_(std::move(source)), base_dir_(std::move(base_dir)), count_(count_vehicles) {}
+      : io::YamlReader(std::move(source), Throwing<SiteError>()),
+        base_dir_(std::move(base_dir)),
+        count_(count_vehicles) {}
 
+  using io::YamlReader::Parse;
   SiteInventory Read(const YAML::Node& root);
 
  private:
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
-                         const std::string& problem) const {
-    throw SiteError(source_, node.IsDefined() ? node.Mark().line + 1 : 0, key, problem);
-  }
-  [[noreturn]] void FailAt(int line, const std::string& key, const std::string& problem) const {
-    throw SiteError(source_, line, key, problem);
-  }
+  void ReadDiscovery(const YAML::Node& node, SiteInventory* s);
+  void ReadRun(const YAML::Node& node, SiteInventory* s);
+  SiteHost ReadHost(const YAML::Node& node, const std::string& path);
+  void ReadRoles(const YAML::Node& node, const std::string& path, SiteHost* h);
+  void CheckSite(const YAML::Node& hosts_node, SiteInventory* s);
 
-  /// `node` is a map whose keys are all in `allowed`, none twice, those in `required` present.
-  void CheckMap(const YAML::Node& node, const std::string& path,
-                const std::vector<std::string>& allowed,
-                const std::vector<std::string>& required) const;
-  std::string String(const YAML::Node& node, const std::string& key) const;
-  double Number(const YAML::Node& node, const std::string& key) const;
-  std::int64_t Integer(const YAML::Node& node, const std::string& key, std::int64_t min,
-                       std::int64_t max) const;
-
-  void ReadDiscovery(const YAML::Node& node, SiteInventory* s) const;
-  void ReadRun(const YAML::Node& node, SiteInventory* s) const;
-  SiteHost ReadHost(const YAML::Node& node, const std::string& path) const;
-  void ReadRoles(const YAML::Node& node, const std::string& path, SiteHost* h) const;
-  void CheckSite(const YAML::Node& hosts_node, SiteInventory* s) const;
-
-  std::string source_;
   std::string base_dir_;
   VehicleCounter count_;
 };
 
-void InventoryReader::CheckMap(const YAML::Node& node, const std::string& path,
-                               const std::vector<std::string>& allowed,
-                               const std::vector<std::string>& required) const {
-  if (!node.IsMap()) Fail(node, path, "expected a map of keys");
-  std::set<std::string> seen;
-  for (const auto& entry : node) {
-    const std::string key = entry.first.Scalar();
-    const std::string full = path.empty() ? key : path + "." + key;
-    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      Fail(entry.first, full, "unknown key (expected one of: " + JoinNames(allowed) + ")");
-    }
-    if (!seen.insert(key).second) Fail(entry.first, full, "duplicated key");
-  }
-  for (const std::string& r : required) {
-    if (seen.count(r) == 0) {
-      Fail(node, path.empty() ? r : path + "." + r, "required key is missing");
-    }
-  }
-}
-
-std::string InventoryReader::String(const YAML::Node& node, const std::string& key) const {
-  if (!node.IsScalar() || node.Scalar().empty()) Fail(node, key, "expected a non-empty string");
-  return node.Scalar();
-}
-
-double InventoryReader::Number(const YAML::Node& node, const std::string& key) const {
-  return io::YamlNumber(node, [&](const std::string& problem) { Fail(node, key, problem); });
-}
-
-std::int64_t InventoryReader::Integer(const YAML::Node& node, const std::string& key,
-                                      std::int64_t min, std::int64_t max) const {
-  const std::int64_t v =
-      io::YamlInteger(node, [&](const std::string& problem) { Fail(node, key, problem); });
-  if (v < min || v > max) {
-    Fail(node, key,
-         "must be in " + std::to_string(min) + ".." + std::to_string(max) + ", got " +
-             node.Scalar());
-  }
-  return v;
-}
-
-void InventoryReader::ReadDiscovery(const YAML::Node& node, SiteInventory* s) const {
+void InventoryReader::ReadDiscovery(const YAML::Node& node, SiteInventory* s) {
   CheckMap(node, "discovery", {"mode", "server"}, {"mode"});
-  const std::string mode = String(node["mode"], "discovery.mode");
+  const std::string mode = NonEmptyString(node["mode"], "discovery.mode");
   if (mode == "multicast") {
     s->mode = DiscoveryMode::kMulticast;
   } else if (mode == "unicast") {
@@ -128,7 +72,7 @@ void InventoryReader::ReadDiscovery(const YAML::Node& node, SiteInventory* s) co
   }
   CheckMap(server, "discovery.server", {"host", "port", "id"}, {"host"});
   DiscoveryServer ds;
-  ds.host = String(server["host"], "discovery.server.host");
+  ds.host = NonEmptyString(server["host"], "discovery.server.host");
   if (server["port"].IsDefined()) {
     ds.port = static_cast<int>(Integer(server["port"], "discovery.server.port", 1, 65535));
   }
@@ -138,11 +82,11 @@ void InventoryReader::ReadDiscovery(const YAML::Node& node, SiteInventory* s) co
   s->server = ds;
 }
 
-void InventoryReader::ReadRun(const YAML::Node& node, SiteInventory* s) const {
+void InventoryReader::ReadRun(const YAML::Node& node, SiteInventory* s) {
   CheckMap(node, "run", {"scenario", "time_scale", "duration_s", "domain", "epoch_unix_ms"},
            {"scenario"});
   namespace fs = std::filesystem;
-  fs::path scenario = String(node["scenario"], "run.scenario");
+  fs::path scenario = NonEmptyString(node["scenario"], "run.scenario");
   if (scenario.is_relative()) scenario = fs::path(base_dir_) / scenario;
   scenario = scenario.lexically_normal();
   s->run.scenario = scenario.string();
@@ -174,8 +118,7 @@ void InventoryReader::ReadRun(const YAML::Node& node, SiteInventory* s) const {
   }
 }
 
-void InventoryReader::ReadRoles(const YAML::Node& node, const std::string& path,
-                                SiteHost* h) const {
+void InventoryReader::ReadRoles(const YAML::Node& node, const std::string& path, SiteHost* h) {
   if (!node.IsSequence() || node.size() == 0) {
     Fail(node, path,
          "expected a list of roles: monitor, console, discovery_server, {agent: [ids]}");
@@ -222,11 +165,11 @@ void InventoryReader::ReadRoles(const YAML::Node& node, const std::string& path,
   }
 }
 
-SiteHost InventoryReader::ReadHost(const YAML::Node& node, const std::string& path) const {
+SiteHost InventoryReader::ReadHost(const YAML::Node& node, const std::string& path) {
   CheckMap(node, path, {"name", "address", "roles"}, {"name", "address", "roles"});
   SiteHost h;
   h.line = node.Mark().line + 1;
-  h.name = String(node["name"], path + ".name");
+  h.name = NonEmptyString(node["name"], path + ".name");
   // It names a network namespace in the lab and a log folder: plain characters only.
   static const std::regex kName("[a-z][a-z0-9-]{0,30}");
   if (!std::regex_match(h.name, kName)) {
@@ -235,7 +178,7 @@ SiteHost InventoryReader::ReadHost(const YAML::Node& node, const std::string& pa
              "' is not a host name here: 1-31 lowercase letters, digits or '-', starting with a "
              "letter");
   }
-  h.address = String(node["address"], path + ".address");
+  h.address = NonEmptyString(node["address"], path + ".address");
   if (!IsHostIpv4(h.address)) {
     Fail(node["address"], path + ".address",
          "'" + h.address +
@@ -247,7 +190,7 @@ SiteHost InventoryReader::ReadHost(const YAML::Node& node, const std::string& pa
   return h;
 }
 
-void InventoryReader::CheckSite(const YAML::Node& hosts_node, SiteInventory* s) const {
+void InventoryReader::CheckSite(const YAML::Node& hosts_node, SiteInventory* s) {
   std::map<std::string, int> names;      // name → index
   std::map<std::string, int> addresses;  // address → index
   std::map<int, int> vehicle_host;       // vehicle → host index
@@ -305,8 +248,7 @@ void InventoryReader::CheckSite(const YAML::Node& hosts_node, SiteInventory* s) 
   if (s->mode == DiscoveryMode::kServer) {
     auto it = names.find(s->server->host);
     if (it == names.end()) {
-      throw SiteError(source_, 0, "discovery.server.host",
-                      "no host named '" + s->server->host + "' in hosts");
+      FailAt(0, "discovery.server.host", "no host named '" + s->server->host + "' in hosts");
     }
     const SiteHost& h = s->hosts[it->second];
     if (!h.discovery_server) {
@@ -327,8 +269,8 @@ SiteInventory InventoryReader::Read(const YAML::Node& root) {
   if (!root.IsDefined() || root.IsNull()) FailAt(0, "", "the file is empty");
   CheckMap(root, "", {"site", "discovery", "run", "hosts"}, {"site", "discovery", "run", "hosts"});
   SiteInventory s;
-  s.source = source_;
-  s.site = String(root["site"], "site");
+  s.source = file();
+  s.site = NonEmptyString(root["site"], "site");
   ReadDiscovery(root["discovery"], &s);
   ReadRun(root["run"], &s);
   const YAML::Node hosts = root["hosts"];
@@ -405,13 +347,8 @@ bool IsHostIpv4(const std::string& text) {
 
 SiteInventory ParseSiteInventory(const std::string& yaml_text, const std::string& source,
                                  const std::string& base_dir, VehicleCounter count_vehicles) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw SiteError(source, e.mark.line + 1, "", "malformed YAML: " + e.msg);
-  }
-  return InventoryReader(source, base_dir, count_vehicles).Read(root);
+  InventoryReader reader(source, base_dir, count_vehicles);
+  return reader.Read(reader.Parse(yaml_text));
 }
 
 SiteInventory LoadSiteInventory(const std::string& path, VehicleCounter count_vehicles) {

@@ -10,7 +10,7 @@
 #include <set>
 #include <sstream>
 
-#include "fdi/io/yaml_scalars.hpp"
+#include "fdi/io/yaml_reader.hpp"
 #include "fdi/scenario/scenario.hpp"
 
 namespace fdi::scenario {
@@ -73,40 +73,21 @@ std::vector<std::string> FdiNames(const std::string& section, std::vector<std::s
   return more;
 }
 
-class ScenarioReader {
+class ScenarioReader : io::YamlReader {
  public:
   ScenarioReader(std::string source, const ScenarioOverrides& overrides)
-      : source_(std::move(source)), overrides_(overrides) {}
+      : io::YamlReader(std::move(source), Throwing<ScenarioError>()), overrides_(overrides) {}
 
+  using io::YamlReader::Parse;
   Scenario Read(const YAML::Node& root);
   /// Re-raises a FieldError of a Validate() as a ScenarioError with the key's line.
   [[noreturn]] void RethrowWithLine(const FieldError& e) const;
 
  private:
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
-                         const std::string& problem) const {
-    const int line = node.IsDefined() ? node.Mark().line + 1 : 0;
-    throw ScenarioError(source_, line, key, problem);
-  }
-  [[noreturn]] void FailAt(int line, const std::string& key, const std::string& problem) const {
-    throw ScenarioError(source_, line, key, problem);
-  }
-
-  /// Checks that `node` is a map whose keys are all in `allowed`, none twice, and records
-  /// the line of each key under path.key.
-  void CheckMap(const YAML::Node& node, const std::string& path,
-                const std::vector<std::string>& allowed);
   /// Reads the keys of `table` present in `map` into `target`.
   template <class T, class Table>
   void ReadNumbers(const YAML::Node& map, const std::string& path, const Table& table, T* target);
-  YAML::Node Child(const YAML::Node& map, const std::string& path, const char* key, bool required);
-  static std::string Join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
 
-  double Number(const YAML::Node& node, const std::string& key) const;
-  std::int64_t Integer(const YAML::Node& node, const std::string& key) const;
-  std::string String(const YAML::Node& node, const std::string& key) const;
   void OptionalNumber(const YAML::Node& map, const std::string& path, const char* key, double* out);
   /// A scalar stands for every entry; a list must have exactly `count` entries.
   std::vector<double> PerEntry(const YAML::Node& node, const std::string& key, int count,
@@ -120,56 +101,13 @@ class ScenarioReader {
   void ReadFaults(const YAML::Node& node, Scenario* s);
   void ReadFdi(const YAML::Node& node, Scenario* s);
 
-  std::string source_;
   ScenarioOverrides overrides_;
-  std::map<std::string, int> lines_;  // key path → 1-based line
 };
-
-void ScenarioReader::CheckMap(const YAML::Node& node, const std::string& path,
-                              const std::vector<std::string>& allowed) {
-  if (!node.IsMap()) Fail(node, path, "expected a map of keys");
-  if (!path.empty()) lines_.emplace(path, node.Mark().line + 1);
-  std::set<std::string> seen;
-  for (const auto& entry : node) {
-    if (!entry.first.IsScalar()) Fail(entry.first, path, "a key must be a plain name");
-    const std::string key = entry.first.Scalar();
-    const std::string full = Join(path, key);
-    bool known = false;
-    for (const std::string& a : allowed) known = known || key == a;
-    if (!known) {
-      std::string list;
-      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      Fail(entry.first, full, "unknown key (expected one of: " + list + ")");
-    }
-    if (!seen.insert(key).second) Fail(entry.first, full, "duplicated key");
-    lines_[full] = entry.first.Mark().line + 1;
-  }
-}
 
 template <class T, class Table>
 void ScenarioReader::ReadNumbers(const YAML::Node& map, const std::string& path, const Table& table,
                                  T* target) {
   for (const auto& k : table) OptionalNumber(map, path, k.name, &(target->*k.field));
-}
-
-YAML::Node ScenarioReader::Child(const YAML::Node& map, const std::string& path, const char* key,
-                                 bool required) {
-  YAML::Node child = map[key];
-  if (required && !child.IsDefined()) Fail(map, Join(path, key), "required key is missing");
-  return child;
-}
-
-double ScenarioReader::Number(const YAML::Node& node, const std::string& key) const {
-  return io::YamlNumber(node, [&](const std::string& problem) { Fail(node, key, problem); });
-}
-
-std::int64_t ScenarioReader::Integer(const YAML::Node& node, const std::string& key) const {
-  return io::YamlInteger(node, [&](const std::string& problem) { Fail(node, key, problem); });
-}
-
-std::string ScenarioReader::String(const YAML::Node& node, const std::string& key) const {
-  if (!node.IsScalar()) Fail(node, key, "expected a string");
-  return node.Scalar();
 }
 
 void ScenarioReader::OptionalNumber(const YAML::Node& map, const std::string& path, const char* key,
@@ -198,7 +136,7 @@ std::vector<double> ScenarioReader::PerEntry(const YAML::Node& node, const std::
 void ScenarioReader::ReadPlatoon(const YAML::Node& node, Scenario* s) {
   CheckMap(node, "platoon",
            NamesOf(kPlatoonNumbers, NamesOf(kPlatoonLists, {"vehicles", "origin"})));
-  const YAML::Node vehicles = Child(node, "platoon", "vehicles", true);
+  const YAML::Node vehicles = Required(node, "platoon", "vehicles");
   std::int64_t n = Integer(vehicles, "platoon.vehicles");
   if (overrides_.vehicles) n = *overrides_.vehicles;
   if (n < 2 || n > 10000) {
@@ -235,28 +173,28 @@ void ScenarioReader::ReadLeader(const YAML::Node& node, Scenario* s) {
     const std::string path = "leader.profile[" + std::to_string(i) + "]";
     const YAML::Node seg = profile[i];
     if (!seg.IsMap()) Fail(seg, path, "expected a map with a 'kind'");
-    const std::string kind = String(Child(seg, path, "kind", true), path + ".kind");
+    const std::string kind = String(Required(seg, path, "kind"), path + ".kind");
     SpeedProfileSegment out;
     if (kind == "speed_dip") {
       CheckMap(seg, path, {"kind", "start_s", "duration_s", "depth_m_s"});
       out.kind = SpeedProfileSegment::Kind::kSpeedDip;
-      out.duration_s = Number(Child(seg, path, "duration_s", true), path + ".duration_s");
-      out.magnitude = Number(Child(seg, path, "depth_m_s", true), path + ".depth_m_s");
+      out.duration_s = Number(Required(seg, path, "duration_s"), path + ".duration_s");
+      out.magnitude = Number(Required(seg, path, "depth_m_s"), path + ".depth_m_s");
     } else if (kind == "step") {
       CheckMap(seg, path, {"kind", "start_s", "delta_m_s"});
       out.kind = SpeedProfileSegment::Kind::kStep;
-      out.magnitude = Number(Child(seg, path, "delta_m_s", true), path + ".delta_m_s");
+      out.magnitude = Number(Required(seg, path, "delta_m_s"), path + ".delta_m_s");
     } else if (kind == "sinusoid") {
       CheckMap(seg, path, {"kind", "start_s", "duration_s", "amplitude_m_s", "period_s"});
       out.kind = SpeedProfileSegment::Kind::kSinusoid;
-      out.duration_s = Number(Child(seg, path, "duration_s", true), path + ".duration_s");
-      out.magnitude = Number(Child(seg, path, "amplitude_m_s", true), path + ".amplitude_m_s");
-      out.period_s = Number(Child(seg, path, "period_s", true), path + ".period_s");
+      out.duration_s = Number(Required(seg, path, "duration_s"), path + ".duration_s");
+      out.magnitude = Number(Required(seg, path, "amplitude_m_s"), path + ".amplitude_m_s");
+      out.period_s = Number(Required(seg, path, "period_s"), path + ".period_s");
     } else {
       Fail(seg["kind"], path + ".kind",
            "unknown profile kind '" + kind + "' (expected speed_dip, step or sinusoid)");
     }
-    out.start_s = Number(Child(seg, path, "start_s", true), path + ".start_s");
+    out.start_s = Number(Required(seg, path, "start_s"), path + ".start_s");
     s->sim.leader_profile.push_back(out);
   }
 }
@@ -267,10 +205,9 @@ void ScenarioReader::ReadRoad(const YAML::Node& node, Scenario* s) {
     const std::string path = "road[" + std::to_string(i) + "]";
     CheckMap(node[i], path, {"start_m", "length_m", "curvature_1_m"});
     sim::RoadArc arc;
-    arc.start_m = Number(Child(node[i], path, "start_m", true), path + ".start_m");
-    arc.length_m = Number(Child(node[i], path, "length_m", true), path + ".length_m");
-    arc.curvature_1_m =
-        Number(Child(node[i], path, "curvature_1_m", true), path + ".curvature_1_m");
+    arc.start_m = Number(Required(node[i], path, "start_m"), path + ".start_m");
+    arc.length_m = Number(Required(node[i], path, "length_m"), path + ".length_m");
+    arc.curvature_1_m = Number(Required(node[i], path, "curvature_1_m"), path + ".curvature_1_m");
     s->sim.road.push_back(arc);
   }
 }
@@ -295,8 +232,8 @@ void ScenarioReader::ReadFaults(const YAML::Node& node, Scenario* s) {
     const YAML::Node f = node[i];
     CheckMap(f, path, {"vehicle", "component", "kind", "value", "start_s", "end_s"});
     FaultSpec spec;
-    spec.vehicle = static_cast<int>(Integer(Child(f, path, "vehicle", true), path + ".vehicle"));
-    const YAML::Node comp = Child(f, path, "component", true);
+    spec.vehicle = static_cast<int>(Integer(Required(f, path, "vehicle"), path + ".vehicle"));
+    const YAML::Node comp = Required(f, path, "component");
     const auto component = sim::ParseComponent(String(comp, path + ".component"));
     if (!component) {
       Fail(comp, path + ".component",
@@ -304,7 +241,7 @@ void ScenarioReader::ReadFaults(const YAML::Node& node, Scenario* s) {
                ")");
     }
     spec.component = *component;
-    const YAML::Node kind_node = Child(f, path, "kind", true);
+    const YAML::Node kind_node = Required(f, path, "kind");
     const auto kind = sim::ParseFaultKind(String(kind_node, path + ".kind"));
     if (!kind) {
       Fail(kind_node, path + ".kind",
@@ -313,7 +250,7 @@ void ScenarioReader::ReadFaults(const YAML::Node& node, Scenario* s) {
     }
     spec.kind = *kind;
     if (f["value"]) spec.value = Number(f["value"], path + ".value");
-    spec.start_s = Number(Child(f, path, "start_s", true), path + ".start_s");
+    spec.start_s = Number(Required(f, path, "start_s"), path + ".start_s");
     if (f["end_s"]) spec.end_s = Number(f["end_s"], path + ".end_s");
     s->sim.faults.push_back(spec);
   }
@@ -344,15 +281,15 @@ Scenario ScenarioReader::Read(const YAML::Node& root) {
            {"name", "duration_s", "period_s", "seed", "platoon", "noise", "leader", "road",
             "initial", "faults", "fdi"});
   Scenario s;
-  s.source = source_;
-  s.name = String(Child(root, "", "name", true), "name");
-  s.sim.duration_s = Number(Child(root, "", "duration_s", true), "duration_s");
-  s.sim.period_s = Number(Child(root, "", "period_s", true), "period_s");
-  const YAML::Node seed = Child(root, "", "seed", true);
+  s.source = file();
+  s.name = String(Required(root, "", "name"), "name");
+  s.sim.duration_s = Number(Required(root, "", "duration_s"), "duration_s");
+  s.sim.period_s = Number(Required(root, "", "period_s"), "period_s");
+  const YAML::Node seed = Required(root, "", "seed");
   const std::int64_t seed_value = Integer(seed, "seed");
   if (seed_value < 0) Fail(seed, "seed", "must be non-negative");
   s.sim.seed = overrides_.seed ? *overrides_.seed : static_cast<std::uint64_t>(seed_value);
-  ReadPlatoon(Child(root, "", "platoon", true), &s);
+  ReadPlatoon(Required(root, "", "platoon"), &s);
   if (root["noise"]) ReadNoise(root["noise"], &s);
   if (root["leader"]) ReadLeader(root["leader"], &s);
   if (root["road"]) ReadRoad(root["road"], &s);
@@ -365,17 +302,7 @@ Scenario ScenarioReader::Read(const YAML::Node& root) {
 void ScenarioReader::RethrowWithLine(const FieldError& e) const {
   // The line of the longest recorded prefix of the field's path ("platoon.gains[2]" →
   // "platoon.gains").
-  const std::string& key = e.field();
-  const std::string& rest = e.problem();
-  std::string probe = key;
-  while (!probe.empty()) {
-    const auto it = lines_.find(probe);
-    if (it != lines_.end()) FailAt(it->second, key, rest);
-    const size_t cut = probe.find_last_of(".[");
-    if (cut == std::string::npos) break;
-    probe = probe.substr(0, cut);
-  }
-  FailAt(0, key, rest);
+  FailAt(KeyLine(e.field()), e.field(), e.problem());
 }
 
 Scenario ParseWith(ScenarioReader& reader, const YAML::Node& root, const std::string& source) {
@@ -398,22 +325,10 @@ Scenario ParseWith(ScenarioReader& reader, const YAML::Node& root, const std::st
 
 }  // namespace
 
-ScenarioError::ScenarioError(std::string file, int line, std::string key,
-                             const std::string& problem)
-    : InvalidArgument(io::FormatFileError(file, line, key, problem)),
-      file_(std::move(file)),
-      line_(line),
-      key_(std::move(key)) {}
-
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source,
                        const ScenarioOverrides& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw ScenarioError(source, e.mark.line + 1, "", "malformed YAML: " + e.msg);
-  }
   ScenarioReader reader(source, overrides);
+  const YAML::Node root = reader.Parse(yaml_text);
   return ParseWith(reader, root, source);
 }
 

@@ -4,40 +4,28 @@
 
 #include <cmath>
 #include <cstdint>
-#include <sstream>
 #include <string>
+
+#include "fdi/io/file_error.hpp"
+#include "fdi/io/yaml_reader.hpp"
 
 namespace fdi::io {
 
-/// Typed reads of YAML scalars, shared by the loaders of YAML files (scenarios, site
-/// inventories). `fail(problem)` throws the loader's own error, which names the file, the line
-/// and the key; it must not return.
+/// Typed reads of YAML scalars (what YamlReader's Number and Integer report through).
+/// `fail(problem)` throws the loader's own error, which names the file, the line and the key;
+/// it must not return.
 
-/// "FILE:LINE: KEY: problem" (no line where it is 0, no key where it is empty): the message of
-/// a loader's error.
-inline std::string FormatFileError(const std::string& file, int line, const std::string& key,
-                                   const std::string& problem) {
-  std::ostringstream os;
-  os << file;
-  if (line > 0) os << ":" << line;
-  os << ": ";
-  if (!key.empty()) os << key << ": ";
-  os << problem;
-  return os.str();
-}
-
-/// Parses the YAML file `path`. @throws Error (the loader's: constructed from one message) for
-/// a file that cannot be read ("PATH: cannot be read") or is not YAML ("PATH:LINE: not YAML
-/// (...)").
+/// Parses the YAML file `path` (YamlReader::LoadFile). @throws Error (the loader's: constructed
+/// from one message) for a file that cannot be read ("PATH: cannot be read") or is not YAML
+/// ("PATH:LINE: not YAML (...)").
 template <class Error>
 YAML::Node LoadYamlFile(const std::string& path) {
-  try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw Error(path + ": cannot be read");
-  } catch (const YAML::Exception& e) {
-    throw Error(FormatFileError(path, e.mark.line + 1, "", "not YAML (" + e.msg + ")"));
-  }
+  return YamlReader(path,
+                    [](const std::string& file, int line, const std::string& key,
+                       const std::string& problem) {
+                      throw Error(FormatFileError(file, line, key, problem));
+                    })
+      .LoadFile();
 }
 
 /// A finite number.

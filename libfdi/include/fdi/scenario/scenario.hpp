@@ -6,6 +6,7 @@
 #include <string>
 
 #include "fdi/common/error.hpp"
+#include "fdi/io/file_error.hpp"
 #include "fdi/scenario/fdi_params.hpp"
 #include "fdi/sim/simulation_config.hpp"
 
@@ -28,17 +29,9 @@ struct ScenarioOverrides {
 
 /// A scenario that could not be loaded: names the file, the line and the key.
 /// what() reads "FILE:LINE: KEY: problem" (LINE is omitted when the key has no line).
-class ScenarioError : public InvalidArgument {
+class ScenarioError : public io::FileError {
  public:
-  ScenarioError(std::string file, int line, std::string key, const std::string& problem);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }  ///< 1-based; 0 when unknown.
-  const std::string& key() const { return key_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string key_;
+  using io::FileError::FileError;
 };
 
 /// The largest scenario file LoadScenarioFile reads: 1 MiB (the shipped ones are under 4 KiB; a

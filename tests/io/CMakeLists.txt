@@ -1,0 +1,2 @@
+fdi_add_test(yaml_reader_test yaml_reader_test.cpp)
+target_link_libraries(yaml_reader_test PRIVATE yaml-cpp)
