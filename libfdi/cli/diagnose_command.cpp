@@ -9,6 +9,7 @@
 #include "event_format.hpp"
 #include "fdi/cli/option_checks.hpp"
 #include "fdi/common/error.hpp"
+#include "fdi/decision/residual_evaluator.hpp"
 #include "plot_writer.hpp"
 
 namespace fdi::cli {
@@ -84,7 +85,7 @@ void AddDiagnoseCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--seed", o->source.seed, "Override the scenario's noise seed (0 .. 2^64 - 1)")
       ->check(SeedValue());
   cmd->add_option("--detector", o->detector, "Residual evaluation of the spacing bank")
-      ->check(CLI::IsMember({"adaptive", "fixed", "cusum", "glr"}))
+      ->check(CLI::IsMember(decision::DetectorNames()))
       ->capture_default_str();
   cmd->add_option("--events", o->events_path, "Write every event as a JSON line to this file");
   cmd->add_option("--plots", o->plots_dir,

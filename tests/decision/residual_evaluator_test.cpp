@@ -69,5 +69,16 @@ TEST(Detectors, EachRaisesOnAStepAndStaysQuietOnZero) {
   EXPECT_FALSE(ParseDetectorKind("bayes").has_value());
 }
 
+// The one list of detectors: the command line's choices and the campaign files' messages come
+// from it, each name parsing back to its detector.
+TEST(Detectors, TheNamesListEveryDetectorOnceInOrder) {
+  const std::vector<std::string> names = DetectorNames();
+  ASSERT_EQ(names, (std::vector<std::string>{"adaptive", "fixed", "cusum", "glr"}));
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    EXPECT_EQ(ParseDetectorKind(names[i]), kDetectorKinds[i]) << names[i];
+  }
+  EXPECT_EQ(DetectorNameList(), "adaptive, fixed, cusum or glr");
+}
+
 }  // namespace
 }  // namespace fdi::decision

@@ -19,11 +19,26 @@ std::string_view ToString(DetectorKind k) {
 }
 
 std::optional<DetectorKind> ParseDetectorKind(std::string_view name) {
-  for (DetectorKind k :
-       {DetectorKind::kAdaptive, DetectorKind::kFixed, DetectorKind::kCusum, DetectorKind::kGlr}) {
+  for (DetectorKind k : kDetectorKinds) {
     if (ToString(k) == name) return k;
   }
   return std::nullopt;
+}
+
+std::vector<std::string> DetectorNames() {
+  std::vector<std::string> names;
+  for (DetectorKind k : kDetectorKinds) names.emplace_back(ToString(k));
+  return names;
+}
+
+std::string DetectorNameList() {
+  const std::vector<std::string> names = DetectorNames();
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) out += i + 1 == names.size() ? " or " : ", ";
+    out += names[i];
+  }
+  return out;
 }
 
 SystemResidualEvaluator::SystemResidualEvaluator(const geometric::ChannelDesign& ch,

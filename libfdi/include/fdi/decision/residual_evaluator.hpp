@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -20,9 +21,18 @@ enum class DetectorKind {
   kGlr,       ///< GLR for a change of mean of the raw residual (known σ) over a sliding window.
 };
 
-/// "adaptive", "fixed", "cusum", "glr".
+/// Every detector, in the order they are listed and compared.
+inline constexpr DetectorKind kDetectorKinds[] = {DetectorKind::kAdaptive, DetectorKind::kFixed,
+                                                  DetectorKind::kCusum, DetectorKind::kGlr};
+
+/// The detector's name (what the command line and the campaign files call it).
 std::string_view ToString(DetectorKind k);
+/// The detector of that name; std::nullopt if none has it.
 std::optional<DetectorKind> ParseDetectorKind(std::string_view name);
+/// The names of kDetectorKinds, in its order (for option checks).
+std::vector<std::string> DetectorNames();
+/// The names as a sentence, for messages: "adaptive, fixed, cusum or glr".
+std::string DetectorNameList();
 
 /// Parameters of SystemResidualEvaluator. Defaults: DESIGN §7 for the adaptive and fixed
 /// thresholds; the CUSUM and GLR defaults were tuned on scenario A (docs/EVALUATION.md).
