@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "campaign.hpp"
+#include "campaign_analysis.hpp"
 
 namespace fdi::cli {
 

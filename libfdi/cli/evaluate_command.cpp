@@ -15,12 +15,16 @@
 #include <set>
 #include <thread>
 
-#include "campaign.hpp"
+#include "campaign_analysis.hpp"
+#include "campaign_file.hpp"
 #include "campaign_plots.hpp"
+#include "campaign_row.hpp"
+#include "campaign_runner.hpp"
 #include "commands.hpp"
 #include "evaluation.hpp"
 #include "fdi/cli/option_checks.hpp"
 #include "fdi/common/error.hpp"
+#include "fdi/decision/residual_evaluator.hpp"
 
 namespace fdi::cli {
 namespace {
@@ -440,11 +444,18 @@ int RunCampaign(const EvaluateOptions& o) {
   return static_cast<int>(rows.size()) == total ? kExitOk : kExitFailure;
 }
 
+// --detector: one of the detectors, or all of them.
+std::vector<std::string> DetectorChoices() {
+  std::vector<std::string> choices = decision::DetectorNames();
+  choices.emplace_back("all");
+  return choices;
+}
+
 int RunEvaluate(const EvaluateOptions& o) {
   if (!o.campaign.empty()) return RunCampaign(o);
   std::vector<std::string> detectors;
   if (o.detector == "all")
-    detectors = {"adaptive", "fixed", "cusum", "glr"};
+    detectors = decision::DetectorNames();
   else
     detectors = {o.detector};
   // Seeds 1..N (the scenario's own seed is replaced).
@@ -518,7 +529,7 @@ void AddEvaluateCommand(CLI::App& app, int* exit_code) {
                 "With --campaign: summarise the rows there are, run nothing")
       ->needs(campaign);
   cmd->add_option("--detector", o->detector, "Residual evaluation, or 'all' to compare the four")
-      ->check(CLI::IsMember({"adaptive", "fixed", "cusum", "glr", "all"}))
+      ->check(CLI::IsMember(DetectorChoices()))
       ->capture_default_str();
   cmd->add_option("--horizon", o->horizon_s,
                   "Seconds after a fault's onset within which it must be detected and diagnosed")
