@@ -9,7 +9,8 @@ target_link_libraries(fdi_option_checks PUBLIC CLI11::CLI11 PRIVATE fdi_warnings
 set(FDI_CLI_SOURCES main.cpp simulate_command.cpp diagnose_command.cpp diagnosis_run.cpp
                      event_format.cpp plot_writer.cpp evaluate_command.cpp evaluation.cpp
                      campaign_file.cpp campaign_row.cpp campaign_runner.cpp
-                     campaign_analysis.cpp campaign_plots.cpp)
+                     campaign_analysis.cpp campaign_plots.cpp campaign_report.cpp
+                     campaign_command.cpp)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/design_command.cpp)
   list(APPEND FDI_CLI_SOURCES design_command.cpp)
   set(FDI_HAVE_DESIGN_COMMAND 1)
