@@ -1,6 +1,7 @@
 // Loads scenario files (schema: README.md, "Scenario files"). Every value is read through
-// ScenarioReader, which records the line of each key, so that both parse-time errors and the
-// range checks of SimulationConfig::Validate() can name the file, the line and the key.
+// ScenarioReader (an io::YamlReader), which records the line of each key, so that both
+// parse-time errors and the range checks of SimulationConfig::Validate() can name the file, the
+// line and the key.
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
