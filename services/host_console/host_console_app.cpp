@@ -48,22 +48,6 @@ std::string Describe(const msg::Alarm& a) {
 
 }  // namespace
 
-std::string ChangeJsonLine(const StoredChange& c) {
-  const msg::Alarm& a = c.alarm;
-  // The event's own JSON (the fields of `fdi diagnose --events`), then the console's.
-  nlohmann::ordered_json j = decision::ToJson(ToFdiEvent(a));
-  j["alarm_id"] = a.alarm_id();
-  j["state"] = StateName(a.state());
-  j["seq"] = a.seq();
-  j["monitor_run"] = a.monitor_run();
-  j["platoon"] = a.platoon_id();
-  j["id"] = c.row;
-  j["received_unix_ms"] = c.received_unix_ms;
-  j["acknowledged"] = c.acknowledged;
-  j["ack_operator"] = c.acknowledged ? nlohmann::ordered_json(c.ack_operator) : nullptr;
-  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
-}
-
 HostConsoleApp::HostConsoleApp(HostConsoleConfig config)
     : config_(std::move(config)), store_(config_.db) {
   tty_ = isatty(STDOUT_FILENO) != 0;

@@ -16,6 +16,7 @@
 #include "fdi/services/metrics.hpp"
 #include "fdiPubSubTypes.h"
 #include "web_hub.hpp"
+#include "web_json.hpp"
 #include "web_server.hpp"
 
 namespace fdi::services {
@@ -125,8 +126,5 @@ int PrintHistory(const std::string& db, const HistoryOptions& options);
 /// `host_console ack ID`: stores the acknowledgement and publishes it on fdi/alarm_ack.
 int Acknowledge(const NodeConfig& node, const std::string& db, const std::string& id,
                 const std::string& operator_name);
-
-/// The JSON line of one change.
-std::string ChangeJsonLine(const StoredChange& c);
 
 }  // namespace fdi::services

@@ -159,4 +159,20 @@ std::string ErrorJson(int status, const std::string& message) {
   return Dump(Json{{"error", message}, {"status", status}});
 }
 
+std::string ChangeJsonLine(const StoredChange& c) {
+  const msg::Alarm& a = c.alarm;
+  // The event's own JSON (the fields of `fdi diagnose --events`), then the console's.
+  Json j = decision::ToJson(ToFdiEvent(a));
+  j["alarm_id"] = a.alarm_id();
+  j["state"] = StateName(a.state());
+  j["seq"] = a.seq();
+  j["monitor_run"] = a.monitor_run();
+  j["platoon"] = a.platoon_id();
+  j["id"] = c.row;
+  j["received_unix_ms"] = c.received_unix_ms;
+  j["acknowledged"] = c.acknowledged;
+  j["ack_operator"] = c.acknowledged ? Json(c.ack_operator) : nullptr;
+  return Dump(j);
+}
+
 }  // namespace fdi::services

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "alarm_board.hpp"
+#include "alarm_store.hpp"
 #include "fdiPubSubTypes.h"
 
 namespace fdi::services {
@@ -23,6 +24,11 @@ std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_uni
 /// A platoon's FleetStatus in the terms of the fleet list (web/API.md, PlatoonSummary): its
 /// time, monitor run, vehicles by state, the worst component ratio, frames.
 std::string PlatoonSummaryJson(const msg::FleetStatus& s);
+
+/// The JSON line of one stored change: the fields of `fdi diagnose --events`, then alarm_id,
+/// state, seq, monitor_run, platoon, id, received_unix_ms, acknowledged, ack_operator (the rows
+/// of GET /api/history and of `host_console history --json`).
+std::string ChangeJsonLine(const StoredChange& c);
 
 /// {"error": message, "status": status}.
 std::string ErrorJson(int status, const std::string& message);
