@@ -86,9 +86,13 @@ add_library(fdi_host_console_lib STATIC
   host_console/operator_accounts.cpp
   host_console/tls_files.cpp
   host_console/user_command.cpp
+  host_console/web_connections.cpp
   host_console/web_hub.cpp
   host_console/web_json.cpp
   host_console/web_login.cpp
+  host_console/web_request.cpp
+  host_console/web_routes.cpp
+  host_console/web_streams.cpp
   host_console/web_server.cpp)
 target_include_directories(fdi_host_console_lib PUBLIC host_console)
 target_link_libraries(fdi_host_console_lib PUBLIC fdi::services_common SQLiteCpp OpenSSL::Crypto

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "web_hub.hpp"
+#include "web_limits.hpp"
 #include "web_login.hpp"
 
 namespace fdi::services {
@@ -14,26 +15,6 @@ namespace fdi::services {
 class WebError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
-};
-
-/// How the web console shares its worker threads between clients, so that a few slow or idle
-/// ones (slowloris: a request sent a byte at a time; connections opened and left silent) cannot
-/// keep the others waiting (issue #13). Defaults: `workers` 0 = the hub's stream limit + 64
-/// (80, made as connections need them); a request — its line, headers and body, and the TLS
-/// handshake before a connection's first — must have arrived whole `request_timeout` (5 s) after
-/// its worker began to wait for it, else the connection is closed (an idle keep-alive connection
-/// too); at most `keep_alive_requests` (100) requests per connection; at most
-/// `connections_per_address` (24) connections at once from one client address, more are closed at
-/// once (0: no limit; the loopback addresses 127.0.0.1 and ::1 — the host's own users, a local
-/// reverse proxy — are not limited); an answer's write waits at most `write_timeout` (5 s) for the
-/// client to read. The event stream (/api/events) is not cut by `request_timeout`: only its request
-/// is.
-struct WebLimits {
-  int workers = 0;
-  std::chrono::milliseconds request_timeout{5000};
-  int keep_alive_requests = 100;
-  int connections_per_address = 24;
-  std::chrono::milliseconds write_timeout{5000};
 };
 
 /// Where and what the web console serves. Loopback only unless `address` says otherwise;
@@ -62,14 +43,15 @@ bool IsLoopbackAddress(const std::string& address);
 /// missing.
 void CheckWebExposure(const WebServerOptions& options);
 
-/// The web console's HTTP server (cpp-httplib, its own threads): the page, the JSON API and the
-/// event stream of services/host_console/web/API.md, fed by a WebHub.
+/// The web console's HTTP server: the page, the JSON API and the event stream of
+/// services/host_console/web/API.md (WebRoutes, answered by cpp-httplib), fed by a WebHub, its
+/// connections served under WebLimits (WebConnections, its own threads).
 class WebServer {
  public:
   /// Checks the options (CheckWebExposure, CheckTlsFiles, the accounts file), binds and starts
   /// serving. @throws fdi::InvalidArgument (bad options or files), WebError (cannot serve).
   WebServer(const WebServerOptions& options, WebHub* hub);
-  /// Closes the streams and stops; returns once the listening thread has ended.
+  /// Closes the streams and stops; returns once every thread of the server has ended.
   ~WebServer();
   WebServer(const WebServer&) = delete;
   WebServer& operator=(const WebServer&) = delete;
@@ -89,8 +71,6 @@ class WebServer {
   std::string ServeBytes(const std::string& bytes, const std::string& remote_addr = "127.0.0.1");
 
  private:
-  /// Stops the listening thread and joins it.
-  void StopListener();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -16,6 +16,9 @@ target_link_libraries(web_server_test PRIVATE fdi_host_console_lib nlohmann_json
                       PkgConfig::HTTPLIB)
 target_compile_definitions(web_server_test PRIVATE
   FDI_WEB_ROOT="${PROJECT_SOURCE_DIR}/services/host_console/web")
+# The web server's connection layer alone: quota, pool, deadlines, Connection: close.
+fdi_add_test(web_connections_test web_connections_test.cpp)
+target_link_libraries(web_connections_test PRIVATE fdi_host_console_lib PkgConfig::HTTPLIB)
 find_package(OpenSSL 3 REQUIRED)
 # The web console's login and TLS: accounts (scrypt), sessions and lock-out (time injected),
 # the TLS files, and the server's gate over HTTPS (an httplib::SSLClient on loopback).
