@@ -19,6 +19,10 @@ target_compile_definitions(web_server_test PRIVATE
 # The web server's connection layer alone: quota, pool, deadlines, Connection: close.
 fdi_add_test(web_connections_test web_connections_test.cpp)
 target_link_libraries(web_connections_test PRIVATE fdi_host_console_lib PkgConfig::HTTPLIB)
+# What the web server checks of a request, alone.
+fdi_add_test(web_request_test web_request_test.cpp)
+target_link_libraries(web_request_test PRIVATE fdi_host_console_lib nlohmann_json::nlohmann_json
+                      PkgConfig::HTTPLIB)
 find_package(OpenSSL 3 REQUIRED)
 # The web console's login and TLS: accounts (scrypt), sessions and lock-out (time injected),
 # the TLS files, and the server's gate over HTTPS (an httplib::SSLClient on loopback).
