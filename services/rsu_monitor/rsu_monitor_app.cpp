@@ -99,9 +99,6 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
                                        FleetStatusWriterQos());
 }
 
-// The node goes first: its readers still point at the listener members.
-RsuMonitorApp::~RsuMonitorApp() { node_.reset(); }
-
 PlatoonMonitor* RsuMonitorApp::Of(std::uint32_t platoon_id) {
   const auto it = by_id_.find(platoon_id);
   return it == by_id_.end() ? nullptr : it->second;

@@ -55,7 +55,6 @@ class RsuMonitorApp {
   /// @throws scenario::ScenarioError, fdi::InvalidArgument for bad input (a platoon twice in
   ///         the fleet included); DdsError.
   explicit RsuMonitorApp(RsuMonitorConfig config);
-  ~RsuMonitorApp();
   int Run();
 
  private:
@@ -88,16 +87,18 @@ class RsuMonitorApp {
 
   RsuMonitorConfig config_;
   std::unique_ptr<MetricsEndpoint> metrics_endpoint_;
-  std::unique_ptr<DdsNode> node_;
-  std::vector<std::unique_ptr<PlatoonMonitor>> platoons_;
-  std::map<std::uint32_t, PlatoonMonitor*> by_id_;
-  std::string monitor_run_;
-
+  // The readers' listeners before the node: the node (and its readers, which call them) is
+  // destroyed first.
   Waker waker_;
   LivelinessWaker sample_events_{&waker_};
   DataWaker truth_events_{&waker_};
   DataWaker scan_events_{&waker_};
   DataWaker start_events_{&waker_};
+  std::unique_ptr<DdsNode> node_;
+  std::vector<std::unique_ptr<PlatoonMonitor>> platoons_;
+  std::map<std::uint32_t, PlatoonMonitor*> by_id_;
+  std::string monitor_run_;
+
   eprosima::fastdds::dds::DataReader* sample_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* truth_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* scan_reader_ = nullptr;
