@@ -276,7 +276,7 @@ void HostConsoleApp::PrintStatus(bool final_line) {
   }
   if (!status_.warmed_up()) o << " warming up |";
   for (const msg::VehicleStatus& v : status_.vehicles())
-    o << " v" << v.vehicle_id() << ":" << v.state();
+    o << " v" << v.vehicle_id() << ":" << VehicleStateName(v.state());
   o << " | r/TA";
   for (std::size_t j = 0; j < status_.residual().size() && j < status_.threshold().size(); ++j) {
     char b[24];

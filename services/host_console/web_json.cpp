@@ -87,7 +87,7 @@ std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_uni
   Json vehicles = Json::array();
   for (const msg::VehicleStatus& v : s.vehicles()) {
     Json vehicle{
-        {"id", v.vehicle_id()}, {"state", v.state()}, {"ratio", numbers(v.component_ratio())}};
+        {"id", v.vehicle_id()}, {"state", VehicleStateName(v.state())}, {"ratio", numbers(v.component_ratio())}};
     if (full) {
       vehicle["net"] = Json{{"loss_pct", PlotNumber(v.loss_pct())},
                             {"p50_ms", PlotNumber(v.latency_p50_ms())},
@@ -126,7 +126,8 @@ std::string PlatoonSummaryJson(const msg::FleetStatus& s) {
   double worst = -1.0;
   std::int64_t worst_vehicle = -1;
   for (const msg::VehicleStatus& v : s.vehicles()) {
-    const std::string& st = states.contains(v.state()) ? v.state() : std::string("STALE");
+    const std::string name = VehicleStateName(v.state());
+    const std::string& st = states.contains(name) ? name : std::string("STALE");
     states[st] = states[st].get<int>() + 1;
     for (double r : v.component_ratio()) {
       if (std::isfinite(r) && r > worst) {

@@ -55,10 +55,10 @@ msg::FleetStatus& FleetStatusBuilder::Build(std::int64_t tick,
       }
     }
     const bool flagged = i < s.component_flags.size() && s.component_flags[i] != 0;
-    x.state(stale(static_cast<int>(i)) ? "STALE"
-            : flagged                  ? "ERROR"
-            : worst > kWarnRatio       ? "WARN"
-                                       : "OK");
+    x.state(stale(static_cast<int>(i)) ? msg::VEHICLE_STALE
+            : flagged                  ? msg::VEHICLE_ERROR
+            : worst > kWarnRatio       ? msg::VEHICLE_WARN
+                                       : msg::VEHICLE_OK);
     const LinkStats l = i < links.size() ? links[i] : LinkStats();
     x.loss_pct(l.loss_pct);
     x.latency_p50_ms(l.latency_p50_ms);

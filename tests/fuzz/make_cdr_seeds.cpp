@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
       t.t_s(frame.t_s);
       t.length_m(0.3);
       FillTruthState(frame.truth[v], &t);
-      t.active_faults(k == 1 && v == 1 ? "ir_front bias -0.08 from 30 s" : "");
+      if (k == 1 && v == 1) t.active_faults({"ir_front bias -0.08 from 30 s"});
       Write<msg::VehicleTruthPubSubType>(1, "vehicle_truth", t);
     }
   }
@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
   for (std::uint32_t v = 0; v < 3; ++v) {
     msg::VehicleStatus x;
     x.vehicle_id(v);
-    x.state(v == 1 ? "ERROR" : "OK");
+    x.state(v == 1 ? msg::VEHICLE_ERROR : msg::VEHICLE_OK);
     x.component_ratio({0.1, 0.2, 0.3, 0.4, 0.5, std::nan("")});
     x.loss_pct(0.5);
     x.latency_p50_ms(0.3);

@@ -137,7 +137,7 @@ msg::FleetStatus Status(double t_s, int vehicles) {
   for (int v = 0; v < vehicles; ++v) {
     msg::VehicleStatus x;
     x.vehicle_id(static_cast<std::uint32_t>(v));
-    x.state("OK");
+    x.state(msg::VEHICLE_OK);
     x.component_ratio({0.1, 0.2, 0.3, 0.4, 0.5, std::nan("")});
     s.vehicles().push_back(x);
   }
@@ -401,7 +401,7 @@ msg::FleetStatus StatusOf(std::uint32_t platoon, double t_s, int vehicles) {
 TEST_F(WebServerTest, TheFleetListsEveryPlatoonWithItsMonitorStatesAndAlarms) {
   const auto t0 = WebHub::Clock::now();
   msg::FleetStatus p3 = StatusOf(3, 1.0, 4);
-  p3.vehicles()[2].state("ERROR");
+  p3.vehicles()[2].state(msg::VEHICLE_ERROR);
   p3.vehicles()[2].component_ratio({0.1, 2.5, 0.3, 0.4, 0.5, 0.2});
   hub_->UpdateStatus(StatusOf(0, 1.0, 5), 0, t0);
   hub_->UpdateStatus(p3, 0, t0);

@@ -71,8 +71,8 @@ TEST(FleetStatusBuilder, CarriesTheNamesTheRatiosAndTheStates) {
   // The leader has no front IR (R1) and the last vehicle no rear IR (R6): NaN.
   EXPECT_TRUE(std::isnan(s.vehicles()[0].component_ratio()[residual::kR1IrFront]));
   EXPECT_TRUE(std::isnan(s.vehicles()[3].component_ratio()[residual::kR6IrRear]));
-  EXPECT_EQ(s.vehicles()[0].state(), "OK");
-  EXPECT_EQ(s.vehicles()[3].state(), "STALE");
+  EXPECT_EQ(s.vehicles()[0].state(), msg::VEHICLE_OK);
+  EXPECT_EQ(s.vehicles()[3].state(), msg::VEHICLE_STALE);
   EXPECT_EQ(s.frames(), 100u);
   EXPECT_EQ(s.late_samples(), 3u);
   // The network figures, per vehicle and of the window.

@@ -88,5 +88,15 @@ TEST(Conversions, ClearingKindsClear) {
   }
 }
 
+// The names the web console's JSON and the terminal show (the browser expects these strings).
+TEST(Conversions, AVehicleStateHasTheNameTheConsoleShows) {
+  EXPECT_EQ(VehicleStateName(msg::VEHICLE_OK), "OK");
+  EXPECT_EQ(VehicleStateName(msg::VEHICLE_WARN), "WARN");
+  EXPECT_EQ(VehicleStateName(msg::VEHICLE_ERROR), "ERROR");
+  EXPECT_EQ(VehicleStateName(msg::VEHICLE_STALE), "STALE");
+  // CDR does not check an enum's range: a foreign writer's value is named, not trusted.
+  EXPECT_EQ(VehicleStateName(static_cast<msg::VehicleState>(17)), "unknown");
+}
+
 }  // namespace
 }  // namespace fdi::services

@@ -78,6 +78,20 @@ std::string StateName(msg::AlarmState state) {
   return state == msg::STATE_RAISED ? "raised" : "cleared";
 }
 
+std::string VehicleStateName(msg::VehicleState state) {
+  switch (state) {
+    case msg::VEHICLE_OK:
+      return "OK";
+    case msg::VEHICLE_WARN:
+      return "WARN";
+    case msg::VEHICLE_ERROR:
+      return "ERROR";
+    case msg::VEHICLE_STALE:
+      return "STALE";
+  }
+  return "unknown";
+}
+
 void FillAlarm(const decision::FdiEvent& e, std::uint32_t platoon, msg::Alarm* out) {
   out->event(ToAlarmEvent(e.type));
   out->level(static_cast<msg::AlarmLevel>(e.level));

@@ -29,6 +29,8 @@ std::string LevelName(msg::AlarmLevel level);
 std::string EventName(msg::AlarmEvent event);
 /// "raised", "cleared".
 std::string StateName(msg::AlarmState state);
+/// "OK", "WARN", "ERROR", "STALE"; "unknown" for a value outside the enum (a foreign writer's).
+std::string VehicleStateName(msg::VehicleState state);
 
 /// Fills the alarm's descriptive fields from an event (not its id, run or seq); the state is
 /// raised for the kinds that raise (decision::Raises).
