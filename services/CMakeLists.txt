@@ -79,11 +79,17 @@ target_link_libraries(rsu_monitor PRIVATE fdi_rsu_monitor_lib)
 # The console's store and JSON form are a library so that tests can use them.
 add_library(fdi_host_console_lib STATIC
   host_console/host_console_app.cpp
+  host_console/ack_command.cpp
+  host_console/alarm_change_columns.cpp
   host_console/alarm_store.cpp
   host_console/alarm_board.cpp
   host_console/console_metrics.cpp
   host_console/fault_command.cpp
+  host_console/history_command.cpp
+  host_console/history_query.cpp
+  host_console/history_writer.cpp
   host_console/operator_accounts.cpp
+  host_console/terminal_view.cpp
   host_console/tls_files.cpp
   host_console/user_command.cpp
   host_console/web_hub.cpp

@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cstdint>
-#include <deque>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -10,6 +9,7 @@
 #include <vector>
 
 #include "fdiPubSubTypes.h"
+#include "history_query.hpp"
 
 namespace SQLite {
 class Database;
@@ -56,16 +56,6 @@ struct StoredChange {
   std::int64_t received_unix_ms = 0;
   bool acknowledged = false;
   std::string ack_operator{};  ///< Who acknowledged it first since it was received ("" if none).
-};
-
-/// Which stored changes History() returns: received in [since, until] (Unix ms, inclusive),
-/// of the given levels (all if empty), at most `limit` (the newest ones if `newest_first`).
-struct HistoryQuery {
-  std::optional<std::int64_t> since_unix_ms;
-  std::optional<std::int64_t> until_unix_ms;
-  std::vector<msg::AlarmLevel> levels;
-  std::optional<std::int64_t> limit;
-  bool newest_first = false;
 };
 
 /// One stored acknowledgement.
@@ -131,6 +121,7 @@ class AlarmStore {
   /// Runs `body`, turning an SQLite failure into a StoreError naming the file.
   template <class Body>
   auto Guarded(Body&& body) const -> decltype(body());
+  /// The changes of alarm_change `c` that `where_and_order` selects (?1.. bound to `params`).
   std::vector<StoredChange> Select(const std::string& where_and_order,
                                    const std::vector<std::int64_t>& params) const;
   std::string path_;
@@ -138,73 +129,5 @@ class AlarmStore {
   std::unique_ptr<SQLite::Database> db_;
   std::string columns_;  ///< The SELECT list of alarm_change (defaults for missing columns).
 };
-
-/// HistoryWriter's bound. Defaults: at most 10000 writes held (≈ 100 s of a platoon in
-/// trouble; some MB); while the file is locked, each retry waits 100 ms for it.
-struct HistoryWriterOptions {
-  std::size_t max_held = 10000;
-  std::chrono::milliseconds retry_busy_timeout{100};
-};
-
-/// The console's writes to its AlarmStore — changes and acknowledgements, in the order they
-/// came — none lost to a file that another process holds locked (issue #13: the console
-/// exited at the first alarm). A write waits the store's busy timeout for the lock; a write
-/// that still finds the file locked is held in memory with every later one (Add then only
-/// holds), and they are retried, oldest first, at each Flush, which then waits only
-/// `retry_busy_timeout`, so that the console's loop goes on. Held too many, it gives up:
-/// StoreError naming the file, how long it has been locked and how many writes are held
-/// (held() lists them, so that the caller can say what was not stored).
-class HistoryWriter {
- public:
-  /// A write that is held or done.
-  struct Write {
-    std::optional<msg::Alarm> change;  ///< A change, or else `ack`.
-    std::int64_t received_unix_ms = 0;
-    StoredAck ack;
-  };
-  explicit HistoryWriter(AlarmStore* store, HistoryWriterOptions options = {});
-
-  /// Stores `a` after what is held. Returns the changes stored now, oldest first (new ones
-  /// only: a redelivered change is not among them): `a` with its row unless the file is still
-  /// locked. @throws StoreError (not StoreBusyError) as Flush.
-  std::vector<StoredChange> AddChange(const msg::Alarm& a, std::int64_t received_unix_ms);
-  /// Stores an acknowledgement after what is held: whether it was new to the store, nullopt
-  /// if it is held. The changes that were stored first are left for the next Flush.
-  std::optional<bool> AddAck(const StoredAck& ack);
-  /// Retries what is held; returns the changes stored (as AddChange). @throws StoreError for
-  /// another failure than a lock, or with more than `max_held` writes held.
-  std::vector<StoredChange> Flush();
-  /// The last Flush, waiting up to the store's own busy timeout once more. @throws StoreError
-  /// if writes are still held (held() lists them), or as Flush.
-  std::vector<StoredChange> Finish();
-  const std::deque<Write>& held() const { return held_; }
-
- private:
-  /// Writes the oldest held write; false if the file is locked.
-  bool WriteOldest(std::vector<StoredChange>* stored, std::optional<bool>* ack_new);
-  /// After writing: the end of a lock (the busy timeout restored), the bound.
-  void EndTurn();
-
-  AlarmStore* store_;
-  HistoryWriterOptions options_;
-  std::chrono::milliseconds busy_timeout_;  ///< The store's own, restored when unlocked.
-  std::deque<Write> held_;
-  std::optional<std::chrono::steady_clock::time_point> locked_since_;
-  std::chrono::steady_clock::time_point next_warning_{};
-  std::vector<StoredChange> stored_;  ///< Stored by AddAck, returned by the next call.
-};
-
-/// The query of text options (`--since`, `--until`, `--level`, `?limit=`): times as
-/// ParseTimeMs takes them, levels comma-separated names (system, component, communication,
-/// data), limit 1..10000. @throws std::invalid_argument naming the option and the bad value.
-HistoryQuery MakeHistoryQuery(const std::optional<std::string>& since,
-                              const std::optional<std::string>& until,
-                              const std::optional<std::string>& levels,
-                              const std::optional<std::string>& limit);
-
-/// A time given as Unix seconds ("1767225600.5") or an ISO-8601 UTC time
-/// ("2026-01-31T12:00:00"), in Unix ms; nullopt if it is neither, or outside
-/// 1970-01-01 .. 9999-12-31T23:59:59 UTC (0 .. 253402300799 s; NaN, ±Inf, 1e300 included).
-std::optional<std::int64_t> ParseTimeMs(const std::string& s);
 
 }  // namespace fdi::services

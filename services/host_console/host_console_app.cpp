@@ -4,15 +4,8 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <ctime>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "fdi/services/conversions.hpp"
 #include "fdi/services/runtime.hpp"
@@ -26,25 +19,8 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// The terminal's status line says the monitor is silent after this long without a status (the
-// web console's WebHubOptions::monitor_timeout_s).
-constexpr double kMonitorSilentAfter_s = 2.0;
-
-std::string Describe(const msg::Alarm& a) {
-  char t[32];
-  std::snprintf(t, sizeof t, "t=%8.2f s", a.t_s());
-  std::ostringstream o;
-  if (decision::IsDiagnosis(ToEventType(a.event()))) {
-    o << (a.event() == msg::EVENT_DIAGNOSIS ? "DIAGNOSIS  " : "CORRECTED  ") << t << "  vehicle "
-      << a.vehicle() << " " << (a.component_name().empty() ? "(unmonitored)" : a.component_name())
-      << "  — " << a.message();
-    return o.str();
-  }
-  o << (a.state() == msg::STATE_RAISED ? "RAISED     " : "CLEARED    ") << t << "  " << std::left;
-  o.width(36);
-  o << a.alarm_id() << " " << LevelName(a.level()) << "  " << a.message();
-  return o.str();
-}
+// The loop's period when nothing wakes it.
+constexpr auto kLoopPeriod = std::chrono::milliseconds(100);
 
 }  // namespace
 
@@ -65,8 +41,9 @@ std::string ChangeJsonLine(const StoredChange& c) {
 }
 
 HostConsoleApp::HostConsoleApp(HostConsoleConfig config)
-    : config_(std::move(config)), store_(config_.db) {
-  tty_ = isatty(STDOUT_FILENO) != 0;
+    : config_(std::move(config)),
+      store_(config_.db),
+      view_(stdout, isatty(STDOUT_FILENO) != 0, config_.quiet) {
   board_.Load(store_);
   // The web console first: its options and files (TLS, accounts) are checked before DDS starts.
   // Its acknowledgements wait for Run(), which takes them.
@@ -98,13 +75,6 @@ HostConsoleApp::HostConsoleApp(HostConsoleConfig config)
                                     AlarmAckWriterQos());
 }
 
-// The web server goes first (its threads call the hub, which wakes this object's loop); then
-// the node: its readers and writers still point at the listener members.
-HostConsoleApp::~HostConsoleApp() {
-  web_.reset();
-  node_.reset();
-}
-
 template <class Call>
 auto HostConsoleApp::Write(Call&& call) -> decltype(call()) {
   try {
@@ -133,11 +103,7 @@ void HostConsoleApp::ShowStored(const std::vector<StoredChange>& stored) {
       if (new_run) hub_->SetBoard(board_);
       if (entry) hub_->UpdateAlarm(*entry);
     }
-    if (!config_.quiet) {
-      if (tty_) std::fputs("\r\033[K", stdout);
-      std::printf("%s\n", Describe(c.alarm).c_str());
-      std::fflush(stdout);
-    }
+    view_.PrintEvent(DescribeChange(c.alarm));
   }
 }
 
@@ -233,8 +199,9 @@ void HostConsoleApp::DrainAcks() {
   while (ack_reader_->take_next_sample(&k, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
     // Our own web acknowledgements come back here too: stored already, so not printed twice.
-    if (ApplyAck({k.alarm_id(), k.operator_name(), k.unix_ms()}) && !config_.quiet)
-      std::printf("ACK        %s by %s\n", k.alarm_id().c_str(), k.operator_name().c_str());
+    if (ApplyAck({k.alarm_id(), k.operator_name(), k.unix_ms()})) {
+      view_.PrintEvent(DescribeAck(k.alarm_id(), k.operator_name(), /*web=*/false));
+    }
   }
 }
 
@@ -251,60 +218,26 @@ void HostConsoleApp::DrainWebAcks() {
       ApplyAck(ack);
       msg::AlarmAck k = ToMessage(ack);
       ack_writer_->write(&k);
-      if (!config_.quiet) {
-        if (tty_) std::fputs("\r\033[K", stdout);
-        std::printf("ACK        %s by %s (web)\n", ack.alarm_id.c_str(), ack.operator_name.c_str());
-      }
+      view_.PrintEvent(DescribeAck(ack.alarm_id, ack.operator_name, /*web=*/true));
     }
     r.reply.set_value({200, AlarmEntryJson(*board_.Find(r.alarm_id))});
   }
 }
 
 void HostConsoleApp::PrintStatus(bool final_line) {
-  if (config_.quiet || !have_status_) return;
-  std::ostringstream o;
-  char t[32];
-  std::snprintf(t, sizeof t, "t=%7.2f s", status_.t_s());
-  o << "status platoon " << status_.platoon_id() << " " << t << " |";
-  // A monitor gone silent: its last status is not news (issue #13).
+  if (!have_status_) return;
   const double age = std::chrono::duration<double>(Clock::now() - status_received_).count();
-  if (age > kMonitorSilentAfter_s) {
-    char b[96];
-    std::snprintf(b, sizeof b, " MONITOR SILENT %.0f s, the last figures of run %s |", age,
-                  status_.monitor_run().c_str());
-    o << b;
-  }
-  if (!status_.warmed_up()) o << " warming up |";
-  for (const msg::VehicleStatus& v : status_.vehicles())
-    o << " v" << v.vehicle_id() << ":" << v.state();
-  o << " | r/TA";
-  for (std::size_t j = 0; j < status_.residual().size() && j < status_.threshold().size(); ++j) {
-    char b[24];
-    std::snprintf(b, sizeof b, " %.2f", std::abs(status_.residual()[j]) / status_.threshold()[j]);
-    o << b;
-  }
-  o << " | frames " << status_.frames() << " (" << status_.incomplete_frames() << " incomplete)";
-  const auto bad = status_.late_samples() + status_.duplicate_samples() +
-                   status_.unknown_samples() + status_.foreign_writer_samples() +
-                   status_.invalid_samples();
-  if (bad) o << " rejected " << bad;
-  o << " | stored " << stored_;
-  if (tty_ && !final_line) {
-    std::printf("\r\033[K%s", o.str().c_str());
-  } else {
-    std::printf("%s\n", o.str().c_str());
-  }
-  std::fflush(stdout);
+  view_.PrintStatus(StatusLine(status_, age, stored_), final_line);
 }
 
 int HostConsoleApp::Run() {
-  const double every = config_.status_every_s.value_or(tty_ ? 1.0 : 5.0);
+  const double every = config_.status_every_s.value_or(view_.tty() ? 1.0 : 5.0);
   spdlog::info("host console: history in {} ({} changes stored)", config_.db, store_.Count());
   const auto start = Clock::now();
   auto next_status = start + std::chrono::milliseconds(500);
   int matched = 0;
   while (!ShutdownRequested()) {
-    waker_.WaitUntil(Clock::now() + std::chrono::milliseconds(100));
+    waker_.WaitUntil(Clock::now() + kLoopPeriod);
     if (MatchedWriters(alarm_reader_) != matched) {
       matched = MatchedWriters(alarm_reader_);
       spdlog::info("host console: {} alarm writer(s) matched", matched);
@@ -330,73 +263,8 @@ int HostConsoleApp::Run() {
   // Held writes get the whole busy timeout once more; still locked, the console says which
   // were not stored and exits 1.
   ShowStored(Write([&] { return writer_.Finish(); }));
-  if (tty_) PrintStatus(true);
+  if (view_.tty()) PrintStatus(true);
   spdlog::info("host console: {} changes received, {} new stored", received_, stored_);
-  return kExitOk;
-}
-
-int PrintHistory(const std::string& db, const HistoryOptions& options) {
-  // Whether it is there (an unreadable file is, and AlarmStore says why it cannot be read).
-  std::error_code missing;
-  if (!std::filesystem::exists(db, missing)) {
-    spdlog::error("{}: no alarm history there (--db names the console's SQLite file)", db);
-    return kExitBadInput;
-  }
-  HistoryQuery query;
-  try {
-    query = MakeHistoryQuery(options.since, options.until, options.levels, std::nullopt);
-  } catch (const std::invalid_argument& e) {
-    spdlog::error("history: {}", e.what());
-    return kExitBadInput;
-  }
-  const bool json = options.json;
-  // Read-only (SQLITE_OPEN_READONLY): history never writes, not even to a file that is not a
-  // history (issue #13: it added the console's tables and switched the file to WAL).
-  std::unique_ptr<AlarmStore> opened;
-  try {
-    opened = std::make_unique<AlarmStore>(db, StoreAccess::kReadOnce);
-  } catch (const NotAHistoryError& e) {
-    spdlog::error("{}", e.what());
-    return kExitBadInput;
-  }
-  const AlarmStore& store = *opened;
-  for (const StoredChange& c : store.History(query)) {
-    if (json) {
-      std::printf("%s\n", ChangeJsonLine(c).c_str());
-    } else {
-      const std::time_t secs = static_cast<std::time_t>(c.received_unix_ms / 1000);
-      std::tm tm{};
-      gmtime_r(&secs, &tm);
-      char when[32];
-      std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
-      std::printf("%5lld %s %s%s\n", static_cast<long long>(c.row), when, Describe(c.alarm).c_str(),
-                  c.acknowledged ? "  [ack]" : "");
-    }
-  }
-  return kExitOk;
-}
-
-int Acknowledge(const NodeConfig& node_config, const std::string& db, const std::string& id,
-                const std::string& operator_name) {
-  AlarmStore store(db);
-  const std::optional<std::string> alarm = store.ResolveAlarm(id);
-  if (!alarm) {
-    spdlog::error("{}: no alarm {} in the history", db, id);
-    return kExitBadInput;
-  }
-  const StoredAck ack{*alarm, operator_name, UnixMs()};
-  store.InsertAck(ack.alarm_id, ack.operator_name, ack.unix_ms);
-  NodeConfig nc = node_config;
-  nc.name = "host_console_ack";
-  DdsNode node(nc);
-  DataWriter* w =
-      node.CreateWriter(node.topic<msg::AlarmAckPubSubType>(kAlarmAckTopic), AlarmAckWriterQos());
-  // Volatile topic: give the running consoles a moment to match, then publish.
-  WaitForMatch(w, 1, std::chrono::seconds(2));
-  msg::AlarmAck k = ToMessage(ack);
-  w->write(&k);
-  w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-  std::printf("acknowledged %s (%d console(s) told)\n", alarm->c_str(), MatchedReaders(w));
   return kExitOk;
 }
 

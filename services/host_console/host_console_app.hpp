@@ -15,6 +15,8 @@
 #include "fdi/services/listeners.hpp"
 #include "fdi/services/metrics.hpp"
 #include "fdiPubSubTypes.h"
+#include "history_writer.hpp"
+#include "terminal_view.hpp"
 #include "web_hub.hpp"
 #include "web_server.hpp"
 
@@ -53,7 +55,6 @@ class HostConsoleApp {
   /// @throws StoreError, DdsError, WebError; fdi::InvalidArgument (the metrics port taken, the
   /// web console's options or files: CheckWebExposure, TLS files, operator accounts).
   explicit HostConsoleApp(HostConsoleConfig config);
-  ~HostConsoleApp();
   int Run();
 
  private:
@@ -81,17 +82,21 @@ class HostConsoleApp {
   HistoryWriter writer_{&store_};
   std::unique_ptr<MetricsEndpoint> metrics_endpoint_;
   std::unique_ptr<ConsoleMetrics> metrics_;
-  std::unique_ptr<DdsNode> node_;
+  TerminalView view_;
+  AlarmBoard board_;
+  // Members are destroyed in the reverse order of these lines, so what calls a member is
+  // declared after it: the node's readers call the listeners (DataWakers), which wake the loop
+  // through waker_, as the hub does.
   Waker waker_;
   DataWaker alarm_events_{&waker_}, status_events_{&waker_}, ack_events_{&waker_};
+  std::unique_ptr<WebHub> hub_;
+  std::unique_ptr<DdsNode> node_;
   eprosima::fastdds::dds::DataReader* alarm_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* status_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* ack_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* ack_writer_ = nullptr;
-  AlarmBoard board_;
-  std::unique_ptr<WebHub> hub_;
+  // After the hub and the node, so destroyed before them: its threads call the hub.
   std::unique_ptr<WebServer> web_;
-  bool tty_ = false;
   bool have_status_ = false;
   std::optional<std::uint32_t> shown_platoon_;  // whose statuses are shown (config or first)
   std::set<std::uint32_t> other_platoons_;      // statuses of other platoons, said once each
@@ -109,22 +114,6 @@ class HostConsoleApp {
   std::chrono::steady_clock::time_point status_received_;
   std::int64_t received_ = 0, stored_ = 0;
 };
-
-/// What `host_console history` prints: the changes received since / until (Unix seconds or an
-/// ISO-8601 UTC time, 2026-01-31T12:00:00) of the given levels (comma-separated).
-struct HistoryOptions {
-  std::optional<std::string> since, until, levels;
-  bool json = false;
-};
-
-/// `host_console history`: prints the stored changes (text, or one JSON line per change with
-/// the fields of `fdi diagnose --events` plus alarm_id, state, seq, platoon, received_unix_ms,
-/// acknowledged).
-int PrintHistory(const std::string& db, const HistoryOptions& options);
-
-/// `host_console ack ID`: stores the acknowledgement and publishes it on fdi/alarm_ack.
-int Acknowledge(const NodeConfig& node, const std::string& db, const std::string& id,
-                const std::string& operator_name);
 
 /// The JSON line of one change.
 std::string ChangeJsonLine(const StoredChange& c);

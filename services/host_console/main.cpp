@@ -4,10 +4,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include "ack_command.hpp"
 #include "fault_command.hpp"
 #include "fdi/cli/option_checks.hpp"
 #include "fdi/services/metrics.hpp"
 #include "fdi/services/runtime.hpp"
+#include "history_command.hpp"
 #include "host_console_app.hpp"
 #include "user_command.hpp"
 

@@ -43,9 +43,6 @@ namespace {
 constexpr char kJson[] = "application/json";
 constexpr std::size_t kMaxBodyBytes = 64 * 1024;
 constexpr auto kAckTimeout = std::chrono::milliseconds(3000);
-// The most history rows one request may ask for (and the default): 500 rows are ≈ 310 kB of
-// JSON; a limit beyond it is a 400 (issue #13: 1000 rows answered 618 kB).
-constexpr int kMaxHistoryRows = 500;
 constexpr std::chrono::milliseconds kStartTimeout(5000);
 constexpr int kListenBacklog = 256;
 constexpr char kSessionCookie[] = "fdi_session";
@@ -736,26 +733,15 @@ void WebServer::Impl::ServeHistory(const httplib::Request& req, httplib::Respons
     if (!req.has_param(name)) return std::nullopt;
     return req.get_param_value(name);
   };
-  // At most kMaxHistoryRows a request: a larger limit is refused, not cut short unseen.
-  std::int64_t limit = kMaxHistoryRows;
-  if (const std::optional<std::string> text = param("limit")) {
-    limit = IsDigits(*text, 6) ? std::stoll(*text) : 0;
-    if (limit < 1 || limit > kMaxHistoryRows) {
-      SetError(res, 400,
-               "limit '" + text->substr(0, 32) + "': expected an integer in 1.." +
-                   std::to_string(kMaxHistoryRows) + " (at most " +
-                   std::to_string(kMaxHistoryRows) +
-                   " rows a request; for older rows ask again with until=)");
-      return;
-    }
-  }
   HistoryQuery q;
   try {
-    q = MakeHistoryQuery(param("since"), param("until"), param("level"), std::nullopt);
+    q = MakeHistoryQuery(param("since"), param("until"), param("level"), param("limit"));
   } catch (const std::invalid_argument& e) {
     SetError(res, 400, e.what());
     return;
   }
+  // At most kMaxHistoryRows a request (a larger limit is refused), newest first.
+  const std::int64_t limit = q.limit.value_or(kMaxHistoryRows);
   q.limit = limit + 1;  // one more tells whether there are more
   q.newest_first = true;
   std::vector<StoredChange> rows;

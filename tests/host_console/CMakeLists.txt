@@ -36,3 +36,13 @@ target_link_libraries(console_metrics_test PRIVATE fdi_host_console_lib)
 # The history's --since/--until times (ParseTimeMs, MakeHistoryQuery), in process.
 fdi_add_test(history_time_test history_time_test.cpp)
 target_link_libraries(history_time_test PRIVATE fdi_host_console_lib)
+# The history's column table, its query (text options, the limit rule, AlarmStore::History),
+# the `history` command and the console's terminal view, in process.
+fdi_add_test(alarm_change_columns_test alarm_change_columns_test.cpp)
+target_link_libraries(alarm_change_columns_test PRIVATE fdi_host_console_lib)
+fdi_add_test(history_query_test history_query_test.cpp)
+target_link_libraries(history_query_test PRIVATE fdi_host_console_lib)
+fdi_add_test(history_command_test history_command_test.cpp)
+target_link_libraries(history_command_test PRIVATE fdi_host_console_lib)
+fdi_add_test(terminal_view_test terminal_view_test.cpp)
+target_link_libraries(terminal_view_test PRIVATE fdi_host_console_lib)

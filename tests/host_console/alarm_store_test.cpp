@@ -20,6 +20,8 @@
 
 #include "fdi/decision/fdi_event.hpp"
 #include "fdi/services/conversions.hpp"
+#include "history_command.hpp"
+#include "history_writer.hpp"
 #include "host_console_app.hpp"
 
 namespace fdi::services {

@@ -3,10 +3,10 @@
 // included, is refused rather than read as "every row".
 #include <gtest/gtest.h>
 
-#include <stdexcept>
 #include <string>
 
-#include "alarm_store.hpp"
+#include "fdi/common/error.hpp"
+#include "history_query.hpp"
 
 namespace fdi::services {
 namespace {
@@ -31,13 +31,13 @@ TEST(HistoryTime, TheQueryNamesTheOptionAndTheRange) {
   try {
     MakeHistoryQuery(std::string("1e300"), std::nullopt, std::nullopt, std::nullopt);
     FAIL() << "--since 1e300 was taken";
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     EXPECT_STREQ(e.what(),
                  "since '1e300': expected Unix seconds (0 .. 253402300799) or "
                  "YYYY-MM-DDTHH:MM:SS (UTC, 1970 .. 9999)");
   }
   EXPECT_THROW(MakeHistoryQuery(std::nullopt, std::string("nan"), std::nullopt, std::nullopt),
-               std::invalid_argument);
+               InvalidArgument);
   const HistoryQuery q =
       MakeHistoryQuery(std::string("10"), std::string("20.5"), std::nullopt, std::nullopt);
   EXPECT_EQ(q.since_unix_ms, 10000);
