@@ -20,7 +20,9 @@
 
 #include "fdi/decision/fdi_event.hpp"
 #include "fdi/services/conversions.hpp"
-#include "host_console_app.hpp"
+#include "history_command.hpp"
+#include "history_writer.hpp"
+#include "web_json.hpp"
 
 namespace fdi::services {
 namespace {
