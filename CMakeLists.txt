@@ -87,8 +87,8 @@ if(FDI_BUILD_FUZZERS)
   # machine; libfdi's numerics keep the build type's flags.
   add_compile_options(-O1 -gline-tables-only)
 endif()
-# The DDS layer (idl/, services/) is added when present; it needs Fast DDS 2.9 and fastddsgen.
-if(FDI_BUILD_SERVICES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/services/CMakeLists.txt)
+# The DDS layer (idl/, services/); it needs Fast DDS 2.9 and fastddsgen.
+if(FDI_BUILD_SERVICES)
   add_subdirectory(idl)
   add_subdirectory(services)
 endif()

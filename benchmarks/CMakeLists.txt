@@ -6,7 +6,5 @@ function(fdi_add_benchmark name)
 endfunction()
 
 fdi_add_benchmark(simulator_benchmark simulator_benchmark.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/geometric_benchmark.cpp)
-  fdi_add_benchmark(geometric_benchmark geometric_benchmark.cpp)
-endif()
+fdi_add_benchmark(geometric_benchmark geometric_benchmark.cpp)
 fdi_add_benchmark(pipeline_benchmark pipeline_benchmark.cpp)

@@ -1,16 +1,34 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# fdi_add_test(<name> <source>...): one GoogleTest executable, linked with libfdi, registered
-# with CTest by gtest_discover_tests. Test data paths are reachable through FDI_SOURCE_DIR.
-# Every discovered test has a timeout (FDI_UNIT_TEST_TIMEOUT, 120 s), so that a hang fails
-# fast under the test's own name instead of eating CI's time limit.
+# fdi_add_test(<name> [SOURCES <file>...] [LIBS <lib>...] [DEFINITIONS <def>...]
+#              [DEPENDS <target>...] [INCLUDES <dir>...]): one GoogleTest executable built from
+# <name>.cpp (and the extra SOURCES), linked with libfdi and the LIBS, compiled with the
+# DEFINITIONS (NAME=value) and INCLUDES, built after the DEPENDS (the executables it runs), and
+# registered with CTest by gtest_discover_tests. A bare source list, fdi_add_test(<name> a.cpp
+# b.cpp), replaces <name>.cpp. Test data paths are reachable through FDI_SOURCE_DIR. Every
+# discovered test has a timeout (FDI_UNIT_TEST_TIMEOUT, 120 s), so that a hang fails fast under
+# the test's own name instead of eating CI's time limit.
 set(FDI_UNIT_TEST_TIMEOUT 120 CACHE STRING "Timeout of each unit test [s]")
 function(fdi_add_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE fdi::fdi GTest::gtest GTest::gtest_main fdi_warnings)
+  cmake_parse_arguments(arg "" "" "SOURCES;LIBS;DEFINITIONS;DEPENDS;INCLUDES" ${ARGN})
+  if(arg_UNPARSED_ARGUMENTS)
+    set(sources ${arg_UNPARSED_ARGUMENTS} ${arg_SOURCES})
+  else()
+    set(sources ${name}.cpp ${arg_SOURCES})
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE fdi::fdi ${arg_LIBS} GTest::gtest GTest::gtest_main
+                                        fdi_warnings)
   target_compile_definitions(${name} PRIVATE FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             FDI_BINARY_DIR="${PROJECT_BINARY_DIR}")
+                                             FDI_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                                             ${arg_DEFINITIONS})
+  if(arg_INCLUDES)
+    target_include_directories(${name} PRIVATE ${arg_INCLUDES})
+  endif()
+  if(arg_DEPENDS)
+    add_dependencies(${name} ${arg_DEPENDS})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${FDI_UNIT_TEST_TIMEOUT})
 endfunction()
 
@@ -29,6 +47,4 @@ if(FDI_BUILD_SERVICES)
   add_subdirectory(site)
   add_subdirectory(integration)
 endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/geometric/CMakeLists.txt)
-  add_subdirectory(geometric)
-endif()
+add_subdirectory(geometric)

@@ -8,17 +8,10 @@ target_link_libraries(fdi_option_checks PUBLIC CLI11::CLI11 PRIVATE fdi_warnings
 # The `fdi` command-line tool: one source file per subcommand.
 set(FDI_CLI_SOURCES main.cpp simulate_command.cpp diagnose_command.cpp diagnosis_run.cpp
                      event_format.cpp plot_writer.cpp evaluate_command.cpp evaluation.cpp
-                     campaign.cpp campaign_plots.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/design_command.cpp)
-  list(APPEND FDI_CLI_SOURCES design_command.cpp)
-  set(FDI_HAVE_DESIGN_COMMAND 1)
-endif()
+                     campaign.cpp campaign_plots.cpp design_command.cpp)
 add_executable(fdi_cli ${FDI_CLI_SOURCES})
 set_target_properties(fdi_cli PROPERTIES OUTPUT_NAME fdi RUNTIME_OUTPUT_DIRECTORY
                                          ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(fdi_cli PRIVATE fdi::fdi fdi::option_checks CLI11::CLI11
                                       nlohmann_json::nlohmann_json spdlog::spdlog yaml-cpp
                                       fdi_warnings)
-if(FDI_HAVE_DESIGN_COMMAND)
-  target_compile_definitions(fdi_cli PRIVATE FDI_HAVE_DESIGN_COMMAND=1)
-endif()

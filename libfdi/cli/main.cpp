@@ -13,9 +13,7 @@ int main(int argc, char** argv) {
   fdi::cli::AddSimulateCommand(app, &exit_code);
   fdi::cli::AddDiagnoseCommand(app, &exit_code);
   fdi::cli::AddEvaluateCommand(app, &exit_code);
-#ifdef FDI_HAVE_DESIGN_COMMAND
   fdi::cli::AddDesignCommand(app, &exit_code);
-#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

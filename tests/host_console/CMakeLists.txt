@@ -3,36 +3,24 @@ if(NOT FDI_HAVE_DDS)
   return()
 endif()
 # The console's store, in process.
-fdi_add_test(alarm_store_test alarm_store_test.cpp)
-target_link_libraries(alarm_store_test PRIVATE fdi_host_console_lib nlohmann_json::nlohmann_json)
+fdi_add_test(alarm_store_test LIBS fdi_host_console_lib nlohmann_json::nlohmann_json)
 # The console's loop with DDS in process (a domain of its own): a locked history.
-fdi_add_test(host_console_app_test host_console_app_test.cpp)
-target_link_libraries(host_console_app_test PRIVATE fdi_host_console_lib)
+fdi_add_test(host_console_app_test LIBS fdi_host_console_lib)
 # The console's alarm board and web server, in process (an HTTP client on loopback).
-fdi_add_test(alarm_board_test alarm_board_test.cpp)
-target_link_libraries(alarm_board_test PRIVATE fdi_host_console_lib)
-fdi_add_test(web_server_test web_server_test.cpp)
-target_link_libraries(web_server_test PRIVATE fdi_host_console_lib nlohmann_json::nlohmann_json
-                      PkgConfig::HTTPLIB)
-target_compile_definitions(web_server_test PRIVATE
-  FDI_WEB_ROOT="${PROJECT_SOURCE_DIR}/services/host_console/web")
+fdi_add_test(alarm_board_test LIBS fdi_host_console_lib)
+fdi_add_test(web_server_test LIBS fdi_host_console_lib nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
+             DEFINITIONS FDI_WEB_ROOT="${PROJECT_SOURCE_DIR}/services/host_console/web")
 find_package(OpenSSL 3 REQUIRED)
 # The web console's login and TLS: accounts (scrypt), sessions and lock-out (time injected),
 # the TLS files, and the server's gate over HTTPS (an httplib::SSLClient on loopback).
-fdi_add_test(operator_accounts_test operator_accounts_test.cpp)
-target_link_libraries(operator_accounts_test PRIVATE fdi_host_console_lib)
-fdi_add_test(web_login_test web_login_test.cpp)
-target_link_libraries(web_login_test PRIVATE fdi_host_console_lib)
-fdi_add_test(tls_files_test tls_files_test.cpp)
-target_link_libraries(tls_files_test PRIVATE fdi_host_console_lib OpenSSL::SSL OpenSSL::Crypto)
-fdi_add_test(web_server_login_test web_server_login_test.cpp)
-target_link_libraries(web_server_login_test PRIVATE fdi_host_console_lib
-                      nlohmann_json::nlohmann_json PkgConfig::HTTPLIB OpenSSL::SSL OpenSSL::Crypto)
-target_compile_definitions(web_server_login_test PRIVATE
-  FDI_WEB_ROOT="${PROJECT_SOURCE_DIR}/services/host_console/web")
+fdi_add_test(operator_accounts_test LIBS fdi_host_console_lib)
+fdi_add_test(web_login_test LIBS fdi_host_console_lib)
+fdi_add_test(tls_files_test LIBS fdi_host_console_lib OpenSSL::SSL OpenSSL::Crypto)
+fdi_add_test(web_server_login_test
+             LIBS fdi_host_console_lib nlohmann_json::nlohmann_json PkgConfig::HTTPLIB OpenSSL::SSL
+                  OpenSSL::Crypto
+             DEFINITIONS FDI_WEB_ROOT="${PROJECT_SOURCE_DIR}/services/host_console/web")
 # The console's Prometheus metrics, in process.
-fdi_add_test(console_metrics_test console_metrics_test.cpp)
-target_link_libraries(console_metrics_test PRIVATE fdi_host_console_lib)
+fdi_add_test(console_metrics_test LIBS fdi_host_console_lib)
 # The history's --since/--until times (ParseTimeMs, MakeHistoryQuery), in process.
-fdi_add_test(history_time_test history_time_test.cpp)
-target_link_libraries(history_time_test PRIVATE fdi_host_console_lib)
+fdi_add_test(history_time_test LIBS fdi_host_console_lib)

@@ -6,7 +6,8 @@ endif()
 
 # fdi_add_dds_test(<name> <script> [PROFILE <profile>] [ENV VAR=value...]): one CTest test
 # running a script of this folder with the services' folder and the source tree in its
-# environment.
+# environment. Its label `realtime` marks it as a real-time multi-process test: deploy/test.sh
+# tries those (and only those) a second time when they lose the race against a loaded machine.
 function(fdi_add_dds_test name script)
   cmake_parse_arguments(arg "" "PROFILE" "ENV" ${ARGN})
   if(NOT arg_PROFILE)
@@ -15,7 +16,7 @@ function(fdi_add_dds_test name script)
   add_test(NAME integration.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script})
   set_tests_properties(integration.${name} PROPERTIES
     TIMEOUT 150
-    LABELS integration
+    LABELS "integration;realtime"
     # A lab test without root says so and is skipped (lib.sh lab_require).
     SKIP_RETURN_CODE 77
     # Each test runs five or more real-time processes: on a 2-core machine two of them at once
@@ -121,4 +122,4 @@ set_tests_properties(integration.bad_input PROPERTIES
 # path on that CSV; a killed agent and a stopped monitor fail two short runs live. The longer
 # soaks are run by hand (docs/ROBUSTNESS.md, "Soak").
 fdi_add_dds_test(soak soak_test.sh)
-set_tests_properties(integration.soak PROPERTIES TIMEOUT 600 LABELS "integration;soak")
+set_tests_properties(integration.soak PROPERTIES TIMEOUT 600 LABELS "integration;realtime;soak")

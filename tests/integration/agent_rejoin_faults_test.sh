@@ -65,5 +65,4 @@ expect_caught_up_with "$WORK/agent1b.log" "$WORK/run.csv" 1
 has_changes 1 '"alarm_id":"p0/communication/v1".*"state":"raised"' ||
   fail "no communication alarm for the killed vehicle 1"
 expect_paper_c_diagnoses
-STATUS=0
 log "ok"

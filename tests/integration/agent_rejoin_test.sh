@@ -30,5 +30,4 @@ grep -q '"alarm_id":"p0/communication/v1".*"communication_lost"\|"communication_
 if grep -v '"alarm_id":"p0/communication/v1"' "$WORK/history.jsonl" | grep -q .; then
   fail "the crash and rejoin caused another alarm than vehicle 1's communication alarm"
 fi
-STATUS=0
 log "ok"

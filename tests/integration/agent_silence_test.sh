@@ -50,5 +50,4 @@ if grep -v '"vehicle":2' "$WORK/history.jsonl" | grep -q .; then
   fail "an alarm for another vehicle than 2"
 fi
 [ "$(grep -c '"event":"diagnosis"' "$WORK/history.jsonl")" -eq 0 ] || fail "unexpected diagnosis"
-STATUS=0
 log "ok"

@@ -138,5 +138,4 @@ for value in 1e300 nan -1 1969-12-31T23:59:59; do
 done
 expect_refused "history: until '1e300'" \
   "$BIN/host_console" history --db "$WORK/history.sqlite" --until 1e300
-STATUS=0
 log "ok"

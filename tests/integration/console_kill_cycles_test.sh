@@ -58,5 +58,4 @@ if [ -f "$WORK/acks.txt" ]; then
   done <"$WORK/acks.txt"
 fi
 [ "$(grep -c '"event":"diagnosis"' "$WORK/history.jsonl")" -eq 2 ] || fail "expected 2 diagnoses"
-STATUS=0
 log "ok"

@@ -36,5 +36,4 @@ log "$summary"
 expect_history_is_published "$published"
 [ "$(grep -c '"event":"diagnosis"' "$WORK/history.jsonl")" -eq 2 ] || fail "expected 2 diagnoses"
 "$BIN/host_console" history --db "$db" | head -3 >/dev/null || fail "text history failed"
-STATUS=0
 log "ok"

@@ -43,5 +43,4 @@ communication=$(grep -c '"level":"communication"' "$WORK/history.jsonl" || true)
 }
 grep '"event":"diagnosis"' "$WORK/history.jsonl" | grep -q '"vehicle":7,"component":"ir_front"' ||
   fail "the diagnosis is not vehicle 7 ir_front"
-STATUS=0
 log "ok"

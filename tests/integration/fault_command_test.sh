@@ -41,5 +41,4 @@ history_json >"$WORK/history.jsonl"
   cat "$WORK/history.jsonl"
   fail "expected exactly one diagnosis"
 }
-STATUS=0
 log "ok"

@@ -53,5 +53,4 @@ if jq -r '"\(.platoon) \(.alarm_id)"' "$WORK/history.jsonl" | awk '{ if (index($
   fail "an alarm id of another platoon than its own"
 fi
 [ "$(jq -r .monitor_run "$WORK/history.jsonl" | sort -u | wc -l)" -eq 1 ] || fail "more than one monitor run"
-STATUS=0
 log "ok"

@@ -69,5 +69,4 @@ log "runs: platoon 0 $(run_of 0)| 1 $(run_of 1)| 2 $(run_of 2)"
 [ "$(run_of 0)" = "$(run_of 1)" ] || fail "platoons 0 and 1 not served by one monitor run"
 [ "$(run_of 0)" != "$(run_of 2)" ] || fail "platoon 2 served by monitor A's run"
 [ "$(run_of 2 | wc -w)" -eq 1 ] || fail "platoon 2's alarms of more than one run"
-STATUS=0
 log "ok"

@@ -29,5 +29,4 @@ done
 grep -q "| loss × delay | 5 | 0 |" "$out/table.md" || fail "the table lacks the run"
 # The lab is gone.
 ip netns list | grep -q "^camp$DOMAIN-" && fail "the campaign's lab was left behind"
-STATUS=0
 log "ok"

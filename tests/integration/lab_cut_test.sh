@@ -40,4 +40,3 @@ case $restored in
   *"its agent wrote meanwhile never arrived"*) ;;
   *) fail "the restoration does not say the samples of the cut were lost on the way: $restored" ;;
 esac
-STATUS=0

@@ -29,7 +29,7 @@ no_duplicate_changes || fail "an alarm change stored twice or lost"
 # The monitor's one-way sample latency (NetworkStats; the lab's hosts share one clock, so it is
 # exact): each vehicle's median over the last window is the delay set, within the jitter and a
 # few ms of the DDS stack and the delay stage (measured 23.6 ms with 20 ± 5 ms set).
-[[ " ${delayed[*]} " == *" monitor "* ]] || { STATUS=0; exit 0; }
+[[ " ${delayed[*]} " == *" monitor "* ]] || exit 0
 for i in 0 1 2; do
   line=$(grep -o "network: vehicle $i .*" "$WORK/monitor.log") || fail "no network line for vehicle $i"
   log "$line"
@@ -37,4 +37,3 @@ for i in 0 1 2; do
   awk -v p="$p50" -v d="$delay" -v j="$jitter" 'BEGIN { exit !(p >= d - j && p <= d + 2 * j + 5) }' ||
     fail "vehicle $i: median one-way latency $p50 ms with $delay ± $jitter ms set"
 done
-STATUS=0

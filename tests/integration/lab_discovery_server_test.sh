@@ -96,4 +96,3 @@ for h in "${hosts[@]}"; do drops+="$h $(multicast_out "$h") "; done
 log "$(grep -o 'summary: .*' "$WORK/rsu/rsu_monitor.log"); multicast dropped out per host: $drops"
 log "communication alarm changes: $(count_json '"level":"communication"')"
 expect_paper_c_diagnoses
-STATUS=0

@@ -26,4 +26,3 @@ grep -o 'network: vehicle .*' "$WORK/monitor.log" | while read -r line; do log "
 expect_paper_c_diagnoses
 [ "$(count_json '"level":"communication"')" -eq 0 ] || fail "a communication alarm under loss"
 no_duplicate_changes || fail "an alarm change stored twice"
-STATUS=0

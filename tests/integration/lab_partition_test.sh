@@ -31,4 +31,3 @@ log "$summary; stored $(history_json | wc -l) of $published"
 no_duplicate_changes || fail "an alarm change stored twice or lost"
 [ "$stored_during" -lt "$published" ] || fail "the partition held nothing back: not a partition"
 [ "$(count_json '"event":"diagnosis"')" -eq 2 ] || fail "expected the 2 diagnoses of paper C"
-STATUS=0

@@ -85,4 +85,3 @@ for what in "impair: monitor loss 30%" "impair: monitor delay 20 ms ± 5 ms" \
   "heal: monitor"; do
   grep -q "$what" "/run/fdi-netlab/$LAB/events.log" || fail "'$what' is not in the lab's event log"
 done
-STATUS=0

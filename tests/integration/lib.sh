@@ -15,7 +15,6 @@ PROFILE=${FDI_TEST_PROFILE:-default}
 PIDS=()
 DOMAIN=""
 LOCK_DIR=/tmp/fdi-test-domains
-STATUS=1
 
 log() { echo "[$TEST_NAME $(date +%H:%M:%S)] $*"; }
 
@@ -281,7 +280,6 @@ lab_require() {
   # 77), saying why, rather than failed or passed.
   if [ "$(id -u)" -ne 0 ] || ! command -v iptables >/dev/null 2>&1; then
     echo "SKIP [$TEST_NAME]: the lab needs root and iptables (deploy/setup.sh installs iptables)"
-    STATUS=77
     exit 77
   fi
 }

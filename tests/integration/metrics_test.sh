@@ -13,7 +13,6 @@ source "$(dirname "$0")/lib.sh"
 PROMETHEUS=$(command -v prometheus || true)
 if [ -z "$PROMETHEUS" ]; then
   echo "SKIP [$TEST_NAME]: no prometheus binary (Debian package prometheus; deploy/setup.sh installs it)"
-  STATUS=77
   exit 77
 fi
 for tool in curl jq; do command -v $tool >/dev/null || fail "$tool is not installed (deploy/setup.sh)"; done
@@ -180,5 +179,4 @@ same "targets up" "$p_up" 2
 kill -INT "$PID_console"
 wait_exit console 10
 # (The diagnoses themselves are scenario_c's to check: this test's promise is the metrics.)
-STATUS=0
 log "ok"

@@ -67,5 +67,4 @@ log "the new run's first sample: tick $first_tick (t = $t_first s)"
 early=$(jq -c --arg r "$run2" --argjson t "$t_first" 'select(.monitor_run == $r and .seq > 0
   and (.level == "system" or .level == "component") and .t_s < $t + 4.99)' "$WORK/history.jsonl")
 [ -z "$early" ] || fail "decisions within the new run's warm-up: $early"
-STATUS=0
 log "ok"

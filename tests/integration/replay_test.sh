@@ -21,5 +21,4 @@ kill -INT "$PID_console"
 wait_exit console 10
 log "$(monitor_summary)"
 expect_paper_c_diagnoses
-STATUS=0
 log "ok"

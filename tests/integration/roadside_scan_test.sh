@@ -24,5 +24,4 @@ grep -q 'summary: frames=5800 incomplete=0 ' "$WORK/monitor.log" ||
 grep -qE 'summary: .* invalid=0 ' "$WORK/monitor.log" || fail "pieces refused as invalid"
 expect_paper_c_diagnoses
 [ "$(count_json '"level":"communication"')" -eq 0 ] || fail "unexpected communication alarm"
-STATUS=0
 log "ok"

@@ -54,5 +54,4 @@ fi
 if grep -q '"communication_lost"' "$WORK/history.jsonl"; then
   fail "a vehicle was reported silent"
 fi
-STATUS=0
 log "ok"

@@ -32,5 +32,4 @@ grep -q '"alarm_id":"p0/communication/unknown_vehicle"' "$WORK/history.jsonl" ||
 if grep -vE '"level":"communication"' "$WORK/history.jsonl" | grep -q .; then
   fail "an alarm other than the communication flags"
 fi
-STATUS=0
 log "ok"

@@ -37,5 +37,4 @@ epochs=$(grep -ho 'tick 0 at [0-9]*' "$WORK"/hosts/car*/vehicle_agent_*.log | so
 log "$(grep -ho 'summary: .*' "$WORK/hosts/rsu/rsu_monitor.log")"
 expect_paper_c_diagnoses
 if ip netns list | grep -q "^$lab-"; then fail "namespaces of $lab left after the run"; fi
-STATUS=0
 log "ok"

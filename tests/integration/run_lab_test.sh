@@ -54,4 +54,3 @@ if [ ${#secure[@]} -gt 0 ]; then
   fi
 fi
 if ip netns list | grep -q "^$lab-"; then fail "namespaces of $lab left after the run"; fi
-STATUS=0

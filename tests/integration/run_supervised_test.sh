@@ -68,5 +68,4 @@ no_duplicate_changes || fail "a change stored twice or lost across the console's
 # The console stored changes after its restart too (its log is the launcher's output).
 [ "$(grep -c "host console: history in" "$WORK/launch.log")" -eq 2 ] ||
   fail "the console did not start a second time"
-STATUS=0
 log "ok"

@@ -14,5 +14,4 @@ log "$(monitor_summary)"
 grep -q 'summary: frames=7600 ' "$WORK/monitor.log" || fail "the monitor did not assemble all 7600 frames"
 n=$(count_json .)
 [ "$n" -eq 0 ] || { history_json; fail "expected no alarm, the history has $n changes"; }
-STATUS=0
 log "ok"

@@ -13,5 +13,4 @@ expect_paper_c_diagnoses
 grep -E '"vehicle":1,' "$WORK/diagnoses.jsonl" | grep -qE '"t_s":(28|29)\.' || fail "r1 diagnosis time"
 grep -E '"vehicle":2,' "$WORK/diagnoses.jsonl" | grep -qE '"t_s":(53|54|55)\.' || fail "r2 diagnosis time"
 [ "$(count_json '"level":"communication"')" -eq 0 ] || fail "unexpected communication alarm"
-STATUS=0
 log "ok"

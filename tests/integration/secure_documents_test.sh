@@ -144,5 +144,4 @@ timeout 20 "$BIN/rsu_monitor" --scenario "$SRC/deploy/scenarios/paper_c.yaml" "$
 [ $rc -eq 2 ] && grep -q "'10.0.0.300' is not an IPv4 address" "$WORK/bad_peer.txt" ||
   fail "a bad --peers address: status $rc, $(tail -2 "$WORK/bad_peer.txt")"
 log "multicast discovery under security warned of; --peers not; a bad peer refused"
-STATUS=0
 log "ok"

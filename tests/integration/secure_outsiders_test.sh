@@ -136,5 +136,4 @@ grep -q "claims vehicle 2 (partition p0_veh_2): its samples are ignored" "$WORK/
 monitor_summary | grep -qE "foreign_writer=[1-9]" || fail "the monitor counted no foreign sample"
 monitor_summary | grep -qE "invalid=0" || fail "the monitor validated (fused) impostor samples"
 [ "$(count_json '"event":"diagnosis')" -eq 0 ] || fail "a diagnosis in a fault-free run"
-STATUS=0
 log "ok"

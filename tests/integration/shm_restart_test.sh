@@ -38,5 +38,4 @@ for i in 1 2 3 4 5; do
   wait_exit "publisher$i" 10
 done
 grep -m1 "runs on UDPv4 alone" "$WORK/spy1.log" | sed 's/^/    /'
-STATUS=0
 log "ok"

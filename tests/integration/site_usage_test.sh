@@ -59,4 +59,3 @@ if [ "$(id -u)" -eq 0 ] && command -v iptables >/dev/null 2>&1; then
   expect_bad_usage "vehicle 1 is given twice" "$SRC/deploy/netlab.sh" up --name "$lab" --site "$twice"
   if ip netns list | grep -q "^$lab-"; then fail "netlab made namespaces for a bad inventory"; fi
 fi
-STATUS=0

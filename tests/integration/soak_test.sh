@@ -172,5 +172,4 @@ short_run killed kill_agent "^soak: FAIL vehicle_agent_1 \(pid [0-9]+\) is gone 
 stop_monitor() { kill -STOP "$(cat "$1/launch/rsu_monitor.pid")"; }
 short_run stalled stop_monitor "^soak: FAIL rsu_monitor: no new frame for [0-9]+ s"
 # shellcheck disable=SC2034  # lib.sh's
-STATUS=0
 log "ok"

@@ -46,5 +46,4 @@ incomplete=$(echo "$summary" | grep -o 'incomplete=[0-9]*' | cut -d= -f2)
 [ "${incomplete:-99999}" -le 60 ] || fail "$incomplete of 5800 frames incomplete"
 expect_paper_c_diagnoses
 [ "$(count_json '"level":"communication"')" -eq 0 ] || fail "unexpected communication alarm"
-STATUS=0
 log "ok"

@@ -22,5 +22,4 @@ cat "$WORK/history.jsonl"
 grep '"event":"diagnosis"' "$WORK/history.jsonl" | grep -q '"vehicle":11,"component":"ir_front"' ||
   fail "the diagnosis is not vehicle 11 ir_front"
 grep -q '"level":"communication"' "$WORK/history.jsonl" && fail "unexpected communication alarm"
-STATUS=0
 log "ok"

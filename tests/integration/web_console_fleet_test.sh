@@ -56,5 +56,4 @@ diagnoses=$(jq -r 'select(.event == "diagnosis") | "\(.platoon) \(.vehicle) \(.c
 [ "$diagnoses" = "$faulty 7 ir_front;" ] || fail "diagnoses: '$diagnoses' (expected '$faulty 7 ir_front;')"
 others=$(jq -c "select(.platoon != $faulty)" "$WORK/history.jsonl" | head -n 3)
 [ -z "$others" ] || fail "changes stored for fault-free platoons: $others"
-STATUS=0
 log "ok"

@@ -32,5 +32,4 @@ log "$summary"
 # The monitor ran at 100 Hz: all 3000 frames of the 30 s.
 [[ $summary =~ frames=3000\ incomplete=0\  ]] ||
   fail "the monitor did not assemble all 3000 frames complete"
-STATUS=0
 log "ok"

@@ -56,5 +56,4 @@ wait_until 10 "the other console to store the acknowledgement of $acked" acked_i
 grep -q "ACK        $acked by" "$WORK/console_b.log" || fail "the other console did not print the ACK"
 log "the other console stored and printed the acknowledgement of $acked"
 [ -s "$artifacts/web_console.png" ] || fail "no screenshot"
-STATUS=0
 log "ok (screenshots in $artifacts)"

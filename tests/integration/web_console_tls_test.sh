@@ -121,5 +121,4 @@ grep -q "ACK        $acked by alice (web)" "$WORK/console.log" || fail "the cons
 grep -q "'alice' logged in from 127.0.0.1" "$WORK/console.log" || fail "the console did not log the login"
 grep -q "failed login of 'alice'" "$WORK/console.log" || fail "the console did not log the failed login"
 [ -s "$artifacts/web_console_tls.png" ] || fail "no screenshot"
-STATUS=0
 log "ok (screenshots in $artifacts)"

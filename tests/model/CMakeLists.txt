@@ -1,2 +1,2 @@
-fdi_add_test(monitor_model_test monitor_model_test.cpp)
-fdi_add_test(spread_gains_test spread_gains_test.cpp)
+fdi_add_test(monitor_model_test)
+fdi_add_test(spread_gains_test)

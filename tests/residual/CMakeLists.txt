@@ -1,3 +1,3 @@
-fdi_add_test(vehicle_component_residuals_test vehicle_component_residuals_test.cpp)
-fdi_add_test(sensor_validator_test sensor_validator_test.cpp)
-fdi_add_test(low_pass_filter_test low_pass_filter_test.cpp)
+fdi_add_test(vehicle_component_residuals_test)
+fdi_add_test(sensor_validator_test)
+fdi_add_test(low_pass_filter_test)

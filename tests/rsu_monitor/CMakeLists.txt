@@ -4,6 +4,5 @@ endif()
 # The RSU monitor's parts in process, without DDS.
 foreach(unit frame_assembler gap_bridge vehicle_liveness silence_cause alarm_publisher
             fleet_status_builder network_stats monitor_metrics fleet_file)
-  fdi_add_test(${unit}_test ${unit}_test.cpp)
-  target_link_libraries(${unit}_test PRIVATE fdi_rsu_monitor_lib)
+  fdi_add_test(${unit}_test LIBS fdi_rsu_monitor_lib)
 endforeach()

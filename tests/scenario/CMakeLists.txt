@@ -1,2 +1,2 @@
-fdi_add_test(scenario_loader_test scenario_loader_test.cpp)
-fdi_add_test(readme_keys_test readme_keys_test.cpp)
+fdi_add_test(scenario_loader_test)
+fdi_add_test(readme_keys_test)

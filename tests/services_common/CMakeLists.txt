@@ -2,38 +2,26 @@ if(NOT FDI_HAVE_DDS)
   return()
 endif()
 # services/common in process (no participant is created).
-fdi_add_test(writer_ownership_test writer_ownership_test.cpp)
-target_link_libraries(writer_ownership_test PRIVATE fdi::services_common)
+fdi_add_test(writer_ownership_test LIBS fdi::services_common)
 # Which writer may speak for which vehicle (partitions from discovery; no participant).
-fdi_add_test(discovered_writers_test discovered_writers_test.cpp)
-target_link_libraries(discovered_writers_test PRIVATE fdi::services_common)
-fdi_add_test(alarm_id_test alarm_id_test.cpp)
-target_link_libraries(alarm_id_test PRIVATE fdi::services_common)
-fdi_add_test(conversions_test conversions_test.cpp)
-target_link_libraries(conversions_test PRIVATE fdi::services_common)
+fdi_add_test(discovered_writers_test LIBS fdi::services_common)
+fdi_add_test(alarm_id_test LIBS fdi::services_common)
+fdi_add_test(conversions_test LIBS fdi::services_common)
 # The topics' QoS from the profiles file (creates participants on domain 232, no discovery
 # peers needed).
-fdi_add_test(topic_qos_test topic_qos_test.cpp)
-target_link_libraries(topic_qos_test PRIVATE fdi::services_common)
+fdi_add_test(topic_qos_test LIBS fdi::services_common)
 # The Prometheus endpoint: an HTTP client on loopback.
-fdi_add_test(metrics_test metrics_test.cpp)
-target_link_libraries(metrics_test PRIVATE fdi::services_common PkgConfig::HTTPLIB)
+fdi_add_test(metrics_test LIBS fdi::services_common PkgConfig::HTTPLIB)
 # The shared options' checks, LoadRun and the wall-clock bound (no participant).
-fdi_add_test(runtime_test runtime_test.cpp)
-target_link_libraries(runtime_test PRIVATE fdi::services_common)
+fdi_add_test(runtime_test LIBS fdi::services_common)
 # Shared-memory files of dead participants removed, live ones kept (a temporary folder).
-fdi_add_test(shm_janitor_test shm_janitor_test.cpp)
-target_link_libraries(shm_janitor_test PRIVATE fdi::services_common)
+fdi_add_test(shm_janitor_test LIBS fdi::services_common)
 # Malformed payloads refused by the services' type support (CheckedPubSubType; no participant).
-fdi_add_test(checked_type_test checked_type_test.cpp)
-target_link_libraries(checked_type_test PRIVATE fdi::services_common)
+fdi_add_test(checked_type_test LIBS fdi::services_common)
 # The platoon's tick clock: which ticks a vehicle may have written by now (no DDS).
-fdi_add_test(platoon_schedule_test platoon_schedule_test.cpp)
-target_link_libraries(platoon_schedule_test PRIVATE fdi_platoon_schedule)
+fdi_add_test(platoon_schedule_test LIBS fdi_platoon_schedule)
 # --peers (unicast discovery) and which participant profiles expose DDS Security to Fast DDS
 # 2.9.1's discovery race (the shipped profiles file; no participant).
-fdi_add_test(unicast_discovery_test unicast_discovery_test.cpp)
-target_link_libraries(unicast_discovery_test PRIVATE fdi::services_common)
+fdi_add_test(unicast_discovery_test LIBS fdi::services_common)
 # The UDP socket buffers of every transport and of a participant's sockets (domain 232).
-fdi_add_test(socket_buffers_test socket_buffers_test.cpp)
-target_link_libraries(socket_buffers_test PRIVATE fdi::services_common)
+fdi_add_test(socket_buffers_test LIBS fdi::services_common)

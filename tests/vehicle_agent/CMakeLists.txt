@@ -2,11 +2,8 @@ if(NOT FDI_HAVE_DDS)
   return()
 endif()
 # The vehicle agent's parts in process, without DDS.
-fdi_add_test(tick_zero_test tick_zero_test.cpp)
-target_link_libraries(tick_zero_test PRIVATE fdi_vehicle_agent_lib)
+fdi_add_test(tick_zero_test LIBS fdi_vehicle_agent_lib)
 # A late agent's replay of its neighbours' past (a local run of the scenario, no DDS).
-fdi_add_test(neighbour_replay_test neighbour_replay_test.cpp)
-target_link_libraries(neighbour_replay_test PRIVATE fdi_vehicle_agent_lib fdi::fdi)
+fdi_add_test(neighbour_replay_test LIBS fdi_vehicle_agent_lib fdi::fdi)
 # The platoon's run-time fault log: merging, its bound, and its trip over the wire.
-fdi_add_test(fault_log_test fault_log_test.cpp)
-target_link_libraries(fault_log_test PRIVATE fdi_vehicle_agent_lib fdi::fdi)
+fdi_add_test(fault_log_test LIBS fdi_vehicle_agent_lib fdi::fdi)
