@@ -27,7 +27,8 @@ set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
 
-usage() { sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'; }
+# shellcheck source=lib/script.sh
+. "$top/deploy/lib/script.sh"
 seconds=60
 targets=()
 parallel=1
@@ -46,7 +47,7 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
-if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [ "$seconds" -lt 1 ]; then
+if ! is_count "$seconds" || [ "$seconds" -lt 1 ]; then
   echo "fuzz.sh: SECONDS must be a positive integer (got '$seconds')" >&2
   exit 2
 fi

@@ -82,8 +82,9 @@ pki=$root/out/security
 console_web=()  # the console's HTTPS and login options, as given
 restart=1
 
-usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
-bad_usage() { echo "launch_platoon: $*" >&2; exit 2; }
+# shellcheck source=lib/script.sh
+. "$root/deploy/lib/script.sh"
+SCRIPT_NAME=launch_platoon
 while [ $# -gt 0 ]; do
   case $1 in
     --time-scale) time_scale=$2; run_options+=("$1"); shift 2 ;;
@@ -129,7 +130,7 @@ else
 fi
 monitor_metrics=() console_metrics=()
 if [ -n "$metrics_port" ]; then
-  [[ $metrics_port =~ ^[0-9]+$ ]] && [ "$metrics_port" -ge 1 ] && [ "$metrics_port" -le 65534 ] ||
+  is_count_in "$metrics_port" 1 65534 ||
     bad_usage "--metrics-port takes a TCP port in 1..65534 (the console gets the next one), got '$metrics_port'"
   [ -z "$lab" ] || bad_usage "--metrics-port is for a run on this machine's loopback: in the lab, scrape from an emulated host (deploy/netlab.sh exec HOST curl ...)"
   monitor_metrics=(--metrics-port "$metrics_port")

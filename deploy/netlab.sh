@@ -45,8 +45,9 @@ site=""
 drop_multicast=0
 
 die() { echo "netlab: $*" >&2; exit 1; }
-usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
-bad_usage() { echo "netlab: $*" >&2; usage >&2; exit 2; }
+# shellcheck source=lib/script.sh
+. "$(dirname "$0")/lib/script.sh"
+SCRIPT_NAME=netlab SCRIPT_USAGE_ON_ERROR=1
 stamp() { date +%Y-%m-%dT%H:%M:%S.%3N; }
 log_event() {
   local line
@@ -144,7 +145,7 @@ cmd_up() {
     done <<<"$listing"
   else
     agents=${agents:-3}
-    [[ $agents =~ ^[0-9]+$ ]] && [ "$agents" -ge 1 ] && [ "$agents" -le 200 ] ||
+    is_count_in "$agents" 1 200 ||
       bad_usage "--agents must be 1..200, got '$agents'"
     local i
     for ((i = 0; i < agents; ++i)); do hosts+=("agent$i"); done
@@ -318,7 +319,6 @@ set_shape() {
   echo "$d $j $r" >"$f"
 }
 
-is_number() { awk -v p="$1" 'BEGIN { exit !(p ~ /^[0-9]+(\.[0-9]+)?$/) }'; }
 
 cmd_impair() {
   local host=$1
@@ -406,7 +406,7 @@ cmd_impair() {
     log_event "impair: $host delay ${delay} ms ± ${jitter} ms on $what ($via)"
   fi
   if [ -n "$rate" ]; then
-    [[ $rate =~ ^[0-9]+$ ]] || bad_usage "impair: --rate must be a whole number of kbit/s ≥ 0, got '$rate'"
+    is_count "$rate" || bad_usage "impair: --rate must be a whole number of kbit/s ≥ 0, got '$rate'"
     # A token bucket on the switch's port towards HOST (what reaches the host): packets beyond
     # the rate wait up to 200 ms in its queue, then are dropped. 0 removes the cap.
     if [ "$rate" -gt 0 ]; then set_shape "$host" 3 "$rate"; else set_shape "$host" 3 -; fi

@@ -64,9 +64,10 @@
 # deaths or stalls, which are judged live), and on the page.csv beside it when there is one:
 # exit 0 or 1 with the same lines. It is how the
 # failure path is tested (tests/integration/soak_test.sh: the 2-minute run's CSV with a bound of
-# 0 must fail).
-# --build-dir DIR (default build/): when it lacks vehicle_agent, rsu_monitor or host_console,
-# deploy/setup.sh is run and they are built there (cmake, Ninja); binaries present are used as
+# 0 must fail). The verdict is the program soak_verdict of the build (deploy/tools; built there
+# first when missing, unless --no-build).
+# --build-dir DIR (default build/): when it lacks vehicle_agent, rsu_monitor, host_console or
+# soak_verdict, deploy/setup.sh is run and they are built there (cmake, Ninja); binaries present are used as
 # they are (not rebuilt: run cmake --build first after a change). --no-build: never build (no
 # setup.sh either). --out DIR (default out/soak): emptied of an earlier soak's files first.
 # --domain D: the DDS domain (default: a free one of 100..230, taken under the lock the
@@ -95,10 +96,9 @@ declare -A bound=([vehicle_agent]=8 [rsu_monitor]=24 [host_console]=24 [chromium
 listener_bound=64
 chromium_warmup_s=360
 
-usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
-bad_usage() { echo "soak: $*" >&2; exit 2; }
-is_number() { [[ $1 =~ ^[0-9]+([.][0-9]+)?$ ]]; }
-need() { [ $# -ge 2 ] || bad_usage "$1 needs a value"; }
+# shellcheck source=lib/script.sh
+. "$root/deploy/lib/script.sh"
+SCRIPT_NAME=soak
 while [ $# -gt 0 ]; do
   case $1 in
     --minutes) need "$@"; minutes=$2; shift 2 ;;
@@ -128,106 +128,32 @@ while [ $# -gt 0 ]; do
     *) echo "soak: unknown argument $1" >&2; usage >&2; exit 2 ;;
   esac
 done
-[[ $fd_bound =~ ^[0-9]+$ ]] || bad_usage "--max-fd-growth takes a count >= 0, got '$fd_bound'"
-{ [[ $stall_s =~ ^[0-9]+$ ]] && [ "$stall_s" -ge "$interval" ]; } ||
+is_count "$fd_bound" || bad_usage "--max-fd-growth takes a count >= 0, got '$fd_bound'"
+{ is_count "$stall_s" && [ "$stall_s" -ge "$interval" ]; } ||
   bad_usage "--max-stall-s takes whole seconds >= $interval (the sampling period), got '$stall_s'"
 
-# evaluate CSV [PAGE_CSV]: the growth verdict, one line per process and a FAIL line per
-# violation; status 1 on a violation. Baseline: median of the samples in [B, B + W), W = min(60,
-# T/4) with T the last sample's time, B = max(W, the kind's warm-up); end: median of the last 3
-# samples, all after the baseline's window (a kind whose warm-up the run does not outlast is
-# reported, not judged). PAGE_CSV (page.csv): the page's heap and event listeners, judged the
-# same way (warm-up 0).
+# evaluate CSV [PAGE_CSV]: the growth verdict (deploy/tools/soak_verdict, its rules tested in
+# tests/soak), one line per process and a FAIL line per violation; status 1 on a violation.
+# Baseline: median of the samples in [B, B + W), W = min(60, T/4) with T the last sample's time,
+# B = max(W, the kind's warm-up); end: median of the last 3 samples, all after the baseline's
+# window (a kind whose warm-up the run does not outlast is reported, not judged). PAGE_CSV
+# (page.csv): the page's heap and event listeners, judged the same way (warm-up 0).
 evaluate() {
-  local csv=$1 page_csv=${2:-} spec="" k
-  for k in "${!bound[@]}"; do spec+="$k=${bound[$k]} "; done
-  awk -F, -v spec="$spec" -v fdb="$fd_bound" -v lsb="$listener_bound" -v warmspec="chromium=$chromium_warmup_s" \
-      -v page_csv="$page_csv" '
-    function median(a, n,   i, j, t, b) {
-      for (i = 1; i <= n; ++i) b[i] = a[i]
-      for (i = 2; i <= n; ++i) { t = b[i]; for (j = i - 1; j >= 1 && b[j] > t; --j) b[j + 1] = b[j]; b[j + 1] = t }
-      return n % 2 ? b[(n + 1) / 2] : (b[n / 2] + b[n / 2 + 1]) / 2
-    }
-    function kind(p) { sub(/_[0-9]+$/, "", p); return p }
-    # judged(P, CNT, B): whether P has a baseline sample in [B, B + W) and its last 3 samples
-    # come after that window.
-    function judged(p, n, b,   c, nb) {
-      nb = 0; for (c = 1; c <= n; ++c) if (tt[p, c] >= b && tt[p, c] < b + W) ++nb
-      return nb > 0 && n >= 3 && tt[p, n - 2] >= b + W
-    }
-    BEGIN {
-      n = split(spec, s, " "); for (i = 1; i <= n; ++i) { split(s[i], kv, "="); lim[kv[1]] = kv[2] }
-      n = split(warmspec, s, " "); for (i = 1; i <= n; ++i) { split(s[i], kv, "="); warm[kv[1]] = kv[2] }
-    }
-    FNR == 1 { next }
-    {
-      t = $1 + 0; p = $2
-      if (!(p in cnt)) order[++np] = p
-      c = ++cnt[p]; tt[p, c] = t; rss[p, c] = $3; fds[p, c] = $5
-      if ($4 != "") { cpu[p] += $4; ncpu[p]++ }
-      if (t > T) T = t
-      if (!(t in dbat)) { dbat[t] = $7; times[++nt] = t }
-    }
-    END {
-      if (np == 0) { print "soak: FAIL no samples in the CSV"; exit 1 }
-      W = T / 4 < 60 ? T / 4 : 60
-      bad = 0
-      printf "%-18s %10s %10s %9s %7s %9s %9s %7s\n", "process", "base_MiB", "end_MiB", "growth", "bound", "fds_base", "fds_end", "cpu_%"
-      for (i = 1; i <= np; ++i) {
-        p = order[i]; k = kind(p); nb = 0; delete br; delete bf
-        B = warm[k] + 0 > W ? warm[k] + 0 : W
-        if (B > W && !judged(p, cnt[p], B)) {
-          printf "%-18s %10s %10.1f %9s %7s %9s %9g %7.1f\n", p, "-", rss[p, cnt[p]] / 1024, "-", lim[k], "-", fds[p, cnt[p]], ncpu[p] ? cpu[p] / ncpu[p] : 0
-          notes[++nn] = sprintf("soak: note %s: RSS growth not judged: its baseline is the median over %g-%g s (it warms up for %g s) and this run ends at %g s", p, B, B + W, warm[k], T)
-          continue
-        }
-        for (c = 1; c <= cnt[p]; ++c) if (tt[p, c] >= B && tt[p, c] < B + W) { ++nb; br[nb] = rss[p, c]; bf[nb] = fds[p, c] }
-        if (nb == 0 || cnt[p] < 3) { printf "soak: FAIL %s: too few samples (%d) for a baseline over %g-%g s\n", p, cnt[p], B, B + W; bad = 1; continue }
-        m = 0; for (c = cnt[p] - 2; c <= cnt[p]; ++c) { ++m; er[m] = rss[p, c]; ef[m] = fds[p, c] }
-        b = median(br, nb) / 1024; e = median(er, 3) / 1024; g = e - b
-        fb = median(bf, nb); fe = median(ef, 3)
-        L = lim[k]
-        printf "%-18s %10.1f %10.1f %+9.1f %7s %9g %9g %7.1f\n", p, b, e, g, L, fb, fe, ncpu[p] ? cpu[p] / ncpu[p] : 0
-        if (L != "" && g > L + 0) { fails[++nf] = sprintf("soak: FAIL %s: RSS grew %.1f MiB (baseline %.1f MiB, median over %g-%g s; end %.1f MiB, median of the last 3 samples) > bound %s MiB for %s", p, g, b, B, B + W, e, L, k); bad = 1 }
-        if (fe - fb > fdb + 0) { fails[++nf] = sprintf("soak: FAIL %s: open files grew from %g to %g (> %d more)", p, fb, fe, fdb); bad = 1 }
-      }
-      # The page, after a full garbage collection: its heap (JS + DOM + ArrayBuffer stores)
-      # and its event listeners. time_s,page_heap_kib,js_heap_kib,dom_heap_kib,backing_store_kib,dom_nodes,event_listeners,documents
-      if (page_csv != "") {
-        np2 = 0
-        while ((getline l < page_csv) > 0) {
-          split(l, f, ",")
-          if (f[1] == "time_s") continue
-          ++np2; pt[np2] = f[1] + 0; ph[np2] = f[2]; pn[np2] = f[6]; pl[np2] = f[7]
-        }
-        close(page_csv)
-        nb = 0; delete bh; delete bn; delete bl; bw = sprintf("%g-%g s", W, 2 * W)
-        for (c = 1; c <= np2; ++c) if (pt[c] >= W && pt[c] < 2 * W) { ++nb; bh[nb] = ph[c]; bn[nb] = pn[c]; bl[nb] = pl[c] }
-        # A page driver slowed by the load may have no line in the window: its first one after.
-        for (c = 1; nb == 0 && c <= np2 - 3; ++c) if (pt[c] >= W) { nb = 1; bh[1] = ph[c]; bn[1] = pn[c]; bl[1] = pl[c]; bw = sprintf("%g s", pt[c]) }
-        if (nb == 0) { fails[++nf] = sprintf("soak: FAIL page: too few samples of the page (%d) for a baseline from %g s and 3 after it", np2, W); bad = 1 }
-        else {
-          m = 0; for (c = np2 - 2; c <= np2; ++c) { ++m; eh[m] = ph[c]; en[m] = pn[c]; el[m] = pl[c] }
-          b = median(bh, nb) / 1024; e = median(eh, 3) / 1024; g = e - b
-          L = lim["page_heap"]
-          printf "%-18s %10.1f %10.1f %+9.1f %7s   (after a full GC; DOM nodes %g -> %g, event listeners %g -> %g)\n", "page_heap", b, e, g, L, median(bn, nb), median(en, 3), median(bl, nb), median(el, 3)
-          if (L != "" && g > L + 0) { fails[++nf] = sprintf("soak: FAIL page_heap: the page'"'"'s live heap grew %.1f MiB (baseline %.1f MiB, median over %s; end %.1f MiB, median of the last 3 samples) > bound %s MiB", g, b, bw, e, L); bad = 1 }
-          if (median(el, 3) - median(bl, nb) > lsb + 0) { fails[++nf] = sprintf("soak: FAIL page: event listeners grew from %g to %g (> %d more)", median(bl, nb), median(el, 3), lsb); bad = 1 }
-        }
-      }
-      # The history: bytes at W and at the end, per minute between them.
-      for (j = 1; j <= nt; ++j) if (times[j] >= W) { d0 = dbat[times[j]]; t0 = times[j]; break }
-      dT = dbat[T]
-      if (T > t0) printf "history (alarms.sqlite + -wal): %d bytes at %g s, %d at %g s: %+.0f bytes/min\n", d0, t0, dT, T, (dT - d0) / ((T - t0) / 60)
-      for (j = 1; j <= nn; ++j) print notes[j]
-      for (j = 1; j <= nf; ++j) print fails[j]
-      exit bad
-    }' "$csv"
+  local args=("$1") k
+  [ -n "${2:-}" ] && args+=(--page-csv "$2")
+  for k in "${!bound[@]}"; do args+=(--rss-bound "$k=${bound[$k]}"); done
+  "$verdict" "${args[@]}" --max-fd-growth "$fd_bound" --max-listener-growth "$listener_bound" \
+    --warm-up "chromium=$chromium_warmup_s"
 }
+# The verdict's program, built with the services (soak_verdict in BUILD/bin).
+verdict=$build/bin/soak_verdict
 
 if [ -n "$check_csv" ]; then
   [ -f "$check_csv" ] || bad_usage "no CSV file $check_csv"
   [ -z "$minutes" ] || bad_usage "--check judges a CSV written before: no --minutes"
+  [ -x "$verdict" ] || [ $no_build -eq 1 ] || [ ! -f "$build/build.ninja" ] ||
+    cmake --build "$build" --target soak_verdict >/dev/null
+  [ -x "$verdict" ] || { echo "soak: no $verdict (build it: cmake --build BUILD --target soak_verdict; --build-dir BUILD)" >&2; exit 1; }
   page_csv=$(dirname "$check_csv")/page.csv
   [ -f "$page_csv" ] || page_csv=""
   evaluate "$check_csv" "$page_csv" && { echo "soak: pass (bounds from the CSV only: deaths and stalls are judged live)"; exit 0; }
@@ -237,19 +163,19 @@ fi
 [ -n "$minutes" ] || bad_usage "--minutes M is required (--help)"
 { is_number "$minutes" && awk -v m="$minutes" 'BEGIN { exit !(m > 0 && m <= 1440) }'; } ||
   bad_usage "--minutes takes a number of minutes in (0, 1440], got '$minutes'"
-{ [[ $vehicles =~ ^[0-9]+$ ]] && [ "$vehicles" -ge 2 ] && [ "$vehicles" -le 100 ]; } ||
+is_count_in "$vehicles" 2 100 ||
   bad_usage "--vehicles takes 2..100, got '$vehicles'"
 { is_number "$rate" && awk -v r="$rate" 'BEGIN { exit !(r >= 1 && r <= 1000) }'; } ||
   bad_usage "--rate takes 1..1000 Hz, got '$rate'"
 if [ -n "$domain" ]; then
-  { [[ $domain =~ ^[0-9]+$ ]] && [ "$domain" -le 232 ]; } || bad_usage "--domain takes 0..232, got '$domain'"
+  is_count_in "$domain" 0 232 || bad_usage "--domain takes 0..232, got '$domain'"
 fi
 run_s=$(awk -v m="$minutes" 'BEGIN { printf "%d", m * 60 + 0.5 }')
 [ "$run_s" -ge 40 ] || bad_usage "--minutes $minutes is under 40 s: too short for a baseline"
 period=$(awk -v r="$rate" 'BEGIN { printf "%.6g", 1 / r }')
 
 bin=$build/bin
-services=(vehicle_agent rsu_monitor host_console)
+services=(vehicle_agent rsu_monitor host_console soak_verdict)
 missing=0
 for p in "${services[@]}"; do [ -x "$bin/$p" ] || missing=1; done
 if [ $no_build -eq 0 ]; then
@@ -282,22 +208,11 @@ logs=$out/launch
 
 # shellcheck source=lib/processes.sh
 . "$root/deploy/lib/processes.sh"
-lock_dir=/tmp/fdi-test-domains
 own_domain=0
 if [ -z "$domain" ]; then
-  mkdir -p "$lock_dir"
-  for d in $(seq 100 230); do
-    f=$lock_dir/$d
-    holder=$(cat "$f/pid" 2>/dev/null || true)
-    if [ -d "$f" ] && [ -n "$holder" ] && ! kill -0 "$holder" 2>/dev/null; then rm -rf "$f"; fi
-    if mkdir "$f" 2>/dev/null; then
-      echo $$ >"$f/pid"
-      domain=$d
-      own_domain=1
-      break
-    fi
-  done
-  [ -n "$domain" ] || { echo "soak: no free DDS domain in 100..230 ($lock_dir)" >&2; exit 1; }
+  claim_free_domain || { echo "soak: no free DDS domain in 100..230 ($FDI_DOMAIN_LOCK_DIR)" >&2; exit 1; }
+  domain=$CLAIMED_DOMAIN
+  own_domain=1
 fi
 # free_port: a TCP port of the loopback that nothing listens on (nor on the next one).
 free_port() {
@@ -365,7 +280,7 @@ stop_all() {
   wait 2>/dev/null || true
   if [ $own_domain -eq 1 ]; then
     clean_dds_shm "$domain" all
-    rm -rf "${lock_dir:?}/$domain"
+    release_domain "$domain"
   else
     clean_dds_shm "$domain" unmapped
   fi

@@ -21,12 +21,14 @@
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
+# shellcheck source=lib/script.sh
+. "$top/deploy/lib/script.sh"
 setup=1
 jobs=$(nproc)
 while [ $# -gt 0 ]; do
   case "$1" in
     -h | --help)
-      sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'
+      usage
       exit 0
       ;;
     --no-setup) setup=0 ;;

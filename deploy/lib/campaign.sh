@@ -57,8 +57,9 @@ domain=77
 qos_variant=""
 impair_host=monitor
 
-usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
-bad_usage() { echo "campaign: $*" >&2; usage >&2; exit 2; }
+# shellcheck source=script.sh
+. "$top/deploy/lib/script.sh"
+SCRIPT_NAME=campaign SCRIPT_USAGE_ON_ERROR=1
 die() { echo "campaign: $*" >&2; exit 1; }
 is_list() { [[ $1 =~ ^([0-9]+(\.[0-9]+)?(,[0-9]+(\.[0-9]+)?)*)?$ ]]; }
 
@@ -87,7 +88,7 @@ done
 [ -f "$scenario" ] || bad_usage "--scenario: no file '$scenario'"
 for v in "$losses" "$delays" "$cuts" "$seeds"; do is_list "$v" || bad_usage "not a list of numbers: '$v'"; done
 for v in "$time_scale" "$jitter" "$cut_at" "$partition_s" "$partition_at" ${duration:+"$duration"}; do
-  [[ $v =~ ^[0-9]+(\.[0-9]+)?$ ]] || bad_usage "not a number: '$v'"
+  is_number "$v" || bad_usage "not a number: '$v'"
 done
 [ "$(id -u)" -eq 0 ] || die "needs root (the lab's network namespaces)"
 bin=$build/bin

@@ -17,18 +17,38 @@ stop_processes() {
 }
 
 # clean_dds_shm DOMAIN [unmapped|all]: removes the Fast DDS shared-memory files a killed
-# participant left. `fastdds shm clean` takes the segments but keeps the port files of a
-# SIGKILLed participant, so the port files of the domain's range (7400 + 250·DOMAIN + 0..249)
-# go too: only those no process maps any more (unmapped, the default: the domain may be
-# shared), or every one (all: the domain is the caller's alone).
+# participant left. The port files of the domain's range (7400 + 250·DOMAIN + 0..249): only those
+# no process maps any more (unmapped, the default: the domain may be shared), or every one (all:
+# the domain is the caller's alone). Fast DDS 2.9 caches a port it opened by number, so a live
+# process that still maps a dead port writes to it, and a participant that re-created that port
+# would not hear it (services/common's shm_janitor, which every service runs before it creates its
+# participant, keeps such ports for the same reason). `fastdds shm clean` judges a port by its
+# lock alone, not by who maps it, so it runs in the all mode only; unmapped removes the dead
+# segments itself (remove_dead_shm_segments) and leaves the ports to the loop below.
 clean_dds_shm() {
   local domain=$1 which=${2:-unmapped} port f
-  fastdds shm clean >/dev/null 2>&1 || true
+  if [ "$which" = all ]; then
+    fastdds shm clean >/dev/null 2>&1 || true
+  else
+    remove_dead_shm_segments
+  fi
   for ((port = 7400 + 250 * domain; port < 7650 + 250 * domain; ++port)); do
     f=/dev/shm/fastrtps_port$port
     [ -e "$f" ] || continue
     if [ "$which" = all ] || ! grep -qs "$f" /proc/[0-9]*/maps; then
       rm -f "$f" "/dev/shm/sem.fastrtps_port${port}_mutex"
     fi
+  done
+}
+
+# remove_dead_shm_segments: every Fast DDS segment (fastrtps_<16 characters>) whose lock file
+# (<segment>_el, flock()ed by its owner while it lives) no process holds, with that lock; ports
+# are left alone.
+remove_dead_shm_segments() {
+  local lock
+  for lock in /dev/shm/fastrtps_????????????????_el; do
+    [ -e "$lock" ] || continue
+    flock -n -x "$lock" true 2>/dev/null || continue
+    rm -f "${lock%_el}" "$lock"
   done
 }

@@ -9,12 +9,13 @@ BIN=${FDI_BIN:?FDI_BIN is not set}
 SRC=${FDI_SOURCE_DIR:?FDI_SOURCE_DIR is not set}
 # shellcheck source=../../deploy/lib/processes.sh
 . "$SRC/deploy/lib/processes.sh"
+# shellcheck source=../../deploy/lib/script.sh
+. "$SRC/deploy/lib/script.sh"
 TEST_NAME=${TEST_NAME:-$(basename "$0" .sh)}
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/fdi_${TEST_NAME}.XXXXXX")
 PROFILE=${FDI_TEST_PROFILE:-default}
 PIDS=()
 DOMAIN=""
-LOCK_DIR=/tmp/fdi-test-domains
 
 log() { echo "[$TEST_NAME $(date +%H:%M:%S)] $*"; }
 
@@ -33,27 +34,10 @@ fail() {
   exit 1
 }
 
+# alloc_domain: a DDS domain of this test's alone (deploy/lib/script.sh), in DOMAIN.
 alloc_domain() {
-  mkdir -p "$LOCK_DIR"
-  local d f p
-  for d in $(seq 100 230); do
-    f=$LOCK_DIR/$d
-    if mkdir "$f" 2>/dev/null; then
-      echo $$ >"$f/pid"
-      DOMAIN=$d
-      return
-    fi
-    p=$(cat "$f/pid" 2>/dev/null || true)
-    if [ -n "$p" ] && ! kill -0 "$p" 2>/dev/null; then
-      rm -rf "$f"
-      if mkdir "$f" 2>/dev/null; then
-        echo $$ >"$f/pid"
-        DOMAIN=$d
-        return
-      fi
-    fi
-  done
-  fail "no free DDS domain in 100..230"
+  claim_free_domain || fail "no free DDS domain in 100..230"
+  DOMAIN=$CLAIMED_DOMAIN
 }
 
 LAB=""
@@ -69,7 +53,7 @@ cleanup() {
   if [ -n "$DOMAIN" ]; then
     # The domain is this test's alone: every port file of its range is ours.
     clean_dds_shm "$DOMAIN" all
-    rm -rf "${LOCK_DIR:?}/$DOMAIN"
+    release_domain "$DOMAIN"
   else
     fastdds shm clean >/dev/null 2>&1 || true
   fi
