@@ -27,7 +27,13 @@ domain=$((150 + $$ % 50))
 dds=(--domain "$domain" --profile "$profile" "${shm[@]+"${shm[@]}"}")
 out=$(mktemp -d)
 pids=()
-trap 'for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done; wait; rm -rf "$out"' EXIT
+cleanup() {
+  local p
+  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+  wait
+  rm -rf "$out"
+}
+trap cleanup EXIT
 relay_id=() measure_id=()
 if [ $secure -eq 1 ]; then
   "$root/deploy/security/make_pki.sh" --out "$out/pki" --bench --days 1 >/dev/null
@@ -38,7 +44,7 @@ fi
 pids+=($!)
 "$bin/rsu_monitor" --scenario "$scenario" "${dds[@]}" >"$out/monitor.log" 2>&1 &
 monitor=$!
-pids+=($monitor)
+pids+=("$monitor")
 epoch=$(($(date +%s%3N) + 3000))
 for i in 0 1 2; do
   "$bin/vehicle_agent" --scenario "$scenario" --vehicle "$i" --epoch "$epoch" "${dds[@]}" \

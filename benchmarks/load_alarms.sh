@@ -29,7 +29,7 @@ while [ $# -gt 0 ]; do
     *) echo "load_alarms: unknown argument $1" >&2; usage >&2; exit 2 ;;
   esac
 done
-[[ $vehicles =~ ^[0-9]+$ ]] && [ "$vehicles" -ge 2 ] || { echo "load_alarms: --vehicles must be an integer ≥ 2" >&2; exit 2; }
+{ [[ $vehicles =~ ^[0-9]+$ ]] && [ "$vehicles" -ge 2 ]; } || { echo "load_alarms: --vehicles must be an integer ≥ 2" >&2; exit 2; }
 [[ $hogs =~ ^[0-9]+$ ]] || { echo "load_alarms: --hogs must be an integer" >&2; exit 2; }
 [ "$(awk -v x="$scale" 'BEGIN { print (x > 0) }')" = 1 ] || { echo "load_alarms: --time-scale must be > 0" >&2; exit 2; }
 bin=$build/bin

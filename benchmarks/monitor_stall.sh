@@ -12,7 +12,7 @@ build=${1:-$root/build}
 stop_s=${2:-0.5}
 scale=${3:-4}
 for v in "$stop_s" "$scale"; do
-  [[ $v =~ ^[0-9]+(\.[0-9]+)?$ ]] && [ "$(awk -v x="$v" 'BEGIN { print (x > 0) }')" = 1 ] ||
+  { [[ $v =~ ^[0-9]+(\.[0-9]+)?$ ]] && [ "$(awk -v x="$v" 'BEGIN { print (x > 0) }')" = 1 ]; } ||
     { echo "monitor_stall: STOP_S and TIME_SCALE must be positive numbers, got '$v'" >&2; exit 2; }
 done
 bin=$build/bin
@@ -20,7 +20,15 @@ cmake --build "$build" --target rsu_monitor vehicle_agent >/dev/null
 scenario=$root/deploy/scenarios/paper_a.yaml
 work=$(mktemp -d)
 pids=()
-trap 'for p in "${pids[@]+"${pids[@]}"}"; do kill -CONT "$p" 2>/dev/null || true; kill -KILL "$p" 2>/dev/null || true; done; rm -rf "$work"' EXIT
+cleanup() {
+  local p
+  for p in "${pids[@]+"${pids[@]}"}"; do
+    kill -CONT "$p" 2>/dev/null || true
+    kill -KILL "$p" 2>/dev/null || true
+  done
+  rm -rf "$work"
+}
+trap cleanup EXIT
 domain=$((150 + $$ % 50))
 "$bin/rsu_monitor" --scenario "$scenario" --duration 100 --domain "$domain" >"$work/monitor.log" 2>&1 &
 monitor=$!
@@ -32,7 +40,7 @@ for i in 0 1 2; do
   pids+=($!)
 done
 sleep 6
-for k in 1 2 3 4 5 6; do
+for _ in 1 2 3 4 5 6; do
   kill -STOP "$monitor"
   sleep "$stop_s"
   kill -CONT "$monitor"

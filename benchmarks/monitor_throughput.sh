@@ -52,12 +52,12 @@ else
   points=${points:-10x1,20x1,40x1,60x1,80x1,100x1,100x1.25}
   seconds=${seconds:-30}
 fi
-[[ "$seconds" =~ ^[0-9]+$ ]] && [ "$seconds" -ge 5 ] ||
+{ [[ "$seconds" =~ ^[0-9]+$ ]] && [ "$seconds" -ge 5 ]; } ||
   { echo "monitor_throughput: --seconds must be a whole number ≥ 5, not '$seconds'" >&2; exit 2; }
 IFS=, read -r -a point_list <<<"$points"
 for p in "${point_list[@]}"; do
-  [[ "$p" =~ ^(([0-9]+)x)?([0-9]+)x([0-9]+(\.[0-9]+)?)$ ]] && [ "${BASH_REMATCH[3]}" -ge 2 ] &&
-    [ "${BASH_REMATCH[2]:-1}" -ge 1 ] ||
+  { [[ "$p" =~ ^(([0-9]+)x)?([0-9]+)x([0-9]+(\.[0-9]+)?)$ ]] && [ "${BASH_REMATCH[3]}" -ge 2 ] &&
+    [ "${BASH_REMATCH[2]:-1}" -ge 1 ]; } ||
     { echo "monitor_throughput: a point is [PLATOONSx]VEHICLESxTIME_SCALE with ≥ 2 vehicles and ≥ 1 platoon, not '$p'" >&2; exit 2; }
 done
 if [ -n "$plot" ]; then
@@ -123,14 +123,14 @@ for p in "${point_list[@]}"; do
   "$bin/rsu_monitor" "${served[@]}" --roadside "$roadside" "${dds[@]}" "${monitor_extra[@]+"${monitor_extra[@]}"}" \
     >"$log/monitor.log" 2>&1 &
   monitor=$!
-  pids+=($monitor)
+  pids+=("$monitor")
   "$bin/bare_subscriber" --idle 3 --platoons "$np" "${dds[@]}" >"$log/bare.log" 2>&1 &
   bare=$!
-  pids+=($bare)
+  pids+=("$bare")
   wall=$(awk -v d="$duration" -v k="$scale" 'BEGIN { printf "%d", d / k + 0.999 }')
   "$bin/latency_harness" alarms --duration $((wall + 8)) "${dds[@]}" >"$log/alarms.log" 2>&1 &
   alarms=$!
-  pids+=($alarms)
+  pids+=("$alarms")
   # Tick 0 after the publishers' 2 N P writers are discovered (≈ 20 ms each here) and 2 s more.
   lead_ms=$((3000 + 20 * n * np))
   epoch=$(($(date +%s%3N) + lead_ms))

@@ -344,7 +344,9 @@ stop_all() {
   stop_processes "${pids[@]+"${pids[@]}"}"
   # A service whose supervisor had to be killed: the service itself.
   local f
-  for f in "$logs"/*.pid; do [ -f "$f" ] && kill -KILL "$(cat "$f")" 2>/dev/null || true; done
+  for f in "$logs"/*.pid; do
+    if [ -f "$f" ]; then kill -KILL "$(cat "$f")" 2>/dev/null || true; fi
+  done
   rm -f "$logs"/*.pid
   # What a killed process left; the domain may be shared, so live participants' files stay.
   clean_dds_shm "$domain" unmapped
@@ -401,7 +403,7 @@ if [ ${#server_cmd[@]} -gt 0 ]; then
   # The binary itself, not `fastdds discovery` (a wrapper that does not pass SIGTERM on).
   "${server_cmd[@]}" >"$logs/discovery_server.log" 2>&1 &
   server=$!
-  pids+=($server)
+  pids+=("$server")
   port=${server_cmd[-1]}
   for _ in $(seq 50); do
     kill -0 "$server" 2>/dev/null ||
@@ -416,7 +418,7 @@ fi
 if [ $run_console -eq 1 ]; then
   (supervise host_console on console "$bin/host_console" --db "$db" "${web_args[@]}" "${console_web[@]+"${console_web[@]}"}" "${console_metrics[@]+"${console_metrics[@]}"}" "${dds[@]}") &
   console=$!
-  pids+=($console)
+  pids+=("$console")
   if [ -n "$lab" ] && [ "${web_args[0]}" = --http-port ]; then
     # The page, from this machine: 127.0.0.1:P here → 127.0.0.1:P on the console's host.
     port=${web_args[1]}
@@ -432,7 +434,7 @@ monitor=""
 if [ $run_monitor -eq 1 ]; then
   (supervise rsu_monitor on monitor "$bin/rsu_monitor" "${run_args[@]}" "${monitor_metrics[@]+"${monitor_metrics[@]}"}" "${dds[@]}") >"$logs/rsu_monitor.log" 2>&1 &
   monitor=$!
-  pids+=($monitor)
+  pids+=("$monitor")
 fi
 # Tick 0: the --epoch given (or the inventory's), else the agents agree on it themselves
 # (vehicle 0 announces it on fdi/platoon_start once the others have matched).

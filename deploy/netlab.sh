@@ -352,7 +352,7 @@ cmd_impair() {
     stage="${host}_from_$from"
   fi
   if [ -n "$loss" ]; then
-    is_number "$loss" && awk -v p="$loss" 'BEGIN { exit !(p <= 100) }' ||
+    { is_number "$loss" && awk -v p="$loss" 'BEGIN { exit !(p <= 100) }'; } ||
       bad_usage "impair: --loss must be a percentage in 0..100, got '$loss'"
     # Replace an earlier loss rule of this host (or pair); first in the chain, before a delay stage.
     remove_rules "$ns" "$RULE_TAG-loss-$pair"
@@ -455,13 +455,13 @@ heal_host() {
 
 # remove_partitions_with HOST: the partition rules of the other hosts that drop HOST's traffic.
 remove_partitions_with() {
-  local ip h hip ns _port rule
+  local ip h ns rule
   ip=$(host_ip "$1")
-  while read -r h hip ns _port; do
+  while read -r h _ ns _; do
     [ "$h" = "$1" ] && continue
     while read -r rule; do
       [ -n "$rule" ] || continue
-      # shellcheck disable=SC2086
+      # shellcheck disable=SC2086  # the rule's words are iptables' arguments, split on purpose
       in_ns "$ns" iptables ${rule/-A/-D} 2>/dev/null || true
     done < <(in_ns "$ns" iptables -S 2>/dev/null | grep -- "-s $ip/32" | grep -- "--comment $RULE_TAG-part" || true)
   done <"$(state)/hosts"

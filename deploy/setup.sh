@@ -16,6 +16,8 @@ packages=(
   # deploy/fuzz.sh: clang (clang-14) and libFuzzer with the sanitizer runtimes
   # (libclang-rt-14-dev: libclang_rt.fuzzer-x86_64.a); /usr/bin/time for its CPU figures.
   clang libclang-rt-14-dev time
+  # The test lint.shellcheck (deploy/lint_shell.sh).
+  shellcheck
 )
 # Node.js and npm for the front end: Debian's, unless the machine already has them (a
 # NodeSource nodejs bundles npm and conflicts with Debian's npm package).

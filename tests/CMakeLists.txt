@@ -32,6 +32,10 @@ function(fdi_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${FDI_UNIT_TEST_TIMEOUT})
 endfunction()
 
+# Every shell script of deploy/, tests/, benchmarks/ and .ci/ through shellcheck (seconds).
+add_test(NAME lint.shellcheck COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/lint_shell.sh)
+set_tests_properties(lint.shellcheck PROPERTIES TIMEOUT 120 LABELS lint)
+
 add_subdirectory(model)
 add_subdirectory(sim)
 add_subdirectory(scenario)
@@ -39,6 +43,7 @@ add_subdirectory(cli)
 add_subdirectory(pipeline)
 add_subdirectory(residual)
 add_subdirectory(decision)
+add_subdirectory(soak)
 if(FDI_BUILD_SERVICES)
   add_subdirectory(services_common)
   add_subdirectory(rsu_monitor)

@@ -167,7 +167,7 @@ run_one() {
   pids+=($!)
   on monitor "$bin/rsu_monitor" "${run_args[@]}" "${seed_arg[@]}" "${dds[@]}" >"$dir/monitor.log" 2>&1 &
   local monitor=$!
-  pids+=($monitor)
+  pids+=("$monitor")
   local i
   for ((i = 0; i < n; ++i)); do
     on "agent$i" "$bin/vehicle_agent" "${run_args[@]}" "${seed_arg[@]}" --vehicle "$i" \
@@ -198,12 +198,12 @@ run_one() {
       [ -n "$epoch" ] || epoch=$(date +%s%3N)
       # At --cut-at simulated seconds for VALUE simulated seconds, on the agents' schedule.
       local host=agent$last at=$cut_at at_ms heal_ms
-      [ $kind = partition ] && host=console at=$partition_at
+      [ "$kind" = partition ] && host=console at=$partition_at
       at_ms=$(awk -v e="$epoch" -v t="$at" -v s="$time_scale" 'BEGIN { printf "%.0f", e + t * 1000 / s }')
       heal_ms=$(awk -v a="$at_ms" -v v="$value" -v s="$time_scale" 'BEGIN { printf "%.0f", a + v * 1000 / s }')
       (
         while [ "$(date +%s%3N)" -lt "$at_ms" ]; do sleep 0.02; done
-        if [ $kind = cut ]; then
+        if [ "$kind" = cut ]; then
           "$netlab" cut --name "$lab" "$host"
         else
           local h

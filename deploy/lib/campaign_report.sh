@@ -27,7 +27,7 @@ awk -F'\t' 'NR > 1 && $1 == "grid" {
         printf "%s %.2f %.2f %.2f %.1f %.1f %.1f %.1f\n", ll, right[k] / c[k], fals[k] / c[k], comm[k] / c[k],
           p50[k] / c[k], p99[k] / c[k], inc[k] / c[k], st[k] / c[k] | ("sort -n > " f) } } }' dir="$dir" "$tsv"
 
-delays=$(ls "$dir"/grid-delay-*.dat 2>/dev/null | sed -E 's/.*grid-delay-([0-9.]+)\.dat/\1/' | sort -n | tr '\n' ' ')
+delays=$(find "$dir" -maxdepth 1 -name 'grid-delay-*.dat' | sed -E 's/.*grid-delay-([0-9.]+)\.dat/\1/' | sort -n | tr '\n' ' ')
 [ -n "$delays" ] || exit 0
 plot_lines() {  # COLUMN TITLE_PREFIX
   local col=$1 first=1 d

@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Process and shared-memory clean-up shared by deploy/launch_platoon.sh and the integration
 # tests (tests/integration/lib.sh). Source it; it defines functions only.
 

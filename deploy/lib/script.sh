@@ -33,19 +33,19 @@ is_count_in() { is_count "$1" && [ "$((10#$1))" -ge "$2" ] && [ "$((10#$1))" -le
 # tests and deploy/soak.sh take theirs here, so that concurrent runs never hear each other.
 FDI_DOMAIN_LOCK_DIR=/tmp/fdi-test-domains
 
-# claim_free_domain: takes the first free domain of 100..230 for this shell ($$), freeing on the
-# way those whose holder is dead, and sets CLAIMED_DOMAIN to it; status 1 if none is free.
+# claim_free_domain: takes the first free domain of 100..230 for this shell ($$, also when called
+# in a command substitution), freeing on the way those whose holder is dead, and prints it;
+# status 1 if none is free.
 claim_free_domain() {
   local d f holder
   mkdir -p "$FDI_DOMAIN_LOCK_DIR"
-  CLAIMED_DOMAIN=""
   for d in $(seq 100 230); do
     f=$FDI_DOMAIN_LOCK_DIR/$d
     holder=$(cat "$f/pid" 2>/dev/null || true)
     if [ -d "$f" ] && [ -n "$holder" ] && ! kill -0 "$holder" 2>/dev/null; then rm -rf "$f"; fi
     if mkdir "$f" 2>/dev/null; then
       echo $$ >"$f/pid"
-      CLAIMED_DOMAIN=$d
+      echo "$d"
       return 0
     fi
   done

@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Supervision of the launcher's services (issue #13), as systemd's Restart=on-failure with
 # RestartPreventExitStatus=2 would do it. Source it; it defines functions only.
 #

@@ -48,7 +48,7 @@ done
 for n in "$platoon" "$vehicles" "$days"; do
   [[ "$n" =~ ^[0-9]+$ ]] || pki_die "--platoon, --vehicles and --days take whole numbers (got '$n')"
 done
-[ "$vehicles" -ge 1 ] && [ "$vehicles" -le 200 ] || pki_die "--vehicles must be within 1..200"
+{ [ "$vehicles" -ge 1 ] && [ "$vehicles" -le 200 ]; } || pki_die "--vehicles must be within 1..200"
 [ "$days" -ge 1 ] || pki_die "--days must be ≥ 1"
 [ ${#consoles[@]} -gt 0 ] || consoles=(main)
 for c in "${consoles[@]}"; do

@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # The DDS Security test PKI of platoon-fdi, as shell functions (sourced by make_pki.sh and by the
 # security tests, which also make outsiders with them). Needs openssl. Layout of a PKI folder:
 #   ca.pem, ca.key               the CA: identity CA and permissions CA (keyUsage keyCertSign,

@@ -42,7 +42,7 @@ wait_exit monitor 60
 for i in 0 2 1b; do wait_exit "agent$i" 20; done
 wait_until 20 "both diagnoses in the console's history" has_changes 2 '"event":"diagnosis"'
 sleep 1
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 
 # What the restarted agent learned: both faults, each applied before its start (else the

@@ -18,7 +18,7 @@ restart_agent 1 "$scenario" 8 100
 wait_exit monitor 60
 for i in 0 2 1b; do wait_exit "agent$i" 20; done
 sleep 1
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 grep -q "joined [0-9]* ticks after tick 0: the neighbours' past from a local run" "$WORK/agent1b.log" ||
   fail "the restarted agent did not replay the platoon's past"

@@ -11,15 +11,15 @@ start_console console
 start_platoon "$scenario" 5 40
 wait_until 20 "the monitor hears vehicle 2" grep -q "vehicle 2 heard from" "$WORK/monitor.log"
 sleep 2
-kill -STOP "$PID_agent2"
+kill -STOP "${PID_OF[agent2]}"
 t_stop=$(clock_ms)
 wait_until 5 "communication_lost for vehicle 2" grep -q "communication/v2 #1 communication_lost" "$WORK/monitor.log"
 sleep 1
-kill -CONT "$PID_agent2"
+kill -CONT "${PID_OF[agent2]}"
 wait_until 10 "communication_restored for vehicle 2" \
   grep -q "communication/v2 #2 communication_restored" "$WORK/monitor.log"
 sleep 1
-kill -KILL "$PID_agent2"
+kill -KILL "${PID_OF[agent2]}"
 t_kill=$(clock_ms)
 wait_until 5 "communication_lost again for vehicle 2" \
   grep -q "communication/v2 #3 communication_lost" "$WORK/monitor.log"
@@ -27,7 +27,7 @@ wait_exit monitor 60
 wait_exit agent0 20
 wait_exit agent1 20
 sleep 1
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 # How soon: the monitor's own stamp of the alarm line against the moment of the signal.
 stop_ms=$(ms_between "$t_stop" "$(logged_ms "$WORK/monitor.log" "communication/v2 #1 communication_lost")")

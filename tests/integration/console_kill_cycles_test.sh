@@ -15,8 +15,7 @@ RANDOM=13  # the moments are random, the run reproducible
 acks=0
 for ((c = 1; c <= cycles; ++c)); do
   start "console$c" "$BIN/host_console" --db "$db" --status-every 1 --http-port 0 "${DDS_ARGS[@]}"
-  pid_var="PID_console$c"
-  pid=${!pid_var}
+  pid=${PID_OF[console$c]}
   # An acknowledgement from the page in every other cycle, of whatever the board holds.
   if ((c % 2 == 0)) && url=$(web_url "console$c") && url=${url%/}; then
     # Whatever the board holds once this console has caught up with the history.
@@ -36,7 +35,7 @@ for ((c = 1; c <= cycles; ++c)); do
   wait "$pid" 2>/dev/null || true
 done
 log "$cycles consoles killed, $acks acknowledgement(s) answered"
-kill -0 "$PID_monitor" 2>/dev/null || fail "the run ended before the kill cycles did (too loaded a machine)"
+kill -0 "${PID_OF[monitor]}" 2>/dev/null || fail "the run ended before the kill cycles did (too loaded a machine)"
 start_console console "$db"
 wait_until 20 "the last console matching the monitor" grep -q "1 alarm writer(s) matched" "$WORK/console.log"
 wait_exit monitor 90
@@ -45,7 +44,7 @@ summary=$(monitor_summary)
 [[ $summary =~ alarms=([0-9]+) ]] || fail "no monitor summary"
 published=${BASH_REMATCH[1]}
 wait_until 20 "all $published changes in the history" has_changes "$published"
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 log "$summary"
 expect_history_is_published "$published"

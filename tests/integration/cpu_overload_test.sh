@@ -23,9 +23,9 @@ EPOCH_LEAD_MS=8000 start_platoon "$scenario" 1 30 20
 wait_exit monitor 120
 for i in $(seq 0 19); do wait_exit "agent$i" 30; done
 load=$(cut -d' ' -f1 /proc/loadavg)
-for i in $(seq 16); do pid_var="PID_hog$i"; kill -KILL "${!pid_var}" 2>/dev/null || true; done
+for i in $(seq 16); do kill -KILL "${PID_OF[hog$i]}" 2>/dev/null || true; done
 wait_until 20 "the diagnosis in the history" has_changes 1 '"event":"diagnosis"'
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 20
 summary=$(monitor_summary)
 log "$summary; load average $load; UDP datagrams dropped for full receive buffers: $(($(rcvbuf_errors) - drops0))"

@@ -25,7 +25,7 @@ wait_until 20 "three diagnoses in the console's history" has_changes 3 '"event":
 # Longer than the console's 2 s of silence before it calls a platoon's monitor lost: a monitor
 # that ended its runs said so in its last statuses (FleetStatus.run_ended).
 sleep 3
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 for p in 0 1 2; do
   grep -q "platoon $p: its monitor ended run" "$WORK/console.log" ||

@@ -26,7 +26,7 @@ for p in 0 1 2; do
 done
 platoon2_diagnosed() { history_json | jq -c 'select(.platoon == 2 and .event == "diagnosis")' | grep -q .; }
 wait_until 30 "platoon 2's first diagnosis in the history" platoon2_diagnosed
-kill -KILL "$PID_monitor_b"
+kill -KILL "${PID_OF[monitor_b]}"
 log "monitor B killed"
 wait_exit monitor_a 60
 for p in 0 1 2; do wait_exit "publisher$p" 20; done
@@ -34,7 +34,7 @@ wait_until 20 "five diagnoses in the console's history" has_changes 5 '"event":"
 wait_until 10 "the console to report platoon 2's monitor" \
   grep -q "platoon 2: no status from its monitor" "$WORK/console.log"
 sleep 1
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 grep -E "platoon [0-9]: (no status|its monitor)|statuses of platoon" "$WORK/console.log" |
   while read -r line; do log "console: $line"; done

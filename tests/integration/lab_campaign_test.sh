@@ -14,11 +14,11 @@ cat "$out/results.tsv"
 [ "$(wc -l <"$out/results.tsv")" -eq 2 ] || fail "expected the header and one run"
 row=$(tail -n 1 "$out/results.tsv")
 field() { echo "$row" | cut -f "$1"; }
-[ "$(field 1)" = grid ] && [ "$(field 3)" = 5 ] && [ "$(field 4)" = 0 ] || fail "not the planned run: $row"
+{ [ "$(field 1)" = grid ] && [ "$(field 3)" = 5 ] && [ "$(field 4)" = 0 ]; } || fail "not the planned run: $row"
 [ "$(field 6)" = 2 ] || fail "right diagnoses: $(field 6), expected 2"
 [ "$(field 7)" = 0 ] || fail "false diagnoses: $(field 7)"
 [ "$(field 8)" = 0 ] || fail "communication alarms: $(field 8)"
-[ "$(field 15)" -ge 9 ] && [ "$(field 15)" = "$(field 16)" ] ||
+{ [ "$(field 15)" -ge 9 ] && [ "$(field 15)" = "$(field 16)" ]; } ||
   fail "alarm changes published $(field 15), stored $(field 16)"
 # The history the row was computed from holds the two diagnoses.
 WORK_HISTORY=$(ls -d "$out"/runs/00-*)

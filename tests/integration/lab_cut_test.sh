@@ -24,7 +24,7 @@ wait_until 10 "vehicle 2 heard again" has_changes 1 '"event":"communication_rest
 wait_exit monitor 60
 for i in 0 1 2; do wait_exit "agent$i" 20; done
 wait_until 10 "the encoder diagnosis" has_changes 1 '"component":"encoder_right"'
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 
 t_alarm=$(history_json | grep '"event":"communication_lost"' | grep '"vehicle":2' | head -n 1 |

@@ -86,9 +86,9 @@ wait_exit rsu 90
 for i in 0 1 2; do wait_exit "car$i" 20; done
 wait_until 20 "both diagnoses in the console's history" has_changes 2 '"event":"diagnosis"'
 # The serving hosts end on SIGTERM (what Ctrl-C would do), with status 0.
-kill -TERM "$PID_office"
+kill -TERM "${PID_OF[office]}"
 wait_exit office 15
-kill -TERM "$PID_ds"
+kill -TERM "${PID_OF[ds]}"
 wait_exit ds 15
 
 drops=""

@@ -24,7 +24,7 @@ summary=$(monitor_summary)
 [[ $summary =~ alarms=([0-9]+) ]] || fail "no monitor summary"
 published=${BASH_REMATCH[1]}
 wait_until 20 "all $published changes in the console's history" has_changes "$published"
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 log "$summary; stored $(history_json | wc -l) of $published"
 [ "$(history_json | wc -l)" -eq "$published" ] || fail "stored $(history_json | wc -l), published $published"

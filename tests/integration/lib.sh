@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Shared helpers of the multi-process DDS tests (sourced by each *_test.sh).
 # Environment (set by CTest): FDI_BIN (the services), FDI_SOURCE_DIR.
 # Every test: its own DDS domain (allocated under a lock, so concurrent suites cannot hear each
@@ -36,8 +37,7 @@ fail() {
 
 # alloc_domain: a DDS domain of this test's alone (deploy/lib/script.sh), in DOMAIN.
 alloc_domain() {
-  claim_free_domain || fail "no free DDS domain in 100..230"
-  DOMAIN=$CLAIMED_DOMAIN
+  DOMAIN=$(claim_free_domain) || fail "no free DDS domain in 100..230"
 }
 
 LAB=""
@@ -71,13 +71,15 @@ alloc_domain
 DDS_ARGS=(--domain "$DOMAIN" --profile "$PROFILE")
 log "domain $DOMAIN, profile $PROFILE, work $WORK"
 
-# start NAME CMD...: runs CMD in the background, output in $WORK/NAME.log; sets PID_NAME.
+# start NAME CMD...: runs CMD in the background, output in $WORK/NAME.log; its pid in
+# PID_OF[NAME].
+declare -A PID_OF=()
 start() {
   local name=$1
   shift
   "$@" >"$WORK/$name.log" 2>&1 &
   PIDS+=($!)
-  printf -v "PID_$name" '%s' $!
+  PID_OF[$name]=$!
 }
 
 # wait_until SECONDS DESCRIPTION CMD...: polls CMD every 0.1 s; fails with DESCRIPTION.
@@ -93,8 +95,8 @@ wait_until() {
 
 # wait_exit NAME SECONDS: waits for a started process to end; fails on timeout or non-zero.
 wait_exit() {
-  local name=$1 timeout=$2 pid_var="PID_$1"
-  local pid=${!pid_var}
+  local name=$1 timeout=$2
+  local pid=${PID_OF[$1]}
   local end=$((SECONDS + timeout))
   while kill -0 "$pid" 2>/dev/null; do
     [ $SECONDS -ge $end ] && fail "$name did not finish within ${timeout} s"
@@ -156,9 +158,9 @@ start_agents() {
 # restart_agent VEHICLE SCENARIO TIME_SCALE DURATION: agent VEHICLE killed with SIGKILL and a
 # new one (agentVEHICLEb) started at once, without --epoch: it joins the running schedule.
 restart_agent() {
-  local v=$1 pid_var="PID_agent$1"
-  kill -KILL "${!pid_var}"
-  wait "${!pid_var}" 2>/dev/null || true
+  local v=$1
+  kill -KILL "${PID_OF[agent$v]}"
+  wait "${PID_OF[agent$v]}" 2>/dev/null || true
   log "agent $v killed"
   start "agent${v}b" "$BIN/vehicle_agent" --scenario "$2" --vehicle "$v" --time-scale "$3" \
     --duration "$4" "${DDS_ARGS[@]}"
@@ -180,8 +182,8 @@ free_port() {
   fail "no free TCP port found"
 }
 
-# history_json [DB]: the stored changes, one JSON line each.
-history_json() { "$BIN/host_console" history --db "${1:-$WORK/alarms.sqlite}" --json; }
+# history_json: the stored changes of $WORK/alarms.sqlite, one JSON line each.
+history_json() { "$BIN/host_console" history --db "$WORK/alarms.sqlite" --json; }
 
 # count_json PATTERN: stored changes whose JSON line matches the extended regex.
 count_json() { history_json | grep -cE "$1" || true; }
@@ -208,7 +210,7 @@ end_paper_c_run() {
   local i
   for i in 0 1 2; do wait_exit "agent$i" 20; done
   wait_until 20 "both diagnoses in the console's history" has_changes 2 '"event":"diagnosis"'
-  kill -INT "$PID_console"
+  kill -INT "${PID_OF[console]}"
   wait_exit console 10
 }
 

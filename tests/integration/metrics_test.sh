@@ -129,7 +129,7 @@ done
 log "Prometheus: samples=$p_samples frames=$p_frames incomplete=$p_incomplete late=$p_late duplicate=$p_duplicate lost=$p_lost bridged=$p_bridged latency_observed=$p_observed p50=${p_p50}s alarms=$p_alarms (system $p_system, component $p_component) console_stored=$p_stored matched_sample_writers=$p_sample_writers up=$p_up"
 stored_rows=$(history_json | wc -l)
 
-kill -INT "$PID_monitor"
+kill -INT "${PID_OF[monitor]}"
 wait_exit monitor 20
 summary=$(monitor_summary)
 log "$summary"
@@ -151,7 +151,7 @@ same "bridged samples" "$p_bridged" "$s_bridged"
 same "alarm changes" "$p_alarms" "$s_alarms"
 # Every sample received from its owner has its latency observed.
 same "latency observations" "$p_observed" "$((s_samples + s_late + s_duplicate + s_invalid))"
-[ "$s_frames" -gt 0 ] && [ "$s_frames" -le 5800 ] || fail "$s_frames frames of the 5800 ticks"
+{ [ "$s_frames" -gt 0 ] && [ "$s_frames" -le 5800 ]; } || fail "$s_frames frames of the 5800 ticks"
 # The loss accounting end to end: every sample an agent published was received by the monitor
 # (accepted, late or duplicate) or counted lost from the gaps of its numbering — per vehicle.
 [ "$s_invalid" -eq 0 ] || fail "$s_invalid invalid samples in a clean run"
@@ -176,7 +176,7 @@ same "matched sample writers (the three agents)" "$p_sample_writers" 3
 same "alarm writers matched to the console" "$p_console_alarm_writers" 1
 same "targets up" "$p_up" 2
 
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 # (The diagnoses themselves are scenario_c's to check: this test's promise is the metrics.)
 log "ok"

@@ -14,9 +14,9 @@ url=${url%/}
 start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 4 62
 wait_until 30 "the r1 diagnosis" grep -q "diagnosis/v1/ir_front #1" "$WORK/monitor.log"
 wait_until 20 "t ≥ 35 s on the console" grep -qE "status platoon 0 t= +(3[5-9]|4[0-9])\." "$WORK/console.log"
-log "killing the monitor (pid $PID_monitor) with SIGKILL"
-kill -KILL "$PID_monitor"
-wait "$PID_monitor" 2>/dev/null || true
+log "killing the monitor (pid ${PID_OF[monitor]}) with SIGKILL"
+kill -KILL "${PID_OF[monitor]}"
+wait "${PID_OF[monitor]}" 2>/dev/null || true
 # No clean-up by hand: a supervised restart gets none either.
 start monitor2 "$BIN/rsu_monitor" --scenario "$SRC/deploy/scenarios/paper_c.yaml" --duration 62 \
   "${DDS_ARGS[@]}"
@@ -29,7 +29,7 @@ echo "$state" | jq -e '.alarms[] | select(.alarm_id == "p0/monitor" and .event =
 wait_exit monitor2 60
 for i in 0 1 2; do wait_exit "agent$i" 20; done
 wait_until 20 "the encoder diagnosis of the new run" has_changes 1 '"vehicle":2,"component":"encoder_right"'
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 history_json >"$WORK/history.jsonl"
 log "$(grep -o 'summary: .*' "$WORK/monitor2.log")"
@@ -47,14 +47,14 @@ active=$(jq -rs --arg r "$run1" 'map(select(.monitor_run == $r)) | group_by(.ala
   "$WORK/history.jsonl")
 closed=$(jq -rs --arg r "$run2" 'map(select(.monitor_run == $r and .event == "monitor_restarted"
   and .alarm_id != "p0/monitor")) | map(.alarm_id) | sort | .[]' "$WORK/history.jsonl")
-log "active at the kill: $(echo $active); closed: $(echo $closed)"
+log "active at the kill: ${active//$'\n'/ }; closed: ${closed//$'\n'/ }"
 echo "$active" | grep -qx "p0/diagnosis/v1/ir_front" || fail "the old run's diagnosis was not active"
 [ "$active" = "$closed" ] || fail "closed ≠ active at the kill"
 # The new run: the IR fault found again after its warm-up, the encoder fault, nothing else; no
 # system or component decision within 5 s of its first frame.
 diagnoses=$(jq -rc --arg r "$run2" 'select(.monitor_run == $r and (.event | startswith("diagnosis")))
   | "\(.vehicle) \(.component)"' "$WORK/history.jsonl" | sort -u)
-log "diagnoses of the new run: $(echo $diagnoses)"
+log "diagnoses of the new run: ${diagnoses//$'\n'/ }"
 [ "$diagnoses" = $'1 ir_front\n2 encoder_right' ] || fail "the new run's diagnoses: $diagnoses"
 # Its warm-up counts from its first frame with data: not before the first sample it heard (each
 # vehicle's first sample is logged). Frames it assembled before, of the platoon's truth alone,

@@ -17,7 +17,7 @@ done
 wait_exit monitor 60
 for i in 0 1 2; do wait_exit "agent$i" 20; done
 wait_until 10 "both diagnoses in the history" has_changes 2 '"event":"diagnosis"'
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 log "$(monitor_summary)"
 expect_paper_c_diagnoses

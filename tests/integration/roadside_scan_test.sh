@@ -14,7 +14,7 @@ start publisher "$BIN/platoon_publisher" --scenario "$scenario" --duration 58 --
 wait_exit monitor 60
 wait_exit publisher 20
 wait_until 20 "both diagnoses in the console's history" has_changes 2 '"event":"diagnosis"'
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 log "$(monitor_summary)"
 grep -q "roadside spacings from fdi/roadside_scan" "$WORK/monitor.log" ||

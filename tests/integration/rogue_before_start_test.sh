@@ -20,7 +20,7 @@ wait_exit monitor 60
 for i in 0 1 2; do wait_exit "agent$i" 20; done
 wait_exit rogue 30
 sleep 1
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 summary=$(monitor_summary)
 log "$summary"

@@ -14,13 +14,13 @@ wait_exit rogue 30
 wait_exit monitor 60
 for i in 0 1 2; do wait_exit "agent$i" 20; done
 sleep 1
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 summary=$(monitor_summary)
 log "$summary"
-[[ $summary =~ foreign_writer=([0-9]+) ]] && [ "${BASH_REMATCH[1]}" -gt 0 ] ||
+{ [[ $summary =~ foreign_writer=([0-9]+) ]] && [ "${BASH_REMATCH[1]}" -gt 0 ]; } ||
   fail "the monitor counted no foreign-writer sample"
-[[ $summary =~ unknown=([0-9]+) ]] && [ "${BASH_REMATCH[1]}" -gt 0 ] ||
+{ [[ $summary =~ unknown=([0-9]+) ]] && [ "${BASH_REMATCH[1]}" -gt 0 ]; } ||
   fail "the monitor counted no unknown-vehicle sample"
 [[ $summary =~ frames=4000 ]] || fail "the monitor did not assemble all 4000 frames"
 history_json >"$WORK/history.jsonl"

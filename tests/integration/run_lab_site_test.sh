@@ -26,7 +26,7 @@ EOF_SITE
 "$SRC/deploy/run.sh" --site "$site" --lab --no-build --build-dir "$build" --logs "$WORK/hosts" \
   --db "$WORK/alarms.sqlite" --no-web >"$WORK/launch.log" 2>&1 &
 launcher=$!
-PIDS+=($launcher)
+PIDS+=("$launcher")
 wait_until 30 "the lab of the site" grep -q "in lab run" "$WORK/launch.log"
 lab=$(grep -o 'in lab run[0-9]*' "$WORK/launch.log" | head -n 1 | cut -d' ' -f3)
 ip netns list | grep -q "^$lab-car2" || fail "no namespace $lab-car2 while running"

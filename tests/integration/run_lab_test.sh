@@ -18,7 +18,7 @@ fi
   --duration 58 --domain "$DOMAIN" --db "$WORK/alarms.sqlite" --build-dir "$build" \
   --http-port "$port" --logs "$WORK/launch" "${secure[@]+"${secure[@]}"}" >"$WORK/launch.log" 2>&1 &
 launcher=$!
-PIDS+=($launcher)
+PIDS+=("$launcher")
 
 # The page's API from this machine, through the forwarder, while the run goes on.
 api_state() {

@@ -15,7 +15,7 @@ logs=$WORK/launch
   --duration 58 --domain "$DOMAIN" --profile "$PROFILE" --db "$WORK/alarms.sqlite" \
   --build-dir "$build" --no-build --http-port 0 --logs "$logs" >"$WORK/launch.log" 2>&1 &
 launcher=$!
-PIDS+=($launcher)
+PIDS+=("$launcher")
 
 heard() { grep -q "vehicle $1 heard from" "$logs/rsu_monitor.log" 2>/dev/null; }
 for v in 0 1 2; do wait_until 30 "vehicle $v heard" heard "$v"; done

@@ -8,7 +8,7 @@ start_platoon "$SRC/deploy/scenarios/paper_a.yaml" 12 76
 wait_exit monitor 60
 for i in 0 1 2; do wait_exit "agent$i" 20; done
 sleep 1
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 log "$(monitor_summary)"
 grep -q 'summary: frames=7600 ' "$WORK/monitor.log" || fail "the monitor did not assemble all 7600 frames"

@@ -141,7 +141,7 @@ if grep -q "multicast group" "$WORK/unicast.txt"; then fail "warned of multicast
 rc=0
 timeout 20 "$BIN/rsu_monitor" --scenario "$SRC/deploy/scenarios/paper_c.yaml" "${DDS_ARGS[@]}" \
   --peers 127.0.0.1,10.0.0.300 >"$WORK/bad_peer.txt" 2>&1 || rc=$?
-[ $rc -eq 2 ] && grep -q "'10.0.0.300' is not an IPv4 address" "$WORK/bad_peer.txt" ||
+{ [ $rc -eq 2 ] && grep -q "'10.0.0.300' is not an IPv4 address" "$WORK/bad_peer.txt"; } ||
   fail "a bad --peers address: status $rc, $(tail -2 "$WORK/bad_peer.txt")"
 log "multicast discovery under security warned of; --peers not; a bad peer refused"
 log "ok"

@@ -124,7 +124,7 @@ end_paper_c_run_short() {
   wait_exit monitor 60
   local i
   for i in 0 1 2; do wait_exit "agent$i" 20; done
-  kill -INT "$PID_console"
+  kill -INT "${PID_OF[console]}"
   wait_exit console 10
 }
 end_paper_c_run_short

@@ -20,9 +20,8 @@ for i in 1 2 3 4 5; do
     --duration 100 "${DDS_ARGS[@]}"
   wait_until 20 "the publisher's first ticks" grep -q "platoon 0 (3 vehicles)" "$WORK/publisher$i.log"
   sleep 1.5 # the writers write to the reader's ports
-  pid=PID_killed$i
-  kill -KILL "${!pid}"
-  wait "${!pid}" 2>/dev/null || true
+  kill -KILL "${PID_OF[killed$i]}"
+  wait "${PID_OF[killed$i]}" 2>/dev/null || true
   "$BIN/dds_spy" --shared-memory --duration 3 "${DDS_ARGS[@]}" >"$WORK/spy$i.log" 2>&1 ||
     fail "reader $i failed: $(tail -3 "$WORK/spy$i.log")"
   heard=$(grep -o "fdi/sensor_sample in \*: matched [0-9]* writer(s), [0-9]* sample(s)" "$WORK/spy$i.log")
@@ -33,8 +32,7 @@ for i in 1 2 3 4 5; do
   samples=$(awk '{ print $7 }' <<<"$heard")
   [ "${writers:-0}" -eq 3 ] || fail "reader $i matched ${writers:-0} of the 3 writers"
   [ "${samples:-0}" -ge 300 ] || fail "reader $i heard ${samples:-0} samples in 3 s (deaf)"
-  pid=PID_publisher$i
-  kill -INT "${!pid}"
+  kill -INT "${PID_OF[publisher$i]}"
   wait_exit "publisher$i" 10
 done
 grep -m1 "runs on UDPv4 alone" "$WORK/spy1.log" | sed 's/^/    /'

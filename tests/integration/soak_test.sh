@@ -82,7 +82,7 @@ page_url=$(sed -n 's/^open //p' "$out/page.log")
 
 # --- the failure path of the bounds, on that CSV ---
 rc=0
-"$soak" --check "$csv" --max-rss-growth-mib 0 >"$WORK/check0.log" 2>&1 || rc=$?
+"$soak" --check "$csv" --build-dir "$build" --max-rss-growth-mib 0 >"$WORK/check0.log" 2>&1 || rc=$?
 cat "$WORK/check0.log"
 grew=$(awk '$4 ~ /^\+[0-9.]+$/ && $4 + 0 > 0 { n++ } END { print n + 0 }' "$WORK/check0.log")
 if [ "$grew" -gt 0 ]; then
@@ -96,7 +96,7 @@ fi
 # other FAIL line.
 fails_alone() {
   local name=$1 rc=0
-  "$soak" --check "$2" >"$WORK/$name.log" 2>&1 || rc=$?
+  "$soak" --check "$2" --build-dir "$build" >"$WORK/$name.log" 2>&1 || rc=$?
   cat "$WORK/$name.log"
   [ $rc -eq 1 ] || fail "$name: --check exited $rc, expected 1"
   grep -qE "$3" "$WORK/$name.log" || fail "$name: no line '$3'"
@@ -107,7 +107,7 @@ awk -F, -v OFS=, 'NR > 1 && $2 == "host_console" && $1 >= 100 { $3 += 30 * 1024 
 fails_alone grown "$WORK/grown.csv" "^soak: FAIL host_console: RSS grew 3[0-9][.][0-9] MiB .* > bound 24 MiB for host_console"
 awk -F, -v OFS=, 'NR > 1 && $2 == "vehicle_agent_3" && $1 >= 100 { $5 += 20 } { print }' "$csv" >"$WORK/fds.csv"
 rc=0
-"$soak" --check "$WORK/fds.csv" >"$WORK/fds.log" 2>&1 || rc=$?
+"$soak" --check "$WORK/fds.csv" --build-dir "$build" >"$WORK/fds.log" 2>&1 || rc=$?
 if [ $rc -ne 1 ] || ! grep -qE "^soak: FAIL vehicle_agent_3: open files grew from [0-9]+ to [0-9]+ \(> 16 more\)" "$WORK/fds.log"; then
   fail "20 more files of agent 3 not failed: $(cat "$WORK/fds.log")"
 fi
@@ -131,7 +131,7 @@ judge_page page_listeners 'NR > 1 && $1 >= 100 { $7 += 100 } { print }' \
 # only it.
 mkdir -p "$WORK/long"
 awk -F, -v OFS=, 'NR > 1 { $1 *= 5 } { print }' "$csv" >"$WORK/long/soak.csv"
-"$soak" --check "$WORK/long/soak.csv" >"$WORK/long.log" 2>&1 || true
+"$soak" --check "$WORK/long/soak.csv" --build-dir "$build" >"$WORK/long.log" 2>&1 || true
 grep -qE "^chromium +[0-9.]+ +[0-9.]+ +[+-][0-9.]+ +128 " "$WORK/long.log" || fail "chromium not judged over 10 minutes: $(cat "$WORK/long.log")"
 ! grep -q "note chromium" "$WORK/long.log" || fail "a 10-minute run still says chromium is not judged"
 awk -F, -v OFS=, 'NR > 1 && $2 == "chromium" && $1 >= 500 { $3 += 200 * 1024 } { print }' "$WORK/long/soak.csv" >"$WORK/long/grown.csv"

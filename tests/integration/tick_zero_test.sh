@@ -32,7 +32,7 @@ done
 start odd "$BIN/vehicle_agent" --scenario "$scenario" --vehicle 1 --platoon 0 --time-scale 5 \
   --duration 58 "${DDS_ARGS[@]}"
 rc=0
-wait "$PID_odd" || rc=$?
+wait "${PID_OF[odd]}" || rc=$?
 [ $rc -eq 2 ] || fail "an agent at another time scale exited with $rc, not 2"
 grep -q "runs at time-scale 10, this agent at 5" "$WORK/odd.log" || fail "no reason given"
 

@@ -10,12 +10,12 @@ EPOCH_LEAD_MS=6000 start_platoon "$scenario" 1 14 12
 wait_exit monitor 90
 for i in $(seq 0 11); do wait_exit "agent$i" 20; done
 wait_until 10 "the diagnosis in the history" has_changes 1 '"event":"diagnosis"'
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 summary=$(monitor_summary)
 log "$summary"
 [[ $summary =~ frames=1400\  ]] || fail "the monitor did not assemble all 1400 frames"
-[[ $summary =~ samples=([0-9]+) ]] && [ "${BASH_REMATCH[1]}" -ge 16000 ] || fail "the monitor received too few samples"
+{ [[ $summary =~ samples=([0-9]+) ]] && [ "${BASH_REMATCH[1]}" -ge 16000 ]; } || fail "the monitor received too few samples"
 history_json >"$WORK/history.jsonl"
 cat "$WORK/history.jsonl"
 [ "$(grep -c '"event":"diagnosis"' "$WORK/history.jsonl")" -eq 1 ] || fail "expected 1 diagnosis"

@@ -34,8 +34,8 @@ start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 2 100
 cat >"$WORK/restart_console.sh" <<RESTART
 #!/usr/bin/env bash
 set -e
-kill -INT $PID_console 2>/dev/null || true
-while kill -0 $PID_console 2>/dev/null; do sleep 0.1; done
+kill -INT ${PID_OF[console]} 2>/dev/null || true
+while kill -0 ${PID_OF[console]} 2>/dev/null; do sleep 0.1; done
 "$BIN/host_console" --db "$db" --status-every 1 --http-port $port ${DDS_ARGS[*]} \
   >"$WORK/console2.log" 2>&1 &
 echo \$! >"$WORK/console2.pid"

@@ -33,6 +33,7 @@ password='correct horse battery'
 printf '%s\n' "$password" | "$HC" user add alice --users "$users" >"$WORK/user_add.log" 2>&1 ||
   fail "user add alice: $(cat "$WORK/user_add.log")"
 [ "$(stat -c %a "$users")" = 600 ] || fail "the accounts file has mode $(stat -c %a "$users")"
+# shellcheck disable=SC2016  # a regular expression: \$ is a literal $
 grep -qE '^alice:scrypt\$32768\$8\$1\$[A-Za-z0-9+/=]+\$[A-Za-z0-9+/=]+$' "$users" ||
   fail "the accounts file: $(cat "$users")"
 grep -q "$password" "$users" && fail "the password is in the accounts file"
@@ -84,7 +85,7 @@ listening=$(ss -Hltn "sport = :$open_port" | awk '{print $4}')
 [ "$listening" = "0.0.0.0:$open_port" ] || fail "the console on 0.0.0.0 listens on '$listening'"
 code=$(curl -sk -o /dev/null -w '%{http_code}' "https://127.0.0.1:$open_port/api/state")
 [ "$code" = 401 ] || fail "the console on 0.0.0.0 answered $code without a session"
-kill -INT "$PID_open_console"
+kill -INT "${PID_OF[open_console]}"
 wait_exit open_console 10
 log "0.0.0.0 with TLS and a login: listening on $listening, 401 without a session"
 
@@ -102,7 +103,7 @@ log "web console at $url"
 # Plain HTTP on the TLS port: the handshake fails, no HTTP answer (curl: empty reply / reset).
 rc=0
 plain=$(curl -s -o /dev/null -w '%{http_code}' --max-time 5 "http://127.0.0.1:$port/api/state") || rc=$?
-[ "$rc" -ne 0 ] && [ "$plain" = 000 ] || fail "plain HTTP on the TLS port: curl exit $rc, HTTP $plain"
+{ [ "$rc" -ne 0 ] && [ "$plain" = 000 ]; } || fail "plain HTTP on the TLS port: curl exit $rc, HTTP $plain"
 log "plain HTTP on the TLS port: no answer (curl exit $rc)"
 # Not signed by anyone curl knows: refused unless told (-k) — it is the certificate made here.
 curl -s -o /dev/null --max-time 5 "https://127.0.0.1:$port/" && fail "curl took a self-signed certificate"
