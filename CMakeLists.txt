@@ -80,6 +80,8 @@ if(FDI_BUILD_FUZZERS)
 endif()
 
 add_subdirectory(libfdi)
+# The deploy scripts' tools (deploy/soak.sh's verdict).
+add_subdirectory(deploy/tools)
 if(FDI_BUILD_FUZZERS)
   # The DDS layer's and the fuzzers' translation units are mostly Fast DDS, httplib and JSON
   # headers: at -O1 (what ASan's documentation advises) with line tables only (enough for a

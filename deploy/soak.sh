@@ -210,8 +210,8 @@ logs=$out/launch
 . "$root/deploy/lib/processes.sh"
 own_domain=0
 if [ -z "$domain" ]; then
-  claim_free_domain || { echo "soak: no free DDS domain in 100..230 ($FDI_DOMAIN_LOCK_DIR)" >&2; exit 1; }
-  domain=$CLAIMED_DOMAIN
+  domain=$(claim_free_domain) ||
+    { echo "soak: no free DDS domain in 100..230 ($FDI_DOMAIN_LOCK_DIR)" >&2; exit 1; }
   own_domain=1
 fi
 # free_port: a TCP port of the loopback that nothing listens on (nor on the next one).
