@@ -80,6 +80,8 @@ if(FDI_BUILD_FUZZERS)
 endif()
 
 add_subdirectory(libfdi)
+# The deploy scripts' tools (deploy/soak.sh's verdict).
+add_subdirectory(deploy/tools)
 if(FDI_BUILD_FUZZERS)
   # The DDS layer's and the fuzzers' translation units are mostly Fast DDS, httplib and JSON
   # headers: at -O1 (what ASan's documentation advises) with line tables only (enough for a
@@ -87,8 +89,8 @@ if(FDI_BUILD_FUZZERS)
   # machine; libfdi's numerics keep the build type's flags.
   add_compile_options(-O1 -gline-tables-only)
 endif()
-# The DDS layer (idl/, services/) is added when present; it needs Fast DDS 2.9 and fastddsgen.
-if(FDI_BUILD_SERVICES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/services/CMakeLists.txt)
+# The DDS layer (idl/, services/); it needs Fast DDS 2.9 and fastddsgen.
+if(FDI_BUILD_SERVICES)
   add_subdirectory(idl)
   add_subdirectory(services)
 endif()

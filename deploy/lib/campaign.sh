@@ -57,8 +57,9 @@ domain=77
 qos_variant=""
 impair_host=monitor
 
-usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
-bad_usage() { echo "campaign: $*" >&2; usage >&2; exit 2; }
+# shellcheck source=script.sh
+. "$top/deploy/lib/script.sh"
+SCRIPT_NAME=campaign SCRIPT_USAGE_ON_ERROR=1
 die() { echo "campaign: $*" >&2; exit 1; }
 is_list() { [[ $1 =~ ^([0-9]+(\.[0-9]+)?(,[0-9]+(\.[0-9]+)?)*)?$ ]]; }
 
@@ -87,7 +88,7 @@ done
 [ -f "$scenario" ] || bad_usage "--scenario: no file '$scenario'"
 for v in "$losses" "$delays" "$cuts" "$seeds"; do is_list "$v" || bad_usage "not a list of numbers: '$v'"; done
 for v in "$time_scale" "$jitter" "$cut_at" "$partition_s" "$partition_at" ${duration:+"$duration"}; do
-  [[ $v =~ ^[0-9]+(\.[0-9]+)?$ ]] || bad_usage "not a number: '$v'"
+  is_number "$v" || bad_usage "not a number: '$v'"
 done
 [ "$(id -u)" -eq 0 ] || die "needs root (the lab's network namespaces)"
 bin=$build/bin
@@ -166,7 +167,7 @@ run_one() {
   pids+=($!)
   on monitor "$bin/rsu_monitor" "${run_args[@]}" "${seed_arg[@]}" "${dds[@]}" >"$dir/monitor.log" 2>&1 &
   local monitor=$!
-  pids+=($monitor)
+  pids+=("$monitor")
   local i
   for ((i = 0; i < n; ++i)); do
     on "agent$i" "$bin/vehicle_agent" "${run_args[@]}" "${seed_arg[@]}" --vehicle "$i" \
@@ -197,12 +198,12 @@ run_one() {
       [ -n "$epoch" ] || epoch=$(date +%s%3N)
       # At --cut-at simulated seconds for VALUE simulated seconds, on the agents' schedule.
       local host=agent$last at=$cut_at at_ms heal_ms
-      [ $kind = partition ] && host=console at=$partition_at
+      [ "$kind" = partition ] && host=console at=$partition_at
       at_ms=$(awk -v e="$epoch" -v t="$at" -v s="$time_scale" 'BEGIN { printf "%.0f", e + t * 1000 / s }')
       heal_ms=$(awk -v a="$at_ms" -v v="$value" -v s="$time_scale" 'BEGIN { printf "%.0f", a + v * 1000 / s }')
       (
         while [ "$(date +%s%3N)" -lt "$at_ms" ]; do sleep 0.02; done
-        if [ $kind = cut ]; then
+        if [ "$kind" = cut ]; then
           "$netlab" cut --name "$lab" "$host"
         else
           local h

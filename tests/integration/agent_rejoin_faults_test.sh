@@ -42,7 +42,7 @@ wait_exit monitor 60
 for i in 0 2 1b; do wait_exit "agent$i" 20; done
 wait_until 20 "both diagnoses in the console's history" has_changes 2 '"event":"diagnosis"'
 sleep 1
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 
 # What the restarted agent learned: both faults, each applied before its start (else the
@@ -65,5 +65,4 @@ expect_caught_up_with "$WORK/agent1b.log" "$WORK/run.csv" 1
 has_changes 1 '"alarm_id":"p0/communication/v1".*"state":"raised"' ||
   fail "no communication alarm for the killed vehicle 1"
 expect_paper_c_diagnoses
-STATUS=0
 log "ok"

@@ -24,11 +24,10 @@ summary=$(monitor_summary)
 [[ $summary =~ alarms=([0-9]+) ]] || fail "no monitor summary"
 published=${BASH_REMATCH[1]}
 wait_until 20 "all $published changes in the console's history" has_changes "$published"
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 log "$summary; stored $(history_json | wc -l) of $published"
 [ "$(history_json | wc -l)" -eq "$published" ] || fail "stored $(history_json | wc -l), published $published"
 no_duplicate_changes || fail "an alarm change stored twice or lost"
 [ "$stored_during" -lt "$published" ] || fail "the partition held nothing back: not a partition"
 [ "$(count_json '"event":"diagnosis"')" -eq 2 ] || fail "expected the 2 diagnoses of paper C"
-STATUS=0

@@ -14,7 +14,7 @@ start publisher "$BIN/platoon_publisher" --scenario "$scenario" --duration 58 --
 wait_exit monitor 60
 wait_exit publisher 20
 wait_until 20 "both diagnoses in the console's history" has_changes 2 '"event":"diagnosis"'
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 log "$(monitor_summary)"
 grep -q "roadside spacings from fdi/roadside_scan" "$WORK/monitor.log" ||
@@ -24,5 +24,4 @@ grep -q 'summary: frames=5800 incomplete=0 ' "$WORK/monitor.log" ||
 grep -qE 'summary: .* invalid=0 ' "$WORK/monitor.log" || fail "pieces refused as invalid"
 expect_paper_c_diagnoses
 [ "$(count_json '"level":"communication"')" -eq 0 ] || fail "unexpected communication alarm"
-STATUS=0
 log "ok"

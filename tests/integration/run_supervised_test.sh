@@ -15,7 +15,7 @@ logs=$WORK/launch
   --duration 58 --domain "$DOMAIN" --profile "$PROFILE" --db "$WORK/alarms.sqlite" \
   --build-dir "$build" --no-build --http-port 0 --logs "$logs" >"$WORK/launch.log" 2>&1 &
 launcher=$!
-PIDS+=($launcher)
+PIDS+=("$launcher")
 
 heard() { grep -q "vehicle $1 heard from" "$logs/rsu_monitor.log" 2>/dev/null; }
 for v in 0 1 2; do wait_until 30 "vehicle $v heard" heard "$v"; done
@@ -68,5 +68,4 @@ no_duplicate_changes || fail "a change stored twice or lost across the console's
 # The console stored changes after its restart too (its log is the launcher's output).
 [ "$(grep -c "host console: history in" "$WORK/launch.log")" -eq 2 ] ||
   fail "the console did not start a second time"
-STATUS=0
 log "ok"

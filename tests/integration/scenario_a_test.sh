@@ -8,11 +8,10 @@ start_platoon "$SRC/deploy/scenarios/paper_a.yaml" 12 76
 wait_exit monitor 60
 for i in 0 1 2; do wait_exit "agent$i" 20; done
 sleep 1
-kill -INT "$PID_console"
+kill -INT "${PID_OF[console]}"
 wait_exit console 10
 log "$(monitor_summary)"
 grep -q 'summary: frames=7600 ' "$WORK/monitor.log" || fail "the monitor did not assemble all 7600 frames"
 n=$(count_json .)
 [ "$n" -eq 0 ] || { history_json; fail "expected no alarm, the history has $n changes"; }
-STATUS=0
 log "ok"

@@ -124,7 +124,7 @@ end_paper_c_run_short() {
   wait_exit monitor 60
   local i
   for i in 0 1 2; do wait_exit "agent$i" 20; done
-  kill -INT "$PID_console"
+  kill -INT "${PID_OF[console]}"
   wait_exit console 10
 }
 end_paper_c_run_short
@@ -136,5 +136,4 @@ grep -q "claims vehicle 2 (partition p0_veh_2): its samples are ignored" "$WORK/
 monitor_summary | grep -qE "foreign_writer=[1-9]" || fail "the monitor counted no foreign sample"
 monitor_summary | grep -qE "invalid=0" || fail "the monitor validated (fused) impostor samples"
 [ "$(count_json '"event":"diagnosis')" -eq 0 ] || fail "a diagnosis in a fault-free run"
-STATUS=0
 log "ok"
