@@ -64,9 +64,9 @@ msg::FleetStatus Status() {
   s.monitor_run("run7");
   msg::VehicleStatus v0, v1;
   v0.vehicle_id(0);
-  v0.state("OK");
+  v0.state(msg::VEHICLE_OK);
   v1.vehicle_id(1);
-  v1.state("WARN");
+  v1.state(msg::VEHICLE_WARN);
   s.vehicles({v0, v1});
   s.residual({-0.5, 0.1, 9.0});
   s.threshold({1.0, 0.4});  // one threshold fewer: the ratios stop at the shorter
