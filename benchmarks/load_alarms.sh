@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Communication alarms under CPU load (not a test; issue #13): a fault-free platoon of VEHICLES
+# Communication alarms under CPU load (not a test): a fault-free platoon of VEHICLES
 # agents at TIME_SCALE through rsu_monitor for DURATION s of simulated time, beside HOGS busy
 # loops at nice 0 (0: none); with --stop-agent S, agent 1 is also stopped (SIGSTOP) for S
 # seconds, then continued, every 5 s (a stand-in for an agent starved of CPU); --socket-buffer B

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Monitor stall harness (not a test; issue #13): does a monitor that stops for a while (a
+# Monitor stall harness (not a test): does a monitor that stops for a while (a
 # stand-in for a starved process: SIGSTOP, then SIGCONT) raise communication alarms when it
 # resumes, with no fault? Paper A (fault-free) through rsu_monitor and three vehicle agents at
 # TIME_SCALE; the monitor is stopped 6 times for STOP_S seconds, 2 s apart.

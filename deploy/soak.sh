@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Soak test (issue #13): a platoon of N vehicles at HZ through the rsu_monitor and the
+# Soak test: a platoon of N vehicles at HZ through the rsu_monitor and the
 # host_console (SQLite history), with the console's web page open in headless chromium, for M
 # minutes of wall time; every 10 s it samples each process and fails if memory or open files
 # grow beyond a bound, a process dies or the pipeline stops making progress.

@@ -1,4 +1,4 @@
-# The distributed services (issue #5): vehicle_agent, rsu_monitor, host_console, over the
+# The distributed services: vehicle_agent, rsu_monitor, host_console, over the
 # fdi::idl types. Needs Fast DDS 2.9 (idl/ decides) and SQLite 3 (the console's history).
 if(NOT FDI_HAVE_DDS)
   return()

@@ -1,4 +1,4 @@
-# The detectors at equal false-alarm rates (issue #15, docs/EVALUATION.md "ROC"): each of the
+# The detectors at equal false-alarm rates (docs/EVALUATION.md "ROC"): each of the
 # four system-level detectors at threshold scales from 1/4 to 8 (θ and ε of the adaptive
 # threshold, θ of the fixed one, h of CUSUM and GLR, all × the scale), on the two
 # disturbance-rich bases, fault-free and with four faults that reach the control loop (a GPS

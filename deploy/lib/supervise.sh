@@ -1,5 +1,5 @@
 # shellcheck shell=bash
-# Supervision of the launcher's services (issue #13), as systemd's Restart=on-failure with
+# Supervision of the launcher's services, as systemd's Restart=on-failure with
 # RestartPreventExitStatus=2 would do it. Source it; it defines functions only.
 #
 # supervise NAME CMD...: runs CMD, and again when it fails (an exit status other than 0 and 2,

@@ -124,7 +124,7 @@
          are the same, and used for a topic a profiles file lacks); a writer and a reader
          profile of one topic that could never match are refused at start. Option qos-variant V
          takes TOPIC.V where it exists (shipped: best_effort, for the sensor samples). -->
-    <!-- fdi/sensor_sample: 100 Hz per vehicle; RELIABLE with 50 ms heartbeats: a lost sample is asked for again within the monitor's 0.1 s frame wait (NETLAB.md). MANUAL_BY_TOPIC liveliness, each write asserts it (AUTOMATIC is broken in 2.9); a 0.5 s deadline per vehicle. -->
+    <!-- fdi/sensor_sample: 100 Hz per vehicle; RELIABLE with 50 ms heartbeats: a lost sample is asked for again within the monitor's 0.1 s frame wait (docs/NETWORK.md, "Loss, delay and bandwidth without netem"). MANUAL_BY_TOPIC liveliness, each write asserts it (AUTOMATIC is broken in 2.9); a 0.5 s deadline per vehicle. -->
     <data_writer profile_name="fdi/sensor_sample">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>

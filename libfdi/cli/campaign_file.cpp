@@ -290,8 +290,7 @@ class CampaignReader : io::YamlReader {
     std::optional<double> end;
     if (node["end_s"]) end = Number(node["end_s"], at + ".end_s");
     for (sim::FaultKind kind : kinds) {
-      const bool needs_value = kind != sim::FaultKind::kStuck && kind != sim::FaultKind::kDropout;
-      if (needs_value && !node["magnitude"]) {
+      if (sim::NeedsValue(kind) && !node["magnitude"]) {
         Fail(node, at + ".magnitude",
              std::string("is required for a ") + std::string(sim::FaultKindName(kind)) + " fault");
       }

@@ -7,7 +7,7 @@
 
 namespace fdi::cli {
 
-/// Draws a campaign's figures with gnuplot into `dir` (issue #15) and returns the PNG paths:
+/// Draws a campaign's figures with gnuplot into `dir` and returns the PNG paths:
 /// - roc.png: per detector, its operating points (threshold scales) as detection delay p50 and
 ///   missed detections against false alarms per hour (log scale; 0 drawn at 0.1 /h), so that
 ///   the detectors can be compared at equal false-alarm rates;

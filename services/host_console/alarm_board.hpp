@@ -39,7 +39,7 @@ struct BoardEntry {
 /// each platoon, built from the stored changes and acknowledgements (so a restarted console
 /// shows what it showed before). Not thread-safe: the console's main loop owns it.
 ///
-/// A monitor restart (issue #13): the alarms of the run it ended are closed, never left active.
+/// A monitor restart: the alarms of the run it ended are closed, never left active.
 /// BeginRun gives the changes that record it — each alarm still active in the old run, closed
 /// as monitor_restarted, and the restart itself (p<P>/monitor) — which the console stores in
 /// its history and applies like the monitor's own. Closed but unacknowledged, they stay on the

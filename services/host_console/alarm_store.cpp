@@ -37,7 +37,7 @@ bool HasColumn(SQLite::Database& db, const char* name) {
 
 bool IsLock(int code) { return (code & 0xff) == SQLITE_BUSY || (code & 0xff) == SQLITE_LOCKED; }
 
-// What SQLite's failure to open or read `path` means for the one who asked (issue #13: a
+// What SQLite's failure to open or read `path` means for the one who asked (a
 // read-only file was "not an SQLite database").
 std::string WhyUnreadable(const std::string& path, const SQLite::Exception& e) {
   const int code = e.getExtendedErrorCode();
@@ -120,7 +120,7 @@ AlarmStore::AlarmStore(const std::string& path, StoreAccess access,
     : path_(path), busy_timeout_(busy_timeout), columns_(AlarmChangeSelectList()) {
   const bool read_only = access != StoreAccess::kWrite;
   // Read-only means SQLITE_OPEN_READONLY: `history` and the web console never create a file,
-  // a table or a journal mode (issue #13).
+  // a table or a journal mode.
   const int flags =
       read_only ? SQLite::OPEN_READONLY : SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE;
   try {

@@ -102,7 +102,7 @@ class HostConsoleApp {
   std::optional<std::uint32_t> shown_platoon_;  // whose statuses are shown (config or first)
   std::set<std::uint32_t> other_platoons_;      // statuses of other platoons, said once each
   // Each platoon's monitor as its statuses show it: when the last came, of which run, and
-  // whether that run ended or its monitor went silent (issue #14: a monitor of a fleet that
+  // whether that run ended or its monitor went silent (a monitor of a fleet that
   // stops is reported for every platoon it held).
   struct PlatoonMonitorSeen {
     std::chrono::steady_clock::time_point last{};
@@ -115,6 +115,5 @@ class HostConsoleApp {
   std::chrono::steady_clock::time_point status_received_;
   std::int64_t received_ = 0, stored_ = 0;
 };
-
 
 }  // namespace fdi::services

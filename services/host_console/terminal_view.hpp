@@ -5,12 +5,9 @@
 #include <string>
 
 #include "fdiPubSubTypes.h"
+#include "monitor_silence.hpp"
 
 namespace fdi::services {
-
-/// The terminal's status line says the monitor is silent after this long without a status (the
-/// web console's WebHubOptions::monitor_timeout_s); the console logs it once as well.
-inline constexpr double kMonitorSilentAfter_s = 2.0;
 
 /// An alarm change as the terminal shows it (live, and in `host_console history`'s text):
 /// "RAISED     t=   28.88 s  p0/system/r1 ... system  <message>" (the alarm id padded to 36),

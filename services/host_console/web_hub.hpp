@@ -15,6 +15,7 @@
 
 #include "alarm_board.hpp"
 #include "fdiPubSubTypes.h"
+#include "monitor_silence.hpp"
 
 namespace fdi::services {
 
@@ -31,7 +32,7 @@ struct WebHubOptions {
   double trend_s = 300.0;
   int max_streams = 16;
   std::size_t stream_backlog = 4096;
-  double monitor_timeout_s = 2.0;
+  double monitor_timeout_s = kMonitorSilentAfter_s;
   std::string db;  ///< Shown on the page.
   /// Called (from an HTTP thread) when an acknowledgement waits for the console's loop.
   std::function<void()> wake_console;
@@ -73,7 +74,7 @@ struct AckRequest {
 
 /// The bridge between the console's loop (which owns the DDS readers, the store and the board)
 /// and the HTTP server's threads: the JSON of the current board, of every platoon's status and
-/// trend and of the fleet (issue #14: one console for the platoons of many monitors), the live
+/// trend and of the fleet (one console for the platoons of many monitors), the live
 /// event streams (each follows one platoon's statuses; alarms and the fleet go to all), and
 /// the queue of acknowledgements. Thread-safe.
 class WebHub {

@@ -7,7 +7,7 @@
 
 namespace fdi::services {
 
-/// The platoons one roadside unit watches (`rsu_monitor --fleet FILE`, issue #14), each with
+/// The platoons one roadside unit watches (`rsu_monitor --fleet FILE`), each with
 /// its own scenario (roster, parameters, roadside sensor), run and alarms:
 ///
 ///   platoons:

@@ -18,7 +18,7 @@ namespace fdi::services {
 /// What a frame's roadside spacings z are made of, and so what the assembler waits for beside
 /// the samples: nothing (a replayed log holds them), every vehicle's truth (the roadside sensor
 /// emulated in the monitor), or the tick's one fdi/roadside_scan (a roadside sensor publishing
-/// on its own, as a real RSU's radar: one message per tick instead of n, issue #14).
+/// on its own, as a real RSU's radar: one message per tick instead of n).
 enum class RoadsidePiece { kNone, kVehicleTruth, kScan };
 
 /// The pieces of one tick's frame gathered so far.
@@ -53,11 +53,11 @@ struct PendingFrame {
 /// and truth lost, or a stall longer than the readers' history) is still a tick: it is
 /// released as a frame of missing pieces (nothing_arrived) just before the next tick that did
 /// get pieces, once that one is ready, so that the FDI steps once per tick (its discrete-time
-/// filters assume it) and the gap shows as missing data rather than silently (issue #13: a
+/// filters assume it) and the gap shows as missing data rather than silently (a
 /// monitor once skipped 336 ticks, 3.4 s, with no alarm). At most kMaxFilledTicks in a row;
 /// a longer gap is left out (the FDI's state jumps).
 ///
-/// The frame wait adapts to the network (issue #11): it is 1.5 × the largest lag seen over the
+/// The frame wait adapts to the network: it is 1.5 × the largest lag seen over the
 /// last `kLagWindow` samples — a sample's lag is how long after the first piece of its frame it
 /// arrived, late ones included — within [frame_wait, max_frame_wait]. A network that delays and
 /// reorders (repairs of a reliable stream arrive a round trip after the gap) thus gets frames

@@ -9,7 +9,7 @@
 
 namespace fdi::services {
 
-/// Bridges short network gaps (issue #11: a missing or late sample is a gap, never data, and
+/// Bridges short network gaps (a missing or late sample is a gap, never data, and
 /// one missing vehicle must not throw the whole frame away). A vehicle whose sample is missing
 /// from a released frame gets its last received sample again (its GPS fix not repeated), and a
 /// roadside spacing that is missing because a vehicle's truth or the roadside scan is gets its

@@ -38,7 +38,7 @@ struct FrameWindow {
   std::uint64_t incomplete = 0;
 };
 
-/// Per-vehicle network statistics of the sample stream (issue #11), over a sliding window of
+/// Per-vehicle network statistics of the sample stream, over a sliding window of
 /// wall-clock time (10 s by default) of sample arrivals. No DDS: times and latencies are given.
 ///
 /// **Loss** comes from the writer's sequence numbers (SensorSample.seq, +1 per sample): a

@@ -6,16 +6,12 @@
 
 #include "fdi/common/error.hpp"
 #include "fdi/services/conversions.hpp"
+#include "fdi/services/steady_seconds.hpp"
 #include "fdi/services/topics.hpp"
 
 namespace fdi::services {
 
 namespace {
-
-std::chrono::steady_clock::duration Seconds(double s) {
-  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(s));
-}
 
 // Ticks beyond the run by more than this are impossible (a corrupt or foreign sample).
 constexpr std::int64_t kTickSlack = 1000000;
@@ -55,8 +51,8 @@ PlatoonMonitor::PlatoonMonitor(const PlatoonMonitorOptions& o, const RunSelectio
   if (!(o.max_frame_wait_s >= o.frame_wait_s)) {
     throw InvalidArgument("--max-frame-wait must be ≥ --frame-wait");
   }
-  assembler_ = std::make_unique<FrameAssembler>(n_, roadside_->piece(), Seconds(o.frame_wait_s),
-                                                Seconds(o.max_frame_wait_s));
+  assembler_ = std::make_unique<FrameAssembler>(
+      n_, roadside_->piece(), SteadySeconds(o.frame_wait_s), SteadySeconds(o.max_frame_wait_s));
   logged_frame_wait_s_ = o.frame_wait_s;
   if (!(o.gap_hold_s >= 0.0)) throw InvalidArgument("--gap-hold must be ≥ 0");
   // In double first: a long hold (up to 1e9 s) over a short period does not fit an int.
@@ -72,7 +68,7 @@ PlatoonMonitor::PlatoonMonitor(const PlatoonMonitorOptions& o, const RunSelectio
                                                std::chrono::system_clock::now().time_since_epoch())
                                                .count());
   if (!(o.network_window_s > 0)) throw InvalidArgument("--network-window must be > 0");
-  network_ = std::make_unique<NetworkStats>(n_, Seconds(o.network_window_s));
+  network_ = std::make_unique<NetworkStats>(n_, SteadySeconds(o.network_window_s));
   links_.resize(static_cast<std::size_t>(n_));
   metrics_ = std::make_unique<MonitorMetrics>(registry, n_, platoon_);
   for (int v = 0; v < n_; ++v) {

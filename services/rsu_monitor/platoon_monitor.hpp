@@ -47,7 +47,7 @@ struct PlatoonMonitorOptions {
   double network_window_s = 10.0;
 };
 
-/// One platoon of the roadside unit (DESIGN §1; issue #14: a monitor serves several, each with
+/// One platoon of the roadside unit (DESIGN §1; a monitor serves several, each with
 /// its own roster, schedule, pipeline and alarms): the checks of each piece that arrives
 /// (roster, owner writer, the platoon's schedule, tick and time), the FrameAssembler and the
 /// VehicleLiveness, the roadside spacings of each released frame (RoadsideSource), the libfdi

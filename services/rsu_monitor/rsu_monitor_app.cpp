@@ -10,6 +10,7 @@
 
 #include "fdi/common/error.hpp"
 #include "fdi/services/runtime.hpp"
+#include "fdi/services/steady_seconds.hpp"
 #include "fdi/services/topics.hpp"
 
 namespace fdi::services {
@@ -17,11 +18,6 @@ namespace fdi::services {
 using namespace eprosima::fastdds::dds;
 
 namespace {
-
-std::chrono::steady_clock::duration Seconds(double s) {
-  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(s));
-}
 
 double CpuSeconds() {
   timespec ts{};
@@ -126,7 +122,7 @@ int RsuMonitorApp::Run() {
     }
     return true;
   };
-  // No polling (issue #14): the loop sleeps until a piece arrives (the readers' listeners wake
+  // No polling: the loop sleeps until a piece arrives (the readers' listeners wake
   // it) or the next thing due without one — a frame's wait, a vehicle's silence timeout
   // (PlatoonMonitor::NextDeadline), the next status.
   auto wake_at = Clock::now();
@@ -153,7 +149,7 @@ int RsuMonitorApp::Run() {
     if (now >= next_status) {
       const MonitorMatches m = Matches();
       for (const auto& p : platoons_) p->PublishStatus(now, m);
-      next_status = now + Seconds(config_.status_period_s);
+      next_status = now + SteadySeconds(config_.status_period_s);
     }
     if (all_finished()) break;
     wake_at = next_status;
@@ -166,7 +162,7 @@ int RsuMonitorApp::Run() {
   for (const auto& p : platoons_) p->PublishStatus(Clock::now(), m, /*run_ended=*/true);
   // The last alarms and the statuses that say the run ended reach the consoles before the
   // participant goes (within linger_s for both).
-  const auto linger_end = Clock::now() + Seconds(config_.linger_s);
+  const auto linger_end = Clock::now() + SteadySeconds(config_.linger_s);
   alarm_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(config_.linger_s));
   const double left_s =
       std::max(0.0, std::chrono::duration<double>(linger_end - Clock::now()).count());

@@ -9,7 +9,7 @@ namespace fdi::services {
 /// What the first sample of a vehicle heard again after a silence says of that silence.
 /// The communication alarm is raised at the silence timeout, before anything is known; a
 /// starved or stalled agent, a stream stuck between writer and reader and a dead agent look
-/// the same then. The sample that ends the silence tells them apart (issue #13: communication
+/// the same then. The sample that ends the silence tells them apart (communication
 /// alarms under heavy CPU load with no fault):
 /// - its tick was *written* late against the platoon's schedule: the agent was behind (stalled,
 ///   starved of CPU, or waiting for a neighbour), nothing was on the network to lose;

@@ -5,17 +5,12 @@
 #include <algorithm>
 #include <string>
 
+#include "fdi/services/steady_seconds.hpp"
+
 namespace fdi::services {
 
 using decision::CommunicationChange;
 using decision::EventType;
-
-namespace {
-std::chrono::steady_clock::duration Seconds(double s) {
-  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(s));
-}
-}  // namespace
 
 VehicleLiveness::VehicleLiveness(int vehicles, const LivenessOptions& options)
     : o_(options), vehicles_(static_cast<std::size_t>(vehicles)) {}
@@ -109,13 +104,14 @@ void VehicleLiveness::MeasureTickRate(Clock::time_point now) {
 std::optional<VehicleLiveness::Clock::time_point> VehicleLiveness::NextDeadline(
     Clock::time_point now) const {
   if (!traffic_) return std::nullopt;
-  const auto timeout = Seconds(o_.silence_timeout_s);
+  const auto timeout = SteadySeconds(o_.silence_timeout_s);
   std::optional<Clock::time_point> next;
   const auto consider = [&](Clock::time_point t) {
     if (t > now && (!next || t < *next)) next = t;
   };
   for (const Vehicle& x : vehicles_) {
-    if (x.foreign_pending || x.duplicate) consider(x.foreign_last + Seconds(o_.duplicate_clear_s));
+    if (x.foreign_pending || x.duplicate)
+      consider(x.foreign_last + SteadySeconds(o_.duplicate_clear_s));
     if (x.stale) continue;
     if (x.heard) {
       // Past the timeout, a vehicle is lost once the others go on (a piece wakes the monitor)
@@ -123,7 +119,7 @@ std::optional<VehicleLiveness::Clock::time_point> VehicleLiveness::NextDeadline(
       consider(x.last_heard + timeout);
       consider(x.last_heard + 4 * timeout);
     } else {
-      consider(first_traffic_ + Seconds(o_.startup_grace_s));
+      consider(first_traffic_ + SteadySeconds(o_.startup_grace_s));
     }
   }
   return next;
@@ -132,7 +128,7 @@ std::optional<VehicleLiveness::Clock::time_point> VehicleLiveness::NextDeadline(
 void VehicleLiveness::Check(Clock::time_point now, std::vector<decision::FdiEvent>* changes) {
   if (!traffic_) return;
   MeasureTickRate(now);
-  const auto timeout = Seconds(o_.silence_timeout_s);
+  const auto timeout = SteadySeconds(o_.silence_timeout_s);
   // The ticks the others must have gone on by while a vehicle was silent: a good part of what
   // the timeout allows at the measured pace.
   const auto progressed =
@@ -140,10 +136,10 @@ void VehicleLiveness::Check(Clock::time_point now, std::vector<decision::FdiEven
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
     Vehicle& x = vehicles_[i];
     const int v = static_cast<int>(i);
-    if (x.foreign_pending && now - x.foreign_last > Seconds(o_.duplicate_clear_s)) {
+    if (x.foreign_pending && now - x.foreign_last > SteadySeconds(o_.duplicate_clear_s)) {
       x.foreign_pending = false;  // the other writer stopped before the owner was heard again
     }
-    if (x.duplicate && now - x.foreign_last > Seconds(o_.duplicate_clear_s)) {
+    if (x.duplicate && now - x.foreign_last > SteadySeconds(o_.duplicate_clear_s)) {
       x.duplicate = false;
       changes->push_back(
           CommunicationChange(0.0, EventType::kDuplicateSourceCleared, v,
@@ -156,7 +152,7 @@ void VehicleLiveness::Check(Clock::time_point now, std::vector<decision::FdiEven
       lost =
           silent > timeout && (max_tick_seen_ - x.last_tick >= progressed || silent > 4 * timeout);
     } else {
-      lost = now - first_traffic_ > Seconds(o_.startup_grace_s);
+      lost = now - first_traffic_ > SteadySeconds(o_.startup_grace_s);
     }
     if (!lost) continue;
     x.stale = true;

@@ -7,21 +7,13 @@
 
 #include "fdi/common/error.hpp"
 #include "fdi/services/runtime.hpp"
+#include "fdi/services/steady_seconds.hpp"
 #include "fdi/services/topics.hpp"
 #include "fdiPubSubTypes.h"
 
 namespace fdi::services {
 
 using namespace eprosima::fastdds::dds;
-
-namespace {
-
-StartAgreement::Clock::duration Seconds(double s) {
-  return std::chrono::duration_cast<StartAgreement::Clock::duration>(
-      std::chrono::duration<double>(s));
-}
-
-}  // namespace
 
 StartAgreement::StartAgreement(DdsNode& node, DataWaker& reader_events, Waker& waker,
                                Options options, FaultCommands& faults, PlatoonSchedule& schedule)
@@ -103,7 +95,7 @@ StartAgreement::Clock::time_point StartAgreement::AgreeOnTickZero() {
     Announce(*options_.epoch_unix_ms);
     return to_steady(*options_.epoch_unix_ms);
   }
-  const auto timeout = Seconds(options_.discovery_timeout_s);
+  const auto timeout = SteadySeconds(options_.discovery_timeout_s);
   const int others = options_.vehicles - 1;
   std::optional<StartAnnouncement> found;
   if (options_.vehicle == 0) {
@@ -115,7 +107,7 @@ StartAgreement::Clock::time_point StartAgreement::AgreeOnTickZero() {
     }
     // Agents already running (this agent restarted): their announcements arrive right after
     // their writers match; adopt their schedule instead of starting a new one.
-    if (MatchedWriters(reader_) > 0) found = AwaitAnnouncement(Clock::now() + Seconds(1.0));
+    if (MatchedWriters(reader_) > 0) found = AwaitAnnouncement(Clock::now() + SteadySeconds(1.0));
     if (!found) {
       const std::int64_t epoch =
           UnixMs() + static_cast<std::int64_t>(std::llround(options_.start_lead_s * 1000.0));

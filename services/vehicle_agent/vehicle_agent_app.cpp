@@ -10,6 +10,7 @@
 #include "fdi/io/run_csv_reader.hpp"
 #include "fdi/services/conversions.hpp"
 #include "fdi/services/runtime.hpp"
+#include "fdi/services/steady_seconds.hpp"
 #include "fdi/services/topics.hpp"
 #include "fdi/sim/simulated_vehicle.hpp"
 #include "past_replay.hpp"
@@ -18,14 +19,6 @@ namespace fdi::services {
 
 using namespace eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
-
-namespace {
-
-Clock::duration Seconds(double s) {
-  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
-}
-
-}  // namespace
 
 VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config) : config_(std::move(config)) {
   if (!(config_.time_scale > 0.0) || !std::isfinite(config_.time_scale)) {
@@ -95,7 +88,7 @@ VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config) : config_(std::move(
 }
 
 void VehicleAgentApp::WaitForDiscovery(int neighbours) {
-  const auto timeout = Seconds(config_.discovery_timeout_s);
+  const auto timeout = SteadySeconds(config_.discovery_timeout_s);
   const auto start = Clock::now();
   if (!WaitForMatch(sample_writer_, 1, timeout)) {
     spdlog::warn("no monitor matched within {} s; starting anyway", config_.discovery_timeout_s);
@@ -191,7 +184,7 @@ int VehicleAgentApp::RunSimulation() {
   bool behind = joined_late;
   std::int64_t unpublished = 0;
   for (std::int64_t k = 0; k < ticks_; ++k) {
-    const Clock::time_point due = epoch + Seconds(static_cast<double>(k) * wall_period_s);
+    const Clock::time_point due = epoch + SteadySeconds(static_cast<double>(k) * wall_period_s);
     const auto now = Clock::now();
     if (behind && due >= now) {
       behind = false;
@@ -204,7 +197,7 @@ int VehicleAgentApp::RunSimulation() {
     // not published: the monitor released its frame long ago (it waits at most
     // --max-frame-wait, 1 s) and the neighbours are past it. Catching up is then simulation
     // alone, not a burst of thousands of late samples on the network.
-    const bool stale = now - due > Seconds(kStaleTickS);
+    const bool stale = now - due > SteadySeconds(kStaleTickS);
     if (!SleepUntil(due)) break;
     const double t = static_cast<double>(k) * sc.period_s;
     const sim::VehicleTruth& truth = vehicle.truth();
@@ -219,7 +212,7 @@ int VehicleAgentApp::RunSimulation() {
       // delay longer than the tick period made every agent wait at every tick: the agents
       // drifted apart by seconds and the monitor's frames lost whole vehicles.)
       neighbours_->WaitFor(
-          k, due + Seconds(config_.neighbour_wait_s), config_.neighbour_wait_s,
+          k, due + SteadySeconds(config_.neighbour_wait_s), config_.neighbour_wait_s,
           [this] { DrainTruth(); }, [this](Clock::time_point until) { waker_.WaitUntil(until); });
     }
     start_->DrainAnnouncements();
@@ -258,7 +251,7 @@ int VehicleAgentApp::RunReplay() {
       throw InvalidArgument(*config_.replay + " has " + std::to_string(reader.vehicles()) +
                             " vehicles, the scenario " + std::to_string(n_));
     }
-    if (!SleepUntil(epoch + Seconds(static_cast<double>(frame.tick) * wall_period_s))) break;
+    if (!SleepUntil(epoch + SteadySeconds(static_cast<double>(frame.tick) * wall_period_s))) break;
     start_->DrainAnnouncements();
     faults_->ApplyOwnPast(frame.tick, Target());
     DrainFaultCommands(frame.tick, frame.t_s);

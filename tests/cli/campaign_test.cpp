@@ -1,4 +1,4 @@
-// `fdi evaluate --campaign` (issue #15) as a user runs it, on a tiny grid: the rows written (one
+// `fdi evaluate --campaign` as a user runs it, on a tiny grid: the rows written (one
 // per run, deterministic whatever the number of jobs), a resumed campaign running only what it
 // lacks (a row cut short included), the summary recomputed here from the rows equal to the
 // printed one, what the theory promises of the runs (a fault-free platoon raises nothing, a

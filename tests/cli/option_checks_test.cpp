@@ -1,4 +1,4 @@
-// The command-line checks shared by the fdi tool and the services (issue #13): what CLI11's own
+// The command-line checks shared by the fdi tool and the services: what CLI11's own
 // validators let through (NaN, a negative seed, an unknown log level) is refused with a message
 // naming the option.
 #include "fdi/cli/option_checks.hpp"

@@ -72,7 +72,7 @@ TEST_F(IsolatorTest, NoSignatureWithinTheDecisionWaitIsTheFollowersActuator) {
   const double wait = iso_.options().decision_wait_s;
   EXPECT_GE(d[0].t_s, alarm + wait - 1e-9);
   EXPECT_LT(d[0].t_s, alarm + wait + kT + 1e-9);
-  EXPECT_LE(d[0].t_s - d[0].onset_s, 1.5) << "issue #10: within 1.5 s of the system alarm";
+  EXPECT_LE(d[0].t_s - d[0].onset_s, 1.5) << "within 1.5 s of the system alarm";
 }
 
 TEST_F(IsolatorTest, ASignatureCompletedWithinTheWaitIsNoActuator) {
@@ -136,7 +136,7 @@ TEST_F(IsolatorTest, EveryResidualInAlarmIsTheLeader) {
 
 // Every residual crossing together with a follower's own signature behind each one (vehicle 1's
 // front IR, vehicle 2's right encoder) is two faults, not the leader: what a monitor started
-// mid-run sees when two faults are present at its first decision (issue #13: it said "vehicle 0
+// mid-run sees when two faults are present at its first decision (it said "vehicle 0
 // actuator" beside the two right diagnoses).
 TEST_F(IsolatorTest, EveryResidualExplainedByItsOwnFollowerIsNoLeaderCase) {
   RaiseSystem(0);

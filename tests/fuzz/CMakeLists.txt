@@ -1,4 +1,4 @@
-# libFuzzer targets (issue #13; docs/ROBUSTNESS.md, "Fuzzing"; run by deploy/fuzz.sh). Built
+# libFuzzer targets (docs/ROBUSTNESS.md, "Fuzzing"; run by deploy/fuzz.sh). Built
 # with FDI_BUILD_FUZZERS=ON and clang: the project's code is instrumented by the top-level
 # CMakeLists (fuzzer-no-link, address, undefined); each target here links libFuzzer's main.
 # One file per target, each saying what it exercises; seed corpora in corpus/<target>/.

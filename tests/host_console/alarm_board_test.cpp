@@ -116,7 +116,7 @@ TEST(AlarmBoard, ANewMonitorRunSwitchesThatPlatoonOnly) {
   EXPECT_EQ(StateOf(b, "p0/system/r1"), IsaState::kUnacknowledged);
 }
 
-// Issue #13: a restarted monitor's run closes the alarms the dead run left active, with one
+// A restarted monitor's run closes the alarms the dead run left active, with one
 // change each and one for the restart, all stored and applied like the monitor's own.
 TEST(AlarmBoard, ARestartedMonitorsRunClosesTheOldRunsActiveAlarms) {
   AlarmBoard b;

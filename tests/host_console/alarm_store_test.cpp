@@ -157,7 +157,7 @@ class LockHolder {
   std::thread thread_;
 };
 
-// Issue #13: a history locked by another process stopped the console at the first alarm. A
+// A history locked by another process stopped the console at the first alarm. A
 // lock shorter than the busy timeout (5 s) is waited out: every change stored.
 TEST(HistoryWriter, AShortLockIsWaitedOut) {
   const std::string db = TempDb("short_lock");
@@ -232,7 +232,7 @@ TEST(HistoryWriter, HoldingMoreThanItsBoundIsAnErrorNamingTheFile) {
   EXPECT_EQ(writer.held().size(), 4u);
 }
 
-// Issue #13: `history` on a read-only file said "not an SQLite database". It opens the file
+// `history` on a read-only file said "not an SQLite database". It opens the file
 // read-only: it reads a 0444 file and writes nothing to it, nor beside it (as root, where 0444
 // stops no write, the file's bytes and time tell: a writing open would have switched the
 // rollback-journal history to WAL, and a read-only WAL open would have made a -wal and -shm).
@@ -304,7 +304,7 @@ TEST(AlarmStore, HistoryReadsAFileTheConsoleHasOpen) {
   EXPECT_EQ(reader.Count(), 2);
 }
 
-// Issue #13: `history` on an unrelated SQLite file added the console's tables to it and
+// `history` on an unrelated SQLite file added the console's tables to it and
 // switched it to WAL. It says the file is not a history (exit 2) and leaves it byte for byte.
 TEST(AlarmStore, HistoryLeavesAnUnrelatedSqliteFileAsItWas) {
   const std::string db = TempDb("unrelated");

@@ -1,5 +1,5 @@
 // The times `host_console history --since/--until` (and the web API's ?since=/&until=) take
-// (issue #13): Unix seconds or ISO-8601 UTC within 1970 .. 9999; anything else, 1e300 or NaN
+//: Unix seconds or ISO-8601 UTC within 1970 .. 9999; anything else, 1e300 or NaN
 // included, is refused rather than read as "every row".
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The console's loop (services/host_console/host_console_app.hpp) with DDS in process: alarm
 // changes that arrive while another process holds the history locked for longer than the busy
-// timeout are held and stored once it lets go (issue #13: the console exited at the first
+// timeout are held and stored once it lets go (the console exited at the first
 // alarm). A domain of its own, so that nothing else on the host is heard.
 #include "host_console_app.hpp"
 

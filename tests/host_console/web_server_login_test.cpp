@@ -395,7 +395,7 @@ bool ClosedWithin(int fd, std::chrono::milliseconds within) {
   }
 }
 
-// Issue #13 over TLS: connections that never finish a handshake, and a request sent a byte at
+// Connections that never finish a handshake, and a request sent a byte at
 // a time through TLS, hold no worker past request_timeout; the others are served meanwhile.
 TEST_F(LoginServerTest, SilentAndSlowTlsClientsDoNotStarveTheOthers) {
   WebServerOptions o = options_;

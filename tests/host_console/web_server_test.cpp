@@ -395,7 +395,7 @@ msg::FleetStatus StatusOf(std::uint32_t platoon, double t_s, int vehicles) {
   return s;
 }
 
-// Issue #14: one console for a fleet. /api/fleet lists every platoon heard, by status or by
+// One console for a fleet. /api/fleet lists every platoon heard, by status or by
 // alarm, each with its monitor's liveness, vehicle states and alarm counts; a platoon's monitor
 // that falls silent is silent there, the others live.
 TEST_F(WebServerTest, TheFleetListsEveryPlatoonWithItsMonitorStatesAndAlarms) {
@@ -563,7 +563,7 @@ TEST_F(WebServerTest, ASecondServerOnTheSamePortIsRefusedClearly) {
   }
 }
 
-// Issue #13: fifty connections that send nothing took every worker and /api/state waited 8 s
+// Fifty connections that send nothing took every worker and /api/state waited 8 s
 // (httplib kept each idle connection for its keep-alive timeout, 24 workers). The API answers
 // beside them within 2 s.
 TEST_F(WebServerTest, IdleConnectionsDoNotStarveTheApi) {
@@ -588,7 +588,7 @@ TEST_F(WebServerTest, IdleConnectionsDoNotStarveTheApi) {
   for (int fd : idle) ::close(fd);
 }
 
-// Issue #13: fifty slowloris connections (a request sent a byte at a time) made /api/state
+// Fifty slowloris connections (a request sent a byte at a time) made /api/state
 // time out for 40 s. The API answers beside them within 2 s.
 TEST_F(WebServerTest, SlowlorisConnectionsDoNotStarveTheApi) {
   std::vector<int> slow;
@@ -728,7 +728,7 @@ TEST_F(WebServerTest, OneClientAddressHoldsAtMostItsConnections) {
   for (int fd : held) ::close(fd);
 }
 
-// Issue #13: an acknowledgement with `Content-Length: abc` was taken as one without a body.
+// An acknowledgement with `Content-Length: abc` was taken as one without a body.
 // A length that is not digits, two different lengths, or a length beside Transfer-Encoding
 // are 400s (the API's JSON error), and the connection is closed.
 TEST_F(WebServerTest, AMalformedContentLengthIs400) {
@@ -760,7 +760,7 @@ TEST_F(WebServerTest, AMalformedContentLengthIs400) {
   EXPECT_EQ(board_.Find("p0/system/r1")->state(), IsaState::kAcknowledged);
 }
 
-// Issue #13: /index.html%00.js served index.html (as JavaScript). Paths with control
+// /index.html%00.js served index.html (as JavaScript). Paths with control
 // characters or `..` serve no file: 400, the API's JSON error.
 TEST_F(WebServerTest, PathsWithControlCharactersOrDotDotServeNoFile) {
   const std::vector<std::string> paths{"/index.html%00.js",
@@ -788,7 +788,7 @@ TEST_F(WebServerTest, PathsWithControlCharactersOrDotDotServeNoFile) {
   EXPECT_EQ(r->status, 200);
 }
 
-// Issue #13: a 1000-row request answered 618 kB. At most 500 rows a request (the default);
+// A 1000-row request answered 618 kB. At most 500 rows a request (the default);
 // a larger limit is a 400 that says so.
 TEST_F(WebServerTest, HistoryIsCappedAt500RowsARequest) {
   for (std::uint64_t seq = 10; seq < 610; ++seq) {

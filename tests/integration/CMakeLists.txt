@@ -1,4 +1,4 @@
-# Multi-process tests over real Fast DDS transports (issue #5): each script starts real
+# Multi-process tests over real Fast DDS transports: each script starts real
 # vehicle_agent / rsu_monitor / host_console processes on a DDS domain of its own.
 if(NOT FDI_HAVE_DDS)
   return()
@@ -29,7 +29,7 @@ fdi_add_dds_test(scenario_c scenario_c_test.sh)
 fdi_add_dds_test(scenario_a scenario_a_test.sh)
 fdi_add_dds_test(agent_silence agent_silence_test.sh)
 fdi_add_dds_test(agent_rejoin agent_rejoin_test.sh)
-# A restarted agent replays the faults commanded at run time before its restart (issue #13).
+# A restarted agent replays the faults commanded at run time before its restart.
 fdi_add_dds_test(agent_rejoin_faults agent_rejoin_faults_test.sh)
 fdi_add_dds_test(twelve_vehicles twelve_vehicles_test.sh)
 # 20 agents in real time beside 16 busy loops: no communication alarm (about 50 s).
@@ -38,19 +38,19 @@ set_tests_properties(integration.cpu_overload PROPERTIES TIMEOUT 240)
 fdi_add_dds_test(rogue_participant rogue_participant_test.sh)
 fdi_add_dds_test(rogue_before_start rogue_before_start_test.sh)
 fdi_add_dds_test(console_restart console_restart_test.sh)
-# A shared-memory participant killed hard and started again hears its live peers (issue #13).
+# A shared-memory participant killed hard and started again hears its live peers.
 fdi_add_dds_test(shm_restart shm_restart_test.sh)
 # A monitor killed and restarted mid-run: the old run's alarms closed, the restart recorded, the
-# new run warmed up from its first frame (issue #13).
+# new run warmed up from its first frame.
 fdi_add_dds_test(monitor_restart monitor_restart_test.sh)
-# The console killed hard 20 times during paper C: nothing lost, nothing twice (issue #13).
+# The console killed hard 20 times during paper C: nothing lost, nothing twice.
 fdi_add_dds_test(console_kill_cycles console_kill_cycles_test.sh)
 fdi_add_dds_test(replay replay_test.sh)
-# The roadside sensor as its own publisher: one scan per tick instead of every truth (issue #14).
+# The roadside sensor as its own publisher: one scan per tick instead of every truth.
 fdi_add_dds_test(roadside_scan roadside_scan_test.sh)
-# One monitor for three platoons (rsu_monitor --fleet, issue #14).
+# One monitor for three platoons (rsu_monitor --fleet).
 fdi_add_dds_test(fleet_monitor fleet_monitor_test.sh)
-# Two monitors share three platoons; one is killed and reported for its platoon (issue #14).
+# Two monitors share three platoons; one is killed and reported for its platoon.
 fdi_add_dds_test(fleet_two_monitors fleet_two_monitors_test.sh)
 fdi_add_dds_test(fault_command fault_command_test.sh)
 fdi_add_dds_test(tick_zero tick_zero_test.sh)
@@ -59,9 +59,9 @@ fdi_add_dds_test(tick_zero tick_zero_test.sh)
 fdi_add_dds_test(web_console web_console_test.sh)
 fdi_add_dds_test(web_console_load web_console_load_test.sh)
 # The console of a fleet: 10 platoons × 20 vehicles from one monitor, the fleet list, the
-# drill-down to the faulty platoon, its heat map and compact view (issue #14).
+# drill-down to the faulty platoon, its heat map and compact view.
 fdi_add_dds_test(web_console_fleet web_console_fleet_test.sh)
-# The web console over HTTPS with an operator login (issue #12): accounts, refusals beyond
+# The web console over HTTPS with an operator login: accounts, refusals beyond
 # loopback, scenario C in chromium logged in, plain HTTP on the TLS port refused.
 fdi_add_dds_test(web_console_tls web_console_tls_test.sh)
 # Prometheus metrics: the real prometheus server on loopback scrapes the monitor and the console
@@ -91,7 +91,7 @@ fdi_add_dds_test(run_lab_site run_lab_site_test.sh)
 foreach(loss 5 20 40)
   fdi_add_dds_test(lab_loss_${loss} lab_loss_test.sh ENV LAB_LOSS=${loss})
 endforeach()
-# DDS Security (issue #12): paper C in the lab with every service secure (run.sh --lab --secure).
+# DDS Security: paper C in the lab with every service secure (run.sh --lab --secure).
 fdi_add_dds_test(run_lab_secure run_lab_test.sh ENV LAB_SECURE=1)
 # Bad security documents: every service exits 2 naming the file and the reason.
 fdi_add_dds_test(secure_documents secure_documents_test.sh)
@@ -108,7 +108,7 @@ fdi_add_dds_test(run_supervised run_supervised_test.sh)
 add_test(NAME deploy.systemd_units COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/systemd_units_test.sh)
 set_tests_properties(deploy.systemd_units PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77
   ENVIRONMENT "FDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};FDI_BIN=${PROJECT_BINARY_DIR}/bin")
-# Bad input by hand (issue #13): malformed scenarios (a run of 1e17 s, a period of 1 ns, a 2 MiB
+# Bad input by hand: malformed scenarios (a run of 1e17 s, a period of 1 ns, a 2 MiB
 # file) and command-line values (--log-level bogus, --seed -1, NaN and infinite times, history
 # --since 1e300) given to fdi and the three services: exit 2 with the reason, never a signal or
 # a hang. Every process stops before DDS, so it need not run alone.
@@ -117,7 +117,7 @@ set_tests_properties(integration.bad_input PROPERTIES
   TIMEOUT 120
   LABELS integration
   ENVIRONMENT "FDI_BIN=${PROJECT_BINARY_DIR}/bin;FDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};FDI_TEST_PROFILE=default;TEST_NAME=bad_input")
-# The soak script (issue #13), 2 minutes: deploy/soak.sh --minutes 2 (20 agents at 100 Hz, the
+# The soak script, 2 minutes: deploy/soak.sh --minutes 2 (20 agents at 100 Hz, the
 # monitor, the console and its page in chromium) passes with its CSV and plot; the bounds' failure
 # path on that CSV; a killed agent and a stopped monitor fail two short runs live. The longer
 # soaks are run by hand (docs/ROBUSTNESS.md, "Soak").

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A restarted agent replays the faults commanded at run time before its restart (issue #13):
+# A restarted agent replays the faults commanded at run time before its restart:
 # paper A at time-scale 2 is given paper C's two faults by `host_console fault` at 2 s of
 # simulated time (vehicle 1's front IR 8 cm short from 28 s, vehicle 2's right encoder half its
 # speed from 53 s), run for 66 s (before its speed dip: with both faults active the dip adds

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Bad input found by hand (issue #13): every malformed scenario and command-line value given to
+# Bad input found by hand: every malformed scenario and command-line value given to
 # the real binaries (fdi, vehicle_agent, rsu_monitor, host_console) ends with exit status 2 and
 # a message naming what is wrong, within seconds: never a signal (a crash), never 0, never a
 # run that does not end. No DDS traffic: each process stops before it makes a participant (the
@@ -110,7 +110,7 @@ expect_refused "--gap-hold: must be a finite number" \
   "${MONITOR[@]}" --scenario "$SCENARIO" --gap-hold -0.1
 expect_refused "--startup-grace: must be a finite number" \
   "${MONITOR[@]}" --scenario "$SCENARIO" --startup-grace inf
-# A monitor of several platoons (issue #14): the fleet file's mistakes name its line and key;
+# A monitor of several platoons: the fleet file's mistakes name its line and key;
 # neither --scenario nor --fleet, or both, are refused.
 printf 'platoons:\n  - {platoon: 0, scenario: %s}\n  - {platoon: 0, scenario: %s}\n' \
   "$SCENARIO" "$SCENARIO" >"$WORK/fleet_twice.yaml"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The console killed hard 20 times during paper C (issue #13): at random moments (0.3–1.5 s
+# The console killed hard 20 times during paper C: at random moments (0.3–1.5 s
 # after each start: before it matched, while alarms arrive, right after a web acknowledgement),
 # each time restarted on the same SQLite file, without cleaning shared memory by hand (the
 # default profile: a restarted console must not stay deaf). After the run the history holds

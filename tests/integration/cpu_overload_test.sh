@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# CPU overload (issue #13: communication alarms under heavy CPU load with no fault): 20 agents
+# CPU overload (communication alarms under heavy CPU load with no fault): 20 agents
 # at 100 Hz in real time, the monitor and the console beside 16 busy loops at nice 0 on the
 # test machine's cores (2 in CI; load average ≈ 20), follower 7's front range finder biased
 # from 12 s. No vehicle is called silent (no communication alarm), the fault is diagnosed and

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# One monitor serves three platoons (issue #14: rsu_monitor --fleet): each platoon published by
+# One monitor serves three platoons (rsu_monitor --fleet): each platoon published by
 # its own platoon_publisher (--platoon P, one roadside scan per tick), each with its own roster,
 # schedule, pipeline and alarms. The console's history has each platoon's diagnoses under that
 # platoon and no other: platoon 0 paper C's two, platoon 1 (paper A, fault-free) none,

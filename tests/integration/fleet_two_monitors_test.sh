@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Two monitors share a fleet of three platoons (issue #14): monitor A serves platoons 0 and 1,
+# Two monitors share a fleet of three platoons: monitor A serves platoons 0 and 1,
 # monitor B platoon 2 (each its fleet file; a monitor subscribes to its platoons' partitions
 # only). Paper C in every platoon, each from its own platoon_publisher. The console (showing
 # platoon 1's status, --platoon 1) stores every platoon's alarms under its platoon. Monitor B

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A monitor killed and restarted mid-run (issue #13): paper C at time-scale 4; the monitor is
+# A monitor killed and restarted mid-run: paper C at time-scale 4; the monitor is
 # killed (SIGKILL) at t ≈ 35 s, after vehicle 1's front IR diagnosis, and a new one started on
 # the running platoon. The console records the restart (one p0/monitor change) and closes every
 # alarm the dead run left active (one monitor_restarted change each, in the new run) instead of

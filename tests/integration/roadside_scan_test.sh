@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The roadside sensor as its own publisher (issue #14): paper scenario C from one
+# The roadside sensor as its own publisher: paper scenario C from one
 # platoon_publisher that writes one fdi/roadside_scan per tick instead of every vehicle's truth,
 # and a monitor that takes its spacings from the scans (--roadside scan, no truth reader). The
 # console's history ends with exactly the two diagnoses of DESIGN §7, every frame complete.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A rogue participant that starts before the agents (issue #13): it publishes garbage claiming
+# A rogue participant that starts before the agents: it publishes garbage claiming
 # vehicle 1 (rogue_publisher: ticks 0, 1, 2 … as fast as it can, NaN and absurd values) while the
 # monitor waits for its platoon, and goes on through the whole run. The monitor ignores samples
 # until a tick 0 is announced on fdi/platoon_start, then refuses every piece ahead of that

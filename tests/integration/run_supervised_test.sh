@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Supervision in the main job (issue #13): `deploy/run.sh` runs paper C at time-scale 4; vehicle
+# Supervision in the main job: `deploy/run.sh` runs paper C at time-scale 4; vehicle
 # agent 1 is killed (SIGKILL) and the console aborted (SIGABRT) mid-run. The launcher restarts
 # both after its back-off, with a line each; the restarted agent is heard again (the monitor
 # lets its new writer take the vehicle over), the communication alarm it caused is raised and

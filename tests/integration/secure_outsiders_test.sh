@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# DDS Security against outsiders and impersonation (issue #12). A secure platoon (paper C) runs
+# DDS Security against outsiders and impersonation. A secure platoon (paper C) runs
 # while outsiders listen and publish on its domain: a participant without security, one whose
 # certificates come from another CA with the very same subjects, and one with a certificate of
 # the platoon's CA but permissions signed by a CA of its own (granting itself everything).

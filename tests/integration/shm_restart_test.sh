@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A participant restarted after `kill -9` on the shared-memory transport hears its live peers
-# (issue #13). Fast DDS 2.9 caches a shared-memory port it opened by number: a process that
+#. Fast DDS 2.9 caches a shared-memory port it opened by number: a process that
 # outlived a killed one writes to the dead port's memory until it happens to regenerate it, so
 # a participant that re-created the port on the same number at once heard nothing (measured
 # with the janitor that removed every dead port at start: 7 of 10 cycles under 300 samples, 5

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The soak script (issue #13), short: `deploy/soak.sh --minutes 2` (20 vehicle agents at 100 Hz —
+# The soak script, short: `deploy/soak.sh --minutes 2` (20 vehicle agents at 100 Hz —
 # 8 until 2026-12-23: with the kernel's 208 KiB UDP buffers the 2-core CI machine did not carry
 # 20, 100 % of the frames incomplete; with the services' 4 MiB it does, docs/ROBUSTNESS.md —
 # the monitor, the console with its history, the page in headless chromium) passes, with a CSV

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The web console of a fleet (issue #14): 10 platoons × 20 vehicles, one rsu_monitor --fleet,
+# The web console of a fleet: 10 platoons × 20 vehicles, one rsu_monitor --fleet,
 # each platoon from its own platoon_publisher (one roadside scan per tick), at a quarter of real
 # time (10 × 20 × 25 = 5000 samples/s: 20 000 do not fit on a 2-core machine beside a browser);
 # platoon 4 has follower 7's front IR fault. In headless chromium (tests/web/console_fleet.mjs):

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The web console beyond loopback (issue #12): HTTPS and an operator login. Operator accounts
+# The web console beyond loopback: HTTPS and an operator login. Operator accounts
 # made with `host_console user add` (mode 0600; a duplicate, an empty password and a file open
 # to others refused), a throwaway self-signed certificate made with openssl; the console
 # refuses 0.0.0.0 without TLS or without accounts, and a key that is not the certificate's

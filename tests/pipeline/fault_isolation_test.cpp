@@ -77,7 +77,7 @@ TEST_P(FaultIsolation, NamesTheRightVehicleAndComponent) {
   EXPECT_EQ(d.size(), 1u) << Describe(events);
   EXPECT_EQ(d[0].type, EventType::kDiagnosis) << Describe(events);
   if (c.component == Component::kActuator) {
-    // Issue #10: an actuator (or leader) fault is concluded within 1.5 s of its system alarm,
+    // An actuator (or leader) fault is concluded within 1.5 s of its system alarm,
     // the component residuals' response bound, not after the whole ±5 s window.
     EXPECT_LE(d[0].t_s - d[0].onset_s, 1.5) << Describe(events);
   }

@@ -1,5 +1,5 @@
 // A pipeline that starts mid-run (a restarted RSU monitor, a recorded log cut anywhere) warms
-// up from its first frame, as one started at t = 0 does (issue #13): with the warm-up counted
+// up from its first frame, as one started at t = 0 does: with the warm-up counted
 // from absolute time, a monitor restarted at 40 s of paper C decided on unsettled residuals at
 // once (a false R5 and "vehicle 2 gps" in 1 of 3 runs; offline, a log cut at tick 4000 gave
 // "vehicle 2 gps").

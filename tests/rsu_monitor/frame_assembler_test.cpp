@@ -223,7 +223,7 @@ TEST(FrameAssembler, TheFrameWaitAdaptsToLatePiecesWithinItsBounds) {
   EXPECT_EQ(a.frame_wait(), 100ms);
 }
 
-// Ticks of which nothing at all arrived are still ticks (issue #13: 336 ticks skipped with no
+// Ticks of which nothing at all arrived are still ticks (336 ticks skipped with no
 // alarm): released empty, in order, once the next tick with pieces is ready.
 TEST(FrameAssembler, TicksOfWhichNothingArrivedAreReleasedEmptyInOrder) {
   FrameAssembler a(2, RoadsidePiece::kNone, 100ms);

@@ -56,7 +56,7 @@ TEST_F(VehicleLivenessTest, AVehicleSilentWhileTheOthersGoOnIsLostOnceAndRestore
   EXPECT_FALSE(l_.stale(1));
 }
 
-// The sample that ends a silence says why it was silent (issue #13: alarms under CPU load with
+// The sample that ends a silence says why it was silent (alarms under CPU load with
 // no fault): the restoration names the cause, and the silences are counted by cause.
 TEST_F(VehicleLivenessTest, TheRestorationSaysWhatTheSampleThatEndsTheSilenceShows) {
   Run(-1, 1s);
@@ -179,7 +179,7 @@ TEST_F(VehicleLivenessTest, AnotherWriterOfASilentVehicleIsNoDuplicateSource) {
                                              EventType::kDuplicateSource}));
 }
 
-// An agent restarted faster than the silence timeout (issue #13, seen in agent_rejoin: its first
+// An agent restarted faster than the silence timeout (seen in agent_rejoin: its first
 // sample 0.19 s after the kill): the new writer speaks while the dead owner is not yet called
 // silent. The owner is never heard again, so no duplicate source; the vehicle is lost as it is.
 TEST_F(VehicleLivenessTest, AWriterThatSpeaksAfterTheOwnerFellSilentIsNoDuplicateSource) {

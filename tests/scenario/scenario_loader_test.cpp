@@ -122,7 +122,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"negative_duration",
                 "name: t\nduration_s: -5\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 3}\n", 2,
                 "duration_s", "must be positive"},
-        // Issue #13: a run too long to be finite in practice, or a period that makes it so.
+        // A run too long to be finite in practice, or a period that makes it so.
         BadCase{"huge_duration",
                 "name: t\nduration_s: 1e17\nperiod_s: 0.01\nseed: 1\nplatoon: {vehicles: 3}\n", 2,
                 "duration_s", "at most 1e9 ticks of period_s"},
@@ -187,7 +187,7 @@ TEST(ScenarioLoader, VehicleOverrideConflictsWithAList) {
   EXPECT_NE(std::string(e.what()).find("(--vehicles 5)"), std::string::npos) << e.what();
 }
 
-// A scenario file over 1 MiB is refused before it is parsed (issue #13: a 50 MB file kept a
+// A scenario file over 1 MiB is refused before it is parsed (a 50 MB file kept a
 // service loading for minutes); so is a device that never ends.
 TEST(ScenarioLoader, FileOverOneMebibyteIsRefusedBeforeParsing) {
   const std::string path = ::testing::TempDir() + "/huge_scenario.yaml";

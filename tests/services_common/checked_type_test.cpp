@@ -1,4 +1,4 @@
-// CheckedPubSubType (issue #13): the generated type support throws Fast CDR's BadParamException
+// CheckedPubSubType: the generated type support throws Fast CDR's BadParamException
 // out of deserialize() for a bool byte other than 0 or 1 (cdr_fuzzer's first finding: a sample
 // whose gps_fresh byte is 0xff); the services' type support drops such a payload instead.
 #include "fdi/services/checked_type.hpp"

@@ -1,4 +1,4 @@
-// The command-line side of services/common's runtime (issue #13): the options every service
+// The command-line side of services/common's runtime: the options every service
 // shares refuse bad values, LoadRun and CheckWallClockLength bound what a run may ask for.
 #include "fdi/services/runtime.hpp"
 

@@ -1,7 +1,7 @@
 // RemoveZombieShmFiles (services/common/shm_janitor.hpp): the shared-memory segments of dead
 // participants are removed with their lock files; their ports too, unless a live process still
 // maps one (it writes to it: a participant re-created on that port number would not hear it;
-// issue #13). Live files and every other file are left alone.
+//). Live files and every other file are left alone.
 #include "fdi/services/shm_janitor.hpp"
 
 #include <fcntl.h>

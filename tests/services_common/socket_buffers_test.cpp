@@ -1,4 +1,4 @@
-// Socket buffers (issue #13: communication alarms under CPU load): every UDP transport that
+// Socket buffers (communication alarms under CPU load): every UDP transport that
 // leaves its buffers to the kernel gets the services' size (a profile's own size is kept, shared
 // memory has none); a participant's UDP sockets really have it, up to the kernel's cap; a cap
 // below the size asked for is said with the sysctl that lifts it.

@@ -66,7 +66,7 @@ TEST(TopicQosTest, TheShippedProfilesOfEveryTopicAreTheBuiltInQos) {
 
 TEST(TopicQosTest, HeartbeatsAreExplicitAndFastOnTheVehicleStreams) {
   DdsNode node(TestNode());
-  // NETLAB.md: Fast DDS's 3 s default makes every loss cost seconds.
+  // docs/NETWORK.md: Fast DDS's 3 s default makes every loss cost seconds.
   EXPECT_EQ(node.TopicQosOf(kSensorSampleTopic).writer.reliable_writer_qos().times.heartbeatPeriod,
             eprosima::fastrtps::Duration_t(0, 50000000));
   EXPECT_EQ(node.TopicQosOf(kAlarmTopic).writer.reliable_writer_qos().times.heartbeatPeriod,

@@ -1,4 +1,4 @@
-// SimulationConfig's bounds on the period and the run length (issue #13): a run of any valid
+// SimulationConfig's bounds on the period and the run length: a run of any valid
 // config is finite and its tick count fits 64 bits.
 #include "fdi/sim/simulation_config.hpp"
 

@@ -1,5 +1,5 @@
 // FaultLog: the platoon's run-time faults, held by every agent and carried by its
-// fdi/platoon_start announcements, so that an agent restarted later replays them (issue #13).
+// fdi/platoon_start announcements, so that an agent restarted later replays them.
 #include "fault_log.hpp"
 
 #include <gtest/gtest.h>

@@ -107,7 +107,7 @@ TEST(TickZeroTest, AnAnnouncedTickZeroOutsideTwoThousandToThreeThousandIsRefused
   }
 }
 
-// --epoch (issue #13): a value that cannot be this run's tick 0 is refused before the agent
+// --epoch: a value that cannot be this run's tick 0 is refused before the agent
 // makes its participant, with what is wrong; one that makes it wait or catch up is said.
 TEST(TickZeroTest, AnEpochOutsideTwoThousandToThreeThousandIsRefused) {
   for (std::int64_t epoch :

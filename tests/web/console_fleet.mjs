@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// The web console of a fleet (issue #14) in headless Chromium: P platoons × N vehicles from
+// The web console of a fleet in headless Chromium: P platoons × N vehicles from
 // one monitor, one platoon of them faulty.
 //
 //   node tests/web/console_fleet.mjs --url http://127.0.0.1:8080/ --platoons 10 --vehicles 20 \

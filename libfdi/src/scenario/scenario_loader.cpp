@@ -1,4 +1,4 @@
-// Loads scenario files (schema: README.md, "Scenario files"). Every value is read through
+// Loads scenario files (schema: docs/FORMATS.md, "Scenario files"). Every value is read through
 // ScenarioReader (an io::YamlReader), which records the line of each key, so that both
 // parse-time errors and the range checks of SimulationConfig::Validate() can name the file, the
 // line and the key.

@@ -63,8 +63,7 @@ void SimulatedVehicle::AddFault(const FaultSpec& f) {
       (f.component == Component::kIrRear && !has_rear_)) {
     throw InvalidArgument(what + "this vehicle has no such sensor");
   }
-  const bool needs_value = f.kind != FaultKind::kStuck && f.kind != FaultKind::kDropout;
-  if ((needs_value && !f.value) || (f.value && !std::isfinite(*f.value))) {
+  if ((NeedsValue(f.kind) && !f.value) || (f.value && !std::isfinite(*f.value))) {
     throw InvalidArgument(what + "needs a finite value");
   }
   if (f.component == Component::kGps) {

@@ -101,8 +101,7 @@ void SimulationConfig::Validate() const {
       throw FieldError(f + ".component", "is ir_rear, but the last vehicle (" +
                                              std::to_string(n - 1) + ") has no rear IR sensor");
     }
-    const bool needs_value = fs.kind != FaultKind::kStuck && fs.kind != FaultKind::kDropout;
-    if (needs_value && !fs.value) {
+    if (NeedsValue(fs.kind) && !fs.value) {
       throw FieldError(f + ".value",
                        "is required for a " + std::string(FaultKindName(fs.kind)) + " fault");
     }

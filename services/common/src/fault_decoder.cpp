@@ -13,11 +13,6 @@ std::optional<double> Given(double x) {
   return x;
 }
 
-// Every kind but stuck (its value is optional: the last healthy output) and dropout (none).
-bool NeedsValue(sim::FaultKind k) {
-  return k != sim::FaultKind::kStuck && k != sim::FaultKind::kDropout;
-}
-
 std::string Number(double x) {
   std::string s = std::to_string(x);
   s.erase(s.find_last_not_of('0') + 1);
@@ -61,7 +56,8 @@ DecodedFault DecodeFault(const FaultFields& f, int vehicle, double now_s,
   if (!component) return Refused("a fault needs a component (" + sim::ComponentNames() + ")");
   const std::optional<sim::FaultKind> kind = sim::ParseFaultKind(f.kind);
   if (!kind) return Refused("unknown fault kind '" + f.kind + "' (" + sim::FaultKindNames() + ")");
-  if (NeedsValue(*kind) && !f.value) return Refused("a " + f.kind + " fault needs " + names.value);
+  if (sim::NeedsValue(*kind) && !f.value)
+    return Refused("a " + f.kind + " fault needs " + names.value);
   for (const auto& [name, x] :
        {std::pair{&names.value, f.value}, {&names.start, f.start_s}, {&names.end, f.end_s}}) {
     if (x && !std::isfinite(*x)) return Refused(*name + " must be a finite number");

@@ -29,7 +29,7 @@ struct TopicSpec {
   bool vehicle_liveliness;
   // Reliable writers: how often a writer with unacknowledged samples sends a heartbeat, which
   // is what prompts a reader to ask for what it lost. Fast DDS's default of 3 s makes every
-  // loss cost seconds (NETLAB.md: 20 % loss gave a median latency of 2.4 s; 50 ms: 21.5 ms).
+  // loss cost seconds (docs/NETWORK.md: 20 % loss gave a median latency of 2.4 s; 50 ms: 21.5 ms).
   int heartbeat_ms;
 };
 
@@ -37,7 +37,7 @@ struct TopicSpec {
 const TopicSpec kSensorSampleSpec{
     RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, kVehicleDepth, kMaxInstances, true, 50};
 // Reliable (DESIGN suggests best effort): neighbours step in lock with this topic, so a lost
-// sample would cost a bounded wait. The samples' liveliness (issue #13): a neighbour whose
+// sample would cost a bounded wait. The samples' liveliness: a neighbour whose
 // agent died loses it within the lease, which releases the vehicle to its restarted agent's
 // writer at once instead of extrapolating it until the silence take-over (5 s).
 const TopicSpec kVehicleTruthSpec{

@@ -24,7 +24,7 @@ enum class EventType {
   kDuplicateSourceCleared,
   kUnknownVehicle,  ///< Samples of a vehicle outside the roster (RSU monitor).
   /// A new monitor run of the platoon replaced the one that raised this alarm: the console
-  /// closes the old run's active alarms with it and records the restart itself (issue #13).
+  /// closes the old run's active alarms with it and records the restart itself.
   kMonitorRestarted,
 };
 inline constexpr int kEventTypeCount = 12;

@@ -38,7 +38,7 @@ struct IsolatorOptions {
 /// diagnosis covers are diagnosed on their own once their signature matches and holds.
 /// Every residual in alarm without a leader signature, where each residual's alarm has a
 /// signature of one of its own candidates (vehicle j or j−1, not the leader), is several faults
-/// at once, not the leader: each channel is resolved on its own (issue #13: a monitor started
+/// at once, not the leader: each channel is resolved on its own (a monitor started
 /// mid-run sees every residual already in alarm cross its threshold at its first decision).
 class TwoLevelIsolator {
  public:

@@ -40,7 +40,7 @@ struct FdiKey {
   ValueRule rule;
 };
 
-/// Every numeric key of `fdi:` and `fdi.component:` (README "Scenario files"); the scenario
+/// Every numeric key of `fdi:` and `fdi.component:` (docs/FORMATS.md, "Scenario files"); the scenario
 /// loader reads exactly these, and Validate() checks them. `fdi.confirm_samples` is the one
 /// integer key and is read and checked on its own.
 inline constexpr std::array<FdiKey, 15> kFdiKeys = {{

@@ -12,7 +12,7 @@
 
 namespace fdi::scenario {
 
-/// A scenario file, loaded and validated. The schema is documented in README.md.
+/// A scenario file, loaded and validated. The schema is documented in docs/FORMATS.md.
 struct Scenario {
   std::string name;
   std::string source;  ///< The file it came from (or the name given to ParseScenario).

@@ -32,6 +32,12 @@ enum class FaultKind {
   kDropout,  ///< No reading: NaN (GPS: no fix). Actuator: no command reaches the engine, u = 0.
 };
 
+/// Whether a fault of kind `k` needs a value: every kind but kStuck (optional: the last healthy
+/// output) and kDropout (none).
+constexpr bool NeedsValue(FaultKind k) {
+  return k != FaultKind::kStuck && k != FaultKind::kDropout;
+}
+
 inline constexpr double kForever = std::numeric_limits<double>::infinity();
 
 /// One fault of a scenario.

@@ -1,7 +1,7 @@
 # An actuator fault of follower 2 (the last vehicle): its engine gets 0.1 m/s² less than its controller asks for
 # from 40 s (DESIGN §3.2: a fault f = Δu/k in the control law). No sensor is wrong, so no
 # component residual moves: the two-level isolation must conclude "actuator or unmonitored"
-# (for the leader: every residual in alarm), within 1.5 s of the system alarm (issue #10).
+# (for the leader: every residual in alarm), within 1.5 s of the system alarm.
 name: actuator_last
 duration_s: 60
 period_s: 0.01

@@ -44,7 +44,7 @@ struct NodeConfig {
   std::string identity;  ///< Empty: the service's own (p<P>_vehicle_<V>, p<P>_monitor, ...).
   /// Shared memory: a profile with Fast DDS's built-in transports (shared memory and UDPv4)
   /// keeps both; without it (the default, `--shared-memory` turns it on) it gets UDPv4 alone.
-  /// Why off by default (issue #13): a process restarted after `kill -9` on shared memory stayed
+  /// Why off by default: a process restarted after `kill -9` on shared memory stayed
   /// deaf to its live peers now and then (a restarted console in 1 run of 3, a restarted
   /// monitor in 2 of 11 runs of integration.monitor_restart). With it on, a participant that
   /// finds a dead port of its domain that a live process still maps (RemoveZombieShmFiles) runs

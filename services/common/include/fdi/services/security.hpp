@@ -26,11 +26,11 @@ struct SecurityFiles {
 SecurityFiles SecurityFilesOf(const std::string& dir, const std::string& identity);
 
 /// Checks what Fast DDS 2.9.1 checks when it creates a secure participant, and says why a file
-/// fails, which Fast DDS mostly does not ("initialization error"; NETLAB.md): every file present,
-/// readable and not empty; the CAs CA certificates valid at `now`; the identity's certificate
-/// valid at `now` and issued by the identity CA; the key its certificate's; both documents
-/// S/MIME signed by the permissions CA with `-text`; the permissions holding a grant for the
-/// certificate's subject (RFC 2253), valid at `now`. A key readable by others is warned of.
+/// fails, which Fast DDS mostly does not ("initialization error"; docs/NETWORK.md, "DDS Security"):
+/// every file present, readable and not empty; the CAs CA certificates valid at `now`; the
+/// identity's certificate valid at `now` and issued by the identity CA; the key its certificate's;
+/// both documents S/MIME signed by the permissions CA with `-text`; the permissions holding a grant
+/// for the certificate's subject (RFC 2253), valid at `now`. A key readable by others is warned of.
 /// @returns the certificate's subject (RFC 2253).
 /// @throws fdi::InvalidArgument "security: FILE: reason".
 std::string CheckSecurityFiles(const SecurityFiles& files, std::time_t now = std::time(nullptr));

@@ -21,7 +21,7 @@ struct ShmCleanup {
 /// tells). Dead segments are removed. A dead port is removed unless a live process still maps
 /// it: Fast DDS 2.9 caches a port it opened by number, so a process that wrote to the dead
 /// participant keeps writing to that memory until it happens to regenerate the port, and a
-/// participant that re-created the port on the same number would not hear it (issue #13: a
+/// participant that re-created the port on the same number would not hear it (a
 /// shared-memory reader killed and started again heard under 300 of ≈ 900 samples in 7 of 10
 /// cycles while the janitor removed every dead port). Every service calls it before it creates
 /// its participant. `dir`: /dev/shm unless a test gives another.

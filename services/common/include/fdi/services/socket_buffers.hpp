@@ -7,7 +7,7 @@
 
 namespace fdi::services {
 
-/// The UDP socket buffers the services ask for (issue #13: communication alarms under CPU
+/// The UDP socket buffers the services ask for (communication alarms under CPU
 /// load). With the kernel's default receive buffer (net.core.rmem_default, 208 KiB on Linux:
 /// a few hundred small datagrams, under 0.1 s of the 4000/s of samples and truth a monitor of
 /// 20 vehicles receives) a process starved of CPU for a moment drops
