@@ -18,46 +18,16 @@
 #include <thread>
 #include <vector>
 
+#include "raw_connection.hpp"
+
 namespace fdi::services {
 namespace {
 
+using raw_tcp::ClosedWithin;
+using raw_tcp::Connect;
+
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-
-// A TCP connection to 127.0.0.1:port, from `from` if given; -1 if it fails.
-int Connect(int port, const char* from = nullptr) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) return -1;
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  if (from != nullptr) {
-    inet_pton(AF_INET, from, &a.sin_addr);
-    if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-      ::close(fd);
-      return -1;
-    }
-  }
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
-
-// Whether the server closed `fd` within `within` (what it sent is read and dropped).
-bool ClosedWithin(int fd, std::chrono::milliseconds within) {
-  timeval tv{static_cast<time_t>(within.count() / 1000),
-             static_cast<suseconds_t>((within.count() % 1000) * 1000)};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-    if (n == 0) return true;
-    if (n < 0) return errno != EAGAIN && errno != EWOULDBLOCK;
-  }
-}
 
 // Sends `request` on a connection of its own and reads the answer until the server closes.
 std::string Exchange(int port, const std::string& request) {

@@ -21,12 +21,16 @@
 #include <thread>
 
 #include "fdi/common/error.hpp"
+#include "raw_connection.hpp"
 #include "test_certificates.hpp"
 #include "web_json.hpp"
 #include "web_server.hpp"
 
 namespace fdi::services {
 namespace {
+
+using raw_tcp::ClosedWithin;
+using raw_tcp::Connect;
 
 using Json = nlohmann::json;
 using namespace std::chrono_literals;
@@ -366,33 +370,6 @@ TEST_F(LoginServerTest, PlainHttpOnTheTlsPortGetsNoAnswer) {
   EXPECT_FALSE(r) << "an HTTP answer on the TLS port: " << r->status;
   // The server still serves HTTPS after it.
   ExpectError(Client()->Get("/api/state"), 401, "after plain HTTP");
-}
-
-// A TCP connection to 127.0.0.1:port; -1 if it fails.
-int Connect(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
-  if (fd < 0 || ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    if (fd >= 0) ::close(fd);
-    return -1;
-  }
-  return fd;
-}
-
-// Whether the server closed `fd` within `within` (what it sent before is read and dropped).
-bool ClosedWithin(int fd, std::chrono::milliseconds within) {
-  timeval tv{static_cast<time_t>(within.count() / 1000),
-             static_cast<suseconds_t>((within.count() % 1000) * 1000)};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-    if (n == 0) return true;
-    if (n < 0) return errno != EAGAIN && errno != EWOULDBLOCK;
-  }
 }
 
 // Connections that never finish a handshake, and a request sent a byte at

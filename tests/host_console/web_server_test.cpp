@@ -19,10 +19,14 @@
 #include <thread>
 #include <vector>
 
+#include "raw_connection.hpp"
 #include "web_json.hpp"
 
 namespace fdi::services {
 namespace {
+
+using raw_tcp::ClosedWithin;
+using raw_tcp::Connect;
 
 using Json = nlohmann::json;
 using namespace std::chrono_literals;
@@ -52,31 +56,6 @@ msg::Alarm Change(const std::string& id, msg::AlarmLevel level, bool raised, std
   return a;
 }
 
-// A TCP connection to 127.0.0.1:port of its own, from `from` (another loopback address) if
-// given, for what httplib's client would not send; reads wait at most 5 s. -1 if it fails.
-int Connect(int port, const char* from = nullptr) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) return -1;
-  timeval tv{5, 0};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  if (from != nullptr) {
-    inet_pton(AF_INET, from, &a.sin_addr);
-    if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-      ::close(fd);
-      return -1;
-    }
-  }
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
-
 // What the server sends on `fd` until it closes the connection (or 5 s pass without a byte).
 std::string ReadToEnd(int fd) {
   std::string got;
@@ -103,19 +82,6 @@ int StatusOf(const std::string& answer) {
 std::string BodyOf(const std::string& answer) {
   const auto end = answer.find("\r\n\r\n");
   return end == std::string::npos ? "" : answer.substr(end + 4);
-}
-
-// Whether the server closed `fd` (end of stream, an error) within `within`.
-bool ClosedWithin(int fd, std::chrono::milliseconds within) {
-  timeval tv{static_cast<time_t>(within.count() / 1000),
-             static_cast<suseconds_t>((within.count() % 1000) * 1000)};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-    if (n == 0) return true;
-    if (n < 0) return errno != EAGAIN && errno != EWOULDBLOCK;
-  }
 }
 
 msg::FleetStatus Status(double t_s, int vehicles) {
