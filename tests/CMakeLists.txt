@@ -4,7 +4,7 @@ include(GoogleTest)
 # fdi_add_test(<name> [SOURCES <file>...] [LIBS <lib>...] [DEFINITIONS <def>...]
 #              [DEPENDS <target>...] [INCLUDES <dir>...]): one GoogleTest executable built from
 # <name>.cpp (and the extra SOURCES), linked with libfdi and the LIBS, compiled with the
-# DEFINITIONS (NAME=value) and INCLUDES, built after the DEPENDS (the executables it runs), and
+# DEFINITIONS (NAME=value) and INCLUDES (and tests/support), built after the DEPENDS (the executables it runs), and
 # registered with CTest by gtest_discover_tests. A bare source list, fdi_add_test(<name> a.cpp
 # b.cpp), replaces <name>.cpp. Test data paths are reachable through FDI_SOURCE_DIR. Every
 # discovered test has a timeout (FDI_UNIT_TEST_TIMEOUT, 120 s), so that a hang fails fast under
@@ -23,9 +23,8 @@ function(fdi_add_test name)
   target_compile_definitions(${name} PRIVATE FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              FDI_BINARY_DIR="${PROJECT_BINARY_DIR}"
                                              ${arg_DEFINITIONS})
-  if(arg_INCLUDES)
-    target_include_directories(${name} PRIVATE ${arg_INCLUDES})
-  endif()
+  # tests/support: helpers shared by the tests of several areas.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${arg_INCLUDES})
   if(arg_DEPENDS)
     add_dependencies(${name} ${arg_DEPENDS})
   endif()

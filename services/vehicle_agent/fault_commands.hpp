@@ -6,15 +6,10 @@
 
 #include "fault_log.hpp"
 
+// fault_log.hpp declares msg::PlatoonStart, sim::SensorFaultInjector, sim::SimulatedVehicle.
 namespace fdi::msg {
 class FaultCommand;
-class PlatoonStart;
 }  // namespace fdi::msg
-
-namespace fdi::sim {
-class SensorFaultInjector;
-class SimulatedVehicle;
-}  // namespace fdi::sim
 
 namespace fdi::services {
 

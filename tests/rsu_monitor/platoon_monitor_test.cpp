@@ -6,8 +6,6 @@
 // is lost (STALE) and restored; the status and the end of the run.
 #include "platoon_monitor.hpp"
 
-#include <fastdds/rtps/builtin/data/WriterProxyData.h>
-#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <gtest/gtest.h>
 #include <prometheus/registry.h>
 
@@ -16,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "discovery_fakes.hpp"
 #include "fdi/common/error.hpp"
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/conversions.hpp"
@@ -27,7 +26,6 @@ namespace {
 
 using eprosima::fastrtps::rtps::GUID_t;
 using eprosima::fastrtps::rtps::WriterDiscoveryInfo;
-using eprosima::fastrtps::rtps::WriterProxyData;
 using Clock = PlatoonMonitor::Clock;
 
 constexpr char kScenario[] = FDI_SOURCE_DIR "/deploy/scenarios/paper_c.yaml";  // 3 vehicles
@@ -39,11 +37,7 @@ constexpr std::int64_t kTickMs = 10;                      // at time-scale 1
 
 // The writer `entity` of participant `participant` (a GUID prefix names the participant).
 GUID_t Guid(std::uint8_t participant, std::uint8_t entity = 1) {
-  GUID_t g;
-  g.guidPrefix.value[0] = participant;
-  g.entityId.value[2] = entity;
-  g.entityId.value[3] = 0x02;
-  return g;
+  return discovery_fakes::WriterGuid(participant, entity);
 }
 
 PlatoonMonitor::SampleInfo From(const GUID_t& writer) {
@@ -70,14 +64,8 @@ class PlatoonMonitorTest : public ::testing::Test {
 
   static GUID_t AgentOf(int v) { return Guid(static_cast<std::uint8_t>(v + 1)); }
 
-  // What Fast DDS tells the participant listener of a writer announced in `partitions`.
   void Announce(const GUID_t& writer, const std::vector<std::string>& partitions) {
-    WriterProxyData data(4, 4);
-    data.guid(writer);
-    for (const std::string& p : partitions) data.m_qos.m_partition.push_back(p.c_str());
-    WriterDiscoveryInfo info(data);
-    info.status = WriterDiscoveryInfo::DISCOVERED_WRITER;
-    writers_.on_publisher_discovery(nullptr, std::move(info));
+    discovery_fakes::Announce(&writers_, writer, partitions);
   }
 
   PlatoonMonitor& Monitor() {

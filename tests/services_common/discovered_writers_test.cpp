@@ -1,38 +1,21 @@
 #include "fdi/services/discovered_writers.hpp"
 
-#include <fastdds/rtps/builtin/data/WriterProxyData.h>
-#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
+#include "discovery_fakes.hpp"
+
 namespace fdi::services {
 namespace {
 
+using discovery_fakes::Announce;
 using eprosima::fastrtps::rtps::GUID_t;
 using eprosima::fastrtps::rtps::WriterDiscoveryInfo;
-using eprosima::fastrtps::rtps::WriterProxyData;
 
 // A writer GUID made up from one number (no participant needed).
-GUID_t Guid(std::uint8_t n) {
-  GUID_t g;
-  g.guidPrefix.value[0] = n;
-  g.entityId.value[3] = 0x02;
-  return g;
-}
-
-// What Fast DDS tells the participant listener of a writer announced with `partitions`.
-void Announce(
-    DiscoveredWriters* writers, const GUID_t& guid, const std::vector<std::string>& partitions,
-    WriterDiscoveryInfo::DISCOVERY_STATUS status = WriterDiscoveryInfo::DISCOVERED_WRITER) {
-  WriterProxyData data(4, 4);
-  data.guid(guid);
-  for (const std::string& p : partitions) data.m_qos.m_partition.push_back(p.c_str());
-  WriterDiscoveryInfo info(data);
-  info.status = status;
-  writers->on_publisher_discovery(nullptr, std::move(info));
-}
+GUID_t Guid(std::uint8_t n) { return discovery_fakes::WriterGuid(n); }
 
 TEST(DiscoveredWritersTest, AWriterSpeaksForAVehicleOnlyFromExactlyItsPartition) {
   DiscoveredWriters writers;

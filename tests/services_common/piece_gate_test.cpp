@@ -2,20 +2,20 @@
 // platoon's schedule, and owning the stream; each refusal is worded for the log.
 #include "fdi/services/piece_gate.hpp"
 
-#include <fastdds/rtps/builtin/data/WriterProxyData.h>
-#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <string>
 #include <vector>
 
+#include "discovery_fakes.hpp"
+
 namespace fdi::services {
 namespace {
 
+using discovery_fakes::Announce;
 using eprosima::fastrtps::rtps::GUID_t;
 using eprosima::fastrtps::rtps::WriterDiscoveryInfo;
-using eprosima::fastrtps::rtps::WriterProxyData;
 using Verdict = PieceGate::Verdict;
 using namespace std::chrono_literals;
 
@@ -24,21 +24,7 @@ constexpr std::int64_t kEpochUnixMs = 1'700'000'000'000;
 
 // A writer GUID made up from one number: participant `participant`, writer `entity`.
 GUID_t Guid(std::uint8_t participant, std::uint8_t entity = 1) {
-  GUID_t g;
-  g.guidPrefix.value[0] = participant;
-  g.entityId.value[2] = entity;
-  g.entityId.value[3] = 0x02;
-  return g;
-}
-
-// What Fast DDS tells the participant listener of a writer announced in `partition`.
-void Announce(DiscoveredWriters* writers, const GUID_t& guid, const std::string& partition) {
-  WriterProxyData data(4, 4);
-  data.guid(guid);
-  data.m_qos.m_partition.push_back(partition.c_str());
-  WriterDiscoveryInfo info(data);
-  info.status = WriterDiscoveryInfo::DISCOVERED_WRITER;
-  writers->on_publisher_discovery(nullptr, std::move(info));
+  return discovery_fakes::WriterGuid(participant, entity);
 }
 
 struct PieceGateTest : ::testing::Test {
@@ -50,9 +36,9 @@ struct PieceGateTest : ::testing::Test {
   std::int64_t now_unix_ms = kEpochUnixMs + 10'000;
 
   PieceGateTest() {
-    Announce(&writers, Guid(1), "p0_veh_2");  // vehicle 2's agent
-    Announce(&writers, Guid(2), "p0_veh_2");  // a second process in vehicle 2's partition
-    Announce(&writers, Guid(3), "p0_veh_1");  // vehicle 1's agent
+    Announce(&writers, Guid(1), {"p0_veh_2"});  // vehicle 2's agent
+    Announce(&writers, Guid(2), {"p0_veh_2"});  // a second process in vehicle 2's partition
+    Announce(&writers, Guid(3), {"p0_veh_1"});  // vehicle 1's agent
     schedule.Follow(kEpochUnixMs, 1.0);
   }
   Verdict Admit(const GUID_t& writer, std::int64_t tick, PieceGate::Clock::duration after = 0s) {
@@ -82,11 +68,7 @@ TEST_F(PieceGateTest, TheOwnerIsNotLookedUpAgain) {
   ASSERT_EQ(Admit(Guid(1), 1000), Verdict::kUse);
   // Forgotten by discovery (removed, then its samples still arrive): it passed when it became
   // the owner.
-  WriterProxyData data(4, 4);
-  data.guid(Guid(1));
-  WriterDiscoveryInfo info(data);
-  info.status = WriterDiscoveryInfo::REMOVED_WRITER;
-  writers.on_publisher_discovery(nullptr, std::move(info));
+  Announce(&writers, Guid(1), {}, WriterDiscoveryInfo::REMOVED_WRITER);
   EXPECT_EQ(Admit(Guid(1), 1001), Verdict::kUse);
 }
 
@@ -144,7 +126,7 @@ TEST_F(PieceGateTest, AWriterOfAGoneParticipantIsTakenOverAtOnce) {
 }
 
 TEST_F(PieceGateTest, TheRoadsideStreamIsNamedSo) {
-  Announce(&writers, Guid(4), "p0_rsu");
+  Announce(&writers, Guid(4), {"p0_rsu"});
   PieceGate scans(-1, "roadside scans", "p0_rsu", writers, schedule);
   EXPECT_EQ(scans.Admit(Guid(4), 1000, now_unix_ms, t0), Verdict::kUse);
   EXPECT_EQ(scans.Admit(Guid(1), 1000, now_unix_ms, t0), Verdict::kOutsidePartition);

@@ -2,8 +2,6 @@
 // neighbour's gate, kept by tick, waited for with a bound, replayed or extrapolated when missing.
 #include "neighbour_truth.hpp"
 
-#include <fastdds/rtps/builtin/data/WriterProxyData.h>
-#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "discovery_fakes.hpp"
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/sim/platoon_simulator.hpp"
 #include "fdiPubSubTypes.h"
@@ -20,7 +19,6 @@ namespace {
 
 using eprosima::fastrtps::rtps::GUID_t;
 using eprosima::fastrtps::rtps::WriterDiscoveryInfo;
-using eprosima::fastrtps::rtps::WriterProxyData;
 using Clock = NeighbourTruth::Clock;
 
 constexpr std::int64_t kEpochUnixMs = 1'700'000'000'000;
@@ -30,12 +28,7 @@ sim::SimulationConfig PaperA() {  // 3 vehicles, 0.01 s ticks
       .sim;
 }
 
-GUID_t Guid(std::uint8_t participant) {
-  GUID_t g;
-  g.guidPrefix.value[0] = participant;
-  g.entityId.value[3] = 0x02;
-  return g;
-}
+GUID_t Guid(std::uint8_t participant) { return discovery_fakes::WriterGuid(participant); }
 
 msg::VehicleTruth Truth(int vehicle, std::int64_t tick, double position_m, double speed_m_s,
                         int platoon = 0) {
@@ -61,12 +54,7 @@ struct NeighbourTruthTest : ::testing::Test {
   NeighbourTruthTest() {
     for (const auto& [id, partition] :
          {std::pair{1, "p0_veh_0"}, {2, "p0_veh_2"}, {3, "p0_veh_0"}, {4, "p0_veh_1"}}) {
-      WriterProxyData data(4, 4);
-      data.guid(Guid(static_cast<std::uint8_t>(id)));
-      data.m_qos.m_partition.push_back(partition);
-      WriterDiscoveryInfo info(data);
-      info.status = WriterDiscoveryInfo::DISCOVERED_WRITER;
-      writers.on_publisher_discovery(nullptr, std::move(info));
+      discovery_fakes::Announce(&writers, Guid(static_cast<std::uint8_t>(id)), {partition});
     }
     schedule.Follow(kEpochUnixMs, 1.0);
   }
