@@ -47,7 +47,8 @@ std::string StatusLine(const msg::FleetStatus& s, double age_s, std::int64_t sto
     o << b;
   }
   if (!s.warmed_up()) o << " warming up |";
-  for (const msg::VehicleStatus& v : s.vehicles()) o << " v" << v.vehicle_id() << ":" << VehicleStateName(v.state());
+  for (const msg::VehicleStatus& v : s.vehicles())
+    o << " v" << v.vehicle_id() << ":" << VehicleStateName(v.state());
   o << " | r/TA";
   for (std::size_t j = 0; j < s.residual().size() && j < s.threshold().size(); ++j) {
     char b[24];

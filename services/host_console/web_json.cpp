@@ -86,8 +86,9 @@ std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_uni
   j["component_residuals"] = std::move(components);
   Json vehicles = Json::array();
   for (const msg::VehicleStatus& v : s.vehicles()) {
-    Json vehicle{
-        {"id", v.vehicle_id()}, {"state", VehicleStateName(v.state())}, {"ratio", numbers(v.component_ratio())}};
+    Json vehicle{{"id", v.vehicle_id()},
+                 {"state", VehicleStateName(v.state())},
+                 {"ratio", numbers(v.component_ratio())}};
     if (full) {
       vehicle["net"] = Json{{"loss_pct", PlotNumber(v.loss_pct())},
                             {"p50_ms", PlotNumber(v.latency_p50_ms())},

@@ -40,9 +40,9 @@ struct FdiKey {
   ValueRule rule;
 };
 
-/// Every numeric key of `fdi:` and `fdi.component:` (docs/FORMATS.md, "Scenario files"); the scenario
-/// loader reads exactly these, and Validate() checks them. `fdi.confirm_samples` is the one
-/// integer key and is read and checked on its own.
+/// Every numeric key of `fdi:` and `fdi.component:` (docs/FORMATS.md, "Scenario files"); the
+/// scenario loader reads exactly these, and Validate() checks them. `fdi.confirm_samples` is the
+/// one integer key and is read and checked on its own.
 inline constexpr std::array<FdiKey, 15> kFdiKeys = {{
     {"fdi", "pole_s", &FdiParams::pole_s, ValueRule::kNegative},
     {"fdi", "residual_filter_s", &FdiParams::residual_filter_s, ValueRule::kPositive},
