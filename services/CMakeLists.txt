@@ -19,6 +19,7 @@ find_package(prometheus-cpp REQUIRED)
 
 add_library(fdi_services_common STATIC
   common/src/alarm_id.cpp
+  common/src/clock_service.cpp
   common/src/dds_node.cpp
   common/src/shm_janitor.cpp
   common/src/socket_buffers.cpp
@@ -46,8 +47,9 @@ function(fdi_add_service name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endfunction()
 
-# The platoon's tick clock (agents and monitor), without DDS.
-add_library(fdi_platoon_schedule STATIC common/src/platoon_schedule.cpp)
+# The platoon's tick clock and the platoon clock (agents and monitor), without DDS.
+add_library(fdi_platoon_schedule STATIC common/src/platoon_schedule.cpp
+  common/src/platoon_clock.cpp common/src/clock_estimator.cpp)
 target_include_directories(fdi_platoon_schedule PUBLIC common/include)
 target_link_libraries(fdi_platoon_schedule PUBLIC fdi::fdi spdlog::spdlog PRIVATE fdi_warnings)
 target_link_libraries(fdi_services_common PUBLIC fdi_platoon_schedule)

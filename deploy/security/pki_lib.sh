@@ -170,10 +170,13 @@ pki_grant() {
 # pki_role_grant ROLE NAME PLATOON VEHICLES [VEHICLE] NOT_BEFORE NOT_AFTER: the grant of one
 # service instance. Roles:
 #   vehicle  publishes its own samples and truth (partition p<P>_veh_<V>) and the platoon's tick
-#            0; reads its neighbours' truth, tick 0 announcements and fault commands
+#            0; reads its neighbours' truth, tick 0 announcements and fault commands; asks and
+#            answers the platoon clock's exchanges (fdi/clock_request, fdi/clock_reply)
 #   monitor  reads every vehicle's samples and truth (p<P>_veh_*) and the tick 0 announcements
-#            (it refuses pieces ahead of the platoon's schedule); publishes alarms and status
-#   console  reads alarms, status and acks; publishes acks and fault commands
+#            (it refuses pieces ahead of the platoon's schedule); publishes alarms and status;
+#            asks the agents for the platoon clock
+#   console  reads alarms, status and acks; publishes acks and fault commands; asks the agents
+#            for the platoon clock
 #   bench    the latency harness (benchmarks/): its own bench/* topics, and reads alarms
 pki_role_grant() {
   local role=$1 name=$2 platoon=$3 vehicles=$4 vehicle=$5 from=$6 to=$7
@@ -189,16 +192,16 @@ pki_role_grant() {
       [ -n "$neighbours" ] || neighbours="-"
       pki_grant "$name" "$from" "$to" \
         "$(pki_rule "fdi/sensor_sample fdi/vehicle_truth" "$own" "fdi/vehicle_truth" "$neighbours")" \
-        "$(pki_rule "fdi/platoon_start" - "fdi/platoon_start fdi/fault_command" -)"
+        "$(pki_rule "fdi/platoon_start fdi/clock_request fdi/clock_reply" - "fdi/platoon_start fdi/fault_command fdi/clock_request fdi/clock_reply" -)"
       ;;
     monitor)
       pki_grant "$name" "$from" "$to" \
         "$(pki_rule - - "fdi/sensor_sample fdi/vehicle_truth" "p${platoon}_veh_*")" \
-        "$(pki_rule "fdi/alarm fdi/fleet_status" - "fdi/platoon_start" -)"
+        "$(pki_rule "fdi/alarm fdi/fleet_status fdi/clock_request" - "fdi/platoon_start fdi/clock_reply" -)"
       ;;
     console)
       pki_grant "$name" "$from" "$to" \
-        "$(pki_rule "fdi/alarm_ack fdi/fault_command" - "fdi/alarm fdi/fleet_status fdi/alarm_ack" -)"
+        "$(pki_rule "fdi/alarm_ack fdi/fault_command fdi/clock_request" - "fdi/alarm fdi/fleet_status fdi/alarm_ack fdi/clock_reply" -)"
       ;;
     bench)
       pki_grant "$name" "$from" "$to" \

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "fdi/residual/component_table.hpp"
@@ -24,6 +25,28 @@ FleetStatusBuilder::FleetStatusBuilder(int platoon, const pipeline::FdiPipeline&
   status_.vehicles().resize(static_cast<std::size_t>(pipeline.vehicles()));
   for (std::size_t i = 0; i < status_.vehicles().size(); ++i) {
     status_.vehicles()[i].vehicle_id(static_cast<std::uint32_t>(i));
+  }
+  SetClocks(ClockView());
+}
+
+void FleetStatusBuilder::SetClocks(const ClockView& clocks) {
+  constexpr double kMs = 1e-6;
+  status_.monitor_clock_offset_ms(kMs * clocks.host_offset_ns);
+  status_.monitor_clock_uncertainty_ms(kMs * clocks.uncertainty_ns);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (msg::VehicleStatus& x : status_.vehicles()) {
+    x.host_clock_offset_ms(nan);
+    x.clock_uncertainty_ms(nan);
+    x.clock_round_trip_ms(nan);
+    x.clock_stratum(-1);
+  }
+  for (const PeerClock& p : clocks.peers) {
+    if (p.vehicle < 0 || p.vehicle >= static_cast<int>(status_.vehicles().size())) continue;
+    msg::VehicleStatus& x = status_.vehicles()[static_cast<std::size_t>(p.vehicle)];
+    x.host_clock_offset_ms(kMs * p.host_offset_ns);
+    x.clock_uncertainty_ms(kMs * p.uncertainty_ns);
+    x.clock_round_trip_ms(kMs * p.round_trip_ns);
+    x.clock_stratum(p.stratum);
   }
 }
 

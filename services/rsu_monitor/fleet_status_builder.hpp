@@ -4,6 +4,7 @@
 #include <functional>
 
 #include "fdi/pipeline/fdi_pipeline.hpp"
+#include "fdi/services/platoon_clock.hpp"
 #include "fdiPubSubTypes.h"
 #include "monitor_counters.hpp"
 #include "network_stats.hpp"
@@ -30,6 +31,10 @@ class FleetStatusBuilder {
   msg::FleetStatus& Build(std::int64_t tick, const std::function<bool(int)>& stale,
                           const MonitorCounters& counters, const std::vector<LinkStats>& links,
                           const FrameWindow& frames, double window_s);
+  /// The platoon clocks as the monitor sees them, for the statuses from now on: its own host's
+  /// offset and uncertainty, and each answering agent's (VehicleStatus.host_clock_offset_ms …,
+  /// NaN and stratum −1 for a vehicle that did not answer).
+  void SetClocks(const ClockView& clocks);
 
  private:
   const pipeline::FdiPipeline& pipeline_;

@@ -7,6 +7,7 @@
 #include <prometheus/registry.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace fdi::services {
@@ -42,11 +43,25 @@ MonitorMetrics::MonitorMetrics(prometheus::Registry& r, int vehicles, int platoo
   auto& latency = prometheus::BuildHistogram()
                       .Name("fdi_monitor_sample_latency_seconds")
                       .Help(
-                          "One-way sample latency: monitor's realtime clock at take minus the "
-                          "writer's DDS source_timestamp (needs synchronised clocks across "
-                          "hosts), per vehicle")
+                          "One-way sample latency: the monitor's platoon clock at take minus the "
+                          "writer's DDS source_timestamp, which agents write in the platoon "
+                          "clock, per vehicle")
                       .Register(r);
+  const auto gauges = [&r](const char* name,
+                           const char* help) -> prometheus::Family<prometheus::Gauge>& {
+    return prometheus::BuildGauge().Name(name).Help(help).Register(r);
+  };
+  auto& clock_offset = gauges("fdi_clock_host_offset_seconds",
+                              "A host's CLOCK_REALTIME minus the platoon clock (> 0: ahead), per "
+                              "vehicle's agent and the monitor's (NaN: not known)");
+  auto& clock_uncertainty = gauges("fdi_clock_uncertainty_seconds",
+                                   "± of a process's platoon clock (0: it keeps the clock)");
+  auto& clock_round_trip = gauges("fdi_clock_round_trip_seconds",
+                                  "Least round trip of the monitor's last clock exchanges with a "
+                                  "vehicle's agent");
   const std::string p = std::to_string(platoon);
+  monitor_clock_offset_ = &clock_offset.Add({{"platoon", p}, {"vehicle", "monitor"}});
+  monitor_clock_uncertainty_ = &clock_uncertainty.Add({{"platoon", p}, {"vehicle", "monitor"}});
   vehicles_.resize(static_cast<std::size_t>(vehicles));
   for (int v = 0; v < vehicles; ++v) {
     const prometheus::Labels l{{"platoon", p}, {"vehicle", std::to_string(v)}};
@@ -57,7 +72,11 @@ MonitorMetrics::MonitorMetrics(prometheus::Registry& r, int vehicles, int platoo
     x.lost = CounterMirror(&lost.Add(l));
     x.restarts = CounterMirror(&restarts.Add(l));
     x.latency = &latency.Add(l, LatencyBuckets());
+    x.clock_offset = &clock_offset.Add(l);
+    x.clock_uncertainty = &clock_uncertainty.Add(l);
+    x.clock_round_trip = &clock_round_trip.Add(l);
   }
+  ObserveClocks(ClockView());
   frames_ = CounterMirror(
       &Counters(r, "fdi_monitor_frames_total", "Frames assembled and given to the FDI")
            .Add({{"platoon", p}}));
@@ -102,6 +121,25 @@ void MonitorMetrics::ObserveLatency(int v, double latency_s) {
     return;
   }
   vehicles_[static_cast<std::size_t>(v)].latency->Observe(latency_s);
+}
+
+void MonitorMetrics::ObserveClocks(const ClockView& clocks) {
+  constexpr double kS = 1e-9;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  monitor_clock_offset_->Set(kS * clocks.host_offset_ns);
+  monitor_clock_uncertainty_->Set(kS * clocks.uncertainty_ns);
+  for (Vehicle& x : vehicles_) {
+    x.clock_offset->Set(nan);
+    x.clock_uncertainty->Set(nan);
+    x.clock_round_trip->Set(nan);
+  }
+  for (const PeerClock& c : clocks.peers) {
+    if (c.vehicle < 0 || static_cast<std::size_t>(c.vehicle) >= vehicles_.size()) continue;
+    Vehicle& x = vehicles_[static_cast<std::size_t>(c.vehicle)];
+    x.clock_offset->Set(kS * c.host_offset_ns);
+    x.clock_uncertainty->Set(kS * c.uncertainty_ns);
+    x.clock_round_trip->Set(kS * c.round_trip_ns);
+  }
 }
 
 void MonitorMetrics::Update(const MonitorCounters& c, const std::vector<LinkStats>& links,

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "fdi/services/metrics.hpp"
+#include "fdi/services/platoon_clock.hpp"
 #include "fdiPubSubTypes.h"
 #include "monitor_counters.hpp"
 #include "network_stats.hpp"
@@ -41,6 +42,9 @@ class MonitorMetrics {
   void ObserveLatency(int v, double latency_s);
   /// An alarm change published.
   void AlarmPublished(const msg::Alarm& a) { alarms_.Count(a); }
+  /// The platoon clocks: each vehicle's host offset, uncertainty and round trip, and the
+  /// monitor's own (vehicle="monitor"); NaN where not known.
+  void ObserveClocks(const ClockView& clocks);
   /// Mirrors the counts; `links[v]` are vehicle v's NetworkStats figures.
   void Update(const MonitorCounters& c, const std::vector<LinkStats>& links,
               const MonitorMatches& m, double frame_wait_s);
@@ -49,7 +53,10 @@ class MonitorMetrics {
   struct Vehicle {
     CounterMirror accepted, late, duplicate, lost, restarts;
     prometheus::Histogram* latency = nullptr;
+    prometheus::Gauge *clock_offset = nullptr, *clock_uncertainty = nullptr,
+                      *clock_round_trip = nullptr;
   };
+  prometheus::Gauge *monitor_clock_offset_ = nullptr, *monitor_clock_uncertainty_ = nullptr;
   std::vector<Vehicle> vehicles_;
   CounterMirror frames_, incomplete_, bridged_, suppressed_, unknown_, foreign_, invalid_, ahead_,
       unscheduled_;

@@ -173,7 +173,11 @@ void PlatoonMonitor::OnSample(const msg::SensorSample& m, const SampleInfo& info
   // invalid ones too (their numbers are not lost).
   const std::int64_t written_ns = UnixNs(info.source_timestamp);
   const double latency_s =
-      written_ns > 0 ? 1e-9 * static_cast<double>(RealtimeNs() - written_ns) : std::nan("");
+      written_ns > 0
+          ? 1e-9 * static_cast<double>(
+                       (clock_ != nullptr && clock_->synced() ? clock_->NowNs() : RealtimeNs()) -
+                       written_ns)
+          : std::nan("");
   SampleDelivery delivery;
   delivery.new_writer = verdict == PieceGate::Verdict::kTakenOver;
   delivery.lost =
@@ -324,6 +328,11 @@ std::optional<PlatoonMonitor::Clock::time_point> PlatoonMonitor::NextDeadline(
   const std::optional<Clock::time_point> silence = liveness_->NextDeadline(now);
   if (frame && silence) return std::min(*frame, *silence);
   return frame ? frame : silence;
+}
+
+void PlatoonMonitor::SetClocks(const ClockView& clocks) {
+  status_->SetClocks(clocks);
+  metrics_->ObserveClocks(clocks);
 }
 
 void PlatoonMonitor::PublishStatus(Clock::time_point now, const MonitorMatches& matches,

@@ -15,6 +15,7 @@
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/discovered_writers.hpp"
 #include "fdi/services/piece_gate.hpp"
+#include "fdi/services/platoon_clock.hpp"
 #include "fdi/services/platoon_schedule.hpp"
 #include "fdi/services/runtime.hpp"
 #include "fdi/services/writer_ownership.hpp"
@@ -84,6 +85,12 @@ class PlatoonMonitor {
 
   /// This host's clock at the loop's wake-up, for the schedule checks of the pieces after it.
   void SetWallClock(std::int64_t now_unix_ms) { now_unix_ms_ = now_unix_ms; }
+  /// The monitor's platoon clock of this platoon (outlives this object): the samples'
+  /// latency is its time at take minus their source timestamps, which the agents write in it.
+  /// Without one (or before it is known) the host's realtime clock.
+  void SetPlatoonClock(const PlatoonClock* clock) { clock_ = clock; }
+  /// The platoon's clocks as the monitor sees them now (FleetStatus, the metrics).
+  void SetClocks(const ClockView& clocks);
   /// Follows the first announced tick 0 of the platoon (fdi/platoon_start); says so of others.
   void OnStart(const msg::PlatoonStart& m);
   /// A writer whose liveliness was lost (its agent died): its vehicles are free for another.
@@ -142,6 +149,7 @@ class PlatoonMonitor {
   // The platoon's tick clock (fdi/platoon_start): no vehicle's piece ahead of it is used.
   std::unique_ptr<PlatoonSchedule> schedule_;
   std::int64_t now_unix_ms_ = 0;
+  const PlatoonClock* clock_ = nullptr;
   int schedule_warnings_ = 0;  // announcements not followed, logged so far
 
   std::int64_t last_processed_tick_ = -1;

@@ -67,6 +67,8 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
         metrics_endpoint_->registry(), sinks,
         fleet ? "platoon " + std::to_string(r.platoon) + ": " : ""));
     by_id_[static_cast<std::uint32_t>(r.platoon)] = platoons_.back().get();
+    clocks_[r.platoon] = std::make_unique<PlatoonClock>();
+    platoons_.back()->SetPlatoonClock(clocks_[r.platoon].get());
     // Every vehicle partition of the platoon (unknown vehicle ids included).
     vehicles.push_back(VehiclePartitionPattern(r.platoon));
     roadside.push_back(RoadsidePartition(r.platoon));
@@ -91,6 +93,14 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
                                       PlatoonStartReaderQos(), &start_events_);
   alarm_writer_ =
       node_->CreateWriter(node_->topic<msg::AlarmPubSubType>(kAlarmTopic), AlarmWriterQos());
+  // Every agent of each platoon answers: the platoon clock, and each vehicle's host clock.
+  ClockService::Options clock_options;
+  clock_options.requester = "rsu_monitor." + monitor_run_;
+  clock_options.ask_every_agent = true;
+  std::map<int, PlatoonClock*> followed;
+  for (const auto& [platoon, clock] : clocks_) followed[platoon] = clock.get();
+  clock_service_ =
+      std::make_unique<ClockService>(*node_, clock_listeners_, clock_options, followed);
   status_writer_ = node_->CreateWriter(node_->topic<msg::FleetStatusPubSubType>(kFleetStatusTopic),
                                        FleetStatusWriterQos());
 }
@@ -143,11 +153,13 @@ int RsuMonitorApp::Run() {
     Drain<msg::SensorSample>(sample_reader_, [](PlatoonMonitor& p, const auto& m, const auto& i,
                                                 Clock::time_point t) { p.OnSample(m, i, t); });
     const auto now = Clock::now();
-    const std::int64_t now_unix_ms = UnixMs();
-    for (const auto& p : platoons_) p->SetWallClock(now_unix_ms);
+    for (const auto& p : platoons_) p->SetWallClock(clocks_.at(p->platoon())->NowMsOrRealtime());
     for (const auto& p : platoons_) p->Step(now);
     if (now >= next_status) {
       const MonitorMatches m = Matches();
+      for (const auto& p : platoons_) {
+        p->SetClocks(ViewOf(*clocks_.at(p->platoon()), clock_service_->Peers(p->platoon())));
+      }
       for (const auto& p : platoons_) p->PublishStatus(now, m);
       next_status = now + SteadySeconds(config_.status_period_s);
     }

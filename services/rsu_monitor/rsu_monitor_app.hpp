@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "fdi/services/clock_service.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/listeners.hpp"
 #include "fdi/services/metrics.hpp"
@@ -78,7 +79,7 @@ class RsuMonitorApp {
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       if (PlatoonMonitor* p = Of(m.platoon_id())) {
-        p->SetWallClock(UnixMs());
+        p->SetWallClock(clocks_.at(p->platoon())->NowMsOrRealtime());
         on(*p, m, info, Clock::now());
       }
     }
@@ -87,8 +88,11 @@ class RsuMonitorApp {
 
   RsuMonitorConfig config_;
   std::unique_ptr<MetricsEndpoint> metrics_endpoint_;
+  // Each platoon's clock as the monitor follows it (outlive the clock service).
+  std::map<int, std::unique_ptr<PlatoonClock>> clocks_;
   // The readers' listeners before the node: the node (and its readers, which call them) is
   // destroyed first.
+  ClockService::Listeners clock_listeners_;
   Waker waker_;
   LivelinessWaker sample_events_{&waker_};
   DataWaker truth_events_{&waker_};
@@ -98,6 +102,7 @@ class RsuMonitorApp {
   std::vector<std::unique_ptr<PlatoonMonitor>> platoons_;
   std::map<std::uint32_t, PlatoonMonitor*> by_id_;
   std::string monitor_run_;
+  std::unique_ptr<ClockService> clock_service_;
 
   eprosima::fastdds::dds::DataReader* sample_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* truth_reader_ = nullptr;

@@ -16,12 +16,15 @@ namespace fdi::services {
 using namespace eprosima::fastdds::dds;
 
 StartAgreement::StartAgreement(DdsNode& node, DataWaker& reader_events, Waker& waker,
-                               Options options, FaultCommands& faults, PlatoonSchedule& schedule)
+                               Options options, FaultCommands& faults, PlatoonSchedule& schedule,
+                               PlatoonClock& clock, ClockService& clocks)
     : node_(node),
       waker_(waker),
       options_(std::move(options)),
       faults_(faults),
-      schedule_(schedule) {
+      schedule_(schedule),
+      clock_(clock),
+      clocks_(clocks) {
   topic_ = node_.topic<msg::PlatoonStartPubSubType>(kPlatoonStartTopic);
   reader_ = node_.CreateReader(topic_, PlatoonStartReaderQos(), &reader_events);
   if (options_.vehicle == 0) writer_ = node_.CreateWriter(topic_, PlatoonStartWriterQos());
@@ -42,7 +45,7 @@ void StartAgreement::Announce(std::int64_t epoch_unix_ms) {
   m.ticks(options_.run.ticks);
   ToMessage(faults_.log(), &m);
   announced_epoch_ms_ = epoch_unix_ms;
-  writer_->write(&m);
+  WriteInPlatoonTime(writer_, &m, clock_);
 }
 
 void StartAgreement::FaultLogGrew() {
@@ -75,7 +78,15 @@ std::optional<StartAnnouncement> StartAgreement::AwaitAnnouncement(Clock::time_p
       a.ticks = m.ticks();
       a.source_unix_ms = static_cast<std::int64_t>(info.source_timestamp.seconds()) * 1000 +
                          info.source_timestamp.nanosec() / 1000000;
-      a.received_unix_ms = UnixMs();
+      // When it arrived (it may be taken much later, once the platoon clock is known), in the
+      // platoon clock: the host's reception time less the host's offset.
+      const std::int64_t received_ms =
+          static_cast<std::int64_t>(info.reception_timestamp.seconds()) * 1000 +
+          info.reception_timestamp.nanosec() / 1000000;
+      a.received_unix_ms =
+          info.reception_timestamp.seconds() > 0 && clock_.synced()
+              ? received_ms - static_cast<std::int64_t>(std::llround(1e-6 * clock_.HostOffsetNs()))
+              : clock_.NowMsOrRealtime();
       Merge(m);
       return a;
     }
@@ -84,18 +95,42 @@ std::optional<StartAnnouncement> StartAgreement::AwaitAnnouncement(Clock::time_p
   }
 }
 
-StartAgreement::Clock::time_point StartAgreement::AgreeOnTickZero() {
-  // Tick 0 at `unix_ms` (this host's clock): the schedule this agent follows from now on.
-  const auto to_steady = [this](std::int64_t unix_ms) {
-    schedule_.Follow(unix_ms, options_.run.time_scale);
-    return Clock::now() + std::chrono::milliseconds(unix_ms - UnixMs());
-  };
-  if (options_.epoch_unix_ms) {
-    spdlog::info("tick 0 at {} (Unix ms, --epoch)", *options_.epoch_unix_ms);
-    Announce(*options_.epoch_unix_ms);
-    return to_steady(*options_.epoch_unix_ms);
+void StartAgreement::FollowPlatoonClock(Clock::time_point deadline, const char* why_own) {
+  if (!clocks_.WaitSynced(options_.platoon, deadline)) {
+    if (ShutdownRequested()) return;
+    spdlog::warn("{}: this agent keeps the platoon clock on its own host's clock", why_own);
+    clock_.Keep();
+    return;
   }
+  const double offset_ns = clock_.HostOffsetNs();
+  spdlog::info(
+      "platoon clock: from vehicle {}'s agent (stratum {}), ±{:.3f} ms, round trip {:.3f} ms; "
+      "this host's clock is {:+.3f} ms off it",
+      clock_.server(), clock_.stratum() - 1, 1e-6 * clock_.uncertainty_ns(),
+      1e-6 * clock_.round_trip_ns(), 1e-6 * offset_ns);
+  if (const auto why = WhyHostClockRefused(offset_ns, clock_.uncertainty_ns(), clock_.server())) {
+    throw InvalidArgument(*why);
+  }
+}
+
+bool StartAgreement::Adopt(std::int64_t epoch_unix_ms) {
+  schedule_.Follow(epoch_unix_ms, options_.run.time_scale);
+  return !ShutdownRequested();
+}
+
+bool StartAgreement::AgreeOnTickZero() {
   const auto timeout = SteadySeconds(options_.discovery_timeout_s);
+  if (options_.epoch_unix_ms) {
+    // An --epoch is a time of the platoon clock, which vehicle 0 keeps.
+    if (options_.vehicle == 0) {
+      clock_.Keep();
+    } else {
+      FollowPlatoonClock(Clock::now() + timeout, "no platoon clock within the discovery timeout");
+    }
+    spdlog::info("tick 0 at {} (Unix ms of the platoon clock, --epoch)", *options_.epoch_unix_ms);
+    Announce(*options_.epoch_unix_ms);
+    return Adopt(*options_.epoch_unix_ms);
+  }
   const int others = options_.vehicles - 1;
   std::optional<StartAnnouncement> found;
   if (options_.vehicle == 0) {
@@ -106,37 +141,44 @@ StartAgreement::Clock::time_point StartAgreement::AgreeOnTickZero() {
           MatchedReaders(writer_), others, options_.discovery_timeout_s);
     }
     // Agents already running (this agent restarted): their announcements arrive right after
-    // their writers match; adopt their schedule instead of starting a new one.
+    // their writers match; adopt their schedule, and their platoon clock, instead of starting
+    // new ones.
     if (MatchedWriters(reader_) > 0) found = AwaitAnnouncement(Clock::now() + SteadySeconds(1.0));
     if (!found) {
+      clock_.Keep();
       const std::int64_t epoch =
-          UnixMs() + static_cast<std::int64_t>(std::llround(options_.start_lead_s * 1000.0));
-      spdlog::info("tick 0 at {} (Unix ms, decided by this leader, {} s ahead)", epoch,
-                   options_.start_lead_s);
+          clock_.NowMsOrRealtime() +
+          static_cast<std::int64_t>(std::llround(options_.start_lead_s * 1000.0));
+      spdlog::info(
+          "tick 0 at {} (Unix ms, decided by this leader, {} s ahead; it keeps the platoon clock)",
+          epoch, options_.start_lead_s);
       Announce(epoch);
-      return to_steady(epoch);
+      return Adopt(epoch);
     }
+    FollowPlatoonClock(Clock::now() + timeout, "the running platoon's agents gave no clock");
   } else {
-    found = AwaitAnnouncement(Clock::now() + timeout);
+    FollowPlatoonClock(Clock::now() + timeout, "no platoon clock within the discovery timeout");
+    found = AwaitAnnouncement(Clock::now() + (clock_.keeper() ? SteadySeconds(1.0) : timeout));
   }
+  if (ShutdownRequested()) return false;
   if (!found) {
-    if (ShutdownRequested()) return Clock::now();
-    const std::int64_t epoch = UnixMs();
+    if (!clock_.keeper()) clock_.Keep();
+    const std::int64_t epoch = clock_.NowMsOrRealtime();
     spdlog::warn(
         "no tick 0 announced on {} within {} s (is vehicle 0's agent running?): "
         "starting on this agent's own clock at {}; agents that start apart leave "
-        "incomplete frames (pass one --epoch to all on synchronised clocks)",
+        "incomplete frames (pass one --epoch to all)",
         kPlatoonStartTopic, options_.discovery_timeout_s, epoch);
     Announce(epoch);
-    return to_steady(epoch);
+    return Adopt(epoch);
   }
-  const StartVerdict verdict = CheckStart(*found, options_.run, UnixMs());
+  const StartVerdict verdict = CheckStart(*found, options_.run, clock_.NowMsOrRealtime());
   if (verdict.kind == StartVerdict::Kind::kRefuse) throw InvalidArgument(verdict.message);
   if (verdict.kind == StartVerdict::Kind::kAdoptWithWarning) spdlog::warn("{}", verdict.message);
-  spdlog::info("tick 0 at {} (Unix ms, announced by vehicle {})", found->epoch_unix_ms,
-               found->vehicle);
+  spdlog::info("tick 0 at {} (Unix ms of the platoon clock, announced by vehicle {})",
+               found->epoch_unix_ms, found->vehicle);
   Announce(found->epoch_unix_ms);
-  return to_steady(found->epoch_unix_ms);
+  return Adopt(found->epoch_unix_ms);
 }
 
 }  // namespace fdi::services

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "fault_commands.hpp"
+#include "fdi/services/clock_service.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/listeners.hpp"
 #include "fdi/services/platoon_schedule.hpp"
@@ -18,6 +19,12 @@ namespace fdi::services {
 /// followed by the platoon's schedule and announced under this agent's key with the platoon's
 /// fault log, again whenever the log grows. The others' announcements carry their fault logs,
 /// merged into this agent's (FaultCommands::Merge).
+///
+/// Every time here is the platoon clock (PlatoonClock): the agent that decides tick 0 keeps
+/// it — vehicle 0, unless it finds the platoon running (it restarted) — and the others follow
+/// it through `clocks` before they adopt a tick 0. An agent that finds no platoon clock within
+/// the discovery timeout keeps its own (with a warning, as it takes its own tick 0). A host
+/// whose realtime clock is more than kMaxHostOffsetS off the platoon clock is refused.
 class StartAgreement {
  public:
   using Clock = std::chrono::steady_clock;
@@ -35,12 +42,13 @@ class StartAgreement {
   /// node's entities, like `node`, `waker`, `faults` and `schedule` outlive this object), and
   /// vehicle 0's writer (the others' readers match it before it decides).
   StartAgreement(DdsNode& node, DataWaker& reader_events, Waker& waker, Options options,
-                 FaultCommands& faults, PlatoonSchedule& schedule);
+                 FaultCommands& faults, PlatoonSchedule& schedule, PlatoonClock& clock,
+                 ClockService& clocks);
 
-  /// The steady-clock time of tick 0, from now on followed by the schedule. Returns now at a
-  /// shutdown request. @throws fdi::InvalidArgument when an announcement cannot be a common
-  /// schedule (CheckStart).
-  Clock::time_point AgreeOnTickZero();
+  /// Agrees on tick 0, from now on followed by the schedule (in the platoon clock). Returns
+  /// false at a shutdown request. @throws fdi::InvalidArgument when an announcement cannot be
+  /// a common schedule (CheckStart), or this host's clock is too far off the platoon clock.
+  bool AgreeOnTickZero();
   /// The other agents' announcements that arrived: their fault logs merged into this one.
   void DrainAnnouncements();
   /// The fault log grew: announced again, once tick 0 was.
@@ -54,12 +62,20 @@ class StartAgreement {
   /// Merges the announcement's fault log (and announces again what was learned).
   void Merge(const msg::PlatoonStart& m);
   bool FromAnotherAgent(const msg::PlatoonStart& m, bool valid) const;
+  /// Follows the platoon clock of the agents running by `deadline`, else keeps this agent's
+  /// own (saying `why_own` with a warning). @throws fdi::InvalidArgument where this host's
+  /// clock is more than kMaxHostOffsetS off it.
+  void FollowPlatoonClock(Clock::time_point deadline, const char* why_own);
+  /// Follows tick 0 at `epoch_unix_ms` of the platoon clock.
+  bool Adopt(std::int64_t epoch_unix_ms);
 
   DdsNode& node_;
   Waker& waker_;
   Options options_;
   FaultCommands& faults_;
   PlatoonSchedule& schedule_;
+  PlatoonClock& clock_;
+  ClockService& clocks_;
   eprosima::fastdds::dds::Topic* topic_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   // Vehicle 0's from the start; another agent's once it has adopted a tick 0.

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "fdi/services/platoon_schedule.hpp"
@@ -16,10 +17,10 @@ namespace fdi::services {
 /// vehicle 0 is gone; vehicle 0 itself adopts an announcement it finds before deciding. An
 /// explicit --epoch overrides all of this (and is announced too).
 ///
-/// The time is Unix ms of the announcer's clock: on several machines the clocks must be
-/// synchronised (NTP/PTP) to well under a tick period — the offset between two agents' clocks
-/// is the offset between their ticks. CheckStart refuses what cannot be a common schedule and
-/// warns of what looks like unsynchronised clocks.
+/// The time is Unix ms of the platoon clock (PlatoonClock: kept by the agent that decides tick
+/// 0, followed by the others over fdi/clock_request and fdi/clock_reply), so the hosts' own
+/// clocks need not agree. CheckStart refuses what cannot be a common schedule and warns of what
+/// looks like a slow network or an unsynchronised platoon clock.
 
 /// A tick 0 announced by another agent, as received.
 struct StartAnnouncement {
@@ -68,6 +69,14 @@ StartVerdict CheckStart(const StartAnnouncement& a, const LocalRun& run, std::in
 
 /// Wall-clock length of a run [ms].
 std::int64_t RunWallMs(const LocalRun& run);
+
+/// How far a host's realtime clock may be off the platoon clock [s]. The platoon's ticks do not
+/// depend on it, but a host's logs, its alarm history and its certificates' validity do: beyond
+/// it the host is misconfigured, not drifting, and an agent refuses to start on it.
+inline constexpr double kMaxHostOffsetS = 10.0;
+/// The refusal of an agent whose host clock is `offset_ns` off the platoon clock kept by
+/// `keeper`'s agent (±`uncertainty_ns`), or nothing within kMaxHostOffsetS.
+std::optional<std::string> WhyHostClockRefused(double offset_ns, double uncertainty_ns, int keeper);
 
 /// How far ahead an --epoch may put tick 0: a day (the hosts of a site may be started by hand
 /// minutes apart; a day more is a mistyped value, and the agent would wait for it silently).

@@ -1,10 +1,12 @@
 #include "vehicle_agent_app.hpp"
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <map>
 
 #include "fdi/common/error.hpp"
 #include "fdi/io/run_csv_reader.hpp"
@@ -62,6 +64,12 @@ VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config) : config_(std::move(
                           SensorSampleWriterQos(), nullptr, own);
   fault_reader_ = node_->CreateReader(node_->topic<msg::FaultCommandPubSubType>(kFaultCommandTopic),
                                       FaultCommandReaderQos());
+  ClockService::Options clock_options;
+  clock_options.requester = config_.node.identity + "." + std::to_string(getpid());
+  clock_options.vehicle = config_.vehicle;
+  clocks_ =
+      std::make_unique<ClockService>(*node_, clock_listeners_, clock_options,
+                                     std::map<int, PlatoonClock*>{{config_.run.platoon, &clock_}});
   StartAgreement::Options start;
   start.platoon = config_.run.platoon;
   start.vehicle = config_.vehicle;
@@ -71,7 +79,7 @@ VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config) : config_(std::move(
   start.start_lead_s = config_.start_lead_s;
   start.discovery_timeout_s = config_.discovery_timeout_s;
   start_ = std::make_unique<StartAgreement>(*node_, start_reader_events_, waker_, start, *faults_,
-                                            *schedule_);
+                                            *schedule_, clock_, *clocks_);
   if (config_.replay) return;
 
   auto* truth_topic = node_->topic<msg::VehicleTruthPubSubType>(kVehicleTruthTopic);
@@ -104,6 +112,13 @@ void VehicleAgentApp::WaitForDiscovery(int neighbours) {
                std::chrono::duration<double>(Clock::now() - start).count());
 }
 
+Clock::time_point VehicleAgentApp::Due(std::int64_t tick) const {
+  const double since_epoch_ns =
+      static_cast<double>(tick) * scenario_.sim.period_s / config_.time_scale * 1e9;
+  return clock_.ToSteady(schedule_->epoch_unix_ms() * 1000000 +
+                         static_cast<std::int64_t>(std::llround(since_epoch_ns)));
+}
+
 int VehicleAgentApp::Run() { return config_.replay ? RunReplay() : RunSimulation(); }
 
 void VehicleAgentApp::DrainTruth() {
@@ -111,7 +126,7 @@ void VehicleAgentApp::DrainTruth() {
   for (const auto& lost : truth_reader_events_.TakeLostWriters()) neighbours_->WriterLost(lost);
   msg::VehicleTruth t;
   SampleInfo info;
-  const std::int64_t now_unix_ms = UnixMs();
+  const std::int64_t now_unix_ms = clock_.NowMsOrRealtime();
   while (truth_reader_->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
     if (info.valid_data) neighbours_->Take(t, info.publication_handle, now_unix_ms, Clock::now());
   }
@@ -152,13 +167,13 @@ void VehicleAgentApp::PublishTruth(std::int64_t tick, double t_s) {
   truth_msg_.tick(tick);
   truth_msg_.t_s(t_s);
   truth_msg_.length_m(own_length_m_);
-  truth_writer_->write(&truth_msg_);
+  WriteInPlatoonTime(truth_writer_, &truth_msg_, clock_);
 }
 
 void VehicleAgentApp::PublishSample(const sim::SensorSample& s) {
   ToMessage(s, static_cast<std::uint32_t>(config_.run.platoon), seq_++, MonotonicNs(),
             &sample_msg_);
-  sample_writer_->write(&sample_msg_);
+  WriteInPlatoonTime(sample_writer_, &sample_msg_, clock_);
 }
 
 int VehicleAgentApp::RunSimulation() {
@@ -168,7 +183,8 @@ int VehicleAgentApp::RunSimulation() {
   const sim::ReferenceProfile reference = sc.Reference();
   const sim::RoadProfile road(sc.road);
   WaitForDiscovery(static_cast<int>(neighbours_->size()));
-  const Clock::time_point epoch = start_->AgreeOnTickZero();
+  if (!start_->AgreeOnTickZero()) return kExitOk;
+  const Clock::time_point epoch = Due(0);
   const double wall_period_s = sc.period_s / config_.time_scale;
   spdlog::info("vehicle {} of platoon {} ({} vehicles): {} ticks of {} s at time-scale {}",
                config_.vehicle, config_.run.platoon, n_, ticks_, sc.period_s, config_.time_scale);
@@ -184,7 +200,8 @@ int VehicleAgentApp::RunSimulation() {
   bool behind = joined_late;
   std::int64_t unpublished = 0;
   for (std::int64_t k = 0; k < ticks_; ++k) {
-    const Clock::time_point due = epoch + SteadySeconds(static_cast<double>(k) * wall_period_s);
+    // Through the platoon clock at every tick: its drift against this host's is followed.
+    const Clock::time_point due = Due(k);
     const auto now = Clock::now();
     if (behind && due >= now) {
       behind = false;
@@ -242,8 +259,7 @@ int VehicleAgentApp::RunReplay() {
   io::RunCsvReader reader(*config_.replay);
   pipeline::MonitorFrame frame;
   WaitForDiscovery(0);
-  const Clock::time_point epoch = start_->AgreeOnTickZero();
-  const double wall_period_s = scenario_.sim.period_s / config_.time_scale;
+  if (!start_->AgreeOnTickZero()) return kExitOk;
   start_->DrainAnnouncements();
   while (reader.Next(&frame)) {
     if (frame.tick >= ticks_) break;
@@ -251,7 +267,7 @@ int VehicleAgentApp::RunReplay() {
       throw InvalidArgument(*config_.replay + " has " + std::to_string(reader.vehicles()) +
                             " vehicles, the scenario " + std::to_string(n_));
     }
-    if (!SleepUntil(epoch + SteadySeconds(static_cast<double>(frame.tick) * wall_period_s))) break;
+    if (!SleepUntil(Due(frame.tick))) break;
     start_->DrainAnnouncements();
     faults_->ApplyOwnPast(frame.tick, Target());
     DrainFaultCommands(frame.tick, frame.t_s);

@@ -8,8 +8,10 @@
 
 #include "fault_commands.hpp"
 #include "fdi/scenario/scenario.hpp"
+#include "fdi/services/clock_service.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/listeners.hpp"
+#include "fdi/services/platoon_clock.hpp"
 #include "fdi/services/platoon_schedule.hpp"
 #include "fdi/services/runtime.hpp"
 #include "fdi/sim/sensor_fault_injector.hpp"
@@ -73,6 +75,9 @@ class VehicleAgentApp {
   /// Until tick 0 at `epoch`: drains the neighbours' truth (PieceGate disqualifies a writer
   /// already publishing).
   void AwaitTickZero(std::chrono::steady_clock::time_point epoch);
+  /// When tick `tick` is due on the steady clock: its time on the platoon clock (tick 0 at
+  /// the schedule's epoch), mapped through the platoon clock as it stands now.
+  std::chrono::steady_clock::time_point Due(std::int64_t tick) const;
   void PublishTruth(std::int64_t tick, double t_s);
   void PublishSample(const sim::SensorSample& s);
   int RunSimulation();
@@ -91,7 +96,10 @@ class VehicleAgentApp {
   // Run-time faults of a replayed vehicle, applied to the recorded readings (a simulated
   // vehicle takes them itself: SimulatedVehicle::AddFault, so its controller sees them too).
   std::unique_ptr<sim::SensorFaultInjector> replay_faults_;
+  // The platoon clock this agent keeps or follows (outlives the clock service).
+  PlatoonClock clock_;
   // The listeners before the node: the node's readers point at them until it is gone.
+  ClockService::Listeners clock_listeners_;
   Waker waker_;
   // Also the neighbours' truth writers that lost their liveliness (their agent died).
   LivelinessWaker truth_reader_events_{&waker_};
@@ -102,6 +110,7 @@ class VehicleAgentApp {
   eprosima::fastdds::dds::DataWriter* truth_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* truth_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* fault_reader_ = nullptr;
+  std::unique_ptr<ClockService> clocks_;
   std::unique_ptr<StartAgreement> start_;
   std::unique_ptr<NeighbourTruth> neighbours_;  // simulating only
   sim::SimulatedVehicle* simulated_ = nullptr;  // the running simulation, if not replaying

@@ -16,7 +16,8 @@ using namespace eprosima::fastdds::dds;
 
 const char* const kTopics[] = {kSensorSampleTopic, kVehicleTruthTopic, kAlarmTopic,
                                kFleetStatusTopic,  kAlarmAckTopic,     kFaultCommandTopic,
-                               kPlatoonStartTopic, kRoadsideScanTopic};
+                               kPlatoonStartTopic, kRoadsideScanTopic, kClockRequestTopic,
+                               kClockReplyTopic};
 
 NodeConfig TestNode(const std::string& profiles_file = "", const std::string& variant = "") {
   NodeConfig c;

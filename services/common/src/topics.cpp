@@ -67,6 +67,12 @@ const TopicSpec kRoadsideScanSpec{
 const TopicSpec kPlatoonStartSpec{
     RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS, 1, kMaxInstances, false, 100};
 
+// Best effort, volatile: an exchange that is lost is not counted, and one resent after a
+// heartbeat would carry a false round trip (the clock filter takes the least round trip).
+// Requests keyed by requester, replies by requester and answering agent.
+const TopicSpec kClockSpec{
+    BEST_EFFORT_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 4, kMaxInstances, false, 100};
+
 template <class Qos>
 Qos Apply(Qos q, const TopicSpec& t) {
   q.reliability().kind = t.reliability;
@@ -115,6 +121,8 @@ DataWriterQos PlatoonStartWriterQos() { return Writer(kPlatoonStartSpec); }
 DataReaderQos PlatoonStartReaderQos() { return Reader(kPlatoonStartSpec); }
 DataWriterQos RoadsideScanWriterQos() { return Writer(kRoadsideScanSpec); }
 DataReaderQos RoadsideScanReaderQos() { return Reader(kRoadsideScanSpec); }
+DataWriterQos ClockWriterQos() { return Writer(kClockSpec); }
+DataReaderQos ClockReaderQos() { return Reader(kClockSpec); }
 
 std::optional<TopicQos> BuiltinTopicQos(const std::string& topic) {
   const std::pair<const char*, TopicQos (*)()> table[] = {
@@ -149,6 +157,14 @@ std::optional<TopicQos> BuiltinTopicQos(const std::string& topic) {
       {kRoadsideScanTopic,
        [] {
          return TopicQos{RoadsideScanWriterQos(), RoadsideScanReaderQos()};
+       }},
+      {kClockRequestTopic,
+       [] {
+         return TopicQos{ClockWriterQos(), ClockReaderQos()};
+       }},
+      {kClockReplyTopic,
+       [] {
+         return TopicQos{ClockWriterQos(), ClockReaderQos()};
        }},
   };
   for (const auto& [name, make] : table) {

@@ -16,6 +16,8 @@ inline constexpr const char* kAlarmAckTopic = "fdi/alarm_ack";
 inline constexpr const char* kFaultCommandTopic = "fdi/fault_command";
 inline constexpr const char* kPlatoonStartTopic = "fdi/platoon_start";
 inline constexpr const char* kRoadsideScanTopic = "fdi/roadside_scan";
+inline constexpr const char* kClockRequestTopic = "fdi/clock_request";
+inline constexpr const char* kClockReplyTopic = "fdi/clock_reply";
 
 /// The partition of vehicle `vehicle`'s samples and truth in platoon `platoon`: "p<P>_veh_<V>".
 /// DDS Security grants it to that vehicle's identity alone (deploy/security/pki_lib.sh), and
@@ -59,6 +61,9 @@ eprosima::fastdds::dds::DataWriterQos PlatoonStartWriterQos();
 eprosima::fastdds::dds::DataReaderQos PlatoonStartReaderQos();
 eprosima::fastdds::dds::DataWriterQos RoadsideScanWriterQos();
 eprosima::fastdds::dds::DataReaderQos RoadsideScanReaderQos();
+/// fdi/clock_request and fdi/clock_reply (the platoon clock): the same QoS.
+eprosima::fastdds::dds::DataWriterQos ClockWriterQos();
+eprosima::fastdds::dds::DataReaderQos ClockReaderQos();
 
 /// The writer and reader QoS of one topic.
 struct TopicQos {
