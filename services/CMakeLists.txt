@@ -80,7 +80,8 @@ add_library(fdi_rsu_monitor_lib STATIC
   rsu_monitor/platoon_monitor.cpp
   rsu_monitor/roadside_source.cpp
   rsu_monitor/silence_cause.cpp
-  rsu_monitor/vehicle_liveness.cpp)
+  rsu_monitor/vehicle_liveness.cpp
+  rsu_monitor/clock_watch.cpp)
 target_include_directories(fdi_rsu_monitor_lib PUBLIC rsu_monitor)
 target_link_libraries(fdi_rsu_monitor_lib PUBLIC fdi::services_common PRIVATE yaml-cpp fdi_warnings)
 fdi_add_service(rsu_monitor rsu_monitor/main.cpp rsu_monitor/rsu_monitor_app.cpp)

@@ -51,12 +51,12 @@ MonitorMetrics::MonitorMetrics(prometheus::Registry& r, int vehicles, int platoo
                            const char* help) -> prometheus::Family<prometheus::Gauge>& {
     return prometheus::BuildGauge().Name(name).Help(help).Register(r);
   };
-  auto& clock_offset = gauges("fdi_clock_host_offset_seconds",
+  auto& clock_offset = gauges("fdi_monitor_clock_host_offset_seconds",
                               "A host's CLOCK_REALTIME minus the platoon clock (> 0: ahead), per "
                               "vehicle's agent and the monitor's (NaN: not known)");
-  auto& clock_uncertainty = gauges("fdi_clock_uncertainty_seconds",
+  auto& clock_uncertainty = gauges("fdi_monitor_clock_uncertainty_seconds",
                                    "± of a process's platoon clock (0: it keeps the clock)");
-  auto& clock_round_trip = gauges("fdi_clock_round_trip_seconds",
+  auto& clock_round_trip = gauges("fdi_monitor_clock_round_trip_seconds",
                                   "Least round trip of the monitor's last clock exchanges with a "
                                   "vehicle's agent");
   const std::string p = std::to_string(platoon);

@@ -61,6 +61,7 @@ PlatoonMonitor::PlatoonMonitor(const PlatoonMonitorOptions& o, const RunSelectio
       n_,
       static_cast<int>(std::min(hold_ticks, static_cast<double>(std::numeric_limits<int>::max()))));
   liveness_ = std::make_unique<VehicleLiveness>(n_, o.liveness);
+  clock_watch_ = std::make_unique<ClockWatch>(n_);
   schedule_ = std::make_unique<PlatoonSchedule>(period_s_);
   status_ =
       std::make_unique<FleetStatusBuilder>(platoon_, *pipeline_, monitor_run,
@@ -333,6 +334,8 @@ std::optional<PlatoonMonitor::Clock::time_point> PlatoonMonitor::NextDeadline(
 void PlatoonMonitor::SetClocks(const ClockView& clocks) {
   status_->SetClocks(clocks);
   metrics_->ObserveClocks(clocks);
+  clock_watch_->Observe(clocks.peers, 0.0, Clock::now(), &changes_);
+  PublishCommunication();
 }
 
 void PlatoonMonitor::PublishStatus(Clock::time_point now, const MonitorMatches& matches,

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "alarm_publisher.hpp"
+#include "clock_watch.hpp"
 #include "fdi/pipeline/fdi_pipeline.hpp"
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/services/discovered_writers.hpp"
@@ -136,6 +137,7 @@ class PlatoonMonitor {
   std::unique_ptr<FrameAssembler> assembler_;
   std::unique_ptr<GapBridge> bridge_;
   std::unique_ptr<VehicleLiveness> liveness_;
+  std::unique_ptr<ClockWatch> clock_watch_;
   std::unique_ptr<AlarmPublisher> publisher_;
   std::unique_ptr<FleetStatusBuilder> status_;
   std::unique_ptr<NetworkStats> network_;

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "fdi/services/platoon_clock.hpp"
 #include "fdi/services/platoon_schedule.hpp"
 
 namespace fdi::services {
@@ -70,10 +71,6 @@ StartVerdict CheckStart(const StartAnnouncement& a, const LocalRun& run, std::in
 /// Wall-clock length of a run [ms].
 std::int64_t RunWallMs(const LocalRun& run);
 
-/// How far a host's realtime clock may be off the platoon clock [s]. The platoon's ticks do not
-/// depend on it, but a host's logs, its alarm history and its certificates' validity do: beyond
-/// it the host is misconfigured, not drifting, and an agent refuses to start on it.
-inline constexpr double kMaxHostOffsetS = 10.0;
 /// The refusal of an agent whose host clock is `offset_ns` off the platoon clock kept by
 /// `keeper`'s agent (±`uncertainty_ns`), or nothing within kMaxHostOffsetS.
 std::optional<std::string> WhyHostClockRefused(double offset_ns, double uncertainty_ns, int keeper);

@@ -3,6 +3,7 @@ if(NOT FDI_HAVE_DDS)
 endif()
 # The RSU monitor's parts in process, without DDS.
 foreach(unit frame_assembler gap_bridge vehicle_liveness silence_cause alarm_publisher
-            fleet_status_builder network_stats monitor_metrics fleet_file platoon_monitor)
+            fleet_status_builder network_stats monitor_metrics fleet_file platoon_monitor
+            clock_watch)
   fdi_add_test(${unit}_test LIBS fdi_rsu_monitor_lib)
 endforeach()

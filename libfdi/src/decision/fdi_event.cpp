@@ -12,7 +12,8 @@ constexpr std::array<std::string_view, kEventTypeCount> kEventNames = {
     "invalid_data",       "data_restored",
     "communication_lost", "communication_restored",
     "duplicate_source",   "duplicate_source_cleared",
-    "unknown_vehicle",    "monitor_restarted"};
+    "unknown_vehicle",    "monitor_restarted",
+    "clock_fault",        "clock_restored"};
 constexpr std::array<std::string_view, kEventLevelCount> kLevelNames = {"system", "component",
                                                                         "communication", "data"};
 
@@ -51,6 +52,7 @@ bool Raises(EventType t) {
     case EventType::kCommunicationRestored:
     case EventType::kDuplicateSourceCleared:
     case EventType::kMonitorRestarted:
+    case EventType::kClockRestored:
       return false;
     default:
       return true;

@@ -30,6 +30,9 @@ std::string AlarmIdOf(int platoon, const decision::FdiEvent& e) {
       return p + "/communication/unknown_vehicle";
     case EventType::kMonitorRestarted:
       return p + "/monitor";
+    case EventType::kClockFault:
+    case EventType::kClockRestored:
+      return p + "/clock/" + vehicle;
   }
   return p + "/other";
 }

@@ -26,8 +26,12 @@ enum class EventType {
   /// A new monitor run of the platoon replaced the one that raised this alarm: the console
   /// closes the old run's active alarms with it and records the restart itself.
   kMonitorRestarted,
+  /// A vehicle's host clock stepped, or is more than the allowed offset off the platoon clock
+  /// (RSU monitor; the platoon's ticks do not depend on it, its timestamps do).
+  kClockFault,
+  kClockRestored,
 };
-inline constexpr int kEventTypeCount = 12;
+inline constexpr int kEventTypeCount = 14;
 
 /// Who raised it: the spacing bank or the roadside sensor (system), a vehicle's component
 /// residuals (component), the network (communication), a refused reading (data).
@@ -36,7 +40,8 @@ inline constexpr int kEventLevelCount = 4;
 
 /// "alarm_raised", "alarm_cleared", "diagnosis", "diagnosis_corrected", "invalid_data",
 /// "data_restored", "communication_lost", "communication_restored", "duplicate_source",
-/// "duplicate_source_cleared", "unknown_vehicle", "monitor_restarted".
+/// "duplicate_source_cleared", "unknown_vehicle", "monitor_restarted", "clock_fault",
+/// "clock_restored".
 std::string_view ToString(EventType t);
 std::optional<EventType> ParseEventType(std::string_view name);
 /// "system", "component", "communication", "data".
@@ -45,7 +50,7 @@ std::optional<EventLevel> ParseEventLevel(std::string_view name);
 
 /// Whether an event of this kind raises (or latches) its alarm; false for the kinds that
 /// clear one (alarm_cleared, data_restored, communication_restored, duplicate_source_cleared,
-/// monitor_restarted).
+/// monitor_restarted, clock_restored).
 bool Raises(EventType t);
 /// A diagnosis or a corrected diagnosis: a latched conclusion.
 inline bool IsDiagnosis(EventType t) {

@@ -16,6 +16,7 @@ namespace fdi::services {
 ///   p<platoon>/communication/v<i>             vehicle i silent
 ///   p<platoon>/communication/v<i>/duplicate_source   two writers claim vehicle i
 ///   p<platoon>/communication/unknown_vehicle  samples of vehicles outside the roster
+///   p<platoon>/clock/v<i>                     vehicle i's host clock stepped or too far off
 std::string AlarmIdOf(int platoon, const decision::FdiEvent& e);
 
 /// Whether `id` is well-formed: p<platoon>/<segment>[/<segment>...] of letters, digits and

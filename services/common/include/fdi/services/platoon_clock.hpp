@@ -11,6 +11,12 @@
 
 namespace fdi::services {
 
+/// How far a host's realtime clock may be off the platoon clock [s]. The platoon's ticks do not
+/// depend on it, but a host's logs, its alarm history and its certificates' validity do: beyond
+/// it the host is misconfigured, not drifting — an agent refuses to start on it, the monitor
+/// raises a clock_fault alarm for it.
+inline constexpr double kMaxHostOffsetS = 10.0;
+
 /// The platoon clock as this process sees it (docs/NETWORK.md "Clocks"): ns since 1970 on the
 /// clock of the agent that keeps it, as a function of this process's steady clock.
 ///
