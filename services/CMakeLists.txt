@@ -19,6 +19,7 @@ find_package(prometheus-cpp REQUIRED)
 
 add_library(fdi_services_common STATIC
   common/src/alarm_id.cpp
+  common/src/clock_estimator.cpp
   common/src/dds_node.cpp
   common/src/shm_janitor.cpp
   common/src/socket_buffers.cpp
