@@ -29,3 +29,5 @@ fdi_add_test(socket_buffers_test LIBS fdi::services_common)
 fdi_add_test(piece_gate_test LIBS fdi::services_common)
 # A fault command's fields decoded into a fault or a clear, or the reason why not.
 fdi_add_test(fault_decoder_test LIBS fdi::services_common)
+# The platoon clock's estimator (NTP's four timestamps) against a simulated true clock (no DDS).
+fdi_add_test(clock_estimator_test LIBS fdi::services_common)
