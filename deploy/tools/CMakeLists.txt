@@ -6,3 +6,12 @@ target_link_libraries(fdi_soak_verdict PRIVATE fdi_warnings)
 add_executable(soak_verdict soak_verdict_main.cpp)
 set_target_properties(soak_verdict PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(soak_verdict PRIVATE fdi_soak_verdict CLI11::CLI11 fdi_warnings)
+# clock_estimator_table: ClockEstimator's error over the clock simulator of the tests, as a table
+# (offset × jitter × drift). The estimator is plain C++ (no DDS): its source is built in here, so
+# that the tool builds where services/ does not.
+add_executable(clock_estimator_table clock_estimator_table.cpp
+               ${PROJECT_SOURCE_DIR}/services/common/src/clock_estimator.cpp)
+set_target_properties(clock_estimator_table PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_include_directories(clock_estimator_table PRIVATE ${PROJECT_SOURCE_DIR}/services/common/include
+                           ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(clock_estimator_table PRIVATE fdi::fdi spdlog::spdlog CLI11::CLI11 fdi_warnings)
