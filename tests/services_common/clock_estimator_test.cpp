@@ -229,6 +229,44 @@ TEST(ClockEstimator, AGarbageReplyIsALoneOutlierAndChangesNothing) {
   EXPECT_EQ(estimator.outliers(), 2);
 }
 
+TEST(ClockEstimator, ALoneGlitchBelowTheStepThresholdIsOutvoted) {
+  ClockSimulator sim(Symmetric(0.3e9L, 100, 1e6));
+  ClockEstimator estimator;
+  const std::int64_t start = sim.config().local_start_ns;
+  Exchanges(estimator, sim, start, 20, kSecond);
+  const std::int64_t probe = start + 20 * kSecond + 500 * kMs;
+  const std::int64_t before = estimator.ToReference(probe);
+  ClockExchange glitch = sim.Exchange(start + 20 * kSecond);
+  glitch.t2_ns += 10 * kMs;  // 10 ms off: within the step threshold, beyond its ± 1 ms
+  glitch.t3_ns += 10 * kMs;
+  EXPECT_EQ(estimator.Add(glitch), Outcome::kAccepted);
+  EXPECT_LE(std::abs(estimator.ToReference(probe) - before), 100);
+  const RunStats after = Exchanges(estimator, sim, start + 21 * kSecond, 20, kSecond);
+
+  EXPECT_LE(after.max_abs_error_ns, 1e3);
+  EXPECT_EQ(after.uncovered, 0);
+}
+
+TEST(ClockEstimator, ASmallStepIsFollowedOnceItHoldsHalfTheWindow) {
+  Config c = Symmetric(0.3e9L, 100, 1e6);
+  c.step_ns = 10e6;  // below the step threshold
+  c.step_at_local_ns = c.local_start_ns + 20 * kSecond + 500 * kMs;
+  ClockSimulator sim(c);
+  ClockEstimator estimator;
+  Exchanges(estimator, sim, c.local_start_ns, 21, kSecond);
+  for (int k = 21; k < 60; ++k) {
+    const std::int64_t t1 = c.local_start_ns + k * kSecond;
+    EXPECT_EQ(estimator.Add(sim.Exchange(t1)), Outcome::kAccepted);
+    const double error = ErrorAt(estimator, sim, t1 + 500 * kMs);
+    if (k < 24) {
+      EXPECT_NEAR(error, -10e6, 1e4) << k;  // outvoted by the exchanges before the step
+    } else {
+      EXPECT_LE(std::fabs(error), 1e3) << k;  // 4 of 8: a tie goes to the newest
+    }
+  }
+  EXPECT_EQ(estimator.steps(), 0);
+}
+
 TEST(ClockEstimator, OutliersThatDisagreeWithEachOtherMakeNoStep) {
   ClockSimulator sim(Symmetric(0, 0, 1e6));
   ClockEstimator estimator;

@@ -142,16 +142,8 @@ ClockEstimator::Outcome ClockEstimator::Add(const ClockExchange& e) {
   if (s.delay < -kGranularityNs) return Outcome::kInvalid;
   last_t1_ = e.t1_ns;
 
-  const auto accept = [this](const Sample& a) {
-    window_.push_back(a);
-    while (static_cast<int>(window_.size()) > options_.window) window_.pop_front();
-    history_.push_back(a);
-    while (static_cast<int>(history_.size()) > options_.drift_window) history_.pop_front();
-    FitDrift();
-    UpdateAnchor();
-  };
   if (!synced()) {
-    accept(s);
+    Accept(s);
     return Outcome::kAccepted;
   }
 
@@ -163,7 +155,7 @@ ClockEstimator::Outcome ClockEstimator::Add(const ClockExchange& e) {
   if (departure <= allowed) {
     outliers_ += static_cast<int>(candidates_.size());  // a run broken: they were outliers
     candidates_.clear();
-    accept(s);
+    Accept(s);
     return Outcome::kAccepted;
   }
 
@@ -188,14 +180,48 @@ ClockEstimator::Outcome ClockEstimator::Add(const ClockExchange& e) {
   return Outcome::kStep;
 }
 
-// The filter restarts from the step's exchanges; the drift (a property of the oscillators, not
-// of the step) is kept as the prior of the next fits.
-void ClockEstimator::Restart(const std::vector<Sample>& samples) {
+// An exchange consistent with the prediction joins the window (where it votes in the
+// intersection). The drift fit takes only exchanges the window's intersection agrees with: a lone
+// one it outvotes (a glitch below the step threshold) stays out of it. When the newest one wins
+// the vote against exchanges already fitted (a step below the threshold, now half the window),
+// the old level is done with: the fit restarts from the exchanges that agree, the drift kept as
+// its prior (as after a step).
+void ClockEstimator::Accept(Sample s) {
+  window_.push_back(s);
+  while (static_cast<int>(window_.size()) > options_.window) window_.pop_front();
+  const std::vector<bool> agrees = UpdateAnchor();
+  if (!agrees.back()) {
+    window_.back().fitted = false;
+    return;
+  }
+  bool outvoted_fitted = false;
+  for (std::size_t k = 0; k + 1 < window_.size(); ++k) {
+    if (window_[k].fitted && !agrees[k]) outvoted_fitted = true;
+  }
+  if (outvoted_fitted) {
+    std::vector<Sample> agreeing;
+    for (std::size_t k = 0; k < window_.size(); ++k) {
+      if (agrees[k]) agreeing.push_back(window_[k]);
+    }
+    Restart(agreeing);
+    return;
+  }
+  window_.back().fitted = true;
+  history_.push_back(window_.back());
+  while (static_cast<int>(history_.size()) > options_.drift_window) history_.pop_front();
+  FitDrift();
+  UpdateAnchor();
+}
+
+// The filter restarts from `samples` (a step's exchanges, or those that outvoted the fitted ones);
+// the drift (a property of the oscillators, not of the step) is kept as the prior of the next fits.
+void ClockEstimator::Restart(std::vector<Sample> samples) {
   prior_drift_ = drift_;
   prior_var_ = std::max({drift_var_, std::pow(options_.dispersion_ppm * kPpm, 2), 1e-18});
   window_.clear();
   history_.clear();
-  for (const auto& s : samples) {
+  for (auto& s : samples) {
+    s.fitted = true;
     window_.push_back(s);
     history_.push_back(s);
   }
@@ -266,15 +292,18 @@ void ClockEstimator::FitDrift() {
 }
 
 // The clock filter's output at the newest exchange's x: the window's intervals carried there,
-// θ_i + drift·(x − x_i) ± (δ_i/2 + rate·(x − x_i)), intersected narrowest first, skipping any
-// that would empty the intersection (RFC 5905 §10's least-delay choice is the first of them;
-// §11.2.1's intersection keeps the intervals that agree). Midpoint and half width.
-void ClockEstimator::UpdateAnchor() {
+// θ_i + drift·(x − x_i) ± (δ_i/2 + rate·|x − x_i|), and of them the largest set that agree (have
+// a common point): Marzullo's intersection algorithm, as RFC 5905 §11.2.1 runs it over servers,
+// here over the window's exchanges, so that a lone exchange that disagrees (a glitch below the
+// step threshold) is outvoted. Their intersection's midpoint is the offset, its half width the
+// uncertainty. Ties: the set with the newest exchange (a small step is followed once it holds
+// half the window), then the narrower intersection.
+std::vector<bool> ClockEstimator::UpdateAnchor() {
   const long double x = window_.back().x;
   const double rate = Rate();
   struct Interval {
     long double lo, hi;
-    double half, round_trip;
+    double round_trip;
   };
   std::vector<Interval> intervals;
   intervals.reserve(window_.size());
@@ -284,17 +313,50 @@ void ClockEstimator::UpdateAnchor() {
     const double half = std::max(s.delay, 0.0) / 2 + std::max(-s.delay, 0.0) + kResolutionNs +
                         rate * static_cast<double>(std::fabs(age));
     const long double center = s.theta + static_cast<long double>(drift_) * age;
-    intervals.push_back({center - half, center + half, half, s.delay});
+    intervals.push_back({center - half, center + half, s.delay});
   }
-  std::stable_sort(intervals.begin(), intervals.end(),
-                   [](const Interval& a, const Interval& b) { return a.half < b.half; });
-  long double lo = intervals.front().lo, hi = intervals.front().hi;
-  for (const auto& i : intervals) {
-    const long double new_lo = std::max(lo, i.lo), new_hi = std::min(hi, i.hi);
-    if (new_lo <= new_hi) lo = new_lo, hi = new_hi;
+  const Interval& newest = intervals.back();
+
+  // Sweep the endpoints (a lower end before an upper one at the same point: touching intervals
+  // agree); after each lower end, the span to the next endpoint is covered by `count` intervals,
+  // and it is exactly their intersection.
+  struct End {
+    long double at;
+    int step;  // +1 lower end, −1 upper end
+  };
+  std::vector<End> ends;
+  ends.reserve(2 * intervals.size());
+  for (const auto& i : intervals) ends.push_back({i.lo, +1}), ends.push_back({i.hi, -1});
+  std::sort(ends.begin(), ends.end(), [](const End& a, const End& b) {
+    return a.at < b.at || (a.at == b.at && a.step > b.step);
+  });
+  struct Best {
+    int count = 0;
+    bool with_newest = false;
+    long double lo = 0, hi = 0;
+  } best;
+  int count = 0;
+  for (std::size_t k = 0; k + 1 < ends.size(); ++k) {
+    count += ends[k].step;
+    if (ends[k].step < 0) continue;
+    const long double lo = ends[k].at, hi = ends[k + 1].at;
+    const bool with_newest = newest.lo <= lo && hi <= newest.hi;
+    const bool better =
+        count > best.count ||
+        (count == best.count && (with_newest > best.with_newest ||
+                                 (with_newest == best.with_newest && hi - lo < best.hi - best.lo)));
+    if (better) best = Best{count, with_newest, lo, hi};
+  }
+  // The exchange it rests on: the least round trip of the agreeing set.
+  std::vector<bool> agrees(intervals.size());
+  double round_trip = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < intervals.size(); ++k) {
+    agrees[k] = intervals[k].lo <= best.lo && best.hi <= intervals[k].hi;
+    if (agrees[k]) round_trip = std::min(round_trip, intervals[k].round_trip);
   }
   anchor_ =
-      Anchor{x, (lo + hi) / 2, static_cast<double>((hi - lo) / 2), intervals.front().round_trip};
+      Anchor{x, (best.lo + best.hi) / 2, static_cast<double>((best.hi - best.lo) / 2), round_trip};
+  return agrees;
 }
 
 ClockEstimate ClockEstimator::Estimate(std::int64_t local_ns) const {

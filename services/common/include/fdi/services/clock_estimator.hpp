@@ -23,11 +23,11 @@ struct ClockEstimate {
   double offset_ns = 0;
   /// d(offset)/d(local) × 1e6
   double drift_ppm = 0;
-  /// ± bound of offset_ns: the clock filter's half width (at most half the chosen round trip) +
-  /// dispersion grown with time since the last accepted exchange
+  /// ± bound of offset_ns: the clock filter's half width (at most half the chosen round trip +
+  /// 1 ns) + dispersion grown with time since the last accepted exchange
   double uncertainty_ns = 0;
-  /// the round trip (t4−t1)−(t3−t2) of the exchange the estimate rests on (the filter's
-  /// narrowest: least round trip + dispersion)
+  /// the round trip (t4−t1)−(t3−t2) of the exchange the estimate rests on: the least of the
+  /// exchanges the filter's intersection is made of
   double round_trip_ns = 0;
   std::int64_t at_local_ns = 0;
   // Added to the lead's interface:
@@ -49,20 +49,26 @@ struct ClockEstimate {
 ///
 /// - Clock filter (RFC 5905 §10): the last `window` accepted exchanges. Their intervals, carried to
 ///   the newest one's x with the drift and widened by the dispersion rate (NTP's ε = PHI·age), are
-///   intersected narrowest first (the narrowest is NTP's least-delay sample; one that would empty
-///   the intersection is skipped, as the intersection algorithm of RFC 5905 §11.2.1 drops
-///   falsetickers). The estimate is the intersection's midpoint, its uncertainty the half width:
-///   never wider than the least-delay exchange's δ/2 + dispersion, and far narrower under jitter
-///   (it is bounded by the least one-way delays seen in each direction).
+///   intersected: of them, the largest set that agree, by Marzullo's intersection algorithm
+///   (RFC 5905 §11.2.1 runs it over servers to drop falsetickers; here it outvotes a lone
+///   exchange that disagrees). The estimate is the intersection's midpoint, its uncertainty the
+///   half width: never wider than the least-delay exchange's δ/2 + dispersion (NTP's choice),
+///   and far narrower under jitter (the error is half the difference of the least one-way delays
+///   seen in each direction, not of one exchange's).
 /// - Drift (the frequency the discipline of RFC 5905 §11.3 tracks, here by least squares): a fit
-///   of θ against x over the last `drift_window` accepted exchanges, each weighted 1/b² with b its
-///   error bound beyond the least round trip seen, (δ − δmin)/2 + floor; it needs ≥ 3 exchanges
-///   spanning ≥ 1 s. Fit and prior (0 ± max_drift/√3 at the start, the kept drift after a step)
-///   are combined by inverse variance. The dispersion rate is PHI + min(max_drift, 3σ(drift)).
+///   of θ against x over the last `drift_window` accepted exchanges the intersection agreed with,
+///   each weighted 1/b² with b its error bound beyond the least round trip seen, (δ − δmin)/2 +
+///   floor; it needs ≥ 3 exchanges spanning ≥ 1 s. Fit and prior (0 ± max_drift/√3 at the
+///   start, the kept drift after a step) are combined by inverse variance. The dispersion rate
+///   is PHI + min(max_drift, 3σ(drift)).
 /// - Outliers and steps: an exchange whose θ departs from the prediction by more than
 ///   max(step_threshold, δ/2 + uncertainty) is not accepted; `step_confirmations` of them in a
 ///   row that agree with each other (within their own δ/2 + step_agreement) are a step: the
-///   filter restarts from them, the drift kept as the prior.
+///   filter restarts from them, the drift kept as the prior. Below the threshold an exchange is
+///   accepted and votes: a lone one that disagrees is outvoted (and kept out of the drift fit), a
+///   shift that holds half the window wins, and the drift fit restarts from it.
+///
+/// Not thread-safe: one owner, or a mutex around it.
 class ClockEstimator {
  public:
   struct Options {
@@ -126,6 +132,7 @@ class ClockEstimator {
     long double theta = 0;  // offset θ [ns]
     double delay = 0;       // round trip δ [ns]
     std::int64_t t4 = 0;
+    bool fitted = false;  // in history_ (the drift fit)
   };
   // The filter's output: offset `offset` ± `half` at local `x`.
   struct Anchor {
@@ -141,8 +148,10 @@ class ClockEstimator {
   double UncertaintyAt(long double x) const;
   bool Agree(const Sample& a, const Sample& b) const;
   void FitDrift();
-  void UpdateAnchor();
-  void Restart(const std::vector<Sample>& samples);
+  // Which of window_ make up the intersection.
+  std::vector<bool> UpdateAnchor();
+  void Accept(Sample s);
+  void Restart(std::vector<Sample> samples);
 
   Options options_;
   std::deque<Sample> window_;
