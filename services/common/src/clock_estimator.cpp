@@ -55,8 +55,8 @@ std::string_view OutcomeName(ClockEstimator::Outcome o) {
 
 std::optional<std::string> ClockEstimator::WhyNotUsable(const Options& o) {
   const auto finite_at_least = [](double v, double min) { return std::isfinite(v) && v >= min; };
-  if (o.window < 1) return fmt::format("clock filter window must be ≥ 1 (got {})", o.window);
-  if (o.drift_window < 3) return fmt::format("drift window must be ≥ 3 (got {})", o.drift_window);
+  if (o.window < 1) return fmt::format("clock filter window must be >= 1 (got {})", o.window);
+  if (o.drift_window < 3) return fmt::format("drift window must be >= 3 (got {})", o.drift_window);
   if (!finite_at_least(o.max_drift_ppm, 0) || o.max_drift_ppm <= 0 || o.max_drift_ppm >= 1e6) {
     return fmt::format("max drift must be in (0, 1e6) ppm (got {})", o.max_drift_ppm);
   }
@@ -64,13 +64,13 @@ std::optional<std::string> ClockEstimator::WhyNotUsable(const Options& o) {
     return fmt::format("step threshold must be finite and > 0 ns (got {})", o.step_threshold_ns);
   }
   if (o.step_confirmations < 1) {
-    return fmt::format("step confirmations must be ≥ 1 (got {})", o.step_confirmations);
+    return fmt::format("step confirmations must be >= 1 (got {})", o.step_confirmations);
   }
   if (!finite_at_least(o.dispersion_ppm, 0)) {
-    return fmt::format("dispersion must be finite and ≥ 0 ppm (got {})", o.dispersion_ppm);
+    return fmt::format("dispersion must be finite and >= 0 ppm (got {})", o.dispersion_ppm);
   }
   if (!finite_at_least(o.step_agreement_ns, 0)) {
-    return fmt::format("step agreement must be finite and ≥ 0 ns (got {})", o.step_agreement_ns);
+    return fmt::format("step agreement must be finite and >= 0 ns (got {})", o.step_agreement_ns);
   }
   return std::nullopt;
 }
