@@ -98,6 +98,11 @@ std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_uni
                             {"late", v.late_samples()},
                             {"duplicate", v.duplicate_samples()},
                             {"restarts", v.seq_restarts()}};
+      // Its host clock against the platoon clock, and the monitor's exchange with its agent.
+      vehicle["clock"] = Json{{"host_offset_ms", PlotNumber(v.host_clock_offset_ms())},
+                              {"uncertainty_ms", PlotNumber(v.clock_uncertainty_ms())},
+                              {"round_trip_ms", PlotNumber(v.clock_round_trip_ms())},
+                              {"stratum", v.clock_stratum()}};
     }
     vehicles.push_back(std::move(vehicle));
   }
@@ -107,11 +112,14 @@ std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_uni
   j["rejected_samples"] = s.late_samples() + s.duplicate_samples() + s.unknown_samples() +
                           s.foreign_writer_samples() + s.invalid_samples();
   if (full) {
-    j["network"] = Json{{"window_s", Number(s.network_window_s())},
-                        {"latency_method", s.latency_method()},
-                        {"window_frames", s.window_frames()},
-                        {"window_incomplete_frames", s.window_incomplete_frames()},
-                        {"bridged_samples", s.bridged_samples()}};
+    j["network"] =
+        Json{{"window_s", Number(s.network_window_s())},
+             {"latency_method", s.latency_method()},
+             {"window_frames", s.window_frames()},
+             {"window_incomplete_frames", s.window_incomplete_frames()},
+             {"bridged_samples", s.bridged_samples()},
+             {"monitor_clock_offset_ms", PlotNumber(s.monitor_clock_offset_ms())},
+             {"monitor_clock_uncertainty_ms", PlotNumber(s.monitor_clock_uncertainty_ms())}};
   }
   // Which monitor run speaks (a restart shows as a new run) and whether it decides yet.
   j["monitor_run"] = Json{{"id", s.monitor_run()},

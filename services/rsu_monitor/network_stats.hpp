@@ -10,8 +10,8 @@ namespace fdi::services {
 
 /// How the sample latency is measured (FleetStatus.latency_method, the console shows it).
 inline constexpr const char* kLatencyMethod =
-    "one-way: monitor's realtime clock at take minus the writer's DDS source_timestamp; exact "
-    "on one host, across hosts only with synchronised clocks (NTP/PTP)";
+    "one-way: the monitor's platoon clock at take minus the writer's DDS source_timestamp, "
+    "which the agents write in the platoon clock; within the two clocks' uncertainties";
 
 /// The network figures of one vehicle's sample stream. Window figures cover the samples that
 /// arrived in the last NetworkStats window; "run" figures the whole run.

@@ -334,7 +334,12 @@ std::optional<PlatoonMonitor::Clock::time_point> PlatoonMonitor::NextDeadline(
 void PlatoonMonitor::SetClocks(const ClockView& clocks) {
   status_->SetClocks(clocks);
   metrics_->ObserveClocks(clocks);
+  clocks_ = clocks;
+  const std::size_t before = changes_.size();
   clock_watch_->Observe(clocks.peers, 0.0, Clock::now(), &changes_);
+  for (std::size_t k = before; k < changes_.size(); ++k) {
+    clock_faults_ += changes_[k].type == decision::EventType::kClockFault;
+  }
   PublishCommunication();
 }
 
@@ -389,11 +394,22 @@ void PlatoonMonitor::LogSummary(double cpu_s, std::uint64_t samples) const {
     const LinkStats& l = links_[static_cast<std::size_t>(v)];
     Log(spdlog::level::info,
         "network: vehicle {} received={} lost={} late={} duplicate={} restarts={} | last {:.0f} "
-        "s: loss={:.2f}% latency p50={:.3f} ms p99={:.3f} ms (one-way, needs clock sync across "
-        "hosts)",
+        "s: loss={:.2f}% latency p50={:.3f} ms p99={:.3f} ms (one-way, in the platoon "
+        "clock)",
         v, l.samples, l.lost, l.late, l.duplicate, l.restarts, network_->window_s(), l.loss_pct,
         l.latency_p50_ms, l.latency_p99_ms);
   }
+  // Each host clock against the platoon clock, as last answered.
+  std::string hosts;
+  for (const PeerClock& c : clocks_.peers) {
+    hosts += fmt::format(" vehicle {} {:+.3f} ms (±{:.3f}, round trip {:.3f}, stratum {});",
+                         c.vehicle, 1e-6 * c.host_offset_ns, 1e-6 * c.uncertainty_ns,
+                         1e-6 * c.round_trip_ns, c.stratum);
+  }
+  Log(spdlog::level::info,
+      "clocks: the monitor's host {:+.3f} ms (±{:.3f}) off the platoon clock;{} clock faults {}",
+      1e-6 * clocks_.host_offset_ns, 1e-6 * clocks_.uncertainty_ns,
+      hosts.empty() ? std::string(" no agent answered;") : hosts, clock_faults_);
 }
 
 }  // namespace fdi::services

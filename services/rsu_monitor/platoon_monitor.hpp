@@ -152,6 +152,8 @@ class PlatoonMonitor {
   std::unique_ptr<PlatoonSchedule> schedule_;
   std::int64_t now_unix_ms_ = 0;
   const PlatoonClock* clock_ = nullptr;
+  ClockView clocks_;           // as last set
+  int clock_faults_ = 0;       // clock_fault alarms raised
   int schedule_warnings_ = 0;  // announcements not followed, logged so far
 
   std::int64_t last_processed_tick_ = -1;

@@ -33,8 +33,16 @@ class PlatoonClock {
  public:
   using Steady = std::chrono::steady_clock;
 
-  PlatoonClock() = default;
+  /// The estimator's window: 16 exchanges (8 s at ClockService's 0.5 s) keep the error within
+  /// 2 ms beside 20 ± 5 ms of one-way delay (8: 2.7 ms at the worst; clock_estimator_table).
+  static constexpr int kWindow = 16;
+  PlatoonClock() : PlatoonClock(DefaultOptions()) {}
   explicit PlatoonClock(ClockEstimator::Options options) : estimator_(options) {}
+  static ClockEstimator::Options DefaultOptions() {
+    ClockEstimator::Options o;
+    o.window = kWindow;
+    return o;
+  }
 
   /// From now on this process keeps the platoon clock (stratum 0).
   void Keep();

@@ -5,12 +5,16 @@ import { $, el, fmt, isNum } from './helpers.js';
 import { state } from './state.js';
 
 const count = v => (isNum(v) ? String(v) : '—');
+const signed = v => (isNum(v) ? (v > 0 ? '+' : '') + fmt(v, 2) : '—');
 
 export function renderNetwork() {
   const s = state.status;
   const n = s?.network ?? null;
   $('#network-window').textContent = n && isNum(n.window_s) ? `loss and latency over the last ${fmt(n.window_s, 0)} s of the monitor` : '';
   $('#network-method').textContent = n?.latency_method ? `latency: ${n.latency_method}` : '';
+  $('#network-clock').textContent = n && isNum(n.monitor_clock_offset_ms)
+    ? `the monitor's host clock: ${signed(n.monitor_clock_offset_ms)} ms off the platoon clock (± ${fmt(n.monitor_clock_uncertainty_ms, 2)} ms)`
+    : 'the platoon clock: not known to the monitor yet';
   const frames = $('#network-frames');
   if (n && isNum(n.window_frames)) {
     const pct = n.window_frames > 0 ? (100 * n.window_incomplete_frames) / n.window_frames : null;
@@ -24,6 +28,7 @@ export function renderNetwork() {
   const rows = (s?.vehicles ?? []).map((v, i) => {
     const id = String(v?.id ?? i);
     const net = v?.net ?? {};
+    const clock = v?.clock ?? {};
     const tr = el('tr', { cls: 'network-row', attrs: { 'data-vehicle': id, 'data-lossy': String(isNum(net.loss_pct) && net.loss_pct > 0) } });
     const cell = (col, text) => el('td', { cls: col === 'vehicle' ? '' : 'num', text, attrs: { 'data-col': col } });
     tr.append(
@@ -36,6 +41,9 @@ export function renderNetwork() {
       cell('lost', count(net.lost)),
       cell('received', count(net.received)),
       cell('restarts', count(net.restarts)),
+      cell('host-clock', signed(clock.host_offset_ms)),
+      cell('clock-uncertainty', fmt(clock.uncertainty_ms, 2)),
+      cell('round-trip', fmt(clock.round_trip_ms, 2)),
     );
     return tr;
   });
