@@ -10,6 +10,8 @@ function(fdi_add_fuzzer name source)
   target_link_libraries(${name} PRIVATE fdi::fdi ${arg_LIBS} fdi_warnings)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name} PRIVATE FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # tests/support: the fakes the unit tests share (discovery_fakes.hpp: announced writers).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin/fuzz)
   add_dependencies(fuzzers ${name})
 endfunction()

@@ -1,12 +1,16 @@
 // libFuzzer target: a sample of every wire type of idl/fdi.idl as it arrives from the network.
-// The first byte picks the type (SensorSample, VehicleTruth, Alarm, FleetStatus, AlarmAck,
-// FaultCommand, PlatoonStart, RoadsideScan); the rest is the serialized payload (encapsulation
-// header, then CDR), decoded by the fastddsgen-generated PubSubType::deserialize as Fast DDS
-// decodes a received sample (a payload it refuses is dropped: normal). Then what the services do
-// with a decoded sample (services/common/src/conversions.cpp and the consumers):
-//   SensorSample   the RSU monitor's checks (platoon_monitor.cpp OnSample: vehicle, tick and
-//                  time), FromMessage, FrameAssembler::AddSample / PopReady / FillSamples;
-//   VehicleTruth   the monitor's checks (PlatoonMonitor::OnTruth), FrameAssembler::AddTruth;
+// The first byte's low 3 bits pick the type (SensorSample, VehicleTruth, Alarm, FleetStatus,
+// AlarmAck, FaultCommand, PlatoonStart, RoadsideScan); the rest is the serialized payload
+// (encapsulation header, then CDR), decoded by the fastddsgen-generated PubSubType::deserialize
+// as Fast DDS decodes a received sample (a payload it refuses is dropped: normal). Then what the
+// services do with a decoded sample (services/common/src/conversions.cpp and the consumers):
+//   SensorSample   the RSU monitor's intake (PlatoonMonitor::OnSample: the roster, the
+//                  PieceGate — partition, schedule, writer ownership —, the network figures, tick
+//                  and time, the liveness, FromMessage, FrameAssembler::AddSample), then its Step
+//                  (the frames released through FillSamples, RoadsideSource, GapBridge, the FDI
+//                  pipeline and the AlarmPublisher) and its status (PublishStatus), in a monitor
+//                  that emulates the roadside from truth and in one that takes roadside scans;
+//   VehicleTruth   the monitor's intake (PlatoonMonitor::OnTruth: the gate, AddTruth) and Step;
 //                  a vehicle agent's intake of its neighbours' truth (NeighbourTruth::Take:
 //                  the PieceGate, the ring) and the true gaps from it (GapsAt);
 //   Alarm          the console: ToFdiEvent, the history's JSON line (ChangeJsonLine), the alarm
@@ -18,25 +22,41 @@
 //                  SensorFaultInjector applied to a sample), its log line and log entry;
 //   PlatoonStart   the agent's tick-0 check (tick_zero.hpp CheckStart); its fault log merged
 //                  as the agent merges it (FaultCommands::Merge: fault_log.hpp FromMessage,
-//                  FaultLog::Add) and replayed on a platoon (NeighbourReplay);
-//   RoadsideScan   the monitor's checks (PlatoonMonitor::OnScan: tick, size),
-//                  FrameAssembler::AddScan / PopReady, FillSamples and GapBridge::Bridge of its
-//                  spacings.
-// The vehicle agent's intake is its own code; the monitor's checks of a piece before the
-// assembler are repeated here (marked "as in ..."): its gate needs a discovered writer per
-// vehicle and a schedule that a fuzzed tick would disqualify at once.
+//                  FaultLog::Add) and replayed on a platoon (NeighbourReplay); the monitors'
+//                  PlatoonMonitor::OnStart (they follow a tick 0 already: another one, or one
+//                  that cannot be followed, is ignored);
+//   RoadsideScan   the monitor's intake (PlatoonMonitor::OnScan: the gate, the size,
+//                  FrameAssembler::AddScan) and Step (GapBridge::Bridge of its spacings).
+// The monitors are real PlatoonMonitors of platoon 0 of paper scenario C, run as RsuMonitorApp
+// runs them but without DDS (as tests/rsu_monitor/platoon_monitor_test.cpp does): their
+// participant discovered each vehicle's agent (a sample and a truth writer in the vehicle's
+// partition), the roadside sensor (in the roadside's partition) and the other writers of
+// StreamWriters; they follow the run's tick 0, and their clocks (wall and steady) run from it,
+// one tick period every kPiecesPerTick pieces: at tick k, a piece of up to tick k + 100
+// (kScheduleSkewS) is on the schedule, a later one disqualifies its writer. For a piece of the
+// monitors the first byte says, beside the type:
+//   bits 3-5  who wrote it: 0 the stream's owner (the agent of the vehicle the piece names, the
+//             roadside sensor), 1-7 another writer (StreamWriters: refused, or taking over);
+//   bit 6     clear: its tick (and time) counts from the monitors' current tick k, as in a
+//             stream that follows the schedule; set: the tick as written (once the run is under
+//             way, a seed's is late);
+//   bit 7     the owner's participant lost its liveliness first (ReleaseLostWriter).
+// The SampleInfo names the writer; its source timestamp is the piece's stamp (the writer's
+// clock). An exception out of a monitor is a finding (RsuMonitorApp does not catch one).
 // Log lines are formatted and dropped (a null sink): a format error is a finding too.
 //
 // A documented refusal (fdi::InvalidArgument) is a normal outcome; anything else that escapes,
 // a crash, a sanitizer report, a hang are findings.
-#include <fastdds/rtps/builtin/data/WriterProxyData.h>
-#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
+#include <prometheus/registry.h>
 #include <spdlog/sinks/null_sink.h>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -46,6 +66,7 @@
 
 #include "alarm_board.hpp"
 #include "alarm_store.hpp"
+#include "discovery_fakes.hpp"
 #include "fault_commands.hpp"
 #include "fault_log.hpp"
 #include "fdi/common/error.hpp"
@@ -61,11 +82,10 @@
 #include "fdi/sim/sensor_fault_injector.hpp"
 #include "fdi/sim/simulated_vehicle.hpp"
 #include "fdiPubSubTypes.h"
-#include "frame_assembler.hpp"
-#include "gap_bridge.hpp"
 #include "host_console_app.hpp"
 #include "neighbour_replay.hpp"
 #include "neighbour_truth.hpp"
+#include "platoon_monitor.hpp"
 #include "tick_zero.hpp"
 #include "web_hub.hpp"
 #include "web_json.hpp"
@@ -74,12 +94,22 @@ namespace {
 
 using namespace fdi;
 using namespace fdi::services;
-using Clock = FrameAssembler::Clock;
+using discovery_fakes::WriterGuid;
+using eprosima::fastrtps::rtps::GUID_t;
+using eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+using Clock = PlatoonMonitor::Clock;
 
-constexpr int kVehicles = 4;           // the monitor's roster
-constexpr std::int64_t kTicks = 6000;  // its run's length
+constexpr char kScenarioFile[] = FDI_SOURCE_DIR "/deploy/scenarios/paper_c.yaml";  // 3 vehicles
+constexpr std::int64_t kTicks = 6000;  // the agent's run's length, and the monitors'
 constexpr double kPeriodS = 0.01;
-constexpr std::int64_t kTickSlack = 1000000;  // as in rsu_monitor_app.cpp
+constexpr std::int64_t kPeriodMs = 10;
+// The monitors' tick 0 (Unix ms).
+constexpr std::int64_t kEpochUnixMs = 1'700'000'000'000;
+// The monitors' clocks advance one tick period every kPiecesPerTick pieces (a tick's samples,
+// truth and scan of a platoon arrive together, between pieces of other types); a status every
+// kStatusEveryTicks, as RsuMonitorApp's status_period_s.
+constexpr std::int64_t kPiecesPerTick = 4;
+constexpr std::int64_t kStatusEveryTicks = 10;
 
 // Decodes `payload` as Fast DDS does on reception with the services' type support (DdsNode
 // registers CheckedPubSubType); false: dropped.
@@ -92,33 +122,106 @@ bool Decode(const std::uint8_t* data, std::size_t size, Message* out) {
   return type.deserialize(&payload, out);
 }
 
-// The writer of vehicle `v`'s truth (a made-up GUID: no participant).
-eprosima::fastrtps::rtps::GUID_t NeighbourWriter(int v) {
-  eprosima::fastrtps::rtps::GUID_t g;
-  g.guidPrefix.value[0] = static_cast<std::uint8_t>(v + 1);
-  g.entityId.value[3] = 0x02;
-  return g;
-}
+// The writer of vehicle `v`'s truth as the agent's participant knows it (a made-up GUID: no
+// participant).
+GUID_t NeighbourWriter(int v) { return WriterGuid(static_cast<std::uint8_t>(v + 1), 0); }
 
-// What Fast DDS tells the participant listener of a writer announced in `partition`.
-void Discover(DiscoveredWriters* writers, const eprosima::fastrtps::rtps::GUID_t& guid,
-              const std::string& partition) {
-  eprosima::fastrtps::rtps::WriterProxyData data(4, 4);
-  data.guid(guid);
-  data.m_qos.m_partition.push_back(partition.c_str());
-  eprosima::fastrtps::rtps::WriterDiscoveryInfo info(data);
-  info.status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER;
-  writers->on_publisher_discovery(nullptr, std::move(info));
-}
+// A stream of the monitors: vehicle v's samples or truth, or the roadside's scans.
+enum class Stream { kSamples, kTruth, kScans };
+constexpr int kOtherWriters = 7;
+
+// The writers a piece of one stream may come from, all but one discovered by the monitors'
+// participant (as Fast DDS announces them: discovery_fakes). A GUID prefix names the
+// participant: vehicle v's agent is participant v + 1 (its sample writer entity 1, its truth
+// writer entity 2), the roadside sensor participant 0x20 (its scan writer entity 3).
+struct StreamWriters {
+  GUID_t own;  // the stream's owner: the vehicle's agent, the roadside sensor
+  // others[k − 1], picked by k = 1..7 (the first byte's bits 3-5):
+  //   1 the owner of the next vehicle's stream (of vehicle 0's samples, for the scans): in
+  //     another partition;
+  //   2 the owner's other writer (its truth writer for samples and the reverse; the roadside
+  //     sensor's second writer): in the partition, the owner's participant;
+  //   3 a second source configured as the same vehicle (roadside sensor), in its partition;
+  //   4 a writer in two partitions, the stream's and another vehicle's;
+  //   5 a writer never announced;
+  //   6 the same stream's writer of platoon 1 (its partition);
+  //   7 a writer announced in the stream's partition, then removed.
+  GUID_t others[kOtherWriters];
+
+  // Stream `stream` of vehicle `v` of `n` (v unused for the scans), its writers announced to
+  // `discovered` (the owners are announced by the streams that own them).
+  StreamWriters(Stream stream, int v, int n, DiscoveredWriters* discovered) {
+    const auto p = static_cast<std::uint8_t>(stream == Stream::kScans ? n : v);
+    const std::uint8_t entity = stream == Stream::kSamples ? 1 : stream == Stream::kTruth ? 2 : 3;
+    const std::string partition =
+        stream == Stream::kScans ? RoadsidePartition(0) : VehiclePartition(0, v);
+    const std::string foreign_partition =
+        VehiclePartition(0, stream == Stream::kScans ? 0 : (v + 1) % n);
+    const auto announce = [&](const GUID_t& g, const std::vector<std::string>& partitions) {
+      discovery_fakes::Announce(discovered, g, partitions);
+      return g;
+    };
+    own = stream == Stream::kScans ? WriterGuid(0x20, entity)
+                                   : WriterGuid(static_cast<std::uint8_t>(v + 1), entity);
+    announce(own, {partition});
+    others[0] = stream == Stream::kScans
+                    ? WriterGuid(1, 1)
+                    : WriterGuid(static_cast<std::uint8_t>((v + 1) % n + 1), entity);
+    others[1] = stream == Stream::kScans ? announce(WriterGuid(0x20, 4), {partition})
+                                         : WriterGuid(static_cast<std::uint8_t>(v + 1),
+                                                      stream == Stream::kSamples ? 2 : 1);
+    others[2] = announce(WriterGuid(static_cast<std::uint8_t>(0x30 + p), entity), {partition});
+    others[3] = announce(WriterGuid(static_cast<std::uint8_t>(0x40 + p), entity),
+                         {partition, foreign_partition});
+    others[4] = WriterGuid(static_cast<std::uint8_t>(0x50 + p), entity);
+    others[5] =
+        announce(WriterGuid(static_cast<std::uint8_t>(0x60 + p), entity),
+                 {stream == Stream::kScans ? RoadsidePartition(1) : VehiclePartition(1, v)});
+    others[6] = announce(WriterGuid(static_cast<std::uint8_t>(0x70 + p), entity), {partition});
+    discovery_fakes::Announce(discovered, others[6], {partition},
+                              WriterDiscoveryInfo::REMOVED_WRITER);
+  }
+};
+
+// Platoon 0's monitors, as RsuMonitorApp runs one per platoon: `truth` emulates the roadside
+// from the vehicles' truth, `scan` takes the roadside sensor's scans. Their clocks start at tick
+// 0 (`start`) and advance with the pieces they were given (`pieces`).
+struct Monitors {
+  std::unique_ptr<prometheus::Registry> registry = std::make_unique<prometheus::Registry>();
+  std::unique_ptr<PlatoonMonitor> truth, scan;
+  Clock::time_point start = Clock::now();
+  std::int64_t pieces = 0;
+
+  explicit Monitors(const DiscoveredWriters& writers) {
+    RunSelection run;
+    run.scenario = kScenarioFile;
+    run.duration_s = static_cast<double>(kTicks) * kPeriodS;
+    PlatoonMonitorOptions options;
+    const PlatoonMonitor::Sinks sinks{[](msg::Alarm&) {}, [](msg::FleetStatus&) {}};
+    truth = std::make_unique<PlatoonMonitor>(options, run, "run1", writers, *registry, sinks);
+    options.roadside_scan = true;
+    scan = std::make_unique<PlatoonMonitor>(options, run, "run1", writers, *registry, sinks,
+                                            "[scan] ");
+    msg::PlatoonStart tick_zero;
+    tick_zero.vehicle_id(0);
+    tick_zero.epoch_unix_ms(kEpochUnixMs);
+    tick_zero.time_scale(1.0);
+    tick_zero.ticks(kTicks);
+    for (PlatoonMonitor* m : All()) m->OnStart(tick_zero);
+  }
+  ~Monitors() {
+    // What a monitor says at exit; the monitors go before their registry.
+    for (PlatoonMonitor* m : All()) m->LogSummary(1.0, m->counters().samples);
+    truth.reset();
+    scan.reset();
+  }
+  std::vector<PlatoonMonitor*> All() const { return {truth.get(), scan.get()}; }
+};
 
 struct Consumers {
-  scenario::Scenario scenario =
-      scenario::LoadScenarioFile(FDI_SOURCE_DIR "/deploy/scenarios/paper_c.yaml");
+  scenario::Scenario scenario = scenario::LoadScenarioFile(kScenarioFile);
   // The state a run accumulates, made again every kInputsPerState inputs so that a long
   // campaign's memory stays bounded (an input still meets what the ones before it left).
-  std::unique_ptr<FrameAssembler> assembler;
-  std::unique_ptr<FrameAssembler> scan_assembler;  // a monitor run with --roadside scan
-  std::unique_ptr<GapBridge> bridge;
   std::unique_ptr<AlarmBoard> board;
   std::unique_ptr<WebHub> hub;
   // Vehicle 1's agent of platoon 0: its neighbours' writers discovered in their partitions, on
@@ -126,23 +229,37 @@ struct Consumers {
   DiscoveredWriters writers;
   PlatoonSchedule schedule{kPeriodS};
   std::unique_ptr<NeighbourTruth> neighbours;
+  // The monitors' participant's discovered writers: of each vehicle's samples and truth, of
+  // the roadside's scans.
+  DiscoveredWriters monitor_writers;
+  std::vector<StreamWriters> sample_writers, truth_writers;
+  std::unique_ptr<StreamWriters> scan_writers;
+  std::unique_ptr<Monitors> monitors;
   int inputs = 0;
   static constexpr int kInputsPerState = 1000;
 
+  Consumers() {
+    const int n = scenario.sim.platoon.vehicles();
+    for (int v = 0; v < n; ++v) {
+      sample_writers.emplace_back(Stream::kSamples, v, n, &monitor_writers);
+      truth_writers.emplace_back(Stream::kTruth, v, n, &monitor_writers);
+    }
+    scan_writers = std::make_unique<StreamWriters>(Stream::kScans, 0, n, &monitor_writers);
+  }
+
   void Next() {
     if (inputs++ % kInputsPerState != 0) return;
-    assembler = std::make_unique<FrameAssembler>(kVehicles, RoadsidePiece::kVehicleTruth,
-                                                 std::chrono::milliseconds(50));
-    scan_assembler = std::make_unique<FrameAssembler>(kVehicles, RoadsidePiece::kScan,
-                                                      std::chrono::milliseconds(50));
-    bridge = std::make_unique<GapBridge>(kVehicles, 20);
     board = std::make_unique<AlarmBoard>();
     hub = std::make_unique<WebHub>(WebHubOptions{});
     if (!schedule.known()) {
       schedule.Follow(UnixMs() - 60'000, 1.0);
-      for (int v : {0, 2}) Discover(&writers, NeighbourWriter(v), VehiclePartition(0, v));
+      for (int v : {0, 2}) {
+        discovery_fakes::Announce(&writers, NeighbourWriter(v), {VehiclePartition(0, v)});
+      }
     }
     neighbours = std::make_unique<NeighbourTruth>(scenario.sim, 0, 1, kTicks, writers, schedule);
+    monitors.reset();
+    monitors = std::make_unique<Monitors>(monitor_writers);
   }
 };
 
@@ -151,57 +268,82 @@ Consumers& TheConsumers() {
   return *c;
 }
 
+// The first byte of the input: the type, and for the monitors' pieces who wrote it and when
+// (see the top).
+std::uint8_t g_first_byte = 0;
+
+// `tick` + `shift` without overflow (wrapping, as any fuzzed tick may be near the int64 ends).
+std::int64_t Shifted(std::int64_t tick, std::int64_t shift) {
+  return static_cast<std::int64_t>(static_cast<std::uint64_t>(tick) +
+                                   static_cast<std::uint64_t>(shift));
+}
+
+// Piece `piece` of `writers`' stream handed to both monitors (`on`: OnSample, OnTruth, OnScan)
+// from the writer the first byte picks, its source timestamp `stamp_ns`, at the monitors' next
+// time; then each monitor's Step and, every kStatusEveryTicks, its status.
+template <class Message>
+void ToMonitors(const StreamWriters& writers, Message piece, std::int64_t stamp_ns,
+                void (PlatoonMonitor::*on)(const Message&, const PlatoonMonitor::SampleInfo&,
+                                           Clock::time_point)) {
+  Monitors& monitors = *TheConsumers().monitors;
+  const unsigned pick = (g_first_byte >> 3) & 7u;
+  const bool on_the_clock = (g_first_byte & 0x40u) == 0;
+  const bool owner_lost = (g_first_byte & 0x80u) != 0;
+  const GUID_t& writer = pick == 0 ? writers.own : writers.others[pick - 1];
+  PlatoonMonitor::SampleInfo info;
+  info.valid_data = true;
+  info.publication_handle = eprosima::fastrtps::rtps::InstanceHandle_t(writer);
+  info.source_timestamp.from_ns(stamp_ns);  // the writer's clock: whatever a remote one sets
+  const std::int64_t n = monitors.pieces++;
+  const std::int64_t k = n / kPiecesPerTick;  // the tick due
+  const std::int64_t since_us = 1000 * kPeriodMs * n / kPiecesPerTick;
+  const Clock::time_point now = monitors.start + std::chrono::microseconds(since_us);
+  if (on_the_clock) {
+    piece.tick(Shifted(piece.tick(), k));
+    piece.t_s(piece.t_s() + static_cast<double>(k) * kPeriodS);
+  }
+  try {
+    for (PlatoonMonitor* m : monitors.All()) {
+      m->SetWallClock(kEpochUnixMs + since_us / 1000);
+      if (owner_lost) m->ReleaseLostWriter(eprosima::fastrtps::rtps::InstanceHandle_t(writers.own));
+      (m->*on)(piece, info, now);
+      m->Step(now);
+      (void)m->NextDeadline(now);
+      if (n % (kStatusEveryTicks * kPiecesPerTick) == 0) m->PublishStatus(now, MonitorMatches());
+    }
+  } catch (const InvalidArgument& e) {
+    // Not a refusal: RsuMonitorApp catches nothing of its monitors, the monitor would exit.
+    std::fprintf(stderr, "PlatoonMonitor threw on a piece: %s\n", e.what());
+    std::abort();
+  }
+}
+
+// The stream of vehicle `id`'s pieces in `streams` (an id outside the roster: a vehicle's
+// stream all the same, for its writers; the monitor refuses the id).
+const StreamWriters& StreamOf(const std::vector<StreamWriters>& streams, std::uint32_t id) {
+  return streams[id % streams.size()];
+}
+
 void OnSample(const msg::SensorSample& m) {
-  Consumers& c = TheConsumers();
-  // As in PlatoonMonitor::OnSample: the vehicle in the roster, a plausible tick and time.
-  const std::int64_t id = m.vehicle_id();
-  if (id >= kVehicles) return;
-  const std::int64_t tick = m.tick();
-  if (tick < 0 || tick >= kTicks + kTickSlack || !std::isfinite(m.t_s()) ||
-      std::abs(m.t_s() - static_cast<double>(tick) * kPeriodS) > 0.5 * kPeriodS) {
-    return;
-  }
-  const Clock::time_point now = Clock::now();
-  c.assembler->AddSample(FromMessage(m), m.stamp_ns(), now);
-  PendingFrame p;
-  pipeline::MonitorFrame frame;
-  while (c.assembler->PopReady(
-      now + std::chrono::seconds(1), [](int) { return false; }, &p)) {
-    FillSamples(p, kPeriodS, &frame);
-  }
+  ToMonitors(StreamOf(TheConsumers().sample_writers, m.vehicle_id()), m, m.stamp_ns(),
+             &PlatoonMonitor::OnSample);
 }
 
 void OnTruth(const msg::VehicleTruth& t) {
   Consumers& c = TheConsumers();
   // A vehicle agent's intake, from the writer of the vehicle the truth names (its neighbours'
   // are discovered; another one is refused by the gate).
-  const Clock::time_point now = Clock::now();
-  c.neighbours->Take(t, NeighbourWriter(static_cast<int>(t.vehicle_id() % 4)), UnixMs(), now);
+  c.neighbours->Take(t, NeighbourWriter(static_cast<int>(t.vehicle_id() % 4)), UnixMs(),
+                     Clock::now());
   // The gaps of a tick of the run (the agent asks for its own ticks only: 0 ≤ k < ticks).
   const std::int64_t k = t.tick() >= 0 && t.tick() < kTicks ? t.tick() : 0;
   (void)c.neighbours->GapsAt(k, t.t_s(), 0.0, 0.25);
-  // As in PlatoonMonitor::OnTruth.
-  const std::int64_t id = t.vehicle_id();
-  if (id >= kVehicles || t.tick() < 0 || t.tick() >= kTicks + kTickSlack) return;
-  if (!std::isfinite(t.position_m())) return;
-  c.assembler->AddTruth(static_cast<int>(id), t.tick(), t.position_m(), now);
+  // The monitors (a truth has no stamp: no source timestamp, which they do not use for truth).
+  ToMonitors(StreamOf(c.truth_writers, t.vehicle_id()), t, 0, &PlatoonMonitor::OnTruth);
 }
 
 void OnScan(const msg::RoadsideScan& m) {
-  Consumers& c = TheConsumers();
-  // As in PlatoonMonitor::OnScan.
-  if (m.tick() < 0 || m.tick() >= kTicks + kTickSlack) return;
-  if (m.gap_m().size() != static_cast<std::size_t>(kVehicles - 1)) return;
-  const Clock::time_point now = Clock::now();
-  c.scan_assembler->AddScan(m.tick(), m.gap_m(), now);
-  PendingFrame p;
-  pipeline::MonitorFrame frame;
-  while (c.scan_assembler->PopReady(
-      now + std::chrono::seconds(1), [](int) { return false; }, &p)) {
-    FillSamples(p, kPeriodS, &frame);
-    frame.roadside_gap_m = p.scan_gap_m;  // as RoadsideSource::Measure with a scan
-    c.bridge->Bridge(p, RoadsidePiece::kScan, &frame);
-  }
+  ToMonitors(*TheConsumers().scan_writers, m, m.stamp_ns(), &PlatoonMonitor::OnScan);
 }
 
 void OnAlarm(const msg::Alarm& a) {
@@ -261,6 +403,8 @@ void OnFaultCommand(const msg::FaultCommand& cmd) {
 }
 
 void OnStart(const msg::PlatoonStart& m) {
+  // The monitors (RsuMonitorApp hands an announcement to the monitor of its platoon).
+  for (PlatoonMonitor* monitor : TheConsumers().monitors->All()) monitor->OnStart(m);
   StartAnnouncement a;
   a.vehicle = static_cast<int>(m.vehicle_id());
   a.epoch_unix_ms = m.epoch_unix_ms();
@@ -308,9 +452,10 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
   TheConsumers().Next();
+  g_first_byte = data[0];
   const std::uint8_t* payload = data + 1;
   const std::size_t n = size - 1;
-  switch (data[0] % 8) {
+  switch (data[0] & 7u) {
     case 0:
       Run<msg::SensorSamplePubSubType, msg::SensorSample>(payload, n, OnSample);
       break;

@@ -1,8 +1,12 @@
 // Writes the seed corpus of cdr_fuzzer (tests/fuzz/corpus/cdr_fuzzer/): samples of every wire
 // type of idl/fdi.idl serialized by the fastddsgen-generated PubSubType::serialize as a writer
-// does, each prefixed with the byte that selects its type in cdr_fuzzer.cpp. The sensor
-// samples and truths come from a simulated paper scenario C, an alarm from a libfdi event
-// (FillAlarm), the rest are filled as the services fill them.
+// does, each prefixed with the byte that selects its type in cdr_fuzzer.cpp (for the monitors'
+// pieces, its other bits 0: from the stream's owner, on the monitors' clock). The sensor
+// samples, truths and roadside scans come from a simulated paper scenario C (a scan of its n − 1
+// spacings), an alarm from a libfdi event (FillAlarm), the rest are filled as the services fill
+// them. A few pieces again with other writers (cdr_fuzzer.cpp's first byte, bits 3-7): vehicle
+// 1's sample from a second source, then from it with the owner lost (a takeover), and vehicle
+// 2's from vehicle 0's agent (another partition).
 //
 //   make_cdr_seeds OUT_DIR
 #include <cmath>
@@ -23,6 +27,12 @@ using namespace fdi::services;
 
 std::string g_dir;
 int g_count = 0;
+
+// The first byte's bits of cdr_fuzzer.cpp beside the type: the writer (bits 3-5: 1 the owner of
+// the next vehicle's stream, 3 a second source of the same vehicle), the owner lost (bit 7).
+constexpr std::uint8_t kFromNextVehiclesOwner = 1 << 3;
+constexpr std::uint8_t kFromSecondSource = 3 << 3;
+constexpr std::uint8_t kOwnerLost = 0x80;
 
 template <class PubSubType, class Message>
 void Write(std::uint8_t selector, const char* name, Message& m) {
@@ -58,6 +68,13 @@ int main(int argc, char** argv) {
       msg::SensorSample s;
       ToMessage(frame.samples[v], 0, static_cast<std::uint64_t>(k), 1000000 + k, &s);
       Write<msg::SensorSamplePubSubType>(0, "sensor_sample", s);
+      if (k == 1 && v == 1) {
+        Write<msg::SensorSamplePubSubType>(kFromSecondSource, "sensor_sample", s);
+        Write<msg::SensorSamplePubSubType>(kFromSecondSource | kOwnerLost, "sensor_sample", s);
+      }
+      if (k == 1 && v == 2) {
+        Write<msg::SensorSamplePubSubType>(kFromNextVehiclesOwner, "sensor_sample", s);
+      }
       msg::VehicleTruth t;
       t.platoon_id(0);
       t.vehicle_id(static_cast<std::uint32_t>(v));
@@ -68,6 +85,19 @@ int main(int argc, char** argv) {
       if (k == 1 && v == 1) t.active_faults({"ir_front bias -0.08 from 30 s"});
       Write<msg::VehicleTruthPubSubType>(1, "vehicle_truth", t);
     }
+    // The roadside sensor's scan of the tick: the true spacings (as RoadsideSource::Measure
+    // computes them), one it did not measure (NaN).
+    msg::RoadsideScan z;
+    z.platoon_id(0);
+    z.tick(frame.tick);
+    z.t_s(frame.t_s);
+    z.stamp_ns(1000000 + k);
+    for (std::size_t j = 0; j + 1 < frame.truth.size(); ++j) {
+      z.gap_m().push_back(frame.truth[j].position_m - frame.truth[j + 1].position_m -
+                          sc.sim.platoon.length_m[j + 1]);
+    }
+    if (k == 1) z.gap_m().back() = std::nan("");
+    Write<msg::RoadsideScanPubSubType>(7, "roadside_scan", z);
   }
   decision::FdiEvent e;
   e.t_s = 28.71;
@@ -179,14 +209,6 @@ int main(int argc, char** argv) {
   cleared.end_s(std::nan(""));
   p.faults().push_back(cleared);
   Write<msg::PlatoonStartPubSubType>(6, "platoon_start", p);
-
-  msg::RoadsideScan z;
-  z.platoon_id(0);
-  z.tick(12);
-  z.t_s(0.12);
-  z.stamp_ns(1000);
-  z.gap_m({0.52, std::nan(""), 0.49});
-  Write<msg::RoadsideScanPubSubType>(7, "roadside_scan", z);
   std::printf("make_cdr_seeds: %d samples in %s\n", g_count, g_dir.c_str());
   return 0;
 }
