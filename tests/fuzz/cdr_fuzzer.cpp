@@ -42,7 +42,9 @@
 //             way, a seed's is late);
 //   bit 7     the owner's participant lost its liveliness first (ReleaseLostWriter).
 // The SampleInfo names the writer; its source timestamp is the piece's stamp (the writer's
-// clock). An exception out of a monitor is a finding (RsuMonitorApp does not catch one).
+// clock). Every piece goes to platoon 0's monitors, whatever platoon it names (RsuMonitorApp
+// picks the monitor by it; a monitor does not read it). An exception out of a monitor is a
+// finding (RsuMonitorApp does not catch one).
 // Log lines are formatted and dropped (a null sink): a format error is a finding too.
 //
 // A documented refusal (fdi::InvalidArgument) is a normal outcome; anything else that escapes,
