@@ -54,6 +54,8 @@ fdi_add_dds_test(fleet_monitor fleet_monitor_test.sh)
 fdi_add_dds_test(fleet_two_monitors fleet_two_monitors_test.sh)
 fdi_add_dds_test(fault_command fault_command_test.sh)
 fdi_add_dds_test(tick_zero tick_zero_test.sh)
+# Hosts whose clocks disagree (libfaketime per process): the platoon clock corrects them.
+fdi_add_dds_test(clock_offsets clock_offsets_test.sh)
 # The web console in headless chromium (Playwright): scenario C end to end, and 20 vehicles at
 # 100 Hz. Screenshots in build/artifacts/web_console.
 fdi_add_dds_test(web_console web_console_test.sh)
