@@ -26,8 +26,16 @@
 #       Where the kernel has tc netem, a host's delay and cap are one netem qdisc instead.
 #   deploy/netlab.sh cut [--name NAME] HOST | heal [--name NAME] [HOST]
 #       cut: HOST's link goes down; heal: back up, and every impairment and partition of HOST
-#       (or of every host) removed
+#       (or of every host) removed, its clock back to 0
 #   deploy/netlab.sh partition [--name NAME] HOST_A HOST_B   drop traffic between two hosts
+#   deploy/netlab.sh clock [--name NAME] HOST --offset MS [--drift PPM] [--step MS --at S]
+#       HOST's wall clock (CLOCK_REALTIME) MS ms off (negative: behind; |MS| ≤ 1 day), the offset
+#       growing by PPM·1e-6 s per second from now (|PPM| ≤ 10000), and stepped by MS at S s
+#       from now (an NTP step; |MS| ≤ 1 day, S ≤ 1 day); replaces HOST's earlier clock. Every
+#       process started by `exec HOST` after it runs under libfaketime (its monotonic clock
+#       untouched); later changes (another clock, the drift, the step, heal) reach those running
+#       through the host's offset file. Hosts never given a clock run as they are. heal HOST
+#       sets HOST's clock back to 0 (and new processes on it run without libfaketime).
 #   deploy/netlab.sh gc                           remove the labs whose owner process is gone
 #   deploy/netlab.sh campaign [OPTIONS]           a scenario over a grid of impairments and
 #       seeds, with a table and plots (deploy/lib/campaign.sh --help; docs/NETWORK.md)
@@ -229,8 +237,8 @@ cmd_status() {
     drops=""
     [ -f "$(state)/no_multicast" ] && drops=" multicast dropped out/in $(mcast_drops "$ns" | tr ' ' /)"
     cap=$(in_ns "$(switch_ns)" tc qdisc show dev "$port" 2>/dev/null | grep -o 'rate [0-9A-Za-z]*' || true)
-    printf '  %-10s %-15s link %-5s impairment rules %s%s%s\n' "$h" "$ip" "$link" "$rules" "$drops" \
-      "${cap:+ bandwidth ${cap#rate }}"
+    printf '  %-10s %-15s link %-5s impairment rules %s%s%s %s\n' "$h" "$ip" "$link" "$rules" "$drops" \
+      "${cap:+ bandwidth ${cap#rate }}" "$(clock_status "$h")"
   done <"$(state)/hosts"
   echo "events: $(state)/events.log"
 }
@@ -451,6 +459,7 @@ heal_host() {
   [ -f "$(state)/site" ] && in_ns "$ns" ip route replace default dev eth0
   in_ns "$ns" ip route replace 224.0.0.0/4 dev eth0
   remove_rules "$ns" "$RULE_TAG"
+  heal_clock "$host"
 }
 
 # remove_partitions_with HOST: the partition rules of the other hosts that drop HOST's traffic.
@@ -472,12 +481,12 @@ cmd_heal() {
     require_host "$1"
     heal_host "$1"
     remove_partitions_with "$1"
-    log_event "heal: $1 (link up, its impairments and partitions removed)"
+    log_event "heal: $1 (link up, its impairments and partitions removed, its clock 0)"
   else
     lab_exists || die "no lab '$name'"
     local h
     while read -r h _; do heal_host "$h"; done <"$(state)/hosts"
-    log_event "heal: every host (links up, impairments removed)"
+    log_event "heal: every host (links up, impairments removed, clocks 0)"
   fi
 }
 
@@ -492,12 +501,154 @@ cmd_partition() {
   log_event "partition: $1 and $2 cannot reach each other"
 }
 
+# --- Clock faults (docs/NETWORK.md, "Clock faults in the lab"). The hosts share the kernel's
+# clock, so a host's wall clock is shifted per process: libfaketime preloaded into each process
+# `exec HOST` starts once HOST has a clock, reading the host's offset file (libfaketime's
+# FAKETIME_TIMESTAMP_FILE, "+S.NNNNNNNNN") on every realtime read (FAKETIME_NO_CACHE=1), so that
+# a change of the file reaches the running processes at once. The monotonic clock is left alone
+# (FAKETIME_DONT_FAKE_MONOTONIC=1: faked, it hung the agents' timed waits); no speed factor
+# (it made sleeps fail): a drift is the file rewritten every 100 ms by the host's clock stage
+# (netlab_clock stage, in the host's namespace, so that down and gc end it with the host).
+FAKETIME_LIB=${FDI_FAKETIME_LIB:-/usr/lib/$(uname -m)-linux-gnu/faketime/libfaketimeMT.so.1}
+# clock_state HOST: "OFFSET_MS DRIFT_PPM STEP_MS STEP_AT_S SINCE_UNIX_NS" while HOST has a clock
+# (STEP_AT_S -1: no step).
+clock_state() { echo "$(state)/clock_$1"; }
+clock_file() { echo "$(state)/clock_$1.faketime"; }
+
+clock_bin() {
+  local b
+  b=$(build_bin netlab_clock)
+  [ -n "$b" ] || die "no netlab_clock program (build it: cmake --build build --target netlab_clock)"
+  echo "$b"
+}
+
+# stop_clock HOST: ends HOST's clock stage, if it has one.
+stop_clock() {
+  local f p _i
+  f="$(state)/clock_$1.pid"
+  [ -f "$f" ] || return 0
+  p=$(cat "$f")
+  kill -TERM "$p" 2>/dev/null || true
+  for _i in $(seq 20); do kill -0 "$p" 2>/dev/null || break; sleep 0.05; done
+  kill -KILL "$p" 2>/dev/null || true
+  rm -f "$f"
+}
+
+# is_signed_number X: a decimal number with an optional sign (-300, +0.5, 12).
+is_signed_number() { is_number "${1#[+-]}"; }
+# within X LIMIT: |X| ≤ LIMIT.
+within() { awk -v x="$1" -v m="$2" 'BEGIN { x += 0; exit !(x <= m && -x <= m) }'; }
+# signed X: X with its sign (+300, -0.5) for the event log.
+signed() { case $1 in [+-]*) echo "$1" ;; *) echo "+$1" ;; esac; }
+
+# check_clock OFFSET DRIFT STEP AT: bad usage unless each is a number in its range (STEP and AT
+# empty: no step).
+check_clock() {
+  local offset=$1 drift=$2 step=$3 at=$4
+  { is_signed_number "$offset" && within "$offset" 86400000; } ||
+    bad_usage "clock: --offset must be a number of ms within ±86400000 (1 day), got '$offset'"
+  { is_signed_number "$drift" && within "$drift" 10000; } ||
+    bad_usage "clock: --drift must be a number of ppm within ±10000, got '$drift'"
+  [ -n "$step" ] || [ -z "$at" ] || bad_usage "clock: --at S needs --step MS"
+  [ -z "$step" ] || [ -n "$at" ] || bad_usage "clock: --step MS needs --at S (seconds from now)"
+  if [ -n "$step" ]; then
+    { is_signed_number "$step" && within "$step" 86400000; } ||
+      bad_usage "clock: --step must be a number of ms within ±86400000 (1 day), got '$step'"
+    { is_number "$at" && within "$at" 86400; } ||
+      bad_usage "clock: --at must be a number of seconds in 0..86400 (1 day), got '$at'"
+  fi
+  return 0
+}
+
+# set_clock HOST OFFSET DRIFT STEP AT: HOST's clock from now (checked already; STEP and AT
+# empty: no step), replacing its earlier one.
+set_clock() {
+  local host=$1 offset=$2 drift=$3 step=$4 at=$5 bin since args
+  [ -f "$FAKETIME_LIB" ] || die "needs libfaketime's $FAKETIME_LIB (deploy/setup.sh installs the package faketime)"
+  bin=$(clock_bin)
+  stop_clock "$host"
+  since=$(date +%s%N)
+  args=(--file "$(clock_file "$host")" --offset-ms "$offset" --since-unix-ns "$since")
+  # The file first (what the processes read from now on), then the stage if it changes.
+  "$bin" stage "${args[@]}" || die "cannot write $(clock_file "$host")"
+  local what="clock: $host offset $(signed "$offset") ms"
+  args+=(--drift-ppm "$drift" --events "$(state)/events.log" --host "$host")
+  [ -n "$step" ] && args+=(--step-ms "$step" --step-at-s "$at")
+  awk -v d="$drift" 'BEGIN { exit !(d != 0) }' && what+=", drift $(signed "$drift") ppm"
+  [ -n "$step" ] && what+=", step $(signed "$step") ms at $at s"
+  if [ -n "$step" ] || awk -v d="$drift" 'BEGIN { exit !(d != 0) }'; then
+    local log
+    log="$(state)/clock_$host.log"
+    # Not through in_ns (see the delay stage): $! is the stage itself.
+    ip netns exec "$(ns_of "$host")" setsid "$bin" stage "${args[@]}" >"$log" 2>&1 </dev/null &
+    echo $! >"$(state)/clock_$host.pid"
+  fi
+  echo "$offset $drift ${step:-0} ${at:--1} $since" >"$(clock_state "$host")"
+  log_event "$what"
+}
+
+cmd_clock() {
+  local host=$1
+  shift
+  local offset="" drift=0 step="" at=""
+  while [ $# -gt 0 ]; do
+    case $1 in
+      --offset) need "$@"; offset=$2; shift 2 ;;
+      --drift) need "$@"; drift=$2; shift 2 ;;
+      --step) need "$@"; step=$2; shift 2 ;;
+      --at) need "$@"; at=$2; shift 2 ;;
+      *) bad_usage "clock: unknown option '$1' (--offset MS, --drift PPM, --step MS --at S)" ;;
+    esac
+  done
+  [ -n "$offset" ] || bad_usage "clock: give --offset MS (0 for none)"
+  check_clock "$offset" "$drift" "$step" "$at"
+  lab_exists || die "no lab '$name' (deploy/netlab.sh up --name $name)"
+  [ -n "$(host_ip "$host")" ] ||
+    bad_usage "clock: lab '$name' has no host '$host' (hosts: $(awk '{printf "%s ", $1}' "$(state)/hosts"))"
+  set_clock "$host" "$offset" "$drift" "$step" "$at"
+}
+
+# heal_clock HOST: HOST's clock back to 0: the stage ended, the file at +0 for the processes
+# still running under libfaketime, and new ones started without it.
+heal_clock() {
+  local host=$1
+  [ -f "$(clock_state "$host")" ] || return 0
+  stop_clock "$host"
+  "$(clock_bin)" stage --file "$(clock_file "$host")" --offset-ms 0 --since-unix-ns "$(date +%s%N)" ||
+    die "cannot write $(clock_file "$host")"
+  rm -f "$(clock_state "$host")"
+  log_event "clock: $host back to 0 (heal)"
+}
+
+# clock_status HOST: "clock real", or HOST's setting and its offset now.
+clock_status() {
+  local f offset drift step at since
+  f=$(clock_state "$1")
+  [ -f "$f" ] || { echo "clock real"; return; }
+  read -r offset drift step at since <"$f"
+  awk -v o="$offset" -v d="$drift" -v s="$step" -v a="$at" -v t0="$since" -v now="$(date +%s%N)" 'BEGIN {
+    e = (now - t0) / 1e9; cur = o + d * 1e-3 * e; if (a >= 0 && e >= a) cur += s
+    printf "clock %+g ms", o; if (d != 0) printf " drift %+g ppm", d
+    if (a >= 0) printf " step %+g ms at %g s%s", s, a, (e >= a ? " (done)" : "")
+    printf " (now %+.3f ms)", cur }'
+}
+
+# clock_env HOST: the environment of a process of HOST under its clock (nothing without one).
+clock_env() {
+  [ -f "$(clock_state "$1")" ] || return 0
+  # FAKETIME set would win over the file: unset.
+  printf '%s\n' env -u FAKETIME "LD_PRELOAD=${LD_PRELOAD:+$LD_PRELOAD:}$FAKETIME_LIB" \
+    "FAKETIME_TIMESTAMP_FILE=$(clock_file "$1")" FAKETIME_NO_CACHE=1 FAKETIME_DONT_FAKE_MONOTONIC=1
+}
+
 cmd_exec() {
   local host=$1
   shift
   require_host "$host"
   [ $# -gt 0 ] || bad_usage "exec: give a command"
-  exec ip netns exec "$(ns_of "$host")" "$@"
+  local prefix=()
+  mapfile -t prefix < <(clock_env "$host")
+  exec ip netns exec "$(ns_of "$host")" "${prefix[@]+"${prefix[@]}"}" "$@"
 }
 
 [ $# -gt 0 ] || { usage >&2; exit 2; }
@@ -534,6 +685,7 @@ case $verb in
   cut) [ $# -eq 1 ] || bad_usage "cut HOST"; cmd_cut "$1" ;;
   heal) cmd_heal "$@" ;;
   partition) [ $# -eq 2 ] || bad_usage "partition HOST_A HOST_B"; cmd_partition "$1" "$2" ;;
+  clock) [ $# -ge 1 ] || bad_usage "clock HOST --offset MS [--drift PPM] [--step MS --at S]"; require_tools; cmd_clock "$@" ;;
   gc) mkdir -p "$STATE_ROOT"; gc_labs ;;
   -h|--help|help) usage ;;
   *) bad_usage "unknown verb '$verb'" ;;

@@ -18,6 +18,8 @@ packages=(
   clang libclang-rt-14-dev time
   # The test lint.shellcheck (deploy/lint_shell.sh).
   shellcheck
+  # deploy/netlab.sh clock: libfaketime (libfaketimeMT.so.1) shifts a lab host's wall clock.
+  faketime
 )
 # Node.js and npm for the front end: Debian's, unless the machine already has them (a
 # NodeSource nodejs bundles npm and conflicts with Debian's npm package).

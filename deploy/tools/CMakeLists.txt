@@ -6,3 +6,11 @@ target_link_libraries(fdi_soak_verdict PRIVATE fdi_warnings)
 add_executable(soak_verdict soak_verdict_main.cpp)
 set_target_properties(soak_verdict PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(soak_verdict PRIVATE fdi_soak_verdict CLI11::CLI11 fdi_warnings)
+# netlab_clock: the clock faults of deploy/netlab.sh (its offset probe and the stage that writes a
+# host's libfaketime offset file under a drift or a step).
+add_library(fdi_lab_clock STATIC lab_clock.cpp)
+target_include_directories(fdi_lab_clock PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fdi_lab_clock PRIVATE fdi_warnings)
+add_executable(netlab_clock netlab_clock_main.cpp)
+set_target_properties(netlab_clock PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(netlab_clock PRIVATE fdi_lab_clock CLI11::CLI11 fdi_warnings)
