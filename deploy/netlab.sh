@@ -92,6 +92,18 @@ RULE_TAG=fdi-netlab
 # so its tag does not start with RULE_TAG and heal keeps it.
 MCAST_TAG=fdi-lab-no-multicast
 
+# libfaketime (a host's clock) makes a semaphore and a shared-memory object per process and
+# removes them when the process exits; one killed hard leaves them: those of processes gone.
+remove_dead_faketime_shm() {
+  local f pid
+  for f in /dev/shm/faketime_shm_*; do
+    [ -e "$f" ] || continue
+    pid=${f##*_}
+    kill -0 "$pid" 2>/dev/null && continue
+    rm -f "$f" "/dev/shm/sem.faketime_sem_$pid"
+  done
+}
+
 remove_lab() {
   local n=$1 dir=$STATE_ROOT/$1 ns p
   for ns in $(ip netns list 2>/dev/null | awk '{print $1}'); do
@@ -105,6 +117,7 @@ remove_lab() {
   done
   if [ -f "$dir/subnet" ]; then rm -rf "${STATE_ROOT:?}/subnets/$(cat "$dir/subnet")"; fi
   rm -rf "$dir"
+  remove_dead_faketime_shm
 }
 
 gc_labs() {
@@ -571,7 +584,8 @@ set_clock() {
   args=(--file "$(clock_file "$host")" --offset-ms "$offset" --since-unix-ns "$since")
   # The file first (what the processes read from now on), then the stage if it changes.
   "$bin" stage "${args[@]}" || die "cannot write $(clock_file "$host")"
-  local what="clock: $host offset $(signed "$offset") ms"
+  local what
+  what="clock: $host offset $(signed "$offset") ms"
   args+=(--drift-ppm "$drift" --events "$(state)/events.log" --host "$host")
   [ -n "$step" ] && args+=(--step-ms "$step" --step-at-s "$at")
   awk -v d="$drift" 'BEGIN { exit !(d != 0) }' && what+=", drift $(signed "$drift") ppm"
