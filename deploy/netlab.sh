@@ -11,6 +11,8 @@
 #       eth0, every other address on-link through the bridge, so any addressing plan works), so
 #       that `deploy/netlab.sh exec --name NAME HOST deploy/run.sh --site FILE --host HOST` runs
 #       on it what that machine would run. A bad inventory: exit 2 with fdi_site's message.
+#       A host's `clock` of the inventory (offset_ms, drift_ppm, step_ms + step_at_s) is given
+#       to it as by `clock` below, once the lab is up and before anything runs on it.
 #       --drop-multicast: every host drops all multicast (224.0.0.0/4) in and out (iptables,
 #       kept by heal), as a network without multicast does; `status` shows the drop counters.
 #       --owner: the lab is removed by the next `up` or `gc` once that process is gone.
@@ -150,7 +152,7 @@ cmd_up() {
   mkdir -p "$STATE_ROOT"
   gc_labs
   lab_exists && die "lab '$name' is up already (deploy/netlab.sh down --name $name)"
-  local hosts=() addresses=() h a
+  local hosts=() addresses=() h a site_clocks=""
   if [ -n "$site" ]; then
     [ -z "$agents" ] || bad_usage "up: --agents N or --site FILE, not both"
     [ -f "$site" ] || bad_usage "up: no inventory file $site"
@@ -164,6 +166,8 @@ cmd_up() {
       hosts+=("$h")
       addresses+=("$a")
     done <<<"$listing"
+    # "HOST OFFSET_MS DRIFT_PPM STEP_MS STEP_AT_S" per host with a clock ("- -": no step).
+    site_clocks=$("$tool" clocks "$site") || exit $?
   else
     agents=${agents:-3}
     is_count_in "$agents" 1 200 ||
@@ -228,6 +232,12 @@ cmd_up() {
   [ -n "$site" ] && where="of the site $site"
   [ $drop_multicast -eq 1 ] && extra=", multicast dropped on every host"
   log_event "up: lab $name, ${#hosts[@]} hosts $where (${hosts[*]})$extra"
+  local c_offset c_drift c_step c_at
+  while read -r h c_offset c_drift c_step c_at; do
+    [ -n "$h" ] || continue
+    [ "$c_step" = - ] && c_step="" c_at=""
+    set_clock "$h" "$c_offset" "$c_drift" "$c_step" "$c_at"
+  done <<<"$site_clocks"
 }
 
 cmd_down() {

@@ -46,6 +46,21 @@ int Hosts(const std::string& file) {
   return fdi::kExitOk;
 }
 
+// The lab's clock faults: "NAME OFFSET_MS DRIFT_PPM STEP_MS STEP_AT_S" ("- -" without a step)
+// per host that has one (deploy/netlab.sh up --site gives them to its hosts).
+int Clocks(const std::string& file) {
+  const SiteInventory s = fdi::site::LoadSiteInventory(file);
+  for (const auto& h : s.hosts) {
+    if (!h.clock) continue;
+    std::cout << h.name << " " << Number(h.clock->offset_ms) << " " << Number(h.clock->drift_ppm)
+              << " "
+              << (h.clock->step ? Number(h.clock->step->ms) + " " + Number(h.clock->step->at_s)
+                                : std::string("- -"))
+              << "\n";
+  }
+  return fdi::kExitOk;
+}
+
 int Plan(const std::string& file, const std::string& host_name) {
   const SiteInventory s = fdi::site::LoadSiteInventory(file);
   const auto& h = s.host(host_name);
@@ -102,6 +117,13 @@ int main(int argc, char** argv) {
   CLI::App* hosts = app.add_subcommand("hosts", "print \"NAME ADDRESS\" for each host");
   hosts->add_option("file", file, "inventory file")->required();
   hosts->callback([&] { rc = fdi::RunReportingErrors([&] { return Hosts(file); }, report); });
+
+  CLI::App* clocks = app.add_subcommand("clocks",
+                                        "print \"NAME OFFSET_MS DRIFT_PPM STEP_MS STEP_AT_S\" (\"- "
+                                        "-\": no step) for each host with a\n"
+                                        "clock fault (the lab's, netlab.sh up --site)");
+  clocks->add_option("file", file, "inventory file")->required();
+  clocks->callback([&] { rc = fdi::RunReportingErrors([&] { return Clocks(file); }, report); });
 
   CLI::App* plan = app.add_subcommand(
       "plan",

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -40,6 +41,8 @@ class InventoryReader : io::YamlReader {
   void ReadRun(const YAML::Node& node, SiteInventory* s);
   SiteHost ReadHost(const YAML::Node& node, const std::string& path);
   void ReadRoles(const YAML::Node& node, const std::string& path, SiteHost* h);
+  HostClock ReadClock(const YAML::Node& node, const std::string& path);
+  double Within(const YAML::Node& node, const std::string& key, double limit, const char* unit);
   void CheckSite(const YAML::Node& hosts_node, SiteInventory* s);
 
   std::string base_dir_;
@@ -165,8 +168,53 @@ void InventoryReader::ReadRoles(const YAML::Node& node, const std::string& path,
   }
 }
 
+// A number within ±limit: "must be within ±LIMIT UNIT, got X".
+double InventoryReader::Within(const YAML::Node& node, const std::string& key, double limit,
+                               const char* unit) {
+  const double v = Number(node, key);
+  if (std::fabs(v) > limit) {
+    char bound[32];
+    std::snprintf(bound, sizeof bound, "%.15g", limit);
+    Fail(node, key,
+         std::string("must be within ±") + bound + " " + unit + ", got " + node.Scalar());
+  }
+  return v;
+}
+
+HostClock InventoryReader::ReadClock(const YAML::Node& node, const std::string& path) {
+  CheckMap(node, path, {"offset_ms", "drift_ppm", "step_ms", "step_at_s"});
+  if (node.size() == 0) {
+    Fail(node, path, "give offset_ms, drift_ppm and/or step_ms with step_at_s");
+  }
+  HostClock c;
+  if (node["offset_ms"].IsDefined()) {
+    c.offset_ms =
+        Within(node["offset_ms"], path + ".offset_ms", HostClock::kMaxOffsetMs, "ms (1 day)");
+  }
+  if (node["drift_ppm"].IsDefined()) {
+    c.drift_ppm = Within(node["drift_ppm"], path + ".drift_ppm", HostClock::kMaxDriftPpm, "ppm");
+  }
+  const YAML::Node step = node["step_ms"];
+  const YAML::Node at = node["step_at_s"];
+  if (step.IsDefined() != at.IsDefined()) {
+    Fail(node, path + (step.IsDefined() ? ".step_at_s" : ".step_ms"),
+         step.IsDefined() ? "a step needs its time: step_at_s (seconds after the lab is up)"
+                          : "step_at_s needs the step: step_ms");
+  }
+  if (step.IsDefined()) {
+    ClockStep s;
+    s.ms = Within(step, path + ".step_ms", HostClock::kMaxOffsetMs, "ms (1 day)");
+    s.at_s = Number(at, path + ".step_at_s");
+    if (s.at_s < 0 || s.at_s > HostClock::kMaxStepAtS) {
+      Fail(at, path + ".step_at_s", "must be in 0..86400 s (1 day), got " + at.Scalar());
+    }
+    c.step = s;
+  }
+  return c;
+}
+
 SiteHost InventoryReader::ReadHost(const YAML::Node& node, const std::string& path) {
-  CheckMap(node, path, {"name", "address", "roles"}, {"name", "address", "roles"});
+  CheckMap(node, path, {"name", "address", "roles", "clock"}, {"name", "address", "roles"});
   SiteHost h;
   h.line = node.Mark().line + 1;
   h.name = NonEmptyString(node["name"], path + ".name");
@@ -187,6 +235,7 @@ SiteHost InventoryReader::ReadHost(const YAML::Node& node, const std::string& pa
   }
   ReadRoles(node["roles"], path + ".roles", &h);
   std::sort(h.agents.begin(), h.agents.end());
+  if (node["clock"].IsDefined()) h.clock = ReadClock(node["clock"], path + ".clock");
   return h;
 }
 

@@ -27,6 +27,24 @@ struct DiscoveryServer {
       0;  ///< fast-discovery-server -i: its GUID prefix is 44.53.<id>.5f.45.50.52.4f.53.49.4d.41.
 };
 
+/// A step of a host's clock: `ms` added at `at_s` seconds after the clock was set.
+struct ClockStep {
+  double ms = 0;
+  double at_s = 0;
+};
+
+/// A clock fault of a host, for the lab only (`deploy/netlab.sh up --site` gives it to the
+/// emulated host before anything runs there; docs/NETWORK.md, "Clock faults in the lab"); real
+/// machines have their own clocks and deploy/run.sh ignores it. The limits are netlab.sh clock's.
+struct HostClock {
+  static constexpr double kMaxOffsetMs = 86400000;  ///< One day.
+  static constexpr double kMaxDriftPpm = 10000;
+  static constexpr double kMaxStepAtS = 86400;
+  double offset_ms = 0;           ///< Ahead (> 0) or behind (< 0) the kernel's clock.
+  double drift_ppm = 0;           ///< The offset grows by drift_ppm·1e-6 s per second.
+  std::optional<ClockStep> step;  ///< An NTP-like step mid-run.
+};
+
 /// One machine of a site and the processes it runs.
 struct SiteHost {
   std::string name;         ///< [a-z][a-z0-9-]*, at most 31 characters.
@@ -35,7 +53,8 @@ struct SiteHost {
   bool monitor = false;
   bool console = false;
   bool discovery_server = false;
-  int line = 0;  ///< Line of the host's entry in the file (1-based).
+  std::optional<HostClock> clock;  ///< The lab's clock fault of the host, if any.
+  int line = 0;                    ///< Line of the host's entry in the file (1-based).
 
   /// The number of DDS participants it runs (the discovery server counted).
   int participants() const;

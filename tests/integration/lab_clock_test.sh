@@ -6,7 +6,8 @@
 # and by one already running; a 200 ppm drift, within 0.05 ms of the offset due at each probe's
 # time (the probe is good to µs); heal resets each host to 0 (a process running under the old
 # offset reads 0 too); every change is in the lab's event log; bad input exits 2 with the
-# reason; Fast DDS processes (platoon_publisher, dds_spy) run under shifted clocks and end.
+# reason; Fast DDS processes (platoon_publisher, dds_spy) run under shifted clocks and end; a
+# site inventory's clocks are given to its hosts by up --site (a bad one: exit 2, no lab).
 source "$(dirname "$0")/lib.sh"
 export FDI_BIN=$BIN # netlab.sh finds its clock stage there
 [ -x "$BIN/netlab_clock" ] || fail "no $BIN/netlab_clock (cmake --build build --target netlab_clock)"
@@ -131,4 +132,36 @@ for what in "clock: agent0 offset +300 ms" "clock: console offset -300.25 ms" \
   "clock: console back to 0 (heal)" "clock: monitor back to 0 (heal)"; do
   grep -qF "$what" "$events" || fail "'$what' is not in the lab's event log"
 done
+
+# A site inventory's clocks (hosts[].clock), given by `up --site` before anything runs.
+"$SRC/deploy/netlab.sh" down --name "$LAB" >>"$WORK/netlab.log" 2>&1
+cat >"$WORK/site.yaml" <<EOF
+site: clock-site
+discovery: {mode: multicast}
+run: {scenario: $SRC/deploy/scenarios/paper_c.yaml}
+hosts:
+  - name: rsu
+    address: 10.77.0.2
+    roles: [monitor, console]
+    clock: {offset_ms: -120.5}
+  - name: car0
+    address: 10.77.0.10
+    roles: [{agent: [0, 1, 2]}]
+    clock: {offset_ms: 40, step_ms: 500, step_at_s: 1}
+EOF
+"$SRC/deploy/netlab.sh" up --name "$LAB" --site "$WORK/site.yaml" --owner $$ >>"$WORK/netlab.log" 2>&1 ||
+  fail "netlab up --site failed: $(tail -n 3 "$WORK/netlab.log")"
+expect_offset rsu -120.5
+wait_until 5 "car0's step" grep -q "clock: car0 step +500.000 ms" "$events"
+expect_offset car0 540
+grep -qF "clock: rsu offset -120.5 ms" "$events" || fail "the inventory's clock of rsu is not in the log"
+# A bad clock of the inventory: exit 2 with fdi_site's message, no lab.
+sed -i 's/offset_ms: -120.5/offset_ms: -90000000/' "$WORK/site.yaml"
+"$SRC/deploy/netlab.sh" down --name "$LAB" >>"$WORK/netlab.log" 2>&1
+rc=0
+"$SRC/deploy/netlab.sh" up --name "$LAB" --site "$WORK/site.yaml" >"$WORK/bad.out" 2>&1 || rc=$?
+[ $rc -eq 2 ] || fail "up --site with a bad clock exited $rc: $(cat "$WORK/bad.out")"
+grep -qF "hosts[0].clock.offset_ms: must be within ±86400000 ms (1 day), got -90000000" "$WORK/bad.out" ||
+  fail "up --site with a bad clock: $(cat "$WORK/bad.out")"
+ip netns list | grep -q "^$LAB-" && fail "a lab was made from a bad inventory"
 log "ok"

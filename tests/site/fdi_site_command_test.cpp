@@ -103,6 +103,29 @@ TEST(FdiSiteCommand, MissingFileOrHostExitsTwo) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
 }
 
+TEST(FdiSiteCommand, ClocksListsTheHostsWithAClock) {
+  const std::string rsu = "    roles: [monitor, console]\n";
+  // clocks FILE's output for the LAN example with `clock` on its rsu host.
+  const auto clocks_with = [&](const std::string& clock) {
+    TempInventory file(LanWith(rsu, rsu + "    clock: " + clock + "\n"));
+    return RunCommand(Tool() + " clocks " + file.path(), false);
+  };
+  auto r = clocks_with("{offset_ms: -300.25, drift_ppm: 200, step_ms: 1000, step_at_s: 2.5}");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output, "rsu -300.25 200 1000 2.5\n");
+  r = clocks_with("{offset_ms: 40}");
+  EXPECT_EQ(r.output, "rsu 40 0 - -\n");
+  r = RunCommand(Tool() + " clocks " + Example("example_lan.yaml"), false);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.output, "");
+  TempInventory bad(LanWith(rsu, rsu + "    clock: {drift_ppm: 20000}\n"));
+  r = RunCommand(Tool() + " clocks " + bad.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("clock.drift_ppm: must be within ±10000 ppm, got 20000"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST(FdiSiteCommand, PlanSaysWhatAHostRuns) {
   const auto r = RunCommand(
       Tool() + " plan " + Example("example_discovery_server.yaml") + " --host rsu", false);

@@ -103,12 +103,63 @@ TEST(SiteInventory, UnknownKeysAreRefusedWithTheirLine) {
   EXPECT_EQ(ErrorOf(With("run:", "colour: red\nrun:")),
             "site.yaml:7: colour: unknown key (expected one of: site, discovery, run, hosts)");
   EXPECT_EQ(ErrorOf(With("    roles: [console]", "    roles: [console]\n    port: 1")),
-            "site.yaml:18: hosts[1].port: unknown key (expected one of: name, address, roles)");
+            "site.yaml:18: hosts[1].port: unknown key (expected one of: name, address, roles, "
+            "clock)");
   EXPECT_EQ(ErrorOf(With("  domain: 7", "  domain: 7\n  speed: 3")),
             "site.yaml:11: run.speed: unknown key (expected one of: scenario, time_scale, "
             "duration_s, domain, epoch_unix_ms)");
   EXPECT_EQ(ErrorOf(With("    port: 11811", "    port: 11811\n    prefix: 1")),
             "site.yaml:7: discovery.server.prefix: unknown key (expected one of: host, port, id)");
+}
+
+TEST(SiteInventory, ReadsAHostsClock) {
+  const SiteInventory s = Parse(With("      - agent: [1, 0]\n",
+                                     "      - agent: [1, 0]\n    clock: {offset_ms: -300.5, "
+                                     "drift_ppm: 200, step_ms: 1000, step_at_s: 2}\n"));
+  ASSERT_TRUE(s.host("car0").clock.has_value());
+  const HostClock& c = *s.host("car0").clock;
+  EXPECT_DOUBLE_EQ(c.offset_ms, -300.5);
+  EXPECT_DOUBLE_EQ(c.drift_ppm, 200);
+  ASSERT_TRUE(c.step.has_value());
+  EXPECT_DOUBLE_EQ(c.step->ms, 1000);
+  EXPECT_DOUBLE_EQ(c.step->at_s, 2);
+  EXPECT_FALSE(s.host("rsu").clock.has_value());
+  // Each key is optional; an offset alone has no drift and no step.
+  const SiteInventory o = Parse(With("    roles: [console]\n",
+                                     "    roles: [console]\n    clock:\n"
+                                     "      offset_ms: 50\n"));
+  ASSERT_TRUE(o.host("office").clock.has_value());
+  EXPECT_DOUBLE_EQ(o.host("office").clock->offset_ms, 50);
+  EXPECT_DOUBLE_EQ(o.host("office").clock->drift_ppm, 0);
+  EXPECT_FALSE(o.host("office").clock->step.has_value());
+}
+
+TEST(SiteInventory, BadClocksAreRefusedWithTheirKey) {
+  const auto clock_error = [](const std::string& clock) {
+    return ErrorOf(
+        With("    roles: [console]\n", "    roles: [console]\n    clock: " + clock + "\n"));
+  };
+  EXPECT_EQ(clock_error("{offset_ms: 86400001}"),
+            "site.yaml:18: hosts[1].clock.offset_ms: must be within ±86400000 ms (1 day), got "
+            "86400001");
+  EXPECT_EQ(clock_error("{offset_ms: soon}"),
+            "site.yaml:18: hosts[1].clock.offset_ms: expected a number, got 'soon'");
+  EXPECT_EQ(clock_error("{drift_ppm: -10001}"),
+            "site.yaml:18: hosts[1].clock.drift_ppm: must be within ±10000 ppm, got -10001");
+  EXPECT_EQ(clock_error("{step_ms: 1000}"),
+            "site.yaml:18: hosts[1].clock.step_at_s: a step needs its time: step_at_s (seconds "
+            "after the lab is up)");
+  EXPECT_EQ(clock_error("{step_at_s: 2}"),
+            "site.yaml:18: hosts[1].clock.step_ms: step_at_s needs the step: step_ms");
+  EXPECT_EQ(clock_error("{step_ms: 5, step_at_s: -1}"),
+            "site.yaml:18: hosts[1].clock.step_at_s: must be in 0..86400 s (1 day), got -1");
+  EXPECT_EQ(clock_error("{}"),
+            "site.yaml:18: hosts[1].clock: give offset_ms, drift_ppm and/or step_ms with "
+            "step_at_s");
+  EXPECT_EQ(clock_error("{offset: 3}"),
+            "site.yaml:18: hosts[1].clock.offset: unknown key (expected one of: offset_ms, "
+            "drift_ppm, step_ms, step_at_s)");
+  EXPECT_EQ(clock_error("300"), "site.yaml:18: hosts[1].clock: expected a map of keys");
 }
 
 TEST(SiteInventory, RequiredKeysAreNamed) {
