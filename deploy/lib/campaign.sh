@@ -12,6 +12,10 @@
 #   --delay LIST         ms delay into the impaired host, default 0,20,100 (grid with --loss)
 #   --impair HOST        the host the grid impairs: monitor (default), console, agent<i>
 #   --jitter MS          ± ms on every delay but 0, default 5
+#   --clock-offset LIST  ms of the wall clock of the --clock-host (netlab.sh clock, set before
+#                        the run's processes start; negative: behind), default 0: a third
+#                        dimension of the grid (loss × delay × clock offset)
+#   --clock-host HOST    the host whose clock is off: monitor (default), console, agent<i>
 #   --cut LIST           s of a cut of the last vehicle's host at --cut-at, default 5,30
 #   --cut-at S           simulated s of the cuts, default 35
 #   --partition-console S   the console's host cut off from all others for S s, default 30
@@ -56,12 +60,16 @@ lab=fdicamp
 domain=77
 qos_variant=""
 impair_host=monitor
+clock_offsets=0
+clock_host=monitor
 
 # shellcheck source=script.sh
 . "$top/deploy/lib/script.sh"
 SCRIPT_NAME=campaign SCRIPT_USAGE_ON_ERROR=1
 die() { echo "campaign: $*" >&2; exit 1; }
 is_list() { [[ $1 =~ ^([0-9]+(\.[0-9]+)?(,[0-9]+(\.[0-9]+)?)*)?$ ]]; }
+# is_signed_list X: numbers with an optional minus, comma-separated (-300,0,300).
+is_signed_list() { [[ $1 =~ ^-?[0-9]+(\.[0-9]+)?(,-?[0-9]+(\.[0-9]+)?)*$ ]]; }
 
 while [ $# -gt 0 ]; do
   case $1 in
@@ -81,12 +89,19 @@ while [ $# -gt 0 ]; do
     --name) lab=$2; shift 2 ;;
     --qos-variant) qos_variant=$2; shift 2 ;;
     --impair) impair_host=$2; shift 2 ;;
+    --clock-offset) clock_offsets=${2:-0}; shift 2 ;;
+    --clock-host) clock_host=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) bad_usage "unknown option '$1'" ;;
   esac
 done
 [ -f "$scenario" ] || bad_usage "--scenario: no file '$scenario'"
 for v in "$losses" "$delays" "$cuts" "$seeds"; do is_list "$v" || bad_usage "not a list of numbers: '$v'"; done
+is_signed_list "$clock_offsets" || bad_usage "--clock-offset: not a list of numbers of ms: '$clock_offsets'"
+for v in ${clock_offsets//,/ }; do
+  awk -v x="$v" 'BEGIN { exit !(x <= 86400000 && -x <= 86400000) }' ||
+    bad_usage "--clock-offset: $v ms is beyond ±86400000 (1 day)"
+done
 for v in "$time_scale" "$jitter" "$cut_at" "$partition_s" "$partition_at" ${duration:+"$duration"}; do
   is_number "$v" || bad_usage "not a number: '$v'"
 done
@@ -106,15 +121,18 @@ last=$((n - 1))
 run_args=(--scenario "$scenario" ${duration:+--duration "$duration"})
 IFS=, read -r -a seed_list <<<"${seeds:-default}"
 
-# The runs: "KIND VALUE LOSS DELAY SEED" per line (KIND grid, cut or partition).
+# The runs: "KIND VALUE LOSS DELAY SEED CLOCK_MS" per line (KIND grid, cut or partition).
 plan=()
+IFS=, read -r -a clocks <<<"$clock_offsets"
 for seed in "${seed_list[@]}"; do
   IFS=, read -r -a ls <<<"$losses"
   IFS=, read -r -a ds <<<"$delays"
-  for l in "${ls[@]}"; do for d in "${ds[@]}"; do plan+=("grid - $l $d $seed"); done; done
+  for l in "${ls[@]}"; do for d in "${ds[@]}"; do for c in "${clocks[@]}"; do
+    plan+=("grid - $l $d $seed $c")
+  done; done; done
   IFS=, read -r -a cs <<<"$cuts"
-  for c in "${cs[@]}"; do plan+=("cut $c 0 0 $seed"); done
-  [ "$partition_s" != 0 ] && plan+=("partition $partition_s 0 0 $seed")
+  for c in "${cs[@]}"; do plan+=("cut $c 0 0 $seed 0"); done
+  [ "$partition_s" != 0 ] && plan+=("partition $partition_s 0 0 $seed 0")
 done
 [ ${#plan[@]} -gt 0 ] || bad_usage "nothing to run"
 
@@ -132,6 +150,8 @@ trap 'echo; echo "campaign: interrupted; the runs so far are in $out/results.tsv
   die "netlab up failed: $(tail -n 3 "$out/netlab.log")"
 "$netlab" hosts --name "$lab" | awk -v h="$impair_host" '$1 == h { f = 1 } END { exit !f }' ||
   bad_usage "--impair: no host '$impair_host' (hosts: $("$netlab" hosts --name "$lab" | awk '{printf "%s ", $1}'))"
+"$netlab" hosts --name "$lab" | awk -v h="$clock_host" '$1 == h { f = 1 } END { exit !f }' ||
+  bad_usage "--clock-host: no host '$clock_host' (hosts: $("$netlab" hosts --name "$lab" | awk '{printf "%s ", $1}'))"
 dds=(--domain "$domain" --profile udp_only ${qos_variant:+--qos-variant "$qos_variant"})
 on() { local h=$1; shift; "$netlab" exec --name "$lab" "$h" "$@"; }
 
@@ -152,15 +172,22 @@ reference() {
 json_num() { sed -nE "s/.*\"$1\":(-?[0-9.e+-]+).*/\1/p"; }
 json_str() { sed -nE "s/.*\"$1\":\"([^\"]*)\".*/\1/p"; }
 
-# run_one INDEX KIND VALUE LOSS DELAY SEED: one run; appends its row to results.tsv.
+# run_one INDEX KIND VALUE LOSS DELAY SEED CLOCK_MS: one run; appends its row to results.tsv.
 run_one() {
-  local k=$1 kind=$2 value=$3 loss=$4 delay=$5 seed=$6 dir
+  local k=$1 kind=$2 value=$3 loss=$4 delay=$5 seed=$6 clock=$7 dir clock_on=0
+  awk -v c="$clock" 'BEGIN { exit !(c != 0) }' && clock_on=1
   dir=$out/runs/$(printf %02d "$k")-$kind-$value-l$loss-d$delay-s$seed
+  [ $clock_on -eq 1 ] && dir+="-c$clock"
   mkdir -p "$dir"
   reference "$seed"
   local seed_arg=()
   [ "$seed" != default ] && seed_arg=(--seed "$seed")
   "$netlab" heal --name "$lab" >>"$out/netlab.log" 2>&1
+  # The clock applies to the processes started after it: set before any of the run's.
+  if [ $clock_on -eq 1 ]; then
+    "$netlab" clock --name "$lab" "$clock_host" --offset "$clock" >>"$out/netlab.log" 2>&1 ||
+      die "netlab clock $clock_host --offset $clock failed: $(tail -n 1 "$out/netlab.log")"
+  fi
   pids=()
   on console "$bin/host_console" --db "$dir/alarms.sqlite" --no-web --status-every 1 "${dds[@]}" \
     >"$dir/console.log" 2>&1 &
@@ -233,12 +260,12 @@ run_one() {
   stop_processes "${pids[@]}"
   pids=()
   "$bin/host_console" history --db "$dir/alarms.sqlite" --json >"$dir/history.jsonl" 2>/dev/null || true
-  row "$kind" "$value" "$loss" "$delay" "$seed" "$dir" "$epoch" "${published:-0}" "$stored" >>"$out/results.tsv"
+  row "$kind" "$value" "$loss" "$delay" "$seed" "$dir" "$epoch" "${published:-0}" "$stored" "$clock" >>"$out/results.tsv"
 }
 
 # row ...: the figures of one run, tab-separated (the header below).
 row() {
-  local kind=$1 value=$2 loss=$3 delay=$4 seed=$5 dir=$6 epoch=$7 published=$8 stored=$9
+  local kind=$1 value=$2 loss=$3 delay=$4 seed=$5 dir=$6 epoch=$7 published=$8 stored=$9 clock=${10}
   local ref=$out/runs/reference-$seed summary incomplete frames
   summary=$(grep -o 'summary: .*' "$dir/monitor.log" || true)
   frames=$(echo "$summary" | grep -o 'frames=[0-9]*' | cut -d= -f2 || true)
@@ -288,26 +315,28 @@ row() {
   isos=$(IFS=/; echo "${iso[*]:--}")
   printf '%s\t' "$kind" "$value" "$loss" "$delay" "$seed" "$right" "$false" "$comm" "$dets" "$isos" \
     "${lat% *}" "${lat#* }" "${incomplete:--}" "${frames:--}" "$published" "$stored"
-  printf '%s\n' "$corrected"
+  printf '%s\t%s\n' "$corrected" "$clock"
 }
 
-printf 'kind\tvalue\tloss_pct\tdelay_ms\tseed\tright\tfalse\tcomm_alarms\tdetect_s\tisolate_s\tlatency_p50_ms\tlatency_p99_ms\tincomplete\tframes\tpublished\tstored\tcorrected\n' >"$out/results.tsv"
+printf 'kind\tvalue\tloss_pct\tdelay_ms\tseed\tright\tfalse\tcomm_alarms\tdetect_s\tisolate_s\tlatency_p50_ms\tlatency_p99_ms\tincomplete\tframes\tpublished\tstored\tcorrected\tclock_offset_ms\n' >"$out/results.tsv"
 total=${#plan[@]}
 started=$SECONDS
 cr='' nl='\n'
 [ -t 1 ] && cr='\r' nl=
 echo "campaign: $(basename "$scenario"), $n vehicles, time-scale $time_scale, ${duration:-all} s, $total runs; results in $out"
-echo "$(basename "$scenario") time-scale $time_scale duration ${duration:-all} jitter $jitter cut-at $cut_at partition-at $partition_at${qos_variant:+ qos-variant $qos_variant}; the grid impairs the $impair_host host" >"$out/settings"
+clock_note=""
+[ "$clock_offsets" != 0 ] && clock_note=", clock offsets $clock_offsets ms on the $clock_host host"
+echo "$(basename "$scenario") time-scale $time_scale duration ${duration:-all} jitter $jitter cut-at $cut_at partition-at $partition_at${qos_variant:+ qos-variant $qos_variant}; the grid impairs the $impair_host host$clock_note" >"$out/settings"
 for ((k = 0; k < total; ++k)); do
-  read -r kind value loss delay seed <<<"${plan[$k]}"
+  read -r kind value loss delay seed clock <<<"${plan[$k]}"
   done_s=$((SECONDS - started))
   eta=""
   [ $k -gt 0 ] && eta=", ~$(((total - k) * done_s / k)) s left"
   filled=$((30 * k / total))
   # A bar redrawn in place on a terminal, a line per run in a log.
   printf "$cr"'campaign: [%-30s] %d/%d %s%s%s'"$nl" "$(printf '%*s' "$filled" '' | tr ' ' '#')" "$k" \
-    "$total" "$kind ${value/-/} loss $loss % delay $delay ms seed $seed" "$eta" "    "
-  run_one "$k" "$kind" "$value" "$loss" "$delay" "$seed"
+    "$total" "$kind ${value/-/} loss $loss % delay $delay ms seed $seed$([ "$clock" = 0 ] || echo " clock $clock ms")" "$eta" "    "
+  run_one "$k" "$kind" "$value" "$loss" "$delay" "$seed" "$clock"
 done
 printf "$cr"'campaign: [%-30s] %d/%d done in %d s%40s\n' "$(printf '%*s' 30 '' | tr ' ' '#')" "$total" "$total" \
   $((SECONDS - started)) ""

@@ -9,17 +9,20 @@ tsv=$dir/results.tsv
 # The table: one row per run, grid runs first.
 {
   [ -f "$dir/settings" ] && echo "Settings: $(cat "$dir/settings")." && echo
-  echo "| run | loss % | delay ms | seed | right | false (corrected) | comm. alarms | detection s | isolation s | sample→alarm p50 / p99 ms | frames incomplete | alarm changes stored / published |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| run | loss % | delay ms | clock offset ms | seed | right | false (corrected) | comm. alarms | detection s | isolation s | sample→alarm p50 / p99 ms | frames incomplete | alarm changes stored / published |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  # Column 18, the clock offset, is absent from the results of campaigns before it: 0.
   awk -F'\t' 'NR > 1 {
       run = ($1 == "grid") ? "loss × delay" : ($1 == "cut") ? "cut of the last vehicle " $2 " s" : "console partitioned " $2 " s"
-      printf "| %s | %s | %s | %s | %s | %s (%s) | %s | %s | %s | %s / %s | %s / %s | %s / %s |\n",
-        run, $3, $4, $5, $6, $7, $17, $8, $9, $10, $11, $12, $13, $14, $16, $15 }' "$tsv"
+      printf "| %s | %s | %s | %s | %s | %s | %s (%s) | %s | %s | %s | %s / %s | %s / %s | %s / %s |\n",
+        run, $3, $4, ($18 == "" ? 0 : $18), $5, $6, $7, $17, $8, $9, $10, $11, $12, $13, $14, $16, $15 }' "$tsv"
 } >"$dir/table.md"
 
-# Per delay, the grid runs by loss (mean over seeds): loss right false comm p50 p99 incomplete stored/published.
+# Per delay (and clock offset, when not 0), the grid runs by loss (mean over seeds): loss right
+# false comm p50 p99 incomplete stored/published, in grid-delay-D[-clock-C].dat.
 awk -F'\t' 'NR > 1 && $1 == "grid" {
-    k = $4 SUBSEP $3; d[$4] = 1; l[$3] = 1; c[k]++
+    dc = $4 (($18 != "" && $18 != 0) ? "-clock-" $18 : "")
+    k = dc SUBSEP $3; d[dc] = 1; l[$3] = 1; c[k]++
     right[k] += $6; fals[k] += $7; comm[k] += $8; p50[k] += $11; p99[k] += $12; inc[k] += $13
     st[k] += ($15 > 0) ? 100 * $16 / $15 : 100 }
   END { for (dd in d) { f = dir "/grid-delay-" dd ".dat"; printf "" > f
@@ -27,13 +30,16 @@ awk -F'\t' 'NR > 1 && $1 == "grid" {
         printf "%s %.2f %.2f %.2f %.1f %.1f %.1f %.1f\n", ll, right[k] / c[k], fals[k] / c[k], comm[k] / c[k],
           p50[k] / c[k], p99[k] / c[k], inc[k] / c[k], st[k] / c[k] | ("sort -n > " f) } } }' dir="$dir" "$tsv"
 
-delays=$(find "$dir" -maxdepth 1 -name 'grid-delay-*.dat' | sed -E 's/.*grid-delay-([0-9.]+)\.dat/\1/' | sort -n | tr '\n' ' ')
+# "D" or "D-clock-C" per file.
+delays=$(find "$dir" -maxdepth 1 -name 'grid-delay-*.dat' | sed -E 's/.*grid-delay-(.*)\.dat/\1/' | sort -n | tr '\n' ' ')
 [ -n "$delays" ] || exit 0
 plot_lines() {  # COLUMN TITLE_PREFIX
-  local col=$1 first=1 d
+  local col=$1 first=1 d title
   for d in $delays; do
     [ $first -eq 0 ] && printf ', '
-    printf "'%s/grid-delay-%s.dat' using 1:%s with linespoints title '%s, delay %s ms'" "$dir" "$d" "$col" "$2" "$d"
+    title="delay ${d%%-clock-*} ms"
+    [[ $d == *-clock-* ]] && title+=", clock ${d#*-clock-} ms"
+    printf "'%s/grid-delay-%s.dat' using 1:%s with linespoints title '%s, %s'" "$dir" "$d" "$col" "$2" "$title"
     first=0
   done
 }

@@ -80,9 +80,9 @@ fdi_add_dds_test(lab_delay lab_delay_test.sh)
 # The same delay into every vehicle's host (the agents' truth exchange and the samples' repairs).
 fdi_add_dds_test(lab_delay_vehicles lab_delay_test.sh ENV "LAB_DELAY_HOSTS=agent0 agent1 agent2")
 fdi_add_dds_test(lab_campaign lab_campaign_test.sh)
-# Clock faults (netlab.sh clock): offsets, a step, a drift and heal, probed on the hosts.
+# Clock faults (netlab.sh clock): offsets, a step, a drift and heal probed on the hosts, an
+# inventory's clocks, and the campaign's clock axis (two runs of paper C at time-scale 10).
 fdi_add_dds_test(lab_clock lab_clock_test.sh)
-set_tests_properties(integration.lab_clock PROPERTIES TIMEOUT 120)
 # A site inventory in the lab: its hosts emulated, multicast dropped on all of them, the
 # Discovery Server mode, each host running deploy/run.sh --site FILE --host NAME.
 fdi_add_dds_test(lab_discovery_server lab_discovery_server_test.sh)

@@ -7,7 +7,8 @@
 # time (the probe is good to µs); heal resets each host to 0 (a process running under the old
 # offset reads 0 too); every change is in the lab's event log; bad input exits 2 with the
 # reason; Fast DDS processes (platoon_publisher, dds_spy) run under shifted clocks and end; a
-# site inventory's clocks are given to its hosts by up --site (a bad one: exit 2, no lab).
+# site inventory's clocks are given to its hosts by up --site (a bad one: exit 2, no lab); the
+# campaign's clock axis sets the clock of its host for each run (the console's, 0 and +300 ms).
 source "$(dirname "$0")/lib.sh"
 export FDI_BIN=$BIN # netlab.sh finds its clock stage there
 [ -x "$BIN/netlab_clock" ] || fail "no $BIN/netlab_clock (cmake --build build --target netlab_clock)"
@@ -164,4 +165,20 @@ rc=0
 grep -qF "hosts[0].clock.offset_ms: must be within ±86400000 ms (1 day), got -90000000" "$WORK/bad.out" ||
   fail "up --site with a bad clock: $(cat "$WORK/bad.out")"
 ip netns list | grep -q "^$LAB-" && fail "a lab was made from a bad inventory"
+
+# The campaign's clock axis: paper C (time-scale 10) with the console's clock at 0 and +300 ms.
+# Its sample → alarm latency is the console's reception against tick 0 (agent0's clock), so the
+# offset is in it; the column says which run had which.
+"$SRC/deploy/netlab.sh" campaign --name "ck$DOMAIN" --build-dir "$(dirname "$BIN")" --out "$WORK/campaign" \
+  --time-scale 10 --duration 58 --loss 0 --delay 0 --cut "" --partition-console 0 \
+  --clock-offset 0,300 --clock-host console >"$WORK/campaign.log" 2>&1 ||
+  fail "the campaign failed: $(tail -n 5 "$WORK/campaign.log")"
+tsv=$WORK/campaign/results.tsv
+cut -f 1-12,18 "$tsv"
+head -n 1 "$tsv" | cut -f 18 | grep -qx clock_offset_ms || fail "results.tsv has no clock_offset_ms column"
+awk -F'\t' 'NR == 2 { z = ($18 == 0 && $11 < 250) } NR == 3 { t = ($18 == 300 && $11 >= 290) }
+  END { exit !(NR == 3 && z && t) }' "$tsv" ||
+  fail "the runs at clock offsets 0 and 300 ms on the console do not show it in their latency"
+grep -q "| loss × delay | 0 | 0 | 300 |" "$WORK/campaign/table.md" || fail "the table lacks the clock offset"
+grep -qF "clock: console offset +300 ms" "$WORK/campaign/netlab.log" || fail "the campaign set no clock"
 log "ok"
