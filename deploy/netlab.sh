@@ -527,8 +527,10 @@ cmd_partition() {
 # --- Clock faults (docs/NETWORK.md, "Clock faults in the lab"). The hosts share the kernel's
 # clock, so a host's wall clock is shifted per process: libfaketime preloaded into each process
 # `exec HOST` starts once HOST has a clock, reading the host's offset file (libfaketime's
-# FAKETIME_TIMESTAMP_FILE, "+S.NNNNNNNNN") on every realtime read (FAKETIME_NO_CACHE=1), so that
-# a change of the file reaches the running processes at once. The monotonic clock is left alone
+# FAKETIME_TIMESTAMP_FILE, "+S.NNNNNNNNN") again whenever the real clock's second changes
+# (FAKETIME_CACHE_DURATION=0; re-read on every call, FAKETIME_NO_CACHE=1, stalled a paper C
+# agent's DDS threads by 150 ms), so that a change of the file reaches the running processes
+# within a second. The monotonic clock is left alone
 # (FAKETIME_DONT_FAKE_MONOTONIC=1: faked, it hung the agents' timed waits); no speed factor
 # (it made sleeps fail): a drift is the file rewritten every 100 ms by the host's clock stage
 # (netlab_clock stage, in the host's namespace, so that down and gc end it with the host).
@@ -662,7 +664,7 @@ clock_env() {
   [ -f "$(clock_state "$1")" ] || return 0
   # FAKETIME set would win over the file: unset.
   printf '%s\n' env -u FAKETIME "LD_PRELOAD=${LD_PRELOAD:+$LD_PRELOAD:}$FAKETIME_LIB" \
-    "FAKETIME_TIMESTAMP_FILE=$(clock_file "$1")" FAKETIME_NO_CACHE=1 FAKETIME_DONT_FAKE_MONOTONIC=1
+    "FAKETIME_TIMESTAMP_FILE=$(clock_file "$1")" FAKETIME_CACHE_DURATION=0 FAKETIME_DONT_FAKE_MONOTONIC=1
 }
 
 cmd_exec() {

@@ -115,7 +115,8 @@ on agent0 env | grep -q FAKETIME && fail "after heal, agent0's new processes sti
 netlab heal
 expect_offset console 0
 expect_offset monitor 0
-sleep 0.3
+# A running process re-reads the offset file when the second of the real clock changes.
+sleep 1.3
 reference=$("${probe[@]}")
 last=$(tail -n 1 "$WORK/console_probe.log")
 first=$(head -n 1 "$WORK/console_probe.log")
