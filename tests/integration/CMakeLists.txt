@@ -82,6 +82,9 @@ fdi_add_dds_test(lab_delay lab_delay_test.sh)
 # The same delay into every vehicle's host (the agents' truth exchange and the samples' repairs).
 fdi_add_dds_test(lab_delay_vehicles lab_delay_test.sh ENV "LAB_DELAY_HOSTS=agent0 agent1 agent2")
 fdi_add_dds_test(lab_campaign lab_campaign_test.sh)
+# Paper C on emulated hosts whose clocks disagree (offsets, a drift, a step; and under delay).
+fdi_add_dds_test(lab_clocks_apart lab_clocks_test.sh ENV LAB_CLOCKS=apart)
+fdi_add_dds_test(lab_clocks_delay lab_clocks_test.sh ENV LAB_CLOCKS=delay)
 # Clock faults (netlab.sh clock): offsets, a step, a drift and heal probed on the hosts, an
 # inventory's clocks, and the campaign's clock axis (two runs of paper C at time-scale 10).
 fdi_add_dds_test(lab_clock lab_clock_test.sh)
