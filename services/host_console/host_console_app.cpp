@@ -57,6 +57,31 @@ HostConsoleApp::HostConsoleApp(HostConsoleConfig config)
                                     AlarmAckReaderQos(), &ack_events_);
   ack_writer_ = node_->CreateWriter(node_->topic<msg::AlarmAckPubSubType>(kAlarmAckTopic),
                                     AlarmAckWriterQos());
+  ClockService::Options clock_options;
+  clock_options.requester =
+      "host_console." + std::to_string(getpid()) + "." + std::to_string(UnixMs() % 1000000);
+  clock_service_ = std::make_unique<ClockService>(*node_, clock_listeners_, clock_options,
+                                                  std::map<int, PlatoonClock*>{});
+}
+
+ConsoleClock HostConsoleApp::ClockOf(std::uint32_t platoon) {
+  auto& clock = clocks_[platoon];
+  if (!clock) {
+    clock = std::make_unique<PlatoonClock>();
+    clock_service_->Follow(static_cast<int>(platoon), clock.get());
+  }
+  ConsoleClock c;
+  if (clock->synced()) {
+    c.offset_ms = 1e-6 * clock->HostOffsetNs();
+    c.uncertainty_ms = 1e-6 * clock->uncertainty_ns();
+    if (clocks_told_.insert(platoon).second) {
+      spdlog::info(
+          "platoon {} clock: this console's host clock is {:+.3f} ms off it (±{:.3f} ms); the "
+          "history's times are this host's",
+          platoon, c.offset_ms, c.uncertainty_ms);
+    }
+  }
+  return c;
 }
 
 template <class Call>
@@ -134,7 +159,8 @@ void HostConsoleApp::DrainStatus() {
     metrics_->StatusReceived();
     // The web console has every platoon (its fleet list); the terminal's status line shows one
     // (a monitor of a fleet publishes one status per platoon).
-    if (hub_) hub_->UpdateStatus(s, UnixMs(), Clock::now());
+    const ConsoleClock clock = ClockOf(s.platoon_id());
+    if (hub_) hub_->UpdateStatus(s, UnixMs(), Clock::now(), clock);
     if (!shown_platoon_) shown_platoon_ = config_.platoon.value_or(s.platoon_id());
     if (s.platoon_id() != *shown_platoon_) {
       if (other_platoons_.insert(s.platoon_id()).second) {

@@ -11,6 +11,7 @@
 #include "alarm_board.hpp"
 #include "alarm_store.hpp"
 #include "console_metrics.hpp"
+#include "fdi/services/clock_service.hpp"
 #include "fdi/services/dds_node.hpp"
 #include "fdi/services/listeners.hpp"
 #include "fdi/services/metrics.hpp"
@@ -88,6 +89,9 @@ class HostConsoleApp {
   // Members are destroyed in the reverse order of these lines, so what calls a member is
   // declared after it: the node's readers call the listeners (DataWakers), which wake the loop
   // through waker_, as the hub does.
+  // Each platoon's clock as the console follows it (outlive the clock service).
+  std::map<std::uint32_t, std::unique_ptr<PlatoonClock>> clocks_;
+  ClockService::Listeners clock_listeners_;
   Waker waker_;
   DataWaker alarm_events_{&waker_}, status_events_{&waker_}, ack_events_{&waker_};
   std::unique_ptr<WebHub> hub_;
@@ -96,6 +100,10 @@ class HostConsoleApp {
   eprosima::fastdds::dds::DataReader* status_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* ack_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* ack_writer_ = nullptr;
+  std::unique_ptr<ClockService> clock_service_;
+  std::set<std::uint32_t> clocks_told_;  // platoons whose clock the log has told
+  /// The console's host clock against `platoon`'s clock, followed from its first status on.
+  ConsoleClock ClockOf(std::uint32_t platoon);
   // After the hub and the node, so destroyed before them: its threads call the hub.
   std::unique_ptr<WebServer> web_;
   bool have_status_ = false;

@@ -136,7 +136,7 @@ void WebHub::UpdateAlarm(const BoardEntry& entry) {
 }
 
 void WebHub::UpdateStatus(const msg::FleetStatus& status, std::int64_t received_unix_ms,
-                          Clock::time_point now) {
+                          Clock::time_point now, const ConsoleClock& console) {
   std::lock_guard<std::mutex> lock(mutex_);
   const std::uint32_t platoon = status.platoon_id();
   const bool new_default = !first_heard_ && !options_.default_platoon;
@@ -147,7 +147,7 @@ void WebHub::UpdateStatus(const msg::FleetStatus& status, std::int64_t received_
   const auto period = std::chrono::duration<double>(1.0 / options_.status_rate_hz);
   if (!feed.last_sent || now - *feed.last_sent >= period) {  // decimated: ≤ rate Hz a platoon
     feed.last_sent = now;
-    feed.status = StatusPointJson(status, received_unix_ms);
+    feed.status = StatusPointJson(status, received_unix_ms, StatusDetail::kFull, console);
     feed.summary = PlatoonSummaryJson(status);
     const double t = status.t_s();
     if (!feed.trend.empty() && t < feed.trend.back().first) feed.trend.clear();  // a new run

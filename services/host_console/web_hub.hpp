@@ -16,6 +16,7 @@
 #include "alarm_board.hpp"
 #include "fdiPubSubTypes.h"
 #include "monitor_silence.hpp"
+#include "web_json.hpp"
 
 namespace fdi::services {
 
@@ -91,7 +92,7 @@ class WebHub {
   /// platoon, a trend point) at most status_rate_hz times a second per platoon; the fleet
   /// summary (a `fleet` event to every stream) at most fleet_rate_hz.
   void UpdateStatus(const msg::FleetStatus& status, std::int64_t received_unix_ms,
-                    Clock::time_point now);
+                    Clock::time_point now, const ConsoleClock& console = {});
   /// Sends a `monitor` event (to the streams that follow the platoon) and a `fleet` event when
   /// a platoon's monitor falls silent or is heard again.
   void CheckMonitor(Clock::time_point now);

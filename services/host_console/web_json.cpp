@@ -59,7 +59,7 @@ std::string AlarmEntryJson(const BoardEntry& e) {
 }
 
 std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_unix_ms,
-                            StatusDetail detail) {
+                            StatusDetail detail, const ConsoleClock& console) {
   const bool full = detail == StatusDetail::kFull;
   auto numbers = [](const std::vector<double>& v) {
     Json a = Json::array();
@@ -98,11 +98,13 @@ std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_uni
                             {"late", v.late_samples()},
                             {"duplicate", v.duplicate_samples()},
                             {"restarts", v.seq_restarts()}};
-      // Its host clock against the platoon clock, and the monitor's exchange with its agent.
-      vehicle["clock"] = Json{{"host_offset_ms", PlotNumber(v.host_clock_offset_ms())},
-                              {"uncertainty_ms", PlotNumber(v.clock_uncertainty_ms())},
-                              {"round_trip_ms", PlotNumber(v.clock_round_trip_ms())},
-                              {"stratum", v.clock_stratum()}};
+      // Its host clock against the platoon clock, and the monitor's exchange with its agent
+      // (left out while its agent has not answered).
+      if (v.clock_stratum() >= 0)
+        vehicle["clock"] = Json{{"host_offset_ms", PlotNumber(v.host_clock_offset_ms())},
+                                {"uncertainty_ms", PlotNumber(v.clock_uncertainty_ms())},
+                                {"round_trip_ms", PlotNumber(v.clock_round_trip_ms())},
+                                {"stratum", v.clock_stratum()}};
     }
     vehicles.push_back(std::move(vehicle));
   }
@@ -119,7 +121,9 @@ std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_uni
              {"window_incomplete_frames", s.window_incomplete_frames()},
              {"bridged_samples", s.bridged_samples()},
              {"monitor_clock_offset_ms", PlotNumber(s.monitor_clock_offset_ms())},
-             {"monitor_clock_uncertainty_ms", PlotNumber(s.monitor_clock_uncertainty_ms())}};
+             {"monitor_clock_uncertainty_ms", PlotNumber(s.monitor_clock_uncertainty_ms())},
+             {"console_clock_offset_ms", PlotNumber(console.offset_ms)},
+             {"console_clock_uncertainty_ms", PlotNumber(console.uncertainty_ms)}};
   }
   // Which monitor run speaks (a restart shows as a new run) and whether it decides yet.
   j["monitor_run"] = Json{{"id", s.monitor_run()},

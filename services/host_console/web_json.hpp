@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "alarm_board.hpp"
@@ -17,9 +18,17 @@ std::string AlarmEntryJson(const BoardEntry& e);
 /// latest only, which keeps a 300 s trend of 20 vehicles at 5 Hz near 4 MB instead of 7).
 enum class StatusDetail { kFull, kPlotted };
 
-/// The StatusPoint object of the web API: one FleetStatus, NaN as null.
+/// The console's own host clock against a platoon's clock (NaN: not known).
+struct ConsoleClock {
+  double offset_ms = std::numeric_limits<double>::quiet_NaN();
+  double uncertainty_ms = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// The StatusPoint object of the web API: one FleetStatus, NaN as null; with the full detail
+/// the console's own clock (network.console_clock_offset_ms, _uncertainty_ms).
 std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_unix_ms,
-                            StatusDetail detail = StatusDetail::kFull);
+                            StatusDetail detail = StatusDetail::kFull,
+                            const ConsoleClock& console = {});
 
 /// A platoon's FleetStatus in the terms of the fleet list (web/API.md, PlatoonSummary): its
 /// time, monitor run, vehicles by state, the worst component ratio, frames.

@@ -830,6 +830,11 @@ TEST(StatusPointJson, TheLiveStatusCarriesTheNetworkFigures) {
   s.vehicles()[3].late_samples(4);
   s.vehicles()[3].duplicate_samples(1);
   s.vehicles()[3].seq_restarts(2);
+  for (msg::VehicleStatus& v : s.vehicles()) v.clock_stratum(-1);
+  s.vehicles()[3].host_clock_offset_ms(-300.125);
+  s.vehicles()[3].clock_uncertainty_ms(0.25);
+  s.vehicles()[3].clock_round_trip_ms(0.5);
+  s.vehicles()[3].clock_stratum(1);
   s.network_window_s(10.0);
   s.latency_method("one-way, needs clock sync");
   s.window_frames(1000);
@@ -846,12 +851,22 @@ TEST(StatusPointJson, TheLiveStatusCarriesTheNetworkFigures) {
   EXPECT_EQ(net["late"], 4);
   EXPECT_EQ(net["duplicate"], 1);
   EXPECT_EQ(net["restarts"], 2);
+  const Json& clock = j["vehicles"][3]["clock"];
+  EXPECT_DOUBLE_EQ(clock["host_offset_ms"].get<double>(), -300.125);
+  EXPECT_DOUBLE_EQ(clock["uncertainty_ms"].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(clock["round_trip_ms"].get<double>(), 0.5);
+  EXPECT_EQ(clock["stratum"], 1);
+  EXPECT_FALSE(j["vehicles"][2].contains("clock")) << "an agent that did not answer";
+  EXPECT_TRUE(j["network"]["console_clock_offset_ms"].is_null());
   EXPECT_EQ(j["network"]["window_s"], 10.0);
   EXPECT_EQ(j["network"]["latency_method"], "one-way, needs clock sync");
   EXPECT_EQ(j["network"]["window_frames"], 1000);
   EXPECT_EQ(j["network"]["window_incomplete_frames"], 7);
   EXPECT_EQ(j["network"]["bridged_samples"], 9);
   EXPECT_LT(text.size(), 5000u) << "a 20-vehicle live StatusPoint";
+  // With every agent's clock known it grows by about 80 bytes a vehicle.
+  for (msg::VehicleStatus& v : s.vehicles()) v = s.vehicles()[3];
+  EXPECT_LT(StatusPointJson(s, 0).size(), 7000u) << "a 20-vehicle live StatusPoint with clocks";
 }
 
 TEST(EventStream, ASlowReaderIsClosedRatherThanLosingEvents) {

@@ -45,6 +45,9 @@ for i in 0 1 2; do
   log "vehicle $i: host clock $got ms off the platoon clock (set: $want ms)"
   within_ms "$got" "$want" 1 || fail "vehicle $i's host offset $got ms, set $want ms"
 done
+console_offset=$(grep -oE "platoon 0 clock: this console's host clock is [+-][0-9.]+ ms" "$WORK/console.log" |
+  grep -oE '[+-][0-9.]+') || fail "the console did not tell its host's clock"
+within_ms "$console_offset" -1500 1 || fail "the console's host offset $console_offset ms, set -1500 ms"
 monitor_offset=$(grep -oE "the monitor's host [+-][0-9.]+ ms" <<<"$clocks" | grep -oE '[+-][0-9.]+')
 within_ms "$monitor_offset" -1000 1 || fail "the monitor's host offset $monitor_offset ms, set -1000 ms"
 

@@ -81,7 +81,7 @@ within() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; exit !(d <= t &
 reported() { grep -oE "$1 [+-][0-9.]+ ms" <<<"$clocks" | head -n 1 | grep -oE '[+-][0-9.]+ ms' | cut -d' ' -f1; }
 keeper=${SET[agent0]}
 for i in 0 1 2; do
-  want=$((SET[agent$i] - keeper))
+  want=$((${SET[agent$i]} - keeper))
   [ "$case" = apart ] && [ "$i" -eq 2 ] && want=$((want + 1000))
   if [ "$i" -eq 1 ] && [ "$drift_ppm" -ne 0 ]; then
     want=$(awk -v w="$want" -v p="$drift_ppm" -v s="$set_at_ns" -v e="$ended_at_ns" \

@@ -210,6 +210,12 @@ int ClockService::BestServer(const Followed& f, Steady::time_point now) {
   return best;
 }
 
+void ClockService::Follow(int platoon, PlatoonClock* clock) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (own_ != nullptr) throw InvalidArgument("an agent follows the clock of its own platoon alone");
+  followed_[platoon].clock = clock;
+}
+
 bool ClockService::WaitSynced(int platoon, Steady::time_point deadline) {
   std::unique_lock<std::mutex> lock(mutex_);
   const auto it = followed_.find(platoon);

@@ -71,6 +71,9 @@ class ClockService {
   ClockService(const ClockService&) = delete;
   ClockService& operator=(const ClockService&) = delete;
 
+  /// Follows `platoon`'s clock too, with `clock` (which outlives this object), from the next
+  /// round of requests on (a console learns the platoons from their statuses). Not an agent's.
+  void Follow(int platoon, PlatoonClock* clock);
   /// Waits until `platoon`'s clock is known here, `deadline` or a shutdown request.
   bool WaitSynced(int platoon, Steady::time_point deadline);
   /// The agents of `platoon` heard within kServerSilentS, by vehicle.

@@ -15,6 +15,9 @@ export function renderNetwork() {
   $('#network-clock').textContent = n && isNum(n.monitor_clock_offset_ms)
     ? `the monitor's host clock: ${signed(n.monitor_clock_offset_ms)} ms off the platoon clock (± ${fmt(n.monitor_clock_uncertainty_ms, 2)} ms)`
     : 'the platoon clock: not known to the monitor yet';
+  $('#network-console-clock').textContent = n && isNum(n.console_clock_offset_ms)
+    ? `this console's host clock: ${signed(n.console_clock_offset_ms)} ms off the platoon clock (± ${fmt(n.console_clock_uncertainty_ms, 2)} ms; the history's times are this host's)`
+    : '';
   const frames = $('#network-frames');
   if (n && isNum(n.window_frames)) {
     const pct = n.window_frames > 0 ? (100 * n.window_incomplete_frames) / n.window_frames : null;
