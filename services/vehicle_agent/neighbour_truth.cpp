@@ -52,6 +52,25 @@ const NeighbourTruth::Neighbour* NeighbourTruth::Find(int vehicle) const {
   return nullptr;
 }
 
+void NeighbourTruth::CountLag(std::int64_t tick) {
+  for (Neighbour& nb : neighbours_) {
+    if (!nb.lagging) continue;
+    ++nb.lagged_ticks;
+    const std::int64_t lag = tick - nb.lag_from;
+    if (lag > 0 && lag % kLagReportTicks == 0) {
+      spdlog::warn(
+          "vehicle {}'s truth still lags at tick {}: {} ticks extrapolated since tick {} (its "
+          "newest: tick {}); this vehicle's range readings of it are estimates",
+          nb.vehicle, tick, lag, nb.lag_from, nb.latest.tick);
+    }
+  }
+}
+
+std::int64_t NeighbourTruth::lagged_ticks(int vehicle) const {
+  const Neighbour* nb = Find(vehicle);
+  return nb == nullptr ? 0 : nb->lagged_ticks;
+}
+
 bool NeighbourTruth::lagging(int vehicle) const {
   const Neighbour* nb = Find(vehicle);
   return nb != nullptr && nb->lagging;
@@ -98,21 +117,29 @@ void NeighbourTruth::WaitFor(std::int64_t tick, Clock::time_point deadline, doub
     bool waiting = false;
     for (Neighbour& nb : neighbours_) {
       if (nb.latest.tick >= tick) {
-        if (nb.lagging) spdlog::info("vehicle {} caught up at tick {}", nb.vehicle, tick);
+        if (nb.lagging) {
+          spdlog::info("vehicle {} caught up at tick {} ({} ticks extrapolated since tick {})",
+                       nb.vehicle, tick, tick - nb.lag_from, nb.lag_from);
+        }
         nb.lagging = false;
       } else if (!nb.lagging) {
         waiting = true;
       }
     }
-    if (!waiting) return;
+    if (!waiting) {
+      CountLag(tick);
+      return;
+    }
     if (Clock::now() >= deadline || ShutdownRequested()) {
       for (Neighbour& nb : neighbours_) {
         if (nb.latest.tick < tick && !nb.lagging) {
           nb.lagging = true;
+          nb.lag_from = tick;
           spdlog::warn("no truth of vehicle {} for tick {} within {} s: extrapolating it",
                        nb.vehicle, tick, wait_s);
         }
       }
+      CountLag(tick);
       return;
     }
     sleep_until(deadline);

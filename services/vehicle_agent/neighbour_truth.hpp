@@ -49,6 +49,11 @@ class NeighbourTruth {
   std::vector<std::string> partitions() const;
   /// Whether neighbour `vehicle` is extrapolated (its truth of the tick waited for did not come).
   bool lagging(int vehicle) const;
+  /// Ticks of neighbour `vehicle` extrapolated so far (its truth late for them).
+  std::int64_t lagged_ticks(int vehicle) const;
+  /// While a neighbour lags, said again every this many ticks (5 s of paper C's 100 Hz), with
+  /// how long and from which tick: a lag is never extrapolated for a whole run without a word.
+  static constexpr std::int64_t kLagReportTicks = 500;
 
   /// A truth writer lost its liveliness (its agent died): the neighbour it spoke for is taken
   /// over by the writer of its restarted agent at once, not after kOwnerTakeover.
@@ -63,7 +68,8 @@ class NeighbourTruth {
   /// request: `drain` takes what arrived (into Take), `sleep_until` waits for more (returns
   /// early when something arrives). A neighbour whose truth has not come by then is lagging:
   /// said (with `wait_s`, the wait granted past the tick's start), extrapolated and not waited
-  /// for until it catches up (said too).
+  /// for until it catches up (said too, with the ticks extrapolated), said again every
+  /// kLagReportTicks while it lags.
   void WaitFor(std::int64_t tick, Clock::time_point deadline, double wait_s,
                const std::function<void()>& drain,
                const std::function<void(Clock::time_point)>& sleep_until);
@@ -93,8 +99,12 @@ class NeighbourTruth {
     std::vector<TruthEntry> ring;
     TruthEntry latest;
     bool lagging = false;
+    std::int64_t lag_from = -1;     // the first tick of the current lag
+    std::int64_t lagged_ticks = 0;  // ticks extrapolated over the run
   };
   const Neighbour* Find(int vehicle) const;
+  // Counts the tick for each lagging neighbour; says so every kLagReportTicks of a lag.
+  void CountLag(std::int64_t tick);
 
   int platoon_;
   int vehicle_;

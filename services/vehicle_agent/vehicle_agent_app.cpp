@@ -250,8 +250,15 @@ int VehicleAgentApp::RunSimulation() {
   // Let reliable readers receive the last samples before the entities go.
   sample_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(config_.linger_s));
   truth_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(config_.linger_s));
-  spdlog::info("vehicle {} {} after {} samples", config_.vehicle,
-               interrupted ? "stopped" : "finished", seq_);
+  std::string lagged;
+  for (int v : neighbours_->vehicles()) {
+    if (const std::int64_t n = neighbours_->lagged_ticks(v)) {
+      lagged += fmt::format("{}vehicle {} {} ticks", lagged.empty() ? "" : ", ", v, n);
+    }
+  }
+  spdlog::info(
+      "vehicle {} {} after {} samples{}", config_.vehicle, interrupted ? "stopped" : "finished",
+      seq_, lagged.empty() ? std::string() : " (neighbours' truth extrapolated: " + lagged + ")");
   return kExitOk;
 }
 

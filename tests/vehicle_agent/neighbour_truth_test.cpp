@@ -180,6 +180,23 @@ TEST_F(NeighbourTruthTest, TheWaitEndsWithTheTruthOrAtTheDeadlineAndSaysWhoLags)
   truth.WaitFor(
       1003, Clock::now() + std::chrono::seconds(10), 0.1, [] {}, sleep);
   EXPECT_FALSE(truth.lagging(2));
+  // Ticks 1001 and 1002 of vehicle 2 were extrapolated, none of vehicle 0.
+  EXPECT_EQ(truth.lagged_ticks(2), 2);
+  EXPECT_EQ(truth.lagged_ticks(0), 0);
+}
+
+TEST_F(NeighbourTruthTest, ALagThatLastsIsCountedEveryTick) {
+  // Vehicle 2 never sends: every tick from 1000 on is extrapolated, and counted.
+  const auto sleep = [](Clock::time_point) {};
+  for (std::int64_t k = 1000; k < 1000 + 2 * NeighbourTruth::kLagReportTicks + 3; ++k) {
+    now_unix_ms = kEpochUnixMs + 10 * k;  // tick k is due (time-scale 1)
+    Take(Truth(0, k, 30.0 + 0.002 * static_cast<double>(k - 1000), 0.2), 1);
+    truth.WaitFor(
+        k, Clock::now() - std::chrono::seconds(1), 0.1, [] {}, sleep);
+    EXPECT_TRUE(truth.lagging(2)) << k;
+  }
+  EXPECT_EQ(truth.lagged_ticks(2), 2 * NeighbourTruth::kLagReportTicks + 3);
+  EXPECT_EQ(truth.lagged_ticks(0), 0);
 }
 
 }  // namespace
