@@ -31,3 +31,5 @@ fdi_add_test(piece_gate_test LIBS fdi::services_common)
 fdi_add_test(fault_decoder_test LIBS fdi::services_common)
 # The platoon clock's estimator (NTP's four timestamps) against a simulated true clock (no DDS).
 fdi_add_test(clock_estimator_test LIBS fdi::services_common)
+# The platoon clock on one process: kept (exact) or followed through exchanges (no DDS).
+fdi_add_test(platoon_clock_test LIBS fdi_platoon_schedule)
