@@ -19,7 +19,7 @@ class ClockWatch {
  public:
   using Clock = std::chrono::steady_clock;
   /// A change of a host's offset between two answers that is a step, not drift (500 ppm over
-  /// the 0.5 s between two answers is 0.25 ms) nor the estimate's noise (well under 10 ms even
+  /// the 1 s between two answers is 0.5 ms) nor the estimate's noise (well under 10 ms even
   /// beside 20 ± 5 ms of delay).
   static constexpr double kStepS = 0.05;
   static constexpr double kSettleS = 5.0;

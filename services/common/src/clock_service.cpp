@@ -59,7 +59,9 @@ ClockService::ClockService(DdsNode& node, Listeners& listeners, Options options,
     throw InvalidArgument("a clock requester's name must have 1..64 characters (got '" +
                           options_.requester + "')");
   }
-  if (!(options_.period_s > 0.0) || !std::isfinite(options_.period_s)) {
+  if (!(options_.period_s > 0.0) || !std::isfinite(options_.period_s) ||
+      !(options_.steady_period_s >= options_.period_s) ||
+      !std::isfinite(options_.steady_period_s)) {
     throw InvalidArgument("a clock request period must be finite and > 0");
   }
   if (options_.vehicle >= 0 && platoons.size() != 1) {
@@ -98,7 +100,14 @@ ClockService::~ClockService() {
 void ClockService::AskLoop() {
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stop_ && !ShutdownRequested()) {
-    for (auto& [platoon, f] : followed_) Ask(platoon, f);
+    const auto now = Steady::now();
+    for (auto& [platoon, f] : followed_) {
+      if (now < f.next_ask) continue;
+      Ask(platoon, f);
+      const double period = f.fed >= kFastExchanges ? options_.steady_period_s : options_.period_s;
+      f.next_ask =
+          now + std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(period));
+    }
     cv_.wait_for(lock, std::chrono::duration<double>(options_.period_s));
   }
 }
@@ -190,6 +199,7 @@ void ClockService::OnReply(const msg::ClockReply& r, std::int64_t t4_ns) {
   }
   const int steps_before = f.clock->steps();
   const auto outcome = f.clock->Add(e, vehicle, p.stratum, p.uncertainty_ns);
+  ++f.fed;
   if (outcome == ClockEstimator::Outcome::kStep || f.clock->steps() != steps_before) {
     spdlog::warn(
         "platoon {} clock: vehicle {}'s time stepped (detected {} time{}); re-converged on it",

@@ -54,12 +54,19 @@ class ClockService {
     ForwardingListener requests, replies;
   };
   struct Options {
-    std::string requester;         ///< this process's name on the wire, unique (≤ 64 chars)
-    int vehicle = -1;              ///< this agent's vehicle; −1: not an agent
-    double period_s = 0.5;         ///< between two requests of one platoon
+    std::string requester;  ///< this process's name on the wire, unique (≤ 64 chars)
+    int vehicle = -1;       ///< this agent's vehicle; −1: not an agent
+    double period_s = 0.5;  ///< between two requests of one platoon, at first
+    /// between two requests once kFastExchanges fed the clock: every exchange of every process
+    /// reaches every participant's reader, so 20 agents at 0.5 s added half again to the
+    /// packets of a 100 Hz platoon and starved a loaded monitor (integration.cpu_overload);
+    /// at 2 s the drift's extrapolation between exchanges cost a monitor 3.4 ms
+    double steady_period_s = 1.0;
     bool ask_every_agent = false;  ///< the monitor, the console: every agent's PeerClock
   };
-  static constexpr double kServerSilentS = 3.0;
+  static constexpr int kFastExchanges = 8;
+  /// A server unheard this long is not followed (longer than steady_period_s).
+  static constexpr double kServerSilentS = 5.0;
   static constexpr int kPendingRequests = 32;
   static constexpr int kRoundTripWindow = 8;
 
@@ -90,6 +97,8 @@ class ClockService {
     std::map<int, std::deque<double>> round_trips;
     std::deque<Pending> pending;
     int server = -1;  // followed
+    int fed = 0;      // exchanges given to the clock
+    Steady::time_point next_ask{};
   };
 
   void AskLoop();

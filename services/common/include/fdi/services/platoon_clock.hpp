@@ -33,7 +33,7 @@ class PlatoonClock {
  public:
   using Steady = std::chrono::steady_clock;
 
-  /// The estimator's window: 16 exchanges (8 s at ClockService's 0.5 s) keep the error within
+  /// The estimator's window: 16 exchanges (≈ 16 s at ClockService's 1 s) keep the error within
   /// 2 ms beside 20 ± 5 ms of one-way delay (8: 2.7 ms at the worst; clock_estimator_table).
   static constexpr int kWindow = 16;
   PlatoonClock() : PlatoonClock(DefaultOptions()) {}
