@@ -9,20 +9,44 @@
 # Five cycles, each: a platoon's writers (platoon_publisher --shared-memory), a reader
 # (dds_spy --shared-memory) killed with SIGKILL after 1.5 s and another started at once: it
 # says it runs on UDPv4 alone and hears every writer (≥ 300 of the ≈ 900 samples of its 3 s).
-# The writers then end cleanly (Fast DDS removes the dead ports they had opened).
+# The writers then end cleanly (Fast DDS removes the dead ports they had opened), within 10 s of
+# SIGINT. Their end takes ≈ 6 s (each writer waits 2 s for the killed reader's acknowledgement),
+# so the cycles alternate between two domains: cycle i+1 runs on the other domain while the
+# publisher of cycle i ends, and a cycle starts on a domain only once the publisher of the
+# cycle before on it has ended — each cycle finds its domain as the one-domain run did.
 source "$(dirname "$0")/lib.sh"
 
 scenario=$SRC/deploy/scenarios/paper_a.yaml
+OTHER_DOMAIN=$(claim_free_domain) || fail "no second free DDS domain in 100..230"
+# lib.sh's cleanup releases DOMAIN; the second domain is released (and its ports removed) first.
+cleanup_both() {
+  local rc=$?
+  clean_dds_shm "$OTHER_DOMAIN" all
+  release_domain "$OTHER_DOMAIN"
+  (exit $rc)
+  cleanup
+}
+trap cleanup_both EXIT
+declare -a ARGS_A=("${DDS_ARGS[@]}") ARGS_B=(--domain "$OTHER_DOMAIN" --profile "$PROFILE")
+declare -A INT_AT=()
+# ended_within_10s I: publisher I ended with status 0 within 10 s of its SIGINT.
+ended_within_10s() {
+  local left=$((INT_AT[$1] + 10 - SECONDS))
+  wait_exit "publisher$1" $((left > 0 ? left : 0))
+}
 for i in 1 2 3 4 5; do
+  if ((i % 2)); then args=("${ARGS_A[@]}"); else args=("${ARGS_B[@]}"); fi
+  # The publisher of the cycle before on this domain has ended.
+  ((i <= 2)) || ended_within_10s $((i - 2))
   # The reader first: the publisher waits for a reader of each topic before it starts.
-  start "killed$i" "$BIN/dds_spy" --shared-memory --duration 30 "${DDS_ARGS[@]}"
+  start "killed$i" "$BIN/dds_spy" --shared-memory --duration 30 "${args[@]}"
   start "publisher$i" "$BIN/platoon_publisher" --scenario "$scenario" --shared-memory \
-    --duration 100 "${DDS_ARGS[@]}"
+    --duration 100 "${args[@]}"
   wait_until 20 "the publisher's first ticks" grep -q "platoon 0 (3 vehicles)" "$WORK/publisher$i.log"
   sleep 1.5 # the writers write to the reader's ports
   kill -KILL "${PID_OF[killed$i]}"
   wait "${PID_OF[killed$i]}" 2>/dev/null || true
-  "$BIN/dds_spy" --shared-memory --duration 3 "${DDS_ARGS[@]}" >"$WORK/spy$i.log" 2>&1 ||
+  "$BIN/dds_spy" --shared-memory --duration 3 "${args[@]}" >"$WORK/spy$i.log" 2>&1 ||
     fail "reader $i failed: $(tail -3 "$WORK/spy$i.log")"
   heard=$(grep -o "fdi/sensor_sample in \*: matched [0-9]* writer(s), [0-9]* sample(s)" "$WORK/spy$i.log")
   log "cycle $i, the reader started after the kill: $heard"
@@ -33,7 +57,9 @@ for i in 1 2 3 4 5; do
   [ "${writers:-0}" -eq 3 ] || fail "reader $i matched ${writers:-0} of the 3 writers"
   [ "${samples:-0}" -ge 300 ] || fail "reader $i heard ${samples:-0} samples in 3 s (deaf)"
   kill -INT "${PID_OF[publisher$i]}"
-  wait_exit "publisher$i" 10
+  INT_AT[$i]=$SECONDS
 done
+ended_within_10s 4
+ended_within_10s 5
 grep -m1 "runs on UDPv4 alone" "$WORK/spy1.log" | sed 's/^/    /'
 log "ok"
