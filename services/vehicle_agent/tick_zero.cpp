@@ -117,17 +117,17 @@ StartVerdict CheckEpochOption(std::int64_t epoch_unix_ms, const LocalRun& run,
 }
 
 std::optional<std::string> WhyHostClockRefused(double offset_ns, double uncertainty_ns,
-                                               int keeper) {
+                                               int server) {
   const double offset_s = 1e-9 * offset_ns;
   if (std::abs(offset_s) <= kMaxHostOffsetS) return std::nullopt;
   char host[256] = "this host";
   if (gethostname(host, sizeof host) != 0) std::snprintf(host, sizeof host, "this host");
   host[sizeof host - 1] = '\0';
   return fmt::format(
-      "the clock of host {} (CLOCK_REALTIME) is {:.3f} s {} the platoon clock kept by vehicle "
-      "{}'s agent (±{:.1f} ms): more than the ±{} s a host's clock may be off; synchronise the "
+      "the clock of host {} (CLOCK_REALTIME) is {:.3f} s {} the platoon clock (as vehicle {}'s "
+      "agent gives it, ±{:.1f} ms): more than the ±{} s a host's clock may be off; synchronise the "
       "hosts' clocks (chrony or NTP, docs/NETWORK.md \"Clocks\") and start again",
-      host, std::abs(offset_s), offset_s > 0 ? "ahead of" : "behind", keeper, 1e-6 * uncertainty_ns,
+      host, std::abs(offset_s), offset_s > 0 ? "ahead of" : "behind", server, 1e-6 * uncertainty_ns,
       kMaxHostOffsetS);
 }
 

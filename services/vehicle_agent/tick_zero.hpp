@@ -71,9 +71,9 @@ StartVerdict CheckStart(const StartAnnouncement& a, const LocalRun& run, std::in
 /// Wall-clock length of a run [ms].
 std::int64_t RunWallMs(const LocalRun& run);
 
-/// The refusal of an agent whose host clock is `offset_ns` off the platoon clock kept by
-/// `keeper`'s agent (±`uncertainty_ns`), or nothing within kMaxHostOffsetS.
-std::optional<std::string> WhyHostClockRefused(double offset_ns, double uncertainty_ns, int keeper);
+/// The refusal of an agent whose host clock is `offset_ns` off the platoon clock as `server`'s
+/// agent gives it (±`uncertainty_ns`), or nothing within kMaxHostOffsetS.
+std::optional<std::string> WhyHostClockRefused(double offset_ns, double uncertainty_ns, int server);
 
 /// How far ahead an --epoch may put tick 0: a day (the hosts of a site may be started by hand
 /// minutes apart; a day more is a mistyped value, and the agent would wait for it silently).

@@ -61,7 +61,7 @@ rc=0
 wait "${PID_OF[refused]}" || rc=$?
 cat "$WORK/refused.log"
 [ "$rc" -eq 2 ] || fail "the agent 60 s off exited with $rc, not 2"
-grep -qE "is 60\.0[0-9]* s ahead of the platoon clock kept by vehicle 0's agent" "$WORK/refused.log" ||
+grep -qE "is 60\.0[0-9]* s ahead of the platoon clock \(as vehicle 0's agent gives it" "$WORK/refused.log" ||
   fail "the refusal does not give the figure"
 grep -q "the clock of host $(hostname)" "$WORK/refused.log" || fail "the refusal does not name the host"
 kill -INT "${PID_OF[keeper]}" 2>/dev/null || true

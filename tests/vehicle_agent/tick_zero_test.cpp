@@ -141,5 +141,22 @@ TEST(TickZeroTest, AnEpochJustPastIsAdoptedWithTheTicksToCatchUp) {
   EXPECT_NE(v.message.find("catching up 1000 ticks"), std::string::npos) << v.message;
 }
 
+TEST(WhyHostClockRefused, WithinTenSecondsNothingBeyondTheFigureAndTheHost) {
+  EXPECT_FALSE(WhyHostClockRefused(9.999e9, 1e5, 0).has_value());
+  EXPECT_FALSE(WhyHostClockRefused(-10e9, 1e5, 0).has_value());
+  const auto ahead = WhyHostClockRefused(60e9, 1e5, 0);
+  ASSERT_TRUE(ahead.has_value());
+  EXPECT_NE(ahead->find("is 60.000 s ahead of the platoon clock (as vehicle 0's agent gives it, "
+                        "±0.1 ms)"),
+            std::string::npos)
+      << *ahead;
+  EXPECT_NE(ahead->find("the clock of host "), std::string::npos) << *ahead;
+  const auto behind = WhyHostClockRefused(-11.5e9, 2e6, 2);
+  ASSERT_TRUE(behind.has_value());
+  EXPECT_NE(behind->find("is 11.500 s behind the platoon clock (as vehicle 2's agent gives it"),
+            std::string::npos)
+      << *behind;
+}
+
 }  // namespace
 }  // namespace fdi::services
