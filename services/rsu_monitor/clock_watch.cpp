@@ -26,7 +26,10 @@ void ClockWatch::Observe(const std::vector<PeerClock>& peers, double t_s, Clock:
     Host& h = hosts_[static_cast<std::size_t>(p.vehicle)];
     if (h.known && p.heard == h.heard) continue;  // the same answer again
     std::string why;
-    if (h.known && std::abs(seconds(p.host_offset_ns - h.offset_ns)) > kStepS) {
+    const double uncertainty_ns = std::isfinite(p.uncertainty_ns) ? p.uncertainty_ns : 0.0;
+    const double allowed_s = kStepS + seconds(uncertainty_ns + h.uncertainty_ns);
+    if (h.known && h.answers >= kWarmUpAnswers &&
+        std::abs(seconds(p.host_offset_ns - h.offset_ns)) > allowed_s) {
       h.stepped = true;
       h.last_step = now;
       why = fmt::format(
@@ -43,7 +46,9 @@ void ClockWatch::Observe(const std::vector<PeerClock>& peers, double t_s, Clock:
     }
     h.beyond = beyond;
     h.known = true;
+    ++h.answers;
     h.offset_ns = p.host_offset_ns;
+    h.uncertainty_ns = uncertainty_ns;
     h.heard = p.heard;
     if (!why.empty()) {
       h.raised = true;

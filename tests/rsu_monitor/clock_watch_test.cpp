@@ -16,8 +16,9 @@ using Clock = ClockWatch::Clock;
 class ClockWatchTest : public ::testing::Test {
  protected:
   // Vehicle `v`'s answer with host offset `offset_s`, heard at `t` s after t0_.
-  void Answer(int v, double offset_s, double t) {
+  void Answer(int v, double offset_s, double t, double uncertainty_s = 0.0) {
     PeerClock p;
+    p.uncertainty_ns = uncertainty_s * 1e9;
     p.vehicle = v;
     p.stratum = v == 0 ? 0 : 1;
     p.host_offset_ns = offset_s * 1e9;
@@ -57,10 +58,27 @@ TEST_F(ClockWatchTest, AStepRaisesAndClearsAfterItSettles) {
   EXPECT_FALSE(watch_.faulty(1));
 }
 
+TEST_F(ClockWatchTest, AnAgentsFirstAnswersConvergeWithoutAnAlarm) {
+  // Under load its first estimate was 75 ms off; then it converged.
+  Answer(2, 0.075, 0.0);
+  for (double t = 0.5; t < 10; t += 0.5) Answer(2, 0.0, t);
+  EXPECT_TRUE(changes_.empty());
+}
+
+TEST_F(ClockWatchTest, NoStepWithinTheAnswersUncertainties) {
+  double t = 0;
+  for (; t < 5; t += 0.5) Answer(1, 0.3, t);
+  // ±40 ms: a change of 80 ms is within 50 ms + 40 ms; 100 ms more is not.
+  Answer(1, 0.38, t, 0.04);
+  EXPECT_TRUE(changes_.empty());
+  Answer(1, 0.52, t + 0.5, 0.04);
+  EXPECT_EQ(Count(EventType::kClockFault, 1), 1);
+}
+
 TEST_F(ClockWatchTest, StillRaisedWithinTheSettleTime) {
-  Answer(1, 0.0, 0.0);
-  Answer(1, -0.2, 0.5);
-  Answer(1, -0.2, 0.5 + ClockWatch::kSettleS - 1.0);
+  for (double t = 0; t < 3; t += 0.5) Answer(1, 0.0, t);
+  Answer(1, -0.2, 3.0);
+  Answer(1, -0.2, 3.0 + ClockWatch::kSettleS - 1.0);
   EXPECT_TRUE(watch_.faulty(1));
   EXPECT_EQ(Count(EventType::kClockRestored, 1), 0);
 }
