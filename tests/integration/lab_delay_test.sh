@@ -26,14 +26,22 @@ expect_paper_c_diagnoses
 [ $((BASH_REMATCH[2] * 10)) -le "${BASH_REMATCH[1]}" ] ||
   fail "${BASH_REMATCH[2]} of ${BASH_REMATCH[1]} frames incomplete"
 no_duplicate_changes || fail "an alarm change stored twice or lost"
-# The monitor's one-way sample latency (NetworkStats; the lab's hosts share one clock, so it is
-# exact): each vehicle's median over the last window is the delay set, within the jitter and a
-# few ms of the DDS stack and the delay stage (measured 23.6 ms with 20 ± 5 ms set).
+# The monitor's one-way sample latency (NetworkStats, in the platoon clock): each vehicle's
+# median over the last window is the delay set, within the jitter, a few ms of the DDS stack and
+# the delay stage (measured 23.6 ms with 20 ± 5 ms set and one shared clock), and the two
+# platoon clocks' uncertainties: the lab delays only what enters a host, so the monitor's clock
+# exchanges are asymmetric, which no four-timestamp exchange can tell from an offset (it reads
+# 14 ms, the monitor's clock ± ≈ 11 ms).
 [[ " ${delayed[*]} " == *" monitor "* ]] || exit 0
+clocks=$(grep -o 'clocks: .*' "$WORK/monitor.log" | tail -n 1) || fail "no clocks line"
+log "$clocks"
+monitor_u=$(grep -oE "the monitor's host [+-][0-9.]+ ms \(±[0-9.]+" <<<"$clocks" | grep -oE '[0-9.]+$')
 for i in 0 1 2; do
   line=$(grep -o "network: vehicle $i .*" "$WORK/monitor.log") || fail "no network line for vehicle $i"
   log "$line"
   p50=$(echo "$line" | grep -o 'p50=[0-9.-]*' | cut -d= -f2)
-  awk -v p="$p50" -v d="$delay" -v j="$jitter" 'BEGIN { exit !(p >= d - j && p <= d + 2 * j + 5) }' ||
-    fail "vehicle $i: median one-way latency $p50 ms with $delay ± $jitter ms set"
+  vehicle_u=$(grep -oE "vehicle $i [+-][0-9.]+ ms \(±[0-9.]+" <<<"$clocks" | grep -oE '[0-9.]+$' || echo 0)
+  awk -v p="$p50" -v d="$delay" -v j="$jitter" -v u="${monitor_u:-0}" -v v="$vehicle_u" \
+    'BEGIN { exit !(p >= d - j - u - v && p <= d + 2 * j + 5 + u + v) }' ||
+    fail "vehicle $i: median one-way latency $p50 ms with $delay ± $jitter ms set (clocks ± ${monitor_u} and ± ${vehicle_u} ms)"
 done
