@@ -275,13 +275,15 @@ build_bin() {
   return 0
 }
 
-# The delay stage's binary.
-delay_bin() {
+# stage_bin NAME [HINT]: the lab's stage program NAME of the build, or a stop saying how to build it.
+stage_bin() {
   local b
-  b=$(build_bin netlab_delay)
-  [ -n "$b" ] || die "no netlab_delay program (build it: cmake --build build --target netlab_delay; it needs libnetfilter-queue-dev, which deploy/setup.sh installs)"
+  b=$(build_bin "$1")
+  [ -n "$b" ] || die "no $1 program (build it: cmake --build build --target $1${2:+; $2})"
   echo "$b"
 }
+# The delay stage's binary.
+delay_bin() { stage_bin netlab_delay "it needs libnetfilter-queue-dev, which deploy/setup.sh installs"; }
 
 # mcast_drops NS: "OUT IN", the packets the multicast drop rules of NS have dropped.
 mcast_drops() {
@@ -540,12 +542,7 @@ FAKETIME_LIB=${FDI_FAKETIME_LIB:-/usr/lib/$(uname -m)-linux-gnu/faketime/libfake
 clock_state() { echo "$(state)/clock_$1"; }
 clock_file() { echo "$(state)/clock_$1.faketime"; }
 
-clock_bin() {
-  local b
-  b=$(build_bin netlab_clock)
-  [ -n "$b" ] || die "no netlab_clock program (build it: cmake --build build --target netlab_clock)"
-  echo "$b"
-}
+clock_bin() { stage_bin netlab_clock; }
 
 # stop_clock HOST: ends HOST's clock stage, if it has one.
 stop_clock() {
