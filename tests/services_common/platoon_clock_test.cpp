@@ -89,6 +89,20 @@ TEST(PlatoonClock, AnotherServerRestartsTheEstimateAndAddsItsOwnUncertainty) {
   EXPECT_GE(c.uncertainty_ns(), 500'000.0);
 }
 
+TEST(PlatoonClock, AnotherServersRefusedExchangeLeavesTheClockKnown) {
+  PlatoonClock c;
+  std::int64_t t1 = SteadyNs(Steady::now());
+  for (int k = 0; k < 4; ++k, t1 += 500'000'000) c.Add(Exchange(t1, 1'000'000'000, 1000), 0, 0, 0);
+  // Vehicle 1's first exchange is broken (t4 before t1): refused, vehicle 0 still followed.
+  ClockExchange broken = Exchange(t1, 1'000'000'000, 1000);
+  broken.t4_ns = broken.t1_ns - 1'000'000;
+  EXPECT_EQ(c.Add(broken, 1, 1, 0.0), ClockEstimator::Outcome::kInvalid);
+  ASSERT_TRUE(c.synced());
+  EXPECT_EQ(c.server(), 0);
+  const Steady::time_point t{std::chrono::nanoseconds(t1)};
+  EXPECT_NEAR(static_cast<double>(c.At(t) - t1), 1'000'000'000.0, 1e4);
+}
+
 TEST(ClockView, OfAKeptClockIsExactAndOfAnUnknownOneNaN) {
   PlatoonClock unknown;
   const ClockView none = ViewOf(unknown, {});

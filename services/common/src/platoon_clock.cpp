@@ -38,8 +38,16 @@ ClockEstimator::Outcome PlatoonClock::Add(const ClockExchange& e, int server, in
   std::lock_guard<std::mutex> lock(mutex_);
   if (keeping_) return ClockEstimator::Outcome::kInvalid;
   if (server != server_) {
-    estimator_.Reset();
+    // Another server: a fresh estimate, taken over only once it holds an exchange, so that the
+    // clock, once known, never becomes unknown (the ticks read it without asking).
+    ClockEstimator fresh(estimator_.options());
+    const ClockEstimator::Outcome outcome = fresh.Add(e);
+    if (!fresh.synced()) return outcome;
+    estimator_ = std::move(fresh);
     server_ = server;
+    server_stratum_ = server_stratum;
+    server_uncertainty_ns_ = std::isfinite(server_uncertainty_ns) ? server_uncertainty_ns : 0.0;
+    return outcome;
   }
   server_stratum_ = server_stratum;
   server_uncertainty_ns_ = std::isfinite(server_uncertainty_ns) ? server_uncertainty_ns : 0.0;

@@ -47,7 +47,9 @@ class PlatoonClock {
   /// From now on this process keeps the platoon clock (stratum 0).
   void Keep();
   /// Follows the exchanges of a server of `stratum` − 1 whose own uncertainty is
-  /// `server_uncertainty_ns`. A change of server restarts the estimate. No-op while keeping.
+  /// `server_uncertainty_ns`. A change of server restarts the estimate from the new server's
+  /// first accepted exchange (until then the old one stands: once known, the clock stays
+  /// known). No-op while keeping.
   ClockEstimator::Outcome Add(const ClockExchange& e, int server, int server_stratum,
                               double server_uncertainty_ns);
 
