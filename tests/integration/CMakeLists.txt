@@ -101,8 +101,11 @@ foreach(loss 5 20 40)
 endforeach()
 # DDS Security: paper C in the lab with every service secure (run.sh --lab --secure).
 fdi_add_dds_test(run_lab_secure run_lab_test.sh ENV LAB_SECURE=1)
-# Bad security documents: every service exits 2 naming the file and the reason.
+# Bad security documents: every service exits 2 naming the file and the reason. Its processes
+# stop at their participant's creation or live 0.5 s: nothing of it is real-time, so it runs beside
+# the unit tests.
 fdi_add_dds_test(secure_documents secure_documents_test.sh)
+set_tests_properties(integration.secure_documents PROPERTIES LABELS integration RUN_SERIAL FALSE)
 # Outsiders (no security, another CA with the same subjects, self-signed permissions) and
 # impersonation inside the PKI, beside a secure platoon.
 fdi_add_dds_test(secure_outsiders secure_outsiders_test.sh)

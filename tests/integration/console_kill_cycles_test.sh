@@ -9,8 +9,9 @@ source "$(dirname "$0")/lib.sh"
 
 db=$WORK/alarms.sqlite
 cycles=${KILL_CYCLES:-20}
-# The whole of paper C (50 s at time-scale 2): longer than the 20 cycles, even on a loaded machine.
-start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 2 100
+# Paper C to 76 s (38 s at time-scale 2, both faults diagnosed by 60 s): longer than the 20
+# cycles (≈ 25 s), even on a loaded machine.
+start_platoon "$SRC/deploy/scenarios/paper_c.yaml" 2 76
 RANDOM=13  # the moments are random, the run reproducible
 acks=0
 for ((c = 1; c <= cycles; ++c)); do

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# The console's host partitioned from every other host for 30 s while both faults of paper C
-# happen (time-scale 2, the partition from ≈20 s to ≈80 s of simulated time): after the heal the
+# The console's host partitioned from every other host for 20 s while both faults of paper C
+# happen (time-scale 3, the partition from ≈20 s to ≈80 s of simulated time): after the heal the
 # console's SQLite holds every alarm change the monitor published — as many as the monitor
 # counts, none duplicated, none lost (Alarm is RELIABLE and TRANSIENT_LOCAL: the rediscovered
 # console gets the history).
 source "$(dirname "$0")/lib.sh"
-scale=2
+scale=3
 
 lab_up 3
 lab_start_console console
@@ -14,7 +14,7 @@ cut_at=$((EPOCH_MS + 20000 / scale))
 while [ "$(date +%s%3N)" -lt "$cut_at" ]; do sleep 0.05; done
 for h in monitor agent0 agent1 agent2; do netlab partition console "$h"; done
 log "console partitioned"
-sleep 30
+sleep 20
 stored_during=$(history_json | wc -l)
 netlab heal console
 log "console healed; $stored_during changes stored before the heal"

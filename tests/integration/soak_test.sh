@@ -10,8 +10,8 @@
 # files, or whose page's heap grows 40 MiB, or whose page gains 100 event listeners) fails naming
 # it and the figures, the CSV stretched to 10 minutes judges chromium from its 360-420 s baseline
 # (a chromium grown 200 MiB in its last samples fails, nothing else), and two short
-# 3-vehicle runs fail live — one whose agent is killed, one whose monitor is stopped (SIGSTOP):
-# each names the process, and leaves no process behind.
+# 3-vehicle runs fail live, at once — one whose agent is killed, one whose monitor is stopped
+# (SIGSTOP): each names the process, and leaves no process behind.
 source "$(dirname "$0")/lib.sh"
 build=$(dirname "$BIN")
 soak=$SRC/deploy/soak.sh
@@ -139,19 +139,33 @@ fails_alone long_grown "$WORK/long/grown.csv" \
   "^soak: FAIL chromium: RSS grew [0-9.]+ MiB \(baseline [0-9.]+ MiB, median over 360-420 s"
 
 # --- live failures: a killed agent, a stopped monitor ---
-# short_run NAME ACTION: a 3-vehicle soak; once it samples, ACTION on a service's pid; it must
-# fail (status 1) within 40 s naming the process.
-short_run() {
-  local name=$1 action=$2 pattern=$3 dir=$WORK/$1 rc=0
-  "$soak" --minutes 1 --vehicles 3 --max-stall-s 10 --build-dir "$build" --no-build --domain "$DOMAIN" \
-    --out "$dir" >"$WORK/$name.log" 2>&1 &
-  local pid=$!
-  PIDS+=("$pid")
-  wait_until 120 "the $name soak sampling" grep -q "^soak:    0 s" "$WORK/$name.log"
-  $action "$dir"
-  local end=$((SECONDS + 40))
+# Two 3-vehicle soaks at once, each on a DDS domain of its own (the killed one on the test's,
+# the stalled one on the one soak.sh claims): they are independent, and together they take the
+# time of one.
+# short_run_start NAME [ARGS...]: a 3-vehicle soak of 1 minute in the background (SHORT_PID[NAME]).
+declare -A SHORT_PID=()
+short_run_start() {
+  local name=$1
+  shift
+  "$soak" --minutes 1 --vehicles 3 --max-stall-s 10 --build-dir "$build" --no-build "$@" \
+    --out "$WORK/$name" >"$WORK/$name.log" 2>&1 &
+  SHORT_PID[$name]=$!
+  PIDS+=("$!")
+}
+# short_run_act NAME ACTION: once the soak samples, ACTION on a service's pid (from then on it
+# has 40 s to fail, SHORT_DEADLINE[NAME]).
+declare -A SHORT_DEADLINE=()
+short_run_act() {
+  wait_until 120 "the $1 soak sampling" grep -q "^soak:    0 s" "$WORK/$1.log"
+  $2 "$WORK/$1"
+  SHORT_DEADLINE[$1]=$((SECONDS + 40))
+}
+# short_run_check NAME PATTERN: the soak failed (status 1) within 40 s of the action naming the
+# process (PATTERN), and left no process behind.
+short_run_check() {
+  local name=$1 pattern=$2 dir=$WORK/$1 pid=${SHORT_PID[$1]} rc=0
   while kill -0 "$pid" 2>/dev/null; do
-    [ $SECONDS -lt $end ] || fail "the $name soak did not fail within 40 s"
+    [ $SECONDS -lt "${SHORT_DEADLINE[$name]}" ] || fail "the $name soak did not fail within 40 s"
     sleep 0.5
   done
   wait "$pid" || rc=$?
@@ -168,8 +182,12 @@ short_run() {
   ! pgrep -f "soak_page.mjs --url $url" >/dev/null || fail "the page driver on $url is left after the $name soak"
 }
 kill_agent() { kill -KILL "$(cat "$1/launch/vehicle_agent_1.pid")"; }
-short_run killed kill_agent "^soak: FAIL vehicle_agent_1 \(pid [0-9]+\) is gone at [0-9]+ s"
 stop_monitor() { kill -STOP "$(cat "$1/launch/rsu_monitor.pid")"; }
-short_run stalled stop_monitor "^soak: FAIL rsu_monitor: no new frame for [0-9]+ s"
+short_run_start killed --domain "$DOMAIN"
+short_run_start stalled
+short_run_act killed kill_agent
+short_run_act stalled stop_monitor
+short_run_check killed "^soak: FAIL vehicle_agent_1 \(pid [0-9]+\) is gone at [0-9]+ s"
+short_run_check stalled "^soak: FAIL rsu_monitor: no new frame for [0-9]+ s"
 # shellcheck disable=SC2034  # lib.sh's
 log "ok"
