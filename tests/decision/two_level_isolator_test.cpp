@@ -1,12 +1,16 @@
 // TwoLevelIsolator (DESIGN §6): a system alarm and its candidates' component flags give one
 // diagnosis; no signature within the decision wait is an actuator (provisional: a signature
 // completed later in the window is a correction of its own); every residual in alarm is the
-// leader; flags without a system alarm are diagnosed once their signature holds.
+// leader; flags without a system alarm are diagnosed once their signature holds. Across outages:
+// the window, the decision wait and the settle count only frames with every vehicle's data; a
+// transient residual blind over the onset is matched without it, by direction.
 #include "fdi/decision/two_level_isolator.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "fdi/decision/component_signature.hpp"
 
 namespace fdi::decision {
 namespace {
@@ -14,6 +18,7 @@ namespace {
 using residual::kR1IrFront;
 using residual::kR2WheelGyro;
 using residual::kR3RightIncrement;
+using residual::kR4LeftIncrement;
 using residual::kR5Gps;
 
 constexpr double kT = 0.01;
@@ -230,6 +235,121 @@ TEST_F(IsolatorTest, TheSameConclusionIsNotRepeatedWithinTheWindow) {
   RaiseSystem(0);  // r1 again, same flags
   StepUntil(13.0);
   EXPECT_EQ(Conclusions().size(), 1u);
+}
+
+// Outages (Advance(t, false)): frames without every vehicle's data stop the evidence clock.
+TEST_F(IsolatorTest, AnOutageBetweenTheFlagAndTheAlarmIsNotCountedInTheWindow) {
+  iso_.OnComponentFlag(2, kR1IrFront, true, t_);  // vehicle 2: a candidate of r2 only
+  StepUntil(10.5);
+  for (; t_ < 16.5 - 1e-9; t_ += kT) {  // 6 s without data
+    iso_.Advance(t_, false);
+    iso_.Step(t_, active_, &events_);
+  }
+  StepUntil(17.0);
+  RaiseSystem(1);  // 7 s after the flag in frame time, 1 s of evidence
+  StepUntil(25.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].vehicle, 2);
+  EXPECT_EQ(d[0].component, "ir_front") << "the window holds R1 (without the outage: actuator)";
+}
+
+TEST_F(IsolatorTest, NothingIsConcludedWhileTheDataIsMissing) {
+  RaiseSystem(1);
+  StepUntil(10.2);
+  for (; t_ < 14.0 - 1e-9; t_ += kT) {
+    iso_.Advance(t_, false);
+    iso_.Step(t_, active_, &events_);
+  }
+  EXPECT_TRUE(Conclusions().empty()) << "the decision wait (1.3 s) counts frames with data only";
+  StepUntil(15.5);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].component, "actuator");
+  EXPECT_NEAR(d[0].t_s, 14.0 + 1.1, 0.02) << "the wait's remaining 1.1 s after the data is back";
+  EXPECT_NEAR(d[0].onset_s, 10.0, 1e-9) << "the alarm's own time";
+}
+
+TEST_F(IsolatorTest, AnOutageLongerThanItsBoundNoLongerStopsTheClock) {
+  RaiseSystem(1);
+  for (; t_ < 30.0 - 1e-9; t_ += kT) {
+    iso_.Advance(t_, false);
+    iso_.Step(t_, active_, &events_);
+  }
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u) << "a vehicle silent for good must not freeze the others' decisions";
+  EXPECT_NEAR(d[0].t_s, 10.0 + 10.0 + 1.3, 0.02) << "max_outage_s 10, then the wait";
+}
+
+TEST_F(IsolatorTest, AnAlarmRaisedAfterWithheldDecisionsCountsItsWindowFromTheirStart) {
+  iso_.OnComponentFlag(2, kR1IrFront, true, t_);
+  StepUntil(16.0);  // the component level has diagnosed it (settle 1 s)
+  const double withheld_from = iso_.evidence_clock() - 2.0;  // withheld since 14 s
+  active_[1] = true;
+  iso_.OnSystemRaised(1, t_, withheld_from);  // 6 s after the flag, 4 s after the hold began
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u) << "the late system alarm confirms it (without withheld_from: a "
+                             "second diagnosis, actuator)";
+  EXPECT_EQ(d[0].component, "ir_front");
+  EXPECT_EQ(d[0].level, EventLevel::kComponent);
+}
+
+// Right encoder reading low (gain 0.5), its onset inside an outage: R2 and R5 rise positive
+// after it, R3 (transient: W = 2 s) could not see the step.
+TEST_F(IsolatorTest, ATransientResidualBlindOverTheOnsetIsMatchedByDirection) {
+  for (int r : {kR3RightIncrement, kR4LeftIncrement}) iso_.OnComponentBlind(2, r, t_);
+  iso_.OnComponentFlag(2, kR2WheelGyro, true, t_, +1.07);
+  iso_.OnComponentFlag(2, kR5Gps, true, t_, +0.034);
+  StepUntil(10.1);
+  RaiseSystem(1);
+  StepUntil(11.0);
+  EXPECT_TRUE(Conclusions().empty()) << "an exact signature may still complete in the wait";
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].vehicle, 2);
+  EXPECT_EQ(d[0].component, "encoder_right");
+  EXPECT_NEAR(d[0].t_s, 10.1 + 1.3, 0.02);
+}
+
+TEST_F(IsolatorTest, TheLeftEncoderIsToldFromTheRightByR2AgainstR5) {
+  for (int r : {kR3RightIncrement, kR4LeftIncrement}) iso_.OnComponentBlind(2, r, t_);
+  iso_.OnComponentFlag(2, kR2WheelGyro, true, t_, -1.0);  // ω_L low: R2 = ω_L − ω_R … down
+  iso_.OnComponentFlag(2, kR5Gps, true, t_, +0.03);       // v̂ low: R5 = GPS − v̂ up
+  RaiseSystem(1);
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].component, "encoder_left");
+}
+
+TEST_F(IsolatorTest, WithoutBlindnessAMissingResidualIsNoMatch) {
+  iso_.OnComponentFlag(2, kR2WheelGyro, true, t_, +1.0);
+  iso_.OnComponentFlag(2, kR5Gps, true, t_, +0.03);
+  RaiseSystem(1);
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].component, "actuator") << "R3 could respond and did not";
+}
+
+TEST(MatchSignatureAcrossBlindness, OnlyTransientBlindResidualsAreLeftOutAndSignsDecide) {
+  using residual::Bit;
+  const ResidualMask r2r5 = Bit(kR2WheelGyro) | Bit(kR5Gps);
+  const ResidualMask blind34 = Bit(kR3RightIncrement) | Bit(kR4LeftIncrement);
+  residual::ResidualDirection same{}, opposite{}, none{};
+  same[kR2WheelGyro] = -1, same[kR5Gps] = -1;          // right encoder high
+  opposite[kR2WheelGyro] = +1, opposite[kR5Gps] = -1;  // left encoder high
+  EXPECT_EQ(MatchSignatureAcrossBlindness(r2r5, blind34, same), sim::Component::kEncoderRight);
+  EXPECT_EQ(MatchSignatureAcrossBlindness(r2r5, blind34, opposite), sim::Component::kEncoderLeft);
+  EXPECT_FALSE(MatchSignatureAcrossBlindness(r2r5, blind34, none)) << "no signs: left or right";
+  EXPECT_FALSE(MatchSignatureAcrossBlindness(r2r5, 0, same)) << "nothing blind";
+  EXPECT_EQ(MatchSignatureAcrossBlindness(Bit(kR2WheelGyro), blind34, none), sim::Component::kGyro)
+      << "R5 is not transient: only the gyro's row holds R2 with R3/R4 left out";
+  EXPECT_FALSE(MatchSignatureAcrossBlindness(Bit(kR3RightIncrement), Bit(kR4LeftIncrement), none))
+      << "the accelerometer's R3/R4 last: R4 missing is no match";
+  EXPECT_FALSE(MatchSignatureAcrossBlindness(0, blind34, none));
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "fdi/decision/two_level_isolator.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace fdi::decision {
@@ -18,9 +19,15 @@ TwoLevelIsolator::TwoLevelIsolator(int vehicles, std::vector<int> channel_vehicl
       o_(options) {
   channel_name_.resize(channel_vehicle_.size());
   flags_.resize(vehicles);
-  for (VehicleFlags& f : flags_) f.last_rise.fill(-1e300);
+  for (VehicleFlags& f : flags_) {
+    f.last_rise.fill(-1e300);
+    f.last_rise_s.fill(-1e300);
+    f.last_blind.fill(-1e300);
+  }
   pending_.reserve(channel_vehicle_.size() + 1);
   raised_at_.assign(channel_vehicle_.size(), -1e300);
+  raised_at_s_ = raised_at_;
+  evidence_from_ = raised_at_;
 }
 
 ResidualMask TwoLevelIsolator::FlagsRaisedSince(int vehicle, double since) const {
@@ -32,39 +39,81 @@ ResidualMask TwoLevelIsolator::FlagsRaisedSince(int vehicle, double since) const
   return mask;
 }
 
-void TwoLevelIsolator::OnComponentFlag(int vehicle, int r, bool active, double t_s) {
+ResidualMask TwoLevelIsolator::BlindSince(int vehicle, double since) const {
+  const VehicleFlags& f = flags_[vehicle];
+  ResidualMask mask = 0;
+  for (int r = 0; r < residual::kComponentResidualCount; ++r) {
+    if (f.last_blind[r] >= since) mask |= Bit(r);
+  }
+  return mask;
+}
+
+void TwoLevelIsolator::OnComponentBlind(int vehicle, int r, double t_s) {
+  if (t_s != t_s_) Advance(t_s, true);
+  flags_[vehicle].last_blind[r] = tau_;
+}
+
+void TwoLevelIsolator::OnComponentFlag(int vehicle, int r, bool active, double t_s, double value) {
   VehicleFlags& f = flags_[vehicle];
+  if (t_s != t_s_) Advance(t_s, true);  // a caller that never calls Advance() sees every frame
   if (active) {
     f.active |= Bit(r);
-    f.last_rise[r] = t_s;
+    f.last_rise[r] = tau_;
+    f.last_rise_s[r] = t_s_;
+    f.rise_sign[r] = static_cast<std::int8_t>(value > 0.0 ? 1 : value < 0.0 ? -1 : 0);
   } else {
     f.active &= static_cast<ResidualMask>(~Bit(r));
   }
 }
 
-TwoLevelIsolator::Pending TwoLevelIsolator::ChannelPending(int channel, double t_alarm) const {
+TwoLevelIsolator::Pending TwoLevelIsolator::ChannelPending(int channel, double t_alarm,
+                                                           double onset_s,
+                                                           double evidence_from) const {
   const int vehicle = channel_vehicle_[channel];
   // One channel per follower; the residual of follower j watches spacing d_{j−1}.
   Pending p;
   p.t_alarm = t_alarm;
+  p.evidence_from = evidence_from;
+  p.onset_s = onset_s;
   p.channel = channel;
   p.spacing = vehicle - 1;
   p.candidates = {vehicle, vehicle - 1};
   return p;
 }
 
-void TwoLevelIsolator::OnSystemRaised(int channel, double t_s) {
-  raised_at_[channel] = t_s;
-  pending_.push_back(ChannelPending(channel, t_s));
+void TwoLevelIsolator::OnSystemRaised(int channel, double t_s, double withheld_from) {
+  if (t_s != t_s_) Advance(t_s, true);
+  const double from = std::isnan(withheld_from) ? tau_ : std::min(tau_, withheld_from);
+  raised_at_[channel] = tau_;
+  raised_at_s_[channel] = t_s_;
+  evidence_from_[channel] = from;
+  pending_.push_back(ChannelPending(channel, tau_, t_s_, from));
+}
+
+void TwoLevelIsolator::Advance(double t_s, bool observed) {
+  // The evidence clock (DESIGN §6, outages): it runs with the frames that carry every
+  // vehicle's data, and stops while one is absent, for at most max_outage_s per outage.
+  if (std::isfinite(t_s_) && t_s > t_s_) {
+    const double dt = t_s - t_s_;
+    if (observed) {
+      unobserved_s_ = 0.0;
+      tau_ += dt;
+    } else {
+      unobserved_s_ += dt;
+      if (unobserved_s_ > o_.max_outage_s) tau_ += dt;
+    }
+  }
+  t_s_ = t_s;
 }
 
 bool TwoLevelIsolator::EveryChannelExplainedByItsOwnCandidates() const {
   for (size_t j = 0; j < channel_vehicle_.size(); ++j) {
     if (channel_vehicle_[j] < 0) continue;
-    const Pending p = ChannelPending(static_cast<int>(j), raised_at_[j]);
+    const Pending p =
+        ChannelPending(static_cast<int>(j), raised_at_[j], raised_at_s_[j], evidence_from_[j]);
     bool explained = false;
     for (int v : p.candidates) {
-      explained |= v > 0 && MatchSignature(FlagsRaisedSince(v, p.t_alarm - o_.window_s));
+      explained |= v > 0 && MatchSignature(FlagsRaisedSince(v, p.evidence_from - o_.window_s));
     }
     if (!explained) return false;
   }
@@ -79,7 +128,7 @@ FdiEvent TwoLevelIsolator::Conclusion(const Pending& p, int vehicle, const std::
   e.level = EventLevel::kSystem;
   e.vehicle = vehicle;
   e.component = component;
-  e.onset_s = p.t_alarm;
+  e.onset_s = p.onset_s;
   e.spacing = p.spacing;
   if (p.channel >= 0) e.residual = channel_name_[p.channel];
   const std::string where =
@@ -110,12 +159,12 @@ void TwoLevelIsolator::Emit(FdiEvent e, std::vector<FdiEvent>* events) {
   // The same conclusion reached again within the window (e.g. r1 first, then every residual
   // for a leader fault) is not repeated.
   given_.erase(std::remove_if(given_.begin(), given_.end(),
-                              [&](const Given& g) { return e.t_s - g.t_s > o_.window_s; }),
+                              [&](const Given& g) { return tau_ - g.tau > o_.window_s; }),
                given_.end());
   for (const Given& g : given_) {
     if (g.vehicle == e.vehicle && g.component == e.component) return;
   }
-  given_.push_back({e.vehicle, e.component, e.t_s});
+  given_.push_back({e.vehicle, e.component, tau_});
   if (confirms) return;
   events->push_back(std::move(e));
 }
@@ -139,6 +188,8 @@ void TwoLevelIsolator::DetectLeaderCase(double t_s, const std::vector<bool>& sys
   if (feasible < 2 || active != feasible || last_raise - first_raise > o_.decision_wait_s) return;
   Pending leader;
   leader.t_alarm = t_s;  // the earliest channel alarm, below
+  leader.evidence_from = t_s;
+  leader.onset_s = t_s_;
   leader.channel = -1;
   leader.spacing = -1;
   leader.candidates = {0, -1};
@@ -146,7 +197,11 @@ void TwoLevelIsolator::DetectLeaderCase(double t_s, const std::vector<bool>& sys
   for (const Pending& p : pending_) {
     if (p.channel < 0) continue;
     // Raised within the decision wait of each other, no channel has concluded yet.
-    leader.t_alarm = std::min(leader.t_alarm, p.t_alarm);
+    leader.evidence_from = std::min(leader.evidence_from, p.evidence_from);
+    if (p.t_alarm < leader.t_alarm) {
+      leader.t_alarm = p.t_alarm;
+      leader.onset_s = p.onset_s;
+    }
     had_channel_pending = true;
   }
   if (!had_channel_pending) return;
@@ -162,9 +217,15 @@ void TwoLevelIsolator::ResolvePendings(double t_s, std::vector<FdiEvent>* events
     bool done = false;
     for (int v : p.candidates) {
       if (v < 0 || v >= vehicles_) continue;
-      const auto match = MatchSignature(FlagsRaisedSince(v, p.t_alarm - o_.window_s));
+      const double since = p.evidence_from - o_.window_s;
+      auto match = MatchSignature(FlagsRaisedSince(v, since));
+      // Once every residual has had time to respond: a transient one blind over the onset.
+      if (!match && t_s >= p.t_alarm + o_.decision_wait_s) {
+        match = MatchSignatureAcrossBlindness(FlagsRaisedSince(v, since), BlindSince(v, since),
+                                              flags_[v].rise_sign);
+      }
       if (match) {
-        Emit(Conclusion(p, v, std::string(sim::ComponentName(*match)), t_s), events);
+        Emit(Conclusion(p, v, std::string(sim::ComponentName(*match)), t_s_), events);
         done = true;
         break;
       }
@@ -178,7 +239,8 @@ void TwoLevelIsolator::ResolvePendings(double t_s, std::vector<FdiEvent>* events
       pending_.erase(pending_.begin() + static_cast<long>(k));
       for (size_t j = 0; j < channel_vehicle_.size(); ++j) {
         if (channel_vehicle_[j] >= 0) {
-          pending_.push_back(ChannelPending(static_cast<int>(j), raised_at_[j]));
+          pending_.push_back(ChannelPending(static_cast<int>(j), raised_at_[j], raised_at_s_[j],
+                                            evidence_from_[j]));
         }
       }
       continue;
@@ -186,7 +248,7 @@ void TwoLevelIsolator::ResolvePendings(double t_s, std::vector<FdiEvent>* events
     if (!done && !p.provisional && t_s >= p.t_alarm + o_.decision_wait_s) {
       // Every component residual has had time to respond (decision_wait_s covers the slowest):
       // no signature means an actuator or unmonitored fault, until a later one corrects it.
-      Emit(Conclusion(p, p.candidates[0], kActuator, t_s), events);
+      Emit(Conclusion(p, p.candidates[0], kActuator, t_s_), events);
       p.provisional = true;
     }
     if (!done && p.provisional && t_s >= p.t_alarm + o_.window_s) done = true;
@@ -220,14 +282,14 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
     const auto match = MatchSignature(mask);
     if (!match || t_s - f.last_change < o_.component_settle_s) continue;
     FdiEvent e;
-    e.t_s = t_s;
+    e.t_s = t_s_;
     e.type = EventType::kDiagnosis;
     e.level = EventLevel::kComponent;
     e.vehicle = v;
     e.component = std::string(sim::ComponentName(*match));
-    double onset = t_s;
+    double onset = t_s_;
     for (int r = 0; r < residual::kComponentResidualCount; ++r) {
-      if (mask & Bit(r)) onset = std::min(onset, f.last_rise[r]);
+      if (mask & Bit(r)) onset = std::min(onset, f.last_rise_s[r]);
     }
     e.onset_s = onset;
     e.message = "component flags of vehicle " + std::to_string(v) + " match " + e.component +
@@ -240,9 +302,11 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
 
 void TwoLevelIsolator::Step(double t_s, const std::vector<bool>& system_active,
                             std::vector<FdiEvent>* events) {
-  DetectLeaderCase(t_s, system_active);
-  ResolvePendings(t_s, events);
-  DiagnoseComponentOnly(t_s, events);
+  if (t_s != t_s_) Advance(t_s, true);
+  // Every time below is on the evidence clock; the events carry the frame's time.
+  DetectLeaderCase(tau_, system_active);
+  ResolvePendings(tau_, events);
+  DiagnoseComponentOnly(tau_, events);
 }
 
 }  // namespace fdi::decision

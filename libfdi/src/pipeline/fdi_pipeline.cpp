@@ -132,8 +132,10 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
   e_ = Eigen::VectorXd::Zero(n_);
   r_ = Eigen::VectorXd::Zero(channels);
   v_ref_ = o_.platoon.cruise_speed_m_s;
-  z_refused_at_.assign(n_ - 1, -1e300);
-  o_refused_at_.assign(n_, -1e300);
+  z_refused_.assign(n_ - 1, {});
+  withheld_from_.assign(channels, NAN);
+  withheld_at_s_.assign(channels, -1e300);
+  o_refused_.assign(n_, {});
   snapshot_.spacing_m.resize(n_ - 1);
   snapshot_.residual = Eigen::VectorXd::Constant(channels, NAN);
   snapshot_.statistic = snapshot_.residual;
@@ -175,7 +177,7 @@ void FdiPipeline::StepRoadside(const MonitorFrame& frame, std::vector<FdiEvent>*
     if (s == residual::DataStatus::kValid) {
       z_(j) = frame.roadside_gap_m[j];
     } else {
-      z_refused_at_[j] = frame.t_s;
+      z_refused_[j].Refuse(frame.t_s, o_.period_s);
     }
     if (s != reported_roadside_[j]) {
       events->push_back(decision::RoadsideDataChange(frame.t_s, j, ReasonOf(s)));
@@ -195,7 +197,7 @@ void FdiPipeline::StepComponentResiduals(const MonitorFrame& frame, std::vector<
         residual::DataStatus::kValid) {
       O_(i) = frame.samples[i].accel_m_s2;
     } else {
-      o_refused_at_[i] = frame.t_s;
+      o_refused_[i].Refuse(frame.t_s, o_.period_s);
     }
   }
 }
@@ -215,15 +217,23 @@ double FdiPipeline::StepBank(const MonitorFrame& frame) {
 }
 
 void FdiPipeline::StepSystemLevel(double t_s, bool warm, std::vector<FdiEvent>* events) {
-  double last_z_refusal = -1e300;
-  for (double tz : z_refused_at_) last_z_refusal = std::max(last_z_refusal, tz);
+  double last_z_refusal = -1e300;  // the latest HeldUntil of the spacings
+  for (const InputRefusals& z : z_refused_) {
+    last_z_refusal = std::max(last_z_refusal, z.HeldUntil(o_.input_hold_s));
+  }
   const bool estimate = t_s - first_t_s_ >= o_.noise_estimation_start_s && !warm;
   for (size_t j = 0; j < evaluators_.size(); ++j) {
     if (!evaluators_[j]) continue;
     decision::SystemResidualEvaluator& ev = *evaluators_[j];
     // No decision while an input of this residual was refused recently.
-    bool inputs_ok = t_s - last_z_refusal > o_.input_hold_s;
-    for (int i : ev.inputs()) inputs_ok = inputs_ok && t_s - o_refused_at_[i] > o_.input_hold_s;
+    bool inputs_ok = t_s > last_z_refusal;
+    for (int i : ev.inputs())
+      inputs_ok = inputs_ok && t_s > o_refused_[i].HeldUntil(o_.input_hold_s);
+    if (warm && !inputs_ok) {
+      if (withheld_at_s_[j] < t_s - 1.5 * o_.period_s)
+        withheld_from_[j] = isolator_.evidence_clock();
+      withheld_at_s_[j] = t_s;
+    }
     const auto& out = ev.Step(r_(j), O_, warm && inputs_ok, estimate);
     snapshot_.residual(j) = out.filtered;
     snapshot_.statistic(j) = out.statistic;
@@ -234,7 +244,11 @@ void FdiPipeline::StepSystemLevel(double t_s, bool warm, std::vector<FdiEvent>* 
     // r_j, the residual of follower j, watches spacing d_{j−1}.
     events->push_back(decision::SystemAlarmChange(
         t_s, raised, channel_name_[j], channel_vehicle_[j] - 1, out.statistic, out.threshold));
-    if (raised) isolator_.OnSystemRaised(static_cast<int>(j), t_s);
+    // Raised at its first decisions after they were withheld: it may have crossed at any time
+    // of the hold.
+    const bool after_hold = t_s - withheld_at_s_[j] <= o_.input_hold_s;
+    if (raised)
+      isolator_.OnSystemRaised(static_cast<int>(j), t_s, after_hold ? withheld_from_[j] : NAN);
   }
 }
 
@@ -248,11 +262,13 @@ void FdiPipeline::StepComponentFlags(double t_s, bool warm, std::vector<FdiEvent
       decision::PersistenceCheck& flag = flaggers_[i][r];
       ratio = res.present ? std::abs(res.value) / component_thresholds_[r] : NAN;
       if (res.present && res.updated && !warm) flag.Hold();
+      // Not updated: it could not respond now (R5 between fixes, R3/R4 for W after a gap).
+      if (res.present && !res.updated && warm) isolator_.OnComponentBlind(i, r, t_s);
       if (res.present && res.updated && warm) {
         const Transition tr = flag.Update(ratio > 1.0, ratio < o_.component_clear_fraction);
         if (tr != Transition::kNone) {
           const bool raised = tr == Transition::kRaised;
-          isolator_.OnComponentFlag(i, r, raised, t_s);
+          isolator_.OnComponentFlag(i, r, raised, t_s, res.value);
           events->push_back(decision::ComponentAlarmChange(t_s, raised, i,
                                                            residual::ComponentResidualName(r),
                                                            res.value, component_thresholds_[r]));
@@ -271,6 +287,9 @@ void FdiPipeline::Step(const MonitorFrame& frame, std::vector<FdiEvent>* events)
   // No decision before warmup_s of frames with data: the bank's and the filters' start
   // transients (before the first such frame first_t_s_ is NaN and nothing is warm).
   const bool warm = t - first_t_s_ >= o_.fdi.warmup_s;
+  bool observed = true;
+  for (const sim::SensorSample& s : frame.samples) observed = observed && HasReading(s);
+  isolator_.Advance(t, observed);
   StepRoadside(frame, events);
   StepComponentResiduals(frame, events);
   const double d_star = StepBank(frame);

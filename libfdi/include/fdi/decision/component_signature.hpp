@@ -18,4 +18,34 @@ constexpr std::optional<sim::Component> MatchSignature(ResidualMask flags) {
   return std::nullopt;
 }
 
+/// The match of DESIGN §6 when some residuals could not respond: `flags` raised, `blind` the
+/// residuals that were not updated at some time of the evidence window (an outage, a refused
+/// reading: R3/R4 start their window W afresh after one), `signs` the sign of each raised
+/// residual at its rise. A row matches when it holds every raised flag, the residuals of it
+/// that did not rise are transient ones (MonitoredSensorInfo::transient) that were blind, and
+/// the raised residuals' signs agree with its direction for one sign of the fault (a directional
+/// residual test: left and right encoders share R2 and R5, and differ in R2's sign against
+/// R5's). The sensor, if exactly one row matches.
+constexpr std::optional<sim::Component> MatchSignatureAcrossBlindness(
+    ResidualMask flags, ResidualMask blind, const residual::ResidualDirection& signs) {
+  std::optional<sim::Component> found;
+  int matches = 0;
+  for (const residual::MonitoredSensorInfo& row : residual::kMonitoredSensorTable) {
+    const ResidualMask missing = static_cast<ResidualMask>(row.signature & ~flags);
+    if (flags == 0 || (flags & ~row.signature) != 0) continue;
+    if ((missing & ~(row.transient & blind)) != 0) continue;
+    bool agrees[2] = {true, true};  // the sensor reading high, low
+    for (int r = 0; r < residual::kComponentResidualCount; ++r) {
+      if (!(flags & Bit(r)) || row.direction[r] == 0 || signs[r] == 0) continue;
+      agrees[0] = agrees[0] && signs[r] == row.direction[r];
+      agrees[1] = agrees[1] && signs[r] == -row.direction[r];
+    }
+    if (!agrees[0] && !agrees[1]) continue;
+    found = row.component;
+    ++matches;
+  }
+  if (matches != 1) return std::nullopt;
+  return found;
+}
+
 }  // namespace fdi::decision

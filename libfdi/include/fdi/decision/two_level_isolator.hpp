@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +25,10 @@ struct IsolatorOptions {
   /// A component-only signature (no system alarm) must hold this long before it is diagnosed,
   /// so that a signature still being completed (R5 after R2) is not reported half-way [s].
   double component_settle_s = 1.0;
+  /// An outage (a frame without some vehicle's data) stops the evidence clock for at most this
+  /// long: beyond it the silent vehicle is its own communication alarm, and the others'
+  /// decisions go on [s].
+  double max_outage_s = 10.0;
 };
 
 /// The two-level decision of DESIGN §6. A system alarm on r_j (the residual of follower j,
@@ -40,6 +45,14 @@ struct IsolatorOptions {
 /// signature of one of its own candidates (vehicle j or j−1, not the leader), is several faults
 /// at once, not the leader: each channel is resolved on its own (a monitor started
 /// mid-run sees every residual already in alarm cross its threshold at its first decision).
+///
+/// Outages: every duration above (the window, the decision wait, the settle) is measured on an
+/// evidence clock that runs only with frames carrying every vehicle's data (Advance). Evidence
+/// split by an outage — a component flag raised before it, the system alarm after — is one
+/// episode, and nothing is concluded while the data to conclude on is missing. The events carry
+/// the frames' own times. A signature one of whose transient residuals (R3/R4) was blind over
+/// the onset is matched without it, by direction (MatchSignatureAcrossBlindness), once the
+/// decision wait has passed without an exact match.
 class TwoLevelIsolator {
  public:
   /// @param channel_vehicle for each system channel, the vehicle it isolates (−1: infeasible).
@@ -47,8 +60,22 @@ class TwoLevelIsolator {
   TwoLevelIsolator(int vehicles, std::vector<int> channel_vehicle,
                    std::vector<std::string> channel_name, const IsolatorOptions& options);
 
-  void OnSystemRaised(int channel, double t_s);
-  void OnComponentFlag(int vehicle, int residual, bool active, double t_s);
+  /// The frame at t_s begins; `observed`: it carries every vehicle's data. Called before the
+  /// frame's OnSystemRaised/OnComponentFlag/Step; a caller that never calls it observes every
+  /// frame.
+  void Advance(double t_s, bool observed);
+  /// @param withheld_from the evidence clock when the channel's decisions began to be
+  ///        withheld (its inputs refused: an outage), if it was raised at its first decisions
+  ///        after them: it may have crossed its threshold at any time since, so the window is
+  ///        counted from there (NaN: raised now).
+  void OnSystemRaised(int channel, double t_s, double withheld_from = NAN);
+  /// The evidence clock now [s].
+  double evidence_clock() const { return tau_; }
+  /// @param value the filtered residual at the change (its sign is the fault's direction).
+  void OnComponentFlag(int vehicle, int residual, bool active, double t_s, double value = 0.0);
+  /// The residual of a present vehicle had no valid update at t_s (a refused reading, R3/R4's
+  /// window started afresh after an outage): it could not respond then.
+  void OnComponentBlind(int vehicle, int residual, double t_s);
   /// Resolves what can be resolved at t_s; appends diagnoses to `events`.
   void Step(double t_s, const std::vector<bool>& system_active, std::vector<FdiEvent>* events);
 
@@ -56,8 +83,12 @@ class TwoLevelIsolator {
 
  private:
   struct Pending {
-    double t_alarm = 0.0;
-    int channel = -1;  // −1 for the leader case
+    double t_alarm = 0.0;  // on the evidence clock: the decision wait counts from it
+    // The component flags raised within the window before this belong to it (t_alarm, or
+    // when the channel's decisions began to be withheld before it).
+    double evidence_from = 0.0;
+    double onset_s = 0.0;  // the frame time of the alarm
+    int channel = -1;      // −1 for the leader case
     int spacing = -1;
     std::array<int, 2> candidates{-1, -1};  // −1 where absent; the channel's own vehicle first
     bool provisional = false;  // the actuator conclusion was given; a match corrects it
@@ -68,7 +99,10 @@ class TwoLevelIsolator {
   };
   struct VehicleFlags {
     ResidualMask active = 0;
-    std::array<double, residual::kComponentResidualCount> last_rise;
+    std::array<double, residual::kComponentResidualCount> last_rise;    // evidence clock
+    std::array<double, residual::kComponentResidualCount> last_rise_s;  // frame time
+    std::array<double, residual::kComponentResidualCount> last_blind;   // evidence clock
+    residual::ResidualDirection rise_sign{};  // the sign of each residual at its last rise
     double last_change = -1e300;
     ResidualMask last_mask = 0;
     bool reported = false;  // a diagnosis (either level) named this vehicle in this episode
@@ -77,8 +111,10 @@ class TwoLevelIsolator {
 
   /// Flags raised at or after `since` (the window of DESIGN §6), active or not.
   ResidualMask FlagsRaisedSince(int vehicle, double since) const;
+  /// The residuals of `vehicle` that were blind at or after `since`.
+  ResidualMask BlindSince(int vehicle, double since) const;
   /// The pending of an alarm of `channel` raised at `t_alarm`.
-  Pending ChannelPending(int channel, double t_alarm) const;
+  Pending ChannelPending(int channel, double t_alarm, double onset_s, double evidence_from) const;
   /// Whether every feasible channel's last alarm has a matching signature on one of its
   /// candidates other than the leader (raised within the window before it, or since).
   bool EveryChannelExplainedByItsOwnCandidates() const;
@@ -101,11 +137,16 @@ class TwoLevelIsolator {
   IsolatorOptions o_;
   std::vector<Pending> pending_;
   std::vector<VehicleFlags> flags_;
-  std::vector<double> raised_at_;  // per channel, the last raise
+  std::vector<double> raised_at_;      // per channel, the last raise (evidence clock)
+  std::vector<double> raised_at_s_;    // the same in frame time
+  std::vector<double> evidence_from_;  // per channel, the last raise's Pending::evidence_from
+  double t_s_ = NAN;                   // the current frame's time
+  double tau_ = 0.0;                   // the evidence clock
+  double unobserved_s_ = 0.0;          // how long the current outage has lasted
   struct Given {
     int vehicle;
     std::string component;
-    double t_s;
+    double tau;
   };
   std::vector<Given> given_;  // system diagnoses of the last window: not repeated
 };

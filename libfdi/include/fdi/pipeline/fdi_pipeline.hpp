@@ -99,7 +99,22 @@ class FdiPipeline {
   // Inputs of the bank, with the last valid value substituted for a refused one.
   Eigen::VectorXd z_, O_, e_, r_;
   double v_ref_ = 0.0;
-  std::vector<double> z_refused_at_, o_refused_at_;
+  /// The refusals of one input of the bank: its last run of refused (or missing) readings.
+  /// The bank ran on the last valid value through the run, so its residual carries an error
+  /// that grows with the run's length: no decision on it until input_hold_s plus that length
+  /// after the run's end (an outage of g seconds holds the decisions g + input_hold_s).
+  struct InputRefusals {
+    double from_s = -1e300, at_s = -1e300;
+    void Refuse(double t_s, double period_s) {
+      if (t_s - at_s > 1.5 * period_s) from_s = t_s;
+      at_s = t_s;
+    }
+    double HeldUntil(double hold_s) const { return at_s + hold_s + (at_s - from_s); }
+  };
+  std::vector<InputRefusals> z_refused_, o_refused_;
+  /// Per channel: the evidence clock when its decisions began to be withheld, and the frame
+  /// time they last were (TwoLevelIsolator::OnSystemRaised's withheld_from).
+  std::vector<double> withheld_from_, withheld_at_s_;
   /// The time of the first frame with sample data (HasSampleData) [s]: the warm-up and the
   /// noise estimation count from it, so a pipeline started mid-run (a restarted monitor, a log
   /// cut anywhere) warms up as at t = 0, and frames of missing samples before (a restarted

@@ -55,22 +55,47 @@ inline constexpr std::array<ComponentResidualInfo, kComponentResidualCount>
         {kR6IrRear, "R6", "rear IR", "rear IR range − roadside spacing behind"},
     }};
 
+/// The sign of each residual's response to a sensor that reads high (+1, −1; 0: not in the
+/// signature), indexed like ComponentResidual. A sensor reading low flips every sign.
+using ResidualDirection = std::array<std::int8_t, kComponentResidualCount>;
+
 /// One row of kMonitoredSensorTable: a sensor the residuals use, and its fault signature
 /// (the residuals that respond to a fault of it, DESIGN §5's signature matrix). Every row
 /// differs, so every single sensor fault is isolable.
+///
+/// `transient`: the residuals of the signature that respond for about the window W after the
+/// onset only. R3/R4 compare a wheel speed's change over W with ∫a over W: a step in v̂_R or v̂_L
+/// (an encoder's gain or bias, a gyro bias through ±(d/2)·ω_gyro) is inside the window for W,
+/// then both sides change alike again. An accelerometer bias b grows ∫a by b·W for good: not
+/// transient. `direction`: the signs (ResidualDirection) from the residuals' definitions above;
+/// e.g. a right encoder reading high moves R2 = ω_L − ω_R + … down, R3 up, and R5 = GPS − v̂ down.
 struct MonitoredSensorInfo {
   sim::Component component;
   ResidualMask signature;
+  ResidualMask transient;
+  ResidualDirection direction;  //  R1  R2  R3  R4  R5  R6
 };
 
 inline constexpr std::array<MonitoredSensorInfo, 7> kMonitoredSensorTable = {{
-    {sim::Component::kIrFront, Bit(kR1IrFront)},
-    {sim::Component::kIrRear, Bit(kR6IrRear)},
-    {sim::Component::kEncoderLeft, Bit(kR2WheelGyro) | Bit(kR4LeftIncrement) | Bit(kR5Gps)},
-    {sim::Component::kEncoderRight, Bit(kR2WheelGyro) | Bit(kR3RightIncrement) | Bit(kR5Gps)},
-    {sim::Component::kGyro, Bit(kR2WheelGyro) | Bit(kR3RightIncrement) | Bit(kR4LeftIncrement)},
-    {sim::Component::kAccelerometer, Bit(kR3RightIncrement) | Bit(kR4LeftIncrement)},
-    {sim::Component::kGps, Bit(kR5Gps)},
+    {sim::Component::kIrFront, Bit(kR1IrFront), 0, {+1, 0, 0, 0, 0, 0}},
+    {sim::Component::kIrRear, Bit(kR6IrRear), 0, {0, 0, 0, 0, 0, +1}},
+    {sim::Component::kEncoderLeft,
+     Bit(kR2WheelGyro) | Bit(kR4LeftIncrement) | Bit(kR5Gps),
+     Bit(kR4LeftIncrement),
+     {0, +1, 0, +1, -1, 0}},
+    {sim::Component::kEncoderRight,
+     Bit(kR2WheelGyro) | Bit(kR3RightIncrement) | Bit(kR5Gps),
+     Bit(kR3RightIncrement),
+     {0, -1, +1, 0, -1, 0}},
+    {sim::Component::kGyro,
+     Bit(kR2WheelGyro) | Bit(kR3RightIncrement) | Bit(kR4LeftIncrement),
+     Bit(kR3RightIncrement) | Bit(kR4LeftIncrement),
+     {0, +1, -1, +1, 0, 0}},
+    {sim::Component::kAccelerometer,
+     Bit(kR3RightIncrement) | Bit(kR4LeftIncrement),
+     0,
+     {0, 0, -1, -1, 0, 0}},
+    {sim::Component::kGps, Bit(kR5Gps), 0, {0, 0, 0, 0, +1, 0}},
 }};
 inline constexpr int kMonitoredSensorCount = static_cast<int>(kMonitoredSensorTable.size());
 
