@@ -99,6 +99,9 @@ fdi_add_dds_test(run_lab_site run_lab_site_test.sh)
 foreach(loss 5 20 40)
   fdi_add_dds_test(lab_loss_${loss} lab_loss_test.sh ENV LAB_LOSS=${loss})
 endforeach()
+# Radio fades: everything into the monitor's host dropped 0.5 s every 2.5 s (1 s of paper C every
+# 5 s at time-scale 2): both diagnoses once the data is back, every communication alarm cleared.
+fdi_add_dds_test(lab_fades lab_fades_test.sh)
 # DDS Security: paper C in the lab with every service secure (run.sh --lab --secure).
 fdi_add_dds_test(run_lab_secure run_lab_test.sh ENV LAB_SECURE=1)
 # Bad security documents: every service exits 2 naming the file and the reason. Its processes
