@@ -10,18 +10,39 @@ namespace fdi::services {
 AlarmPublisher::AlarmPublisher(int platoon, std::string monitor_run, Sink sink)
     : platoon_(platoon), run_(std::move(monitor_run)), sink_(std::move(sink)) {}
 
+bool AlarmPublisher::Absent(const decision::FdiEvent& e, const std::function<bool(int)>& absent) {
+  return absent(e.vehicle) || (e.spacing >= 0 && (absent(e.spacing) || absent(e.spacing + 1)));
+}
+
 bool AlarmPublisher::PublishEvent(const decision::FdiEvent& e,
                                   const std::function<bool(int)>& absent,
                                   std::int64_t source_stamp_ns) {
-  bool suppress = absent(e.vehicle);
-  if (e.spacing >= 0 && (absent(e.spacing) || absent(e.spacing + 1))) suppress = true;
-  if (!decision::Raises(e.type) && !active(AlarmIdOf(platoon_, e))) suppress = true;
-  if (suppress) {
+  const bool away = Absent(e, absent);
+  if (away && decision::IsDiagnosis(e.type)) {
+    deferred_.push_back(e);
+    ++deferred_total_;
+    spdlog::info("diagnosis of vehicle {} ({}) deferred: its data is absent from this frame",
+                 e.vehicle, e.component);
+    return false;
+  }
+  if (away || (!decision::Raises(e.type) && !active(AlarmIdOf(platoon_, e)))) {
     ++suppressed_;
     return false;
   }
   Publish(e, source_stamp_ns);
   return true;
+}
+
+void AlarmPublisher::PublishDeferred(const std::function<bool(int)>& absent,
+                                     std::int64_t source_stamp_ns) {
+  for (std::size_t k = 0; k < deferred_.size();) {
+    if (Absent(deferred_[k], absent)) {
+      ++k;
+      continue;
+    }
+    Publish(deferred_[k], source_stamp_ns);
+    deferred_.erase(deferred_.begin() + static_cast<long>(k));
+  }
 }
 
 void AlarmPublisher::PublishCommunication(const decision::FdiEvent& e) { Publish(e, 0); }

@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "fdi/decision/fdi_event.hpp"
 #include "fdiPubSubTypes.h"
@@ -19,7 +20,10 @@ namespace fdi::services {
 ///    own communication alarm; a system event is suppressed when either vehicle of its spacing
 ///    is absent;
 ///  - a clearing change whose raise was not published is not published either.
-/// Diagnoses are latched: published once, never cleared. Communication changes are never
+/// Diagnoses are latched: published once, never cleared. A diagnosis is never dropped: one
+/// concluded while a vehicle it names is absent (concluded on evidence from before, e.g. while
+/// the vehicle is silent between two lost samples) waits, and is published at the first frame
+/// where they are present (PublishDeferred). Communication changes are never
 /// suppressed. No DDS: the changes go to a sink (the monitor's alarm writer).
 class AlarmPublisher {
  public:
@@ -31,6 +35,9 @@ class AlarmPublisher {
   /// @return whether it was published.
   bool PublishEvent(const decision::FdiEvent& e, const std::function<bool(int)>& absent,
                     std::int64_t source_stamp_ns);
+  /// The diagnoses deferred by PublishEvent whose vehicles are present now; once each.
+  void PublishDeferred(const std::function<bool(int)>& absent, std::int64_t source_stamp_ns);
+  std::uint64_t deferred() const { return deferred_total_; }
   /// A communication change (VehicleLiveness): always published.
   void PublishCommunication(const decision::FdiEvent& e);
 
@@ -48,7 +55,11 @@ class AlarmPublisher {
   Sink sink_;
   std::map<std::string, std::uint64_t> seq_;
   std::set<std::string> active_;
-  std::uint64_t published_ = 0, suppressed_ = 0;
+  /// Whether an event names a vehicle that is absent.
+  static bool Absent(const decision::FdiEvent& e, const std::function<bool(int)>& absent);
+
+  std::uint64_t published_ = 0, suppressed_ = 0, deferred_total_ = 0;
+  std::vector<decision::FdiEvent> deferred_;
   msg::Alarm alarm_;
 };
 

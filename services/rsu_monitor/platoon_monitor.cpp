@@ -305,6 +305,7 @@ void PlatoonMonitor::ProcessFrame(const PendingFrame& p, Clock::time_point now) 
   for (const decision::FdiEvent& e : events_) {
     publisher_->PublishEvent(e, absent, p.newest_stamp_ns);
   }
+  publisher_->PublishDeferred(absent, p.newest_stamp_ns);
 }
 
 void PlatoonMonitor::Step(Clock::time_point now) {

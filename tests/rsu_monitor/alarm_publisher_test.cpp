@@ -1,5 +1,6 @@
 // AlarmPublisher: ids and per-id sequence numbers, diagnoses latched, the alarms beside a
-// vehicle whose data is absent suppressed, and a clear whose raise was suppressed suppressed too.
+// vehicle whose data is absent suppressed, and a clear whose raise was suppressed suppressed too;
+// a diagnosis is never dropped: one concluded while its vehicle is absent waits for it.
 #include "alarm_publisher.hpp"
 
 #include <gtest/gtest.h>
@@ -75,6 +76,32 @@ TEST_F(AlarmPublisherTest, DiagnosesAreLatchedAndCommunicationIsNeverSuppressed)
   EXPECT_FALSE(p_.active("p0/communication/v1"));
   EXPECT_EQ(sent_.back().seq(), 2u);
   EXPECT_EQ(sent_.back().state(), msg::STATE_CLEARED);
+}
+
+TEST_F(AlarmPublisherTest, ADiagnosisOfAnAbsentVehicleWaitsForItAndIsPublishedOnce) {
+  decision::FdiEvent d;
+  d.type = EventType::kDiagnosis;
+  d.vehicle = 2;
+  d.spacing = 1;  // between vehicles 1 and 2
+  d.component = "encoder_right";
+  bool v1_absent = false, v2_absent = true;
+  auto absent = [&](int v) { return (v == 1 && v1_absent) || (v == 2 && v2_absent); };
+  EXPECT_FALSE(p_.PublishEvent(d, absent, 7));
+  EXPECT_TRUE(sent_.empty());
+  EXPECT_EQ(p_.suppressed(), 0u) << "deferred, not suppressed";
+  EXPECT_EQ(p_.deferred(), 1u);
+  p_.PublishDeferred(absent, 8);
+  EXPECT_TRUE(sent_.empty()) << "vehicle 2 still absent";
+  v2_absent = false, v1_absent = true;
+  p_.PublishDeferred(absent, 9);
+  EXPECT_TRUE(sent_.empty()) << "vehicle 1, on the other side of spacing d1, absent";
+  v1_absent = false;
+  p_.PublishDeferred(absent, 10);
+  ASSERT_EQ(sent_.size(), 1u);
+  EXPECT_EQ(sent_[0].alarm_id(), "p0/diagnosis/v2/encoder_right");
+  EXPECT_EQ(sent_[0].source_stamp_ns(), 10);
+  p_.PublishDeferred(absent, 11);
+  EXPECT_EQ(sent_.size(), 1u) << "published once";
 }
 
 }  // namespace
