@@ -24,3 +24,9 @@ target_link_libraries(fdi_lab_clock PRIVATE fdi_warnings)
 add_executable(netlab_clock netlab_clock_main.cpp)
 set_target_properties(netlab_clock PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(netlab_clock PRIVATE fdi_lab_clock CLI11::CLI11 fdi_warnings)
+
+# The Gilbert–Elliott loss model of the lab's channel stage (services/tools/netlab_delay.cpp,
+# deploy/netlab.sh impair --burst/--burst-packets/--ge).
+add_library(fdi_gilbert_elliott STATIC gilbert_elliott.cpp)
+target_include_directories(fdi_gilbert_elliott PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fdi_gilbert_elliott PUBLIC fdi::fdi PRIVATE fdi_warnings)

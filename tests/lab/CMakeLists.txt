@@ -1,3 +1,6 @@
 # deploy/netlab.sh clock's arithmetic (deploy/tools/lab_clock): the offset due at a time, and
 # libfaketime's spelling of it.
 fdi_add_test(lab_clock_test LIBS fdi_lab_clock)
+# The bursty loss of the lab's channel stage (deploy/tools/gilbert_elliott): mean loss and burst
+# length over many simulated packets, the seed, the refusals.
+fdi_add_test(gilbert_elliott_test LIBS fdi_gilbert_elliott)
