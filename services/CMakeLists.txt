@@ -127,11 +127,12 @@ fdi_add_service(dds_spy tools/dds_spy.cpp)
 fdi_add_service(platoon_publisher tools/platoon_publisher.cpp)
 # UDP loss and delay through the network lab (deploy/netlab.sh; its tests).
 fdi_add_service(netlab_probe tools/netlab_probe.cpp)
-# The lab's delay stage (no netem in this kernel): libnetfilter-queue, installed by setup.sh.
+# The lab's channel stage, its bursty loss and its delay (no netem in this kernel):
+# libnetfilter-queue, installed by setup.sh.
 pkg_check_modules(NFQUEUE IMPORTED_TARGET libnetfilter_queue)
 if(NFQUEUE_FOUND)
   fdi_add_service(netlab_delay tools/netlab_delay.cpp)
-  target_link_libraries(netlab_delay PRIVATE PkgConfig::NFQUEUE)
+  target_link_libraries(netlab_delay PRIVATE PkgConfig::NFQUEUE fdi_gilbert_elliott)
 else()
   message(WARNING "libnetfilter-queue not found: no netlab_delay (deploy/setup.sh installs it)")
 endif()

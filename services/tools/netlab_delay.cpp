@@ -1,8 +1,13 @@
-// netlab_delay: the lab's delay stage (deploy/netlab.sh impair HOST --delay MS [--jitter MS]).
-// This kernel has no netem, so packets are delayed in user space: an iptables NFQUEUE rule on a
-// host's INPUT hands each packet to this program, which holds it for delay ± jitter ms (uniform)
-// and then accepts it (libnetfilter-queue; the rule's --queue-bypass lets packets through when
-// no program listens). Runs until SIGINT/SIGTERM; one line on start, one on stop.
+// netlab_delay: the lab's channel stage (deploy/netlab.sh impair HOST --delay MS [--jitter MS],
+// --burst MS / --burst-packets N / --ge P,R). This kernel has no netem, so packets are delayed
+// (and lost in bursts) in user space: an iptables NFQUEUE rule on a host's INPUT hands each
+// packet to this program, which first asks its loss model, if it has one, whether the packet is
+// lost (a Gilbert–Elliott channel, deploy/tools/gilbert_elliott.hpp: then it is dropped at once),
+// then holds it for delay ± jitter ms (uniform) and accepts it (libnetfilter-queue; the rule's
+// --queue-bypass lets packets through when no program listens). Loss and delay are one program
+// because an accepted verdict leaves the iptables chain: a second NFQUEUE stage after it would
+// never see the packet. Runs until SIGINT/SIGTERM; one line on start, one on stop (with the
+// packets dropped and their bursts). --check only checks the options and prints the settings.
 #include <arpa/inet.h>
 #include <libnetfilter_queue/libnetfilter_queue.h>
 #include <linux/netfilter.h>
@@ -18,6 +23,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <queue>
 #include <random>
 #include <stdexcept>
@@ -27,6 +33,7 @@
 
 #include "fdi/cli/option_checks.hpp"
 #include "fdi/common/exit_status.hpp"
+#include "gilbert_elliott.hpp"
 
 namespace {
 
@@ -47,28 +54,99 @@ struct Stage {
   std::mt19937_64 rng;
   std::uniform_real_distribution<double> jitter;
   double delay_ms = 0.0;
+  std::optional<fdi::lab::GilbertElliott> loss;
   std::uint64_t packets = 0;
 };
+
+double SecondsNow() {
+  return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
 
 int OnPacket(nfq_q_handle*, nfgenmsg*, nfq_data* nfa, void* data) {
   auto* s = static_cast<Stage*>(data);
   const nfqnl_msg_packet_hdr* ph = nfq_get_msg_packet_hdr(nfa);
   if (ph == nullptr) return 0;
+  ++s->packets;
+  if (s->loss && s->loss->Lose(SecondsNow())) {
+    nfq_set_verdict(s->queue, ntohl(ph->packet_id), NF_DROP, 0, nullptr);
+    return 0;
+  }
   const double ms = std::max(0.0, s->delay_ms + s->jitter(s->rng));
   s->held.push({Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                    std::chrono::duration<double, std::milli>(ms)),
                 ntohl(ph->packet_id)});
-  ++s->packets;
   return 0;
 }
 
-int Run(int queue_num, double delay_ms, double jitter_ms, std::uint64_t seed) {
+// The loss model's options (--loss-model ge and its parameterisation).
+struct LossOptions {
+  std::string model = "none";
+  std::optional<double> loss_pct, burst_ms, burst_packets, ge_p, ge_r, ge_bad_loss, ge_good_loss;
+};
+
+// The channel of `o`, or none; fdi::InvalidArgument names a bad or missing option.
+std::optional<fdi::lab::GilbertElliottParams> LossModel(const LossOptions& o) {
+  const bool per_packet = o.ge_p || o.ge_r || o.ge_bad_loss || o.ge_good_loss;
+  const bool any = o.loss_pct || o.burst_ms || o.burst_packets || per_packet;
+  if (o.model == "none") {
+    if (any) throw fdi::InvalidArgument("the loss options need --loss-model ge");
+    return std::nullopt;
+  }
+  const int ways = (o.burst_ms ? 1 : 0) + (o.burst_packets ? 1 : 0) + (per_packet ? 1 : 0);
+  if (ways != 1) {
+    throw fdi::InvalidArgument(
+        "--loss-model ge takes one of: --loss PCT --burst-ms MS, --loss PCT --burst-packets N, "
+        "--ge-p P --ge-r R [--ge-bad-loss PCT] [--ge-good-loss PCT]");
+  }
+  if (per_packet) {
+    if (o.loss_pct) throw fdi::InvalidArgument("--loss goes with --burst-ms or --burst-packets");
+    if (!o.ge_p || !o.ge_r) throw fdi::InvalidArgument("--ge-p and --ge-r go together");
+    return fdi::lab::PerPacketChain(*o.ge_p, *o.ge_r, o.ge_bad_loss.value_or(100),
+                                    o.ge_good_loss.value_or(0));
+  }
+  if (!o.loss_pct) {
+    throw fdi::InvalidArgument(std::string(o.burst_ms ? "--burst-ms" : "--burst-packets") +
+                               " needs --loss PCT (the mean loss)");
+  }
+  if (o.burst_ms) return fdi::lab::BurstSecondsChain(*o.loss_pct, *o.burst_ms / 1e3);
+  return fdi::lab::BurstPacketsChain(*o.loss_pct, *o.burst_packets);
+}
+
+std::string Settings(int queue_num, double delay_ms, double jitter_ms,
+                     const std::optional<fdi::lab::GilbertElliottParams>& loss,
+                     std::uint64_t seed) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "queue %d, delay %.3f ms ± %.3f ms", queue_num, delay_ms,
+                jitter_ms);
+  std::string line = buffer;
+  if (loss) {
+    line +=
+        ", " + fdi::lab::Describe(*loss) + " (Gilbert-Elliott, seed " + std::to_string(seed) + ")";
+  }
+  return line;
+}
+
+int Run(int queue_num, double delay_ms, double jitter_ms, std::uint64_t seed,
+        const LossOptions& loss_options, bool check_only) {
   if (!(delay_ms >= 0.0) || !(jitter_ms >= 0.0)) {
     throw fdi::InvalidArgument("--delay and --jitter must be ≥ 0");
   }
+  const std::optional<fdi::lab::GilbertElliottParams> loss = LossModel(loss_options);
+  if (check_only) {
+    std::printf("netlab_delay: %s\n", Settings(queue_num, delay_ms, jitter_ms, loss, seed).c_str());
+    return fdi::kExitOk;
+  }
+  if (queue_num < 0) throw fdi::InvalidArgument("--queue is required");
   Stage s;
   s.delay_ms = delay_ms;
-  s.rng.seed(seed);
+  if (loss) {
+    s.loss.emplace(*loss, seed);
+    // The jitter draws from its own stream (the loss model's is `seed` itself).
+    std::seed_seq jitter_seed{seed, std::uint64_t{1}};
+    s.rng.seed(jitter_seed);
+  } else {
+    s.rng.seed(seed);
+  }
   s.jitter = std::uniform_real_distribution<double>(-jitter_ms, jitter_ms);
   nfq_handle* h = nfq_open();
   if (h == nullptr) throw std::runtime_error("nfq_open failed (needs root: CAP_NET_ADMIN)");
@@ -84,7 +162,7 @@ int Run(int queue_num, double delay_ms, double jitter_ms, std::uint64_t seed) {
   nfq_set_queue_maxlen(s.queue, 65536);
   const int fd = nfq_fd(h);
   std::vector<char> buf(1 << 16);
-  std::printf("netlab_delay: queue %d, delay %.3f ms ± %.3f ms\n", queue_num, delay_ms, jitter_ms);
+  std::printf("netlab_delay: %s\n", Settings(queue_num, delay_ms, jitter_ms, loss, seed).c_str());
   std::fflush(stdout);
   while (!g_stop.load()) {
     // Release what is due, then sleep until the next release or the next packet.
@@ -116,25 +194,51 @@ int Run(int queue_num, double delay_ms, double jitter_ms, std::uint64_t seed) {
   }
   nfq_destroy_queue(s.queue);
   nfq_close(h);
-  std::printf("netlab_delay: stopped after %llu packets\n",
+  std::printf("netlab_delay: stopped after %llu packets",
               static_cast<unsigned long long>(s.packets));
+  if (s.loss) {
+    const fdi::lab::LossCounts& c = s.loss->counts();
+    std::printf(", dropped %llu (%.2f %%) in %llu bursts (mean %.2f packets)",
+                static_cast<unsigned long long>(c.dropped),
+                c.packets > 0 ? 100.0 * static_cast<double>(c.dropped) / c.packets : 0.0,
+                static_cast<unsigned long long>(c.bursts),
+                c.bursts > 0 ? static_cast<double>(c.dropped) / c.bursts : 0.0);
+  }
+  std::printf("\n");
   return fdi::kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"netlab_delay: holds each packet of an NFQUEUE for delay ± jitter ms"};
-  int queue_num = 0;
+  CLI::App app{
+      "netlab_delay: drops the packets of an NFQUEUE its loss model loses, holds the others for "
+      "delay ± jitter ms"};
+  int queue_num = -1;
   double delay_ms = 0.0, jitter_ms = 0.0;
   std::uint64_t seed = 1;
-  app.add_option("--queue", queue_num, "NFQUEUE number")->required()->check(CLI::Range(0, 65535));
-  app.add_option("--delay", delay_ms, "mean delay [ms], at most 1e6")
-      ->required()
+  bool check_only = false;
+  LossOptions lo;
+  app.add_option("--queue", queue_num, "NFQUEUE number (required unless --check)")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--delay", delay_ms, "mean delay [ms] (default 0), at most 1e6")
       ->check(fdi::cli::FiniteRange(0.0, 1e6));
   app.add_option("--jitter", jitter_ms, "± uniform jitter [ms] (default 0), at most 1e6")
       ->check(fdi::cli::FiniteRange(0.0, 1e6));
-  app.add_option("--seed", seed, "seed of the jitter (default 1)")->check(fdi::cli::SeedValue());
+  app.add_option("--seed", seed, "seed of the loss model and the jitter (default 1)")
+      ->check(fdi::cli::SeedValue());
+  app.add_option("--loss-model", lo.model, "none (default) or ge (Gilbert-Elliott)")
+      ->check(CLI::IsMember({"none", "ge"}));
+  app.add_option("--loss", lo.loss_pct, "ge: mean loss [%], in (0, 100)");
+  app.add_option("--burst-ms", lo.burst_ms, "ge: mean burst (bad state) duration [ms], > 0");
+  app.add_option("--burst-packets", lo.burst_packets, "ge: mean burst length [packets], >= 1");
+  app.add_option("--ge-p", lo.ge_p, "ge per packet: P(good to bad) [%] (netem's p)");
+  app.add_option("--ge-r", lo.ge_r, "ge per packet: P(bad to good) [%] (netem's r), > 0");
+  app.add_option("--ge-bad-loss", lo.ge_bad_loss,
+                 "ge per packet: loss in the bad state [%] (default 100; netem's 1-h)");
+  app.add_option("--ge-good-loss", lo.ge_good_loss,
+                 "ge per packet: loss in the good state [%] (default 0; netem's 1-k)");
+  app.add_flag("--check", check_only, "check the options, print the settings and exit");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -143,6 +247,6 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   return fdi::RunReportingErrors(
-      [&] { return Run(queue_num, delay_ms, jitter_ms, seed); },
+      [&] { return Run(queue_num, delay_ms, jitter_ms, seed, lo, check_only); },
       [](const std::string& m) { std::fprintf(stderr, "netlab_delay: %s\n", m.c_str()); });
 }
