@@ -21,11 +21,21 @@
 #   deploy/netlab.sh hosts [--name NAME]         "HOST ADDRESS" per line
 #   deploy/netlab.sh exec [--name NAME] HOST CMD...   run CMD on HOST
 #   deploy/netlab.sh impair [--name NAME] HOST [--from SRC] [--loss PCT] [--delay MS [--jitter MS]] [--rate KBIT]
+#           [--loss PCT --burst MS | --loss PCT --burst-packets N | --ge P,R[,BADLOSS[,GOODLOSS]]] [--seed N]
 #       random loss of the packets into HOST (with --from: only those from host SRC, a pair of
 #       hosts); delay of each packet into HOST (from SRC) by MS ± JITTER ms
 #       (uniform; the netlab_delay stage of the build, found in $FDI_BIN or build/bin); a
 #       bandwidth cap of KBIT kbit/s on what reaches HOST (tc tbf, 200 ms queue; 0 removes it).
 #       Where the kernel has tc netem, a host's delay and cap are one netem qdisc instead.
+#       Bursty loss instead of random (Gilbert–Elliott, two states Good/Bad, in the same stage
+#       as the delay of HOST or of the pair, each kept when the other changes):
+#         --loss PCT --burst MS        PCT % lost in fades of MS ms on average (in time)
+#         --loss PCT --burst-packets N PCT % lost in bursts of N packets on average
+#         --ge P,R[,BADLOSS[,GOODLOSS]] per packet, in %: P(Good→Bad), P(Bad→Good), the loss
+#                in the Bad state (default 100) and in the Good state (default 0); netem's
+#                `loss gemodel p r 1-h 1-k` (BADLOSS is netem's 1-h, GOODLOSS its 1-k)
+#         --seed N    the model's seed (default: the stage's queue number + 1)
+#       A plain --loss PCT replaces a bursty loss of HOST (or the pair) and the other way round.
 #   deploy/netlab.sh cut [--name NAME] HOST | heal [--name NAME] [HOST]
 #       cut: HOST's link goes down; heal: back up, and every impairment and partition of HOST
 #       (or of every host) removed, its clock back to 0
@@ -253,7 +263,7 @@ cmd_down() {
 cmd_status() {
   lab_exists || { echo "netlab: no lab '$name'"; return 0; }
   echo "lab $name (owner $(cat "$(state)/owner" 2>/dev/null || echo none))$([ -f "$(state)/site" ] && echo ", site $(cat "$(state)/site")")$([ -f "$(state)/no_multicast" ] && echo ", multicast dropped")"
-  local h ip ns port link rules drops cap
+  local h ip ns port link rules drops cap ge
   while read -r h ip ns port; do
     link=$(in_ns "$ns" cat /sys/class/net/eth0/operstate 2>/dev/null || echo "?")
     rules=$(in_ns "$ns" iptables -S 2>/dev/null | grep -c "$RULE_TAG" || true)
@@ -262,6 +272,10 @@ cmd_status() {
     cap=$(in_ns "$(switch_ns)" tc qdisc show dev "$port" 2>/dev/null | grep -o 'rate [0-9A-Za-z]*' || true)
     printf '  %-10s %-15s link %-5s impairment rules %s%s%s %s\n' "$h" "$ip" "$link" "$rules" "$drops" \
       "${cap:+ bandwidth ${cap#rate }}" "$(clock_status "$h")"
+    # Its Gilbert–Elliott losses (the channel stages of the host and of its pairs).
+    for ge in "$(state)/ge_$h.conf" "$(state)/ge_${h}_from_"*.conf; do
+      if [ -f "$ge" ]; then echo "    $h $(sed -n 2p "$ge")"; fi
+    done
   done <"$(state)/hosts"
   echo "events: $(state)/events.log"
 }
@@ -282,7 +296,7 @@ stage_bin() {
   [ -n "$b" ] || die "no $1 program (build it: cmake --build build --target $1${2:+; $2})"
   echo "$b"
 }
-# The delay stage's binary.
+# The channel stage's binary (bursty loss and delay).
 delay_bin() { stage_bin netlab_delay "it needs libnetfilter-queue-dev, which deploy/setup.sh installs"; }
 
 # mcast_drops NS: "OUT IN", the packets the multicast drop rules of NS have dropped.
@@ -295,9 +309,10 @@ mcast_drops() {
   echo "${out[*]}"
 }
 
-# stop_delay STAGE: the delay stage HOST (every packet into HOST) or HOST_from_SRC (a pair).
+# stop_delay STAGE: the channel stage HOST (every packet into HOST) or HOST_from_SRC (a pair);
+# what its loss model dropped goes to the event log.
 stop_delay() {
-  local stage=$1 f p _i
+  local stage=$1 f p _i summary
   f="$(state)/delay_$stage.pid"
   [ -f "$f" ] || return 0
   p=$(cat "$f")
@@ -306,6 +321,9 @@ stop_delay() {
   for _i in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.05; done
   kill -KILL "$p" 2>/dev/null || true
   rm -f "$f"
+  summary=$(grep -o 'stopped after .*dropped.*' "$(state)/delay_$stage.log" 2>/dev/null || true)
+  [ -z "$summary" ] || log_event "stage: $stage ${summary#stopped after }"
+  return 0
 }
 
 # have_netem: whether this kernel has netem (tried once per lab, on a scratch namespace's lo).
@@ -353,23 +371,132 @@ set_shape() {
 }
 
 
+# The channel stage of a host (STAGE HOST) or a pair (STAGE HOST_from_SRC): one netlab_delay
+# process on the host's NFQUEUE, applying the stage's Gilbert–Elliott loss model, then its delay
+# (one program: a packet accepted by one NFQUEUE stage leaves the chain, so a second stage would
+# never see it). Its settings, each kept while the other changes:
+#   $(state)/delay_STAGE.conf  "DELAY JITTER" (ms), the delay when the stage does it (not netem)
+#   $(state)/ge_STAGE.conf     line 1 the loss model's options of netlab_delay, line 2 its
+#                              description for the event log and status
+# stage_queue HOST [SRC]: the stage's NFQUEUE number (per host 1000+idx, per pair
+# 2000+100·idx+srcidx, idx the host's port on the switch).
+port_idx() { awk -v h="$1" '$1 == h { sub(/^p/, "", $4); print $4 }' "$(state)/hosts"; }
+stage_queue() {
+  local idx
+  idx=$(port_idx "$1")
+  if [ -n "${2:-}" ]; then echo $((2000 + 100 * idx + $(port_idx "$2"))); else echo $((1000 + idx)); fi
+}
+
+# run_stage HOST [SRC]: (re)starts the channel stage of HOST (or of the pair SRC → HOST) from its
+# settings, or leaves it stopped when it has none.
+run_stage() {
+  local host=$1 from=${2:-} ns pair="all_" src=() stage=$1
+  ns=$(ns_of "$host")
+  if [ -n "$from" ]; then
+    pair="${from}_" stage="${host}_from_$from"
+    src=(-s "$(host_ip "$from")")
+  fi
+  stop_delay "$stage"
+  remove_rules "$ns" "$RULE_TAG-delay-$pair"
+  local dconf gconf
+  dconf="$(state)/delay_$stage.conf" gconf="$(state)/ge_$stage.conf"
+  [ -f "$dconf" ] || [ -f "$gconf" ] || return 0
+  local bin queue log at="" d=0 j=0 model=()
+  bin=$(delay_bin)
+  queue=$(stage_queue "$host" "$from")
+  [ -f "$dconf" ] && read -r d j <"$dconf"
+  # The loss model's options carry their seed; without one the stage's seed is queue + 1.
+  [ -f "$gconf" ] && read -ra model <"$gconf"
+  [[ " ${model[*]-} " == *" --seed "* ]] || model+=(--seed "$((queue + 1))")
+  if [ -n "$from" ]; then
+    # Before the host's own stage rule (a queued packet accepted leaves the chain), after the
+    # random loss rules (loss comes first).
+    at=$(($(in_ns "$ns" iptables -S INPUT | grep -cF -- "--comment $RULE_TAG-loss-" || true) + 1))
+  fi
+  log="$(state)/delay_$stage.log"
+  # Not through in_ns: a function in the background is a subshell, whose pid is not the
+  # stage's.
+  ip netns exec "$ns" setsid "$bin" --queue "$queue" --delay "$d" --jitter "$j" "${model[@]}" \
+    >"$log" 2>&1 </dev/null &
+  echo $! >"$(state)/delay_$stage.pid"
+  local _i
+  for _i in $(seq 50); do grep -q "netlab_delay: queue" "$log" && break; sleep 0.1; done
+  grep -q "netlab_delay: queue" "$log" || die "the channel stage of $stage did not start: $(cat "$log")"
+  if [ -n "$at" ]; then
+    in_ns "$ns" iptables -I INPUT "$at" -i eth0 "${src[@]}" -m comment --comment "$RULE_TAG-delay-$pair" \
+      -j NFQUEUE --queue-num "$queue" --queue-bypass
+  else
+    in_ns "$ns" iptables -A INPUT -i eth0 -m comment --comment "$RULE_TAG-delay-$pair" \
+      -j NFQUEUE --queue-num "$queue" --queue-bypass
+  fi
+}
+
+# ge_options LOSS BURST_MS BURST_PACKETS GE SEED: the loss model's options of netlab_delay
+# (words on one line, without the seed), after checking the shape of each value (bad usage otherwise; the
+# ranges are the stage's own --check, in check_ge).
+ge_options() {
+  local loss=$1 burst=$2 burst_packets=$3 ge=$4 seed=$5 n=0 v
+  [ -z "$burst" ] || n=$((n + 1))
+  [ -z "$burst_packets" ] || n=$((n + 1))
+  [ -z "$ge" ] || n=$((n + 1))
+  [ $n -le 1 ] || bad_usage "impair: one of --burst MS, --burst-packets N and --ge P,R[,BADLOSS[,GOODLOSS]]"
+  [ -z "$seed" ] || is_count "$seed" || bad_usage "impair: --seed must be a whole number ≥ 0, got '$seed'"
+  local out=(--loss-model ge)
+  if [ -n "$ge" ]; then
+    [ -z "$loss" ] || bad_usage "impair: --ge P,R[,BADLOSS[,GOODLOSS]] gives the loss itself: no --loss with it"
+    local fields names=(--ge-p --ge-r --ge-bad-loss --ge-good-loss) i=0
+    IFS=, read -ra fields <<<"$ge"
+    { [ ${#fields[@]} -ge 2 ] && [ ${#fields[@]} -le 4 ] && [[ $ge != *, ]]; } ||
+      bad_usage "impair: --ge takes P,R[,BADLOSS[,GOODLOSS]] (percentages), got '$ge'"
+    for v in "${fields[@]}"; do
+      is_number "$v" || bad_usage "impair: --ge takes P,R[,BADLOSS[,GOODLOSS]] (percentages), got '$ge'"
+      out+=("${names[$i]}" "$v")
+      i=$((i + 1))
+    done
+  else
+    [ -n "$loss" ] || bad_usage "impair: --burst MS and --burst-packets N need --loss PCT (the mean loss)"
+    is_number "$loss" || bad_usage "impair: --loss must be a percentage in 0..100, got '$loss'"
+    if [ -n "$burst" ]; then
+      is_number "$burst" || bad_usage "impair: --burst must be a number of ms > 0, got '$burst'"
+      out+=(--loss "$loss" --burst-ms "$burst")
+    else
+      is_number "$burst_packets" || bad_usage "impair: --burst-packets must be a number of packets ≥ 1, got '$burst_packets'"
+      out+=(--loss "$loss" --burst-packets "$burst_packets")
+    fi
+  fi
+  echo "${out[*]}"
+}
+
+# check_ge OPTIONS...: bad usage with the stage's reason unless netlab_delay takes the loss model.
+check_ge() {
+  local msg
+  msg=$("$(delay_bin)" --check "$@" 2>&1) || bad_usage "impair: ${msg#netlab_delay: }"
+}
+
 cmd_impair() {
   local host=$1
   shift
   require_host "$host"
-  local loss="" delay="" jitter=0 rate="" from=""
+  local loss="" delay="" jitter=0 rate="" from="" burst="" burst_packets="" ge="" seed=""
   while [ $# -gt 0 ]; do
     case $1 in
-      --from) from=$2; shift 2 ;;
-      --loss) loss=$2; shift 2 ;;
-      --delay) delay=$2; shift 2 ;;
-      --jitter) jitter=$2; shift 2 ;;
-      --rate) rate=$2; shift 2 ;;
-      *) bad_usage "impair: unknown option $1 (--from HOST, --loss PCT, --delay MS, --jitter MS, --rate KBIT)" ;;
+      --from) need "$@"; from=$2; shift 2 ;;
+      --loss) need "$@"; loss=$2; shift 2 ;;
+      --burst) need "$@"; burst=$2; shift 2 ;;
+      --burst-packets) need "$@"; burst_packets=$2; shift 2 ;;
+      --ge) need "$@"; ge=$2; shift 2 ;;
+      --seed) need "$@"; seed=$2; shift 2 ;;
+      --delay) need "$@"; delay=$2; shift 2 ;;
+      --jitter) need "$@"; jitter=$2; shift 2 ;;
+      --rate) need "$@"; rate=$2; shift 2 ;;
+      *) bad_usage "impair: unknown option $1 (--from HOST, --loss PCT [--burst MS | --burst-packets N], --ge P,R[,BADLOSS[,GOODLOSS]], --seed N, --delay MS, --jitter MS, --rate KBIT)" ;;
     esac
   done
-  [ -n "$loss" ] || [ -n "$delay" ] || [ -n "$rate" ] ||
-    bad_usage "impair: give --loss PCT, --delay MS and/or --rate KBIT"
+  [ -n "$loss$burst$burst_packets$ge" ] || [ -n "$delay" ] || [ -n "$rate" ] ||
+    bad_usage "impair: give --loss PCT (--burst MS, --burst-packets N), --ge P,R, --delay MS and/or --rate KBIT"
+  local bursty=0
+  [ -z "$burst$burst_packets$ge" ] || bursty=1
+  [ $bursty -eq 1 ] || [ -z "$seed" ] || bad_usage "impair: --seed N goes with --burst, --burst-packets or --ge"
   local ns
   ns=$(ns_of "$host")
   # --from SRC: only the packets from SRC's address (a pair of hosts); tags end in "_" so that
@@ -384,23 +511,53 @@ cmd_impair() {
     what="packets from $from"
     stage="${host}_from_$from"
   fi
-  if [ -n "$loss" ]; then
-    { is_number "$loss" && awk -v p="$loss" 'BEGIN { exit !(p <= 100) }'; } ||
-      bad_usage "impair: --loss must be a percentage in 0..100, got '$loss'"
-    # Replace an earlier loss rule of this host (or pair); first in the chain, before a delay stage.
-    remove_rules "$ns" "$RULE_TAG-loss-$pair"
-    if awk -v p="$loss" 'BEGIN { exit !(p > 0) }'; then
-      in_ns "$ns" iptables -I INPUT 1 -i eth0 "${src[@]+"${src[@]}"}" -m comment --comment "$RULE_TAG-loss-$pair" \
-        -m statistic --mode random --probability "$(awk -v p="$loss" 'BEGIN { printf "%.6f", p / 100 }')" -j DROP
-    fi
-    log_event "impair: $host loss ${loss}% of $what"
+  local ge_opts="" gconf restage=0 events=()
+  gconf="$(state)/ge_$stage.conf"
+  if [ $bursty -eq 1 ]; then
+    ge_opts=$(ge_options "$loss" "$burst" "$burst_packets" "$ge" "$seed")
+    # shellcheck disable=SC2086  # the options' words, split on purpose
+    check_ge $ge_opts
   fi
   if [ -n "$delay" ]; then
     is_number "$delay" || bad_usage "impair: --delay must be a number of ms ≥ 0, got '$delay'"
     is_number "$jitter" || bad_usage "impair: --jitter must be a number of ms ≥ 0, got '$jitter'"
-    stop_delay "$stage"
-    remove_rules "$ns" "$RULE_TAG-delay-$pair"
-    local on=1 via=netlab_delay
+  fi
+  if [ $bursty -eq 1 ]; then
+    # The Gilbert–Elliott model replaces the random loss rule of this host (or pair).
+    remove_rules "$ns" "$RULE_TAG-loss-$pair"
+    local s=${seed:-$(($(stage_queue "$host" "$from") + 1))} desc
+    if [ -n "$ge" ]; then
+      local f=() g
+      IFS=, read -ra f <<<"$ge"
+      g="p ${f[0]}%, r ${f[1]}%, loss in the bad state ${f[2]:-100}%, in the good state ${f[3]:-0}%"
+      desc="loss Gilbert–Elliott $g (seed $s) of $what"
+    elif [ -n "$burst" ]; then
+      desc="loss ${loss}% in bursts of $burst ms (Gilbert–Elliott, seed $s) of $what"
+    else
+      desc="loss ${loss}% in bursts of $burst_packets packets (Gilbert–Elliott, seed $s) of $what"
+    fi
+    printf '%s\n%s\n' "$ge_opts --seed $s" "$desc" >"$gconf"
+    restage=1
+    events+=("impair: $host $desc")
+  elif [ -n "$loss" ]; then
+    { is_number "$loss" && awk -v p="$loss" 'BEGIN { exit !(p <= 100) }'; } ||
+      bad_usage "impair: --loss must be a percentage in 0..100, got '$loss'"
+    # Replace an earlier loss of this host (or pair), random or bursty; first in the chain,
+    # before a delay stage.
+    remove_rules "$ns" "$RULE_TAG-loss-$pair"
+    if [ -f "$gconf" ]; then
+      rm -f "$gconf"
+      restage=1
+    fi
+    if awk -v p="$loss" 'BEGIN { exit !(p > 0) }'; then
+      in_ns "$ns" iptables -I INPUT 1 -i eth0 "${src[@]+"${src[@]}"}" -m comment --comment "$RULE_TAG-loss-$pair" \
+        -m statistic --mode random --probability "$(awk -v p="$loss" 'BEGIN { printf "%.6f", p / 100 }')" -j DROP
+    fi
+    events+=("impair: $host loss ${loss}% of $what")
+  fi
+  if [ -n "$delay" ]; then
+    local on=1 via=netlab_delay dconf
+    dconf="$(state)/delay_$stage.conf"
     awk -v d="$delay" -v j="$jitter" 'BEGIN { exit !(d > 0 || j > 0) }' || on=0
     if [ -z "$from" ] && have_netem; then
       # netem where the kernel has it (on the switch's port towards HOST).
@@ -408,36 +565,13 @@ cmd_impair() {
       shape_port "$host"
       on=0 via=netem
     fi
-    if [ $on -eq 1 ]; then
-      local bin queue idx log at=""
-      bin=$(delay_bin)
-      idx=$(awk -v h="$host" '$1 == h { sub(/^p/, "", $4); print $4 }' "$(state)/hosts")
-      queue=$((1000 + idx))
-      if [ -n "$from" ]; then
-        queue=$((2000 + 100 * idx + $(awk -v h="$from" '$1 == h { sub(/^p/, "", $4); print $4 }' "$(state)/hosts")))
-        # Before the host's own delay rule (a queued packet accepted leaves the chain), after
-        # the loss rules (loss comes first).
-        at=$(($(in_ns "$ns" iptables -S INPUT | grep -cF -- "--comment $RULE_TAG-loss-" || true) + 1))
-      fi
-      log="$(state)/delay_$stage.log"
-      # Not through in_ns: a function in the background is a subshell, whose pid is not the
-      # stage's.
-      ip netns exec "$ns" setsid "$bin" --queue "$queue" --delay "$delay" --jitter "$jitter" \
-        --seed "$((queue + 1))" >"$log" 2>&1 </dev/null &
-      echo $! >"$(state)/delay_$stage.pid"
-      local _i
-      for _i in $(seq 50); do grep -q "netlab_delay: queue" "$log" && break; sleep 0.1; done
-      grep -q "netlab_delay: queue" "$log" || die "the delay stage of $stage did not start: $(cat "$log")"
-      if [ -n "$at" ]; then
-        in_ns "$ns" iptables -I INPUT "$at" -i eth0 "${src[@]}" -m comment --comment "$RULE_TAG-delay-$pair" \
-          -j NFQUEUE --queue-num "$queue" --queue-bypass
-      else
-        in_ns "$ns" iptables -A INPUT -i eth0 -m comment --comment "$RULE_TAG-delay-$pair" \
-          -j NFQUEUE --queue-num "$queue" --queue-bypass
-      fi
-    fi
-    log_event "impair: $host delay ${delay} ms ± ${jitter} ms on $what ($via)"
+    if [ $on -eq 1 ]; then echo "$delay $jitter" >"$dconf"; else rm -f "$dconf"; fi
+    restage=1
+    events+=("impair: $host delay ${delay} ms ± ${jitter} ms on $what ($via)")
   fi
+  [ $restage -eq 0 ] || run_stage "$host" "$from"
+  local e
+  for e in "${events[@]+"${events[@]}"}"; do log_event "$e"; done
   if [ -n "$rate" ]; then
     is_count "$rate" || bad_usage "impair: --rate must be a whole number of kbit/s ≥ 0, got '$rate'"
     # A token bucket on the switch's port towards HOST (what reaches the host): packets beyond
@@ -477,6 +611,9 @@ heal_host() {
     f=${f##*/delay_}
     stop_delay "${f%.pid}"
   done
+  # The channel stages' settings (delay, Gilbert–Elliott loss) of HOST and of its pairs.
+  rm -f "$(state)/delay_$host.conf" "$(state)/ge_$host.conf" "$(state)/delay_${host}_from_"*.conf \
+    "$(state)/ge_${host}_from_"*.conf
   rm -f "$(state)/shape_$host"
   shape_port "$host"
   in_ns "$ns" ip link set eth0 up
@@ -704,7 +841,7 @@ case $verb in
   status) cmd_status ;;
   hosts) lab_exists || die "no lab '$name'"; awk '{print $1, $2}' "$(state)/hosts" ;;
   exec) [ $# -ge 1 ] || bad_usage "exec HOST CMD..."; cmd_exec "$@" ;;
-  impair) [ $# -ge 1 ] || bad_usage "impair HOST [--from SRC] [--loss PCT] [--delay MS [--jitter MS]] [--rate KBIT]"; require_tools; cmd_impair "$@" ;;
+  impair) [ $# -ge 1 ] || bad_usage "impair HOST [--from SRC] [--loss PCT [--burst MS | --burst-packets N] | --ge P,R[,BADLOSS[,GOODLOSS]]] [--seed N] [--delay MS [--jitter MS]] [--rate KBIT]"; require_tools; cmd_impair "$@" ;;
   cut) [ $# -eq 1 ] || bad_usage "cut HOST"; cmd_cut "$1" ;;
   heal) cmd_heal "$@" ;;
   partition) [ $# -eq 2 ] || bad_usage "partition HOST_A HOST_B"; cmd_partition "$1" "$2" ;;

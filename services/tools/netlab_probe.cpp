@@ -3,9 +3,13 @@
 // COUNT numbered datagrams at RATE per second, each stamped with CLOCK_MONOTONIC (the same
 // clock in every network namespace of one machine); `receive` counts them until COUNT arrived
 // or the timeout, and prints one line:
-//   received R of C, lost L (X %), one-way p50 P ms, p99 Q ms, throughput T kbit/s
+//   received R of C, lost L (X %), one-way p50 P ms, p99 Q ms, throughput T kbit/s, bursts K,
+//   mean burst M packets (D ms)
 // (T: the UDP payload bytes received × 8 over the time from the first to the last arrival;
-// `send --size B` pads each datagram to B bytes, to load a bandwidth cap).
+// `send --size B` pads each datagram to B bytes, to load a bandwidth cap. A burst is a run of
+// consecutive sequence numbers lost; its duration is its datagrams × the sending period around
+// it, from the send stamps of the datagrams received on either side: what a Gilbert–Elliott
+// loss of the lab, deploy/netlab.sh impair --burst/--burst-packets/--ge, is checked against).
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -32,6 +36,50 @@ struct Datagram {
   std::uint64_t seq;
   std::int64_t sent_ns;
 };
+
+struct LossRuns {
+  int bursts = 0;
+  double mean_packets = 0;
+  double mean_ms = 0;
+};
+
+// The runs of lost datagrams: `sent_ns[k]` is datagram k's send stamp, < 0 if it was lost.
+LossRuns RunsOfLoss(const std::vector<std::int64_t>& sent_ns) {
+  const int count = static_cast<int>(sent_ns.size());
+  int first = -1, last = -1;
+  for (int k = 0; k < count; ++k) {
+    if (sent_ns[k] < 0) continue;
+    if (first < 0) first = k;
+    last = k;
+  }
+  // The mean period, for a run with no datagram received on one side.
+  const double mean_period_ns =
+      last > first ? static_cast<double>(sent_ns[last] - sent_ns[first]) / (last - first) : 0.0;
+  LossRuns runs;
+  long long lost = 0;
+  double total_ns = 0;
+  for (int k = 0; k < count;) {
+    if (sent_ns[k] >= 0) {
+      ++k;
+      continue;
+    }
+    const int begin = k;
+    while (k < count && sent_ns[k] < 0) ++k;
+    const int n = k - begin, before = begin - 1, after = k;
+    const double period_ns =
+        before >= 0 && after < count
+            ? static_cast<double>(sent_ns[after] - sent_ns[before]) / (after - before)
+            : mean_period_ns;
+    ++runs.bursts;
+    lost += n;
+    total_ns += n * period_ns;
+  }
+  if (runs.bursts > 0) {
+    runs.mean_packets = static_cast<double>(lost) / runs.bursts;
+    runs.mean_ms = 1e-6 * total_ns / runs.bursts;
+  }
+  return runs;
+}
 
 std::int64_t NowNs() {
   timespec ts{};
@@ -92,7 +140,7 @@ int Receive(int port, int count, double timeout_s) {
   }
   timeval tv{0, 100000};
   setsockopt(s.fd(), SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  std::vector<char> seen(static_cast<std::size_t>(count), 0);
+  std::vector<std::int64_t> sent_ns(static_cast<std::size_t>(count), -1);  // -1: not (yet) seen
   std::vector<double> delay_ms;
   int received = 0;
   std::int64_t bytes = 0, first_ns = 0, last_ns = 0;
@@ -106,8 +154,10 @@ int Receive(int port, int count, double timeout_s) {
     if (n < static_cast<ssize_t>(sizeof(Datagram))) continue;
     Datagram d{};
     std::memcpy(&d, buffer.data(), sizeof d);
-    if (d.seq >= static_cast<std::uint64_t>(count) || seen[d.seq]) continue;
-    seen[d.seq] = 1;
+    if (d.seq >= static_cast<std::uint64_t>(count) || sent_ns[d.seq] >= 0 || d.sent_ns < 0) {
+      continue;
+    }
+    sent_ns[d.seq] = d.sent_ns;
     ++received;
     const std::int64_t now = NowNs();
     if (received == 1) first_ns = now;
@@ -126,10 +176,12 @@ int Receive(int port, int count, double timeout_s) {
   const double window_s = 1e-9 * static_cast<double>(last_ns - first_ns);
   const double kbit_s =
       window_s > 0.0 ? 8e-3 * static_cast<double>(bytes - bytes / received) / window_s : 0.0;
+  const LossRuns runs = RunsOfLoss(sent_ns);
   std::printf(
       "received %d of %d, lost %d (%.2f %%), one-way p50 %.3f ms, p99 %.3f ms, throughput %.0f "
-      "kbit/s\n",
-      received, count, lost, 100.0 * lost / count, q(0.5), q(0.99), kbit_s);
+      "kbit/s, bursts %d, mean burst %.2f packets (%.2f ms)\n",
+      received, count, lost, 100.0 * lost / count, q(0.5), q(0.99), kbit_s, runs.bursts,
+      runs.mean_packets, runs.mean_ms);
   return fdi::kExitOk;
 }
 
