@@ -309,6 +309,14 @@ mcast_drops() {
   echo "${out[*]}"
 }
 
+# running PID: the process exists and has not exited (a zombie has).
+running() {
+  local st
+  # The state follows the command's name in parentheses (which may hold spaces).
+  st=$(sed -E 's/.*\) ([A-Za-z]).*/\1/' "/proc/$1/stat" 2>/dev/null) || return 1
+  [ -n "$st" ] && [ "$st" != Z ] && [ "$st" != X ]
+}
+
 # stop_delay STAGE: the channel stage HOST (every packet into HOST) or HOST_from_SRC (a pair);
 # what its loss model dropped goes to the event log.
 stop_delay() {
@@ -317,8 +325,9 @@ stop_delay() {
   [ -f "$f" ] || return 0
   p=$(cat "$f")
   kill -TERM "$p" 2>/dev/null || true
-  # Its queue is free only once it has gone.
-  for _i in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.05; done
+  # Its queue is free only once it has gone (exited: a zombie holds no queue, and its reaper,
+  # not us, since the netlab.sh that started it has gone, may take a second to reap it).
+  for _i in $(seq 50); do running "$p" || break; sleep 0.05; done
   kill -KILL "$p" 2>/dev/null || true
   rm -f "$f"
   summary=$(grep -o 'stopped after .*dropped.*' "$(state)/delay_$stage.log" 2>/dev/null || true)
