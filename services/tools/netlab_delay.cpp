@@ -116,9 +116,9 @@ std::string Settings(int queue_num, double delay_ms, double jitter_ms,
                      const std::optional<fdi::lab::GilbertElliottParams>& loss,
                      std::uint64_t seed) {
   char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "queue %d, delay %.3f ms ± %.3f ms", queue_num, delay_ms,
-                jitter_ms);
-  std::string line = buffer;
+  std::snprintf(buffer, sizeof buffer, "delay %.3f ms ± %.3f ms", delay_ms, jitter_ms);
+  // --check has no queue.
+  std::string line = (queue_num >= 0 ? "queue " + std::to_string(queue_num) + ", " : "") + buffer;
   if (loss) {
     line +=
         ", " + fdi::lab::Describe(*loss) + " (Gilbert-Elliott, seed " + std::to_string(seed) + ")";
