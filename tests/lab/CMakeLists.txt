@@ -4,3 +4,6 @@ fdi_add_test(lab_clock_test LIBS fdi_lab_clock)
 # The bursty loss of the lab's channel stage (deploy/tools/gilbert_elliott): mean loss and burst
 # length over many simulated packets, the seed, the refusals.
 fdi_add_test(gilbert_elliott_test LIBS fdi_gilbert_elliott)
+# The distance-driven radio channel (deploy/tools/radio_channel): path loss, BER/PER, retries,
+# shadowing.
+fdi_add_test(radio_channel_test LIBS fdi_radio_channel)
