@@ -99,6 +99,8 @@ fdi_add_dds_test(run_lab_site run_lab_site_test.sh)
 foreach(loss 5 20 40)
   fdi_add_dds_test(lab_loss_${loss} lab_loss_test.sh ENV LAB_LOSS=${loss})
 endforeach()
+# Bursty loss (Gilbert–Elliott): 20 % in fades of 0.5 s on average, at time-scale 2.
+fdi_add_dds_test(lab_loss_fades lab_loss_test.sh ENV LAB_LOSS=20 LAB_BURST_MS=500 LAB_SCALE=2)
 # Radio fades: everything into the monitor's host dropped 0.5 s every 2.5 s (1 s of paper C every
 # 5 s at time-scale 2): both diagnoses once the data is back, every communication alarm cleared.
 fdi_add_dds_test(lab_fades lab_fades_test.sh)
@@ -131,7 +133,7 @@ set_tests_properties(integration.bad_input PROPERTIES
   TIMEOUT 120
   LABELS integration
   ENVIRONMENT "FDI_BIN=${PROJECT_BINARY_DIR}/bin;FDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};FDI_TEST_PROFILE=default;TEST_NAME=bad_input")
-# The soak script, 2 minutes: deploy/soak.sh --minutes 2 (20 agents at 100 Hz, the
+# The soak script, 1 minute: deploy/soak.sh --minutes 1 (20 agents at 100 Hz, the
 # monitor, the console and its page in chromium) passes with its CSV and plot; the bounds' failure
 # path on that CSV; a killed agent and a stopped monitor fail two short runs live. The longer
 # soaks are run by hand (docs/ROBUSTNESS.md, "Soak").

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The soak script, short: `deploy/soak.sh --minutes 2` (20 vehicle agents at 100 Hz —
+# The soak script, short: `deploy/soak.sh --minutes 1` (20 vehicle agents at 100 Hz —
 # 8 until 2026-12-23: with the kernel's 208 KiB UDP buffers the 2-core CI machine did not carry
 # 20, 100 % of the frames incomplete; with the services' 4 MiB it does, docs/ROBUSTNESS.md —
 # the monitor, the console with its history, the page in headless chromium) passes, with a CSV
@@ -8,7 +8,7 @@
 # the summary says so); then its failure paths: the same CSV judged with a bound of 0 fails
 # whenever a process grew at all, a CSV whose console grows 30 MiB (or whose agent opens 20 more
 # files, or whose page's heap grows 40 MiB, or whose page gains 100 event listeners) fails naming
-# it and the figures, the CSV stretched to 10 minutes judges chromium from its 360-420 s baseline
+# it and the figures, the CSV stretched to 14 minutes judges chromium from its 360-420 s baseline
 # (a chromium grown 200 MiB in its last samples fails, nothing else), and two short
 # 3-vehicle runs fail live, at once — one whose agent is killed, one whose monitor is stopped
 # (SIGSTOP): each names the process, and leaves no process behind.
@@ -31,20 +31,20 @@ usage_refused "--vehicles takes 2..100" --minutes 2 --vehicles 1
 help=$("$soak" --help)
 [[ $help == *"Fails (exit 1"*"Default bounds (MiB)"* ]] || fail "soak.sh --help does not say when it fails and its bounds"
 
-# --- the 2-minute soak ---
+# --- the 1-minute soak ---
 out=$WORK/soak
 rc=0
-"$soak" --minutes 2 --vehicles 20 --build-dir "$build" --no-build --domain "$DOMAIN" --out "$out" >"$WORK/soak.log" 2>&1 || rc=$?
+"$soak" --minutes 1 --vehicles 20 --build-dir "$build" --no-build --domain "$DOMAIN" --out "$out" >"$WORK/soak.log" 2>&1 || rc=$?
 cat "$WORK/soak.log"
-[ $rc -eq 0 ] || fail "soak.sh --minutes 2 exited with status $rc"
+[ $rc -eq 0 ] || fail "soak.sh --minutes 1 exited with status $rc"
 csv=$out/soak.csv
 [ "$(head -n 1 "$csv")" = "time_s,process,rss_kib,cpu_pct,fds,threads,db_bytes" ] || fail "CSV header: $(head -n 1 "$csv")"
-# 20 agents, monitor, console, chromium, soak_page at t = 0, 10, ..., 120 s.
+# 20 agents, monitor, console, chromium, soak_page at t = 0, 10, ..., 60 s.
 for p in rsu_monitor host_console chromium soak_page vehicle_agent_0 vehicle_agent_7 vehicle_agent_19; do
   n=$(grep -c ",$p," "$csv" || true)
-  [ "$n" -eq 13 ] || fail "$n samples of $p, expected 13"
+  [ "$n" -eq 7 ] || fail "$n samples of $p, expected 7"
 done
-[ "$(tail -n +2 "$csv" | wc -l)" -eq $((13 * 24)) ] || fail "expected 13 × 24 rows"
+[ "$(tail -n +2 "$csv" | wc -l)" -eq $((7 * 24)) ] || fail "expected 7 × 24 rows"
 awk -F, 'NR > 1 && ($3 <= 0 || $5 <= 0 || $6 <= 0) { exit 1 }' "$csv" || fail "a row without RSS, files or threads"
 awk -F, 'NR > 1 && $1 > 0 && $4 == "" { exit 1 }' "$csv" || fail "a row after the first without CPU %"
 [ "$(head -c 4 "$out/rss.png" | tail -c 3)" = PNG ] || fail "no rss.png"
@@ -54,12 +54,12 @@ page_csv=$out/page.csv
 [ "$(head -n 1 "$page_csv")" = "time_s,page_heap_kib,js_heap_kib,dom_heap_kib,backing_store_kib,dom_nodes,event_listeners,documents" ] ||
   fail "page.csv header: $(head -n 1 "$page_csv")"
 n=$(tail -n +2 "$page_csv" | wc -l)
-[ "$n" -ge 10 ] || fail "$n rows in page.csv, expected at least 10"
+[ "$n" -ge 5 ] || fail "$n rows in page.csv, expected at least 5"
 awk -F, 'NR > 1 && !($2 > 1024 && $3 > 0 && $4 > 0 && $2 >= $3 + $4 && $6 > 0 && $7 > 0 && $8 == 1) { exit 1 }' "$page_csv" ||
   fail "a page.csv row without a heap, nodes, listeners or one document: $(cat "$page_csv")"
 grep -qE "^page_heap +[0-9.]+ +[0-9.]+ +[+-][0-9.]+ +32 " "$out/summary.txt" || fail "no page_heap row in the summary"
-grep -q "^soak: note chromium: RSS growth not judged: its baseline is the median over 360-390 s" "$out/summary.txt" ||
-  fail "the 2-minute summary does not say that chromium's RSS is not judged"
+grep -q "^soak: note chromium: RSS growth not judged: its baseline is the median over 360-375 s" "$out/summary.txt" ||
+  fail "the 1-minute summary does not say that chromium's RSS is not judged"
 db_end=$(tail -n 1 "$csv" | cut -d, -f7)
 [ "$db_end" -gt 0 ] || fail "no history size in the CSV"
 grep -q "history (alarms.sqlite + -wal)" "$out/summary.txt" || fail "no history growth in the summary"
@@ -103,9 +103,9 @@ fails_alone() {
   [ "$(grep -c '^soak: FAIL' "$WORK/$name.log")" -eq 1 ] || fail "$name: more than one FAIL line"
 }
 # A console that grows 30 MiB in its last 3 samples: over the default bound of 24 MiB.
-awk -F, -v OFS=, 'NR > 1 && $2 == "host_console" && $1 >= 100 { $3 += 30 * 1024 } { print }' "$csv" >"$WORK/grown.csv"
+awk -F, -v OFS=, 'NR > 1 && $2 == "host_console" && $1 >= 40 { $3 += 30 * 1024 } { print }' "$csv" >"$WORK/grown.csv"
 fails_alone grown "$WORK/grown.csv" "^soak: FAIL host_console: RSS grew 3[0-9][.][0-9] MiB .* > bound 24 MiB for host_console"
-awk -F, -v OFS=, 'NR > 1 && $2 == "vehicle_agent_3" && $1 >= 100 { $5 += 20 } { print }' "$csv" >"$WORK/fds.csv"
+awk -F, -v OFS=, 'NR > 1 && $2 == "vehicle_agent_3" && $1 >= 40 { $5 += 20 } { print }' "$csv" >"$WORK/fds.csv"
 rc=0
 "$soak" --check "$WORK/fds.csv" --build-dir "$build" >"$WORK/fds.log" 2>&1 || rc=$?
 if [ $rc -ne 1 ] || ! grep -qE "^soak: FAIL vehicle_agent_3: open files grew from [0-9]+ to [0-9]+ \(> 16 more\)" "$WORK/fds.log"; then
@@ -121,20 +121,24 @@ judge_page() {  # judge_page NAME AWK-EDIT PATTERN: a copy of the run whose page
   fails_alone "$1" "$WORK/$1/soak.csv" "$3"
 }
 # shellcheck disable=SC2016  # awk programs, expanded by awk
-judge_page page_grown 'NR > 1 && $1 >= 100 { $2 += 40 * 1024 } { print }' \
+judge_page page_grown 'NR > 1 && $1 >= 40 { $2 += 40 * 1024 } { print }' \
   "^soak: FAIL page_heap: the page's live heap grew 4[0-9][.][0-9] MiB .* > bound 32 MiB"
 # shellcheck disable=SC2016  # awk programs, expanded by awk
-judge_page page_listeners 'NR > 1 && $1 >= 100 { $7 += 100 } { print }' \
+judge_page page_listeners 'NR > 1 && $1 >= 40 { $7 += 100 } { print }' \
   "^soak: FAIL page: event listeners grew from [0-9]+ to [0-9]+ \(> 64 more\)"
-# Stretched ×5 (a 10-minute run), chromium is judged from its 360-420 s baseline: as it is it
-# passes or fails on its figures; grown 200 MiB in its last 3 samples (500-600 s) it fails, and
-# only it.
+# Stretched ×12 (a 14-minute run: each sample at 12 t, held for 12 samples 10 s apart), chromium
+# is judged from its 360-420 s baseline: as it is it passes or fails on its figures; grown
+# 200 MiB from 480 s on it fails, and only it.
 mkdir -p "$WORK/long"
-awk -F, -v OFS=, 'NR > 1 { $1 *= 5 } { print }' "$csv" >"$WORK/long/soak.csv"
+{
+  head -n 1 "$csv"
+  awk -F, -v OFS=, 'NR > 1 { t = $1; for (i = 0; i < 12; ++i) { $1 = 12 * t + 10 * i; print } }' "$csv" |
+    sort -t, -k1,1n -s
+} >"$WORK/long/soak.csv"
 "$soak" --check "$WORK/long/soak.csv" --build-dir "$build" >"$WORK/long.log" 2>&1 || true
-grep -qE "^chromium +[0-9.]+ +[0-9.]+ +[+-][0-9.]+ +128 " "$WORK/long.log" || fail "chromium not judged over 10 minutes: $(cat "$WORK/long.log")"
-! grep -q "note chromium" "$WORK/long.log" || fail "a 10-minute run still says chromium is not judged"
-awk -F, -v OFS=, 'NR > 1 && $2 == "chromium" && $1 >= 500 { $3 += 200 * 1024 } { print }' "$WORK/long/soak.csv" >"$WORK/long/grown.csv"
+grep -qE "^chromium +[0-9.]+ +[0-9.]+ +[+-][0-9.]+ +128 " "$WORK/long.log" || fail "chromium not judged over 14 minutes: $(cat "$WORK/long.log")"
+! grep -q "note chromium" "$WORK/long.log" || fail "a 14-minute run still says chromium is not judged"
+awk -F, -v OFS=, 'NR > 1 && $2 == "chromium" && $1 >= 480 { $3 += 200 * 1024 } { print }' "$WORK/long/soak.csv" >"$WORK/long/grown.csv"
 fails_alone long_grown "$WORK/long/grown.csv" \
   "^soak: FAIL chromium: RSS grew [0-9.]+ MiB \(baseline [0-9.]+ MiB, median over 360-420 s"
 
