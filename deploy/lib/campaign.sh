@@ -10,6 +10,8 @@
 #   --seeds LIST         noise seeds, default: the scenario's own (e.g. 1,2,3)
 #   --loss LIST          % random loss into the impaired host, default 0,5,20,40
 #   --delay LIST         ms delay into the impaired host, default 0,20,100 (grid with --loss)
+#   --burst LIST         ms mean fade of the loss (Gilbert–Elliott, netlab.sh impair --burst;
+#                        0: independent loss per packet), default 0: a dimension of the grid
 #   --impair HOST        the host the grid impairs: monitor (default), console, agent<i>
 #   --jitter MS          ± ms on every delay but 0, default 5
 #   --clock-offset LIST  ms of the wall clock of the --clock-host (netlab.sh clock, set before
@@ -62,6 +64,7 @@ qos_variant=""
 impair_host=monitor
 clock_offsets=0
 clock_host=monitor
+bursts=0
 
 # shellcheck source=script.sh
 . "$top/deploy/lib/script.sh"
@@ -79,6 +82,7 @@ while [ $# -gt 0 ]; do
     --seeds) seeds=$2; shift 2 ;;
     --loss) losses=$2; shift 2 ;;
     --delay) delays=$2; shift 2 ;;
+    --burst) bursts=${2:-0}; shift 2 ;;
     --jitter) jitter=$2; shift 2 ;;
     --cut) cuts=$2; shift 2 ;;
     --cut-at) cut_at=$2; shift 2 ;;
@@ -96,7 +100,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -f "$scenario" ] || bad_usage "--scenario: no file '$scenario'"
-for v in "$losses" "$delays" "$cuts" "$seeds"; do is_list "$v" || bad_usage "not a list of numbers: '$v'"; done
+for v in "$losses" "$delays" "$cuts" "$seeds" "$bursts"; do is_list "$v" || bad_usage "not a list of numbers: '$v'"; done
 is_signed_list "$clock_offsets" || bad_usage "--clock-offset: not a list of numbers of ms: '$clock_offsets'"
 for v in ${clock_offsets//,/ }; do
   awk -v x="$v" 'BEGIN { exit !(x <= 86400000 && -x <= 86400000) }' ||
@@ -121,18 +125,24 @@ last=$((n - 1))
 run_args=(--scenario "$scenario" ${duration:+--duration "$duration"})
 IFS=, read -r -a seed_list <<<"${seeds:-default}"
 
-# The runs: "KIND VALUE LOSS DELAY SEED CLOCK_MS" per line (KIND grid, cut or partition).
+# The runs: "KIND VALUE LOSS DELAY SEED CLOCK_MS BURST_MS" per line (KIND grid, cut or
+# partition).
 plan=()
 IFS=, read -r -a clocks <<<"$clock_offsets"
+IFS=, read -r -a burst_list <<<"$bursts"
 for seed in "${seed_list[@]}"; do
   IFS=, read -r -a ls <<<"$losses"
   IFS=, read -r -a ds <<<"$delays"
   for l in "${ls[@]}"; do for d in "${ds[@]}"; do for c in "${clocks[@]}"; do
-    plan+=("grid - $l $d $seed $c")
+    for b in "${burst_list[@]}"; do
+      # Bursts of no loss are the same run as without bursts: once.
+      [ "$l" = 0 ] && [ "$b" != "${burst_list[0]}" ] && continue
+      plan+=("grid - $l $d $seed $c $([ "$l" = 0 ] && echo 0 || echo "$b")")
+    done
   done; done; done
   IFS=, read -r -a cs <<<"$cuts"
-  for c in "${cs[@]}"; do plan+=("cut $c 0 0 $seed 0"); done
-  [ "$partition_s" != 0 ] && plan+=("partition $partition_s 0 0 $seed 0")
+  for c in "${cs[@]}"; do plan+=("cut $c 0 0 $seed 0 0"); done
+  [ "$partition_s" != 0 ] && plan+=("partition $partition_s 0 0 $seed 0 0")
 done
 [ ${#plan[@]} -gt 0 ] || bad_usage "nothing to run"
 
@@ -172,12 +182,14 @@ reference() {
 json_num() { sed -nE "s/.*\"$1\":(-?[0-9.e+-]+).*/\1/p"; }
 json_str() { sed -nE "s/.*\"$1\":\"([^\"]*)\".*/\1/p"; }
 
-# run_one INDEX KIND VALUE LOSS DELAY SEED CLOCK_MS: one run; appends its row to results.tsv.
+# run_one INDEX KIND VALUE LOSS DELAY SEED CLOCK_MS BURST_MS: one run; appends its row to
+# results.tsv.
 run_one() {
-  local k=$1 kind=$2 value=$3 loss=$4 delay=$5 seed=$6 clock=$7 dir clock_on=0
+  local k=$1 kind=$2 value=$3 loss=$4 delay=$5 seed=$6 clock=$7 burst=$8 dir clock_on=0
   awk -v c="$clock" 'BEGIN { exit !(c != 0) }' && clock_on=1
   dir=$out/runs/$(printf %02d "$k")-$kind-$value-l$loss-d$delay-s$seed
   [ $clock_on -eq 1 ] && dir+="-c$clock"
+  [ "$burst" != 0 ] && dir+="-b$burst"
   mkdir -p "$dir"
   reference "$seed"
   local seed_arg=()
@@ -215,6 +227,9 @@ run_one() {
     grid)
       local args=()
       [ "$loss" != 0 ] && args+=(--loss "$loss")
+      # Bursty loss: the fades' random draws seeded with the run's noise seed.
+      [ "$loss" != 0 ] && [ "$burst" != 0 ] &&
+        args+=(--burst "$burst" --seed "$([ "$seed" = default ] && echo 1 || echo "$seed")")
       [ "$delay" != 0 ] && args+=(--delay "$delay" --jitter "$jitter")
       if [ ${#args[@]} -gt 0 ]; then
         "$netlab" impair --name "$lab" "$impair_host" "${args[@]}" >>"$out/netlab.log" 2>&1 ||
@@ -260,12 +275,14 @@ run_one() {
   stop_processes "${pids[@]}"
   pids=()
   "$bin/host_console" history --db "$dir/alarms.sqlite" --json >"$dir/history.jsonl" 2>/dev/null || true
-  row "$kind" "$value" "$loss" "$delay" "$seed" "$dir" "$epoch" "${published:-0}" "$stored" "$clock" >>"$out/results.tsv"
+  row "$kind" "$value" "$loss" "$delay" "$seed" "$dir" "$epoch" "${published:-0}" "$stored" "$clock" "$burst" \
+    >>"$out/results.tsv"
 }
 
 # row ...: the figures of one run, tab-separated (the header below).
 row() {
   local kind=$1 value=$2 loss=$3 delay=$4 seed=$5 dir=$6 epoch=$7 published=$8 stored=$9 clock=${10}
+  local burst=${11}
   local ref=$out/runs/reference-$seed summary incomplete frames
   summary=$(grep -o 'summary: .*' "$dir/monitor.log" || true)
   frames=$(echo "$summary" | grep -o 'frames=[0-9]*' | cut -d= -f2 || true)
@@ -278,8 +295,9 @@ row() {
   grep '"event":"diagnosis' "$dir/history.jsonl" |
     sed -E 's/.*"vehicle":([0-9]+),"component":"([a-z_]+)".*/\1 \2/' | sort |
     { if [ -s "$dir/corrected" ]; then grep -vxFf "$dir/corrected"; else cat; fi; } >"$dir/diag" || true
-  local right false comm corrected
+  local right false comm corrected missed
   right=$(sort -u "$dir/diag" | comm -12 - "$ref.diag" | wc -l)
+  missed=$(($(wc -l <"$ref.diag") - right))
   false=$(grep -cvxFf "$ref.diag" "$dir/diag" || true)
   corrected=$(wc -l <"$dir/corrected")
   comm=$(grep -c '"event":"communication_lost"' "$dir/history.jsonl" || true)
@@ -315,10 +333,10 @@ row() {
   isos=$(IFS=/; echo "${iso[*]:--}")
   printf '%s\t' "$kind" "$value" "$loss" "$delay" "$seed" "$right" "$false" "$comm" "$dets" "$isos" \
     "${lat% *}" "${lat#* }" "${incomplete:--}" "${frames:--}" "$published" "$stored"
-  printf '%s\t%s\n' "$corrected" "$clock"
+  printf '%s\t%s\t%s\t%s\n' "$corrected" "$clock" "$burst" "$missed"
 }
 
-printf 'kind\tvalue\tloss_pct\tdelay_ms\tseed\tright\tfalse\tcomm_alarms\tdetect_s\tisolate_s\tlatency_p50_ms\tlatency_p99_ms\tincomplete\tframes\tpublished\tstored\tcorrected\tclock_offset_ms\n' >"$out/results.tsv"
+printf 'kind\tvalue\tloss_pct\tdelay_ms\tseed\tright\tfalse\tcomm_alarms\tdetect_s\tisolate_s\tlatency_p50_ms\tlatency_p99_ms\tincomplete\tframes\tpublished\tstored\tcorrected\tclock_offset_ms\tburst_ms\tmissed\n' >"$out/results.tsv"
 total=${#plan[@]}
 started=$SECONDS
 cr='' nl='\n'
@@ -328,15 +346,15 @@ clock_note=""
 [ "$clock_offsets" != 0 ] && clock_note=", clock offsets $clock_offsets ms on the $clock_host host"
 echo "$(basename "$scenario") time-scale $time_scale duration ${duration:-all} jitter $jitter cut-at $cut_at partition-at $partition_at${qos_variant:+ qos-variant $qos_variant}; the grid impairs the $impair_host host$clock_note" >"$out/settings"
 for ((k = 0; k < total; ++k)); do
-  read -r kind value loss delay seed clock <<<"${plan[$k]}"
+  read -r kind value loss delay seed clock burst <<<"${plan[$k]}"
   done_s=$((SECONDS - started))
   eta=""
   [ $k -gt 0 ] && eta=", ~$(((total - k) * done_s / k)) s left"
   filled=$((30 * k / total))
   # A bar redrawn in place on a terminal, a line per run in a log.
   printf "$cr"'campaign: [%-30s] %d/%d %s%s%s'"$nl" "$(printf '%*s' "$filled" '' | tr ' ' '#')" "$k" \
-    "$total" "$kind ${value/-/} loss $loss % delay $delay ms seed $seed$([ "$clock" = 0 ] || echo " clock $clock ms")" "$eta" "    "
-  run_one "$k" "$kind" "$value" "$loss" "$delay" "$seed" "$clock"
+    "$total" "$kind ${value/-/} loss $loss %$([ "$burst" = 0 ] || echo " in ${burst} ms fades") delay $delay ms seed $seed$([ "$clock" = 0 ] || echo " clock $clock ms")" "$eta" "    "
+  run_one "$k" "$kind" "$value" "$loss" "$delay" "$seed" "$clock" "$burst"
 done
 printf "$cr"'campaign: [%-30s] %d/%d done in %d s%40s\n' "$(printf '%*s' 30 '' | tr ' ' '#')" "$total" "$total" \
   $((SECONDS - started)) ""
