@@ -308,9 +308,27 @@ void PlatoonMonitor::ProcessFrame(const PendingFrame& p, Clock::time_point now) 
   publisher_->PublishDeferred(absent, p.newest_stamp_ns);
 }
 
+bool PlatoonMonitor::LastTicksLost() const {
+  if (!schedule_->known()) return false;
+  const auto grace_ms = static_cast<std::int64_t>(kEndGraceS * 1000.0);
+  if (schedule_->DueTick(now_unix_ms_ - grace_ms) < ticks_ - 1) return false;
+  for (int v = 0; v < n_; ++v) {
+    if (!liveness_->stale(v)) return false;
+  }
+  return true;
+}
+
 void PlatoonMonitor::Step(Clock::time_point now) {
   liveness_->Check(now, &changes_);
   PublishCommunication();
+  if (exit_at_end_ && !end_lost_logged_ && assembler_->last_released() < ticks_ - 1 &&
+      LastTicksLost()) {
+    end_lost_logged_ = true;
+    Log(spdlog::level::warn,
+        "ticks {}..{} of the run never arrived: its last tick was due {:.0f} s ago and every "
+        "vehicle is silent; the run ends without them",
+        assembler_->last_released() + 1, ticks_ - 1, kEndGraceS);
+  }
   const auto not_expected = [&](int v) { return liveness_->stale(v); };
   while (assembler_->PopReady(now, not_expected, &released_)) ProcessFrame(released_, now);
   // Say when the frame wait adapted (by a fifth or more) to what the network does.

@@ -81,7 +81,15 @@ class PlatoonMonitor {
   RoadsidePiece roadside() const { return roadside_->piece(); }
   const MonitorCounters& counters() const { return counters_; }
   /// Every tick of the run released (and exit_at_end).
-  bool finished() const { return exit_at_end_ && assembler_->last_released() >= ticks_ - 1; }
+  /// Every tick of the run released — or the run's last tick due kEndGraceS ago with every
+  /// vehicle silent (its last samples lost in a fade, its agents ended): what is missing of its
+  /// end will not come.
+  bool finished() const {
+    return exit_at_end_ && (assembler_->last_released() >= ticks_ - 1 || LastTicksLost());
+  }
+  /// How long after the run's last tick was due a monitor whose vehicles are all silent stops
+  /// waiting for the rest of it [s of wall clock].
+  static constexpr double kEndGraceS = 2.0;
   bool processed_any() const { return last_processed_tick_ >= 0; }
 
   /// This host's clock at the loop's wake-up, for the schedule checks of the pieces after it.
@@ -150,6 +158,9 @@ class PlatoonMonitor {
   bool scan_size_logged_ = false;
   // The platoon's tick clock (fdi/platoon_start): no vehicle's piece ahead of it is used.
   std::unique_ptr<PlatoonSchedule> schedule_;
+  /// The run's last tick was due kEndGraceS ago and every vehicle is silent.
+  bool LastTicksLost() const;
+  bool end_lost_logged_ = false;
   std::int64_t now_unix_ms_ = 0;
   const PlatoonClock* clock_ = nullptr;
   ClockView clocks_;           // as last set

@@ -416,6 +416,39 @@ TEST_F(PlatoonMonitorTest, FinishedOnceEveryTickOfTheRunIsReleased) {
   EXPECT_EQ(statuses_.back().tick(), kTicks - 1);
 }
 
+// The run's last ticks lost (a fade at the end, the agents gone): finished once the last tick
+// was due kEndGraceS ago and every vehicle is silent, not before; never while one still speaks.
+TEST_F(PlatoonMonitorTest, FinishedWhenTheRunsLastTicksNeverCome) {
+  AnnounceTickZero();
+  const std::int64_t heard = kTicks - 50;
+  for (std::int64_t k = 0; k < heard; ++k) Tick();
+  EXPECT_FALSE(Monitor().finished());
+  const auto at_ms = [&](double after_end_s) {
+    return kEpochUnixMs + kTickMs * (kTicks - 1) + static_cast<std::int64_t>(after_end_s * 1000);
+  };
+  const auto steady = [&](double after_end_s) {
+    return At(kTicks - 1) +
+           std::chrono::milliseconds(static_cast<std::int64_t>(after_end_s * 1000));
+  };
+  Monitor().SetWallClock(at_ms(0.5));
+  Monitor().Step(steady(0.5));
+  EXPECT_FALSE(Monitor().finished()) << "the end was due 0.5 s ago: its ticks may still come";
+  Monitor().SetWallClock(at_ms(PlatoonMonitor::kEndGraceS + 0.1));
+  Monitor().Step(steady(PlatoonMonitor::kEndGraceS + 0.1));
+  EXPECT_TRUE(Monitor().finished()) << "every vehicle silent, the end due long ago";
+  EXPECT_LT(Monitor().counters().frames, static_cast<std::uint64_t>(kTicks));
+}
+
+TEST_F(PlatoonMonitorTest, NotFinishedWhileAVehicleStillSpeaksAfterTheEnd) {
+  AnnounceTickZero();
+  for (std::int64_t k = 0; k < kTicks - 50; ++k) Tick({});
+  // Vehicle 0 keeps writing ticks the others lost; the end was due long ago.
+  for (std::int64_t k = kTicks - 50; k < kTicks - 1; ++k) Tick({1, 2});
+  Monitor().SetWallClock(kEpochUnixMs + kTickMs * kTicks + 10'000);
+  Monitor().Step(At(kTicks - 2) + std::chrono::milliseconds(100));
+  EXPECT_FALSE(Monitor().finished()) << "vehicle 0 was heard 0.1 s ago";
+}
+
 TEST_F(PlatoonMonitorTest, NotFinishedWhenItDoesNotExitAtTheEnd) {
   options_.exit_at_end = false;
   AnnounceTickZero();
