@@ -96,7 +96,8 @@ fdi_add_dds_test(lab_discovery_server lab_discovery_server_test.sh)
 fdi_add_dds_test(site_usage site_usage_test.sh)
 # The whole inventory in the lab with one command (deploy/run.sh --site FILE --lab).
 fdi_add_dds_test(run_lab_site run_lab_site_test.sh)
-foreach(loss 5 20 40)
+# 5 % is lab_campaign's run (2 right, 0 false, 0 communication alarms asserted there).
+foreach(loss 20 40)
   fdi_add_dds_test(lab_loss_${loss} lab_loss_test.sh ENV LAB_LOSS=${loss})
 endforeach()
 # Bursty loss (Gilbert–Elliott): 20 % in fades of 0.5 s on average, at time-scale 2.

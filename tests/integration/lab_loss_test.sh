@@ -28,7 +28,7 @@ end_paper_c_run 90
 netlab heal monitor  # the stage says what it dropped
 
 log "loss ${loss}%$([ "$burst_ms" = 0 ] || echo " in ${burst_ms} ms fades") into the monitor's host; $(monitor_summary)"
-grep -o "stage: monitor .*dropped.*" "$WORK/netlab.log" | while read -r line; do log "$line"; done
+{ grep -o "stage: monitor .*dropped.*" "$WORK/netlab.log" || true; } | while read -r line; do log "$line"; done
 # Each vehicle's stream as the monitor measured it (NetworkStats: samples lost for good, and the
 # one-way latency the repairs cost).
 grep -o 'network: vehicle .*' "$WORK/monitor.log" | while read -r line; do log "$line"; done

@@ -143,10 +143,12 @@ start_platoon() {
 }
 
 # start_agents SCENARIO TIME_SCALE DURATION [N]: N agents (agent0 … agentN-1) on a common
-# epoch EPOCH_LEAD_MS (default 3000) ahead, kept in EPOCH_MS (Unix ms of tick 0).
+# epoch EPOCH_LEAD_MS (default 2000: the agents' discovery takes ≈ 0.05 s and the monitor has
+# their tick-0 announcement within ≈ 0.4 s, even in the lab) ahead, kept in EPOCH_MS (Unix ms of
+# tick 0).
 EPOCH_MS=""
 start_agents() {
-  local scenario=$1 scale=$2 duration=$3 n=${4:-3} lead_ms=${EPOCH_LEAD_MS:-3000}
+  local scenario=$1 scale=$2 duration=$3 n=${4:-3} lead_ms=${EPOCH_LEAD_MS:-2000}
   EPOCH_MS=$(($(date +%s%3N) + lead_ms))
   local i
   for ((i = 0; i < n; ++i)); do
@@ -311,9 +313,11 @@ lab_start_console() {
 }
 
 # lab_start_platoon SCENARIO TIME_SCALE DURATION [N]: the monitor on host `monitor`, agent i on
-# host `agent<i>`, on a common epoch (Unix ms of tick 0 in EPOCH_MS).
+# host `agent<i>`, on a common epoch EPOCH_LEAD_MS (default 2500: across the lab's bridge the
+# monitor had the agents' tick-0 announcement and clock within 0.4 s of their start,
+# 2026-12-24) ahead (Unix ms of tick 0 in EPOCH_MS).
 lab_start_platoon() {
-  local scenario=$1 scale=$2 duration=$3 n=${4:-3} lead_ms=${EPOCH_LEAD_MS:-4000}
+  local scenario=$1 scale=$2 duration=$3 n=${4:-3} lead_ms=${EPOCH_LEAD_MS:-2500}
   start monitor "${ON[@]}" monitor "$BIN/rsu_monitor" --scenario "$scenario" --duration "$duration" \
     "${DDS_ARGS[@]}"
   EPOCH_MS=$(($(date +%s%3N) + lead_ms))
