@@ -180,6 +180,7 @@ head -n 1 "$tsv" | cut -f 18 | grep -qx clock_offset_ms || fail "results.tsv has
 awk -F'\t' 'NR == 2 { z = ($18 == 0 && $11 < 250) } NR == 3 { t = ($18 == 300 && $11 >= 290) }
   END { exit !(NR == 3 && z && t) }' "$tsv" ||
   fail "the runs at clock offsets 0 and 300 ms on the console do not show it in their latency"
-grep -q "| loss × delay | 0 | 0 | 300 |" "$WORK/campaign/table.md" || fail "the table lacks the clock offset"
+# loss 0, fade 0, delay 0, clock +300 ms.
+grep -q "| loss × delay | 0 | 0 | 0 | 300 |" "$WORK/campaign/table.md" || fail "the table lacks the clock offset"
 grep -qF "clock: console offset +300 ms" "$WORK/campaign/netlab.log" || fail "the campaign set no clock"
 log "ok"
