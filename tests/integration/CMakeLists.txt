@@ -100,10 +100,12 @@ fdi_add_dds_test(run_lab_site run_lab_site_test.sh)
 foreach(loss 20 40)
   fdi_add_dds_test(lab_loss_${loss} lab_loss_test.sh ENV LAB_LOSS=${loss})
 endforeach()
-# Bursty loss (Gilbert–Elliott): 20 % in fades of 0.5 s on average, at time-scale 2.
-fdi_add_dds_test(lab_loss_fades lab_loss_test.sh ENV LAB_LOSS=20 LAB_BURST_MS=500 LAB_SCALE=2)
-# Radio fades: everything into the monitor's host dropped 0.5 s every 2.5 s (1 s of paper C every
-# 5 s at time-scale 2): both diagnoses once the data is back, every communication alarm cleared.
+# Bursty loss (Gilbert–Elliott): 20 % in fades of 0.5 s on average, paper C to 72 s at time-scale 3.
+fdi_add_dds_test(lab_loss_fades lab_loss_test.sh
+                 ENV LAB_LOSS=20 LAB_BURST_MS=500 LAB_SCALE=3 LAB_DURATION=72)
+# Radio fades: everything into the monitor's host dropped for 2 s of paper C (time-scale 3) six
+# times around the onsets: both diagnoses once the data is back, every communication alarm
+# cleared.
 fdi_add_dds_test(lab_fades lab_fades_test.sh)
 # DDS Security: paper C in the lab with every service secure (run.sh --lab --secure).
 fdi_add_dds_test(run_lab_secure run_lab_test.sh ENV LAB_SECURE=1)

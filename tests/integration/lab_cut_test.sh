@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# A 5 s cut of vehicle 2's emulated host mid-run (paper C at time-scale 2, the cut at ≈35 s of
-# simulated time, between the two faults): a communication alarm for vehicle 2 reaches the
+# A 5 s cut of vehicle 2's emulated host mid-run (paper C at time-scale 3, the cut from ≈35 s to
+# ≈50 s of simulated time, between the two faults): a communication alarm for vehicle 2 reaches the
 # console within 0.5 s of the cut and clears after the heal; the cut causes no sensor or system
 # diagnosis; the later encoder fault of vehicle 2 is still diagnosed. The restoration says why
 # vehicle 2 was silent: samples its agent wrote during the cut never arrived (lost on the way,
 # not an agent behind its schedule).
 source "$(dirname "$0")/lib.sh"
-scale=2
+scale=3
 
 lab_up 3
 lab_start_console console

@@ -6,13 +6,13 @@
 # deployment, deploy/run.sh --site FILE --host NAME, with one common --epoch. Shows: multicast
 # really is dropped (a datagram to the SPDP group is refused and counted on every host), the
 # services are Discovery Server clients, and exactly the two paper-C diagnoses reach the
-# console's SQLite. Time-scale 2 (as lab_cut and lab_partition): at 10, on the 2-core machine
+# console's SQLite. Time-scale 3 (as lab_cut and lab_partition): at 10, on the 2-core machine
 # loaded by other builds, runs of this test lost ~45 % of the samples (so did run_lab then;
 # docs/NETWORK.md); the communication alarms are logged, not asserted (a starved monitor on
 # that machine once went 0.8 s without samples of two vehicles).
 source "$(dirname "$0")/lib.sh"
 lab_require
-scale=2
+scale=3
 build=$(dirname "$BIN")
 site=$WORK/site.yaml
 cat >"$site" <<EOF_SITE

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Paper scenario C on emulated hosts (UDP only, time-scale 2) through radio fades: every packet
-# into the monitor's host dropped for 1 s of wall clock (2 s of the scenario) about every 5 s,
+# Paper scenario C on emulated hosts (UDP only, time-scale 3) through radio fades: every packet
+# into the monitor's host dropped for 2 s of the scenario (0.67 s of wall clock) about every 10 s,
 # at scenario times chosen around the faults' onsets (28 s, 53 s): the IR fault's component
 # evidence raised just before a fade and its system alarm after it (the fade at 28.6 s), the
 # encoder's onset inside one (52.5 s). The console's history has exactly the two diagnoses of
@@ -9,11 +9,11 @@
 # change is stored twice. FADES overrides the fades' start times (scenario seconds).
 source "$(dirname "$0")/lib.sh"
 read -r -a fades_at <<<"${FADES:-8.5 18.5 28.6 38.5 47.5 52.5}"
-fade_s=2 scale=2  # scenario seconds
+fade_s=2 scale=3  # scenario seconds
 # A netlab call takes ≈ 0.25 s of wall clock before its rule holds (measured: the monitor's
 # empty ticks began 0.5 s of the scenario after the nominal start at time-scale 2): each call is
 # made that much early.
-lead_s=0.5
+lead_s=$(awk -v k="$scale" 'BEGIN { print 0.25 * k }')
 lab_up 3
 lab_start_console console
 lab_start_platoon "$SRC/deploy/scenarios/paper_c.yaml" "$scale" 62
