@@ -118,7 +118,7 @@ bool GilbertElliott::NextState(double t_s) {
   const double dt = t_s > last_t_s_ ? t_s - last_t_s_ : 0.0;
   if (t_s > last_t_s_) last_t_s_ = t_s;
   const double a = 1 / params_.mean_good_s, b = 1 / params_.mean_bad_s;
-  const double pi_bad = a / (a + b);
+  const double pi_bad = StationaryBad(params_);  // a/(a+b)
   const double decay = std::exp(-(a + b) * dt);
   const double p_bad = bad_ ? pi_bad + (1 - pi_bad) * decay : pi_bad * (1 - decay);
   return u < p_bad;

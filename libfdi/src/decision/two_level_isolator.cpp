@@ -8,7 +8,17 @@ namespace fdi::decision {
 
 namespace {
 constexpr const char* kActuator = "actuator";
+
+// The residuals whose time in `at` (per residual) is at or after `since`.
+ResidualMask AtOrAfter(const std::array<double, residual::kComponentResidualCount>& at,
+                       double since) {
+  ResidualMask mask = 0;
+  for (int r = 0; r < residual::kComponentResidualCount; ++r) {
+    if (at[r] >= since) mask |= Bit(r);
+  }
+  return mask;
 }
+}  // namespace
 
 TwoLevelIsolator::TwoLevelIsolator(int vehicles, std::vector<int> channel_vehicle,
                                    std::vector<std::string> channel_name,
@@ -31,31 +41,25 @@ TwoLevelIsolator::TwoLevelIsolator(int vehicles, std::vector<int> channel_vehicl
 }
 
 ResidualMask TwoLevelIsolator::FlagsRaisedSince(int vehicle, double since) const {
-  const VehicleFlags& f = flags_[vehicle];
-  ResidualMask mask = 0;
-  for (int r = 0; r < residual::kComponentResidualCount; ++r) {
-    if (f.last_rise[r] >= since) mask |= Bit(r);
-  }
-  return mask;
+  return AtOrAfter(flags_[vehicle].last_rise, since);
 }
 
 ResidualMask TwoLevelIsolator::BlindSince(int vehicle, double since) const {
-  const VehicleFlags& f = flags_[vehicle];
-  ResidualMask mask = 0;
-  for (int r = 0; r < residual::kComponentResidualCount; ++r) {
-    if (f.last_blind[r] >= since) mask |= Bit(r);
-  }
-  return mask;
+  return AtOrAfter(flags_[vehicle].last_blind, since);
+}
+
+void TwoLevelIsolator::AdvanceTo(double t_s) {
+  if (t_s != t_s_) Advance(t_s, true);
 }
 
 void TwoLevelIsolator::OnComponentBlind(int vehicle, int r, double t_s) {
-  if (t_s != t_s_) Advance(t_s, true);
+  AdvanceTo(t_s);
   flags_[vehicle].last_blind[r] = tau_;
 }
 
 void TwoLevelIsolator::OnComponentFlag(int vehicle, int r, bool active, double t_s, double value) {
   VehicleFlags& f = flags_[vehicle];
-  if (t_s != t_s_) Advance(t_s, true);  // a caller that never calls Advance() sees every frame
+  AdvanceTo(t_s);
   if (active) {
     f.active |= Bit(r);
     f.last_rise[r] = tau_;
@@ -82,7 +86,7 @@ TwoLevelIsolator::Pending TwoLevelIsolator::ChannelPending(int channel, double t
 }
 
 void TwoLevelIsolator::OnSystemRaised(int channel, double t_s, double withheld_from) {
-  if (t_s != t_s_) Advance(t_s, true);
+  AdvanceTo(t_s);
   const double from = std::isnan(withheld_from) ? tau_ : std::min(tau_, withheld_from);
   raised_at_[channel] = tau_;
   raised_at_s_[channel] = t_s_;
@@ -302,7 +306,7 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
 
 void TwoLevelIsolator::Step(double t_s, const std::vector<bool>& system_active,
                             std::vector<FdiEvent>* events) {
-  if (t_s != t_s_) Advance(t_s, true);
+  AdvanceTo(t_s);
   // Every time below is on the evidence clock; the events carry the frame's time.
   DetectLeaderCase(tau_, system_active);
   ResolvePendings(tau_, events);

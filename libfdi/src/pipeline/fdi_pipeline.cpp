@@ -133,8 +133,7 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
   r_ = Eigen::VectorXd::Zero(channels);
   v_ref_ = o_.platoon.cruise_speed_m_s;
   z_refused_.assign(n_ - 1, {});
-  withheld_from_.assign(channels, NAN);
-  withheld_at_s_.assign(channels, -1e300);
+  withheld_.assign(channels, {});
   o_refused_.assign(n_, {});
   snapshot_.spacing_m.resize(n_ - 1);
   snapshot_.residual = Eigen::VectorXd::Constant(channels, NAN);
@@ -229,10 +228,10 @@ void FdiPipeline::StepSystemLevel(double t_s, bool warm, std::vector<FdiEvent>* 
     bool inputs_ok = t_s > last_z_refusal;
     for (int i : ev.inputs())
       inputs_ok = inputs_ok && t_s > o_refused_[i].HeldUntil(o_.input_hold_s);
+    WithheldDecisions& held = withheld_[j];
     if (warm && !inputs_ok) {
-      if (withheld_at_s_[j] < t_s - 1.5 * o_.period_s)
-        withheld_from_[j] = isolator_.evidence_clock();
-      withheld_at_s_[j] = t_s;
+      if (held.at_s < t_s - 1.5 * o_.period_s) held.from_evidence = isolator_.evidence_clock();
+      held.at_s = t_s;
     }
     const auto& out = ev.Step(r_(j), O_, warm && inputs_ok, estimate);
     snapshot_.residual(j) = out.filtered;
@@ -246,9 +245,9 @@ void FdiPipeline::StepSystemLevel(double t_s, bool warm, std::vector<FdiEvent>* 
         t_s, raised, channel_name_[j], channel_vehicle_[j] - 1, out.statistic, out.threshold));
     // Raised at its first decisions after they were withheld: it may have crossed at any time
     // of the hold.
-    const bool after_hold = t_s - withheld_at_s_[j] <= o_.input_hold_s;
+    const bool after_hold = t_s - held.at_s <= o_.input_hold_s;
     if (raised)
-      isolator_.OnSystemRaised(static_cast<int>(j), t_s, after_hold ? withheld_from_[j] : NAN);
+      isolator_.OnSystemRaised(static_cast<int>(j), t_s, after_hold ? held.from_evidence : NAN);
   }
 }
 

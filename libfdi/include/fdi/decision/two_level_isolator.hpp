@@ -113,6 +113,9 @@ class TwoLevelIsolator {
   ResidualMask FlagsRaisedSince(int vehicle, double since) const;
   /// The residuals of `vehicle` that were blind at or after `since`.
   ResidualMask BlindSince(int vehicle, double since) const;
+  /// A call at a new frame time t_s without Advance(): that frame is observed (callers that
+  /// never call Advance() see every frame).
+  void AdvanceTo(double t_s);
   /// The pending of an alarm of `channel` raised at `t_alarm`.
   Pending ChannelPending(int channel, double t_alarm, double onset_s, double evidence_from) const;
   /// Whether every feasible channel's last alarm has a matching signature on one of its

@@ -112,9 +112,12 @@ class FdiPipeline {
     double HeldUntil(double hold_s) const { return at_s + hold_s + (at_s - from_s); }
   };
   std::vector<InputRefusals> z_refused_, o_refused_;
-  /// Per channel: the evidence clock when its decisions began to be withheld, and the frame
-  /// time they last were (TwoLevelIsolator::OnSystemRaised's withheld_from).
-  std::vector<double> withheld_from_, withheld_at_s_;
+  /// Per channel, its last run of withheld decisions: the evidence clock when it began
+  /// (TwoLevelIsolator::OnSystemRaised's withheld_from) and the frame time it last held.
+  struct WithheldDecisions {
+    double from_evidence = NAN, at_s = -1e300;
+  };
+  std::vector<WithheldDecisions> withheld_;
   /// The time of the first frame with sample data (HasSampleData) [s]: the warm-up and the
   /// noise estimation count from it, so a pipeline started mid-run (a restarted monitor, a log
   /// cut anywhere) warms up as at t = 0, and frames of missing samples before (a restarted
