@@ -41,10 +41,6 @@ end_paper_c_run 90
 log "$fades fades of ${fade_s} s (scenario time) from ${fades_at[*]} s into the monitor's host; $(monitor_summary)"
 grep -q "impair: monitor loss 100%" "$WORK/netlab.log" || fail "no fade in the lab's event log"
 expect_paper_c_diagnoses
-history_json | jq -r 'select(.event == "communication_lost" or .event == "communication_restored") |
-  "\(.alarm_id) \(.event)"' >"$WORK/comm.txt"
-log "communication changes in the history: $(wc -l <"$WORK/comm.txt")"
 # Every communication alarm the fades raised was cleared once the data came back.
-awk '{ last[$1] = $2 } END { for (a in last) if (last[a] != "communication_restored") { print a; bad = 1 } exit bad }' \
-  "$WORK/comm.txt" || fail "a communication alarm left raised after the fades"
+expect_communication_cleared
 no_duplicate_changes || fail "an alarm change stored twice"

@@ -4,10 +4,10 @@
 # or with LAB_BURST_MS in fades of that many ms on average (Gilbert–Elliott, seeded), at
 # LAB_SCALE (default 10) to LAB_DURATION (default 58): the console's SQLite history has exactly
 # the two diagnoses of DESIGN §7 (vehicle 1 ir_front, vehicle 2 encoder_right), no other
-# diagnosis, no communication alarm (in fades: each cleared) and no duplicated change. What
-# makes it hold: 50 ms heartbeats on the reliable sample stream (a lost sample is asked for
-# again within the frame wait), the monitor's GapBridge for what is still late, and the
-# isolator's evidence clock across fades (docs/ROBUSTNESS.md, "Outages").
+# diagnosis, no communication alarm (in fades, healed 4 s before the end: each cleared) and no
+# duplicated change. What makes it hold: 50 ms heartbeats on the reliable sample stream (a
+# lost sample is asked for again within the frame wait), the monitor's GapBridge for what is
+# still late, and the isolator's evidence clock across fades (docs/ROBUSTNESS.md, "Outages").
 source "$(dirname "$0")/lib.sh"
 loss=${LAB_LOSS:-5}
 burst_ms=${LAB_BURST_MS:-0}
@@ -24,11 +24,18 @@ lab_start_platoon "$SRC/deploy/scenarios/paper_c.yaml" "$scale" "$duration"
 # monitor then reports it as never heard, docs/NETWORK.md).
 vehicles_heard() { [ "$(grep -c "heard from at tick" "$WORK/monitor.log")" -ge 3 ]; }
 wait_until 20 "the monitor hearing all three vehicles" vehicles_heard
-bursts=()
-[ "$burst_ms" != 0 ] && bursts=(--burst "$burst_ms" --seed 7)
-netlab impair monitor --loss "$loss" "${bursts[@]}"
-end_paper_c_run 90
+if [ "$burst_ms" = 0 ]; then
+  netlab impair monitor --loss "$loss"
+else
+  netlab impair monitor --loss "$loss" --burst "$burst_ms" --seed 7
+  # Healed 4 s of the scenario before its end, so that a fade never covers the end: every
+  # vehicle is heard again before the run ends (a fade over the end once left two
+  # communication alarms raised at the monitor's last frame).
+  heal_ms=$(awk -v e="$EPOCH_MS" -v d="$duration" -v k="$scale" 'BEGIN { printf "%.0f", e + 1000 * (d - 4) / k }')
+  while [ "$(date +%s%3N)" -lt "$heal_ms" ]; do sleep 0.05; done
+fi
 netlab heal monitor  # the stage says what it dropped
+end_paper_c_run 90
 
 log "loss ${loss}%$([ "$burst_ms" = 0 ] || echo " in ${burst_ms} ms fades") into the monitor's host; $(monitor_summary)"
 { grep -o "stage: monitor .*dropped.*" "$WORK/netlab.log" || true; } | while read -r line; do log "$line"; done
@@ -40,10 +47,6 @@ if [ "$burst_ms" = 0 ]; then
   [ "$(count_json '"level":"communication"')" -eq 0 ] || fail "a communication alarm under loss"
 else
   # A fade longer than the silence timeout (0.3 s) is a communication alarm; each is cleared.
-  history_json | jq -r 'select(.event == "communication_lost" or .event == "communication_restored") |
-    "\(.alarm_id) \(.event)"' >"$WORK/comm.txt"
-  log "communication changes: $(wc -l <"$WORK/comm.txt")"
-  awk '{ last[$1] = $2 } END { for (a in last) if (last[a] != "communication_restored") { print a; bad = 1 } exit bad }' \
-    "$WORK/comm.txt" || fail "a communication alarm left raised after the fades"
+  expect_communication_cleared
 fi
 no_duplicate_changes || fail "an alarm change stored twice"

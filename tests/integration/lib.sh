@@ -204,6 +204,16 @@ expect_paper_c_diagnoses() {
     fail "no vehicle 2 encoder_right"
 }
 
+# expect_communication_cleared: the history's last change of every communication alarm restores
+# it (each vehicle that went silent was heard again); logs how many changes there were.
+expect_communication_cleared() {
+  history_json | jq -r 'select(.event == "communication_lost" or .event == "communication_restored") |
+    "\(.alarm_id) \(.event)"' >"$WORK/comm.txt"
+  log "communication changes in the history: $(wc -l <"$WORK/comm.txt")"
+  awk '{ last[$1] = $2 } END { for (a in last) if (last[a] != "communication_restored") { print a; bad = 1 } exit bad }' \
+    "$WORK/comm.txt" || fail "a communication alarm left raised: $(tail -n 3 "$WORK/comm.txt")"
+}
+
 # end_paper_c_run MONITOR_TIMEOUT: the monitor (within MONITOR_TIMEOUT s) and agents 0..2 end,
 # both diagnoses of paper C reach the console's history (the monitor's reliable writer is
 # acknowledged a moment later), then the console is stopped.
