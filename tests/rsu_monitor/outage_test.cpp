@@ -1,14 +1,15 @@
 // The FDI across outages (docs/ROBUSTNESS.md, "Outages"): paper C as the monitor sees it when
 // nothing reaches it for a while — the frames of the gap released without samples (GapBridge
 // holds each vehicle's last sample 0.2 s, then its readings are NaN), the events beside an
-// absent vehicle not published (AlarmPublisher's rule) — with the fault's onset 0–2 s before
-// or inside an outage of 0.2–5 s: both faults are diagnosed once the data is back, and nothing
-// false is diagnosed because of the gap.
+// absent vehicle not published (the monitor's AlarmPublisher) — with the fault's onset 0–2 s
+// before or inside an outage of 0.2–5 s: both faults are diagnosed once the data is back, and
+// nothing false is diagnosed because of the gap.
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
+#include "alarm_publisher.hpp"
 #include "fdi/pipeline/fdi_pipeline.hpp"
 #include "fdi/pipeline/monitor_frame.hpp"
 #include "fdi/scenario/scenario.hpp"
@@ -28,13 +29,13 @@ struct Outage {
 };
 
 struct Published {
-  std::vector<FdiEvent> events;  ///< What the monitor would publish.
-  std::vector<FdiEvent> diagnoses;
+  std::vector<msg::Alarm> alarms;  ///< What the monitor publishes.
+  std::vector<msg::Alarm> diagnoses;
 };
 
-// A paper scenario (seed `seed`, to `duration_s`) through the monitor's bridge and publication
-// rule, with every vehicle's data missing during `outages`. The monitor's default bridge: 20
-// ticks (0.2 s).
+// A paper scenario (seed `seed`, to `duration_s`) through the monitor's GapBridge and
+// AlarmPublisher, with every vehicle's data missing during `outages`. The monitor's default
+// bridge: 20 ticks (0.2 s).
 Published RunWithOutages(const std::vector<Outage>& outages, int seed = 1,
                          const std::string& scenario = "paper_c", double duration_s = 80.0) {
   scenario::Scenario sc = scenario::LoadScenarioFile(std::string(FDI_SOURCE_DIR) +
@@ -48,6 +49,13 @@ Published RunWithOutages(const std::vector<Outage>& outages, int seed = 1,
   pipeline::MonitorFrame frame;
   std::vector<FdiEvent> events;
   Published out;
+  AlarmPublisher publisher(0, "outage", [&](msg::Alarm& a) {
+    out.alarms.push_back(a);
+    if (a.event() == msg::EVENT_DIAGNOSIS || a.event() == msg::EVENT_DIAGNOSIS_CORRECTED) {
+      out.diagnoses.push_back(a);
+    }
+  });
+  const auto absent = [&](int v) { return v >= 0 && v < n && bridge.absent(v); };
   while (!simulator.done()) {
     const sim::Frame& s = simulator.Step();
     bool gone = false;
@@ -64,31 +72,24 @@ Published RunWithOutages(const std::vector<Outage>& outages, int seed = 1,
     bridge.Bridge(p, RoadsidePiece::kVehicleTruth, &frame);
     events.clear();
     fdi.Step(frame, &events);
-    for (const FdiEvent& e : events) {
-      bool absent = e.vehicle >= 0 && bridge.absent(e.vehicle);
-      if (e.spacing >= 0 && (bridge.absent(e.spacing) || bridge.absent(e.spacing + 1)))
-        absent = true;
-      if (absent) continue;
-      out.events.push_back(e);
-      if (decision::IsDiagnosis(e.type)) out.diagnoses.push_back(e);
-    }
+    for (const FdiEvent& e : events) publisher.PublishEvent(e, absent, 0);
+    publisher.PublishDeferred(absent, 0);
   }
   return out;
 }
 
-std::string Describe(const std::vector<FdiEvent>& events) {
+std::string Describe(const std::vector<msg::Alarm>& alarms) {
   std::string s;
-  for (const FdiEvent& e : events) s += decision::ToJsonLine(e) + "\n";
+  for (const msg::Alarm& a : alarms) s += a.alarm_id() + ": " + a.message() + "\n";
   return s;
 }
 
 // Paper C's two faults: follower 1's front IR from 28 s, follower 2's right encoder from 53 s.
 void ExpectPaperC(const Published& p, const std::string& what) {
-  ASSERT_EQ(p.diagnoses.size(), 2u) << what << "\n" << Describe(p.events);
-  EXPECT_EQ(p.diagnoses[0].vehicle, 1) << what;
-  EXPECT_EQ(p.diagnoses[0].component, "ir_front") << what;
-  EXPECT_EQ(p.diagnoses[1].vehicle, 2) << what;
-  EXPECT_EQ(p.diagnoses[1].component, "encoder_right") << what << "\n" << Describe(p.events);
+  ASSERT_EQ(p.diagnoses.size(), 2u) << what << "\n" << Describe(p.alarms);
+  EXPECT_EQ(p.diagnoses[0].alarm_id(), "p0/diagnosis/v1/ir_front") << what;
+  EXPECT_EQ(p.diagnoses[1].alarm_id(), "p0/diagnosis/v2/encoder_right") << what << "\n"
+                                                                        << Describe(p.alarms);
 }
 
 TEST(Outage, NoOutageGivesPaperC) { ExpectPaperC(RunWithOutages({}), "no outage"); }
@@ -122,13 +123,13 @@ TEST(Outage, NothingFalseIsDiagnosedBecauseOfAGap) {
     for (double from : {15.0, 40.0, 66.0, 68.0, 70.5}) {
       const Published p = RunWithOutages({{from, length}}, 1, "paper_a", 85.0);
       EXPECT_TRUE(p.diagnoses.empty()) << "outage of " << length << " s from " << from << " s\n"
-                                       << Describe(p.events);
+                                       << Describe(p.alarms);
     }
   }
   for (auto [length, every] : {std::pair{1.0, 5.0}, {0.3, 1.5}, {2.0, 6.0}}) {
     const Published p = RunWithOutages(Fades(length, every, 12.0, 85.0), 2, "paper_a", 85.0);
     EXPECT_TRUE(p.diagnoses.empty()) << "fades of " << length << " s every " << every << " s\n"
-                                     << Describe(p.events);
+                                     << Describe(p.alarms);
   }
 }
 
