@@ -321,13 +321,18 @@ bool PlatoonMonitor::LastTicksLost() const {
 void PlatoonMonitor::Step(Clock::time_point now) {
   liveness_->Check(now, &changes_);
   PublishCommunication();
-  if (exit_at_end_ && !end_lost_logged_ && assembler_->last_released() < ticks_ - 1 &&
-      LastTicksLost()) {
-    end_lost_logged_ = true;
-    Log(spdlog::level::warn,
-        "ticks {}..{} of the run never arrived: its last tick was due {:.0f} s ago and every "
-        "vehicle is silent; the run ends without them",
-        assembler_->last_released() + 1, ticks_ - 1, kEndGraceS);
+  if (exit_at_end_ && !end_lost_ && assembler_->last_released() < ticks_ - 1) {
+    if (!LastTicksLost()) {
+      all_silent_since_.reset();
+    } else if (!all_silent_since_) {
+      all_silent_since_ = now;
+    } else if (now - *all_silent_since_ >= SteadySeconds(kEndGraceS)) {
+      end_lost_ = true;
+      Log(spdlog::level::warn,
+          "ticks {}..{} of the run never arrived: its last tick was due more than {:.0f} s ago "
+          "and every vehicle has been silent since; the run ends without them",
+          assembler_->last_released() + 1, ticks_ - 1, kEndGraceS);
+    }
   }
   const auto not_expected = [&](int v) { return liveness_->stale(v); };
   while (assembler_->PopReady(now, not_expected, &released_)) ProcessFrame(released_, now);

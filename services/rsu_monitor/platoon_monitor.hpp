@@ -7,6 +7,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -81,14 +82,15 @@ class PlatoonMonitor {
   RoadsidePiece roadside() const { return roadside_->piece(); }
   const MonitorCounters& counters() const { return counters_; }
   /// Every tick of the run released (and exit_at_end).
-  /// Every tick of the run released — or the run's last tick due kEndGraceS ago with every
-  /// vehicle silent (its last samples lost in a fade, its agents ended): what is missing of its
-  /// end will not come.
+  /// Every tick of the run released — or, past the run's last tick due kEndGraceS ago, every
+  /// vehicle silent for kEndGraceS (its last samples lost in a fade, its agents ended): what is
+  /// missing of its end will not come.
   bool finished() const {
-    return exit_at_end_ && (assembler_->last_released() >= ticks_ - 1 || LastTicksLost());
+    return exit_at_end_ && (assembler_->last_released() >= ticks_ - 1 || end_lost_);
   }
-  /// How long after the run's last tick was due a monitor whose vehicles are all silent stops
-  /// waiting for the rest of it [s of wall clock].
+  /// How long after the run's last tick was due, and how long every vehicle must have been
+  /// silent, before a monitor stops waiting for the rest of the run [s of wall clock]. Both:
+  /// agents starved by a loaded host run behind their schedule and go briefly silent together.
   static constexpr double kEndGraceS = 2.0;
   bool processed_any() const { return last_processed_tick_ >= 0; }
 
@@ -160,7 +162,8 @@ class PlatoonMonitor {
   std::unique_ptr<PlatoonSchedule> schedule_;
   /// The run's last tick was due kEndGraceS ago and every vehicle is silent.
   bool LastTicksLost() const;
-  bool end_lost_logged_ = false;
+  std::optional<Clock::time_point> all_silent_since_;  // while LastTicksLost()
+  bool end_lost_ = false;                              // latched: finished() without them
   std::int64_t now_unix_ms_ = 0;
   const PlatoonClock* clock_ = nullptr;
   ClockView clocks_;           // as last set

@@ -417,7 +417,8 @@ TEST_F(PlatoonMonitorTest, FinishedOnceEveryTickOfTheRunIsReleased) {
 }
 
 // The run's last ticks lost (a fade at the end, the agents gone): finished once the last tick
-// was due kEndGraceS ago and every vehicle is silent, not before; never while one still speaks.
+// was due kEndGraceS ago and every vehicle has been silent kEndGraceS since, not before; never
+// while one still speaks.
 TEST_F(PlatoonMonitorTest, FinishedWhenTheRunsLastTicksNeverCome) {
   AnnounceTickZero();
   const std::int64_t heard = kTicks - 50;
@@ -435,7 +436,10 @@ TEST_F(PlatoonMonitorTest, FinishedWhenTheRunsLastTicksNeverCome) {
   EXPECT_FALSE(Monitor().finished()) << "the end was due 0.5 s ago: its ticks may still come";
   Monitor().SetWallClock(at_ms(PlatoonMonitor::kEndGraceS + 0.1));
   Monitor().Step(steady(PlatoonMonitor::kEndGraceS + 0.1));
-  EXPECT_TRUE(Monitor().finished()) << "every vehicle silent, the end due long ago";
+  EXPECT_FALSE(Monitor().finished()) << "silent together only from now on";
+  Monitor().SetWallClock(at_ms(2 * PlatoonMonitor::kEndGraceS + 0.2));
+  Monitor().Step(steady(2 * PlatoonMonitor::kEndGraceS + 0.2));
+  EXPECT_TRUE(Monitor().finished()) << "every vehicle silent for the grace, the end due long ago";
   EXPECT_LT(Monitor().counters().frames, static_cast<std::uint64_t>(kTicks));
 }
 
