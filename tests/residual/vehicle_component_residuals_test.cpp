@@ -94,6 +94,37 @@ TEST(ComponentResiduals, AreIdenticallyZeroWithoutNoise) {
   EXPECT_LT(peak[kR5Gps], 2e-3);
 }
 
+// A gap in the data (a vehicle out of radio range) on a tight curve: the first fixes after it
+// must not take their course from a fix before the gap (another heading), which read the turn
+// as a GPS error of several cm/s.
+TEST(ComponentResiduals, R5AfterAGapOnACurveTakesNoCourseFromBeforeIt) {
+  sim::SimulationConfig c;
+  c.platoon = model::PlatoonParams::Uniform(3);
+  c.duration_s = 30.0;
+  c.road = {sim::RoadArc{2.5, 1.5708, 2.0}};  // a U-turn of 0.5 m radius at 0.2 m/s
+  c.noise = sim::NoiseParams{0, 0, 0, 0, 0, 0, 10};
+  ComponentResidualOptions o;
+  o.stuck_samples = 0;
+  o.gps_stuck_fixes = 0;
+  for (double gap_s : {0.6, 1.5, 3.0}) {
+    VehicleComponentResiduals v(o, true, true);
+    sim::PlatoonSimulator s(c);
+    double peak = 0.0;
+    int updated_after = 0;
+    // Vehicle 1 enters the turn at ≈ 16 s; its data is missing from 17 s for gap_s.
+    while (!s.done()) {
+      const sim::Frame& f = s.Step();
+      if (f.t_s >= 17.0 && f.t_s < 17.0 + gap_s) continue;
+      v.Step(f.samples[1], f.roadside_gap_m[0], f.roadside_gap_m[1]);
+      const auto& r5 = v.residuals()[kR5Gps];
+      if (r5.updated && f.t_s > 3.0) peak = std::max(peak, std::abs(r5.raw));
+      if (r5.updated && f.t_s > 17.0 + gap_s && f.t_s < 17.0 + gap_s + 3.0) ++updated_after;
+    }
+    EXPECT_LT(peak, 0.01) << "gap " << gap_s << " s: R5 threshold 0.03 m/s";
+    EXPECT_GT(updated_after, 10) << "R5 resumes once a baseline of fixes after the gap exists";
+  }
+}
+
 struct SignatureCase {
   sim::Component component;
   sim::FaultKind kind;

@@ -7,6 +7,9 @@ namespace fdi::residual {
 namespace {
 
 constexpr int kFixRing = 64;
+// Consecutive fixes further apart than this give no velocity, and a course baseline longer
+// than course_baseline_s by more than this no course [s].
+constexpr double kMaxFixGapS = 0.5;
 
 }  // namespace
 
@@ -162,16 +165,18 @@ void VehicleComponentResiduals::StepGps(const sim::SensorSample& s, double v_hat
   if (fix_filled_ > 0) {
     const Fix& last = fix_ring_[fix_head_];
     const double dt = fix.t - last.t;
-    // The course over the last baseline: the newest fix at least course_baseline_s old.
+    // The course over the last baseline: the newest fix at least course_baseline_s old, and
+    // at most kMaxFixGapS more (after a gap in the fixes, the one before it is older: on a
+    // curve its course is another heading's, and R5 would read the turn as a GPS error).
     const Fix* base = nullptr;
     for (int k = 0; k < fix_filled_; ++k) {
       const Fix& f = fix_ring_[(fix_head_ - k + kFixRing) % kFixRing];
       if (fix.t - f.t >= o_.course_baseline_s - 1e-9) {
-        base = &f;
+        if (fix.t - f.t <= o_.course_baseline_s + kMaxFixGapS) base = &f;
         break;
       }
     }
-    if (dt > 0.0 && dt <= 0.5 && base && speed_clean) {
+    if (dt > 0.0 && dt <= kMaxFixGapS && base && speed_clean) {
       const double de = fix.east - base->east, dn = fix.north - base->north;
       const double span = fix.t - base->t;
       if (std::hypot(de, dn) >= o_.min_course_speed_m_s * span) {
