@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
   app.add_option("--discovery-timeout", config.discovery_timeout_s,
                  "wait for the monitor and neighbours [s] (default 10)")
       ->check(fdi::cli::NonNegativeSeconds());
+  app.add_option("--position-file", config.position_file,
+                 "write the vehicle's position (t_s s_m x_m y_m) to this file every 0.1 s of "
+                 "scenario time, for the lab's radio channel (deploy/netlab.sh radio)");
   bool count_vehicles = false;
   app.add_flag("--count-vehicles", count_vehicles,
                "print the scenario's vehicle count and exit (for launchers)");

@@ -3,12 +3,14 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <map>
 
 #include "fdi/common/error.hpp"
+#include "fdi/io/position_file.hpp"
 #include "fdi/io/run_csv_reader.hpp"
 #include "fdi/services/conversions.hpp"
 #include "fdi/services/runtime.hpp"
@@ -25,6 +27,9 @@ using Clock = std::chrono::steady_clock;
 VehicleAgentApp::VehicleAgentApp(VehicleAgentConfig config) : config_(std::move(config)) {
   if (!(config_.time_scale > 0.0) || !std::isfinite(config_.time_scale)) {
     throw InvalidArgument("--time-scale must be a positive number");
+  }
+  if (config_.position_file && config_.replay) {
+    throw InvalidArgument("--position-file is for a simulated vehicle, not with --replay");
   }
   SelectedRun run = LoadRun(config_.run);
   scenario_ = std::move(run.scenario);
@@ -170,6 +175,16 @@ void VehicleAgentApp::PublishTruth(std::int64_t tick, double t_s) {
   WriteInPlatoonTime(truth_writer_, &truth_msg_, clock_);
 }
 
+void VehicleAgentApp::WritePosition(double t_s, const sim::VehicleTruth& truth) {
+  if (!config_.position_file || position_failed_) return;
+  try {
+    io::WritePositionFile(*config_.position_file, {t_s, truth.position_m, truth.x_m, truth.y_m});
+  } catch (const InvalidArgument& e) {
+    position_failed_ = true;
+    spdlog::error("{} (no more position updates in this run)", e.what());
+  }
+}
+
 void VehicleAgentApp::PublishSample(const sim::SensorSample& s) {
   ToMessage(s, static_cast<std::uint32_t>(config_.run.platoon), seq_++, MonotonicNs(),
             &sample_msg_);
@@ -182,6 +197,14 @@ int VehicleAgentApp::RunSimulation() {
   simulated_ = &vehicle;
   const sim::ReferenceProfile reference = sc.Reference();
   const sim::RoadProfile road(sc.road);
+  // Where the vehicle starts, before the network is needed: the lab's radio channel knows it
+  // before the first datagram. A file that cannot be written is bad input (it throws).
+  if (config_.position_file) {
+    const sim::VehicleTruth& start = vehicle.truth();
+    io::WritePositionFile(*config_.position_file, {0.0, start.position_m, start.x_m, start.y_m});
+  }
+  const std::int64_t position_every =
+      std::max<std::int64_t>(1, std::llround(kPositionEveryS / sc.period_s));
   WaitForDiscovery(static_cast<int>(neighbours_->size()));
   if (!start_->AgreeOnTickZero()) return kExitOk;
   const Clock::time_point epoch = Due(0);
@@ -219,6 +242,7 @@ int VehicleAgentApp::RunSimulation() {
     const double t = static_cast<double>(k) * sc.period_s;
     const sim::VehicleTruth& truth = vehicle.truth();
     FillTruthState(truth, &truth_msg_);
+    if (k % position_every == 0) WritePosition(t, truth);
     if (stale) {
       ++unpublished;
       DrainTruth();  // the neighbours' live truth, into the ring

@@ -33,7 +33,8 @@ namespace fdi::services {
 ///   truth of this tick, after which
 ///   the neighbour is extrapolated until it catches up); discovery_timeout_s 10 (wait for the
 ///   monitor and the neighbours before the first tick); linger_s 1 (time left to deliver the
-///   last samples).
+///   last samples); position_file none (where to write the vehicle's position every
+///   kPositionEveryS of scenario time, fdi/io/position_file.hpp, for the lab's radio channel).
 struct VehicleAgentConfig {
   NodeConfig node;
   RunSelection run;
@@ -45,6 +46,7 @@ struct VehicleAgentConfig {
   double neighbour_wait_s = 0.1;
   double discovery_timeout_s = 10.0;
   double linger_s = 1.0;
+  std::optional<std::string> position_file;
 };
 
 /// One vehicle of the platoon as its own process (DESIGN §1). Each tick k, in the order of
@@ -64,6 +66,9 @@ class VehicleAgentApp {
  private:
   /// A tick this far [s of wall clock] behind its schedule is simulated but not published.
   static constexpr double kStaleTickS = 2.0;
+  /// The position file is rewritten this often [s of scenario time]: 2 m at 20 m/s, well
+  /// within the decorrelation distances of the radio presets (10 m, 25 m).
+  static constexpr double kPositionEveryS = 0.1;
 
   /// The neighbours' truth that arrived (and their writers that lost their liveliness), into
   /// neighbours_.
@@ -80,6 +85,9 @@ class VehicleAgentApp {
   std::chrono::steady_clock::time_point Due(std::int64_t tick) const;
   void PublishTruth(std::int64_t tick, double t_s);
   void PublishSample(const sim::SensorSample& s);
+  /// The position file's line for the truth at `t_s`, if there is a file; a failed write is
+  /// logged once and the run goes on (the channel then keeps the last position).
+  void WritePosition(double t_s, const sim::VehicleTruth& truth);
   int RunSimulation();
   int RunReplay();
   void WaitForDiscovery(int neighbours);
@@ -115,6 +123,7 @@ class VehicleAgentApp {
   std::unique_ptr<NeighbourTruth> neighbours_;  // simulating only
   sim::SimulatedVehicle* simulated_ = nullptr;  // the running simulation, if not replaying
   std::uint64_t seq_ = 0;
+  bool position_failed_ = false;
   msg::SensorSample sample_msg_;
   msg::VehicleTruth truth_msg_;
 };

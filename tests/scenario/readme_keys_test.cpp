@@ -42,6 +42,9 @@ TEST(ReadmeScenarioKeys, TheReadmeExampleLoadsWithEveryKeyItLists) {
   EXPECT_DOUBLE_EQ(s.fdi.isolation_window_s, 5.0);
   EXPECT_EQ(s.sim.leader_profile.size(), 3u);
   EXPECT_EQ(s.sim.faults.size(), 1u);
+  ASSERT_TRUE(s.radio.has_value());
+  EXPECT_EQ(s.radio->preset, "802.15.4");
+  EXPECT_EQ(s.radio->seed, std::uint64_t{7});
 }
 
 TEST(ReadmeScenarioKeys, EveryFdiKeyIsDocumented) {

@@ -175,9 +175,39 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"gps_rate_too_high", With("noise:\n  gps_rate_hz: 500\n"), 8, "noise.gps_rate_hz",
                 "at most 1/period_s"},
         BadCase{"fdi_pole", With("fdi:\n  pole_s: 2\n"), 8, "fdi.pole_s", "negative"},
+        BadCase{"radio_unknown_preset", With("radio: {preset: wifi, rsu: {x_m: 0, y_m: 0}}\n"), 7,
+                "radio.preset",
+                "unknown preset 'wifi' (expected one of: 802.11p-highway, 802.15.4)"},
+        BadCase{"radio_without_rsu", With("radio:\n  preset: 802.15.4\n"), 8, "radio.rsu",
+                "required key is missing"},
+        BadCase{"radio_range_zero",
+                With("radio:\n  preset: 802.15.4\n  rsu: {x_m: 0, y_m: 0}\n  range_m: 0\n"), 10,
+                "radio.range_m", "must be in (0, 100000] m"},
+        BadCase{"radio_rsu_far", With("radio:\n  preset: 802.15.4\n  rsu: {x_m: 1e9, y_m: 0}\n"), 9,
+                "radio.rsu.x_m", "within ±1e7 m"},
+        BadCase{"radio_shadowing",
+                With("radio:\n  preset: 802.15.4\n  rsu: {x_m: 0, y_m: 0}\n  shadowing_db: -1\n"),
+                10, "radio.shadowing_db", "must be in [0, 20] dB"},
+        BadCase{"radio_unknown_key",
+                With("radio:\n  preset: 802.15.4\n  rsu: {x_m: 0, y_m: 0}\n  power_dbm: 3\n"), 10,
+                "radio.power_dbm", "unknown key"},
         BadCase{"key_not_a_name", With("[a, b]: 1\n"), 7, "", "a key must be a plain name"},
         BadCase{"malformed_yaml", With("faults: [ {vehicle: 1\n"), 8, "", "malformed YAML"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.label; });
+
+TEST(ScenarioLoader, TheRadioSectionIsReadWithItsDefaultsLeftUnset) {
+  const Scenario none = ParseScenario(kMinimal, "test.yaml");
+  EXPECT_FALSE(none.radio.has_value());
+  const Scenario s = ParseScenario(
+      With("radio:\n  preset: 802.15.4\n  rsu: {x_m: 3.5, y_m: -2}\n  range_m: 6\n"), "test.yaml");
+  ASSERT_TRUE(s.radio.has_value());
+  EXPECT_EQ(s.radio->preset, "802.15.4");
+  EXPECT_DOUBLE_EQ(s.radio->rsu_x_m, 3.5);
+  EXPECT_DOUBLE_EQ(s.radio->rsu_y_m, -2);
+  EXPECT_EQ(s.radio->range_m, 6.0);
+  EXPECT_FALSE(s.radio->shadowing_db.has_value()) << "the preset's";
+  EXPECT_FALSE(s.radio->seed.has_value()) << "the scenario's";
+}
 
 TEST(ScenarioLoader, VehicleOverrideConflictsWithAList) {
   ScenarioOverrides o;

@@ -4,6 +4,7 @@
 // line and the key.
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -101,6 +102,7 @@ class ScenarioReader : io::YamlReader {
   void ReadInitial(const YAML::Node& node, Scenario* s);
   void ReadFaults(const YAML::Node& node, Scenario* s);
   void ReadFdi(const YAML::Node& node, Scenario* s);
+  void ReadRadio(const YAML::Node& node, Scenario* s);
 
   ScenarioOverrides overrides_;
 };
@@ -276,11 +278,50 @@ void ScenarioReader::ReadFdi(const YAML::Node& node, Scenario* s) {
   }
 }
 
+void ScenarioReader::ReadRadio(const YAML::Node& node, Scenario* s) {
+  CheckMap(node, "radio", {"preset", "rsu", "range_m", "shadowing_db", "seed"});
+  RadioSetting r;
+  const YAML::Node preset = Required(node, "radio", "preset");
+  r.preset = String(preset, "radio.preset");
+  const std::vector<std::string> presets = RadioPresetNames();
+  if (std::find(presets.begin(), presets.end(), r.preset) == presets.end()) {
+    std::string known;
+    for (const std::string& p : presets) known += (known.empty() ? "" : ", ") + p;
+    Fail(preset, "radio.preset",
+         "unknown preset '" + r.preset + "' (expected one of: " + known + ")");
+  }
+  const YAML::Node rsu = Required(node, "radio", "rsu");
+  CheckMap(rsu, "radio.rsu", {"x_m", "y_m"});
+  r.rsu_x_m = Number(Required(rsu, "radio.rsu", "x_m"), "radio.rsu.x_m");
+  r.rsu_y_m = Number(Required(rsu, "radio.rsu", "y_m"), "radio.rsu.y_m");
+  for (const auto& [key, value] : {std::pair{"x_m", r.rsu_x_m}, std::pair{"y_m", r.rsu_y_m}}) {
+    if (std::abs(value) > 1e7) Fail(rsu[key], Join("radio.rsu", key), "must be within ±1e7 m");
+  }
+  if (const YAML::Node range = node["range_m"]) {
+    r.range_m = Number(range, "radio.range_m");
+    if (!(*r.range_m > 0.0 && *r.range_m <= 1e5)) {
+      Fail(range, "radio.range_m", "must be in (0, 100000] m");
+    }
+  }
+  if (const YAML::Node sigma = node["shadowing_db"]) {
+    r.shadowing_db = Number(sigma, "radio.shadowing_db");
+    if (!(*r.shadowing_db >= 0.0 && *r.shadowing_db <= 20.0)) {
+      Fail(sigma, "radio.shadowing_db", "must be in [0, 20] dB");
+    }
+  }
+  if (const YAML::Node seed = node["seed"]) {
+    const std::int64_t v = Integer(seed, "radio.seed");
+    if (v < 0) Fail(seed, "radio.seed", "must be non-negative");
+    r.seed = static_cast<std::uint64_t>(v);
+  }
+  s->radio = r;
+}
+
 Scenario ScenarioReader::Read(const YAML::Node& root) {
   if (!root.IsDefined() || root.IsNull()) FailAt(0, "", "the scenario is empty");
   CheckMap(root, "",
            {"name", "duration_s", "period_s", "seed", "platoon", "noise", "leader", "road",
-            "initial", "faults", "fdi"});
+            "initial", "faults", "fdi", "radio"});
   Scenario s;
   s.source = file();
   s.name = String(Required(root, "", "name"), "name");
@@ -297,6 +338,7 @@ Scenario ScenarioReader::Read(const YAML::Node& root) {
   if (root["initial"]) ReadInitial(root["initial"], &s);
   if (root["faults"]) ReadFaults(root["faults"], &s);
   if (root["fdi"]) ReadFdi(root["fdi"], &s);
+  if (root["radio"]) ReadRadio(root["radio"], &s);
   return s;
 }
 

@@ -8,6 +8,7 @@
 #include "fdi/common/error.hpp"
 #include "fdi/io/file_error.hpp"
 #include "fdi/scenario/fdi_params.hpp"
+#include "fdi/scenario/radio_setting.hpp"
 #include "fdi/sim/simulation_config.hpp"
 
 namespace fdi::scenario {
@@ -18,6 +19,8 @@ struct Scenario {
   std::string source;  ///< The file it came from (or the name given to ParseScenario).
   sim::SimulationConfig sim;
   FdiParams fdi;
+  /// The lab's radio channel to a roadside unit, if the file has a `radio` section.
+  std::optional<RadioSetting> radio;
 };
 
 /// What the command line may override. A per-vehicle list in the file whose length differs
