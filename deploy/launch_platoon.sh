@@ -16,7 +16,9 @@
 #
 # --lab: every process on an emulated host of its own (deploy/netlab.sh: network namespaces on
 # one bridge, needs root), over UDP only (the profile is udp_only); the web console is forwarded
-# to 127.0.0.1:P of this machine (socat); the lab is removed when the run ends.
+# to 127.0.0.1:P of this machine (socat); the lab is removed when the run ends. A scenario with
+# a radio section (docs/FORMATS.md) gets the lab's distance-driven radio between each vehicle's
+# host and the monitor's (deploy/netlab.sh radio).
 #
 # --site FILE --host NAME: one machine of a site inventory (deploy/sites/*.yaml, checked by
 # build/bin/fdi_site): starts exactly the roles of host NAME — its discovery server first
@@ -373,6 +375,9 @@ if [ -n "$lab" ]; then
   fi
   profile=udp_only
   "$root/deploy/netlab.sh" up --name "$lab" --agents "$n" --owner $$
+  # The scenario's radio section, if it has one: each vehicle's link to the monitor's host at
+  # its distance to the RSU (the agents write their positions for it).
+  "$root/deploy/netlab.sh" radio --name "$lab" --scenario "$scenario" --if-any
   secure_discovery "$("$root/deploy/netlab.sh" hosts --name "$lab" | awk '{print $2}' | paste -sd,)"
   dds=(--domain "$domain" --profile "$profile" ${qos_variant:+--qos-variant "$qos_variant"}
     "${secure_args[@]+"${secure_args[@]}"}" "${secure_peers[@]+"${secure_peers[@]}"}")
@@ -441,9 +446,12 @@ fi
 epoch_args=()
 [ -n "$epoch" ] && epoch_args=(--epoch "$epoch")
 agents=()
+position=()
 for i in "${agent_ids[@]+"${agent_ids[@]}"}"; do
+  # With the lab's radio on (netlab.sh radio made its positions folder).
+  [ -n "$lab" ] && [ -d "/run/fdi-netlab/$lab/positions" ] && position=(--position-file "/run/fdi-netlab/$lab/positions/agent$i")
   (supervise "vehicle_agent_$i" on "agent$i" "$bin/vehicle_agent" "${run_args[@]}" --vehicle "$i" --time-scale "$time_scale" \
-    "${epoch_args[@]+"${epoch_args[@]}"}" "${dds[@]}") >"$logs/vehicle_agent_$i.log" 2>&1 &
+    "${position[@]+"${position[@]}"}" "${epoch_args[@]+"${epoch_args[@]}"}" "${dds[@]}") >"$logs/vehicle_agent_$i.log" 2>&1 &
   pids+=($!)
   agents+=($!)
 done

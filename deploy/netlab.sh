@@ -36,6 +36,14 @@
 #                `loss gemodel p r 1-h 1-k` (BADLOSS is netem's 1-h, GOODLOSS its 1-k)
 #         --seed N    the model's seed (default: the stage's queue number + 1)
 #       A plain --loss PCT replaces a bursty loss of HOST (or the pair) and the other way round.
+#   deploy/netlab.sh radio [--name NAME] --scenario FILE [--if-any] [--rsu HOST] [--vehicles H0,H1,...] | --off
+#       the scenario's radio section (preset, RSU position, range; docs/FORMATS.md) between each
+#       vehicle's host and the RSU's (default monitor), both ways: a vehicle loses packets (and
+#       its retries delay them) at its distance to the RSU. Vehicle i is on agent<i> (or the
+#       i-th of --vehicles); its agent writes where it is to /run/fdi-netlab/NAME/positions/HOST
+#       (vehicle_agent --position-file); until it does, its packets pass. What each link set
+#       and dropped, every 0.5 s: /run/fdi-netlab/NAME/radio_STAGE.tsv. --off removes it (so does heal).
+#       --if-any: a scenario without a radio section is no error (nothing is done).
 #   deploy/netlab.sh cut [--name NAME] HOST | heal [--name NAME] [HOST]
 #       cut: HOST's link goes down; heal: back up, and every impairment and partition of HOST
 #       (or of every host) removed, its clock back to 0
@@ -273,7 +281,7 @@ cmd_status() {
     printf '  %-10s %-15s link %-5s impairment rules %s%s%s %s\n' "$h" "$ip" "$link" "$rules" "$drops" \
       "${cap:+ bandwidth ${cap#rate }}" "$(clock_status "$h")"
     # Its Gilbert–Elliott losses (the channel stages of the host and of its pairs).
-    for ge in "$(state)/ge_$h.conf" "$(state)/ge_${h}_from_"*.conf; do
+    for ge in "$(state)/loss_$h.conf" "$(state)/loss_${h}_from_"*.conf; do
       if [ -f "$ge" ]; then echo "    $h $(sed -n 2p "$ge")"; fi
     done
   done <"$(state)/hosts"
@@ -385,7 +393,7 @@ set_shape() {
 # (one program: a packet accepted by one NFQUEUE stage leaves the chain, so a second stage would
 # never see it). Its settings, each kept while the other changes:
 #   $(state)/delay_STAGE.conf  "DELAY JITTER" (ms), the delay when the stage does it (not netem)
-#   $(state)/ge_STAGE.conf     line 1 the loss model's options of netlab_delay, line 2 its
+#   $(state)/loss_STAGE.conf   line 1 the loss model's options of netlab_delay, line 2 its
 #                              description for the event log and status
 # stage_queue HOST [SRC]: the stage's NFQUEUE number (per host 1000+idx, per pair
 # 2000+100·idx+srcidx, idx the host's port on the switch).
@@ -408,7 +416,7 @@ run_stage() {
   stop_delay "$stage"
   remove_rules "$ns" "$RULE_TAG-delay-$pair"
   local dconf gconf
-  dconf="$(state)/delay_$stage.conf" gconf="$(state)/ge_$stage.conf"
+  dconf="$(state)/delay_$stage.conf" gconf="$(state)/loss_$stage.conf"
   [ -f "$dconf" ] || [ -f "$gconf" ] || return 0
   local bin queue log at="" d=0 j=0 model=()
   bin=$(delay_bin)
@@ -521,7 +529,7 @@ cmd_impair() {
     stage="${host}_from_$from"
   fi
   local ge_opts="" gconf restage=0 events=()
-  gconf="$(state)/ge_$stage.conf"
+  gconf="$(state)/loss_$stage.conf"
   if [ $bursty -eq 1 ]; then
     ge_opts=$(ge_options "$loss" "$burst" "$burst_packets" "$ge" "$seed")
     # shellcheck disable=SC2086  # the options' words, split on purpose
@@ -595,6 +603,70 @@ cmd_impair() {
   fi
 }
 
+# --- The distance-driven radio (docs/NETWORK.md "Distance-driven loss"): each vehicle host's
+# link to the RSU's host, both ways, is a pair stage whose loss model is the vehicle's radio at
+# its distance to the RSU. The vehicle's agent tells where it is through its position file
+# (vehicle_agent --position-file $(state)/positions/HOST), outside the network.
+position_file() { echo "$(state)/positions/$1"; }
+
+cmd_radio() {
+  local scenario="" rsu=monitor vehicles="" off=0 if_any=0
+  while [ $# -gt 0 ]; do
+    case $1 in
+      --scenario) need "$@"; scenario=$2; shift 2 ;;
+      --if-any) if_any=1; shift ;;
+      --rsu) need "$@"; rsu=$2; shift 2 ;;
+      --vehicles) need "$@"; vehicles=$2; shift 2 ;;
+      --off) off=1; shift ;;
+      *) bad_usage "radio: unknown option '$1' (--scenario FILE [--if-any], --rsu HOST, --vehicles HOST,HOST,..., --off)" ;;
+    esac
+  done
+  lab_exists || die "no lab '$name' (deploy/netlab.sh up --name $name)"
+  require_host "$rsu"
+  local hosts=() h
+  if [ -n "$vehicles" ]; then
+    IFS=, read -ra hosts <<<"$vehicles"
+    for h in "${hosts[@]}"; do require_host "$h"; [ "$h" != "$rsu" ] || bad_usage "radio: the RSU's host $rsu is not a vehicle"; done
+  else
+    # agent0, agent1, ... as `up --agents N` names them: vehicle i on agent<i>.
+    local i=0
+    while [ -n "$(host_ip "agent$i")" ]; do hosts+=("agent$i"); i=$((i + 1)); done
+    [ ${#hosts[@]} -gt 0 ] || bad_usage "radio: lab '$name' has no host agent0: give --vehicles HOST,HOST,... (vehicle 0 first)"
+  fi
+  if [ $off -eq 1 ]; then
+    [ -z "$scenario" ] || bad_usage "radio: --off takes no --scenario"
+    for h in "${hosts[@]}"; do
+      rm -f "$(state)/loss_${rsu}_from_$h.conf" "$(state)/loss_${h}_from_$rsu.conf"
+      run_stage "$rsu" "$h"
+      run_stage "$h" "$rsu"
+    done
+    log_event "radio: off between $rsu and ${hosts[*]}"
+    return 0
+  fi
+  [ -n "$scenario" ] || bad_usage "radio: give --scenario FILE (its radio section: preset, RSU, range)"
+  [ -f "$scenario" ] || bad_usage "radio: no scenario file $scenario"
+  scenario=$(realpath "$scenario")
+  local desc
+  desc=$("$(delay_bin)" --radio-of "$scenario" 2>&1) || bad_usage "radio: ${desc#netlab_delay: }"
+  if [ "$desc" = none ]; then
+    [ $if_any -eq 1 ] && return 0
+    bad_usage "radio: $scenario has no radio section (docs/FORMATS.md)"
+  fi
+  mkdir -p "$(state)/positions"
+  local i=0 pos stage
+  for h in "${hosts[@]}"; do
+    pos=$(position_file "$h")
+    for stage in "${rsu}_from_$h" "${h}_from_$rsu"; do
+      printf '%s\n%s\n' "--loss-model radio --radio-scenario $scenario --position-file $pos --trace $(state)/radio_$stage.tsv" \
+        "$desc, vehicle $i" >"$(state)/loss_$stage.conf"
+    done
+    run_stage "$rsu" "$h"
+    run_stage "$h" "$rsu"
+    log_event "radio: vehicle $i on $h <-> $rsu: $desc; position file $pos"
+    i=$((i + 1))
+  done
+}
+
 cmd_cut() {
   require_host "$1"
   in_ns "$(ns_of "$1")" ip link set eth0 down
@@ -621,8 +693,8 @@ heal_host() {
     stop_delay "${f%.pid}"
   done
   # The channel stages' settings (delay, Gilbert–Elliott loss) of HOST and of its pairs.
-  rm -f "$(state)/delay_$host.conf" "$(state)/ge_$host.conf" "$(state)/delay_${host}_from_"*.conf \
-    "$(state)/ge_${host}_from_"*.conf
+  rm -f "$(state)/delay_$host.conf" "$(state)/loss_$host.conf" "$(state)/delay_${host}_from_"*.conf \
+    "$(state)/loss_${host}_from_"*.conf
   rm -f "$(state)/shape_$host"
   shape_port "$host"
   in_ns "$ns" ip link set eth0 up
@@ -852,6 +924,7 @@ case $verb in
   exec) [ $# -ge 1 ] || bad_usage "exec HOST CMD..."; cmd_exec "$@" ;;
   impair) [ $# -ge 1 ] || bad_usage "impair HOST [--from SRC] [--loss PCT [--burst MS | --burst-packets N] | --ge P,R[,BADLOSS[,GOODLOSS]]] [--seed N] [--delay MS [--jitter MS]] [--rate KBIT]"; require_tools; cmd_impair "$@" ;;
   cut) [ $# -eq 1 ] || bad_usage "cut HOST"; cmd_cut "$1" ;;
+  radio) require_tools; cmd_radio "$@" ;;
   heal) cmd_heal "$@" ;;
   partition) [ $# -eq 2 ] || bad_usage "partition HOST_A HOST_B"; cmd_partition "$1" "$2" ;;
   clock) [ $# -ge 1 ] || bad_usage "clock HOST --offset MS [--drift PPM] [--step MS --at S]"; require_tools; cmd_clock "$@" ;;

@@ -33,6 +33,6 @@ target_link_libraries(fdi_gilbert_elliott PUBLIC fdi::fdi PRIVATE fdi_warnings)
 
 # The distance-driven radio channel of the lab (path loss, correlated shadowing, frame errors and
 # retries of the 802.11p-highway and 802.15.4 presets; docs/NETWORK.md "Distance-driven loss").
-add_library(fdi_radio_channel STATIC radio_channel.cpp)
+add_library(fdi_radio_channel STATIC radio_channel.cpp radio_link.cpp radio_stage.cpp)
 target_include_directories(fdi_radio_channel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fdi_radio_channel PUBLIC fdi::fdi PRIVATE fdi_warnings)

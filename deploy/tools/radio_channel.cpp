@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fdi/common/error.hpp"
+#include "fdi/scenario/radio_setting.hpp"
 
 namespace fdi::lab {
 namespace {
@@ -28,6 +29,7 @@ RadioParams Ieee80211pHighway() {
   p.retries = 0;  // broadcast
   p.bit_rate_bps = 6e6;
   p.frame_bytes = 300;
+  p.payload_bytes = 2304;  // the MSDU limit
   return p;
 }
 
@@ -47,17 +49,20 @@ RadioParams Ieee802154() {
   p.bit_rate_bps = 250e3;
   p.retry_backoff_s = 3.5 * 320e-6;  // mean of (2^3 − 1)/2 unit backoffs of 320 µs
   p.frame_bytes = 127;               // aMaxPHYPacketSize
+  p.payload_bytes = 127 - 25;        // less the MAC header (23) and the FCS (2)
   return p;
 }
 
 }  // namespace
 
-std::vector<std::string> RadioPresetNames() { return {"802.11p-highway", "802.15.4"}; }
+std::vector<std::string> RadioPresetNames() { return scenario::RadioPresetNames(); }
 
 RadioParams RadioPreset(const std::string& name) {
   if (name == "802.11p-highway") return Ieee80211pHighway();
   if (name == "802.15.4") return Ieee802154();
-  throw InvalidArgument("no radio preset '" + name + "' (presets: 802.11p-highway, 802.15.4)");
+  std::string known;
+  for (const std::string& n : RadioPresetNames()) known += (known.empty() ? "" : ", ") + n;
+  throw InvalidArgument("no radio preset '" + name + "' (presets: " + known + ")");
 }
 
 double PathLossDb(const RadioParams& p, double distance_m) {
@@ -105,6 +110,44 @@ LinkQuality Link(const RadioParams& p, double distance_m, double shadowing_db) {
   return q;
 }
 
+LinkQuality Datagram(const RadioParams& p, const LinkQuality& frame, int bytes) {
+  const int fragments = std::max(1, (std::max(bytes, 1) + p.payload_bytes - 1) / p.payload_bytes);
+  LinkQuality q = frame;
+  q.loss = 1.0 - std::pow(1.0 - frame.loss, fragments);
+  q.delay_s = fragments * frame.delay_s;
+  return q;
+}
+
+void SetRange(RadioParams* p, double range_m) {
+  if (!(range_m > 0.0 && range_m <= 1e5)) {
+    throw InvalidArgument("a radio range must be in (0, 100000] m, got " + std::to_string(range_m));
+  }
+  if (range_m <= p->min_distance_m) {
+    throw InvalidArgument("a range of " + std::to_string(range_m) + " m is within " + p->name +
+                          "'s near field (its path loss holds beyond " +
+                          std::to_string(p->min_distance_m) + " m)");
+  }
+  // The loss falls monotonically with the SNR: bisect for the SNR of loss ½, then put it at
+  // range_m.
+  RadioParams at = *p;
+  double lo = -60.0, hi = 100.0;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    at.tx_power_dbm = mid + PathLossDb(at, range_m) + at.noise_dbm;
+    (Link(at, range_m, 0.0).loss > 0.5 ? lo : hi) = mid;
+  }
+  p->tx_power_dbm = 0.5 * (lo + hi) + PathLossDb(*p, range_m) + p->noise_dbm;
+}
+
+double RangeOf(const RadioParams& p) {
+  double lo = 0.0, hi = 1e5;
+  while (hi - lo > 1e-3) {
+    const double mid = 0.5 * (lo + hi);
+    (Link(p, mid, 0.0).loss < 0.5 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 Shadowing::Shadowing(double sigma_db, double decorrelation_m, std::uint64_t seed)
     : sigma_db_(sigma_db), decorrelation_m_(decorrelation_m), rng_(seed) {
   if (!(sigma_db >= 0) || !(decorrelation_m > 0) || !std::isfinite(sigma_db) ||
@@ -123,6 +166,18 @@ double Shadowing::At(double x_m) {
   }
   last_x_ = x_m;
   return last_s_;
+}
+
+ShadowMap::ShadowMap(double sigma_db, double decorrelation_m, std::uint64_t seed)
+    : process_(sigma_db, decorrelation_m, seed), step_m_(decorrelation_m / 8.0) {}
+
+double ShadowMap::At(double s_m) {
+  if (!std::isfinite(s_m)) throw InvalidArgument("a position along the road must be finite");
+  const double u = (std::clamp(s_m, kStartM, kMaxM) - kStartM) / step_m_;
+  const auto i = static_cast<std::size_t>(u);
+  while (grid_.size() < i + 2) grid_.push_back(process_.At(step_m_ * grid_.size()));
+  const double f = u - static_cast<double>(i);
+  return (1.0 - f) * grid_[i] + f * grid_[i + 1];
 }
 
 }  // namespace fdi::lab

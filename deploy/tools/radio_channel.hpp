@@ -12,6 +12,10 @@
 //   frame error     PER(SNR, L bytes), per preset
 //   retries         a frame is sent up to 1 + R times: loss = PER^{1+R}, and each failed
 //                   attempt adds its airtime and a backoff to the delay.
+//   fragments       a datagram of L bytes travels in F = ⌈L / payload⌉ frames, each of which
+//                   must arrive: its loss is 1 − (1 − PER^{1+R})^F, its delay F times a frame's.
+//   range           a preset's transmit power may be moved so that a frame is lost with
+//                   probability ½ at a given distance without shadowing (SetRange).
 //
 // Presets:
 //  - "802.11p-highway": 5.9 GHz, P_tx 23 dBm, B 10 MHz, NF 9 dB; PL = 32.4 + 20·log10(d) +
@@ -25,7 +29,8 @@
 //      BER = (8/15)·(1/16)·Σ_{k=2}^{16} (−1)^k·C(16,k)·e^{20·SINR·(1/k − 1)}   (SINR linear),
 //    PER = 1 − (1 − BER)^{8·(L + 6)} (6 bytes of PHY header); unicast with acknowledgements:
 //    R = 3 (macMaxFrameRetries), each retry costs the frame's airtime at 250 kbit/s and the
-//    mean of the first backoff, 3.5 × 320 µs.
+//    mean of the first backoff, 3.5 × 320 µs; a frame carries 102 bytes of the datagram (127 less
+//    the MAC header and FCS, 25 bytes; 6LoWPAN's own fragment headers are neglected).
 #include <cstdint>
 #include <random>
 #include <string>
@@ -50,6 +55,7 @@ struct RadioParams {
   double bit_rate_bps = 0;     ///< For the airtime of a retry.
   double retry_backoff_s = 0;  ///< Mean backoff before a retry.
   int frame_bytes = 200;       ///< L of the PER [bytes].
+  int payload_bytes = 2304;    ///< Of a datagram per frame [bytes].
 };
 
 /// "802.11p-highway" or "802.15.4"; anything else throws fdi::InvalidArgument listing them.
@@ -72,6 +78,16 @@ struct LinkQuality {
 };
 LinkQuality Link(const RadioParams& p, double distance_m, double shadowing_db);
 
+/// What a datagram of `bytes` gets on a link of frame quality `frame`: its F frames must all
+/// arrive (loss), each costs its retries (delay).
+LinkQuality Datagram(const RadioParams& p, const LinkQuality& frame, int bytes);
+
+/// Moves p.tx_power_dbm so that Link(p, range_m, 0).loss is ½.
+/// @throws fdi::InvalidArgument unless p.min_distance_m < range_m ≤ 1e5.
+void SetRange(RadioParams* p, double range_m);
+/// The distance at which Link(p, d, 0).loss is ½ [m] (within 1 mm up to 1e5 m; 1e5 beyond).
+double RangeOf(const RadioParams& p);
+
 /// The shadowing along the road of one link: a Gauss–Markov process in the position
 /// (Gudmundson), seeded, so that a vehicle passing the same place twice sees it again only
 /// within d_c. The first call draws from N(0, σ²).
@@ -87,6 +103,24 @@ class Shadowing {
   std::normal_distribution<double> normal_{0.0, 1.0};
   bool started_ = false;
   double last_x_ = 0, last_s_ = 0;
+};
+
+/// The shadowing of a road as a function of the arc length s along it: Gudmundson's process on
+/// a grid of step d_c/8 from s = −10 km, drawn from the seed as far as it is asked for and
+/// interpolated linearly, so that it is the same at the same place whoever asks and in which
+/// order (both directions of a link, every vehicle passing there). Below −10 km it is the
+/// value at −10 km.
+class ShadowMap {
+ public:
+  ShadowMap(double sigma_db, double decorrelation_m, std::uint64_t seed);
+  double At(double s_m);
+
+ private:
+  static constexpr double kStartM = -10e3;
+  static constexpr double kMaxM = 1e6;  ///< Beyond it: the value at it.
+  Shadowing process_;
+  double step_m_;
+  std::vector<double> grid_;
 };
 
 }  // namespace fdi::lab

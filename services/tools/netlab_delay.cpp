@@ -1,9 +1,11 @@
 // netlab_delay: the lab's channel stage (deploy/netlab.sh impair HOST --delay MS [--jitter MS],
-// --burst MS / --burst-packets N / --ge P,R). This kernel has no netem, so packets are delayed
-// (and lost in bursts) in user space: an iptables NFQUEUE rule on a host's INPUT hands each
-// packet to this program, which first asks its loss model, if it has one, whether the packet is
-// lost (a Gilbert–Elliott channel, deploy/tools/gilbert_elliott.hpp: then it is dropped at once),
-// then holds it for delay ± jitter ms (uniform) and accepts it (libnetfilter-queue; the rule's
+// --burst MS / --burst-packets N / --ge P,R; deploy/netlab.sh radio). This kernel has no netem,
+// so packets are delayed (and lost in bursts) in user space: an iptables NFQUEUE rule on a
+// host's INPUT hands each packet to this program, which first asks its loss model, if it has
+// one, whether the packet is lost (a Gilbert–Elliott channel, deploy/tools/gilbert_elliott.hpp,
+// or a vehicle's radio link at its distance to the roadside unit, deploy/tools/radio_stage.hpp:
+// then it is dropped at once), then holds it for delay ± jitter ms (uniform; plus the radio's
+// retries) and accepts it (libnetfilter-queue; the rule's
 // --queue-bypass lets packets through when no program listens). Loss and delay are one program
 // because an accepted verdict leaves the iptables chain: a second NFQUEUE stage after it would
 // never see the packet. Runs until SIGINT/SIGTERM; one line on start, one on stop (with the
@@ -23,6 +25,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <optional>
 #include <queue>
 #include <random>
@@ -33,7 +36,9 @@
 
 #include "fdi/cli/option_checks.hpp"
 #include "fdi/common/exit_status.hpp"
+#include "fdi/scenario/scenario.hpp"
 #include "gilbert_elliott.hpp"
+#include "radio_stage.hpp"
 
 namespace {
 
@@ -55,6 +60,7 @@ struct Stage {
   std::uniform_real_distribution<double> jitter;
   double delay_ms = 0.0;
   std::optional<fdi::lab::GilbertElliott> loss;
+  std::unique_ptr<fdi::lab::RadioStage> radio;
   std::uint64_t packets = 0;
 };
 
@@ -71,24 +77,82 @@ int OnPacket(nfq_q_handle*, nfgenmsg*, nfq_data* nfa, void* data) {
     nfq_set_verdict(s->queue, ntohl(ph->packet_id), NF_DROP, 0, nullptr);
     return 0;
   }
-  const double ms = std::max(0.0, s->delay_ms + s->jitter(s->rng));
+  double radio_ms = 0.0;
+  if (s->radio) {
+    // The radio copies the IPv4 header's first 4 bytes: the datagram's total length.
+    unsigned char* head = nullptr;
+    const int copied = nfq_get_payload(nfa, &head);
+    const int bytes = copied >= 4 ? (head[2] << 8 | head[3]) : 0;
+    const fdi::lab::RadioLink::Verdict v = s->radio->Packet(SecondsNow(), bytes);
+    if (v.lost) {
+      nfq_set_verdict(s->queue, ntohl(ph->packet_id), NF_DROP, 0, nullptr);
+      return 0;
+    }
+    radio_ms = 1e3 * v.delay_s;
+  }
+  const double ms = std::max(0.0, s->delay_ms + s->jitter(s->rng)) + radio_ms;
   s->held.push({Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                    std::chrono::duration<double, std::milli>(ms)),
                 ntohl(ph->packet_id)});
   return 0;
 }
 
-// The loss model's options (--loss-model ge and its parameterisation).
+// The loss model's options (--loss-model ge and its parameterisation, --loss-model radio and
+// its scenario).
 struct LossOptions {
   std::string model = "none";
   std::optional<double> loss_pct, burst_ms, burst_packets, ge_p, ge_r, ge_bad_loss, ge_good_loss;
+  std::optional<std::string> radio_scenario, position_file, trace;
 };
+
+// The radio of --radio-scenario, if the loss model is radio; fdi::InvalidArgument (or a
+// ScenarioError, FILE:LINE) names what is wrong.
+struct Radio {
+  fdi::scenario::RadioSetting setting;
+  fdi::lab::RadioParams params;
+  std::uint64_t seed = 0;  ///< The road's shadowing: the section's, else the scenario's.
+};
+// The radio of a scenario's `radio` section, or none if it has none.
+std::optional<Radio> RadioOfScenario(const std::string& path) {
+  const fdi::scenario::Scenario sc = fdi::scenario::LoadScenarioFile(path);
+  if (!sc.radio) return std::nullopt;
+  return Radio{*sc.radio, fdi::lab::RadioOf(*sc.radio), sc.radio->seed.value_or(sc.sim.seed)};
+}
+
+std::optional<Radio> RadioModel(const LossOptions& o) {
+  const bool any = o.radio_scenario || o.position_file || o.trace;
+  if (o.model != "radio") {
+    if (any) {
+      throw fdi::InvalidArgument(
+          "--radio-scenario, --position-file and --trace need --loss-model radio");
+    }
+    return std::nullopt;
+  }
+  if (!o.radio_scenario)
+    throw fdi::InvalidArgument("--loss-model radio needs --radio-scenario FILE");
+  if (!o.position_file) throw fdi::InvalidArgument("--loss-model radio needs --position-file FILE");
+  std::optional<Radio> radio = RadioOfScenario(*o.radio_scenario);
+  if (!radio) {
+    throw fdi::InvalidArgument(*o.radio_scenario + " has no radio section (docs/FORMATS.md)");
+  }
+  return radio;
+}
+
+std::string Describe(const Radio& r) {
+  char buffer[200];
+  std::snprintf(buffer, sizeof buffer,
+                "radio %s, RSU at (%.1f, %.1f) m, P_tx %.1f dBm, 50 %% frame loss at %.1f m, "
+                "shadowing %.1f dB",
+                r.params.name.c_str(), r.setting.rsu_x_m, r.setting.rsu_y_m, r.params.tx_power_dbm,
+                fdi::lab::RangeOf(r.params), r.params.shadowing_db);
+  return buffer;
+}
 
 // The channel of `o`, or none; fdi::InvalidArgument names a bad or missing option.
 std::optional<fdi::lab::GilbertElliottParams> LossModel(const LossOptions& o) {
   const bool per_packet = o.ge_p || o.ge_r || o.ge_bad_loss || o.ge_good_loss;
   const bool any = o.loss_pct || o.burst_ms || o.burst_packets || per_packet;
-  if (o.model == "none") {
+  if (o.model != "ge") {
     if (any) throw fdi::InvalidArgument("the loss options need --loss-model ge");
     return std::nullopt;
   }
@@ -114,7 +178,7 @@ std::optional<fdi::lab::GilbertElliottParams> LossModel(const LossOptions& o) {
 
 std::string Settings(int queue_num, double delay_ms, double jitter_ms,
                      const std::optional<fdi::lab::GilbertElliottParams>& loss,
-                     std::uint64_t seed) {
+                     const std::optional<Radio>& radio, std::uint64_t seed) {
   char buffer[96];
   std::snprintf(buffer, sizeof buffer, "delay %.3f ms ± %.3f ms", delay_ms, jitter_ms);
   // --check has no queue.
@@ -122,6 +186,10 @@ std::string Settings(int queue_num, double delay_ms, double jitter_ms,
   if (loss) {
     line +=
         ", " + fdi::lab::Describe(*loss) + " (Gilbert-Elliott, seed " + std::to_string(seed) + ")";
+  }
+  if (radio) {
+    line += ", " + Describe(*radio) + " (shadowing seed " + std::to_string(radio->seed) +
+            ", losses seed " + std::to_string(seed) + ")";
   }
   return line;
 }
@@ -132,8 +200,10 @@ int Run(int queue_num, double delay_ms, double jitter_ms, std::uint64_t seed,
     throw fdi::InvalidArgument("--delay and --jitter must be ≥ 0");
   }
   const std::optional<fdi::lab::GilbertElliottParams> loss = LossModel(loss_options);
+  const std::optional<Radio> radio = RadioModel(loss_options);
   if (check_only) {
-    std::printf("netlab_delay: %s\n", Settings(queue_num, delay_ms, jitter_ms, loss, seed).c_str());
+    std::printf("netlab_delay: %s\n",
+                Settings(queue_num, delay_ms, jitter_ms, loss, radio, seed).c_str());
     return fdi::kExitOk;
   }
   if (queue_num < 0) throw fdi::InvalidArgument("--queue is required");
@@ -148,6 +218,12 @@ int Run(int queue_num, double delay_ms, double jitter_ms, std::uint64_t seed,
     s.rng.seed(seed);
   }
   s.jitter = std::uniform_real_distribution<double>(-jitter_ms, jitter_ms);
+  if (radio) {
+    s.radio = std::make_unique<fdi::lab::RadioStage>(
+        fdi::lab::RadioLink(radio->params, radio->setting.rsu_x_m, radio->setting.rsu_y_m,
+                            radio->seed, seed),
+        *loss_options.position_file, loss_options.trace);
+  }
   nfq_handle* h = nfq_open();
   if (h == nullptr) throw std::runtime_error("nfq_open failed (needs root: CAP_NET_ADMIN)");
   nfq_unbind_pf(h, AF_INET);
@@ -158,11 +234,18 @@ int Run(int queue_num, double delay_ms, double jitter_ms, std::uint64_t seed,
     throw std::runtime_error("cannot bind NFQUEUE " + std::to_string(queue_num) +
                              " (another program holds it?)");
   }
-  nfq_set_mode(s.queue, NFQNL_COPY_META, 0);  // the verdict needs the id only
+  // The verdict needs the id only; the radio the datagram's length too (the IPv4 header's
+  // bytes 2–3).
+  if (s.radio) {
+    nfq_set_mode(s.queue, NFQNL_COPY_PACKET, 4);
+  } else {
+    nfq_set_mode(s.queue, NFQNL_COPY_META, 0);
+  }
   nfq_set_queue_maxlen(s.queue, 65536);
   const int fd = nfq_fd(h);
   std::vector<char> buf(1 << 16);
-  std::printf("netlab_delay: %s\n", Settings(queue_num, delay_ms, jitter_ms, loss, seed).c_str());
+  std::printf("netlab_delay: %s\n",
+              Settings(queue_num, delay_ms, jitter_ms, loss, radio, seed).c_str());
   std::fflush(stdout);
   while (!g_stop.load()) {
     // Release what is due, then sleep until the next release or the next packet.
@@ -204,6 +287,12 @@ int Run(int queue_num, double delay_ms, double jitter_ms, std::uint64_t seed,
                 static_cast<unsigned long long>(c.bursts),
                 c.bursts > 0 ? static_cast<double>(c.dropped) / c.bursts : 0.0);
   }
+  if (s.radio) {
+    const std::uint64_t d = s.radio->dropped();
+    std::printf(", dropped %llu (%.2f %%) by the radio: %s", static_cast<unsigned long long>(d),
+                s.packets > 0 ? 100.0 * static_cast<double>(d) / s.packets : 0.0,
+                s.radio->Summary().c_str());
+  }
   std::printf("\n");
   return fdi::kExitOk;
 }
@@ -218,6 +307,7 @@ int main(int argc, char** argv) {
   double delay_ms = 0.0, jitter_ms = 0.0;
   std::uint64_t seed = 1;
   bool check_only = false;
+  std::optional<std::string> radio_of;
   LossOptions lo;
   app.add_option("--queue", queue_num, "NFQUEUE number (required unless --check)")
       ->check(CLI::Range(0, 65535));
@@ -227,8 +317,9 @@ int main(int argc, char** argv) {
       ->check(fdi::cli::FiniteRange(0.0, 1e6));
   app.add_option("--seed", seed, "seed of the loss model and the jitter (default 1)")
       ->check(fdi::cli::SeedValue());
-  app.add_option("--loss-model", lo.model, "none (default) or ge (Gilbert-Elliott)")
-      ->check(CLI::IsMember({"none", "ge"}));
+  app.add_option("--loss-model", lo.model,
+                 "none (default), ge (Gilbert-Elliott) or radio (a vehicle's distance to the RSU)")
+      ->check(CLI::IsMember({"none", "ge", "radio"}));
   app.add_option("--loss", lo.loss_pct, "ge: mean loss [%], in (0, 100)");
   app.add_option("--burst-ms", lo.burst_ms, "ge: mean burst (bad state) duration [ms], > 0");
   app.add_option("--burst-packets", lo.burst_packets, "ge: mean burst length [packets], >= 1");
@@ -238,6 +329,13 @@ int main(int argc, char** argv) {
                  "ge per packet: loss in the bad state [%] (default 100; netem's 1-h)");
   app.add_option("--ge-good-loss", lo.ge_good_loss,
                  "ge per packet: loss in the good state [%] (default 0; netem's 1-k)");
+  app.add_option("--radio-scenario", lo.radio_scenario,
+                 "radio: the scenario whose radio section (preset, RSU, range) is the channel");
+  app.add_option("--position-file", lo.position_file,
+                 "radio: the vehicle's position, as its agent writes it (--position-file)");
+  app.add_option("--trace", lo.trace, "radio: write what the link set and did, every 0.5 s");
+  app.add_option("--radio-of", radio_of,
+                 "print the radio of this scenario's radio section (or \"none\") and exit");
   app.add_flag("--check", check_only, "check the options, print the settings and exit");
   try {
     app.parse(argc, argv);
@@ -247,6 +345,13 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   return fdi::RunReportingErrors(
-      [&] { return Run(queue_num, delay_ms, jitter_ms, seed, lo, check_only); },
+      [&] {
+        if (radio_of) {
+          const std::optional<Radio> radio = RadioOfScenario(*radio_of);
+          std::printf("%s\n", radio ? Describe(*radio).c_str() : "none");
+          return fdi::kExitOk;
+        }
+        return Run(queue_num, delay_ms, jitter_ms, seed, lo, check_only);
+      },
       [](const std::string& m) { std::fprintf(stderr, "netlab_delay: %s\n", m.c_str()); });
 }

@@ -107,6 +107,10 @@ fdi_add_dds_test(lab_loss_fades lab_loss_test.sh
 # times around the onsets: both diagnoses once the data is back, every communication alarm
 # cleared.
 fdi_add_dds_test(lab_fades lab_fades_test.sh)
+# The distance-driven radio: deploy/scenarios/radio_uturn.yaml's robots drive out of their RSU's
+# 802.15.4 range and back: each vehicle's communication alarm raised and cleared, no
+# diagnosis, the losses those of the model at each distance.
+fdi_add_dds_test(lab_radio lab_radio_test.sh)
 # DDS Security: paper C in the lab with every service secure (run.sh --lab --secure).
 fdi_add_dds_test(run_lab_secure run_lab_test.sh ENV LAB_SECURE=1)
 # Bad security documents: every service exits 2 naming the file and the reason. Its processes

@@ -325,16 +325,19 @@ lab_start_console() {
 # lab_start_platoon SCENARIO TIME_SCALE DURATION [N]: the monitor on host `monitor`, agent i on
 # host `agent<i>`, on a common epoch EPOCH_LEAD_MS (default 2500: across the lab's bridge the
 # monitor had the agents' tick-0 announcement and clock within 0.4 s of their start,
-# 2026-12-24) ahead (Unix ms of tick 0 in EPOCH_MS).
+# 2026-12-24) ahead (Unix ms of tick 0 in EPOCH_MS). LAB_POSITIONS=1: each agent writes its
+# position where the lab's radio reads it (netlab.sh radio).
 lab_start_platoon() {
   local scenario=$1 scale=$2 duration=$3 n=${4:-3} lead_ms=${EPOCH_LEAD_MS:-2500}
   start monitor "${ON[@]}" monitor "$BIN/rsu_monitor" --scenario "$scenario" --duration "$duration" \
     "${DDS_ARGS[@]}"
   EPOCH_MS=$(($(date +%s%3N) + lead_ms))
   local epoch=$EPOCH_MS i
+  local position=()
   for ((i = 0; i < n; ++i)); do
+    [ "${LAB_POSITIONS:-0}" = 1 ] && position=(--position-file "/run/fdi-netlab/$LAB/positions/agent$i")
     start "agent$i" "${ON[@]}" "agent$i" "$BIN/vehicle_agent" --scenario "$scenario" --vehicle "$i" \
-      --time-scale "$scale" --duration "$duration" --epoch "$epoch" "${DDS_ARGS[@]}"
+      --time-scale "$scale" --duration "$duration" --epoch "$epoch" "${position[@]+"${position[@]}"}" "${DDS_ARGS[@]}"
   done
 }
 

@@ -7,3 +7,6 @@ fdi_add_test(gilbert_elliott_test LIBS fdi_gilbert_elliott)
 # The distance-driven radio channel (deploy/tools/radio_channel): path loss, BER/PER, retries,
 # shadowing.
 fdi_add_test(radio_channel_test LIBS fdi_radio_channel)
+# The distance-driven channel stage (deploy/tools/radio_stage, radio_link) and the position file
+# it follows (fdi/io/position_file.hpp).
+fdi_add_test(radio_stage_test LIBS fdi_radio_channel)

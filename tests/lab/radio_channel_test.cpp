@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "fdi/common/error.hpp"
@@ -104,6 +106,64 @@ TEST(RadioChannel, ShadowingHasItsSigmaAndDecorrelatesOverItsDistance) {
   Shadowing again(sigma, dc, 5);
   EXPECT_EQ(again.At(0), s[0]) << "the same seed, the same road";
   EXPECT_EQ(again.At(dc), s[1]);
+}
+
+TEST(RadioChannel, SetRangePutsHalfTheFramesLostAtThatDistance) {
+  for (const std::string& name : RadioPresetNames()) {
+    RadioParams p = RadioPreset(name);
+    for (double range : {4.0, 6.0, 40.0, 800.0}) {
+      SetRange(&p, range);
+      EXPECT_NEAR(Link(p, range, 0).loss, 0.5, 1e-6) << name << " " << range;
+      EXPECT_NEAR(RangeOf(p), range, 2e-3) << name;
+      EXPECT_LT(Link(p, 0.5 * range, 0).loss, 0.5) << name;
+      EXPECT_GT(Link(p, 2 * range, 0).loss, 0.5) << name;
+    }
+  }
+  // The presets' own ranges: 802.15.4 at 0 dBm a few hundred metres, 802.11p at 23 dBm ~2 km
+  // (free-space highway line of sight, no interference).
+  EXPECT_GT(RangeOf(RadioPreset("802.15.4")), 200);
+  EXPECT_LT(RangeOf(RadioPreset("802.15.4")), 400);
+  EXPECT_GT(RangeOf(RadioPreset("802.11p-highway")), 1500);
+  EXPECT_LT(RangeOf(RadioPreset("802.11p-highway")), 2200);
+  RadioParams p = RadioPreset("802.15.4");
+  EXPECT_THROW(SetRange(&p, 0), InvalidArgument);
+  EXPECT_THROW(SetRange(&p, 2e5), InvalidArgument);
+  RadioParams v2x = RadioPreset("802.11p-highway");
+  EXPECT_THROW(SetRange(&v2x, 3), InvalidArgument) << "within the model's near field (3 m)";
+}
+
+TEST(RadioChannel, ADatagramNeedsEveryOneOfItsFrames) {
+  const RadioParams zigbee = RadioPreset("802.15.4");
+  LinkQuality frame;
+  frame.loss = 0.1;
+  frame.delay_s = 0.002;
+  // 102 bytes of datagram per 802.15.4 frame: 250 bytes are 3 frames.
+  const LinkQuality q = Datagram(zigbee, frame, 250);
+  EXPECT_NEAR(q.loss, 1 - std::pow(0.9, 3), 1e-12);
+  EXPECT_NEAR(q.delay_s, 0.006, 1e-12);
+  EXPECT_NEAR(Datagram(zigbee, frame, 102).loss, 0.1, 1e-12) << "one frame";
+  EXPECT_NEAR(Datagram(zigbee, frame, 103).loss, 1 - 0.81, 1e-12) << "two frames";
+  EXPECT_NEAR(Datagram(zigbee, frame, 0).loss, 0.1, 1e-12) << "a datagram is at least a frame";
+  EXPECT_NEAR(Datagram(RadioPreset("802.11p-highway"), frame, 1400).loss, 0.1, 1e-12)
+      << "802.11p: one frame up to 2304 bytes";
+}
+
+TEST(RadioChannel, TheShadowMapIsTheSamePlaceWhoeverAsksInWhateverOrder) {
+  ShadowMap forward(4, 10, 9), backward(4, 10, 9);
+  const auto place = [](int k) { return -50 + 0.7 * k; };
+  std::vector<double> there;
+  for (int k = 0; k <= 500; ++k) there.push_back(forward.At(place(k)));
+  for (int k = 500; k >= 0; --k) EXPECT_DOUBLE_EQ(backward.At(place(k)), there[k]) << place(k);
+  ShadowMap other(4, 10, 10);
+  EXPECT_NE(other.At(100), forward.At(100)) << "another seed, another road";
+  // Continuous between its grid points (d_c / 8 apart): no step larger than the process's.
+  double last = forward.At(0), largest = 0;
+  for (double s = 0.01; s < 100; s += 0.01) {
+    largest = std::max(largest, std::abs(forward.At(s) - last));
+    last = forward.At(s);
+  }
+  EXPECT_LT(largest, 1.0);
+  EXPECT_THROW(forward.At(NAN), InvalidArgument);
 }
 
 TEST(RadioChannel, BadInputIsRefusedByName) {
