@@ -163,6 +163,8 @@ ensure_pki() {
 }
 
 bin=$build/bin
+# The lab's stages (deploy/netlab.sh) are this build's too.
+export FDI_BIN=$bin
 if [ $no_build -eq 0 ]; then
   # Build if needed (incremental: a no-op when everything is up to date).
   [ -x "$root/deploy/setup.sh" ] && "$root/deploy/setup.sh"
@@ -377,7 +379,8 @@ if [ -n "$lab" ]; then
   "$root/deploy/netlab.sh" up --name "$lab" --agents "$n" --owner $$
   # The scenario's radio section, if it has one: each vehicle's link to the monitor's host at
   # its distance to the RSU (the agents write their positions for it).
-  "$root/deploy/netlab.sh" radio --name "$lab" --scenario "$scenario" --if-any
+  rm -f "$logs"/radio_*.tsv  # an earlier run's traces
+  "$root/deploy/netlab.sh" radio --name "$lab" --scenario "$scenario" --if-any --traces "$logs"
   secure_discovery "$("$root/deploy/netlab.sh" hosts --name "$lab" | awk '{print $2}' | paste -sd,)"
   dds=(--domain "$domain" --profile "$profile" ${qos_variant:+--qos-variant "$qos_variant"}
     "${secure_args[@]+"${secure_args[@]}"}" "${secure_peers[@]+"${secure_peers[@]}"}")

@@ -36,13 +36,15 @@
 #                `loss gemodel p r 1-h 1-k` (BADLOSS is netem's 1-h, GOODLOSS its 1-k)
 #         --seed N    the model's seed (default: the stage's queue number + 1)
 #       A plain --loss PCT replaces a bursty loss of HOST (or the pair) and the other way round.
-#   deploy/netlab.sh radio [--name NAME] --scenario FILE [--if-any] [--rsu HOST] [--vehicles H0,H1,...] | --off
+#   deploy/netlab.sh radio [--name NAME] --scenario FILE [--if-any] [--rsu HOST] [--vehicles H0,H1,...]
+#           [--traces DIR] | --off
 #       the scenario's radio section (preset, RSU position, range; docs/FORMATS.md) between each
 #       vehicle's host and the RSU's (default monitor), both ways: a vehicle loses packets (and
 #       its retries delay them) at its distance to the RSU. Vehicle i is on agent<i> (or the
 #       i-th of --vehicles); its agent writes where it is to /run/fdi-netlab/NAME/positions/HOST
 #       (vehicle_agent --position-file); until it does, its packets pass. What each link set
-#       and dropped, every 0.5 s: /run/fdi-netlab/NAME/radio_STAGE.tsv. --off removes it (so does heal).
+#       and dropped at each position: DIR/radio_STAGE.tsv (default DIR /run/fdi-netlab/NAME;
+#       deploy/lib/radio_figure.sh draws them). --off removes the radio (so does heal).
 #       --if-any: a scenario without a radio section is no error (nothing is done).
 #   deploy/netlab.sh cut [--name NAME] HOST | heal [--name NAME] [HOST]
 #       cut: HOST's link goes down; heal: back up, and every impairment and partition of HOST
@@ -610,15 +612,17 @@ cmd_impair() {
 position_file() { echo "$(state)/positions/$1"; }
 
 cmd_radio() {
-  local scenario="" rsu=monitor vehicles="" off=0 if_any=0
+  local scenario="" rsu=monitor vehicles="" off=0 if_any=0 traces
+  traces=$(state)
   while [ $# -gt 0 ]; do
     case $1 in
       --scenario) need "$@"; scenario=$2; shift 2 ;;
+      --traces) need "$@"; traces=$2; shift 2 ;;
       --if-any) if_any=1; shift ;;
       --rsu) need "$@"; rsu=$2; shift 2 ;;
       --vehicles) need "$@"; vehicles=$2; shift 2 ;;
       --off) off=1; shift ;;
-      *) bad_usage "radio: unknown option '$1' (--scenario FILE [--if-any], --rsu HOST, --vehicles HOST,HOST,..., --off)" ;;
+      *) bad_usage "radio: unknown option '$1' (--scenario FILE [--if-any], --rsu HOST, --vehicles HOST,HOST,..., --traces DIR, --off)" ;;
     esac
   done
   lab_exists || die "no lab '$name' (deploy/netlab.sh up --name $name)"
@@ -653,11 +657,13 @@ cmd_radio() {
     bad_usage "radio: $scenario has no radio section (docs/FORMATS.md)"
   fi
   mkdir -p "$(state)/positions"
+  mkdir -p "$traces" || bad_usage "radio: cannot make the traces' folder $traces"
+  traces=$(realpath "$traces")
   local i=0 pos stage
   for h in "${hosts[@]}"; do
     pos=$(position_file "$h")
     for stage in "${rsu}_from_$h" "${h}_from_$rsu"; do
-      printf '%s\n%s\n' "--loss-model radio --radio-scenario $scenario --position-file $pos --trace $(state)/radio_$stage.tsv" \
+      printf '%s\n%s\n' "--loss-model radio --radio-scenario $scenario --position-file $pos --trace $traces/radio_$stage.tsv" \
         "$desc, vehicle $i" >"$(state)/loss_$stage.conf"
     done
     run_stage "$rsu" "$h"

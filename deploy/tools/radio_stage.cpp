@@ -12,14 +12,18 @@ RadioStage::RadioStage(RadioLink link, std::string position_file,
                        const std::optional<std::string>& trace_file)
     : link_(std::move(link)), position_file_(std::move(position_file)) {
   if (trace_file) {
-    trace_ = std::fopen(trace_file->c_str(), "w");
+    // Appended to: a stage restarted (its pair's settings changed) goes on with its trace.
+    trace_ = std::fopen(trace_file->c_str(), "a");
     if (trace_ == nullptr) {
       throw InvalidArgument("cannot write the radio trace " + *trace_file + ": " +
                             std::strerror(errno));
     }
-    std::fprintf(trace_,
-                 "# unix_s t_s s_m distance_m shadowing_db snr_db set_loss packets dropped\n");
-    std::fflush(trace_);
+    std::fseek(trace_, 0, SEEK_END);
+    if (std::ftell(trace_) == 0) {
+      std::fprintf(trace_,
+                   "# unix_s t_s s_m distance_m shadowing_db snr_db set_loss packets dropped\n");
+      std::fflush(trace_);
+    }
   }
 }
 

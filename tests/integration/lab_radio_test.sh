@@ -34,7 +34,7 @@ if grep -q '"event":"diagnosis' "$WORK/history.jsonl"; then
 fi
 # Set and measured against the distance, from the uplinks' traces (monitor_from_agent<i>).
 traces=(/run/fdi-netlab/"$LAB"/radio_monitor_from_agent*.tsv)
-[ ${#traces[@]} -eq 3 ] && [ -s "${traces[0]}" ] || fail "no radio traces: ${traces[*]}"
+{ [ ${#traces[@]} -eq 3 ] && [ -s "${traces[0]}" ]; } || fail "no radio traces: ${traces[*]}"
 cat "${traces[@]}" | awk '!/^#/ { set = $7; p = $8; n = $9
     if ($4 < 3.5) { near_p += p; near_n += n }
     expected += set * p; variance += p * set * (1 - set); lost += n; all += p
