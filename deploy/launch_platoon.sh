@@ -6,7 +6,8 @@
 #
 #   deploy/launch_platoon.sh [SCENARIO] [--time-scale X] [--duration S] [--profile NAME]
 #                            [--domain N] [--db FILE] [--build-dir DIR] [--epoch UNIX_MS]
-#                            [--http-port P | --no-web] [--keep-console] [--lab]
+#                            [--http-port P | --no-web] [--keep-console]
+#                            [--lab [--medium PRESET|KBIT[,OVERHEAD] [--medium-force]]]
 #                            [--logs DIR] [--no-build] [--qos-variant V] [--metrics-port P]
 #                            [--secure [--pki DIR]] [--http-address A --tls-cert F --tls-key F
 #                            --users F] [--no-restart]
@@ -18,7 +19,10 @@
 # one bridge, needs root), over UDP only (the profile is udp_only); the web console is forwarded
 # to 127.0.0.1:P of this machine (socat); the lab is removed when the run ends. A scenario with
 # a radio section (docs/FORMATS.md) gets the lab's distance-driven radio between each vehicle's
-# host and the monitor's (deploy/netlab.sh radio).
+# host and the monitor's (deploy/netlab.sh radio). --medium: the hosts share one channel of a
+# preset (802.15.4, 802.11p) or of KBIT kbit/s and OVERHEAD bytes a frame (deploy/netlab.sh
+# medium); a platoon whose airtime does not fit it is refused before anything starts, exit 2,
+# with the figures (netlab_medium check), unless --medium-force.
 #
 # --site FILE --host NAME: one machine of a site inventory (deploy/sites/*.yaml, checked by
 # build/bin/fdi_site): starts exactly the roles of host NAME — its discovery server first
@@ -83,6 +87,8 @@ secure=0
 pki=$root/out/security
 console_web=()  # the console's HTTPS and login options, as given
 restart=1
+medium=""
+medium_force=0
 
 # shellcheck source=lib/script.sh
 . "$root/deploy/lib/script.sh"
@@ -110,6 +116,8 @@ while [ $# -gt 0 ]; do
     --pki) pki=$2; shift 2 ;;
     --logs) logs=$2; shift 2 ;;
     --no-build) no_build=1; shift ;;
+    --medium) medium=$2; shift 2 ;;
+    --medium-force) medium_force=1; shift ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "launch_platoon: unknown option $1" >&2; usage >&2; exit 2 ;;
     *) scenario=$1; run_options+=("SCENARIO"); shift ;;
@@ -354,7 +362,13 @@ stop_all() {
   rm -f "$logs"/*.pid
   # What a killed process left; the domain may be shared, so live participants' files stay.
   clean_dds_shm "$domain" unmapped
-  [ -n "$lab" ] && "$root/deploy/netlab.sh" down --name "$lab" >/dev/null
+  if [ -n "$lab" ]; then
+    # What the shared medium carried and dropped (its line of the lab's event log).
+    if [ -f "/run/fdi-netlab/$lab/medium" ]; then
+      "$root/deploy/netlab.sh" medium --name "$lab" --off | sed 's/^netlab: [^ ]* /launch_platoon: /' || true
+    fi
+    "$root/deploy/netlab.sh" down --name "$lab" >/dev/null
+  fi
   return 0
 }
 # A host that only serves (a console, a discovery server) ends on a signal: that is success.
@@ -369,6 +383,29 @@ on() {
   if [ -n "$lab" ]; then exec "$root/deploy/netlab.sh" exec --name "$lab" "$host" "$@"; fi
   exec "$@"
 }
+# --medium SPEC: the lab's hosts share one channel (netlab.sh medium), and a platoon whose
+# airtime does not fit it is refused before anything starts (--medium-force: run it anyway).
+medium_args=()
+if [ -n "$medium" ]; then
+  { [ -n "$lab" ] && [ -z "$site" ]; } || bad_usage "--medium is the lab's shared channel: it needs --lab (and no --site)"
+  if [[ $medium =~ ^[0-9.]+(,[0-9.]+)?$ ]] && [[ $medium != *.*.* ]]; then
+    IFS=, read -r m_rate m_overhead <<<"$medium"
+    medium_args=(--rate "$m_rate" --overhead "${m_overhead:-0}")
+  else
+    medium_args=(--preset "$medium")
+  fi
+  verdict=0
+  fit=$("$bin/netlab_medium" check --scenario "$scenario" --time-scale "$time_scale" "${medium_args[@]}" 2>&1) || verdict=$?
+  case $verdict in
+    0) echo "launch_platoon: $fit" ;;
+    3) if [ $medium_force -eq 1 ]; then
+         echo "launch_platoon: $fit; run anyway (--medium-force): expect its samples lost (docs/NETWORK.md \"A shared medium\")"
+       else
+         bad_usage "the platoon does not fit the medium: $fit. Fewer vehicles, a lower time-scale or a faster medium; --medium-force runs it anyway (docs/NETWORK.md \"A shared medium\")"
+       fi ;;
+    *) bad_usage "--medium $medium: ${fit#netlab_medium: }" ;;
+  esac
+fi
 if [ -n "$lab" ]; then
   [ "$(id -u)" -eq 0 ] || { echo "launch_platoon: --lab needs root (network namespaces)" >&2; exit 2; }
   if [ "${web_args[0]}" = --http-port ] && [ "${web_args[1]}" = 0 ]; then
@@ -381,6 +418,7 @@ if [ -n "$lab" ]; then
   # its distance to the RSU (the agents write their positions for it).
   rm -f "$logs"/radio_*.tsv  # an earlier run's traces
   "$root/deploy/netlab.sh" radio --name "$lab" --scenario "$scenario" --if-any --traces "$logs"
+  if [ -n "$medium" ]; then "$root/deploy/netlab.sh" medium --name "$lab" "${medium_args[@]}"; fi
   secure_discovery "$("$root/deploy/netlab.sh" hosts --name "$lab" | awk '{print $2}' | paste -sd,)"
   dds=(--domain "$domain" --profile "$profile" ${qos_variant:+--qos-variant "$qos_variant"}
     "${secure_args[@]+"${secure_args[@]}"}" "${secure_peers[@]+"${secure_peers[@]}"}")

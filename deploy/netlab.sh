@@ -46,6 +46,11 @@
 #       and dropped at each position: DIR/radio_STAGE.tsv (default DIR /run/fdi-netlab/NAME;
 #       deploy/lib/radio_figure.sh draws them). --off removes the radio (so does heal).
 #       --if-any: a scenario without a radio section is no error (nothing is done).
+#   deploy/netlab.sh medium [--name NAME] --preset 802.15.4|802.11p | --rate KBIT [--overhead BYTES] | --off
+#       every host shares one channel's airtime: each frame any host sends waits in one token
+#       bucket of RATE kbit/s (802.15.4: 250, 802.11p: 6000), costing its length plus OVERHEAD
+#       bytes (802.15.4: 109, 802.11p: 100), up to 200 ms, and is dropped beyond. Kept by heal;
+#       --off removes it and logs what it carried and dropped.
 #   deploy/netlab.sh cut [--name NAME] HOST | heal [--name NAME] [HOST]
 #       cut: HOST's link goes down; heal: back up, and every impairment and partition of HOST
 #       (or of every host) removed, its clock back to 0
@@ -287,6 +292,12 @@ cmd_status() {
       if [ -f "$ge" ]; then echo "    $h $(sed -n 2p "$ge")"; fi
     done
   done <"$(state)/hosts"
+  if [ -f "$(state)/medium" ]; then
+    local r o pr st
+    read -r r o pr <"$(state)/medium"
+    st=$(medium_stats)
+    echo "  medium: ${r} kbit/s shared$([ "$pr" != - ] && echo " ($pr)"), ${o} bytes per frame; carried/bytes/dropped/overlimits: ${st// //}"
+  fi
   echo "events: $(state)/events.log"
 }
 
@@ -673,6 +684,88 @@ cmd_radio() {
   done
 }
 
+# --- A shared medium (docs/NETWORK.md "A shared medium"): every frame a host sends into the
+# switch, unicast or multicast, first waits in one token bucket of the switch's (an IFB device
+# that every port's ingress is redirected to), so the hosts share one channel's airtime as
+# radios on one channel do: RATE kbit/s, each frame costing its length plus OVERHEAD bytes
+# (tc's size table), queued up to 200 ms, dropped beyond. The presets (a channel's rate and
+# per-frame cost) are netlab_medium's (deploy/tools/medium_airtime.hpp).
+MEDIUM_DEV=ifb0
+
+# medium_stats: "SENT_PACKETS SENT_BYTES DROPPED OVERLIMITS" of the medium's queue (empty without one).
+medium_stats() {
+  in_ns "$(switch_ns)" tc -s qdisc show dev "$MEDIUM_DEV" 2>/dev/null |
+    awk '/Sent/ { for (i = 1; i <= NF; ++i) { if ($i == "Sent") b = $(i + 1); if ($i == "pkt") p = $(i - 1)
+      if ($i == "(dropped") d = $(i + 1); if ($i == "overlimits") o = $(i + 1) } }
+      END { if (p != "") { sub(/,/, "", d); print p, b, d, o } }'
+}
+
+remove_medium() {
+  [ -f "$(state)/medium" ] || return 0
+  local stats port
+  stats=$(medium_stats)
+  while read -r _ _ _ port; do
+    in_ns "$(switch_ns)" tc qdisc del dev "$port" ingress 2>/dev/null || true
+  done <"$(state)/hosts"
+  in_ns "$(switch_ns)" ip link del "$MEDIUM_DEV" 2>/dev/null || true
+  rm -f "$(state)/medium"
+  # shellcheck disable=SC2086  # the four figures
+  set -- $stats
+  [ -z "${1:-}" ] || log_event "medium: off after $1 frames ($2 bytes) carried, $3 dropped"
+  return 0
+}
+
+cmd_medium() {
+  local rate="" overhead=0 preset="" off=0
+  while [ $# -gt 0 ]; do
+    case $1 in
+      --rate) need "$@"; rate=$2; shift 2 ;;
+      --overhead) need "$@"; overhead=$2; shift 2 ;;
+      --preset) need "$@"; preset=$2; shift 2 ;;
+      --off) off=1; shift ;;
+      *) bad_usage "medium: unknown option '$1' (--preset 802.15.4|802.11p, --rate KBIT [--overhead BYTES], --off)" ;;
+    esac
+  done
+  lab_exists || die "no lab '$name' (deploy/netlab.sh up --name $name)"
+  if [ $off -eq 1 ]; then
+    [ -z "$rate$preset" ] || bad_usage "medium: --off takes no rate"
+    remove_medium
+    return 0
+  fi
+  if [ -n "$preset" ]; then
+    [ -z "$rate" ] || bad_usage "medium: --preset or --rate, not both"
+    local p
+    p=$("$(stage_bin netlab_medium)" preset "$preset" 2>&1) || bad_usage "medium: ${p#netlab_medium: }"
+    read -r rate overhead <<<"$p"
+  fi
+  [ -n "$rate" ] || bad_usage "medium: give --preset NAME or --rate KBIT"
+  { is_count "$rate" && [ "$rate" -ge 8 ] && [ "$rate" -le 10000000 ]; } ||
+    bad_usage "medium: --rate must be a whole number of kbit/s in 8..10000000, got '$rate'"
+  { is_count "$overhead" && [ "$overhead" -le 10000 ]; } ||
+    bad_usage "medium: --overhead must be a whole number of bytes in 0..10000, got '$overhead'"
+  remove_medium
+  local sw burst port
+  sw=$(switch_ns)
+  # The bucket: at least two full frames, else 10 ms of the rate.
+  burst=$((rate * 10 / 8))
+  [ "$burst" -ge 3200 ] || burst=3200
+  in_ns "$sw" ip link add "$MEDIUM_DEV" type ifb || die "medium: cannot make an IFB device (is ifb in this kernel?)"
+  in_ns "$sw" ip link set "$MEDIUM_DEV" up
+  # tc refuses a size table of overhead 0: none then.
+  local stab=()
+  [ "$overhead" -eq 0 ] || stab=(stab overhead "$overhead")
+  in_ns "$sw" tc qdisc add dev "$MEDIUM_DEV" root "${stab[@]+"${stab[@]}"}" tbf rate "${rate}kbit" \
+    burst "$burst" latency 200ms || die "medium: tc tbf (with its size table) failed on $MEDIUM_DEV"
+  while read -r _ _ _ port; do
+    in_ns "$sw" tc qdisc add dev "$port" handle ffff: ingress
+    in_ns "$sw" tc filter add dev "$port" parent ffff: protocol all u32 match u32 0 0 \
+      action mirred egress redirect dev "$MEDIUM_DEV" ||
+      die "medium: cannot redirect $port to $MEDIUM_DEV (tc's u32 and mirred)"
+  done <"$(state)/hosts"
+  echo "$rate $overhead ${preset:--}" >"$(state)/medium"
+  log_event "medium: every host shares ${rate} kbit/s${preset:+ ($preset)}, ${overhead} bytes of airtime per frame beside its length, 200 ms queue"
+}
+
 cmd_cut() {
   require_host "$1"
   in_ns "$(ns_of "$1")" ip link set eth0 down
@@ -931,6 +1024,7 @@ case $verb in
   impair) [ $# -ge 1 ] || bad_usage "impair HOST [--from SRC] [--loss PCT [--burst MS | --burst-packets N] | --ge P,R[,BADLOSS[,GOODLOSS]]] [--seed N] [--delay MS [--jitter MS]] [--rate KBIT]"; require_tools; cmd_impair "$@" ;;
   cut) [ $# -eq 1 ] || bad_usage "cut HOST"; cmd_cut "$1" ;;
   radio) require_tools; cmd_radio "$@" ;;
+  medium) require_tools; cmd_medium "$@" ;;
   heal) cmd_heal "$@" ;;
   partition) [ $# -eq 2 ] || bad_usage "partition HOST_A HOST_B"; cmd_partition "$1" "$2" ;;
   clock) [ $# -ge 1 ] || bad_usage "clock HOST --offset MS [--drift PPM] [--step MS --at S]"; require_tools; cmd_clock "$@" ;;

@@ -36,3 +36,12 @@ target_link_libraries(fdi_gilbert_elliott PUBLIC fdi::fdi PRIVATE fdi_warnings)
 add_library(fdi_radio_channel STATIC radio_channel.cpp radio_link.cpp radio_stage.cpp)
 target_include_directories(fdi_radio_channel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fdi_radio_channel PUBLIC fdi::fdi PRIVATE fdi_warnings)
+
+# The lab's shared medium (deploy/netlab.sh medium, deploy/run.sh --lab --medium): its presets and
+# a platoon's airtime against it.
+add_library(fdi_medium_airtime STATIC medium_airtime.cpp)
+target_include_directories(fdi_medium_airtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fdi_medium_airtime PUBLIC fdi::fdi PRIVATE fdi_warnings)
+add_executable(netlab_medium netlab_medium_main.cpp)
+set_target_properties(netlab_medium PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(netlab_medium PRIVATE fdi_medium_airtime fdi::option_checks CLI11::CLI11 fdi_warnings)

@@ -111,6 +111,9 @@ fdi_add_dds_test(lab_fades lab_fades_test.sh)
 # 802.15.4 range and back: each vehicle's communication alarm raised and cleared, no
 # diagnosis, the losses those of the model at each distance.
 fdi_add_dds_test(lab_radio lab_radio_test.sh)
+# The shared medium: a platoon that does not fit 802.15.4 refused with its figures, two hosts
+# sharing one 1000 kbit/s medium, paper C through a medium it fits at the model's frame rate.
+fdi_add_dds_test(lab_medium lab_medium_test.sh)
 # DDS Security: paper C in the lab with every service secure (run.sh --lab --secure).
 fdi_add_dds_test(run_lab_secure run_lab_test.sh ENV LAB_SECURE=1)
 # Bad security documents: every service exits 2 naming the file and the reason. Its processes

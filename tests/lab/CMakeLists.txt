@@ -10,3 +10,6 @@ fdi_add_test(radio_channel_test LIBS fdi_radio_channel)
 # The distance-driven channel stage (deploy/tools/radio_stage, radio_link) and the position file
 # it follows (fdi/io/position_file.hpp).
 fdi_add_test(radio_stage_test LIBS fdi_radio_channel)
+# The shared medium's airtime (deploy/tools/medium_airtime): the traffic model, the presets, the
+# verdict.
+fdi_add_test(medium_airtime_test LIBS fdi_medium_airtime)
