@@ -44,7 +44,8 @@
 #       i-th of --vehicles); its agent writes where it is to /run/fdi-netlab/NAME/positions/HOST
 #       (vehicle_agent --position-file); until it does, its packets pass. What each link set
 #       and dropped at each position: DIR/radio_STAGE.tsv (default DIR /run/fdi-netlab/NAME;
-#       deploy/lib/radio_figure.sh draws them). --off removes the radio (so does heal).
+#       deploy/lib/radio_figure.sh draws them). --off removes the radio (heal HOST the stages
+#       into HOST).
 #       --if-any: a scenario without a radio section is no error (nothing is done).
 #   deploy/netlab.sh medium [--name NAME] --preset 802.15.4|802.11p | --rate KBIT [--overhead BYTES] | --off
 #       every host shares one channel's airtime: each frame any host sends waits in one token

@@ -3,11 +3,20 @@
 // medium knows (deploy/netlab.sh medium; docs/NETWORK.md "A shared medium").
 //
 // What a platoon sends (measured in the lab, 2026-12-24: paper C's platoon of 2, 3 and 5
-// vehicles at 100 Hz, time-scale 1, profile udp_only, counted at the shared medium):
-// 9.02, 14.90 and 26.93 frames per tick, 247–252 bytes each (Ethernet, IP and UDP headers
-// included). Every vehicle's sample and truth, the clock exchanges, the reliable streams'
-// heartbeats and acknowledgements: F(n) = 6·n − 3 frames per tick of 250 bytes. The airtime is
-//   A = F(n) · (time_scale / period_s) · (250 + overhead) · 8   [bit/s],
+// vehicles at 100 Hz, profile udp_only, counted at the shared medium, at time-scales 1 and 3):
+//
+// | vehicles | frames/s at time-scale 1 | at time-scale 3 | bytes/frame |
+// |---|---|---|---|
+// | 2 | 902 | 2111 | 252, 263 |
+// | 3 | 1490 | 3506 | 249, 261 |
+// | 5 | 2693 | 6317 | 247, 259 |
+//
+// Part of it follows the ticks (each vehicle's sample and truth, their acknowledgements), part
+// the wall clock (the reliable streams' heartbeats, the clock exchanges): with T ticks per
+// second of wall clock (1/period_s × time_scale),
+//   F(n, T) = (4.06·n − 2.08)·T + (191·n − 84)   frames/s, of 255 bytes on average
+// (Ethernet, IP and UDP headers included). The airtime is
+//   A = F(n, T) · (255 + overhead) · 8   [bit/s],
 // the overhead being what the channel spends on a frame beside its bytes (headers, backoff,
 // acknowledgement, inter-frame space).
 #include <optional>
@@ -32,12 +41,13 @@ struct Medium {
 Medium MediumPreset(const std::string& name);
 std::vector<std::string> MediumPresetNames();
 
-constexpr int kFramesPerVehicleTick = 6;
-constexpr int kFramesPerPlatoonTick = -3;
-constexpr double kBytesPerFrame = 250.0;
+constexpr double kFramesPerVehicleTick = 4.06, kFramesPerPlatoonTick = -2.08;
+constexpr double kFramesPerVehicleSecond = 191.0, kFramesPerPlatoonSecond = -84.0;
+constexpr double kBytesPerFrame = 255.0;
 
-/// Frames per tick of a platoon of `vehicles` (≥ 1).
-double FramesPerTick(int vehicles);
+/// F(n, T): frames per second of wall clock of a platoon of `vehicles` (≥ 1) at
+/// `ticks_per_s` ticks per second of wall clock.
+double FramesPerSecond(int vehicles, double ticks_per_s);
 
 /// What a platoon needs of a medium.
 struct AirtimeNeed {
