@@ -165,14 +165,25 @@ void VehicleComponentResiduals::StepGps(const sim::SensorSample& s, double v_hat
   if (fix_filled_ > 0) {
     const Fix& last = fix_ring_[fix_head_];
     const double dt = fix.t - last.t;
-    // The course over the last baseline: the newest fix at least course_baseline_s old, and
-    // at most kMaxFixGapS more (after a gap in the fixes, the one before it is older: on a
-    // curve its course is another heading's, and R5 would read the turn as a GPS error).
+    // The course over the last baseline: the newest fix at least course_baseline_s old. After
+    // a gap in the fixes that one is from before it, on a curve another heading's (R5 would
+    // read the turn as a GPS error): then the oldest fix since the gap, a shorter baseline
+    // (its course error ε costs R5 only v·ε²/2 to first order).
+    // (Without a gap, fixes younger than the baseline give no course, as at the start.)
     const Fix* base = nullptr;
+    const Fix* since_gap = nullptr;
     for (int k = 0; k < fix_filled_; ++k) {
       const Fix& f = fix_ring_[(fix_head_ - k + kFixRing) % kFixRing];
+      if (k > 0) {
+        const Fix& newer = fix_ring_[(fix_head_ - k + 1 + kFixRing) % kFixRing];
+        if (newer.t - f.t > kMaxFixGapS) {  // a gap between f and the newer one
+          base = since_gap;
+          break;
+        }
+      }
+      since_gap = &f;
       if (fix.t - f.t >= o_.course_baseline_s - 1e-9) {
-        if (fix.t - f.t <= o_.course_baseline_s + kMaxFixGapS) base = &f;
+        base = &f;
         break;
       }
     }
