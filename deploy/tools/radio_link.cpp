@@ -33,6 +33,7 @@ RadioLink::Verdict RadioLink::Send(int bytes) {
   if (!at_) return {};
   const LinkQuality q = Datagram(params_, frame_, bytes);
   Verdict v;
+  v.loss = q.loss;
   v.lost = uniform_(rng_) < q.loss;
   v.delay_s = v.lost ? 0.0 : q.delay_s;
   return v;

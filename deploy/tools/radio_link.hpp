@@ -34,6 +34,7 @@ class RadioLink {
   struct Verdict {
     bool lost = false;
     double delay_s = 0.0;
+    double loss = 0.0;  ///< The probability it was lost with.
   };
   /// One datagram of `bytes` at the current position.
   Verdict Send(int bytes);

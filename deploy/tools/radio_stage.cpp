@@ -54,7 +54,7 @@ RadioLink::Verdict RadioStage::Packet(double now_s, int bytes) {
     ++dropped_;
     ++interval_dropped_;
   }
-  interval_set_loss_ += Datagram(link_.params(), link_.frame(), bytes).loss;
+  interval_set_loss_ += v.loss;
   const double d = link_.distance_m();
   min_distance_m_ = min_distance_m_ < 0 ? d : std::min(min_distance_m_, d);
   max_distance_m_ = std::max(max_distance_m_, d);

@@ -105,8 +105,7 @@ struct LossOptions {
   std::optional<std::string> radio_scenario, position_file, trace;
 };
 
-// The radio of --radio-scenario, if the loss model is radio; fdi::InvalidArgument (or a
-// ScenarioError, FILE:LINE) names what is wrong.
+// A scenario's radio: its section, the preset set up from it, the road's shadowing seed.
 struct Radio {
   fdi::scenario::RadioSetting setting;
   fdi::lab::RadioParams params;
@@ -119,6 +118,8 @@ std::optional<Radio> RadioOfScenario(const std::string& path) {
   return Radio{*sc.radio, fdi::lab::RadioOf(*sc.radio), sc.radio->seed.value_or(sc.sim.seed)};
 }
 
+// The radio of --radio-scenario, if the loss model is radio; fdi::InvalidArgument (or a
+// ScenarioError, FILE:LINE) names what is wrong.
 std::optional<Radio> RadioModel(const LossOptions& o) {
   const bool any = o.radio_scenario || o.position_file || o.trace;
   if (o.model != "radio") {
