@@ -388,7 +388,8 @@ on() {
 medium_args=()
 if [ -n "$medium" ]; then
   { [ -n "$lab" ] && [ -z "$site" ]; } || bad_usage "--medium is the lab's shared channel: it needs --lab (and no --site)"
-  if [[ $medium =~ ^[0-9.]+(,[0-9.]+)?$ ]] && [[ $medium != *.*.* ]]; then
+  # KBIT[,OVERHEAD] (whole numbers, as netlab.sh medium takes them), else a preset's name.
+  if [[ $medium =~ ^[0-9]+(,[0-9]+)?$ ]]; then
     IFS=, read -r m_rate m_overhead <<<"$medium"
     medium_args=(--rate "$m_rate" --overhead "${m_overhead:-0}")
   else
