@@ -1,4 +1,5 @@
 fdi_add_test(sliding_max_test)
+fdi_add_test(block_cusum_test)
 fdi_add_test(persistence_check_test)
 fdi_add_test(residual_evaluator_test)
 fdi_add_test(two_level_isolator_test)
