@@ -25,12 +25,24 @@ constexpr double kT = 0.01;
 
 class IsolatorTest : public ::testing::Test {
  protected:
-  // Three vehicles; r1 isolates follower 1, r2 follower 2.
-  IsolatorTest() : iso_(3, {1, 2}, {"r1", "r2"}, IsolatorOptions{}) {}
+  // Three vehicles; r1 isolates follower 1, r2 follower 2. The sensors are weighed against
+  // the alarms' size with the pipeline's σ_B (a residual level of 0.1 m/s excludes each one
+  // within 0.8 s of quiet).
+  IsolatorTest() : iso_(3, {1, 2}, {"r1", "r2"}, IsolatorOptions{}) {
+    std::vector<VehicleLoop> loops(3);
+    loops[0].has_front = false;
+    loops[2].has_rear = false;
+    iso_.SetExclusion(SensorExclusion(loops, {0.0013, 0.014, 0.0019, 0.0019, 0.0078, 0.0013},
+                                      BlockCusumOptions{}, 2.0));
+  }
 
-  // Steps from t_ to `until` (exclusive), with `active` system alarms.
+  // Steps from t_ to `until` (exclusive), with `active` system alarms at level_.
   void StepUntil(double until) {
-    for (; t_ < until - 1e-9; t_ += kT) iso_.Step(t_, active_, &events_);
+    for (; t_ < until - 1e-9; t_ += kT) {
+      std::vector<double> levels(active_.size());
+      for (size_t j = 0; j < active_.size(); ++j) levels[j] = active_[j] ? level_ : 0.0;
+      iso_.Step(t_, active_, levels, &events_);
+    }
   }
   void RaiseSystem(int channel) {
     active_[channel] = true;
@@ -46,6 +58,7 @@ class IsolatorTest : public ::testing::Test {
 
   TwoLevelIsolator iso_;
   std::vector<bool> active_{false, false};
+  double level_ = 0.1;  // r̄ of a raised channel [m/s]
   double t_ = 10.0;
   std::vector<FdiEvent> events_;
 };
@@ -331,7 +344,122 @@ TEST_F(IsolatorTest, WithoutBlindnessAMissingResidualIsNoMatch) {
   StepUntil(20.0);
   const auto d = Conclusions();
   ASSERT_EQ(d.size(), 1u);
-  EXPECT_EQ(d[0].component, "actuator") << "R3 could respond and did not";
+  // R3 could respond and did not: no encoder's signature; but R2 and R5 rose, so neither
+  // encoder is excluded either. The front IR and the accelerometer are (R1, R3/R4 quiet at
+  // 0.1 m/s), the gyro and the GPS cannot raise r2, and vehicle 2 (the last) has no rear IR.
+  EXPECT_EQ(d[0].component, "undetermined");
+  EXPECT_EQ(d[0].candidates,
+            (std::vector<std::string>{"encoder_left", "encoder_right", "actuator"}));
+  EXPECT_NE(d[0].message.find("still open: encoder_left, encoder_right, actuator"),
+            std::string::npos)
+      << d[0].message;
+}
+
+TEST_F(IsolatorTest, AnAlarmTooSmallToExcludeTheSensorsIsUndeterminedNotActuator) {
+  // r1 at 3 mm/s: a front IR bias of 3 mm moves R1 by 1.2 σ_B (with the size margin), under
+  // the 2k the sequential test detects, and the accelerometer R3/R4 by 1.6 σ_B: they cannot
+  // be excluded. The encoders can, by R2 (0.18 rad/s, 6.5 σ_B), but only after 2.2 s of quiet:
+  // still open at the decision wait; nothing is said when they are excluded later.
+  level_ = 0.003;
+  RaiseSystem(0);
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].type, EventType::kDiagnosis);
+  EXPECT_EQ(d[0].vehicle, 1);
+  EXPECT_EQ(d[0].component, "undetermined");
+  EXPECT_EQ(d[0].candidates,
+            (std::vector<std::string>{"ir_front", "ir_rear", "encoder_left", "encoder_right",
+                                      "accelerometer", "actuator"}));
+}
+
+TEST_F(IsolatorTest, TheSequentialTestCompletesASignatureOnceTheWaitHasPassed) {
+  // An encoder gain at the limit: R2 and R3 over their thresholds, R5 only in its CUSUM.
+  iso_.OnComponentFlag(2, kR2WheelGyro, true, t_, -1.0);
+  iso_.OnComponentFlag(2, kR3RightIncrement, true, t_, +0.03);
+  iso_.OnSequentialFlag(2, kR5Gps, true, t_ + 0.5, -1);
+  RaiseSystem(1);
+  const double alarm = t_;
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].type, EventType::kDiagnosis);
+  EXPECT_EQ(d[0].component, "encoder_right");
+  EXPECT_NEAR(d[0].t_s, alarm + iso_.options().decision_wait_s, 0.011);
+}
+
+TEST_F(IsolatorTest, ASequentialFlagOfTheWrongDirectionCompletesNoSignature) {
+  // R5 up with R2 down is neither encoder (right: both down; left: R2 up, R5 down... reading
+  // high; a reading low flips both).
+  iso_.OnComponentFlag(2, kR2WheelGyro, true, t_, -1.0);
+  iso_.OnComponentFlag(2, kR3RightIncrement, true, t_, +0.03);
+  iso_.OnSequentialFlag(2, kR5Gps, true, t_ + 0.5, +1);
+  RaiseSystem(1);
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].component, "undetermined");
+}
+
+TEST_F(IsolatorTest, ALaterSequentialFlagCorrectsAnUndeterminedDiagnosis) {
+  level_ = 0.003;
+  RaiseSystem(0);
+  const double alarm = t_;
+  StepUntil(alarm + 2.0);
+  iso_.OnSequentialFlag(1, kR1IrFront, true, t_, -1);
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0].component, "undetermined");
+  EXPECT_EQ(d[1].type, EventType::kDiagnosisCorrected);
+  EXPECT_EQ(d[1].component, "ir_front");
+  EXPECT_EQ(d[1].corrects_vehicle, 1);
+  EXPECT_EQ(d[1].corrects_component, "undetermined");
+}
+
+TEST_F(IsolatorTest, AResidualNotWatchedSinceTheAlarmExcludesNothing) {
+  // R1's test had an empty block after the alarm (vehicle 1's IR refused): the front IR stays
+  // open; with every other sensor excluded the conclusion is undetermined, not actuator.
+  RaiseSystem(0);
+  StepUntil(t_ + 0.3);
+  iso_.OnSequentialGap(1, kR1IrFront, t_);
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].component, "undetermined");
+  EXPECT_EQ(d[0].candidates, (std::vector<std::string>{"ir_front", "actuator"}));
+}
+
+TEST_F(IsolatorTest, AnAlarmClearedBeforeTheWaitConcludesNothing) {
+  // A manoeuvre's alarm: the adaptive threshold catches up with the residual within 0.4 s.
+  RaiseSystem(1);
+  StepUntil(t_ + 0.4);
+  active_[1] = false;
+  StepUntil(20.0);
+  EXPECT_TRUE(Conclusions().empty());
+}
+
+TEST_F(IsolatorTest, AComponentOnlyGyroAtTheLimitIsCompletedByItsTransientsSequentialFlags) {
+  // A gyro bias of 0.1 rad/s: R2 over its threshold; R3 down and R4 up by (d/2)·b = 8 mm/s
+  // for W, under their 0.02 m/s threshold but not under their CUSUMs.
+  iso_.OnComponentFlag(1, kR2WheelGyro, true, t_, +0.48);
+  StepUntil(t_ + 0.5);
+  EXPECT_TRUE(Conclusions().empty()) << "R2 alone is no row";
+  iso_.OnSequentialFlag(1, kR3RightIncrement, true, t_, -1);
+  iso_.OnSequentialFlag(1, kR4LeftIncrement, true, t_, +1);
+  const double complete = t_;
+  StepUntil(20.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].level, EventLevel::kComponent);
+  EXPECT_EQ(d[0].component, "gyro");
+  EXPECT_NEAR(d[0].t_s, complete + iso_.options().component_settle_s, 0.011);
+}
+
+TEST_F(IsolatorTest, SequentialFlagsAloneNameNoVehicle) {
+  iso_.OnSequentialFlag(1, kR1IrFront, true, t_, +1);
+  StepUntil(20.0);
+  EXPECT_TRUE(Conclusions().empty());
 }
 
 TEST(MatchSignatureAcrossBlindness, OnlyTransientBlindResidualsAreLeftOutAndSignsDecide) {

@@ -68,6 +68,7 @@ nlohmann::ordered_json ToJson(const FdiEvent& e) {
   if (e.spacing >= 0) j["spacing"] = e.spacing;
   if (e.vehicle >= 0) j["vehicle"] = e.vehicle;
   if (!e.component.empty()) j["component"] = e.component;
+  if (!e.candidates.empty()) j["candidates"] = e.candidates;
   if (std::isfinite(e.value)) j["value"] = e.value;
   if (std::isfinite(e.threshold)) j["threshold"] = e.threshold;
   if (std::isfinite(e.onset_s)) j["onset_s"] = RoundedTime(e.onset_s);

@@ -8,6 +8,7 @@ namespace fdi::decision {
 
 namespace {
 constexpr const char* kActuator = "actuator";
+constexpr const char* kUndetermined = "undetermined";
 
 // The residuals whose time in `at` (per residual) is at or after `since`.
 ResidualMask AtOrAfter(const std::array<double, residual::kComponentResidualCount>& at,
@@ -33,6 +34,8 @@ TwoLevelIsolator::TwoLevelIsolator(int vehicles, std::vector<int> channel_vehicl
     f.last_rise.fill(-1e300);
     f.last_rise_s.fill(-1e300);
     f.last_blind.fill(-1e300);
+    f.last_seq_rise.fill(-1e300);
+    f.last_seq_gap.fill(-1e300);
   }
   pending_.reserve(channel_vehicle_.size() + 1);
   raised_at_.assign(channel_vehicle_.size(), -1e300);
@@ -46,6 +49,68 @@ ResidualMask TwoLevelIsolator::FlagsRaisedSince(int vehicle, double since) const
 
 ResidualMask TwoLevelIsolator::BlindSince(int vehicle, double since) const {
   return AtOrAfter(flags_[vehicle].last_blind, since);
+}
+
+ResidualMask TwoLevelIsolator::SequentialSince(int vehicle, double since) const {
+  return AtOrAfter(flags_[vehicle].last_seq_rise, since);
+}
+
+std::optional<sim::Component> TwoLevelIsolator::MatchWithSequential(int vehicle,
+                                                                    ResidualMask exact,
+                                                                    double since,
+                                                                    ResidualMask blind) const {
+  const VehicleFlags& f = flags_[vehicle];
+  const ResidualMask sequential = SequentialSince(vehicle, since);
+  // The sign of each residual: its fixed-threshold flag's where it has one.
+  residual::ResidualDirection signs{};
+  for (int r = 0; r < residual::kComponentResidualCount; ++r) {
+    signs[r] = (exact & Bit(r)) ? f.rise_sign[r] : f.seq_sign[r];
+  }
+  return MatchSignatureAcrossBlindness(static_cast<ResidualMask>(exact | sequential), blind,
+                                       signs);
+}
+
+bool TwoLevelIsolator::AlarmActive(const Pending& p) const {
+  if (p.channel >= 0) {
+    return p.channel < static_cast<int>(system_active_.size()) && system_active_[p.channel];
+  }
+  return std::any_of(system_active_.begin(), system_active_.end(), [](bool a) { return a; });
+}
+
+std::vector<std::string> TwoLevelIsolator::OpenCandidates(const Pending& p) const {
+  const int v = p.candidates[0];
+  // The equivalent fault f of vehicle v (DESIGN §3.2) from the alarm's residual level: DC
+  // gain 1 for the channel's own vehicle, −1 for the leader in every channel (DESIGN §3.3).
+  double f = NAN;
+  for (size_t j = 0; j < system_level_.size(); ++j) {
+    if (channel_vehicle_[j] < 0) continue;
+    if (p.channel >= 0 && static_cast<int>(j) != p.channel) continue;
+    f = p.channel >= 0 ? system_level_[j] : -system_level_[j];
+    break;
+  }
+  const VehicleFlags& flags = flags_[v];
+  const double since = p.evidence_from - o_.window_s;
+  const ResidualMask raised =
+      static_cast<ResidualMask>(FlagsRaisedSince(v, since) | SequentialSince(v, since) |
+                                flags.active | flags.seq_active);
+  std::vector<std::string> open;
+  for (const residual::MonitoredSensorInfo& row : residual::kMonitoredSensorTable) {
+    bool excluded = false;
+    if (v < exclusion_.vehicles()) {
+      excluded = exclusion_.CannotEnterLoop(v, row.component);
+      // A steady residual of its signature, watched since the alarm and quiet, that its
+      // implied fault would have moved by a shift the sequential test detects.
+      for (int r = 0; r < residual::kComponentResidualCount && !excluded && std::isfinite(f);
+           ++r) {
+        if (!(row.signature & Bit(r)) || (row.transient & Bit(r)) || (raised & Bit(r))) continue;
+        if (flags.last_seq_gap[r] >= p.t_alarm) continue;
+        excluded = tau_ - p.t_alarm >= exclusion_.QuietTimeToExclude(v, row.component, f, r);
+      }
+    }
+    if (!excluded) open.emplace_back(sim::ComponentName(row.component));
+  }
+  if (!open.empty()) open.emplace_back(kActuator);
+  return open;
 }
 
 void TwoLevelIsolator::AdvanceTo(double t_s) {
@@ -68,6 +133,23 @@ void TwoLevelIsolator::OnComponentFlag(int vehicle, int r, bool active, double t
   } else {
     f.active &= static_cast<ResidualMask>(~Bit(r));
   }
+}
+
+void TwoLevelIsolator::OnSequentialFlag(int vehicle, int r, bool active, double t_s, int sign) {
+  VehicleFlags& f = flags_[vehicle];
+  AdvanceTo(t_s);
+  if (active) {
+    f.seq_active |= Bit(r);
+    f.last_seq_rise[r] = tau_;
+    f.seq_sign[r] = static_cast<std::int8_t>(sign > 0 ? 1 : sign < 0 ? -1 : 0);
+  } else {
+    f.seq_active &= static_cast<ResidualMask>(~Bit(r));
+  }
+}
+
+void TwoLevelIsolator::OnSequentialGap(int vehicle, int r, double t_s) {
+  AdvanceTo(t_s);
+  flags_[vehicle].last_seq_gap[r] = tau_;
 }
 
 TwoLevelIsolator::Pending TwoLevelIsolator::ChannelPending(int channel, double t_alarm,
@@ -125,13 +207,14 @@ bool TwoLevelIsolator::EveryChannelExplainedByItsOwnCandidates() const {
 }
 
 FdiEvent TwoLevelIsolator::Conclusion(const Pending& p, int vehicle, const std::string& component,
-                                      double t_s) const {
+                                      double t_s, std::vector<std::string> candidates) const {
   FdiEvent e;
   e.t_s = t_s;
   e.type = EventType::kDiagnosis;
   e.level = EventLevel::kSystem;
   e.vehicle = vehicle;
   e.component = component;
+  e.candidates = std::move(candidates);
   e.onset_s = p.onset_s;
   e.spacing = p.spacing;
   if (p.channel >= 0) e.residual = channel_name_[p.channel];
@@ -140,15 +223,19 @@ FdiEvent TwoLevelIsolator::Conclusion(const Pending& p, int vehicle, const std::
                     : e.residual + " in alarm (spacing d" + std::to_string(p.spacing) + ")";
   e.message = where + ": vehicle " + std::to_string(vehicle) + " " + component;
   if (component == kActuator) {
-    e.message += " (no component signature matched: actuator or unmonitored fault)";
+    e.message += " (every sensor excluded at the alarm's size: actuator or unmonitored fault)";
+  } else if (component == kUndetermined) {
+    std::string list;
+    for (const std::string& c : e.candidates) list += (list.empty() ? "" : ", ") + c;
+    e.message += " component (no signature, not every sensor excluded; still open: " + list + ")";
   }
-  // A conclusion that replaces the provisional "actuator" one is an event of its own.
-  if (p.provisional && !(vehicle == p.candidates[0] && component == kActuator)) {
+  // A conclusion that replaces the provisional one is an event of its own.
+  if (!p.given.empty() && !(vehicle == p.candidates[0] && component == p.given)) {
     e.type = EventType::kDiagnosisCorrected;
     e.corrects_vehicle = p.candidates[0];
-    e.corrects_component = kActuator;
+    e.corrects_component = p.given;
     e.message += "; corrects the earlier diagnosis vehicle " + std::to_string(p.candidates[0]) +
-                 " " + kActuator;
+                 " " + p.given;
   }
   return e;
 }
@@ -218,15 +305,20 @@ void TwoLevelIsolator::DetectLeaderCase(double t_s, const std::vector<bool>& sys
 void TwoLevelIsolator::ResolvePendings(double t_s, std::vector<FdiEvent>* events) {
   for (size_t k = 0; k < pending_.size();) {
     Pending& p = pending_[k];
+    const bool waited = t_s >= p.t_alarm + o_.decision_wait_s;
     bool done = false;
     for (int v : p.candidates) {
       if (v < 0 || v >= vehicles_) continue;
       const double since = p.evidence_from - o_.window_s;
       auto match = MatchSignature(FlagsRaisedSince(v, since));
-      // Once every residual has had time to respond: a transient one blind over the onset.
-      if (!match && t_s >= p.t_alarm + o_.decision_wait_s) {
+      // Once every residual has had time to respond: a transient one blind over the onset, and
+      // the sequential flags beside the fixed-threshold ones.
+      if (!match && waited) {
         match = MatchSignatureAcrossBlindness(FlagsRaisedSince(v, since), BlindSince(v, since),
                                               flags_[v].rise_sign);
+      }
+      if (!match && waited) {
+        match = MatchWithSequential(v, FlagsRaisedSince(v, since), since, BlindSince(v, since));
       }
       if (match) {
         Emit(Conclusion(p, v, std::string(sim::ComponentName(*match)), t_s_), events);
@@ -234,7 +326,7 @@ void TwoLevelIsolator::ResolvePendings(double t_s, std::vector<FdiEvent>* events
         break;
       }
     }
-    if (!done && !p.provisional && t_s >= p.t_alarm + o_.decision_wait_s && p.channel < 0 &&
+    if (!done && p.given.empty() && waited && p.channel < 0 &&
         EveryChannelExplainedByItsOwnCandidates()) {
       // No leader signature, but every residual's alarm has a follower's signature of its own:
       // several faults at once (residuals already in alarm when a monitor starts mid-run all
@@ -249,13 +341,20 @@ void TwoLevelIsolator::ResolvePendings(double t_s, std::vector<FdiEvent>* events
       }
       continue;
     }
-    if (!done && !p.provisional && t_s >= p.t_alarm + o_.decision_wait_s) {
-      // Every component residual has had time to respond (decision_wait_s covers the slowest):
-      // no signature means an actuator or unmonitored fault, until a later one corrects it.
-      Emit(Conclusion(p, p.candidates[0], kActuator, t_s_), events);
-      p.provisional = true;
+    if (!done && waited && p.given != kActuator && AlarmActive(p)) {
+      // Every component residual has had time to respond (decision_wait_s covers the slowest),
+      // and no signature matched: "actuator or unmonitored" once every sensor is excluded at
+      // the alarm's size, "undetermined" with the open candidates until then.
+      std::vector<std::string> open = OpenCandidates(p);
+      if (open.empty()) {
+        Emit(Conclusion(p, p.candidates[0], kActuator, t_s_), events);
+        p.given = kActuator;
+      } else if (p.given.empty()) {
+        Emit(Conclusion(p, p.candidates[0], kUndetermined, t_s_, std::move(open)), events);
+        p.given = kUndetermined;
+      }
     }
-    if (!done && p.provisional && t_s >= p.t_alarm + o_.window_s) done = true;
+    if (!done && t_s >= p.t_alarm + o_.window_s) done = true;
     if (done) {
       pending_.erase(pending_.begin() + static_cast<long>(k));
     } else {
@@ -269,9 +368,16 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
     VehicleFlags& f = flags_[v];
     // The episode's flags: those active now and those raised within the last window.
     const ResidualMask mask = f.active | FlagsRaisedSince(v, t_s - o_.window_s);
+    // With the sequential flags: they count only once a fixed-threshold flag names the vehicle.
+    const ResidualMask ext =
+        mask == 0 ? 0 : (mask | f.seq_active | SequentialSince(v, t_s - o_.window_s));
     if (mask != f.last_mask) {
       f.last_mask = mask;
       f.last_change = t_s;
+    }
+    if (ext != f.last_ext_mask) {
+      f.last_ext_mask = ext;
+      f.last_ext_change = t_s;
     }
     if (mask == 0) {
       f.reported = false;
@@ -283,8 +389,13 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
       candidate_of_pending |= p.candidates[0] == v || p.candidates[1] == v;
     }
     if (f.reported || candidate_of_pending) continue;
-    const auto match = MatchSignature(mask);
-    if (!match || t_s - f.last_change < o_.component_settle_s) continue;
+    auto match = MatchSignature(mask);
+    if (match && t_s - f.last_change < o_.component_settle_s) continue;
+    if (!match) {
+      if (t_s - f.last_ext_change < o_.component_settle_s) continue;
+      match = MatchWithSequential(v, mask, t_s - o_.window_s, 0);
+      if (!match) continue;
+    }
     FdiEvent e;
     e.t_s = t_s_;
     e.type = EventType::kDiagnosis;
@@ -306,7 +417,15 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
 
 void TwoLevelIsolator::Step(double t_s, const std::vector<bool>& system_active,
                             std::vector<FdiEvent>* events) {
+  Step(t_s, system_active, std::vector<double>(system_active.size(), NAN), events);
+}
+
+void TwoLevelIsolator::Step(double t_s, const std::vector<bool>& system_active,
+                            const std::vector<double>& system_level,
+                            std::vector<FdiEvent>* events) {
   AdvanceTo(t_s);
+  system_active_ = system_active;
+  system_level_ = system_level;
   // Every time below is on the evidence clock; the events carry the frame's time.
   DetectLeaderCase(tau_, system_active);
   ResolvePendings(tau_, events);

@@ -74,6 +74,20 @@ std::array<double, residual::kComponentResidualCount> ComponentThresholds(
   return t;
 }
 
+/// What the isolator's sensor exclusion knows of each vehicle's loop (DESIGN §3.1).
+std::vector<decision::VehicleLoop> VehicleLoops(const model::PlatoonParams& p) {
+  std::vector<decision::VehicleLoop> loops(p.vehicles());
+  for (int i = 0; i < p.vehicles(); ++i) {
+    decision::VehicleLoop& l = loops[i];
+    l.gain = p.gains[i];
+    l.front_gain_ratio = i > 0 ? p.gains[i - 1] / p.gains[i] : 1.0;
+    l.wheel_radius_m = p.wheel_radius_m;
+    l.has_front = i > 0;
+    l.has_rear = i < p.vehicles() - 1;
+  }
+  return loops;
+}
+
 std::string_view ReasonOf(residual::DataStatus s) {
   return s == residual::DataStatus::kValid ? std::string_view() : residual::ToString(s);
 }
@@ -119,6 +133,16 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
   }
   component_thresholds_ = ComponentThresholds(o_.fdi);
   isolator_ = decision::TwoLevelIsolator(n_, channel_vehicle_, channel_name_, IsolatorFrom(o_));
+  sequential_.resize(n_);
+  for (auto& tests : sequential_) {
+    for (int r = 0; r < residual::kComponentResidualCount; ++r) {
+      tests[r] = decision::BlockCusum(o_.sequential_sigma[r], o_.sequential);
+    }
+  }
+  isolator_.SetExclusion(decision::SensorExclusion(VehicleLoops(o_.platoon), o_.sequential_sigma,
+                                                   o_.sequential, o_.fdi.increment_window_s,
+                                                   o_.exclusion_margin));
+  system_level_.assign(channels, NAN);
   data_faults_ = decision::DataFaultDiagnoser(n_, o_.data_fault_s);
   roadside_validators_.assign(
       n_ - 1, residual::SensorValidator(0.0, kMaxSpacing_m,
@@ -238,6 +262,7 @@ void FdiPipeline::StepSystemLevel(double t_s, bool warm, std::vector<FdiEvent>* 
     snapshot_.statistic(j) = out.statistic;
     snapshot_.threshold(j) = out.threshold;
     snapshot_.system_alarm[j] = out.alarm;
+    system_level_[j] = out.filtered;
     if (out.transition == Transition::kNone) continue;
     const bool raised = out.transition == Transition::kRaised;
     // r_j, the residual of follower j, watches spacing d_{j−1}.
@@ -274,8 +299,21 @@ void FdiPipeline::StepComponentFlags(double t_s, bool warm, std::vector<FdiEvent
         }
       }
       if (flag.active()) mask |= decision::Bit(r);
+      if (res.present) StepSequential(i, r, t_s, warm);
     }
     snapshot_.component_flags[i] = mask;
+  }
+}
+
+void FdiPipeline::StepSequential(int i, int r, double t_s, bool warm) {
+  const auto& res = components_[i].residuals()[r];
+  decision::BlockCusum& test = sequential_[i][r];
+  const auto out = test.Update(t_s, warm && res.updated, res.raw);
+  if (!warm || !out.block_ended) return;
+  if (out.block_empty) isolator_.OnSequentialGap(i, r, t_s);
+  if (out.change != decision::BlockCusum::Change::kNone) {
+    isolator_.OnSequentialFlag(i, r, out.change == decision::BlockCusum::Change::kRaised, t_s,
+                               test.sign());
   }
 }
 
@@ -294,7 +332,7 @@ void FdiPipeline::Step(const MonitorFrame& frame, std::vector<FdiEvent>* events)
   const double d_star = StepBank(frame);
   StepSystemLevel(t, warm, events);
   StepComponentFlags(t, warm, events);
-  isolator_.Step(t, snapshot_.system_alarm, events);
+  isolator_.Step(t, snapshot_.system_alarm, system_level_, events);
   snapshot_.t_s = t;
   snapshot_.first_t_s = first_t_s_;
   snapshot_.warm = warm;

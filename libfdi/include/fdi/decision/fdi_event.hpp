@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace fdi::decision {
 
@@ -66,7 +67,9 @@ struct FdiEvent {
   std::string residual;  ///< "r1" … (system), "R1" … "R6" (component), the channel of a diagnosis.
   int spacing = -1;      ///< d_j of a system alarm, roadside data event or diagnosis.
   int vehicle = -1;
-  std::string component;  ///< ir_front, …, actuator; the sensor of a data event.
+  std::string component;  ///< ir_front, …, actuator, undetermined; the sensor of a data event.
+  /// An undetermined diagnosis: the components still open (sensors, then "actuator").
+  std::vector<std::string> candidates;
   double value = std::numeric_limits<double>::quiet_NaN();  ///< Residual or statistic.
   double threshold = std::numeric_limits<double>::quiet_NaN();
   double onset_s = std::numeric_limits<double>::quiet_NaN();  ///< Diagnosis: the first alarm.

@@ -8,6 +8,7 @@
 
 #include "fdi/decision/component_signature.hpp"
 #include "fdi/decision/fdi_event.hpp"
+#include "fdi/decision/sensor_exclusion.hpp"
 
 namespace fdi::decision {
 
@@ -35,10 +36,15 @@ struct IsolatorOptions {
 /// spacing d_{j−1}) makes vehicles j and j−1 candidates (j first); every residual raised
 /// within one decision wait of each other makes the leader the candidate. The candidates' component
 /// flags raised within ± window of the alarm are matched exactly against the signature rows: a
-/// match names vehicle and component. With no match by decision_wait_s after the alarm, the
-/// conclusion is an actuator or unmonitored fault of vehicle j (the leader's in the leader case);
-/// that conclusion is provisional until the window ends: a signature that completes later is
-/// reported as a kDiagnosisCorrected event naming what it replaces. Flags raised long before
+/// match names vehicle and component. Once decision_wait_s has passed, the flags of the
+/// sequential test (OnSequentialFlag: a BlockCusum per residual, far below the fixed thresholds)
+/// complete them, directions checked. With no match by then and the alarm still raised, vehicle
+/// j's sensors are weighed against the size the alarm implies (SensorExclusion): "actuator"
+/// (or unmonitored) when every one is excluded, else "undetermined" with the candidates still
+/// open. Either conclusion is provisional until the window ends: a signature that completes
+/// later, or an undetermined one whose last sensor is excluded, is reported as a
+/// kDiagnosisCorrected event naming what it replaces. An alarm that has cleared by the decision
+/// wait (its threshold caught up with it) concludes nothing until it is raised again. Flags raised long before
 /// (a fault already diagnosed) do not count. Component flags of a vehicle that no system
 /// diagnosis covers are diagnosed on their own once their signature matches and holds.
 /// Every residual in alarm without a leader signature, where each residual's alarm has a
@@ -76,7 +82,19 @@ class TwoLevelIsolator {
   /// The residual of a present vehicle had no valid update at t_s (a refused reading, R3/R4's
   /// window started afresh after an outage): it could not respond then.
   void OnComponentBlind(int vehicle, int residual, double t_s);
+  /// The sequential test of a component residual (BlockCusum) rose (sign: its side) or fell.
+  void OnSequentialFlag(int vehicle, int residual, bool active, double t_s, int sign);
+  /// A block of the sequential test had no valid sample: the residual was not watched.
+  void OnSequentialGap(int vehicle, int residual, double t_s);
+  /// The model that weighs a vehicle's sensors against a system alarm's size; without one
+  /// (the default) no sensor is ever excluded and no conclusion is "actuator".
+  void SetExclusion(SensorExclusion exclusion) { exclusion_ = std::move(exclusion); }
   /// Resolves what can be resolved at t_s; appends diagnoses to `events`.
+  /// @param system_level each channel's filtered residual r̄_j: the equivalent fault f_j of its
+  ///        own vehicle (DC gain 1), −f_0 of the leader's (DC gain −1, DESIGN §3.3).
+  void Step(double t_s, const std::vector<bool>& system_active,
+            const std::vector<double>& system_level, std::vector<FdiEvent>* events);
+  /// Step without levels: nothing can be excluded.
   void Step(double t_s, const std::vector<bool>& system_active, std::vector<FdiEvent>* events);
 
   const IsolatorOptions& options() const { return o_; }
@@ -91,11 +109,9 @@ class TwoLevelIsolator {
     int channel = -1;      // −1 for the leader case
     int spacing = -1;
     std::array<int, 2> candidates{-1, -1};  // −1 where absent; the channel's own vehicle first
-    bool provisional = false;  // the actuator conclusion was given; a match corrects it
-    // The earlier conclusion this pending's conclusion replaces (a leader pending that took
-    // over a channel's provisional one), or −1 / "".
-    int corrects_vehicle = -1;
-    std::string corrects_component;
+    // The provisional conclusion given ("actuator", "undetermined"), "" none yet; a
+    // signature match (or, for "undetermined", the last exclusion) corrects it.
+    std::string given;
   };
   struct VehicleFlags {
     ResidualMask active = 0;
@@ -103,6 +119,13 @@ class TwoLevelIsolator {
     std::array<double, residual::kComponentResidualCount> last_rise_s;  // frame time
     std::array<double, residual::kComponentResidualCount> last_blind;   // evidence clock
     residual::ResidualDirection rise_sign{};  // the sign of each residual at its last rise
+    // The sequential test (evidence clock): its last rise, its side then, its last gap.
+    ResidualMask seq_active = 0;
+    std::array<double, residual::kComponentResidualCount> last_seq_rise;
+    std::array<double, residual::kComponentResidualCount> last_seq_gap;
+    residual::ResidualDirection seq_sign{};
+    ResidualMask last_ext_mask = 0;  // the component-only episode with the sequential flags
+    double last_ext_change = -1e300;
     double last_change = -1e300;
     ResidualMask last_mask = 0;
     bool reported = false;  // a diagnosis (either level) named this vehicle in this episode
@@ -113,6 +136,18 @@ class TwoLevelIsolator {
   ResidualMask FlagsRaisedSince(int vehicle, double since) const;
   /// The residuals of `vehicle` that were blind at or after `since`.
   ResidualMask BlindSince(int vehicle, double since) const;
+  /// The sequential flags of `vehicle` raised at or after `since`.
+  ResidualMask SequentialSince(int vehicle, double since) const;
+  /// A match of the fixed-threshold flags `exact` completed by the sequential ones raised
+  /// since `since`, directions checked (MatchSignatureAcrossBlindness, blind transients left
+  /// out).
+  std::optional<sim::Component> MatchWithSequential(int vehicle, ResidualMask exact, double since,
+                                                    ResidualMask blind) const;
+  /// The sensors of the pending's vehicle that the system alarm's size does not exclude
+  /// (SensorExclusion), in kMonitoredSensorTable order, then "actuator".
+  std::vector<std::string> OpenCandidates(const Pending& p) const;
+  /// The pending's system alarm is raised now.
+  bool AlarmActive(const Pending& p) const;
   /// A call at a new frame time t_s without Advance(): that frame is observed (callers that
   /// never call Advance() see every frame).
   void AdvanceTo(double t_s);
@@ -129,8 +164,8 @@ class TwoLevelIsolator {
   /// Component-level diagnoses of vehicles that no system alarm covers.
   void DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* events);
   /// The system-level diagnosis (or correction) event of pending `p`.
-  FdiEvent Conclusion(const Pending& p, int vehicle, const std::string& component,
-                      double t_s) const;
+  FdiEvent Conclusion(const Pending& p, int vehicle, const std::string& component, double t_s,
+                      std::vector<std::string> candidates = {}) const;
   /// Appends `e` unless the same conclusion was given within the window.
   void Emit(FdiEvent e, std::vector<FdiEvent>* events);
 
@@ -138,6 +173,9 @@ class TwoLevelIsolator {
   std::vector<int> channel_vehicle_;
   std::vector<std::string> channel_name_;
   IsolatorOptions o_;
+  SensorExclusion exclusion_;
+  std::vector<bool> system_active_;    // the current step's
+  std::vector<double> system_level_;   // the current step's (NaN: unknown)
   std::vector<Pending> pending_;
   std::vector<VehicleFlags> flags_;
   std::vector<double> raised_at_;      // per channel, the last raise (evidence clock)

@@ -72,8 +72,10 @@ class FdiPipeline {
   double StepBank(const MonitorFrame& frame);
   /// The residual evaluation of every channel (system-level alarms).
   void StepSystemLevel(double t_s, bool warm, std::vector<decision::FdiEvent>* events);
-  /// The component flags of every vehicle (component-level alarms).
+  /// The component flags of every vehicle (component-level alarms) and their sequential tests.
   void StepComponentFlags(double t_s, bool warm, std::vector<decision::FdiEvent>* events);
+  /// The sequential test of residual r of vehicle i on this frame.
+  void StepSequential(int i, int r, double t_s, bool warm);
   /// The data events of a vehicle's sensors and their diagnosis (`arrived`: its sample carries
   /// a reading).
   void EmitDataEvents(int vehicle, double t_s, bool arrived,
@@ -90,6 +92,10 @@ class FdiPipeline {
   std::vector<residual::VehicleComponentResiduals> components_;
   std::vector<std::array<decision::PersistenceCheck, residual::kComponentResidualCount>> flaggers_;
   std::array<double, residual::kComponentResidualCount> component_thresholds_;
+  /// The sequential test of every residual of every vehicle (DESIGN §6, "Sequential component
+  /// evidence"); a residual a vehicle does not have is never fed.
+  std::vector<std::array<decision::BlockCusum, residual::kComponentResidualCount>> sequential_;
+  std::vector<double> system_level_;  ///< r̄_j of each channel this frame (NaN: no decision).
   decision::TwoLevelIsolator isolator_;
   decision::DataFaultDiagnoser data_faults_;  ///< Sensors that give no valid reading.
   std::vector<residual::SensorValidator> roadside_validators_;

@@ -1,12 +1,29 @@
 #pragma once
 
+#include <array>
+
+#include "fdi/decision/block_cusum.hpp"
 #include "fdi/decision/residual_evaluator.hpp"
+#include "fdi/residual/component_table.hpp"
 #include "fdi/model/platoon_params.hpp"
 #include "fdi/scenario/fdi_params.hpp"
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/sim/simulation_config.hpp"
 
 namespace fdi::pipeline {
+
+/// σ_B of each component residual's block means over `block_s` (decision::BlockCusum),
+/// indexed like residual::ComponentResidual, from the sensors' noise (DESIGN §6, "Sequential
+/// component evidence"); N = block_s / period samples and F = block_s · rate fixes per block:
+///   R1, R6  √(σ_IR² + σ_roadside²) / √N
+///   R2      √(2σ_ω² + (d/r)² σ_gyro²) / √N
+///   R3, R4  √(2(r²σ_ω² + (d/2)² σ_gyro²) / N + σ_a² T W)   (∫a over W hardly averages out)
+///   R5      √((σ_GPS / F)² + r²σ_ω² / (2N))                 (fix differences telescope)
+/// each × 1.3, the margin the manoeuvres need over white noise (measured in
+/// tests/pipeline/sequential_evidence_test.cpp).
+std::array<double, residual::kComponentResidualCount> SequentialSigmas(
+    const sim::NoiseParams& noise, const model::PlatoonParams& platoon, double period_s,
+    double increment_window_s, double block_s);
 
 /// Everything the FDI pipeline needs besides the frames. Defaults: a DESIGN §7 platoon of 3,
 /// T = 0.01 s, the FdiParams defaults (DESIGN §7), the adaptive threshold, and the policy
@@ -37,6 +54,15 @@ struct PipelineOptions {
   /// The GLR learns the residuals' noise from here to the end of the warm-up: the bank's start
   /// transient has decayed below 1 % by then (ln(100)/2 s for λ = −2 s⁻¹, DESIGN §4) [s].
   double noise_estimation_start_s = 2.5;
+  /// The sequential test on every component residual (DESIGN §6, "Sequential component
+  /// evidence"): blocks, k and h.
+  decision::BlockCusumOptions sequential;
+  /// Its σ_B per residual; OptionsFor sets them from the scenario's noise (SequentialSigmas).
+  std::array<double, residual::kComponentResidualCount> sequential_sigma =
+      SequentialSigmas(sim::NoiseParams{}, model::PlatoonParams{}, 0.01, 2.0, 0.5);
+  /// A sensor is excluded on the residual shift its implied fault would give × this
+  /// (decision::SensorExclusion's size_margin).
+  double exclusion_margin = 0.5;
 };
 
 /// The options of a scenario: its platoon, period, fix rate and `fdi:` section.
