@@ -29,7 +29,10 @@ std::vector<CampaignClassSummary> SummarizeCampaign(const std::vector<CampaignRo
     ++s.runs;
     s.false_alarms += r.false_alarms;
     s.fault_free_hours += r.fault_free_s / 3600.0;
-    if (!r.faulty()) continue;
+    if (!r.faulty()) {
+      s.false_diagnoses += r.diagnosed_vehicle >= 0;
+      continue;
+    }
     if (r.detected) {
       s.detection_delays_s.push_back(r.detection_delay_s);
     } else {
@@ -48,6 +51,8 @@ std::vector<CampaignClassSummary> SummarizeCampaign(const std::vector<CampaignRo
       s.isolation_delays_s.push_back(r.isolation_delay_s);
     } else if (r.outcome == CampaignOutcome::kWrongVehicle) {
       ++s.wrong_vehicle;
+    } else if (r.outcome == CampaignOutcome::kUndetermined) {
+      ++s.undetermined;
     } else {
       ++s.wrong_component;
     }

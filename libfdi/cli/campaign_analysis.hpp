@@ -17,7 +17,8 @@ struct CampaignClassSummary {
   std::string fault_class;
   int runs = 0;
   int missed = 0;  ///< Faulty runs with no alarm within the horizon.
-  int correct = 0, wrong_vehicle = 0, wrong_component = 0, undiagnosed = 0;
+  int correct = 0, wrong_vehicle = 0, wrong_component = 0, undiagnosed = 0, undetermined = 0;
+  int false_diagnoses = 0;  ///< Fault-free runs with a diagnosis.
   int false_alarms = 0;
   double fault_free_hours = 0.0;
   std::vector<double> detection_delays_s, isolation_delays_s;  ///< Isolation: correct ones.

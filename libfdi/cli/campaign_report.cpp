@@ -40,6 +40,8 @@ nlohmann::ordered_json SummaryJson(const CampaignClassSummary& c) {
   j["wrong_vehicle"] = c.wrong_vehicle;
   j["wrong_component"] = c.wrong_component;
   j["undiagnosed"] = c.undiagnosed;
+  j["undetermined"] = c.undetermined;
+  j["false_diagnoses"] = c.false_diagnoses;
   j["confusion"] = nlohmann::ordered_json::object();
   for (const auto& [row, cells] : c.confusion) j["confusion"][row] = cells;
   return j;
@@ -51,21 +53,22 @@ void PrintCampaignTable(const std::vector<CampaignClassSummary>& all) {
     std::snprintf(buf, sizeof buf, std::isfinite(s) ? "%.2fs" : "-", s);
     return std::string(buf);
   };
-  std::printf("%-12s %-26s %5s %7s %8s %9s %9s %9s %9s %7s %7s %7s %5s\n", "detector",
+  std::printf("%-12s %-26s %5s %7s %8s %9s %9s %9s %9s %7s %7s %7s %6s %5s %8s\n", "detector",
               "fault class", "runs", "missed", "FA/hour", "det. p50", "det. p95", "isol. p50",
-              "isol. p95", "correct", "wrong v", "wrong c", "none");
+              "isol. p95", "correct", "wrong v", "wrong c", "undet.", "none", "false d.");
   for (const CampaignClassSummary& c : all) {
     char missed[16];
     std::snprintf(missed, sizeof missed, std::isfinite(c.missed_rate()) ? "%.0f%%" : "-",
                   100.0 * c.missed_rate());
-    std::printf("%-12s %-26s %5d %7s %8.1f %9s %9s %9s %9s %7d %7d %7d %5d\n",
+    std::printf("%-12s %-26s %5d %7s %8.1f %9s %9s %9s %9s %7d %7d %7d %6d %5d %8d\n",
                 DetectorLabel(c.detector, c.threshold_scale).c_str(), c.fault_class.c_str(), c.runs,
                 missed, c.false_alarms_per_hour(),
                 seconds(EvaluationMetrics::DelayPercentile(c.detection_delays_s, 50)).c_str(),
                 seconds(EvaluationMetrics::DelayPercentile(c.detection_delays_s, 95)).c_str(),
                 seconds(EvaluationMetrics::DelayPercentile(c.isolation_delays_s, 50)).c_str(),
                 seconds(EvaluationMetrics::DelayPercentile(c.isolation_delays_s, 95)).c_str(),
-                c.correct, c.wrong_vehicle, c.wrong_component, c.undiagnosed);
+                c.correct, c.wrong_vehicle, c.wrong_component, c.undetermined, c.undiagnosed,
+                c.false_diagnoses);
   }
   for (const CampaignClassSummary& c : all) {
     if (c.confusion.empty()) continue;

@@ -17,11 +17,12 @@
 namespace fdi::cli {
 namespace {
 
-constexpr std::array<std::pair<CampaignOutcome, std::string_view>, 5> kOutcomes{{
+constexpr std::array<std::pair<CampaignOutcome, std::string_view>, 6> kOutcomes{{
     {CampaignOutcome::kCorrect, "correct"},
     {CampaignOutcome::kWrongVehicle, "wrong_vehicle"},
     {CampaignOutcome::kWrongComponent, "wrong_component"},
     {CampaignOutcome::kUndiagnosed, "none"},
+    {CampaignOutcome::kUndetermined, "undetermined"},
     {CampaignOutcome::kFaultFree, "fault_free"},
 }};
 

@@ -15,6 +15,8 @@ enum class CampaignOutcome {
   kWrongVehicle,    ///< "wrong_vehicle"
   kWrongComponent,  ///< "wrong_component": the right vehicle, another component.
   kUndiagnosed,     ///< "none": no diagnosis within the horizon.
+  /// "undetermined": the right vehicle, its component undetermined (no definite diagnosis).
+  kUndetermined,
   kFaultFree,       ///< "fault_free": a run without a fault.
 };
 std::string_view ToString(CampaignOutcome outcome);

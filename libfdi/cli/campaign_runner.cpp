@@ -42,6 +42,13 @@ CampaignRow RunCampaignRun(const Campaign& campaign, const CampaignRun& run) {
   }
   if (!run.fault) {
     row.outcome = CampaignOutcome::kFaultFree;
+    // A diagnosis in a fault-free run is a false one: the first is kept in the row.
+    for (const decision::FdiEvent& e : result.events) {
+      if (!decision::IsDiagnosis(e.type)) continue;
+      row.diagnosed_vehicle = e.vehicle;
+      row.diagnosed_component = e.component;
+      break;
+    }
   } else {
     const sim::FaultSpec& f = *run.fault;
     row.component = sim::ComponentName(f.component);
@@ -61,6 +68,8 @@ CampaignRow RunCampaignRun(const Campaign& campaign, const CampaignRun& run) {
     row.diagnosed_component = s.diagnosed_component;
     if (!s.diagnosed) {
       row.outcome = CampaignOutcome::kUndiagnosed;
+    } else if (s.undetermined() && s.diagnosed_vehicle == f.vehicle) {
+      row.outcome = CampaignOutcome::kUndetermined;
     } else if (s.correct(f)) {
       row.outcome = CampaignOutcome::kCorrect;
       row.isolation_delay_s = s.isolation_delay_s;

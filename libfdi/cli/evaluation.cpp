@@ -60,7 +60,9 @@ FaultScore ScoreFault(const std::vector<decision::FdiEvent>& events, const sim::
       s.detected = true;
       s.detection_delay_s = e.t_s - f.start_s;
     }
-    if (!s.diagnosed && decision::IsDiagnosis(e.type)) {
+    // The first definite diagnosis; an undetermined one only until a definite one comes.
+    if ((!s.diagnosed || s.undetermined()) && decision::IsDiagnosis(e.type) &&
+        !(s.diagnosed && e.component == decision::kUndeterminedComponent)) {
       s.diagnosed = true;
       s.diagnosed_vehicle = e.vehicle;
       s.diagnosed_component = e.component;

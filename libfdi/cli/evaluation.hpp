@@ -63,6 +63,10 @@ struct FaultScore {
   double after_alarm_s = std::numeric_limits<double>::quiet_NaN();
   /// Whether the diagnosis names the fault's vehicle and component.
   bool correct(const sim::FaultSpec& f) const;
+  /// The diagnosis names a vehicle, its component undetermined (no definite one came).
+  bool undetermined() const {
+    return diagnosed && diagnosed_component == decision::kUndeterminedComponent;
+  }
 };
 /// What tells an operator that something is wrong, for detection and false alarms: a raised
 /// alarm, or the diagnosis of a sensor that gives no valid reading (decision::DataFaultDiagnoser,

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 namespace fdi::decision {
 namespace {
@@ -44,15 +46,33 @@ TEST(PredictResponse, InvertsTheTableOfHowSensorFaultsEnterTheLoop) {
   EXPECT_FALSE(PredictResponse(Component::kIrFront, f, loop, 2.0).enters_loop);
 }
 
-TEST(SensorExclusion, QuietTimeIsThreeMeanDelaysOfTheCusumAtTheMarginedShift) {
+TEST(SensorExclusion, BlocksToDetectBoundTheCusumsMissProbability) {
+  // n(shift − k) − 3.09√n ≥ h with k = 1, h = 5.
+  EXPECT_EQ(BlocksToDetect(10.0, 1.0, 5.0), 1);  // 9 − 3.09 ≥ 5
+  EXPECT_EQ(BlocksToDetect(6.5, 1.0, 5.0), 2);   // 5.5 − 3.09 < 5; 11 − 4.37 ≥ 5
+  EXPECT_EQ(BlocksToDetect(1.5, 1.0, 5.0), 0);   // never within 20 blocks
+  // Checked by simulation: a CUSUM on N(shift, 1) block means has risen after n blocks in
+  // all but about 10⁻³ of the runs (here: none of 20 000 at shift 6.5, n = 2).
+  std::mt19937 rng(3);
+  std::normal_distribution<double> y(6.5, 1.0);
+  int missed = 0;
+  for (int run = 0; run < 20000; ++run) {
+    double g = 0.0;
+    for (int b = 0; b < 2; ++b) g = std::max(0.0, g + y(rng) - 1.0);
+    missed += g < 5.0;
+  }
+  EXPECT_LE(missed, 20 * 2) << "10⁻³ of 20 000, with room for chance";
+}
+
+TEST(SensorExclusion, QuietTimeIsTheBlocksToDetectTheMarginedShiftAndOneMore) {
   const std::array<double, residual::kComponentResidualCount> sigma{0.001, 0.01, 0.002,
                                                                     0.002, 0.006, 0.001};
   const BlockCusumOptions cusum;
   const SensorExclusion ex({VehicleLoop{}}, sigma, cusum, 2.0, 0.5);
-  // f = 0.02: a 2 cm front IR bias, 10 σ_B after the margin.
-  const double arl = CusumAverageRunLength(10.0, cusum.reference, cusum.threshold);
-  EXPECT_NEAR(ex.QuietTimeToExclude(0, Component::kIrFront, 0.02, kR1IrFront),
-              0.5 * (3.0 * arl + 1.0), 1e-12);
+  // f = 0.02: a 2 cm front IR bias, 10 σ_B after the margin: one block, and the one under way.
+  EXPECT_DOUBLE_EQ(ex.QuietTimeToExclude(0, Component::kIrFront, 0.02, kR1IrFront), 1.0);
+  // f = 0.013: 6.5 σ_B, two blocks.
+  EXPECT_DOUBLE_EQ(ex.QuietTimeToExclude(0, Component::kIrFront, 0.013, kR1IrFront), 1.5);
   // f = 0.003: 1.5 σ_B, under 2k: never.
   EXPECT_TRUE(std::isinf(ex.QuietTimeToExclude(0, Component::kIrFront, 0.003, kR1IrFront)));
   // A residual not in the sensor's response, and a sensor outside the loop: never.

@@ -358,7 +358,7 @@ TEST_F(IsolatorTest, WithoutBlindnessAMissingResidualIsNoMatch) {
 TEST_F(IsolatorTest, AnAlarmTooSmallToExcludeTheSensorsIsUndeterminedNotActuator) {
   // r1 at 3 mm/s: a front IR bias of 3 mm moves R1 by 1.2 σ_B (with the size margin), under
   // the 2k the sequential test detects, and the accelerometer R3/R4 by 1.6 σ_B: they cannot
-  // be excluded. The encoders can, by R2 (0.18 rad/s, 6.5 σ_B), but only after 2.2 s of quiet:
+  // be excluded. The encoders can, by R2 (0.18 rad/s, 6.5 σ_B), but only after 1.5 s of quiet:
   // still open at the decision wait; nothing is said when they are excluded later.
   level_ = 0.003;
   RaiseSystem(0);
@@ -428,6 +428,29 @@ TEST_F(IsolatorTest, AResidualNotWatchedSinceTheAlarmExcludesNothing) {
   ASSERT_EQ(d.size(), 1u);
   EXPECT_EQ(d[0].component, "undetermined");
   EXPECT_EQ(d[0].candidates, (std::vector<std::string>{"ir_front", "actuator"}));
+}
+
+TEST_F(IsolatorTest, SensorsAreWeighedOverTheAlarmsLatestRaiseOnly) {
+  // Raised at 3 mm/s (too small to exclude the IRs), cleared, raised again at 0.1 m/s 3 s
+  // later: "undetermined" at the wait; the re-raise excludes every sensor only after a full
+  // quiet time of its own (1 s), not at once on the earlier raise's quiet.
+  level_ = 0.003;
+  RaiseSystem(0);
+  const double alarm = t_;
+  StepUntil(alarm + 2.0);
+  active_[0] = false;
+  StepUntil(alarm + 3.0);
+  level_ = 0.1;
+  active_[0] = true;
+  const double again = t_;
+  StepUntil(alarm + 4.9);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0].component, "undetermined");
+  EXPECT_EQ(d[1].type, EventType::kDiagnosisCorrected);
+  EXPECT_EQ(d[1].component, "actuator");
+  EXPECT_EQ(d[1].corrects_component, "undetermined");
+  EXPECT_NEAR(d[1].t_s, again + 1.0, 0.011);
 }
 
 TEST_F(IsolatorTest, AnAlarmClearedBeforeTheWaitConcludesNothing) {

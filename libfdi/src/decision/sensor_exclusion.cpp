@@ -43,6 +43,13 @@ PredictedResponse PredictResponse(sim::Component sensor, double f, const Vehicle
   return p;
 }
 
+int BlocksToDetect(double shift, double reference, double threshold, double z, int max_blocks) {
+  for (int n = 1; n <= max_blocks; ++n) {
+    if (n * (shift - reference) - z * std::sqrt(static_cast<double>(n)) >= threshold) return n;
+  }
+  return 0;
+}
+
 SensorExclusion::SensorExclusion(
     std::vector<VehicleLoop> vehicles,
     const std::array<double, residual::kComponentResidualCount>& sigma_block,
@@ -63,9 +70,9 @@ double SensorExclusion::QuietTimeToExclude(int vehicle, sim::Component sensor, d
   const PredictedResponse p = PredictResponse(sensor, f, vehicles_[vehicle], window_s_);
   if (!p.enters_loop || !(sigma_[r] > 0.0)) return kNever;
   const double shift = margin_ * std::abs(p.shift[r]) / sigma_[r];
-  if (!(shift >= 2.0 * cusum_.reference) || shift == 0.0) return kNever;
-  const double delay = CusumAverageRunLength(shift, cusum_.reference, cusum_.threshold);
-  return cusum_.block_s * (3.0 * delay + 1.0);
+  const int blocks = BlocksToDetect(shift, cusum_.reference, cusum_.threshold);
+  if (blocks == 0) return kNever;
+  return cusum_.block_s * (blocks + 1);
 }
 
 }  // namespace fdi::decision

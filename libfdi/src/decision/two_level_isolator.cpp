@@ -8,7 +8,7 @@ namespace fdi::decision {
 
 namespace {
 constexpr const char* kActuator = "actuator";
-constexpr const char* kUndetermined = "undetermined";
+const std::string kUndetermined(kUndeterminedComponent);
 
 // The residuals whose time in `at` (per residual) is at or after `since`.
 ResidualMask AtOrAfter(const std::array<double, residual::kComponentResidualCount>& at,
@@ -77,17 +77,20 @@ bool TwoLevelIsolator::AlarmActive(const Pending& p) const {
   return std::any_of(system_active_.begin(), system_active_.end(), [](bool a) { return a; });
 }
 
-std::vector<std::string> TwoLevelIsolator::OpenCandidates(const Pending& p) const {
-  const int v = p.candidates[0];
-  // The equivalent fault f of vehicle v (DESIGN §3.2) from the alarm's residual level: DC
-  // gain 1 for the channel's own vehicle, −1 for the leader in every channel (DESIGN §3.3).
-  double f = NAN;
+double TwoLevelIsolator::ImpliedLevel(const Pending& p) const {
   for (size_t j = 0; j < system_level_.size(); ++j) {
     if (channel_vehicle_[j] < 0) continue;
     if (p.channel >= 0 && static_cast<int>(j) != p.channel) continue;
-    f = p.channel >= 0 ? system_level_[j] : -system_level_[j];
-    break;
+    return p.channel >= 0 ? system_level_[j] : -system_level_[j];
   }
+  return NAN;
+}
+
+std::vector<std::string> TwoLevelIsolator::OpenCandidates(const Pending& p) const {
+  const int v = p.candidates[0];
+  // The size the alarm has implied throughout its raise, and the time since.
+  const double f = p.least_level;
+  const double watched_from = std::isnan(p.raised_since) ? tau_ : p.raised_since;
   const VehicleFlags& flags = flags_[v];
   const double since = p.evidence_from - o_.window_s;
   const ResidualMask raised =
@@ -103,8 +106,8 @@ std::vector<std::string> TwoLevelIsolator::OpenCandidates(const Pending& p) cons
       for (int r = 0; r < residual::kComponentResidualCount && !excluded && std::isfinite(f);
            ++r) {
         if (!(row.signature & Bit(r)) || (row.transient & Bit(r)) || (raised & Bit(r))) continue;
-        if (flags.last_seq_gap[r] >= p.t_alarm) continue;
-        excluded = tau_ - p.t_alarm >= exclusion_.QuietTimeToExclude(v, row.component, f, r);
+        if (flags.last_seq_gap[r] >= watched_from) continue;
+        excluded = tau_ - watched_from >= exclusion_.QuietTimeToExclude(v, row.component, f, r);
       }
     }
     if (!excluded) open.emplace_back(sim::ComponentName(row.component));
@@ -164,6 +167,7 @@ TwoLevelIsolator::Pending TwoLevelIsolator::ChannelPending(int channel, double t
   p.channel = channel;
   p.spacing = vehicle - 1;
   p.candidates = {vehicle, vehicle - 1};
+  p.raised_since = t_alarm;
   return p;
 }
 
@@ -299,6 +303,7 @@ void TwoLevelIsolator::DetectLeaderCase(double t_s, const std::vector<bool>& sys
   pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
                                 [](const Pending& p) { return p.channel >= 0; }),
                  pending_.end());
+  leader.raised_since = leader.t_alarm;
   pending_.push_back(leader);
 }
 
@@ -306,6 +311,13 @@ void TwoLevelIsolator::ResolvePendings(double t_s, std::vector<FdiEvent>* events
   for (size_t k = 0; k < pending_.size();) {
     Pending& p = pending_[k];
     const bool waited = t_s >= p.t_alarm + o_.decision_wait_s;
+    if (AlarmActive(p)) {
+      const double level = std::abs(ImpliedLevel(p));
+      if (std::isnan(p.raised_since)) p.raised_since = t_s;
+      p.least_level = std::isnan(p.least_level) ? level : std::min(p.least_level, level);
+    } else {
+      p.raised_since = p.least_level = NAN;
+    }
     bool done = false;
     for (int v : p.candidates) {
       if (v < 0 || v >= vehicles_) continue;

@@ -58,6 +58,10 @@ inline bool IsDiagnosis(EventType t) {
   return t == EventType::kDiagnosis || t == EventType::kDiagnosisCorrected;
 }
 
+/// The component of a diagnosis that names a vehicle but not which of its components failed:
+/// no signature matched and the evidence excludes not every sensor (FdiEvent::candidates).
+inline constexpr std::string_view kUndeterminedComponent = "undetermined";
+
 /// One thing the FDI tells its operators. Fields that do not apply are empty / −1 / NaN and
 /// are left out of the JSON form.
 struct FdiEvent {

@@ -37,6 +37,13 @@ struct PredictedResponse {
 PredictedResponse PredictResponse(sim::Component sensor, double f, const VehicleLoop& loop,
                                   double increment_window_s);
 
+/// The blocks n after which a CUSUM (reference k, threshold h) on standardised block means of
+/// mean `shift` has risen but with probability Φ(−z) at most: g_n ≥ Σ_{b≤n}(y_b − k) ~
+/// N(n(shift − k), n), so the smallest n with n(shift − k) − z√n ≥ h. 0 when none up to
+/// max_blocks.
+int BlocksToDetect(double shift, double reference, double threshold, double z = 3.09,
+                   int max_blocks = 20);
+
 /// Positive evidence for "actuator or unmonitored" (DESIGN §6): a monitored sensor of the
 /// vehicle a system alarm names is excluded when the fault of it that the alarm implies would
 /// have moved one of its steady residuals by a shift the sequential test (BlockCusum) detects,
@@ -55,8 +62,10 @@ class SensorExclusion {
   SensorExclusion() = default;
 
   /// How long residual r must have been watched and quiet to exclude `sensor` of `vehicle`
-  /// at level f [s]: block_s × (3 × the CUSUM's mean delay at the shift + 1); +∞ when the
-  /// shift is under 2k σ_B (too small to exclude with this test) or r is not the sensor's.
+  /// at level f [s]: block_s × (n + 1), n the blocks after which a shift of that size would
+  /// have raised the CUSUM but with probability 10⁻³ (BlocksToDetect), one more for the block
+  /// under way; +∞ when n exceeds 20 blocks (the shift too small for this test) or r is not
+  /// the sensor's.
   double QuietTimeToExclude(int vehicle, sim::Component sensor, double f, int r) const;
   /// The sensor's fault cannot produce a system alarm of this vehicle at all.
   bool CannotEnterLoop(int vehicle, sim::Component sensor) const;

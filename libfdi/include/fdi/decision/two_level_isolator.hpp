@@ -112,6 +112,11 @@ class TwoLevelIsolator {
     // The provisional conclusion given ("actuator", "undetermined"), "" none yet; a
     // signature match (or, for "undetermined", the last exclusion) corrects it.
     std::string given;
+    // Since when (evidence clock) the alarm has been raised without a break (NaN: not now),
+    // and the least |f| it has implied since: a sensor is weighed against that size, over
+    // that time.
+    double raised_since = NAN;
+    double least_level = NAN;
   };
   struct VehicleFlags {
     ResidualMask active = 0;
@@ -146,6 +151,9 @@ class TwoLevelIsolator {
   /// The sensors of the pending's vehicle that the system alarm's size does not exclude
   /// (SensorExclusion), in kMonitoredSensorTable order, then "actuator".
   std::vector<std::string> OpenCandidates(const Pending& p) const;
+  /// The equivalent fault f of the pending's vehicle now (DESIGN §3.2), from the alarm's
+  /// residual level: DC gain 1 for the channel's own vehicle, −1 for the leader (§3.3).
+  double ImpliedLevel(const Pending& p) const;
   /// The pending's system alarm is raised now.
   bool AlarmActive(const Pending& p) const;
   /// A call at a new frame time t_s without Advance(): that frame is observed (callers that
