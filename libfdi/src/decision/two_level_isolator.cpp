@@ -59,15 +59,18 @@ std::optional<sim::Component> TwoLevelIsolator::MatchWithSequential(int vehicle,
                                                                     ResidualMask exact,
                                                                     double since,
                                                                     ResidualMask blind) const {
-  const VehicleFlags& f = flags_[vehicle];
   const ResidualMask sequential = SequentialSince(vehicle, since);
-  // The sign of each residual: its fixed-threshold flag's where it has one.
+  return MatchSignatureAcrossBlindness(static_cast<ResidualMask>(exact | sequential), blind,
+                                       SignsOf(vehicle, exact));
+}
+
+residual::ResidualDirection TwoLevelIsolator::SignsOf(int vehicle, ResidualMask exact) const {
+  const VehicleFlags& f = flags_[vehicle];
   residual::ResidualDirection signs{};
   for (int r = 0; r < residual::kComponentResidualCount; ++r) {
     signs[r] = (exact & Bit(r)) ? f.rise_sign[r] : f.seq_sign[r];
   }
-  return MatchSignatureAcrossBlindness(static_cast<ResidualMask>(exact | sequential), blind,
-                                       signs);
+  return signs;
 }
 
 bool TwoLevelIsolator::AlarmActive(const Pending& p) const {
@@ -400,27 +403,51 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
     for (const Pending& p : pending_) {
       candidate_of_pending |= p.candidates[0] == v || p.candidates[1] == v;
     }
-    if (f.reported || candidate_of_pending) continue;
+    // An undetermined conclusion of this episode may still be completed.
+    const bool undetermined = f.reported && f.reported_component == kUndetermined;
+    if ((f.reported && !undetermined) || candidate_of_pending) continue;
     auto match = MatchSignature(mask);
     if (match && t_s - f.last_change < o_.component_settle_s) continue;
     if (!match) {
       if (t_s - f.last_ext_change < o_.component_settle_s) continue;
       match = MatchWithSequential(v, mask, t_s - o_.window_s, 0);
-      if (!match) continue;
+    }
+    double onset = t_s_, first_rise = tau_;
+    for (int r = 0; r < residual::kComponentResidualCount; ++r) {
+      if (!(mask & Bit(r))) continue;
+      onset = std::min(onset, f.last_rise_s[r]);
+      first_rise = std::min(first_rise, f.last_rise[r]);
     }
     FdiEvent e;
     e.t_s = t_s_;
-    e.type = EventType::kDiagnosis;
+    e.type = undetermined ? EventType::kDiagnosisCorrected : EventType::kDiagnosis;
     e.level = EventLevel::kComponent;
     e.vehicle = v;
-    e.component = std::string(sim::ComponentName(*match));
-    double onset = t_s_;
-    for (int r = 0; r < residual::kComponentResidualCount; ++r) {
-      if (mask & Bit(r)) onset = std::min(onset, f.last_rise_s[r]);
-    }
     e.onset_s = onset;
-    e.message = "component flags of vehicle " + std::to_string(v) + " match " + e.component +
-                " (no system alarm: the control loop has not felt it)";
+    if (match) {
+      e.component = std::string(sim::ComponentName(*match));
+      e.message = "component flags of vehicle " + std::to_string(v) + " match " + e.component +
+                  " (no system alarm: the control loop has not felt it)";
+    } else {
+      // No row matches once every residual has had time to respond and the flags have held:
+      // the vehicle, and the sensors whose signature the flags are part of.
+      if (undetermined || tau_ - first_rise < o_.decision_wait_s + o_.component_settle_s) continue;
+      for (sim::Component c : SensorsConsistentWith(ext, SignsOf(v, mask))) {
+        e.candidates.emplace_back(sim::ComponentName(c));
+      }
+      if (e.candidates.empty()) continue;  // no single sensor's signature holds them
+      e.component = kUndetermined;
+      std::string list;
+      for (const std::string& c : e.candidates) list += (list.empty() ? "" : ", ") + c;
+      e.message = "component flags of vehicle " + std::to_string(v) +
+                  " match no signature (no system alarm); still open: " + list;
+    }
+    if (undetermined) {
+      e.corrects_vehicle = v;
+      e.corrects_component = kUndetermined;
+      e.message += "; corrects the earlier diagnosis vehicle " + std::to_string(v) + " " +
+                   kUndetermined;
+    }
     f.reported_component = e.component;
     events->push_back(std::move(e));
     f.reported = true;

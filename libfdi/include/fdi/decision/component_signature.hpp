@@ -1,6 +1,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include "fdi/residual/component_table.hpp"
 
@@ -16,6 +17,32 @@ constexpr std::optional<sim::Component> MatchSignature(ResidualMask flags) {
     if (row.signature == flags) return row.component;
   }
   return std::nullopt;
+}
+
+/// Whether the raised residuals' signs (`flags`, `signs` as below) agree with `row`'s direction
+/// for one sign of the fault.
+constexpr bool DirectionsAgree(const residual::MonitoredSensorInfo& row, ResidualMask flags,
+                               const residual::ResidualDirection& signs) {
+  bool agrees[2] = {true, true};  // the sensor reading high, low
+  for (int r = 0; r < residual::kComponentResidualCount; ++r) {
+    if (!(flags & Bit(r)) || row.direction[r] == 0 || signs[r] == 0) continue;
+    agrees[0] = agrees[0] && signs[r] == row.direction[r];
+    agrees[1] = agrees[1] && signs[r] == -row.direction[r];
+  }
+  return agrees[0] || agrees[1];
+}
+
+/// The sensors whose signature holds every raised flag with the raised residuals' directions:
+/// what a partial signature leaves open, in kMonitoredSensorTable order.
+inline std::vector<sim::Component> SensorsConsistentWith(ResidualMask flags,
+                                                         const residual::ResidualDirection& signs) {
+  std::vector<sim::Component> out;
+  for (const residual::MonitoredSensorInfo& row : residual::kMonitoredSensorTable) {
+    if (flags != 0 && (flags & ~row.signature) == 0 && DirectionsAgree(row, flags, signs)) {
+      out.push_back(row.component);
+    }
+  }
+  return out;
 }
 
 /// The match of DESIGN §6 when some residuals could not respond: `flags` raised, `blind` the
@@ -34,13 +61,7 @@ constexpr std::optional<sim::Component> MatchSignatureAcrossBlindness(
     const ResidualMask missing = static_cast<ResidualMask>(row.signature & ~flags);
     if (flags == 0 || (flags & ~row.signature) != 0) continue;
     if ((missing & ~(row.transient & blind)) != 0) continue;
-    bool agrees[2] = {true, true};  // the sensor reading high, low
-    for (int r = 0; r < residual::kComponentResidualCount; ++r) {
-      if (!(flags & Bit(r)) || row.direction[r] == 0 || signs[r] == 0) continue;
-      agrees[0] = agrees[0] && signs[r] == row.direction[r];
-      agrees[1] = agrees[1] && signs[r] == -row.direction[r];
-    }
-    if (!agrees[0] && !agrees[1]) continue;
+    if (!DirectionsAgree(row, flags, signs)) continue;
     found = row.component;
     ++matches;
   }

@@ -148,6 +148,9 @@ class TwoLevelIsolator {
   /// out).
   std::optional<sim::Component> MatchWithSequential(int vehicle, ResidualMask exact, double since,
                                                     ResidualMask blind) const;
+  /// The sign of each residual of `vehicle`: its fixed-threshold flag's at its rise for those
+  /// in `exact`, its sequential test's side for the others.
+  residual::ResidualDirection SignsOf(int vehicle, ResidualMask exact) const;
   /// The sensors of the pending's vehicle that the system alarm's size does not exclude
   /// (SensorExclusion), in kMonitoredSensorTable order, then "actuator".
   std::vector<std::string> OpenCandidates(const Pending& p) const;
