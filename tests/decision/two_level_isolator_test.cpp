@@ -483,19 +483,18 @@ TEST_F(IsolatorTest, AComponentOnlyPartialSignatureIsUndeterminedThenCompleted) 
   // R2 alone (up) on vehicle 1: the left encoder reading high, the right one low, or the gyro.
   iso_.OnComponentFlag(1, kR2WheelGyro, true, t_, +0.6);
   const double rise = t_;
-  StepUntil(rise + 3.0);
+  StepUntil(rise + 5.5);
   auto d = Conclusions();
   ASSERT_EQ(d.size(), 1u);
   EXPECT_EQ(d[0].level, EventLevel::kComponent);
   EXPECT_EQ(d[0].component, "undetermined");
   EXPECT_EQ(d[0].candidates,
             (std::vector<std::string>{"encoder_left", "encoder_right", "gyro"}));
-  EXPECT_NEAR(d[0].t_s, rise + iso_.options().decision_wait_s + iso_.options().component_settle_s,
-              0.011);
+  EXPECT_NEAR(d[0].t_s, rise + iso_.options().window_s, 0.011) << "a window without a system alarm";
   // R4 up and R5 down in their CUSUMs: with R2 up, the left encoder reading high.
   iso_.OnSequentialFlag(1, kR4LeftIncrement, true, t_, +1);
   iso_.OnSequentialFlag(1, kR5Gps, true, t_, -1);
-  StepUntil(rise + 4.9);
+  StepUntil(rise + 7.0);
   d = Conclusions();
   ASSERT_EQ(d.size(), 2u);
   EXPECT_EQ(d[1].type, EventType::kDiagnosisCorrected);

@@ -41,6 +41,12 @@ TwoLevelIsolator::TwoLevelIsolator(int vehicles, std::vector<int> channel_vehicl
   raised_at_.assign(channel_vehicle_.size(), -1e300);
   raised_at_s_ = raised_at_;
   evidence_from_ = raised_at_;
+  withheld_at_ = raised_at_;
+}
+
+void TwoLevelIsolator::OnSystemWithheld(int channel, double t_s) {
+  AdvanceTo(t_s);
+  withheld_at_[channel] = t_s_;
 }
 
 ResidualMask TwoLevelIsolator::FlagsRaisedSince(int vehicle, double since) const {
@@ -429,9 +435,17 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
       e.message = "component flags of vehicle " + std::to_string(v) + " match " + e.component +
                   " (no system alarm: the control loop has not felt it)";
     } else {
-      // No row matches once every residual has had time to respond and the flags have held:
-      // the vehicle, and the sensors whose signature the flags are part of.
-      if (undetermined || tau_ - first_rise < o_.decision_wait_s + o_.component_settle_s) continue;
+      // No row matches, and no system alarm has come to resolve it, within a window of the
+      // first flag: the vehicle, and the sensors whose signature the flags are part of.
+      if (undetermined || tau_ - first_rise < o_.window_s) continue;
+      // A system residual that covers the vehicle could not decide within the last decision
+      // wait: its alarm may still come (it confirms over N_c samples once it decides again).
+      bool withheld = false;
+      for (size_t j = 0; j < channel_vehicle_.size(); ++j) {
+        const bool covers = channel_vehicle_[j] == v || channel_vehicle_[j] == v + 1;
+        withheld |= covers && withheld_at_[j] >= t_s_ - o_.decision_wait_s;
+      }
+      if (withheld) continue;
       for (sim::Component c : SensorsConsistentWith(ext, SignsOf(v, mask))) {
         e.candidates.emplace_back(sim::ComponentName(c));
       }

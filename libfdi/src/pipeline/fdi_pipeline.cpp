@@ -256,6 +256,7 @@ void FdiPipeline::StepSystemLevel(double t_s, bool warm, std::vector<FdiEvent>* 
     if (warm && !inputs_ok) {
       if (held.at_s < t_s - 1.5 * o_.period_s) held.from_evidence = isolator_.evidence_clock();
       held.at_s = t_s;
+      isolator_.OnSystemWithheld(static_cast<int>(j), t_s);
     }
     const auto& out = ev.Step(r_(j), O_, warm && inputs_ok, estimate);
     snapshot_.residual(j) = out.filtered;

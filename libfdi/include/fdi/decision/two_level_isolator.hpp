@@ -75,6 +75,10 @@ class TwoLevelIsolator {
   ///        after them: it may have crossed its threshold at any time since, so the window is
   ///        counted from there (NaN: raised now).
   void OnSystemRaised(int channel, double t_s, double withheld_from = NAN);
+  /// The channel's decisions are withheld at t_s (an input refused or missing): its alarm may
+  /// still come, so a component-only partial signature it covers is not concluded on until a
+  /// decision wait after.
+  void OnSystemWithheld(int channel, double t_s);
   /// The evidence clock now [s].
   double evidence_clock() const { return tau_; }
   /// @param value the filtered residual at the change (its sign is the fault's direction).
@@ -192,6 +196,7 @@ class TwoLevelIsolator {
   std::vector<double> raised_at_;      // per channel, the last raise (evidence clock)
   std::vector<double> raised_at_s_;    // the same in frame time
   std::vector<double> evidence_from_;  // per channel, the last raise's Pending::evidence_from
+  std::vector<double> withheld_at_;    // per channel, the frame time its decisions were last withheld
   double t_s_ = NAN;                   // the current frame's time
   double tau_ = 0.0;                   // the evidence clock
   double unobserved_s_ = 0.0;          // how long the current outage has lasted
