@@ -26,6 +26,25 @@ void BindDouble(Statement& s, int i, double v) {
 
 double ColumnDouble(const Column& c) { return c.isNull() ? std::nan("") : c.getDouble(); }
 
+// The candidates of an undetermined diagnosis as one TEXT: component names (which have no
+// comma) joined by commas; "" for none.
+std::string JoinCandidates(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ",") + n;
+  return out;
+}
+
+std::vector<std::string> SplitCandidates(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t from = 0;
+  while (from < text.size()) {
+    const std::size_t comma = std::min(text.find(',', from), text.size());
+    if (comma > from) out.push_back(text.substr(from, comma - from));
+    from = comma + 1;
+  }
+  return out;
+}
+
 // Events are stored by name (decision::ToString), so the file reads the same whatever the wire
 // enum's numbering.
 void ReadEvent(const Column& c, StoredChange* out) {
@@ -132,6 +151,12 @@ const std::vector<AlarmChangeColumn> kColumns = {
        s.bind(i, a.corrects_component());
      },
      [](const Column& c, StoredChange* o) { o->alarm.corrects_component(c.getString()); }},
+    // Added later: an undetermined diagnosis's open candidates, comma-separated.
+    {"candidates", "TEXT NOT NULL", "''",
+     [](Statement& s, int i, const msg::Alarm& a, std::int64_t) {
+       s.bind(i, JoinCandidates(a.candidates()));
+     },
+     [](const Column& c, StoredChange* o) { o->alarm.candidates(SplitCandidates(c.getString())); }},
 };
 
 // "name type[ DEFAULT d]", as CREATE TABLE and ALTER TABLE ADD COLUMN take it.

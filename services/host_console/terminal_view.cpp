@@ -20,8 +20,13 @@ std::string DescribeChange(const msg::Alarm& a) {
   std::ostringstream o;
   if (decision::IsDiagnosis(ToEventType(a.event()))) {
     o << (a.event() == msg::EVENT_DIAGNOSIS ? "DIAGNOSIS  " : "CORRECTED  ") << t << "  vehicle "
-      << a.vehicle() << " " << (a.component_name().empty() ? "(unmonitored)" : a.component_name())
-      << "  — " << a.message();
+      << a.vehicle() << " " << (a.component_name().empty() ? "(unmonitored)" : a.component_name());
+    if (!a.candidates().empty()) {
+      o << " (";
+      for (size_t k = 0; k < a.candidates().size(); ++k) o << (k ? ", " : "") << a.candidates()[k];
+      o << ")";
+    }
+    o << "  — " << a.message();
     return o.str();
   }
   o << (a.state() == msg::STATE_RAISED ? "RAISED     " : "CLEARED    ") << t << "  " << std::left;

@@ -44,6 +44,7 @@ std::string AlarmEntryJson(const BoardEntry& e) {
   j["spacing"] = a.spacing();
   j["vehicle"] = a.vehicle();
   j["component"] = a.component_name();
+  if (!a.candidates().empty()) j["candidates"] = a.candidates();
   j["residual"] = a.residual();
   j["value"] = Number(a.value());
   j["threshold"] = Number(a.threshold());

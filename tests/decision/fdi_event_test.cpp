@@ -47,10 +47,22 @@ TEST(FdiEvent, JsonLeavesOutWhatDoesNotApply) {
   EXPECT_EQ(j["residual"], "r1");
   EXPECT_EQ(j["spacing"], 0);
   EXPECT_EQ(j["message"], "r1 above its threshold (spacing d0)");
-  for (const char* absent : {"vehicle", "component", "onset_s", "reason", "corrects_vehicle"}) {
+  for (const char* absent :
+       {"vehicle", "component", "candidates", "onset_s", "reason", "corrects_vehicle"}) {
     EXPECT_FALSE(j.contains(absent)) << absent;
   }
   EXPECT_EQ(ToJsonLine(e), j.dump());
+}
+
+TEST(FdiEvent, AnUndeterminedDiagnosisCarriesItsCandidatesAsAnArray) {
+  FdiEvent e;
+  e.type = EventType::kDiagnosis;
+  e.vehicle = 2;
+  e.component = std::string(kUndeterminedComponent);
+  e.candidates = {"ir_front", "actuator"};
+  const nlohmann::ordered_json j = ToJson(e);
+  EXPECT_EQ(j["component"], "undetermined");
+  EXPECT_EQ(j["candidates"], nlohmann::ordered_json::array({"ir_front", "actuator"}));
 }
 
 TEST(FdiEvent, FactoriesSayWhatHappened) {

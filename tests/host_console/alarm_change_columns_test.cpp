@@ -36,6 +36,7 @@ msg::Alarm EveryFieldSet() {
   a.reason("stuck");
   a.corrects_vehicle(1);
   a.corrects_component("ir_front");
+  a.candidates({"ir_front", "ir_rear", "actuator"});
   a.message("vehicle 2 gps, not vehicle 1 ir_front");
   a.source_stamp_ns(123456789012345);
   return a;
@@ -89,6 +90,7 @@ TEST_F(AlarmChangeColumnsTest, TheSchemaIsTheHistorysFileFormat) {
       {"received_unix_ms", "INTEGER", 1, "", 0},
       {"corrects_vehicle", "INTEGER", 1, "-1", 0},
       {"corrects_component", "TEXT", 1, "''", 0},
+      {"candidates", "TEXT", 1, "''", 0},
   };
   SQLite::Statement info(db_,
                          "SELECT name, type, \"notnull\", dflt_value, pk "
@@ -113,8 +115,8 @@ TEST_F(AlarmChangeColumnsTest, TheInsertBindsEveryColumnButTheRow) {
             "INSERT OR IGNORE INTO alarm_change (monitor_run, alarm_id, seq, event, level, state, "
             "platoon, spacing, vehicle, component, residual, value, threshold, onset_s, t_s, "
             "reason, message, source_stamp_ns, received_unix_ms, corrects_vehicle, "
-            "corrects_component) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, "
-            "?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21)");
+            "corrects_component, candidates) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
+            "?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22)");
 }
 
 TEST_F(AlarmChangeColumnsTest, AChangeReadsBackFieldForField) {
@@ -124,6 +126,8 @@ TEST_F(AlarmChangeColumnsTest, AChangeReadsBackFieldForField) {
   EXPECT_EQ(c.row, 1);
   EXPECT_EQ(c.received_unix_ms, 1767225600123);
   EXPECT_TRUE(c.alarm == a) << "a field was bound or read into another";
+  EXPECT_EQ(db_.execAndGet("SELECT candidates FROM alarm_change").getString(),
+            "ir_front,ir_rear,actuator");
   // Events are stored by name, whatever the wire enum's numbering.
   EXPECT_EQ(db_.execAndGet("SELECT event FROM alarm_change").getString(), "diagnosis_corrected");
 }
@@ -148,13 +152,15 @@ TEST_F(AlarmChangeColumnsTest, MissingAddedColumnsReadAsTheirDefaults) {
   Insert(EveryFieldSet(), 1000);
   db_.exec("ALTER TABLE alarm_change DROP COLUMN corrects_component");
   db_.exec("ALTER TABLE alarm_change DROP COLUMN corrects_vehicle");
-  const std::vector<std::string> missing{"corrects_vehicle", "corrects_component"};
+  db_.exec("ALTER TABLE alarm_change DROP COLUMN candidates");
+  const std::vector<std::string> missing{"corrects_vehicle", "corrects_component", "candidates"};
   EXPECT_NE(AlarmChangeSelectList(missing).find("-1 AS corrects_vehicle, '' AS corrects_component"),
             std::string::npos)
       << AlarmChangeSelectList(missing);
   const StoredChange c = ReadFirst(missing);
   EXPECT_EQ(c.alarm.corrects_vehicle(), -1);
   EXPECT_EQ(c.alarm.corrects_component(), "");
+  EXPECT_TRUE(c.alarm.candidates().empty());
   EXPECT_EQ(c.alarm.message(), EveryFieldSet().message());
   // The console, writing, adds them back with their defaults.
   for (const AlarmChangeColumn& column : AlarmChangeColumns()) {

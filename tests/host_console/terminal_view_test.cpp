@@ -49,6 +49,15 @@ TEST(TerminalView, ADiagnosisNamesTheVehicleAndComponent) {
   d.component_name("");
   EXPECT_EQ(DescribeChange(d).rfind("CORRECTED  t=   28.88 s  vehicle 1 (unmonitored)  — ", 0), 0u)
       << DescribeChange(d);
+  // An undetermined one lists the components still open.
+  d.event(msg::EVENT_DIAGNOSIS);
+  d.component_name("undetermined");
+  d.candidates({"ir_front", "ir_rear", "actuator"});
+  EXPECT_EQ(
+      DescribeChange(d).rfind(
+          "DIAGNOSIS  t=   28.88 s  vehicle 1 undetermined (ir_front, ir_rear, actuator)  — ", 0),
+      0u)
+      << DescribeChange(d);
 }
 
 TEST(TerminalView, AnAcknowledgementSaysWhoAndWhetherOnTheWeb) {

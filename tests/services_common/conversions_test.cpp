@@ -64,6 +64,7 @@ TEST(Conversions, EveryEventKindRoundTripsThroughAnAlarm) {
     e.reason = "stuck";
     e.corrects_vehicle = 1;
     e.corrects_component = "actuator";
+    e.candidates = {"ir_front", "actuator"};
     e.message = "a message";
     msg::Alarm a;
     FillAlarm(e, 3, &a);

@@ -108,6 +108,7 @@ void FillAlarm(const decision::FdiEvent& e, std::uint32_t platoon, msg::Alarm* o
   out->reason(e.reason);
   out->corrects_vehicle(e.corrects_vehicle);
   out->corrects_component(e.corrects_component);
+  out->candidates(e.candidates);
   out->message(e.message);
 }
 
@@ -126,6 +127,7 @@ decision::FdiEvent ToFdiEvent(const msg::Alarm& a) {
   e.reason = a.reason();
   e.corrects_vehicle = a.corrects_vehicle();
   e.corrects_component = a.corrects_component();
+  e.candidates = a.candidates();
   e.message = a.message();
   return e;
 }

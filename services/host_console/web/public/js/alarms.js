@@ -1,7 +1,7 @@
 // Alarm list: the board's alarms (ISA-18.2 states), filtered and sorted, and their
 // acknowledgement.
 
-import { $, $$, el, fmt, isNum, numOrNull, toast } from './helpers.js';
+import { $, $$, componentText, el, fmt, isNum, numOrNull, toast } from './helpers.js';
 import { schedule } from './scheduler.js';
 import { toLogin } from './session.js';
 import { state } from './state.js';
@@ -55,7 +55,7 @@ function alarmRow(a) {
     el('td', { cls: 'mono', text: a.alarm_id }),
     el('td', { text: isNum(a.spacing) && a.spacing >= 0 ? `d${a.spacing}` : '—' }),
     el('td', { text: isNum(a.vehicle) && a.vehicle >= 0 ? `v${a.vehicle}` : '—' }),
-    el('td', { text: a.component || '—' }),
+    el('td', { text: componentText(a) }),
     el('td', { cls: 'msg', text: a.message || '', attrs: { title: a.ack_operator ? `acknowledged by ${a.ack_operator}` : null } }),
   );
   const td = el('td');

@@ -7,6 +7,9 @@ export const $$ = (sel, root = document) => Array.from(root.querySelectorAll(sel
 export const isNum = v => typeof v === 'number' && Number.isFinite(v);
 export const fmt = (v, digits = 3) => (isNum(v) ? v.toFixed(digits) : '—');
 export const numOrNull = v => (isNum(v) ? v : null);
+// A diagnosis's component, with the candidates an undetermined one leaves open.
+export const componentText = a =>
+  (a?.component || '—') + (a?.candidates?.length ? ` (${a.candidates.join(', ')})` : '');
 
 /** Creates an element with text content (never HTML) and optional class/attributes. */
 export function el(tag, { text, cls, attrs } = {}) {

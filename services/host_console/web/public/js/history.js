@@ -1,6 +1,6 @@
 // History view: the stored alarm events (GET /api/history), by time range and level.
 
-import { $, el, fmt, isNum } from './helpers.js';
+import { $, componentText, el, fmt, isNum } from './helpers.js';
 import { toLogin } from './session.js';
 
 /** datetime-local value (local time) -> Unix seconds, or null when empty. */
@@ -53,7 +53,7 @@ function renderHistory(rows, truncated) {
       el('td', { text: r?.level ?? '—' }),
       el('td', { cls: 'mono', text: r?.alarm_id ?? '—' }),
       el('td', { text: isNum(r?.vehicle) && r.vehicle >= 0 ? `v${r.vehicle}` : '—' }),
-      el('td', { text: r?.component || '—' }),
+      el('td', { text: componentText(r) }),
       el('td', { cls: 'msg', text: r?.message ?? '' }),
       el('td', { text: r?.acknowledged ? 'yes' : 'no' }),
     );
