@@ -238,6 +238,32 @@ TEST_F(WebServerTest, StateHasTheBoardWithIsaStates) {
   EXPECT_FALSE(j["monitor"]["live"].get<bool>());
 }
 
+TEST_F(WebServerTest, AnUndeterminedDiagnosisShowsItsCandidatesOnTheBoardAndInTheHistory) {
+  msg::Alarm d = Change("p0/diagnosis/v1/undetermined", msg::LEVEL_SYSTEM, true, 1);
+  d.event(msg::EVENT_DIAGNOSIS);
+  d.component_name("undetermined");
+  d.candidates({"ir_front", "ir_rear", "actuator"});
+  Insert(d, 4000);
+  hub_->UpdateAlarm(*board_.Find("p0/diagnosis/v1/undetermined"));
+  auto c = Client();
+  auto r = c.Get("/api/state");
+  ASSERT_TRUE(r);
+  const Json state = Json::parse(r->body);
+  bool seen = false;
+  for (const Json& a : state["alarms"]) {
+    if (a["alarm_id"] != "p0/diagnosis/v1/undetermined") continue;
+    seen = true;
+    EXPECT_EQ(a["component"], "undetermined");
+    EXPECT_EQ(a["candidates"], Json::array({"ir_front", "ir_rear", "actuator"}));
+  }
+  EXPECT_TRUE(seen) << r->body;
+  r = c.Get("/api/history?limit=1");
+  ASSERT_TRUE(r);
+  const Json rows = Json::parse(r->body)["rows"];
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0]["candidates"], Json::array({"ir_front", "ir_rear", "actuator"})) << r->body;
+}
+
 TEST_F(WebServerTest, UnknownRoutesAndWrongMethodsAreJsonErrors) {
   auto c = Client();
   EXPECT_NE(ErrorOf(c.Get("/api/nope"), 404).find("/api/nope"), std::string::npos);
