@@ -17,7 +17,7 @@ enum class CampaignOutcome {
   kUndiagnosed,     ///< "none": no diagnosis within the horizon.
   /// "undetermined": the right vehicle, its component undetermined (no definite diagnosis).
   kUndetermined,
-  kFaultFree,       ///< "fault_free": a run without a fault.
+  kFaultFree,  ///< "fault_free": a run without a fault.
 };
 std::string_view ToString(CampaignOutcome outcome);
 /// The outcome of that name; std::nullopt if none has it.

@@ -65,7 +65,7 @@ TEST(SensorExclusion, BlocksToDetectBoundTheCusumsMissProbability) {
 }
 
 TEST(SensorExclusion, QuietTimeIsTheBlocksToDetectTheMarginedShiftAndOneMore) {
-  const std::array<double, residual::kComponentResidualCount> sigma{0.001, 0.01, 0.002,
+  const std::array<double, residual::kComponentResidualCount> sigma{0.001, 0.01,  0.002,
                                                                     0.002, 0.006, 0.001};
   const BlockCusumOptions cusum;
   const SensorExclusion ex({VehicleLoop{}}, sigma, cusum, 2.0, 0.5);

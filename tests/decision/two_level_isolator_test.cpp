@@ -488,8 +488,7 @@ TEST_F(IsolatorTest, AComponentOnlyPartialSignatureIsUndeterminedThenCompleted) 
   ASSERT_EQ(d.size(), 1u);
   EXPECT_EQ(d[0].level, EventLevel::kComponent);
   EXPECT_EQ(d[0].component, "undetermined");
-  EXPECT_EQ(d[0].candidates,
-            (std::vector<std::string>{"encoder_left", "encoder_right", "gyro"}));
+  EXPECT_EQ(d[0].candidates, (std::vector<std::string>{"encoder_left", "encoder_right", "gyro"}));
   EXPECT_NEAR(d[0].t_s, rise + iso_.options().window_s, 0.011) << "a window without a system alarm";
   // R4 up and R5 down in their CUSUMs: with R2 up, the left encoder reading high.
   iso_.OnSequentialFlag(1, kR4LeftIncrement, true, t_, +1);

@@ -61,8 +61,7 @@ ResidualMask TwoLevelIsolator::SequentialSince(int vehicle, double since) const 
   return AtOrAfter(flags_[vehicle].last_seq_rise, since);
 }
 
-std::optional<sim::Component> TwoLevelIsolator::MatchWithSequential(int vehicle,
-                                                                    ResidualMask exact,
+std::optional<sim::Component> TwoLevelIsolator::MatchWithSequential(int vehicle, ResidualMask exact,
                                                                     double since,
                                                                     ResidualMask blind) const {
   const ResidualMask sequential = SequentialSince(vehicle, since);
@@ -102,9 +101,8 @@ std::vector<std::string> TwoLevelIsolator::OpenCandidates(const Pending& p) cons
   const double watched_from = std::isnan(p.raised_since) ? tau_ : p.raised_since;
   const VehicleFlags& flags = flags_[v];
   const double since = p.evidence_from - o_.window_s;
-  const ResidualMask raised =
-      static_cast<ResidualMask>(FlagsRaisedSince(v, since) | SequentialSince(v, since) |
-                                flags.active | flags.seq_active);
+  const ResidualMask raised = static_cast<ResidualMask>(
+      FlagsRaisedSince(v, since) | SequentialSince(v, since) | flags.active | flags.seq_active);
   std::vector<std::string> open;
   for (const residual::MonitoredSensorInfo& row : residual::kMonitoredSensorTable) {
     bool excluded = false;
@@ -112,8 +110,7 @@ std::vector<std::string> TwoLevelIsolator::OpenCandidates(const Pending& p) cons
       excluded = exclusion_.CannotEnterLoop(v, row.component);
       // A steady residual of its signature, watched since the alarm and quiet, that its
       // implied fault would have moved by a shift the sequential test detects.
-      for (int r = 0; r < residual::kComponentResidualCount && !excluded && std::isfinite(f);
-           ++r) {
+      for (int r = 0; r < residual::kComponentResidualCount && !excluded && std::isfinite(f); ++r) {
         if (!(row.signature & Bit(r)) || (row.transient & Bit(r)) || (raised & Bit(r))) continue;
         if (flags.last_seq_gap[r] >= watched_from) continue;
         excluded = tau_ - watched_from >= exclusion_.QuietTimeToExclude(v, row.component, f, r);
@@ -459,8 +456,8 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
     if (undetermined) {
       e.corrects_vehicle = v;
       e.corrects_component = kUndetermined;
-      e.message += "; corrects the earlier diagnosis vehicle " + std::to_string(v) + " " +
-                   kUndetermined;
+      e.message +=
+          "; corrects the earlier diagnosis vehicle " + std::to_string(v) + " " + kUndetermined;
     }
     f.reported_component = e.component;
     events->push_back(std::move(e));

@@ -44,13 +44,15 @@ struct IsolatorOptions {
 /// open. Either conclusion is provisional until the window ends: a signature that completes
 /// later, or an undetermined one whose last sensor is excluded, is reported as a
 /// kDiagnosisCorrected event naming what it replaces. An alarm that has cleared by the decision
-/// wait (its threshold caught up with it) concludes nothing until it is raised again. Flags raised long before
-/// (a fault already diagnosed) do not count. Component flags of a vehicle that no system
-/// diagnosis covers are diagnosed on their own once their signature matches and holds.
-/// Every residual in alarm without a leader signature, where each residual's alarm has a
-/// signature of one of its own candidates (vehicle j or j−1, not the leader), is several faults
-/// at once, not the leader: each channel is resolved on its own (a monitor started
-/// mid-run sees every residual already in alarm cross its threshold at its first decision).
+/// wait (its threshold caught up with it) concludes nothing until it is raised again. Flags raised
+/// long before (a fault already diagnosed) do not count. Component flags of a vehicle that no
+/// system diagnosis covers are diagnosed on their own once their signature (completed by the
+/// sequential flags) matches and holds; one that matches no row a window after its first flag,
+/// no system residual covering the vehicle being withheld, is "undetermined". Every
+/// residual in alarm without a leader signature, where each residual's alarm has a signature of one
+/// of its own candidates (vehicle j or j−1, not the leader), is several faults at once, not the
+/// leader: each channel is resolved on its own (a monitor started mid-run sees every residual
+/// already in alarm cross its threshold at its first decision).
 ///
 /// Outages: every duration above (the window, the decision wait, the settle) is measured on an
 /// evidence clock that runs only with frames carrying every vehicle's data (Advance). Evidence
@@ -189,17 +191,17 @@ class TwoLevelIsolator {
   std::vector<std::string> channel_name_;
   IsolatorOptions o_;
   SensorExclusion exclusion_;
-  std::vector<bool> system_active_;    // the current step's
-  std::vector<double> system_level_;   // the current step's (NaN: unknown)
+  std::vector<bool> system_active_;   // the current step's
+  std::vector<double> system_level_;  // the current step's (NaN: unknown)
   std::vector<Pending> pending_;
   std::vector<VehicleFlags> flags_;
   std::vector<double> raised_at_;      // per channel, the last raise (evidence clock)
   std::vector<double> raised_at_s_;    // the same in frame time
   std::vector<double> evidence_from_;  // per channel, the last raise's Pending::evidence_from
-  std::vector<double> withheld_at_;    // per channel, the frame time its decisions were last withheld
-  double t_s_ = NAN;                   // the current frame's time
-  double tau_ = 0.0;                   // the evidence clock
-  double unobserved_s_ = 0.0;          // how long the current outage has lasted
+  std::vector<double> withheld_at_;  // per channel, the frame time its decisions were last withheld
+  double t_s_ = NAN;                 // the current frame's time
+  double tau_ = 0.0;                 // the evidence clock
+  double unobserved_s_ = 0.0;        // how long the current outage has lasted
   struct Given {
     int vehicle;
     std::string component;

@@ -4,8 +4,8 @@
 
 #include "fdi/decision/block_cusum.hpp"
 #include "fdi/decision/residual_evaluator.hpp"
-#include "fdi/residual/component_table.hpp"
 #include "fdi/model/platoon_params.hpp"
+#include "fdi/residual/component_table.hpp"
 #include "fdi/scenario/fdi_params.hpp"
 #include "fdi/scenario/scenario.hpp"
 #include "fdi/sim/simulation_config.hpp"
