@@ -67,7 +67,7 @@ TEST(SensorExclusion, BlocksToDetectBoundTheCusumsMissProbability) {
 TEST(SensorExclusion, QuietTimeIsTheBlocksToDetectTheMarginedShiftAndOneMore) {
   const std::array<double, residual::kComponentResidualCount> sigma{0.001, 0.01,  0.002,
                                                                     0.002, 0.006, 0.001};
-  const BlockCusumOptions cusum;
+  const std::array<BlockCusumOptions, residual::kComponentResidualCount> cusum{};  // 0.5 s
   const SensorExclusion ex({VehicleLoop{}}, sigma, cusum, 2.0, 0.5);
   // f = 0.02: a 2 cm front IR bias, 10 σ_B after the margin: one block, and the one under way.
   EXPECT_DOUBLE_EQ(ex.QuietTimeToExclude(0, Component::kIrFront, 0.02, kR1IrFront), 1.0);

@@ -26,14 +26,14 @@ constexpr double kT = 0.01;
 class IsolatorTest : public ::testing::Test {
  protected:
   // Three vehicles; r1 isolates follower 1, r2 follower 2. The sensors are weighed against
-  // the alarms' size with the pipeline's σ_B (a residual level of 0.1 m/s excludes each one
+  // the alarms' size with σ_B of 0.5 s blocks (a residual level of 0.1 m/s excludes each one
   // within 0.8 s of quiet).
   IsolatorTest() : iso_(3, {1, 2}, {"r1", "r2"}, IsolatorOptions{}) {
     std::vector<VehicleLoop> loops(3);
     loops[0].has_front = false;
     loops[2].has_rear = false;
     iso_.SetExclusion(SensorExclusion(loops, {0.0013, 0.014, 0.0019, 0.0019, 0.0078, 0.0013},
-                                      BlockCusumOptions{}, 2.0));
+                                      std::array<BlockCusumOptions, 6>{}, 2.0));
   }
 
   // Steps from t_ to `until` (exclusive), with `active` system alarms at level_.

@@ -53,7 +53,8 @@ int BlocksToDetect(double shift, double reference, double threshold, double z, i
 SensorExclusion::SensorExclusion(
     std::vector<VehicleLoop> vehicles,
     const std::array<double, residual::kComponentResidualCount>& sigma_block,
-    const BlockCusumOptions& cusum, double increment_window_s, double size_margin)
+    const std::array<BlockCusumOptions, residual::kComponentResidualCount>& cusum,
+    double increment_window_s, double size_margin)
     : vehicles_(std::move(vehicles)),
       sigma_(sigma_block),
       cusum_(cusum),
@@ -70,9 +71,10 @@ double SensorExclusion::QuietTimeToExclude(int vehicle, sim::Component sensor, d
   const PredictedResponse p = PredictResponse(sensor, f, vehicles_[vehicle], window_s_);
   if (!p.enters_loop || !(sigma_[r] > 0.0)) return kNever;
   const double shift = margin_ * std::abs(p.shift[r]) / sigma_[r];
-  const int blocks = BlocksToDetect(shift, cusum_.reference, cusum_.threshold);
+  const BlockCusumOptions& test = cusum_[r];
+  const int blocks = BlocksToDetect(shift, test.reference, test.threshold);
   if (blocks == 0) return kNever;
-  return cusum_.block_s * (blocks + 1);
+  return test.block_s * (blocks + 1);
 }
 
 }  // namespace fdi::decision

@@ -136,7 +136,7 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
   sequential_.resize(n_);
   for (auto& tests : sequential_) {
     for (int r = 0; r < residual::kComponentResidualCount; ++r) {
-      tests[r] = decision::BlockCusum(o_.sequential_sigma[r], o_.sequential);
+      tests[r] = decision::BlockCusum(o_.sequential_sigma[r], o_.sequential[r]);
     }
   }
   isolator_.SetExclusion(decision::SensorExclusion(VehicleLoops(o_.platoon), o_.sequential_sigma,

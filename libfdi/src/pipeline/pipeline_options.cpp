@@ -5,25 +5,32 @@
 
 namespace fdi::pipeline {
 
+SequentialOptions DefaultSequentialOptions() {
+  SequentialOptions o;
+  o[residual::kR5Gps].block_s = 1.0;
+  return o;
+}
+
 std::array<double, residual::kComponentResidualCount> SequentialSigmas(
     const sim::NoiseParams& n, const model::PlatoonParams& p, double period_s,
-    double increment_window_s, double block_s) {
+    double increment_window_s, const SequentialOptions& tests) {
   constexpr double kMargin = 1.3;
-  const double samples = std::max(1.0, block_s / period_s);
-  const double fixes = std::max(1.0, block_s * n.gps_rate_hz);
   const double r = p.wheel_radius_m, d = p.wheelbase_m;
   auto sq = [](double x) { return x * x; };
+  auto samples = [&](int k) { return std::max(1.0, tests[k].block_s / period_s); };
   std::array<double, residual::kComponentResidualCount> s{};
-  s[residual::kR1IrFront] = std::sqrt(sq(n.ir_m) + sq(n.roadside_m)) / std::sqrt(samples);
-  s[residual::kR6IrRear] = s[residual::kR1IrFront];
-  s[residual::kR2WheelGyro] =
-      std::sqrt(2.0 * sq(n.wheel_rad_s) + sq(d / r) * sq(n.gyro_rad_s)) / std::sqrt(samples);
-  s[residual::kR3RightIncrement] =
-      std::sqrt(2.0 * (sq(r * n.wheel_rad_s) + sq(d / 2.0) * sq(n.gyro_rad_s)) / samples +
-                sq(n.accel_m_s2) * period_s * increment_window_s);
-  s[residual::kR4LeftIncrement] = s[residual::kR3RightIncrement];
-  s[residual::kR5Gps] =
-      std::sqrt(sq(n.gps_speed_m_s / fixes) + sq(r * n.wheel_rad_s) / (2.0 * samples));
+  s[residual::kR1IrFront] =
+      std::sqrt((sq(n.ir_m) + sq(n.roadside_m)) / samples(residual::kR1IrFront));
+  s[residual::kR6IrRear] = std::sqrt((sq(n.ir_m) + sq(n.roadside_m)) / samples(residual::kR6IrRear));
+  s[residual::kR2WheelGyro] = std::sqrt((2.0 * sq(n.wheel_rad_s) + sq(d / r) * sq(n.gyro_rad_s)) /
+                                        samples(residual::kR2WheelGyro));
+  for (int k : {residual::kR3RightIncrement, residual::kR4LeftIncrement}) {
+    s[k] = std::sqrt(2.0 * (sq(r * n.wheel_rad_s) + sq(d / 2.0) * sq(n.gyro_rad_s)) / samples(k) +
+                     sq(n.accel_m_s2) * period_s * increment_window_s);
+  }
+  const double fixes = std::max(1.0, tests[residual::kR5Gps].block_s * n.gps_rate_hz);
+  s[residual::kR5Gps] = std::sqrt(sq(n.gps_speed_m_s / fixes) +
+                                  sq(r * n.wheel_rad_s) / (2.0 * samples(residual::kR5Gps)));
   for (double& x : s) x *= kMargin;
   return s;
 }
@@ -37,7 +44,7 @@ PipelineOptions OptionsFor(const sim::SimulationConfig& sim, const scenario::Fdi
   o.detector = detector;
   o.gps_rate_hz = sim.noise.gps_rate_hz;
   o.sequential_sigma = SequentialSigmas(sim.noise, sim.platoon, sim.period_s,
-                                        fdi.increment_window_s, o.sequential.block_s);
+                                        fdi.increment_window_s, o.sequential);
   return o;
 }
 

@@ -51,13 +51,14 @@ int BlocksToDetect(double shift, double reference, double threshold, double z = 
 class SensorExclusion {
  public:
   /// @param sigma_block σ_B of each residual's block means (BlockCusum), indexed like
-  ///        ComponentResidual.
+  ///        ComponentResidual; `cusum` each residual's test.
   /// @param size_margin the shift is taken as this fraction of the predicted one: the system
   ///        residual's level gives f only roughly (still rising at the decision, gains known
   ///        to the model's accuracy).
   SensorExclusion(std::vector<VehicleLoop> vehicles,
                   const std::array<double, residual::kComponentResidualCount>& sigma_block,
-                  const BlockCusumOptions& cusum, double increment_window_s,
+                  const std::array<BlockCusumOptions, residual::kComponentResidualCount>& cusum,
+                  double increment_window_s,
                   double size_margin = 0.5);
   SensorExclusion() = default;
 
@@ -74,7 +75,7 @@ class SensorExclusion {
  private:
   std::vector<VehicleLoop> vehicles_;
   std::array<double, residual::kComponentResidualCount> sigma_{};
-  BlockCusumOptions cusum_;
+  std::array<BlockCusumOptions, residual::kComponentResidualCount> cusum_{};
   double window_s_ = 2.0;
   double margin_ = 0.5;
 };

@@ -12,7 +12,14 @@
 
 namespace fdi::pipeline {
 
-/// σ_B of each component residual's block means over `block_s` (decision::BlockCusum),
+/// The options of each component residual's sequential test (decision::BlockCusum), indexed
+/// like residual::ComponentResidual: k = 1, h = 5 for all; blocks of 0.5 s, R5's of 1 s (ten
+/// fixes: its block means are 2× less noisy than over five, DESIGN §6).
+using SequentialOptions =
+    std::array<decision::BlockCusumOptions, residual::kComponentResidualCount>;
+SequentialOptions DefaultSequentialOptions();
+
+/// σ_B of each component residual's block means over its test's block_s (decision::BlockCusum),
 /// indexed like residual::ComponentResidual, from the sensors' noise (DESIGN §6, "Sequential
 /// component evidence"); N = block_s / period samples and F = block_s · rate fixes per block:
 ///   R1, R6  √(σ_IR² + σ_roadside²) / √N
@@ -23,7 +30,7 @@ namespace fdi::pipeline {
 /// tests/pipeline/sequential_evidence_test.cpp).
 std::array<double, residual::kComponentResidualCount> SequentialSigmas(
     const sim::NoiseParams& noise, const model::PlatoonParams& platoon, double period_s,
-    double increment_window_s, double block_s);
+    double increment_window_s, const SequentialOptions& tests);
 
 /// Everything the FDI pipeline needs besides the frames. Defaults: a DESIGN §7 platoon of 3,
 /// T = 0.01 s, the FdiParams defaults (DESIGN §7), the adaptive threshold, and the policy
@@ -55,11 +62,11 @@ struct PipelineOptions {
   /// transient has decayed below 1 % by then (ln(100)/2 s for λ = −2 s⁻¹, DESIGN §4) [s].
   double noise_estimation_start_s = 2.5;
   /// The sequential test on every component residual (DESIGN §6, "Sequential component
-  /// evidence"): blocks, k and h.
-  decision::BlockCusumOptions sequential;
+  /// evidence"): per residual, blocks, k and h.
+  SequentialOptions sequential = DefaultSequentialOptions();
   /// Its σ_B per residual; OptionsFor sets them from the scenario's noise (SequentialSigmas).
-  std::array<double, residual::kComponentResidualCount> sequential_sigma =
-      SequentialSigmas(sim::NoiseParams{}, model::PlatoonParams{}, 0.01, 2.0, 0.5);
+  std::array<double, residual::kComponentResidualCount> sequential_sigma = SequentialSigmas(
+      sim::NoiseParams{}, model::PlatoonParams{}, 0.01, 2.0, DefaultSequentialOptions());
   /// A sensor is excluded on the residual shift its implied fault would give × this
   /// (decision::SensorExclusion's size_margin).
   double exclusion_margin = 0.5;
