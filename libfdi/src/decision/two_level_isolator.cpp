@@ -96,8 +96,11 @@ double TwoLevelIsolator::ImpliedLevel(const Pending& p) const {
 
 std::vector<std::string> TwoLevelIsolator::OpenCandidates(const Pending& p) const {
   const int v = p.candidates[0];
-  // The size the alarm has implied throughout its raise, and the time since.
-  const double f = p.least_level;
+  // The size the alarm implies now. A sensor's step fault raises r̄ monotonically towards its
+  // f (one real pole and a first-order filter, DC gain 1), while that sensor's residual moves by
+  // the whole fault from the onset, before the raise: had it a fault explaining |r̄| now, its
+  // residual would have been shifted by at least that fault's response since the raise.
+  const double f = std::abs(ImpliedLevel(p));
   const double watched_from = std::isnan(p.raised_since) ? tau_ : p.raised_since;
   const VehicleFlags& flags = flags_[v];
   const double since = p.evidence_from - o_.window_s;
@@ -317,12 +320,10 @@ void TwoLevelIsolator::ResolvePendings(double t_s, std::vector<FdiEvent>* events
   for (size_t k = 0; k < pending_.size();) {
     Pending& p = pending_[k];
     const bool waited = t_s >= p.t_alarm + o_.decision_wait_s;
-    if (AlarmActive(p)) {
-      const double level = std::abs(ImpliedLevel(p));
-      if (std::isnan(p.raised_since)) p.raised_since = t_s;
-      p.least_level = std::isnan(p.least_level) ? level : std::min(p.least_level, level);
-    } else {
-      p.raised_since = p.least_level = NAN;
+    if (!AlarmActive(p)) {
+      p.raised_since = NAN;
+    } else if (std::isnan(p.raised_since)) {
+      p.raised_since = t_s;
     }
     bool done = false;
     for (int v : p.candidates) {

@@ -118,11 +118,9 @@ class TwoLevelIsolator {
     // The provisional conclusion given ("actuator", "undetermined"), "" none yet; a
     // signature match (or, for "undetermined", the last exclusion) corrects it.
     std::string given;
-    // Since when (evidence clock) the alarm has been raised without a break (NaN: not now),
-    // and the least |f| it has implied since: a sensor is weighed against that size, over
-    // that time.
+    // Since when (evidence clock) the alarm has been raised without a break (NaN: not now):
+    // a sensor's residual must have been watched and quiet over that time to be excluded.
     double raised_since = NAN;
-    double least_level = NAN;
   };
   struct VehicleFlags {
     ResidualMask active = 0;
