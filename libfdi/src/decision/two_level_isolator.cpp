@@ -10,6 +10,20 @@ namespace {
 constexpr const char* kActuator = "actuator";
 const std::string kUndetermined(kUndeterminedComponent);
 
+static_assert(residual::kMonitoredSensorCount <= 8, "OpenSensors holds one bit per sensor");
+
+// The names of the open sensors (OpenSensors' bits), then "actuator": an undetermined
+// diagnosis's candidates.
+std::vector<std::string> CandidateNames(std::uint8_t open) {
+  std::vector<std::string> names;
+  for (int k = 0; k < residual::kMonitoredSensorCount; ++k) {
+    if (open & (1u << k))
+      names.emplace_back(sim::ComponentName(residual::kMonitoredSensorTable[k].component));
+  }
+  names.emplace_back(kActuator);
+  return names;
+}
+
 // The residuals whose time in `at` (per residual) is at or after `since`.
 ResidualMask AtOrAfter(const std::array<double, residual::kComponentResidualCount>& at,
                        double since) {
@@ -94,7 +108,7 @@ double TwoLevelIsolator::ImpliedLevel(const Pending& p) const {
   return NAN;
 }
 
-std::vector<std::string> TwoLevelIsolator::OpenCandidates(const Pending& p) const {
+std::uint8_t TwoLevelIsolator::OpenSensors(const Pending& p) const {
   const int v = p.candidates[0];
   // The size the alarm implies now. A sensor's step fault raises r̄ monotonically towards its
   // f (one real pole and a first-order filter, DC gain 1), while that sensor's residual moves by
@@ -106,8 +120,9 @@ std::vector<std::string> TwoLevelIsolator::OpenCandidates(const Pending& p) cons
   const double since = p.evidence_from - o_.window_s;
   const ResidualMask raised = static_cast<ResidualMask>(
       FlagsRaisedSince(v, since) | SequentialSince(v, since) | flags.active | flags.seq_active);
-  std::vector<std::string> open;
-  for (const residual::MonitoredSensorInfo& row : residual::kMonitoredSensorTable) {
+  std::uint8_t open = 0;
+  for (int k = 0; k < residual::kMonitoredSensorCount; ++k) {
+    const residual::MonitoredSensorInfo& row = residual::kMonitoredSensorTable[k];
     bool excluded = false;
     if (v < exclusion_.vehicles()) {
       excluded = exclusion_.CannotEnterLoop(v, row.component);
@@ -119,9 +134,8 @@ std::vector<std::string> TwoLevelIsolator::OpenCandidates(const Pending& p) cons
         excluded = tau_ - watched_from >= exclusion_.QuietTimeToExclude(v, row.component, f, r);
       }
     }
-    if (!excluded) open.emplace_back(sim::ComponentName(row.component));
+    if (!excluded) open |= static_cast<std::uint8_t>(1u << k);
   }
-  if (!open.empty()) open.emplace_back(kActuator);
   return open;
 }
 
@@ -364,12 +378,12 @@ void TwoLevelIsolator::ResolvePendings(double t_s, std::vector<FdiEvent>* events
       // Every component residual has had time to respond (decision_wait_s covers the slowest),
       // and no signature matched: "actuator or unmonitored" once every sensor is excluded at
       // the alarm's size, "undetermined" with the open candidates until then.
-      std::vector<std::string> open = OpenCandidates(p);
-      if (open.empty()) {
+      const std::uint8_t open = OpenSensors(p);
+      if (open == 0) {
         Emit(Conclusion(p, p.candidates[0], kActuator, t_s_), events);
         p.given = kActuator;
       } else if (p.given.empty()) {
-        Emit(Conclusion(p, p.candidates[0], kUndetermined, t_s_, std::move(open)), events);
+        Emit(Conclusion(p, p.candidates[0], kUndetermined, t_s_, CandidateNames(open)), events);
         p.given = kUndetermined;
       }
     }

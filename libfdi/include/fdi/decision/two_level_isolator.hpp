@@ -156,8 +156,9 @@ class TwoLevelIsolator {
   /// in `exact`, its sequential test's side for the others.
   residual::ResidualDirection SignsOf(int vehicle, ResidualMask exact) const;
   /// The sensors of the pending's vehicle that the system alarm's size does not exclude
-  /// (SensorExclusion), in kMonitoredSensorTable order, then "actuator".
-  std::vector<std::string> OpenCandidates(const Pending& p) const;
+  /// (SensorExclusion): bit k for row k of kMonitoredSensorTable. Re-weighed every step while
+  /// undetermined, so it allocates nothing.
+  std::uint8_t OpenSensors(const Pending& p) const;
   /// The equivalent fault f of the pending's vehicle now (DESIGN §3.2), from the alarm's
   /// residual level: DC gain 1 for the channel's own vehicle, −1 for the leader (§3.3).
   double ImpliedLevel(const Pending& p) const;
