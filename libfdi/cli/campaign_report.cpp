@@ -53,14 +53,14 @@ void PrintCampaignTable(const std::vector<CampaignClassSummary>& all) {
     std::snprintf(buf, sizeof buf, std::isfinite(s) ? "%.2fs" : "-", s);
     return std::string(buf);
   };
-  std::printf("%-12s %-26s %5s %7s %8s %9s %9s %9s %9s %7s %7s %7s %6s %5s %8s\n", "detector",
+  std::printf("%-21s %-26s %5s %7s %8s %9s %9s %9s %9s %7s %7s %7s %6s %5s %8s\n", "detector",
               "fault class", "runs", "missed", "FA/hour", "det. p50", "det. p95", "isol. p50",
               "isol. p95", "correct", "wrong v", "wrong c", "undet.", "none", "false d.");
   for (const CampaignClassSummary& c : all) {
     char missed[16];
     std::snprintf(missed, sizeof missed, std::isfinite(c.missed_rate()) ? "%.0f%%" : "-",
                   100.0 * c.missed_rate());
-    std::printf("%-12s %-26s %5d %7s %8.1f %9s %9s %9s %9s %7d %7d %7d %6d %5d %8d\n",
+    std::printf("%-21s %-26s %5d %7s %8.1f %9s %9s %9s %9s %7d %7d %7d %6d %5d %8d\n",
                 DetectorLabel(c.detector, c.threshold_scale).c_str(), c.fault_class.c_str(), c.runs,
                 missed, c.false_alarms_per_hour(),
                 seconds(EvaluationMetrics::DelayPercentile(c.detection_delays_s, 50)).c_str(),
@@ -118,7 +118,7 @@ void PrintSensitivity(const std::vector<CampaignClassSummary>& classes,
                   : std::isfinite(smallest) ? "%.4g"
                                             : "none",
                   smallest);
-    std::printf("%-12s %-26s smallest size detected in >= 95 %% of runs: %s\n",
+    std::printf("%-21s %-26s smallest size detected in >= 95 %% of runs: %s\n",
                 DetectorLabel(c.detector, c.threshold_scale).c_str(), c.fault_class.c_str(), head);
     for (const CampaignSensitivityPoint& p : points) {
       if (p.detector != c.detector || p.threshold_scale != c.threshold_scale ||
@@ -152,7 +152,7 @@ nlohmann::ordered_json RocJson(const CampaignRocPoint& p) {
 
 void PrintRoc(const std::vector<CampaignRocPoint>& roc) {
   std::printf("\nROC: operating points (threshold scale) over every run\n");
-  std::printf("%-9s %6s %9s %7s %9s %9s %6s\n", "detector", "scale", "FA/hour", "missed",
+  std::printf("%-15s %6s %9s %7s %9s %9s %6s\n", "detector", "scale", "FA/hour", "missed",
               "det. p50", "det. p95", "runs");
   for (const CampaignRocPoint& p : roc) {
     char missed[16], d50[16], d95[16];
@@ -162,7 +162,7 @@ void PrintRoc(const std::vector<CampaignRocPoint>& roc) {
     const double b = EvaluationMetrics::DelayPercentile(p.detection_delays_s, 95);
     std::snprintf(d50, sizeof d50, std::isfinite(a) ? "%.2fs" : "-", a);
     std::snprintf(d95, sizeof d95, std::isfinite(b) ? "%.2fs" : "-", b);
-    std::printf("%-9s %6g %9.1f %7s %9s %9s %6d\n", p.detector.c_str(), p.threshold_scale,
+    std::printf("%-15s %6g %9.1f %7s %9s %9s %6d\n", p.detector.c_str(), p.threshold_scale,
                 p.false_alarms_per_hour(), missed, d50, d95, p.faulty_runs);
   }
 }

@@ -33,7 +33,7 @@ void Progress(const std::string& detector, int done, int total) {
   const bool tty = isatty(STDERR_FILENO) != 0;
   const int width = 30, filled = width * done / total;
   if (tty) {
-    std::fprintf(stderr, "\r%-8s [%s%s] %d/%d seeds", detector.c_str(),
+    std::fprintf(stderr, "\r%-15s [%s%s] %d/%d seeds", detector.c_str(),
                  std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done,
                  total);
     if (done == total) std::fprintf(stderr, "\n");
@@ -67,7 +67,7 @@ nlohmann::ordered_json ToJson(const EvaluationMetrics& m) {
 
 void PrintTable(const std::string& scenario, const std::vector<EvaluationMetrics>& all) {
   std::printf("scenario %s, %d seeds\n", scenario.c_str(), all.front().seeds);
-  std::printf("%-9s %8s %10s %7s %10s %10s %9s %10s %10s %10s %10s %6s\n", "detector", "FA/hour",
+  std::printf("%-15s %8s %10s %7s %10s %10s %9s %10s %10s %10s %10s %6s\n", "detector", "FA/hour",
               "false al.", "missed", "detect p50", "detect p95", "isolated", "isol. p50",
               "isol. p95", "alarm→p50", "alarm→p95", "corr.");
   auto seconds = [](double s) {
@@ -79,7 +79,7 @@ void PrintTable(const std::string& scenario, const std::vector<EvaluationMetrics
     return std::string(buf);
   };
   for (const EvaluationMetrics& m : all) {
-    std::printf("%-9s %8.1f %10d %4d/%-2d %10s %10s %4d/%-4d %10s %10s %10s %10s %6d\n",
+    std::printf("%-15s %8.1f %10d %4d/%-2d %10s %10s %4d/%-4d %10s %10s %10s %10s %6d\n",
                 m.detector.c_str(), m.false_alarms_per_hour(), m.false_alarms, m.missed, m.faults,
                 seconds(m.DelayPercentile(m.detection_delays_s, 50)).c_str(),
                 seconds(m.DelayPercentile(m.detection_delays_s, 95)).c_str(), m.correctly_isolated,
@@ -188,7 +188,7 @@ void AddEvaluateCommand(CLI::App& app, int* exit_code) {
   cmd->add_flag("--report-only", o->campaign.report_only,
                 "With --campaign: summarise the rows there are, run nothing")
       ->needs(campaign);
-  cmd->add_option("--detector", o->detector, "Residual evaluation, or 'all' to compare the four")
+  cmd->add_option("--detector", o->detector, "Residual evaluation, or 'all' to compare them all")
       ->check(CLI::IsMember(DetectorChoices()))
       ->capture_default_str();
   cmd->add_option("--horizon", o->horizon_s,

@@ -311,7 +311,7 @@ TEST_F(CampaignTest, BadCampaignsAreRefusedNamingTheLineAndKey) {
       "no run: every fault's vehicle is beyond the sizes");
   refused("scenarios: [nowhere.yaml]\nseeds: 1\nfaults: [none]\n", "scenarios[0]: no such file");
   refused(base + "faults: [none]\ndetectors: [magic]\n",
-          "detectors[0]: adaptive, fixed, cusum or glr");
+          "detectors[0]: adaptive, fixed, cusum, glr or lag_compensated");
   refused(base + "faults: [none, none]\n", "in the grid twice");
   refused(base + "faults: [none]\ngain_spreads: [0, 1.2]\n",
           ":4: gain_spreads[1]: a share within [0, 1)");

@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "fdi/decision/residual_evaluator.hpp"
 #include "run_command.hpp"
 
 namespace fdi::testing {
@@ -138,7 +140,7 @@ TEST(EvaluateCommand, JsonHasTheMetricsOfEveryDetector) {
                  /*merge_stderr=*/false);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
-  ASSERT_EQ(j["results"].size(), 4u);
+  ASSERT_EQ(j["results"].size(), std::size(decision::kDetectorKinds));
   for (const auto& m : j["results"]) {
     EXPECT_EQ(m["seeds"], 3);
     EXPECT_EQ(m["faults"], 3);

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
+#include "fdi/common/error.hpp"
 #include "fdi/geometric/monitor_bank.hpp"
 
 namespace fdi::decision {
@@ -49,11 +51,11 @@ TEST(AdaptiveThreshold, FollowsTheInputAndForgetsAfterTheWindow) {
 
 TEST(Detectors, EachRaisesOnAStepAndStaysQuietOnZero) {
   const auto bank = FollowerBank(3);
-  for (DetectorKind kind :
-       {DetectorKind::kAdaptive, DetectorKind::kFixed, DetectorKind::kCusum, DetectorKind::kGlr}) {
+  for (DetectorKind kind : kDetectorKinds) {
     DetectorOptions o;
     o.kind = kind;
     o.glr_sigma = 0.005;
+    o.engine_tau_s = {0.2, 0.2, 0.2};
     SystemResidualEvaluator ev(bank.channels[0], o);
     const Eigen::VectorXd O = Eigen::VectorXd::Zero(3);
     for (int k = 0; k < 500; ++k)
@@ -73,11 +75,87 @@ TEST(Detectors, EachRaisesOnAStepAndStaysQuietOnZero) {
 // from it, each name parsing back to its detector.
 TEST(Detectors, TheNamesListEveryDetectorOnceInOrder) {
   const std::vector<std::string> names = DetectorNames();
-  ASSERT_EQ(names, (std::vector<std::string>{"adaptive", "fixed", "cusum", "glr"}));
+  ASSERT_EQ(names,
+            (std::vector<std::string>{"adaptive", "fixed", "cusum", "glr", "lag_compensated"}));
   for (std::size_t i = 0; i < names.size(); ++i) {
     EXPECT_EQ(ParseDetectorKind(names[i]), kDetectorKinds[i]) << names[i];
   }
-  EXPECT_EQ(DetectorNameList(), "adaptive, fixed, cusum or glr");
+  EXPECT_EQ(DetectorNameList(), "adaptive, fixed, cusum, glr or lag_compensated");
+}
+
+// A step μ of r with no excitation: r̄ (r̄ᶜ) = μ(1 − (1 − α)^k) k samples after it (α of the
+// 0.5 s low-pass), above θ from the first k with (1 − α)^k < 1 − θ/μ, raised N_c − 1 samples
+// later. The adaptive threshold and the lag-compensated one, both θ here, take exactly that.
+TEST(Detectors, AStepIsRaisedAfterTheFilterRiseAndTheConfirmation) {
+  const auto bank = FollowerBank(3);
+  for (DetectorKind kind : {DetectorKind::kAdaptive, DetectorKind::kLagCompensated}) {
+    for (double mu : {0.02, 0.08}) {
+      DetectorOptions o;
+      o.kind = kind;
+      o.engine_tau_s = {0.2, 0.2, 0.2};
+      SystemResidualEvaluator ev(bank.channels[0], o);
+      const Eigen::VectorXd O = Eigen::VectorXd::Zero(3);
+      for (int k = 0; k < 500; ++k) ev.Step(0.0, O, true, false);
+      const double alpha = 1.0 - std::exp(-o.period_s / o.filter_s);
+      const int above =
+          static_cast<int>(std::ceil(std::log(1.0 - o.theta / mu) / std::log(1.0 - alpha) + 1e-9));
+      const int expected = above + o.confirm_samples - 1;  // 1-based sample of the raise
+      int raised = 0;
+      for (int k = 1; k <= 400 && raised == 0; ++k) {
+        if (ev.Step(mu, O, true, false).alarm) raised = k;
+      }
+      EXPECT_EQ(raised, expected) << ToString(kind) << " μ = " << mu;
+    }
+  }
+}
+
+// DESIGN §6: the lag's term is τ·d/dt of the response to the acceleration, so TC rises with a
+// change of acceleration and forgets it one window later even while the acceleration lasts;
+// the adaptive threshold, which bounds a relative error of the acceleration itself, stays up.
+TEST(LagCompensated, ThresholdFollowsTheJerkNotTheAcceleration) {
+  const auto bank = FollowerBank(3);
+  DetectorOptions o;
+  o.engine_tau_s = {0.2, 0.2, 0.2};
+  DetectorOptions lag = o;
+  lag.kind = DetectorKind::kLagCompensated;
+  SystemResidualEvaluator adaptive(bank.channels[0], o), compensated(bank.channels[0], lag);
+  Eigen::VectorXd O = Eigen::VectorXd::Zero(3);
+  for (int k = 0; k < 100; ++k) {
+    EXPECT_DOUBLE_EQ(compensated.Step(0.0, O, true, false).threshold, o.theta);
+    adaptive.Step(0.0, O, true, false);
+  }
+  O(1) = -0.05;  // own vehicle braking, and braking on
+  double peak = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    peak = std::max(peak, compensated.Step(0.0, O, true, false).threshold);
+    adaptive.Step(0.0, O, true, false);
+  }
+  EXPECT_GT(peak, o.theta * 1.05);
+  for (int k = 0; k < 1000; ++k) {
+    compensated.Step(0.0, O, true, false);
+    adaptive.Step(0.0, O, true, false);
+  }
+  EXPECT_NEAR(compensated.output().threshold, o.theta, 1e-4);
+  EXPECT_GT(adaptive.output().threshold, o.theta * 1.2);
+}
+
+TEST(LagCompensated, RefusesAMissingOrBadEngineLag) {
+  const auto bank = FollowerBank(3);
+  DetectorOptions o;
+  o.kind = DetectorKind::kLagCompensated;
+  for (const std::vector<double>& tau : {std::vector<double>{}, {0.2, 0.2, 0.0}, {NAN, 0.2, 0.2}}) {
+    o.engine_tau_s = tau;
+    try {
+      SystemResidualEvaluator ev(bank.channels[1], o);
+      ADD_FAILURE() << "accepted " << tau.size() << " lags";
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("engine lag of input"), std::string::npos) << e.what();
+    }
+  }
+  // The other detectors do not need it.
+  o.kind = DetectorKind::kAdaptive;
+  o.engine_tau_s.clear();
+  EXPECT_NO_THROW(SystemResidualEvaluator(bank.channels[1], o));
 }
 
 }  // namespace

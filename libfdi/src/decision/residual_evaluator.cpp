@@ -1,6 +1,9 @@
 #include "fdi/decision/residual_evaluator.hpp"
 
 #include <cmath>
+#include <string>
+
+#include "fdi/common/error.hpp"
 
 namespace fdi::decision {
 
@@ -14,6 +17,8 @@ std::string_view ToString(DetectorKind k) {
       return "cusum";
     case DetectorKind::kGlr:
       return "glr";
+    case DetectorKind::kLagCompensated:
+      return "lag_compensated";
   }
   return "unknown";
 }
@@ -51,6 +56,8 @@ SystemResidualEvaluator::SystemResidualEvaluator(const geometric::ChannelDesign&
       F_(ch.F),
       cM_(ch.c * ch.M),
       window_max_(std::max(1, static_cast<int>(std::lround(o.window_s / o.period_s)))),
+      lag_window_max_(std::max(1, static_cast<int>(std::lround(o.window_s / o.period_s)))),
+      compensated_filter_(o.filter_s, o.period_s),
       glr_ring_(std::max(1, static_cast<int>(std::lround(o.glr_window_s / o.period_s)))) {
   // DESIGN §6: I_j = {i : |c_j M_j (I − F_j)⁻¹ Q Γ_O e_i| > 10⁻⁸}, the inputs whose model
   // error reaches r_j at DC.
@@ -64,19 +71,50 @@ SystemResidualEvaluator::SystemResidualEvaluator(const geometric::ChannelDesign&
   xi_ = Eigen::MatrixXd::Zero(q, b_.cols());
   xi_next_ = xi_;
   y_filters_.assign(inputs_.size(), residual::LowPassFilter(o.filter_s, o.period_s));
+  response_ = Eigen::VectorXd::Zero(b_.cols());
+  response_before_ = response_;
+  lag_tau_ = Eigen::VectorXd::Zero(b_.cols());
+  lag_filters_ = y_filters_;
+  if (o.kind != DetectorKind::kLagCompensated) return;
+  for (size_t k = 0; k < inputs_.size(); ++k) {
+    const int i = inputs_[k];
+    if (i >= static_cast<int>(o.engine_tau_s.size()) || !std::isfinite(o.engine_tau_s[i]) ||
+        o.engine_tau_s[i] <= 0.0) {
+      throw InvalidArgument("the lag_compensated detector needs the engine lag of input " +
+                            std::to_string(i) + " (a finite τ > 0; " +
+                            std::to_string(o.engine_tau_s.size()) + " given)");
+    }
+    lag_tau_(static_cast<Eigen::Index>(k)) = o.engine_tau_s[i];
+  }
 }
 
 double SystemResidualEvaluator::AdaptiveThreshold(const Eigen::VectorXd& O) {
   // ξ_i ← F ξ_i + QΓ_O e_i O_i: the observer's response to each uncertain input alone;
   // y_i = LPF(c M ξ_i) is what that input's model error can do to r̄.
   double sum = 0.0;
+  response_before_.swap(response_);
   for (Eigen::Index k = 0; k < b_.cols(); ++k) {
     xi_next_.col(k).noalias() = F_ * xi_.col(k);
     xi_next_.col(k) += b_.col(k) * O(inputs_[k]);
-    sum += std::abs(y_filters_[k].Update(cM_.dot(xi_.col(k))));
+    response_(k) = cM_.dot(xi_.col(k));
+    sum += std::abs(y_filters_[k].Update(response_(k)));
   }
   xi_.swap(xi_next_);
   return o_.theta + o_.epsilon * window_max_.Push(sum);
+}
+
+double SystemResidualEvaluator::LagTerm() {
+  // DESIGN §3.2: the engine lag turns vehicle i's command into u_i = a_i + τ_i ȧ_i, so the
+  // observer, fed O_i = a_i, misses an input τ_i ȧ_i along QΓ_O e_i. Its effect on r is
+  // −τ_i d/dt of c M ξ_i (ξ_i: the response to O_i alone), here a difference over one period.
+  double term = 0.0, spread = 0.0;
+  for (Eigen::Index k = 0; k < b_.cols(); ++k) {
+    const double lag = lag_tau_(k) * (response_(k) - response_before_(k)) / o_.period_s;
+    term += lag;
+    spread += std::abs(lag_filters_[k].Update(lag));
+  }
+  lag_bound_ = o_.lag_uncertainty * lag_window_max_.Push(spread);
+  return term;
 }
 
 double SystemResidualEvaluator::Glr(double r) {
@@ -128,6 +166,12 @@ const SystemResidualEvaluator::Output& SystemResidualEvaluator::Step(double r,
     case DetectorKind::kGlr:
       out_.statistic = Glr(r);
       out_.threshold = o_.glr_threshold;
+      break;
+    case DetectorKind::kLagCompensated:
+      // r̄ᶜ = LPF(r_k + Σ_i τ_i Δ(c M ξ_i)/T); TC covers a relative error ε_τ of every τ_i.
+      out_.filtered = compensated_filter_.Update(r + LagTerm());
+      out_.statistic = std::abs(out_.filtered);
+      out_.threshold = o_.theta + lag_bound_;
       break;
   }
   out_.transition = PersistenceCheck::Transition::kNone;

@@ -45,11 +45,13 @@ decision::DetectorOptions DetectorFrom(const PipelineOptions& o) {
   d.epsilon = o.fdi.epsilon;
   d.window_s = o.fdi.window_s;
   d.confirm_samples = o.fdi.confirm_samples;
+  d.engine_tau_s = o.platoon.engine_tau_s;
   // An ROC's operating point (PipelineOptions::threshold_scale).
   d.theta *= o.threshold_scale;
   d.epsilon *= o.threshold_scale;
   d.cusum_threshold *= o.threshold_scale;
   d.glr_threshold *= o.threshold_scale;
+  d.lag_uncertainty *= o.threshold_scale;
   return d;
 }
 

@@ -19,11 +19,15 @@ enum class DetectorKind {
   kFixed,     ///< |r̄| against θ alone.
   kCusum,     ///< Two-sided CUSUM of the raw residual: g± = max(0, g± ± r − ν) against h.
   kGlr,       ///< GLR for a change of mean of the raw residual (known σ) over a sliding window.
+  /// |r̄ᶜ|, the residual with the engine lags' term removed, against
+  /// TC(k) = θ + ε_τ·max_{N_W} Σ_{i∈I} |LPF(τ_i Δ(c M ξ_i)/T)| (DESIGN §6).
+  kLagCompensated,
 };
 
 /// Every detector, in the order they are listed and compared.
 inline constexpr DetectorKind kDetectorKinds[] = {DetectorKind::kAdaptive, DetectorKind::kFixed,
-                                                  DetectorKind::kCusum, DetectorKind::kGlr};
+                                                  DetectorKind::kCusum, DetectorKind::kGlr,
+                                                  DetectorKind::kLagCompensated};
 
 /// The detector's name (what the command line and the campaign files call it).
 std::string_view ToString(DetectorKind k);
@@ -31,7 +35,7 @@ std::string_view ToString(DetectorKind k);
 std::optional<DetectorKind> ParseDetectorKind(std::string_view name);
 /// The names of kDetectorKinds, in its order (for option checks).
 std::vector<std::string> DetectorNames();
-/// The names as a sentence, for messages: "adaptive, fixed, cusum or glr".
+/// The names as a sentence, for messages: "adaptive, fixed, cusum, glr or lag_compensated".
 std::string DetectorNameList();
 
 /// Parameters of SystemResidualEvaluator. Defaults: DESIGN §7 for the adaptive and fixed
@@ -51,20 +55,24 @@ struct DetectorOptions {
   double glr_window_s = 1.0;       ///< Longest change age considered [s].
   double glr_threshold = 40.0;     ///< h on the log-likelihood ratio.
   double glr_sigma = 0.0;          ///< σ of the raw residual; 0: estimated before warm-up ends.
+  /// τ_i [s] of every input i (the engine lags of model::PlatoonParams), for kLagCompensated.
+  std::vector<double> engine_tau_s;
+  double lag_uncertainty = 0.3;  ///< ε_τ: the relative error of every τ_i that TC covers.
 };
 
 /// Evaluates one channel of the system-level bank sample by sample. Step() allocates nothing.
 class SystemResidualEvaluator {
  public:
   struct Output {
-    double filtered = 0.0;   ///< r̄
+    double filtered = 0.0;   ///< r̄ (kLagCompensated: r̄ᶜ, the lag-compensated one)
     double statistic = 0.0;  ///< What is compared: |r̄| (adaptive, fixed), g (CUSUM), GLR.
-    double threshold = 0.0;  ///< TA(k), θ or h.
+    double threshold = 0.0;  ///< TA(k), θ, h or TC(k).
     bool alarm = false;
     PersistenceCheck::Transition transition = PersistenceCheck::Transition::kNone;
   };
 
   /// @param channel a feasible channel of a discrete design (F, M, c, Q_Gamma_O are used).
+  /// @throws fdi::InvalidArgument for kLagCompensated without a finite τ_i > 0 for every input.
   SystemResidualEvaluator(const geometric::ChannelDesign& channel, const DetectorOptions& options);
 
   /// @param r the raw residual r_j,k.  @param O the measured accelerations (m entries).
@@ -79,6 +87,8 @@ class SystemResidualEvaluator {
 
  private:
   double AdaptiveThreshold(const Eigen::VectorXd& O);
+  /// Σ_i τ_i Δ(c M ξ_i)/T, the engine lags' term of r_k; updates the filters of TC.
+  double LagTerm();
   double Glr(double r);
 
   DetectorOptions o_;
@@ -93,6 +103,12 @@ class SystemResidualEvaluator {
   Eigen::MatrixXd xi_, xi_next_;
   std::vector<residual::LowPassFilter> y_filters_;
   SlidingMax window_max_;
+  // Lag compensation: c M ξ_i now and one sample ago, τ_i, and TC's filters.
+  Eigen::VectorXd response_, response_before_, lag_tau_;
+  std::vector<residual::LowPassFilter> lag_filters_;
+  SlidingMax lag_window_max_;
+  residual::LowPassFilter compensated_filter_;
+  double lag_bound_ = 0.0;  // ε_τ·max_{N_W} Σ_i |LPF(τ_i Δ(c M ξ_i)/T)|
   // CUSUM.
   double g_plus_ = 0.0, g_minus_ = 0.0;
   // GLR: ring of the last N raw residuals and the noise estimate.
