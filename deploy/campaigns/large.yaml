@@ -1,12 +1,12 @@
 # A large fault campaign (docs/EVALUATION.md, "Campaigns", for its run time): two disturbance-
-# rich bases × platoons of 3, 5, 10 and 20 × the four detectors × every component with faults of
+# rich bases × platoons of 3, 5, 10 and 20 × the five detectors × every component with faults of
 # several kinds and magnitudes on followers 1 and 2 × 5 seeds, and the fault-free runs.
 #   fdi evaluate --campaign deploy/campaigns/large.yaml --rows large.rows.csv
 # It resumes where it stopped (the rows say which runs are done).
 name: large
 scenarios: [../scenarios/paper_a.yaml, bases/manoeuvres.yaml]
 vehicles: [3, 5, 10, 20]
-detectors: [adaptive, fixed, cusum, glr]
+detectors: [adaptive, fixed, cusum, glr, lag_compensated]
 seeds: 5
 duration_s: 80
 horizon_s: 10

@@ -1,12 +1,12 @@
-# The sensitivity campaign (docs/EVALUATION.md, "Sensitivity"): the adaptive threshold against
-# fault sizes fine enough to find where detection and isolation start, for every fault kind
-# with a size, on followers 1 and 2 of 3- and 10-vehicle platoons over the manoeuvres base,
-# 3 seeds each, and the fault-free runs.
+# The sensitivity campaign (docs/EVALUATION.md, "Sensitivity"): the adaptive and the
+# lag-compensated thresholds against fault sizes fine enough to find where detection and
+# isolation start, for every fault kind with a size, on followers 1 and 2 of 3- and 10-vehicle
+# platoons over the manoeuvres base, 3 seeds each, and the fault-free runs.
 #   fdi evaluate --campaign deploy/campaigns/sensitivity.yaml --rows sensitivity.rows.csv --plots DIR
 name: sensitivity
 scenarios: [bases/manoeuvres.yaml]
 vehicles: [3, 10]
-detectors: [adaptive]
+detectors: [adaptive, lag_compensated]
 seeds: 3
 duration_s: 80
 horizon_s: 10

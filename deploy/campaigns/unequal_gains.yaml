@@ -5,7 +5,7 @@
 name: unequal_gains
 scenarios: [bases/manoeuvres.yaml]
 vehicles: [3, 10]
-detectors: [adaptive]
+detectors: [adaptive, lag_compensated]
 gain_spreads: [0.3]       # each k_i × (1 ± up to 30 %), drawn per run (model::SpreadGains)
 seeds: 3
 duration_s: 80

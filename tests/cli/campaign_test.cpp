@@ -330,7 +330,7 @@ TEST_F(CampaignTest, BadCampaignsAreRefusedNamingTheLineAndKey) {
 // report of no rows runs nothing, and exits 1: the campaign is not complete).
 TEST(ShippedCampaigns, LoadWithTheRunCountsTheDocsGive) {
   const std::map<std::string, int> documented = {
-      {"small", 56}, {"large", 4920}, {"roc", 4320}, {"sensitivity", 414}, {"unequal_gains", 414}};
+      {"small", 56}, {"large", 6150}, {"roc", 5400}, {"sensitivity", 828}, {"unequal_gains", 828}};
   for (const auto& [name, runs] : documented) {
     const std::string file = std::string(FDI_SOURCE_DIR) + "/deploy/campaigns/" + name + ".yaml";
     const std::string rows = Temp("shipped_" + name + ".csv");
