@@ -57,6 +57,13 @@ int main(int argc, char** argv) {
                  "wall-clock window of each vehicle's loss and latency in FleetStatus [s] "
                  "(default 10)")
       ->check(fdi::cli::PositiveSeconds());
+  std::string detector = "adaptive";
+  app.add_option("--detector", detector,
+                 "the spacing residuals' evaluation (docs/DESIGN.md §6): adaptive (the paper's "
+                 "threshold), fixed, cusum, glr or lag_compensated (the engine lags' term "
+                 "removed: as quiet in manoeuvres, faster; needs platoon.engine_tau_s right "
+                 "within 30 %); default adaptive")
+      ->check(CLI::IsMember(fdi::decision::DetectorNames()));
   AddMetricsOptions(app, &config.metrics);
   AddCommonOptions(app, &config.node, &log_level);
   try {
@@ -69,6 +76,7 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   config.options.exit_at_end = !run_forever;
+  config.options.detector = *fdi::decision::ParseDetectorKind(detector);
   config.options.roadside_scan = roadside == "scan";
   SetupLogging("rsu_monitor", log_level);
   InstallShutdownHandlers();

@@ -35,6 +35,7 @@ PlatoonMonitor::PlatoonMonitor(const PlatoonMonitorOptions& o, const RunSelectio
                                prometheus::Registry& registry, Sinks sinks, std::string log_prefix)
     : platoon_(run.platoon),
       exit_at_end_(o.exit_at_end),
+      detector_(o.detector),
       writers_(writers),
       sinks_(std::move(sinks)),
       prefix_(std::move(log_prefix)) {
@@ -46,7 +47,7 @@ PlatoonMonitor::PlatoonMonitor(const PlatoonMonitorOptions& o, const RunSelectio
   }
   n_ = scenario_.sim.platoon.vehicles();
   period_s_ = scenario_.sim.period_s;
-  pipeline_ = std::make_unique<pipeline::FdiPipeline>(pipeline::OptionsFor(scenario_));
+  pipeline_ = std::make_unique<pipeline::FdiPipeline>(pipeline::OptionsFor(scenario_, o.detector));
   roadside_ = std::make_unique<RoadsideSource>(scenario_, o.replay, o.roadside_scan);
   if (!(o.max_frame_wait_s >= o.frame_wait_s)) {
     throw InvalidArgument("--max-frame-wait must be ≥ --frame-wait");

@@ -48,6 +48,8 @@ struct PlatoonMonitorOptions {
   bool roadside_scan = false;
   bool exit_at_end = true;
   double network_window_s = 10.0;
+  /// The spacing bank's residual evaluation (DESIGN §6; `--detector`).
+  decision::DetectorKind detector = decision::DetectorKind::kAdaptive;
 };
 
 /// One platoon of the roadside unit (DESIGN §1; a monitor serves several, each with
@@ -79,6 +81,7 @@ class PlatoonMonitor {
   int platoon() const { return platoon_; }
   int vehicles() const { return n_; }
   std::int64_t ticks() const { return ticks_; }
+  decision::DetectorKind detector() const { return detector_; }
   RoadsidePiece roadside() const { return roadside_->piece(); }
   const MonitorCounters& counters() const { return counters_; }
   /// Every tick of the run released (and exit_at_end).
@@ -135,6 +138,7 @@ class PlatoonMonitor {
 
   int platoon_;
   bool exit_at_end_;
+  decision::DetectorKind detector_;
   const DiscoveredWriters& writers_;
   Sinks sinks_;
   std::string prefix_;

@@ -121,8 +121,8 @@ MonitorMatches RsuMonitorApp::Matches() const {
 
 int RsuMonitorApp::Run() {
   for (const auto& p : platoons_) {
-    spdlog::info("monitor of platoon {} ({} vehicles, {} ticks), run {}", p->platoon(),
-                 p->vehicles(), p->ticks(), monitor_run_);
+    spdlog::info("monitor of platoon {} ({} vehicles, {} ticks), run {}, detector {}", p->platoon(),
+                 p->vehicles(), p->ticks(), monitor_run_, decision::ToString(p->detector()));
   }
   const double cpu0 = CpuSeconds();
   auto next_status = Clock::now();

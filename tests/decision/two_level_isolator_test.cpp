@@ -501,6 +501,24 @@ TEST_F(IsolatorTest, AComponentOnlyPartialSignatureIsUndeterminedThenCompleted) 
   EXPECT_EQ(d[1].corrects_component, "undetermined");
 }
 
+TEST_F(IsolatorTest, AnOnsetTransientBeforeTheFirstFixedFlagIsPartOfItsEpisode) {
+  // A right encoder reading 5 % low: R3's CUSUM flags the onset's transient (down, for W) and
+  // falls; R2 crosses its fixed threshold 1.3 s after it. R3's rise, 6.3 s before the
+  // conclusion, is within a window of the episode's first flag: the left encoder, which
+  // would move R4 and not R3, is no candidate.
+  iso_.OnSequentialFlag(1, kR3RightIncrement, true, t_, -1);
+  StepUntil(t_ + 1.3);
+  iso_.OnComponentFlag(1, kR2WheelGyro, true, t_, +0.31);
+  const double rise = t_;
+  StepUntil(rise + 2.0);
+  iso_.OnSequentialFlag(1, kR3RightIncrement, false, t_, 0);
+  StepUntil(rise + 5.5);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].component, "undetermined");
+  EXPECT_EQ(d[0].candidates, (std::vector<std::string>{"encoder_right", "gyro"}));
+}
+
 TEST_F(IsolatorTest, SequentialFlagsAloneNameNoVehicle) {
   iso_.OnSequentialFlag(1, kR1IrFront, true, t_, +1);
   StepUntil(20.0);

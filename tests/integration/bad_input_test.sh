@@ -106,6 +106,8 @@ expect_refused "h ahead of this host's clock (at most 24 h)" \
 for option in --frame-wait --max-frame-wait --silence-timeout --network-window; do
   expect_refused "$option: must be a finite number" "${MONITOR[@]}" --scenario "$SCENARIO" "$option" nan
 done
+expect_refused "--detector: magic not in {adaptive,fixed,cusum,glr,lag_compensated}" \
+  "${MONITOR[@]}" --scenario "$SCENARIO" --detector magic
 expect_refused "--gap-hold: must be a finite number" \
   "${MONITOR[@]}" --scenario "$SCENARIO" --gap-hold -0.1
 expect_refused "--startup-grace: must be a finite number" \

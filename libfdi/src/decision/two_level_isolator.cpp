@@ -401,9 +401,16 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
     VehicleFlags& f = flags_[v];
     // The episode's flags: those active now and those raised within the last window.
     const ResidualMask mask = f.active | FlagsRaisedSince(v, t_s - o_.window_s);
-    // With the sequential flags: they count only once a fixed-threshold flag names the vehicle.
+    // With the sequential flags: they count only once a fixed-threshold flag names the vehicle,
+    // from a window before its episode's first flag (as a system alarm's, ±window around it):
+    // an onset's transient (R3/R4 over W) is often over when the first fixed flag comes.
+    double first_rise = tau_;
+    for (int r = 0; r < residual::kComponentResidualCount; ++r) {
+      if (mask & Bit(r)) first_rise = std::min(first_rise, f.last_rise[r]);
+    }
+    const double evidence_from = std::min(t_s, first_rise) - o_.window_s;
     const ResidualMask ext =
-        mask == 0 ? 0 : (mask | f.seq_active | SequentialSince(v, t_s - o_.window_s));
+        mask == 0 ? 0 : (mask | f.seq_active | SequentialSince(v, evidence_from));
     if (mask != f.last_mask) {
       f.last_mask = mask;
       f.last_change = t_s;
@@ -428,13 +435,11 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
     if (match && t_s - f.last_change < o_.component_settle_s) continue;
     if (!match) {
       if (t_s - f.last_ext_change < o_.component_settle_s) continue;
-      match = MatchWithSequential(v, mask, t_s - o_.window_s, 0);
+      match = MatchWithSequential(v, mask, evidence_from, 0);
     }
-    double onset = t_s_, first_rise = tau_;
+    double onset = t_s_;
     for (int r = 0; r < residual::kComponentResidualCount; ++r) {
-      if (!(mask & Bit(r))) continue;
-      onset = std::min(onset, f.last_rise_s[r]);
-      first_rise = std::min(first_rise, f.last_rise[r]);
+      if (mask & Bit(r)) onset = std::min(onset, f.last_rise_s[r]);
     }
     FdiEvent e;
     e.t_s = t_s_;
