@@ -10,10 +10,10 @@
 #                            [--lab [--medium PRESET|KBIT[,OVERHEAD] [--medium-force]]]
 #                            [--logs DIR] [--no-build] [--qos-variant V] [--metrics-port P]
 #                            [--secure [--pki DIR]] [--http-address A --tls-cert F --tls-key F
-#                            --users F] [--no-restart]
+#                            --users F] [--no-restart] [--detector D]
 #   deploy/launch_platoon.sh --site FILE (--host NAME | --lab) [--epoch UNIX_MS] [--db FILE]
 #                            [--build-dir DIR] [--http-port P | --no-web] [--keep-console]
-#                            [--logs DIR] [--no-build] [--secure [--pki DIR]]
+#                            [--logs DIR] [--no-build] [--secure [--pki DIR]] [--detector D]
 #
 # --lab: every process on an emulated host of its own (deploy/netlab.sh: network namespaces on
 # one bridge, needs root), over UDP only (the profile is udp_only); the web console is forwarded
@@ -62,6 +62,8 @@
 # in deploy/systemd/). --no-restart: a crash ends the run.
 # --http-address A --tls-cert F --tls-key F --users F: passed to the console (its page beyond
 # the loopback needs HTTPS and operator logins: services/host_console/README.md).
+# --detector D: the monitor's evaluation of the spacing residuals (rsu_monitor --detector):
+# adaptive (default, the paper's), fixed, cusum, glr or lag_compensated (docs/DESIGN.md §6).
 # Exit status: 0; 1 a process failed; 2 bad usage or a bad inventory (the reason on stderr).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -89,6 +91,7 @@ console_web=()  # the console's HTTPS and login options, as given
 restart=1
 medium=""
 medium_force=0
+detector=""
 
 # shellcheck source=lib/script.sh
 . "$root/deploy/lib/script.sh"
@@ -118,6 +121,7 @@ while [ $# -gt 0 ]; do
     --no-build) no_build=1; shift ;;
     --medium) medium=$2; shift 2 ;;
     --medium-force) medium_force=1; shift ;;
+    --detector) detector=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "launch_platoon: unknown option $1" >&2; usage >&2; exit 2 ;;
     *) scenario=$1; run_options+=("SCENARIO"); shift ;;
@@ -139,6 +143,14 @@ else
   scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
 fi
 monitor_metrics=() console_metrics=()
+monitor_detector=()
+if [ -n "$detector" ]; then
+  # rsu_monitor --help lists the same (decision::DetectorNames); checked here before anything starts.
+  case $detector in
+    adaptive | fixed | cusum | glr | lag_compensated) monitor_detector=(--detector "$detector") ;;
+    *) bad_usage "--detector takes adaptive, fixed, cusum, glr or lag_compensated, got '$detector'" ;;
+  esac
+fi
 if [ -n "$metrics_port" ]; then
   is_count_in "$metrics_port" 1 65534 ||
     bad_usage "--metrics-port takes a TCP port in 1..65534 (the console gets the next one), got '$metrics_port'"
@@ -217,7 +229,8 @@ if [ -n "$site" ] && [ -n "$lab" ]; then
   ensure_pki "$("$bin/fdi_site" plan "$site" --host "$(echo "$site_hosts" | head -n 1)" | awk '$1 == "vehicles" { print $2 }')"
   "$root/deploy/netlab.sh" up --name "$lab" --site "$site" "${mc[@]+"${mc[@]}"}" --owner $$
   host_cmd=("$root/deploy/launch_platoon.sh" --site "$site" --no-build --build-dir "$build"
-    ${epoch:+--epoch "$epoch"} ${qos_variant:+--qos-variant "$qos_variant"})
+    ${epoch:+--epoch "$epoch"} ${qos_variant:+--qos-variant "$qos_variant"}
+    ${detector:+--detector "$detector"})
   [ $secure -eq 1 ] && host_cmd+=(--secure --pki "$pki")
   # on_host HOST ARGS...: that host's launcher on its emulated host, logs in $logs/HOST/.
   on_host() {
@@ -479,7 +492,7 @@ if [ $run_console -eq 1 ]; then
 fi
 monitor=""
 if [ $run_monitor -eq 1 ]; then
-  (supervise rsu_monitor on monitor "$bin/rsu_monitor" "${run_args[@]}" "${monitor_metrics[@]+"${monitor_metrics[@]}"}" "${dds[@]}") >"$logs/rsu_monitor.log" 2>&1 &
+  (supervise rsu_monitor on monitor "$bin/rsu_monitor" "${run_args[@]}" "${monitor_metrics[@]+"${monitor_metrics[@]}"}" "${monitor_detector[@]+"${monitor_detector[@]}"}" "${dds[@]}") >"$logs/rsu_monitor.log" 2>&1 &
   monitor=$!
   pids+=("$monitor")
 fi

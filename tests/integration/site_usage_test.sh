@@ -22,6 +22,10 @@ lan() {
   echo "$WORK/$2"
 }
 
+# A detector the monitor does not have, before anything starts (here and with --site).
+expect_bad_usage "--detector takes adaptive, fixed, cusum, glr or lag_compensated, got 'magic'" \
+  "${run[@]}" --detector magic
+
 twice=$(lan 's/{agent: 2}/{agent: 1}/' twice.yaml)
 # The line of the host that repeats vehicle 1 (car2's entry).
 roles_line=$(grep -n 'name: car2' "$twice" | cut -d: -f1)
