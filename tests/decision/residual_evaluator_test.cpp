@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "fdi/common/error.hpp"
 #include "fdi/geometric/monitor_bank.hpp"
@@ -137,6 +138,45 @@ TEST(LagCompensated, ThresholdFollowsTheJerkNotTheAcceleration) {
   }
   EXPECT_NEAR(compensated.output().threshold, o.theta, 1e-4);
   EXPECT_GT(adaptive.output().threshold, o.theta * 1.2);
+}
+
+// With nothing accelerating the lag term is zero: on the same noise the lag-compensated
+// detector decides exactly as a fixed θ (its false alarms are a fixed threshold's, DESIGN §6).
+// The accelerometers' own noise (σ 0.01 m/s², §7), differenced into the lag term, adds to r̄ᶜ
+// less than θ/20 (0.0004 m/s here): the 6σ rule of θ still holds with it.
+TEST(LagCompensated, OnNoiseAloneItIsAFixedThreshold) {
+  const auto bank = FollowerBank(3);
+  DetectorOptions fixed_o;
+  fixed_o.kind = DetectorKind::kFixed;
+  DetectorOptions lag_o = fixed_o;
+  lag_o.kind = DetectorKind::kLagCompensated;
+  lag_o.engine_tau_s = {0.2, 0.2, 0.2};
+  SystemResidualEvaluator fixed(bank.channels[0], fixed_o), lag(bank.channels[0], lag_o);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.06);  // r̄'s σ ≈ 0.006 = θ/2: alarms
+  const Eigen::VectorXd still = Eigen::VectorXd::Zero(3);
+  int alarms = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const double r = noise(rng);
+    const auto& a = fixed.Step(r, still, true, false);
+    const auto& b = lag.Step(r, still, true, false);
+    ASSERT_EQ(a.alarm, b.alarm) << "sample " << k;
+    ASSERT_DOUBLE_EQ(a.filtered, b.filtered) << "sample " << k;
+    alarms += a.transition == PersistenceCheck::Transition::kRaised;
+  }
+  EXPECT_GT(alarms, 0) << "the comparison saw no alarm";
+  // r = 0, the accelerations pure accelerometer noise: what the compensation adds.
+  SystemResidualEvaluator quiet(bank.channels[0], lag_o);
+  std::normal_distribution<double> accel(0.0, 0.01);
+  Eigen::VectorXd O(3);
+  double sum2 = 0.0;
+  const int samples = 100000;
+  for (int k = 0; k < samples; ++k) {
+    for (int i = 0; i < 3; ++i) O(i) = accel(rng);
+    const double x = quiet.Step(0.0, O, true, false).filtered;
+    if (k >= 1000) sum2 += x * x;
+  }
+  EXPECT_LT(std::sqrt(sum2 / (samples - 1000)), lag_o.theta / 20.0);
 }
 
 TEST(LagCompensated, RefusesAMissingOrBadEngineLag) {
