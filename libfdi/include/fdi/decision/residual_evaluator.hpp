@@ -64,7 +64,7 @@ struct DetectorOptions {
 class SystemResidualEvaluator {
  public:
   struct Output {
-    double filtered = 0.0;   ///< r̄ (kLagCompensated: r̄ᶜ, the lag-compensated one)
+    double filtered = 0.0;  ///< r̄ (kLagCompensated: r̄ᶜ, the lag-compensated one)
     double statistic = 0.0;  ///< What is compared: |r̄| (adaptive, fixed), g (CUSUM), GLR, |r̄ᶜ|.
     double threshold = 0.0;  ///< TA(k), θ, h or TC(k).
     bool alarm = false;
