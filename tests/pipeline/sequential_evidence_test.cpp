@@ -102,8 +102,7 @@ TEST_P(FaultAtTheLimit, IsIsolatedRightOrUndeterminedNeverWrong) {
       sc.sim.duration_s = 45.0;
       const auto events = RunPipeline(sc.sim, pipeline::OptionsFor(sc));
       const auto d = Diagnoses(events);
-      ASSERT_FALSE(d.empty()) << vehicles << " vehicles, seed " << seed << "\n"
-                              << Describe(events);
+      ASSERT_FALSE(d.empty()) << vehicles << " vehicles, seed " << seed << "\n" << Describe(events);
       // What the operator is told for good: the first definite diagnosis, if any.
       const FdiEvent* definite = nullptr;
       for (const FdiEvent& e : d) {
@@ -141,9 +140,8 @@ TEST(SequentialEvidence, TheFaultFreeManoeuvresGiveNoDiagnosis) {
   for (auto [vehicles, seed] : {std::pair<int, std::uint64_t>{10, 1}, {20, 4}, {3, 1}, {5, 2}}) {
     const scenario::Scenario sc = Manoeuvres(vehicles, seed);
     const auto events = RunPipeline(sc.sim, pipeline::OptionsFor(sc));
-    EXPECT_TRUE(Diagnoses(events).empty())
-        << vehicles << " vehicles, seed " << seed << "\n"
-        << Describe(events);
+    EXPECT_TRUE(Diagnoses(events).empty()) << vehicles << " vehicles, seed " << seed << "\n"
+                                           << Describe(events);
   }
 }
 

@@ -21,7 +21,8 @@ std::array<double, residual::kComponentResidualCount> SequentialSigmas(
   std::array<double, residual::kComponentResidualCount> s{};
   s[residual::kR1IrFront] =
       std::sqrt((sq(n.ir_m) + sq(n.roadside_m)) / samples(residual::kR1IrFront));
-  s[residual::kR6IrRear] = std::sqrt((sq(n.ir_m) + sq(n.roadside_m)) / samples(residual::kR6IrRear));
+  s[residual::kR6IrRear] =
+      std::sqrt((sq(n.ir_m) + sq(n.roadside_m)) / samples(residual::kR6IrRear));
   s[residual::kR2WheelGyro] = std::sqrt((2.0 * sq(n.wheel_rad_s) + sq(d / r) * sq(n.gyro_rad_s)) /
                                         samples(residual::kR2WheelGyro));
   for (int k : {residual::kR3RightIncrement, residual::kR4LeftIncrement}) {
@@ -43,8 +44,8 @@ PipelineOptions OptionsFor(const sim::SimulationConfig& sim, const scenario::Fdi
   o.fdi = fdi;
   o.detector = detector;
   o.gps_rate_hz = sim.noise.gps_rate_hz;
-  o.sequential_sigma = SequentialSigmas(sim.noise, sim.platoon, sim.period_s,
-                                        fdi.increment_window_s, o.sequential);
+  o.sequential_sigma =
+      SequentialSigmas(sim.noise, sim.platoon, sim.period_s, fdi.increment_window_s, o.sequential);
   return o;
 }
 

@@ -58,8 +58,7 @@ class SensorExclusion {
   SensorExclusion(std::vector<VehicleLoop> vehicles,
                   const std::array<double, residual::kComponentResidualCount>& sigma_block,
                   const std::array<BlockCusumOptions, residual::kComponentResidualCount>& cusum,
-                  double increment_window_s,
-                  double size_margin = 0.5);
+                  double increment_window_s, double size_margin = 0.5);
   SensorExclusion() = default;
 
   /// How long residual r must have been watched and quiet to exclude `sensor` of `vehicle`
