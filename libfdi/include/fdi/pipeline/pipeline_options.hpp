@@ -41,8 +41,9 @@ struct PipelineOptions {
   scenario::FdiParams fdi;
   decision::DetectorKind detector = decision::DetectorKind::kAdaptive;
   /// Multiplies the system-level detector's decision threshold — the adaptive threshold's θ and
-  /// ε (TA scales with both), the fixed θ, CUSUM's h, GLR's h — and nothing else: the knob an
-  /// ROC sweeps (`fdi evaluate --campaign`, threshold_scales). 1: the parameters as given.
+  /// ε (TA scales with both), the fixed θ, CUSUM's h, GLR's h, the lag-compensated θ and ε_τ —
+  /// and nothing else: the knob an ROC sweeps (`fdi evaluate --campaign`, threshold_scales).
+  /// 1: the parameters as given.
   double threshold_scale = 1.0;
   double gps_rate_hz = 10.0;  ///< Fix rate: R5 counts its confirmation in fixes.
   /// After a refused roadside spacing or accelerometer reading, the system residuals that use
