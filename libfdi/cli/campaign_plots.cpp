@@ -62,8 +62,8 @@ std::vector<std::string> WriteCampaignPlots(const std::string& dir,
     const std::string data = dir + "/roc.dat";
     std::ofstream out(data);
     out << "# detector blocks: threshold_scale fa_per_hour(0 drawn at 0.1) delay_p50_s "
-           "missed_pct\n";
-    std::string plot_delay, plot_missed;
+           "missed_pct delay_p95_s\n";
+    std::string plot_delay, plot_tail, plot_missed;
     int index = 0;
     for (auto& [detector, ps] : by_detector) {
       std::sort(ps.begin(), ps.end(), [](const CampaignRocPoint* a, const CampaignRocPoint* b) {
@@ -75,21 +75,24 @@ std::vector<std::string> WriteCampaignPlots(const std::string& dir,
         out << Figure(p->threshold_scale) << ' '
             << Figure(std::isfinite(fa) ? std::max(fa, 0.1) : fa) << ' '
             << Figure(EvaluationMetrics::DelayPercentile(p->detection_delays_s, 50)) << ' '
-            << Figure(100.0 * p->missed_rate()) << '\n';
+            << Figure(100.0 * p->missed_rate()) << ' '
+            << Figure(EvaluationMetrics::DelayPercentile(p->detection_delays_s, 95)) << '\n';
       }
       out << "\n\n";
       AddSeries(&plot_delay, data, index, "2:3", detector);
+      AddSeries(&plot_tail, data, index, "2:5", detector);
       AddSeries(&plot_missed, data, index, "2:4", detector);
       ++index;
     }
     if (!out) throw std::runtime_error("cannot write " + data);
     const std::string png = dir + "/roc.png";
-    script += "set terminal pngcairo size 1000,700 font 'Sans,10' noenhanced\nset output '" + png +
-              "'\nset multiplot layout 2,1 title 'Detectors at equal false-alarm rates (points: "
+    script += "set terminal pngcairo size 1000,1000 font 'Sans,10' noenhanced\nset output '" + png +
+              "'\nset multiplot layout 3,1 title 'Detectors at equal false-alarm rates (points: "
               "threshold scales)'\nset logscale x\nset xlabel 'false alarms per hour (0 drawn "
               "at 0.1)'\nset ylabel 'detection delay p50 [s]'\nplot " +
-              plot_delay + "\nset ylabel 'missed detections [%]'\nset yrange [0:100]\nplot " +
-              plot_missed + "\nunset multiplot\nunset output\nunset logscale x\nset yrange [*:*]\n";
+              plot_delay + "\nset ylabel 'detection delay p95 [s]'\nplot " + plot_tail +
+              "\nset ylabel 'missed detections [%]'\nset yrange [0:100]\nplot " + plot_missed +
+              "\nunset multiplot\nunset output\nunset logscale x\nset yrange [*:*]\n";
     pngs.push_back(png);
   }
 

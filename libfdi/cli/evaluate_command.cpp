@@ -179,11 +179,12 @@ void AddEvaluateCommand(CLI::App& app, int* exit_code) {
                   "With --campaign: runs at once (default: one per core)")
       ->check(CLI::Range(1, 1024))
       ->needs(campaign);
-  cmd->add_option("--plots", o->campaign.plots,
-                  "With --campaign: draw roc.png (delay and missed detections against false "
-                  "alarms per hour, per detector over its threshold scales) and "
-                  "sensitivity_<fault>.png (delay and detected share against the fault size) "
-                  "into this folder (gnuplot)")
+  cmd->add_option(
+         "--plots", o->campaign.plots,
+         "With --campaign: draw roc.png (delay p50 and p95 and missed detections against false "
+         "alarms per hour, per detector over its threshold scales) and "
+         "sensitivity_<fault>.png (delay and detected share against the fault size) "
+         "into this folder (gnuplot)")
       ->needs(campaign);
   cmd->add_flag("--report-only", o->campaign.report_only,
                 "With --campaign: summarise the rows there are, run nothing")
