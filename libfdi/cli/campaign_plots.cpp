@@ -50,9 +50,9 @@ std::vector<std::string> WriteCampaignPlots(const std::string& dir,
   std::vector<std::string> pngs;
   std::string script = "set grid\nset datafile missing 'NaN'\nset key outside right\n";
   // Six colours that read on white (gnuplot's fifth default is a pale yellow).
-  const char* colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#d62728", "#8c564b"};
-  for (int i = 0; i < 6; ++i) {
-    script += "set linetype " + std::to_string(i + 1) + " lc rgb '" + colours[i] + "' lw 1.5\n";
+  int linetype = 0;
+  for (const char* colour : {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#d62728", "#8c564b"}) {
+    script += "set linetype " + std::to_string(++linetype) + " lc rgb '" + colour + "' lw 1.5\n";
   }
 
   // roc.dat: one block per detector (gnuplot index), its points by false-alarm rate.

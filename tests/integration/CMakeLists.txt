@@ -26,7 +26,7 @@ function(fdi_add_dds_test name script)
 endfunction()
 
 fdi_add_dds_test(scenario_c scenario_c_test.sh)
-fdi_add_dds_test(scenario_c_lag_compensated scenario_c_lag_compensated_test.sh)
+fdi_add_dds_test(scenario_c_lag_compensated scenario_c_test.sh ENV DETECTOR=lag_compensated)
 fdi_add_dds_test(scenario_a scenario_a_test.sh)
 fdi_add_dds_test(agent_silence agent_silence_test.sh)
 fdi_add_dds_test(agent_rejoin agent_rejoin_test.sh)

@@ -22,7 +22,7 @@ lan() {
   echo "$WORK/$2"
 }
 
-# A detector the monitor does not have, before anything starts (here and with --site).
+# A detector the monitor does not have, refused before anything starts.
 expect_bad_usage "--detector takes adaptive, fixed, cusum, glr or lag_compensated, got 'magic'" \
   "${run[@]}" --detector magic
 

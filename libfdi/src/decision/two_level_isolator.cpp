@@ -408,7 +408,7 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
     for (int r = 0; r < residual::kComponentResidualCount; ++r) {
       if (mask & Bit(r)) first_rise = std::min(first_rise, f.last_rise[r]);
     }
-    const double evidence_from = std::min(t_s, first_rise) - o_.window_s;
+    const double evidence_from = first_rise - o_.window_s;  // first_rise ≤ t_s (= τ)
     const ResidualMask ext =
         mask == 0 ? 0 : (mask | f.seq_active | SequentialSince(v, evidence_from));
     if (mask != f.last_mask) {
