@@ -1,2 +1,2 @@
-target_sources(fdi PRIVATE block_cusum.cpp data_fault_diagnoser.cpp fdi_event.cpp residual_evaluator.cpp sensor_exclusion.cpp
+target_sources(fdi PRIVATE block_cusum.cpp candidate_likelihood.cpp data_fault_diagnoser.cpp fdi_event.cpp residual_evaluator.cpp sensor_exclusion.cpp
                            two_level_isolator.cpp)

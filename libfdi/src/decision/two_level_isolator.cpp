@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace fdi::decision {
@@ -441,13 +442,31 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
     for (int r = 0; r < residual::kComponentResidualCount; ++r) {
       if (mask & Bit(r)) onset = std::min(onset, f.last_rise_s[r]);
     }
+    // No row matches even with the sequential flags: weigh the open candidates against each
+    // other on the residuals' block means since a window before the first flag, once per block.
+    LikelihoodDecision weighed;
+    if (!match && likelihood_.enabled() && likelihood_.BlockOf(t_s_) != f.last_weighed_block) {
+      f.last_weighed_block = likelihood_.BlockOf(t_s_);
+      weighed = likelihood_.Decide(v, SensorsConsistentWith(ext, SignsOf(v, mask)),
+                                   onset - o_.window_s, t_s_);
+      match = weighed.chosen;
+    }
     FdiEvent e;
     e.t_s = t_s_;
     e.type = undetermined ? EventType::kDiagnosisCorrected : EventType::kDiagnosis;
     e.level = EventLevel::kComponent;
     e.vehicle = v;
     e.onset_s = onset;
-    if (match) {
+    if (weighed.chosen) {
+      e.component = std::string(sim::ComponentName(*match));
+      char figures[96];
+      std::snprintf(figures, sizeof figures, "ln Λ = %.1f against %s; fit %.0f over %d block means",
+                    weighed.log_ratio, std::string(sim::ComponentName(weighed.runner_up)).c_str(),
+                    weighed.fit, weighed.terms);
+      e.message = "component flags of vehicle " + std::to_string(v) +
+                  " match no signature; the residuals' block means name " + e.component + " (" +
+                  figures + "; no system alarm)";
+    } else if (match) {
       e.component = std::string(sim::ComponentName(*match));
       e.message = "component flags of vehicle " + std::to_string(v) + " match " + e.component +
                   " (no system alarm: the control loop has not felt it)";

@@ -144,6 +144,8 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
   isolator_.SetExclusion(decision::SensorExclusion(VehicleLoops(o_.platoon), o_.sequential_sigma,
                                                    o_.sequential, o_.fdi.increment_window_s,
                                                    o_.exclusion_margin));
+  isolator_.SetLikelihood(
+      decision::CandidateLikelihood(n_, o_.platoon.wheel_radius_m, o_.evidence_noise));
   system_level_.assign(channels, NAN);
   data_faults_ = decision::DataFaultDiagnoser(n_, o_.data_fault_s);
   roadside_validators_.assign(
@@ -312,6 +314,7 @@ void FdiPipeline::StepSequential(int i, int r, double t_s, bool warm) {
   const auto& res = components_[i].residuals()[r];
   decision::BlockCusum& test = sequential_[i][r];
   const auto out = test.Update(t_s, warm && res.updated, res.raw);
+  if (warm && res.updated) isolator_.OnResidualSample(i, r, t_s, res.raw);
   if (!warm || !out.block_ended) return;
   if (out.block_empty) isolator_.OnSequentialGap(i, r, t_s);
   if (out.change != decision::BlockCusum::Change::kNone) {

@@ -36,6 +36,37 @@ std::array<double, residual::kComponentResidualCount> SequentialSigmas(
   return s;
 }
 
+decision::EvidenceNoise EvidenceNoiseFor(const sim::NoiseParams& n, const model::PlatoonParams& p,
+                                         double period_s, double increment_window_s) {
+  constexpr double kMargin = 1.3;
+  decision::EvidenceNoise out;
+  const double B = out.block_s, T = period_s, W = increment_window_s;
+  out.increment_blocks = std::max(1, static_cast<int>(std::lround(W / B)));
+  SequentialOptions blocks = DefaultSequentialOptions();
+  for (auto& b : blocks) b.block_s = B;
+  blocks[residual::kR5Gps].block_s = 2.0 * B;
+  const auto sigma = SequentialSigmas(n, p, period_s, increment_window_s, blocks);
+  out.sigma[decision::kEvR1] = sigma[residual::kR1IrFront];
+  out.sigma[decision::kEvR2] = sigma[residual::kR2WheelGyro];
+  out.sigma[decision::kEvR5] = sigma[residual::kR5Gps];
+  out.sigma[decision::kEvR6] = sigma[residual::kR6IrRear];
+  const int N = std::max(1, static_cast<int>(std::lround(B / T)));
+  const int lags = out.increment_blocks + 2;  // ∫a windows of blocks further apart do not meet
+  const double wheel = p.wheel_radius_m * p.wheel_radius_m * n.wheel_rad_s * n.wheel_rad_s / N;
+  out.increment_covariance.assign(lags, 0.0);
+  for (int k = 0; k < lags; ++k) {
+    double overlap = 0.0;
+    for (int i = 0; i < N; ++i) {
+      for (int j = 0; j < N; ++j) overlap += std::max(0.0, W - std::abs(k * B + (j - i) * T));
+    }
+    double c = n.accel_m_s2 * n.accel_m_s2 * T * overlap / (static_cast<double>(N) * N);
+    if (k == 0) c += wheel;
+    if (k == out.increment_blocks) c -= 0.5 * wheel;
+    out.increment_covariance[k] = c * kMargin * kMargin;
+  }
+  return out;
+}
+
 PipelineOptions OptionsFor(const sim::SimulationConfig& sim, const scenario::FdiParams& fdi,
                            decision::DetectorKind detector) {
   PipelineOptions o;
@@ -46,6 +77,7 @@ PipelineOptions OptionsFor(const sim::SimulationConfig& sim, const scenario::Fdi
   o.gps_rate_hz = sim.noise.gps_rate_hz;
   o.sequential_sigma =
       SequentialSigmas(sim.noise, sim.platoon, sim.period_s, fdi.increment_window_s, o.sequential);
+  o.evidence_noise = EvidenceNoiseFor(sim.noise, sim.platoon, sim.period_s, fdi.increment_window_s);
   return o;
 }
 

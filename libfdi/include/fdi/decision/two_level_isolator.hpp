@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "fdi/decision/candidate_likelihood.hpp"
 #include "fdi/decision/component_signature.hpp"
 #include "fdi/decision/fdi_event.hpp"
 #include "fdi/decision/sensor_exclusion.hpp"
@@ -95,6 +96,14 @@ class TwoLevelIsolator {
   /// The model that weighs a vehicle's sensors against a system alarm's size; without one
   /// (the default) no sensor is ever excluded and no conclusion is "actuator".
   void SetExclusion(SensorExclusion exclusion) { exclusion_ = std::move(exclusion); }
+  /// The likelihood test between the sensors a component-only partial signature leaves open
+  /// (DESIGN §6, "Telling the open candidates apart"); without one (the default) such an
+  /// episode stays undetermined.
+  void SetLikelihood(CandidateLikelihood likelihood) { likelihood_ = std::move(likelihood); }
+  /// A valid raw sample of a component residual: the likelihood test's evidence.
+  void OnResidualSample(int vehicle, int residual, double t_s, double raw) {
+    if (likelihood_.enabled()) likelihood_.OnSample(vehicle, residual, t_s, raw);
+  }
   /// Resolves what can be resolved at t_s; appends diagnoses to `events`.
   /// @param system_level each channel's filtered residual r̄_j: the equivalent fault f_j of its
   ///        own vehicle (DC gain 1), −f_0 of the leader's (DC gain −1, DESIGN §3.3).
@@ -137,7 +146,8 @@ class TwoLevelIsolator {
     double last_ext_change = -1e300;
     double last_change = -1e300;
     ResidualMask last_mask = 0;
-    bool reported = false;  // a diagnosis (either level) named this vehicle in this episode
+    long last_weighed_block = -1;  // the likelihood test's last look (a block index)
+    bool reported = false;         // a diagnosis (either level) named this vehicle in this episode
     std::string reported_component;  // what the component-level diagnosis of it said
   };
 
@@ -190,6 +200,7 @@ class TwoLevelIsolator {
   std::vector<std::string> channel_name_;
   IsolatorOptions o_;
   SensorExclusion exclusion_;
+  CandidateLikelihood likelihood_;
   std::vector<bool> system_active_;   // the current step's
   std::vector<double> system_level_;  // the current step's (NaN: unknown)
   std::vector<Pending> pending_;

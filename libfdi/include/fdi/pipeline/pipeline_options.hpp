@@ -3,6 +3,7 @@
 #include <array>
 
 #include "fdi/decision/block_cusum.hpp"
+#include "fdi/decision/candidate_likelihood.hpp"
 #include "fdi/decision/residual_evaluator.hpp"
 #include "fdi/model/platoon_params.hpp"
 #include "fdi/residual/component_table.hpp"
@@ -31,6 +32,16 @@ SequentialOptions DefaultSequentialOptions();
 std::array<double, residual::kComponentResidualCount> SequentialSigmas(
     const sim::NoiseParams& noise, const model::PlatoonParams& platoon, double period_s,
     double increment_window_s, const SequentialOptions& tests);
+
+/// The noise of the likelihood test's evidence channels (decision::EvidenceNoise, DESIGN §6
+/// "Telling the open candidates apart") on blocks of B = 0.5 s: σ of R1, R2, R6 over B and of R5
+/// over 2B as SequentialSigmas gives them, and the covariance of S = (R3 + R4)/2's block means,
+/// N = B/T samples each (× 1.3², SequentialSigmas' margin):
+///   Cov(S_b, S_{b+k}) = σ_a² T · (1/N²) Σ_{i,j} max(0, W − |kB + (j − i)T|)   (∫a over W)
+///                       + r²σ_ω²/N at k = 0,  − r²σ_ω²/(2N) at k = W/B       (v̂(t) − v̂(t−W))
+decision::EvidenceNoise EvidenceNoiseFor(const sim::NoiseParams& noise,
+                                         const model::PlatoonParams& platoon, double period_s,
+                                         double increment_window_s);
 
 /// Everything the FDI pipeline needs besides the frames. Defaults: a DESIGN §7 platoon of 3,
 /// T = 0.01 s, the FdiParams defaults (DESIGN §7), the adaptive threshold, and the policy
@@ -68,6 +79,10 @@ struct PipelineOptions {
   /// Its σ_B per residual; OptionsFor sets them from the scenario's noise (SequentialSigmas).
   std::array<double, residual::kComponentResidualCount> sequential_sigma = SequentialSigmas(
       sim::NoiseParams{}, model::PlatoonParams{}, 0.01, 2.0, DefaultSequentialOptions());
+  /// The likelihood test's noise model; OptionsFor sets it from the scenario's noise
+  /// (EvidenceNoiseFor).
+  decision::EvidenceNoise evidence_noise =
+      EvidenceNoiseFor(sim::NoiseParams{}, model::PlatoonParams{}, 0.01, 2.0);
   /// A sensor is excluded on the residual shift its implied fault would give × this
   /// (decision::SensorExclusion's size_margin).
   double exclusion_margin = 0.5;
