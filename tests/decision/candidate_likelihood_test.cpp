@@ -99,9 +99,8 @@ TEST(CandidateLikelihood, AFivePercentRightEncoderGainIsNamedWithinFourBlocks) {
     CandidateLikelihood test(1, kRadius, episode.noise());
     episode.Fill(&test, 0.30, kRightS, kRightR5);
     bool other = false;
-    const int blocks =
-        BlocksToName(test, {Component::kEncoderRight, Component::kGyro}, Component::kEncoderRight,
-                     &other);
+    const int blocks = BlocksToName(test, {Component::kEncoderRight, Component::kGyro},
+                                    Component::kEncoderRight, &other);
     named += blocks > 0 && blocks <= 4;
     ever += blocks > 0;
     wrong += other;
@@ -123,8 +122,9 @@ TEST(CandidateLikelihood, AGyroIsNamedAnEncoderInAtMostAlphaOfTheEpisodesAtAnyLo
     CandidateLikelihood test(1, kRadius, episode.noise());
     episode.Fill(&test, 0.30, 0.0, 0.0);
     bool other = false;
-    gyro += BlocksToName(test, {Component::kEncoderRight, Component::kEncoderLeft, Component::kGyro},
-                         Component::kGyro, &other) > 0;
+    gyro +=
+        BlocksToName(test, {Component::kEncoderRight, Component::kEncoderLeft, Component::kGyro},
+                     Component::kGyro, &other) > 0;
     encoder += other;
   }
   EXPECT_LE(encoder, 6) << "gyro named in " << gyro;  // ≤ 2 at α; 6: Poisson's 99.5 % point
@@ -167,12 +167,12 @@ TEST(CandidateLikelihood, FewerThanTwoCandidatesOrUnknownOnesNameNothing) {
   CandidateLikelihood test(1, kRadius, episode.noise());
   episode.Fill(&test, 0.30, kRightS, kRightR5);
   EXPECT_FALSE(test.Decide(0, {Component::kEncoderRight}, 0.0, kBlocks * kB).chosen);
-  EXPECT_FALSE(test.Decide(0, {Component::kEncoderRight, Component::kActuator}, 0.0, kBlocks * kB)
-                   .chosen);
+  EXPECT_FALSE(
+      test.Decide(0, {Component::kEncoderRight, Component::kActuator}, 0.0, kBlocks * kB).chosen);
   EXPECT_FALSE(test.Decide(3, {Component::kEncoderRight, Component::kGyro}, 0.0, kBlocks * kB)
                    .chosen);  // no such vehicle
-  EXPECT_TRUE(test.Decide(0, {Component::kEncoderRight, Component::kGyro}, 0.0, kBlocks * kB)
-                  .chosen);
+  EXPECT_TRUE(
+      test.Decide(0, {Component::kEncoderRight, Component::kGyro}, 0.0, kBlocks * kB).chosen);
 }
 
 TEST(CandidateLikelihood, TheSensorModelsAgreeWithTheSignatureTable) {

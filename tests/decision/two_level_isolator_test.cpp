@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "fdi/decision/component_signature.hpp"
+#include "fdi/pipeline/pipeline_options.hpp"
 
 namespace fdi::decision {
 namespace {
@@ -517,6 +518,57 @@ TEST_F(IsolatorTest, AnOnsetTransientBeforeTheFirstFixedFlagIsPartOfItsEpisode) 
   ASSERT_EQ(d.size(), 1u);
   EXPECT_EQ(d[0].component, "undetermined");
   EXPECT_EQ(d[0].candidates, (std::vector<std::string>{"encoder_right", "gyro"}));
+}
+
+// Per tick: vehicle 1's residual samples of a fault from `onset` (noise-free): R2 at `r2`, R3
+// and R4 moved by `r3`, `r4` for W = 2 s after it, R5 by `r5`.
+struct FaultSamples {
+  double onset, r2, r3, r4, r5;
+  void Feed(TwoLevelIsolator* iso, double t) const {
+    const bool on = t >= onset, transient = on && t < onset + 2.0;
+    iso->OnResidualSample(1, kR1IrFront, t, 0.0);
+    iso->OnResidualSample(1, kR2WheelGyro, t, on ? r2 : 0.0);
+    iso->OnResidualSample(1, kR3RightIncrement, t, transient ? r3 : 0.0);
+    iso->OnResidualSample(1, kR4LeftIncrement, t, transient ? r4 : 0.0);
+    iso->OnResidualSample(1, kR5Gps, t, on ? r5 : 0.0);
+    iso->OnResidualSample(1, residual::kR6IrRear, t, 0.0);
+  }
+};
+
+TEST_F(IsolatorTest, TheLikelihoodTestNamesTheSensorAPartialSignatureLeavesOpen) {
+  // The episode above with the residuals' samples: a right encoder 5 % low moves R2 by +0.3 rad/s,
+  // R3 by −10 mm/s for W and R5 by +5 mm/s; a gyro of the same R2 moves R3 and R4 by ∓5 mm/s
+  // (their mean not) and R5 not. Only R2 (and for the encoder R3's CUSUM) are flagged.
+  for (bool encoder : {true, false}) {
+    TwoLevelIsolator iso(3, {1, 2}, {"r1", "r2"}, IsolatorOptions{});
+    iso.SetLikelihood(CandidateLikelihood(
+        3, 0.033, pipeline::EvidenceNoiseFor(sim::NoiseParams{}, model::PlatoonParams{}, kT, 2.0)));
+    const FaultSamples fault = encoder ? FaultSamples{12.0, 0.3, -0.010, 0.0, 0.005}
+                                       : FaultSamples{12.0, 0.3, -0.005, 0.005, 0.0};
+    std::vector<FdiEvent> events;
+    for (double t = 5.0; t < 22.0; t += kT) {
+      fault.Feed(&iso, t);
+      if (encoder && std::abs(t - 12.5) < kT / 2) {
+        iso.OnSequentialFlag(1, kR3RightIncrement, true, t, -1);
+      }
+      if (std::abs(t - 13.3) < kT / 2) iso.OnComponentFlag(1, kR2WheelGyro, true, t, +0.31);
+      iso.Step(t, {false, false}, {0.0, 0.0}, &events);
+    }
+    std::vector<FdiEvent> d;
+    for (const FdiEvent& e : events) {
+      if (IsDiagnosis(e.type)) d.push_back(e);
+    }
+    ASSERT_EQ(d.size(), 1u) << (encoder ? "encoder" : "gyro");
+    EXPECT_EQ(d[0].type, EventType::kDiagnosis);
+    EXPECT_EQ(d[0].level, EventLevel::kComponent);
+    EXPECT_EQ(d[0].vehicle, 1);
+    EXPECT_EQ(d[0].component, encoder ? "encoder_right" : "gyro");
+    EXPECT_NE(d[0].message.find("block means name"), std::string::npos) << d[0].message;
+    // Once the signature has held for the settle: within 1.5 s of R2's flag.
+    EXPECT_GE(d[0].t_s, 14.3 - 1e-9);
+    EXPECT_LE(d[0].t_s, 14.8);
+    EXPECT_NEAR(d[0].onset_s, 13.3, 1e-6);
+  }
 }
 
 TEST_F(IsolatorTest, SequentialFlagsAloneNameNoVehicle) {

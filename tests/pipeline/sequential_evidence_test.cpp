@@ -1,7 +1,7 @@
 // The sequential component evidence and the undetermined level (DESIGN §6) on simulated
 // platoons: the block CUSUMs' σ_B cover the residuals' fault-free block means in the
 // manoeuvres base; faults the system level detects below the fixed component thresholds are
-// isolated right or left undetermined, never blamed on another component; the fault-free
+// isolated right (or left undetermined), never blamed on another component; the fault-free
 // manoeuvres give no diagnosis.
 #include <gtest/gtest.h>
 
@@ -131,8 +131,14 @@ INSTANTIATE_TEST_SUITE_P(
         LimitCase{Component::kEncoderRight, FaultKind::kGain, 1.2, "encoder_right"},
         // R2 alone over its threshold; R3/R4's 8 mm/s transients only in their CUSUMs.
         LimitCase{Component::kGyro, FaultKind::kBias, 0.1, "gyro"},
-        // R5 by 5 mm/s (0.6 σ_B): too small to tell the encoders from the gyro: undetermined.
-        LimitCase{Component::kEncoderRight, FaultKind::kGain, 0.95, ""}));
+        // R2 at its threshold, R3's −10 mm/s onset transient in its CUSUM, R5 by 5 mm/s (1.3 σ_B
+        // of its 1 s blocks): no signature, the encoders and the gyro left open; the likelihood
+        // test tells them apart by S = (R3 + R4)/2's step at the onset and R5's level.
+        LimitCase{Component::kEncoderRight, FaultKind::kGain, 0.95, "encoder_right"},
+        LimitCase{Component::kEncoderRight, FaultKind::kGain, 1.05, "encoder_right"},
+        LimitCase{Component::kEncoderLeft, FaultKind::kGain, 0.95, "encoder_left"},
+        // The gyro bias of the same R2 (0.3 rad/s = (d/r)·0.062): S and R5 do not move.
+        LimitCase{Component::kGyro, FaultKind::kBias, 0.062, "gyro"}));
 
 TEST(SequentialEvidence, TheFaultFreeManoeuvresGiveNoDiagnosis) {
   // The runs where the adaptive threshold false-alarms at the braking step (10 vehicles, seed
