@@ -402,6 +402,34 @@ TEST_F(IsolatorTest, ASequentialFlagOfTheWrongDirectionCompletesNoSignature) {
   EXPECT_EQ(d[0].component, "undetermined");
 }
 
+TEST_F(IsolatorTest, ASequentialFlagStillUpFromBeforeTheWindowCompletesALateAlarm) {
+  // A 1.5 cm front IR bias: R1's CUSUM rises in the first block, the system residual crosses
+  // its threshold 7 s later (the adaptive threshold after a manoeuvre). The flag still up is
+  // the same shift: ir_front, not undetermined.
+  level_ = 0.015;
+  iso_.OnSequentialFlag(1, kR1IrFront, true, t_, -1);
+  StepUntil(t_ + 7.0);
+  RaiseSystem(0);
+  StepUntil(t_ + 5.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].component, "ir_front");
+  EXPECT_EQ(d[0].type, EventType::kDiagnosis);
+}
+
+TEST_F(IsolatorTest, ASequentialFlagThatFellBeforeTheWindowDoesNotCount) {
+  level_ = 0.003;  // too small to exclude any sensor within the window
+  iso_.OnSequentialFlag(1, kR1IrFront, true, t_, -1);
+  StepUntil(t_ + 1.0);
+  iso_.OnSequentialFlag(1, kR1IrFront, false, t_, 0);
+  StepUntil(t_ + 6.0);
+  RaiseSystem(0);
+  StepUntil(t_ + 5.0);
+  const auto d = Conclusions();
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].component, "undetermined");
+}
+
 TEST_F(IsolatorTest, ALaterSequentialFlagCorrectsAnUndeterminedDiagnosis) {
   level_ = 0.003;
   RaiseSystem(0);

@@ -79,7 +79,11 @@ ResidualMask TwoLevelIsolator::SequentialSince(int vehicle, double since) const 
 std::optional<sim::Component> TwoLevelIsolator::MatchWithSequential(int vehicle, ResidualMask exact,
                                                                     double since,
                                                                     ResidualMask blind) const {
-  const ResidualMask sequential = SequentialSince(vehicle, since);
+  // Raised in the window, or raised before it and still up: a CUSUM falls within h/k blocks of
+  // its shift's end, so one still raised is the same shift (a fault the system level took
+  // longer than a window to see).
+  const ResidualMask sequential =
+      static_cast<ResidualMask>(SequentialSince(vehicle, since) | flags_[vehicle].seq_active);
   return MatchSignatureAcrossBlindness(static_cast<ResidualMask>(exact | sequential), blind,
                                        SignsOf(vehicle, exact));
 }
