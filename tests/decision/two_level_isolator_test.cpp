@@ -324,7 +324,8 @@ TEST_F(IsolatorTest, ATransientResidualBlindOverTheOnsetIsMatchedByDirection) {
   ASSERT_EQ(d.size(), 1u);
   EXPECT_EQ(d[0].vehicle, 2);
   EXPECT_EQ(d[0].component, "encoder_right");
-  EXPECT_NEAR(d[0].t_s, 10.1 + 1.3, 0.02);
+  EXPECT_NEAR(d[0].t_s, 10.1 + 1.3, 0.02)
+      << "a decision wait after the alarm: after the first flag only when R3/R4 saw the onset";
 }
 
 TEST_F(IsolatorTest, TheLeftEncoderIsToldFromTheRightByR2AgainstR5) {
@@ -375,18 +376,32 @@ TEST_F(IsolatorTest, AnAlarmTooSmallToExcludeTheSensorsIsUndeterminedNotActuator
 }
 
 TEST_F(IsolatorTest, TheSequentialTestCompletesASignatureOnceTheWaitHasPassed) {
-  // An encoder gain at the limit: R2 and R3 over their thresholds, R5 only in its CUSUM.
-  iso_.OnComponentFlag(2, kR2WheelGyro, true, t_, -1.0);
-  iso_.OnComponentFlag(2, kR3RightIncrement, true, t_, +0.03);
-  iso_.OnSequentialFlag(2, kR5Gps, true, t_ + 0.5, -1);
-  RaiseSystem(1);
-  const double alarm = t_;
-  StepUntil(20.0);
-  const auto d = Conclusions();
-  ASSERT_EQ(d.size(), 1u);
-  EXPECT_EQ(d[0].type, EventType::kDiagnosis);
-  EXPECT_EQ(d[0].component, "encoder_right");
-  EXPECT_NEAR(d[0].t_s, alarm + iso_.options().decision_wait_s, 0.011);
+  // An encoder gain at the limit: R2 and R3 over their thresholds, R5 only in its CUSUM. The
+  // wait counts from the earlier of the alarm and the candidate's first flag: the onset was
+  // no later than either.
+  for (double alarm_after : {0.0, 0.5}) {
+    TwoLevelIsolator iso(3, {1, 2}, {"r1", "r2"}, IsolatorOptions{});
+    std::vector<FdiEvent> events;
+    double t = 10.0;
+    auto step_until = [&](double until) {
+      for (; t < until - 1e-9; t += kT) iso.Step(t, {false, t >= 10.0 + alarm_after}, &events);
+    };
+    iso.OnComponentFlag(2, kR2WheelGyro, true, t, -1.0);
+    iso.OnComponentFlag(2, kR3RightIncrement, true, t, +0.03);
+    step_until(10.0 + alarm_after);
+    iso.OnSystemRaised(1, t);
+    step_until(10.5);
+    iso.OnSequentialFlag(2, kR5Gps, true, t, -1);
+    step_until(20.0);
+    std::vector<FdiEvent> d;
+    for (const FdiEvent& e : events) {
+      if (IsDiagnosis(e.type)) d.push_back(e);
+    }
+    ASSERT_EQ(d.size(), 1u);
+    EXPECT_EQ(d[0].type, EventType::kDiagnosis);
+    EXPECT_EQ(d[0].component, "encoder_right");
+    EXPECT_NEAR(d[0].t_s, 10.0 + iso.options().decision_wait_s, 0.011) << alarm_after;
+  }
 }
 
 TEST_F(IsolatorTest, ASequentialFlagOfTheWrongDirectionCompletesNoSignature) {

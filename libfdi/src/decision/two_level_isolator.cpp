@@ -25,6 +25,16 @@ std::vector<std::string> CandidateNames(std::uint8_t open) {
   return names;
 }
 
+// The residuals that respond to some sensor's fault for W only (R3, R4).
+constexpr ResidualMask TransientResiduals() {
+  ResidualMask mask = 0;
+  for (const residual::MonitoredSensorInfo& row : residual::kMonitoredSensorTable) {
+    mask = static_cast<ResidualMask>(mask | row.transient);
+  }
+  return mask;
+}
+constexpr ResidualMask kTransientResiduals = TransientResiduals();
+
 // The residuals whose time in `at` (per residual) is at or after `since`.
 ResidualMask AtOrAfter(const std::array<double, residual::kComponentResidualCount>& at,
                        double since) {
@@ -76,14 +86,34 @@ ResidualMask TwoLevelIsolator::SequentialSince(int vehicle, double since) const 
   return AtOrAfter(flags_[vehicle].last_seq_rise, since);
 }
 
+ResidualMask TwoLevelIsolator::UnexplainedSequential(int vehicle) const {
+  // A CUSUM falls within h/k blocks of its shift's end: one still raised is the same shift,
+  // unless a diagnosis has named the vehicle since a window before it rose (an earlier fault,
+  // still present: its flags rise around its diagnosis).
+  const VehicleFlags& f = flags_[vehicle];
+  ResidualMask mask = 0;
+  for (int r = 0; r < residual::kComponentResidualCount; ++r) {
+    if ((f.seq_active & Bit(r)) && f.last_named < f.last_seq_rise[r] - o_.window_s) mask |= Bit(r);
+  }
+  return mask;
+}
+
+double TwoLevelIsolator::FirstFlagSince(int vehicle, double since) const {
+  const VehicleFlags& f = flags_[vehicle];
+  double first = 1e300;
+  for (int r = 0; r < residual::kComponentResidualCount; ++r) {
+    if (f.last_rise[r] >= since) first = std::min(first, f.last_rise[r]);
+    if (f.last_seq_rise[r] >= since || (UnexplainedSequential(vehicle) & Bit(r)))
+      first = std::min(first, f.last_seq_rise[r]);
+  }
+  return first;
+}
+
 std::optional<sim::Component> TwoLevelIsolator::MatchWithSequential(int vehicle, ResidualMask exact,
                                                                     double since,
                                                                     ResidualMask blind) const {
-  // Raised in the window, or raised before it and still up: a CUSUM falls within h/k blocks of
-  // its shift's end, so one still raised is the same shift (a fault the system level took
-  // longer than a window to see).
   const ResidualMask sequential =
-      static_cast<ResidualMask>(SequentialSince(vehicle, since) | flags_[vehicle].seq_active);
+      static_cast<ResidualMask>(SequentialSince(vehicle, since) | UnexplainedSequential(vehicle));
   return MatchSignatureAcrossBlindness(static_cast<ResidualMask>(exact | sequential), blind,
                                        SignsOf(vehicle, exact));
 }
@@ -288,6 +318,7 @@ void TwoLevelIsolator::Emit(FdiEvent e, std::vector<FdiEvent>* events) {
     if (g.vehicle == e.vehicle && g.component == e.component) return;
   }
   given_.push_back({e.vehicle, e.component, tau_});
+  if (e.component != kUndetermined) f.last_named = tau_;
   if (confirms) return;
   events->push_back(std::move(e));
 }
@@ -349,13 +380,17 @@ void TwoLevelIsolator::ResolvePendings(double t_s, std::vector<FdiEvent>* events
       if (v < 0 || v >= vehicles_) continue;
       const double since = p.evidence_from - o_.window_s;
       auto match = MatchSignature(FlagsRaisedSince(v, since));
-      // Once every residual has had time to respond: a transient one blind over the onset, and
-      // the sequential flags beside the fixed-threshold ones.
-      if (!match && waited) {
+      // Once every residual has had time to respond — a decision wait after the alarm, or after
+      // the candidate's first flag of the episode (the onset is no later) when R3/R4 were not
+      // blind since (they are after an outage, which delays every response) — a transient one
+      // blind over the onset, and the sequential flags beside the fixed ones.
+      const bool responded = waited || ((BlindSince(v, since) & kTransientResiduals) == 0 &&
+                                        t_s >= FirstFlagSince(v, since) + o_.decision_wait_s);
+      if (!match && responded) {
         match = MatchSignatureAcrossBlindness(FlagsRaisedSince(v, since), BlindSince(v, since),
                                               flags_[v].rise_sign);
       }
-      if (!match && waited) {
+      if (!match && responded) {
         match = MatchWithSequential(v, FlagsRaisedSince(v, since), since, BlindSince(v, since));
       }
       if (match) {
@@ -503,6 +538,7 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
           "; corrects the earlier diagnosis vehicle " + std::to_string(v) + " " + kUndetermined;
     }
     f.reported_component = e.component;
+    if (e.component != kUndetermined) f.last_named = tau_;
     events->push_back(std::move(e));
     f.reported = true;
   }

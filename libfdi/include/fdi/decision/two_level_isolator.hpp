@@ -147,6 +147,7 @@ class TwoLevelIsolator {
     double last_change = -1e300;
     ResidualMask last_mask = 0;
     long last_weighed_block = -1;  // the likelihood test's last look (a block index)
+    double last_named = -1e300;    // the last definite diagnosis of this vehicle (evidence clock)
     bool reported = false;         // a diagnosis (either level) named this vehicle in this episode
     std::string reported_component;  // what the component-level diagnosis of it said
   };
@@ -157,6 +158,13 @@ class TwoLevelIsolator {
   ResidualMask BlindSince(int vehicle, double since) const;
   /// The sequential flags of `vehicle` raised at or after `since`.
   ResidualMask SequentialSince(int vehicle, double since) const;
+  /// The sequential flags of `vehicle` still up with no definite diagnosis of the vehicle since
+  /// a window before they rose: evidence of a shift nothing has explained yet, however long ago
+  /// they rose.
+  ResidualMask UnexplainedSequential(int vehicle) const;
+  /// The evidence clock of the first flag of `vehicle` (either kind) raised at or after `since`,
+  /// or still up and unexplained (sequential); +∞ when none.
+  double FirstFlagSince(int vehicle, double since) const;
   /// A match of the fixed-threshold flags `exact` completed by the sequential ones raised
   /// since `since`, directions checked (MatchSignatureAcrossBlindness, blind transients left
   /// out).
