@@ -106,36 +106,45 @@ std::vector<std::string> WriteCampaignPlots(const std::string& dir,
     const std::string name = "sensitivity_" + FileSafe(fault_class);
     const std::string data = dir + "/" + name + ".dat";
     std::ofstream out(data);
-    out << "# " << fault_class << ": detector blocks: size delay_p50_s detected_pct\n";
-    std::string plot_delay, plot_detected;
+    out << "# " << fault_class
+        << ": detector blocks: size delay_p50_s detected_pct isolated_right_pct\n";
+    std::string plot_delay, plot_detected, plot_isolated;
     int index = 0;
     for (auto& [detector, ps] : detectors) {
       // Sizes pooled over signs (a bias of ±0.04 is one size): their runs together.
-      std::map<double, std::pair<std::vector<double>, std::pair<int, int>>> by_size;
+      struct Pooled {
+        std::vector<double> delays;
+        int detected = 0, correct = 0, runs = 0;
+      };
+      std::map<double, Pooled> by_size;
       for (const CampaignSensitivityPoint* p : ps) {
-        auto& e = by_size[p->size()];
-        e.first.insert(e.first.end(), p->detection_delays_s.begin(), p->detection_delays_s.end());
-        e.second.first += p->detected;
-        e.second.second += p->runs;
+        Pooled& e = by_size[p->size()];
+        e.delays.insert(e.delays.end(), p->detection_delays_s.begin(), p->detection_delays_s.end());
+        e.detected += p->detected;
+        e.correct += p->correct;
+        e.runs += p->runs;
       }
       out << "# " << detector << "\n";
       for (const auto& [size, e] : by_size) {
-        out << Figure(size) << ' ' << Figure(EvaluationMetrics::DelayPercentile(e.first, 50)) << ' '
-            << Figure(e.second.second ? 100.0 * e.second.first / e.second.second : NAN) << '\n';
+        const auto share = [&](int n) { return e.runs ? 100.0 * n / e.runs : NAN; };
+        out << Figure(size) << ' ' << Figure(EvaluationMetrics::DelayPercentile(e.delays, 50))
+            << ' ' << Figure(share(e.detected)) << ' ' << Figure(share(e.correct)) << '\n';
       }
       out << "\n\n";
       AddSeries(&plot_delay, data, index, "1:2", detector);
       AddSeries(&plot_detected, data, index, "1:3", detector);
+      AddSeries(&plot_isolated, data, index, "1:4", detector);
       ++index;
     }
     if (!out) throw std::runtime_error("cannot write " + data);
     const std::string png = dir + "/" + name + ".png";
-    script += "set terminal pngcairo size 1000,700 font 'Sans,10' noenhanced\nset output '" + png +
-              "'\nset multiplot layout 2,1 title '" + fault_class +
+    script += "set terminal pngcairo size 1000,1000 font 'Sans,10' noenhanced\nset output '" + png +
+              "'\nset multiplot layout 3,1 title '" + fault_class +
               ": sensitivity (threshold scale 1)'\nset xlabel 'fault size'\nset ylabel "
               "'detection delay p50 [s]'\nplot " +
               plot_delay + "\nset ylabel 'detected [%]'\nset yrange [0:105]\nplot " +
-              plot_detected + "\nunset multiplot\nunset output\nset yrange [*:*]\n";
+              plot_detected + "\nset ylabel 'isolated right [%]'\nplot " + plot_isolated +
+              "\nunset multiplot\nunset output\nset yrange [*:*]\n";
     pngs.push_back(png);
   }
   if (pngs.empty()) return pngs;

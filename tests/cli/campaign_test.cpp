@@ -237,6 +237,21 @@ TEST_F(CampaignTest, AHigherThresholdScaleNeverDetectsEarlierNorRaisesWhatALower
   for (const auto& png : j["plots"]) {
     EXPECT_GT(ReadFile(png.get<std::string>()).size(), 1000u) << png;
   }
+  // The sensitivity data: size, delay p50, detected %, isolated right % (never above detected).
+  std::istringstream dat(ReadFile(plots + "/sensitivity_ir_front_bias.dat"));
+  int points = 0;
+  for (std::string line; std::getline(dat, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string size, delay;
+    double detected = -1, isolated = -1;
+    fields >> size >> delay >> detected >> isolated;
+    ASSERT_TRUE(fields || fields.eof()) << line;
+    EXPECT_GE(isolated, 0.0) << line;
+    EXPECT_LE(isolated, detected) << line;
+    ++points;
+  }
+  EXPECT_EQ(points, 4) << "one size, four detectors";
   // run (detector, fault, seed) → scale → row
   std::map<std::string, std::map<double, std::map<std::string, std::string>>> by_run;
   for (const auto& row : Rows(rows_)) {
