@@ -31,6 +31,7 @@ class Episode {
   explicit Episode(std::mt19937* rng)
       : noise_(pipeline::EvidenceNoiseFor(sim::NoiseParams{}, model::PlatoonParams{}, 0.01, 2.0)),
         rng_(rng) {
+    noise_.samples.fill(0.0);  // one sample per block stands for the block's mean
     Eigen::MatrixXd cov(kBlocks, kBlocks);
     for (int i = 0; i < kBlocks; ++i) {
       for (int j = 0; j < kBlocks; ++j) {
@@ -174,6 +175,30 @@ TEST(CandidateLikelihood, FewerThanTwoCandidatesOrUnknownOnesNameNothing) {
                    .chosen);  // no such vehicle
   EXPECT_TRUE(
       test.Decide(0, {Component::kEncoderRight, Component::kGyro}, 0.0, kBlocks * kB).chosen);
+}
+
+TEST(CandidateLikelihood, BlocksWithFewerSamplesThanTheirSigmaAssumesWeighLess) {
+  // The same block means, once as full blocks and once as blocks of one sample where σ assumes
+  // 50 (R5: 10 fixes): R5's evidence for the encoder counts 1/10, R1, R2 and R6's 1/50.
+  std::mt19937 rng(19);
+  Episode episode(&rng);
+  EvidenceNoise counted = episode.noise();
+  counted.samples[kEvR1] = counted.samples[kEvR2] = counted.samples[kEvR6] = 50;
+  counted.samples[kEvR5] = 10;
+  CandidateLikelihood full(1, kRadius, episode.noise()), sparse(1, kRadius, counted);
+  std::mt19937 same(23);
+  Episode a(&same);
+  a.Fill(&full, 0.30, kRightS, kRightR5);
+  same.seed(23);
+  Episode b(&same);
+  b.Fill(&sparse, 0.30, kRightS, kRightR5);
+  const std::vector<Component> open{Component::kEncoderRight, Component::kGyro};
+  const LikelihoodDecision d_full = full.Decide(0, open, 0.0, kBlocks * kB);
+  const LikelihoodDecision d_sparse = sparse.Decide(0, open, 0.0, kBlocks * kB);
+  EXPECT_EQ(d_full.best, Component::kEncoderRight);
+  EXPECT_EQ(d_sparse.best, Component::kEncoderRight);
+  EXPECT_LT(d_sparse.log_ratio, d_full.log_ratio);
+  EXPECT_LT(d_sparse.fit, d_full.fit);
 }
 
 TEST(CandidateLikelihood, TheSensorModelsAgreeWithTheSignatureTable) {

@@ -147,6 +147,17 @@ std::optional<double> CandidateLikelihood::ChannelMean(int vehicle, long index, 
   return MeanOf(vehicle, index, ResidualOf(c));
 }
 
+double CandidateLikelihood::VarianceScale(int vehicle, long index, int c) const {
+  if (c == kEvS || !(noise_.samples[c] > 0.0)) return 1.0;
+  auto count = [&](long i, int r) {
+    const Block& b = history_[vehicle][static_cast<size_t>(i % kHistoryBlocks)];
+    return b.index == i ? b.count[r] : 0;
+  };
+  const int n = c == kEvR5 ? count(index, residual::kR5Gps) + count(index + 1, residual::kR5Gps)
+                           : count(index, ResidualOf(c));
+  return n > 0 ? std::max(1.0, noise_.samples[c] / n) : 1.0;
+}
+
 std::pair<double, int> CandidateLikelihood::Misfit(int vehicle, const SensorEvidenceModel& m,
                                                    long first, long last) const {
   const int w = noise_.increment_blocks;
@@ -180,7 +191,7 @@ std::pair<double, int> CandidateLikelihood::Misfit(int vehicle, const SensorEvid
         const auto mu = mean_of(c, b);
         if (!mu) continue;
         const double e = (*x - *mu) / noise_.sigma[c];
-        q += e * e;
+        q += e * e / VarianceScale(vehicle, b, c);
         ++terms;
       }
       continue;

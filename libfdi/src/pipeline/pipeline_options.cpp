@@ -51,6 +51,8 @@ decision::EvidenceNoise EvidenceNoiseFor(const sim::NoiseParams& n, const model:
   out.sigma[decision::kEvR5] = sigma[residual::kR5Gps];
   out.sigma[decision::kEvR6] = sigma[residual::kR6IrRear];
   const int N = std::max(1, static_cast<int>(std::lround(B / T)));
+  for (int c : {decision::kEvR1, decision::kEvR2, decision::kEvR6}) out.samples[c] = N;
+  out.samples[decision::kEvR5] = std::max(1.0, std::round(2.0 * B * n.gps_rate_hz));
   const int lags = out.increment_blocks + 2;  // ∫a windows of blocks further apart do not meet
   const double wheel = p.wheel_radius_m * p.wheel_radius_m * n.wheel_rad_s * n.wheel_rad_s / N;
   out.increment_covariance.assign(lags, 0.0);

@@ -41,6 +41,9 @@ struct EvidenceNoise {
   int increment_blocks = 4;  ///< W/B.
   /// σ of a block mean of R1, R2, R6 over B, and of R5 over 2B (its blocks are pairs).
   std::array<double, kEvidenceChannelCount> sigma{};
+  /// The samples such a block mean averages (R5: the fixes of 2B); one with fewer (frames lost
+  /// on the way) has its variance scaled by samples / count. 0: no scaling.
+  std::array<double, kEvidenceChannelCount> samples{};
   /// Cov(S_b, S_{b+k}) for k = 0, 1, …: ∫a over W is shared by the blocks it overlaps
   /// (IncrementMeanCovariance in pipeline_options.hpp); 0 beyond the last entry.
   std::vector<double> increment_covariance;
@@ -100,6 +103,9 @@ class CandidateLikelihood {
   /// The block mean of channel c (S: the mean of R3's and R4's; R5: over the pair starting at
   /// an even index), if every residual it needs has samples.
   std::optional<double> ChannelMean(int vehicle, long index, int c) const;
+  /// How much larger than σ² the variance of channel c's block mean is for the samples it has
+  /// (EvidenceNoise::samples / count, at least 1; S: 1, its ∫a does not average out).
+  double VarianceScale(int vehicle, long index, int c) const;
   /// Q of candidate `m` over the blocks [first, last] and its number of terms.
   std::pair<double, int> Misfit(int vehicle, const SensorEvidenceModel& m, long first,
                                 long last) const;

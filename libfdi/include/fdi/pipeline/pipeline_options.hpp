@@ -35,7 +35,8 @@ std::array<double, residual::kComponentResidualCount> SequentialSigmas(
 
 /// The noise of the likelihood test's evidence channels (decision::EvidenceNoise, DESIGN §6
 /// "Telling the open candidates apart") on blocks of B = 0.5 s: σ of R1, R2, R6 over B and of R5
-/// over 2B as SequentialSigmas gives them, and the covariance of S = (R3 + R4)/2's block means,
+/// over 2B as SequentialSigmas gives them (with the N samples and 2B·rate fixes they average),
+/// and the covariance of S = (R3 + R4)/2's block means,
 /// N = B/T samples each (× 1.3², SequentialSigmas' margin):
 ///   Cov(S_b, S_{b+k}) = σ_a² T · (1/N²) Σ_{i,j} max(0, W − |kB + (j − i)T|)   (∫a over W)
 ///                       + r²σ_ω²/N at k = 0,  − r²σ_ω²/(2N) at k = W/B       (v̂(t) − v̂(t−W))
