@@ -115,8 +115,13 @@ long CandidateLikelihood::BlockOf(double t_s) const {
 
 void CandidateLikelihood::OnSample(int vehicle, int r, double t_s, double raw) {
   if (vehicle < 0 || vehicle >= static_cast<int>(history_.size()) || !std::isfinite(raw)) return;
-  const long index = BlockOf(t_s);
-  Block& b = history_[vehicle][static_cast<size_t>(index % kHistoryBlocks)];
+  // Every residual of every vehicle reports at the same frame times: one division per frame.
+  if (t_s != last_t_s_) {
+    last_t_s_ = t_s;
+    last_index_ = BlockOf(t_s);
+  }
+  const long index = last_index_;
+  Block& b = history_[vehicle][Slot(index)];
   if (b.index != index) b = Block{index, {}, {}};
   b.sum[r] += raw;
   ++b.count[r];
@@ -124,7 +129,7 @@ void CandidateLikelihood::OnSample(int vehicle, int r, double t_s, double raw) {
 
 std::optional<double> CandidateLikelihood::MeanOf(int vehicle, long index, int r) const {
   if (index < 0) return std::nullopt;
-  const Block& b = history_[vehicle][static_cast<size_t>(index % kHistoryBlocks)];
+  const Block& b = history_[vehicle][Slot(index)];
   if (b.index != index || b.count[r] == 0) return std::nullopt;
   return b.sum[r] / b.count[r];
 }
@@ -150,7 +155,7 @@ std::optional<double> CandidateLikelihood::ChannelMean(int vehicle, long index, 
 double CandidateLikelihood::VarianceScale(int vehicle, long index, int c) const {
   if (c == kEvS || !(noise_.samples[c] > 0.0)) return 1.0;
   auto count = [&](long i, int r) {
-    const Block& b = history_[vehicle][static_cast<size_t>(i % kHistoryBlocks)];
+    const Block& b = history_[vehicle][Slot(i)];
     return b.index == i ? b.count[r] : 0;
   };
   const int n = c == kEvR5 ? count(index, residual::kR5Gps) + count(index + 1, residual::kR5Gps)

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -91,6 +92,7 @@ class CandidateLikelihood {
   bool enabled() const { return !history_.empty(); }
 
   static constexpr int kHistoryBlocks = 64;
+  static_assert((kHistoryBlocks & (kHistoryBlocks - 1)) == 0, "a ring indexed by a mask");
 
  private:
   struct Block {
@@ -114,7 +116,11 @@ class CandidateLikelihood {
   EvidenceNoise noise_;
   double log_threshold_ = 6.907755;
   double alpha_ = 1e-3;
+  static size_t Slot(long index) { return static_cast<size_t>(index & (kHistoryBlocks - 1)); }
+
   std::vector<std::vector<Block>> history_;  // per vehicle, a ring of kHistoryBlocks
+  double last_t_s_ = NAN;                    // the last sample's frame time, and its block
+  long last_index_ = -1;
 };
 
 /// The p-quantile of a χ² with k degrees of freedom (Wilson–Hilferty: k(1 − 2/(9k) +
