@@ -136,6 +136,16 @@ if(NFQUEUE_FOUND)
 else()
   message(WARNING "libnetfilter-queue not found: no netlab_delay (deploy/setup.sh installs it)")
 endif()
+# The motorway file (deploy/motorways/*.yaml): a road, its roadside units and the platoons that
+# drive it; checks it and plans who monitors each platoon when (services/motorway/README.md).
+add_library(fdi_motorway_lib STATIC motorway/motorway_file.cpp motorway/motorway_plan.cpp)
+target_include_directories(fdi_motorway_lib PUBLIC motorway)
+target_link_libraries(fdi_motorway_lib PUBLIC fdi::fdi PRIVATE yaml-cpp fdi_warnings)
+add_executable(fdi_motorway motorway/main.cpp)
+target_link_libraries(fdi_motorway PRIVATE fdi_motorway_lib CLI11::CLI11
+                                           nlohmann_json::nlohmann_json fdi_warnings)
+set_target_properties(fdi_motorway PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
 # The site inventory (deploy/sites/*.yaml) for deploy/run.sh --site and netlab.sh up --site:
 # checks it, lists hosts and roles, writes each host's Fast DDS profile (services/site/README.md).
 add_library(fdi_site_lib STATIC site/site_inventory.cpp site/site_profile.cpp)

@@ -1,0 +1,8 @@
+# The motorway file (services/motorway): its checks, the coverage plan against positions worked
+# out by hand, and the fdi_motorway tool's exit statuses and messages.
+if(NOT TARGET fdi_motorway_lib)
+  return()
+endif()
+fdi_add_test(motorway_file_test LIBS fdi_motorway_lib)
+fdi_add_test(motorway_plan_test LIBS fdi_motorway_lib)
+fdi_add_test(fdi_motorway_command_test DEPENDS fdi_motorway INCLUDES ${PROJECT_SOURCE_DIR}/tests/cli)
