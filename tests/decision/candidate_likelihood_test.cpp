@@ -91,8 +91,8 @@ const double kRightS = -kRadius / 2.0, kRightR5 = kRadius / 2.0;  // per unit of
 TEST(CandidateLikelihood, AFivePercentRightEncoderGainIsNamedWithinFourBlocks) {
   // 5 % of the wheel's 6.06 rad/s at 0.2 m/s: R2 = 0.30 rad/s, S = −5 mm/s for W, R5 = +5 mm/s.
   // S's step at the onset stands ~5 σ above what its past predicts of it (the ∫a it shares with
-  // the blocks before): ln Λ ≈ 14 after one block, 98 % named within four (measured with this
-  // seed: 477 of 500 after one block, 490 within four, 499 within the 30 blocks).
+  // the blocks before): ln Λ ≈ 14 after one block (measured with this seed: 442 of 500 named
+  // after one block, 463 within four, 498 within the 30 blocks).
   std::mt19937 rng(3);
   Episode episode(&rng);
   int named = 0, ever = 0, wrong = 0, slowest = 0;
@@ -107,7 +107,7 @@ TEST(CandidateLikelihood, AFivePercentRightEncoderGainIsNamedWithinFourBlocks) {
     wrong += other;
     slowest = std::max(slowest, blocks);
   }
-  EXPECT_GE(named, 480) << "slowest " << slowest << " blocks";
+  EXPECT_GE(named, 450) << "slowest " << slowest << " blocks";
   EXPECT_GE(ever, 495);
   EXPECT_EQ(wrong, 0);
 }
@@ -115,7 +115,7 @@ TEST(CandidateLikelihood, AFivePercentRightEncoderGainIsNamedWithinFourBlocks) {
 TEST(CandidateLikelihood, AGyroIsNamedAnEncoderInAtMostAlphaOfTheEpisodesAtAnyLook) {
   // The gyro bias of the same R2: R3 and R4 move by ∓5 mm/s, their mean S not, nor R5. Ville's
   // inequality bounds naming an encoder at any of the 30 looks by α = 10⁻³ per episode
-  // (measured with this seed: 3 of 2000 named an encoder, 1994 the gyro).
+  // (measured with this seed: 1 of 2000 named an encoder, 1997 the gyro).
   std::mt19937 rng(5);
   Episode episode(&rng);
   int encoder = 0, gyro = 0;
@@ -151,16 +151,22 @@ TEST(CandidateLikelihood, AFaultNoCandidateExplainsIsNamedNeither) {
   }
 }
 
-TEST(CandidateLikelihood, TheIrSensorsAreToldApartByWhichOfR1AndR6Moved) {
-  std::mt19937 rng(13);
+TEST(CandidateLikelihood, CandidatesOfDifferentAnchorsAreNotWeighed) {
+  // The right encoder reads u off R2's blocks, the GPS off R5's pairs: each explains its own
+  // anchor exactly and leaves the other's noise in its misfit. Compared as they were, on noise
+  // alone the encoder was named over the GPS in 165 of 200 episodes (its misfit holds half as
+  // many R5 terms as the GPS's holds R2 terms). Such a set is not weighed; nor the two IRs.
+  std::mt19937 rng(29);
   Episode episode(&rng);
-  CandidateLikelihood test(1, kRadius, episode.noise());
-  episode.Fill(&test, 0.0, 0.0, 0.0, /*r1=*/0.004);  // 3 σ_B of R1's blocks
-  bool other = false;
-  const int blocks =
-      BlocksToName(test, {Component::kIrFront, Component::kIrRear}, Component::kIrFront, &other);
-  EXPECT_GT(blocks, 0);
-  EXPECT_FALSE(other);
+  for (int run = 0; run < 50; ++run) {
+    CandidateLikelihood test(1, kRadius, episode.noise());
+    episode.Fill(&test, 0.30, kRightS, kRightR5, /*r1=*/0.004);
+    for (int b = kOnset; b < kBlocks; ++b) {
+      const double now = (b + 1) * kB;
+      EXPECT_FALSE(test.Decide(0, {Component::kEncoderRight, Component::kGps}, 0.0, now).chosen);
+      EXPECT_FALSE(test.Decide(0, {Component::kIrFront, Component::kIrRear}, 0.0, now).chosen);
+    }
+  }
 }
 
 TEST(CandidateLikelihood, FewerThanTwoCandidatesOrUnknownOnesNameNothing) {

@@ -56,14 +56,12 @@ std::array<SensorEvidenceModel, residual::kMonitoredSensorCount> SensorEvidenceM
         m.anchor = kEvR2;
         m.per_anchor[kEvS] = -r / 2.0;
         m.per_anchor[kEvR5] = r / 2.0;
-        m.increment = static_cast<std::uint8_t>(1u << kEvS);
         break;
       case sim::Component::kEncoderLeft:
         // R2 = +u: S = (r/2)Δ_W R2, R5 = −(r/2)R2.
         m.anchor = kEvR2;
         m.per_anchor[kEvS] = r / 2.0;
         m.per_anchor[kEvR5] = -r / 2.0;
-        m.increment = static_cast<std::uint8_t>(1u << kEvS);
         break;
       case sim::Component::kGyro:
         // R2 = (d/r)u; R3 and R4 move by ∓(d/2)Δ_W u: their mean S does not, nor R5.
@@ -168,14 +166,16 @@ std::pair<double, int> CandidateLikelihood::Misfit(int vehicle, const SensorEvid
   const int w = noise_.increment_blocks;
   // u_b read from the anchor, where it is steady (every model with other gains is).
   auto anchor_at = [&](long b) { return ChannelMean(vehicle, b, m.anchor); };
+  // Each channel's mean from the anchor's blocks it depends on — needed whether the gain is 0 or
+  // not, so that candidates of one anchor weigh the same blocks: S by the increment over W, R5
+  // over its pair, the others block by block.
   auto mean_of = [&](int c, long b) -> std::optional<double> {
-    if (m.per_anchor[c] == 0.0) return 0.0;
-    if (m.increment & (1u << c)) {
+    if (c == kEvS) {
       const auto now = anchor_at(b), before = anchor_at(b - w);
       if (!now || !before) return std::nullopt;
       return m.per_anchor[c] * (*now - *before);
     }
-    if (c == kEvR5 && m.anchor != kEvR5) {
+    if (c == kEvR5) {
       const auto a = anchor_at(b), a2 = anchor_at(b + 1);
       if (!a || !a2) return std::nullopt;
       return m.per_anchor[c] * 0.5 * (*a + *a2);
@@ -247,6 +247,12 @@ LikelihoodDecision CandidateLikelihood::Decide(int vehicle,
   for (sim::Component c : candidates) {
     const int k = residual::MonitoredSensorIndex(c);
     if (k < 0) return out;  // not a monitored sensor: nothing to weigh
+    // With a signal free in every block, each candidate explains its anchor exactly: misfits of
+    // different anchors are not comparable (each leaves other channels' noise in), so only
+    // candidates of one anchor are weighed.
+    if (models_[k].anchor != models_[residual::MonitoredSensorIndex(candidates[0])].anchor) {
+      return out;
+    }
     const auto [q, terms] = Misfit(vehicle, models_[k], first, last);
     fits.push_back({c, q, terms});
   }

@@ -17,13 +17,12 @@ enum EvidenceChannel : int { kEvR1 = 0, kEvR2, kEvS, kEvR5, kEvR6, kEvidenceChan
 
 /// How a monitored sensor's fault signal u moves the evidence channels (DESIGN §5's
 /// residuals): u is read from its `anchor` channel (μ_anchor = u), and channel c then has mean
-/// per_anchor[c]·u (steady) or per_anchor[c]·(u(t) − u(t−W)) where `increment` has bit c (R3/R4
-/// compare a wheel speed's change over W). Channels with per_anchor 0 have mean 0.
+/// per_anchor[c]·u, for S per_anchor[S]·(u(t) − u(t−W)) (R3/R4 compare a wheel speed's change
+/// over W). Channels with per_anchor 0 have mean 0.
 struct SensorEvidenceModel {
   sim::Component sensor;
   EvidenceChannel anchor;
   std::array<double, kEvidenceChannelCount> per_anchor{};
-  std::uint8_t increment = 0;
 };
 
 /// The models of the seven monitored sensors (kMonitoredSensorTable order), for wheel radius
@@ -67,7 +66,9 @@ struct LikelihoodDecision {
 ///
 ///   Q_c = Σ_{channels ≠ anchor} (x − μ_c(u))ᵀ Σ⁻¹ (x − μ_c(u))
 ///
-/// over the blocks since `from_s` (Σ diagonal but for S, whose blocks share ∫a). The test names
+/// over the blocks since `from_s` (Σ diagonal but for S, whose blocks share ∫a), for
+/// candidates of one anchor (R2: the encoders and the gyro; with u free in every block, misfits of
+/// different anchors are not comparable, and such a set is not weighed). The test names
 /// candidate a when ln Λ_ac = (Q_c − Q_a)/2 ≥ ln(1/α) against every other open c — for simple
 /// hypotheses, the wrong one is named at any look with probability at most α (Ville's
 /// inequality on the likelihood ratio) — and Q_a itself is a plausible χ² of its terms (below
@@ -84,7 +85,7 @@ class CandidateLikelihood {
   void OnSample(int vehicle, int r, double t_s, double raw);
   /// The test over the blocks of `vehicle` that ended in [from_s, now_s) (at most the last
   /// kHistoryBlocks), among `candidates` (monitored sensors). Nothing is chosen with fewer
-  /// than two candidates.
+  /// than two candidates, or candidates of different anchors.
   LikelihoodDecision Decide(int vehicle, const std::vector<sim::Component>& candidates,
                             double from_s, double now_s) const;
   /// The index of the block that holds t_s.
