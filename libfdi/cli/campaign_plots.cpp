@@ -126,7 +126,8 @@ std::vector<std::string> WriteCampaignPlots(const std::string& dir,
       }
       out << "# " << detector << "\n";
       for (const auto& [size, e] : by_size) {
-        const auto share = [&](int n) { return e.runs ? 100.0 * n / e.runs : NAN; };
+        const int runs = e.runs;  // a structured binding cannot be captured (C++17)
+        const auto share = [runs](int n) { return runs ? 100.0 * n / runs : NAN; };
         out << Figure(size) << ' ' << Figure(EvaluationMetrics::DelayPercentile(e.delays, 50))
             << ' ' << Figure(share(e.detected)) << ' ' << Figure(share(e.correct)) << '\n';
       }

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -25,6 +24,7 @@ class MotorwayReader : io::YamlReader {
   MotorwayReader(std::string source, std::string base_dir, ScenarioReader read)
       : io::YamlReader(std::move(source)), base_dir_(std::move(base_dir)), read_(read) {}
 
+  using io::YamlReader::LoadFile;
   using io::YamlReader::Parse;
   Motorway Read(const YAML::Node& root);
 
@@ -279,12 +279,9 @@ Motorway ParseMotorway(const std::string& yaml_text, const std::string& source,
 }
 
 Motorway LoadMotorway(const std::string& path, ScenarioReader read) {
-  std::ifstream in(path);
-  if (!in) throw io::FileError(path, 0, "", "cannot be read");
-  std::stringstream text;
-  text << in.rdbuf();
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  return ParseMotorway(text.str(), path, dir.empty() ? "." : dir, read);
+  MotorwayReader reader(path, dir.empty() ? "." : dir, read);
+  return reader.Read(reader.LoadFile());
 }
 
 }  // namespace fdi::motorway

@@ -49,7 +49,17 @@ TEST(FdiMotorwayCommand, ABadFileOrOptionExitsWithStatus2AndSaysWhy) {
   EXPECT_NE(bad.output.find("fdi_motorway: " + path + ":2: road_length_m: must be > 0"),
             std::string::npos)
       << bad.output;
-  EXPECT_EQ(RunCommand(Tool() + " check /nonexistent/road.yaml").exit_code, 2);
+  const auto missing = RunCommand(Tool() + " check /nonexistent/road.yaml");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("/nonexistent/road.yaml: cannot be read"), std::string::npos)
+      << missing.output;
+  std::ofstream(path) << "name: [unclosed\n";
+  const auto not_yaml = RunCommand(Tool() + " check " + path);
+  std::remove(path.c_str());
+  EXPECT_EQ(not_yaml.exit_code, 2);
+  EXPECT_NE(not_yaml.output.find("fdi_motorway: " + path + ":"), std::string::npos)
+      << not_yaml.output;
+  EXPECT_NE(not_yaml.output.find(": not YAML ("), std::string::npos) << not_yaml.output;
   EXPECT_EQ(RunCommand(Tool() + " plan --step 0 " + Shipped()).exit_code, 2);
   EXPECT_EQ(RunCommand(Tool()).exit_code, 2) << "a subcommand is required";
 }
