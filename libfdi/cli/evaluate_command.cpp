@@ -183,7 +183,8 @@ void AddEvaluateCommand(CLI::App& app, int* exit_code) {
          "--plots", o->campaign.plots,
          "With --campaign: draw roc.png (delay p50 and p95 and missed detections against false "
          "alarms per hour, per detector over its threshold scales) and "
-         "sensitivity_<fault>.png (delay and detected share against the fault size) "
+         "sensitivity_<fault>.png (delay, detected share and isolated-right share against the "
+         "fault size) "
          "into this folder (gnuplot)")
       ->needs(campaign);
   cmd->add_flag("--report-only", o->campaign.report_only,

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <string>
 
+#include "replace_first.hpp"
+
 namespace fdi::motorway {
 namespace {
 
@@ -47,10 +49,7 @@ Motorway Parse(const std::string& text) {
 }
 
 std::string With(const std::string& from, const std::string& to, std::string text = kMotorway) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
+  return test::ReplaceFirst(std::move(text), from, to);
 }
 
 std::string ErrorOf(const std::string& text) {

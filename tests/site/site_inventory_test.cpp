@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "replace_first.hpp"
+
 namespace fdi::site {
 namespace {
 
@@ -46,10 +48,7 @@ SiteInventory Parse(const std::string& text) {
 
 // `text` with the first occurrence of `from` replaced by `to` (which must be there).
 std::string With(const std::string& from, const std::string& to, std::string text = kSite) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
+  return test::ReplaceFirst(std::move(text), from, to);
 }
 
 // The message of the SiteError that parsing `text` throws ("" if none).

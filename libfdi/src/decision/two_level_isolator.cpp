@@ -100,10 +100,11 @@ ResidualMask TwoLevelIsolator::UnexplainedSequential(int vehicle) const {
 
 double TwoLevelIsolator::FirstFlagSince(int vehicle, double since) const {
   const VehicleFlags& f = flags_[vehicle];
+  const ResidualMask unexplained = UnexplainedSequential(vehicle);
   double first = 1e300;
   for (int r = 0; r < residual::kComponentResidualCount; ++r) {
     if (f.last_rise[r] >= since) first = std::min(first, f.last_rise[r]);
-    if (f.last_seq_rise[r] >= since || (UnexplainedSequential(vehicle) & Bit(r)))
+    if (f.last_seq_rise[r] >= since || (unexplained & Bit(r)))
       first = std::min(first, f.last_seq_rise[r]);
   }
   return first;

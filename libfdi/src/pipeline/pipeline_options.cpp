@@ -5,6 +5,12 @@
 
 namespace fdi::pipeline {
 
+namespace {
+// What the manoeuvres add to white noise on the block means (σ × 1.3; measured in
+// tests/pipeline/sequential_evidence_test.cpp).
+constexpr double kManoeuvreMargin = 1.3;
+}  // namespace
+
 SequentialOptions DefaultSequentialOptions() {
   SequentialOptions o;
   o[residual::kR5Gps].block_s = 1.0;
@@ -14,7 +20,6 @@ SequentialOptions DefaultSequentialOptions() {
 std::array<double, residual::kComponentResidualCount> SequentialSigmas(
     const sim::NoiseParams& n, const model::PlatoonParams& p, double period_s,
     double increment_window_s, const SequentialOptions& tests) {
-  constexpr double kMargin = 1.3;
   const double r = p.wheel_radius_m, d = p.wheelbase_m;
   auto sq = [](double x) { return x * x; };
   auto samples = [&](int k) { return std::max(1.0, tests[k].block_s / period_s); };
@@ -32,13 +37,12 @@ std::array<double, residual::kComponentResidualCount> SequentialSigmas(
   const double fixes = std::max(1.0, tests[residual::kR5Gps].block_s * n.gps_rate_hz);
   s[residual::kR5Gps] = std::sqrt(sq(n.gps_speed_m_s / fixes) +
                                   sq(r * n.wheel_rad_s) / (2.0 * samples(residual::kR5Gps)));
-  for (double& x : s) x *= kMargin;
+  for (double& x : s) x *= kManoeuvreMargin;
   return s;
 }
 
 decision::EvidenceNoise EvidenceNoiseFor(const sim::NoiseParams& n, const model::PlatoonParams& p,
                                          double period_s, double increment_window_s) {
-  constexpr double kMargin = 1.3;
   decision::EvidenceNoise out;
   const double B = out.block_s, T = period_s, W = increment_window_s;
   out.increment_blocks = std::max(1, static_cast<int>(std::lround(W / B)));
@@ -64,7 +68,7 @@ decision::EvidenceNoise EvidenceNoiseFor(const sim::NoiseParams& n, const model:
     double c = n.accel_m_s2 * n.accel_m_s2 * T * overlap / (static_cast<double>(N) * N);
     if (k == 0) c += wheel;
     if (k == out.increment_blocks) c -= 0.5 * wheel;
-    out.increment_covariance[k] = c * kMargin * kMargin;
+    out.increment_covariance[k] = c * kManoeuvreMargin * kManoeuvreMargin;
   }
   return out;
 }

@@ -45,7 +45,7 @@ struct EvidenceNoise {
   /// on the way) has its variance scaled by samples / count. 0: no scaling.
   std::array<double, kEvidenceChannelCount> samples{};
   /// Cov(S_b, S_{b+k}) for k = 0, 1, …: ∫a over W is shared by the blocks it overlaps
-  /// (IncrementMeanCovariance in pipeline_options.hpp); 0 beyond the last entry.
+  /// (pipeline::EvidenceNoiseFor gives it); 0 beyond the last entry.
   std::vector<double> increment_covariance;
 };
 
