@@ -8,3 +8,6 @@ endfunction()
 fdi_add_benchmark(simulator_benchmark simulator_benchmark.cpp)
 fdi_add_benchmark(geometric_benchmark geometric_benchmark.cpp)
 fdi_add_benchmark(pipeline_benchmark pipeline_benchmark.cpp)
+# Save and restore of the pipeline's state (the RSU handover), mid-run of the manoeuvres base.
+fdi_add_benchmark(pipeline_state_benchmark pipeline_state_benchmark.cpp)
+target_compile_definitions(pipeline_state_benchmark PRIVATE FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

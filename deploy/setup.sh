@@ -8,7 +8,7 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 
 packages=(
   build-essential cmake ninja-build pkg-config clang-format ccache
-  libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libcereal-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libsqlite3-dev libsqlitecpp-dev
   libcpp-httplib-dev libtinyxml2-dev chromium iproute2 iptables socat libnetfilter-queue-dev

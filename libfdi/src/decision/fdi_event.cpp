@@ -13,7 +13,8 @@ constexpr std::array<std::string_view, kEventTypeCount> kEventNames = {
     "communication_lost", "communication_restored",
     "duplicate_source",   "duplicate_source_cleared",
     "unknown_vehicle",    "monitor_restarted",
-    "clock_fault",        "clock_restored"};
+    "clock_fault",        "clock_restored",
+    "handover"};
 constexpr std::array<std::string_view, kEventLevelCount> kLevelNames = {"system", "component",
                                                                         "communication", "data"};
 
@@ -53,6 +54,7 @@ bool Raises(EventType t) {
     case EventType::kDuplicateSourceCleared:
     case EventType::kMonitorRestarted:
     case EventType::kClockRestored:
+    case EventType::kHandover:
       return false;
     default:
       return true;

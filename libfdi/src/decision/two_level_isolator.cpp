@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <string>
 
+#include "fdi/common/error.hpp"
+
 namespace fdi::decision {
 
 namespace {
@@ -542,6 +544,32 @@ void TwoLevelIsolator::DiagnoseComponentOnly(double t_s, std::vector<FdiEvent>* 
     if (e.component != kUndetermined) f.last_named = tau_;
     events->push_back(std::move(e));
     f.reported = true;
+  }
+}
+
+void TwoLevelIsolator::CheckRestoredPendings() const {
+  const int channels = static_cast<int>(channel_vehicle_.size());
+  auto refuse = [](const std::string& what) {
+    throw InvalidArgument("pipeline state is malformed: the isolator's " + what);
+  };
+  for (const Pending& p : pending_) {
+    if (p.channel < -1 || p.channel >= channels) {
+      refuse("pending of channel " + std::to_string(p.channel) + " (it has " +
+             std::to_string(channels) + ")");
+    }
+    for (size_t k = 0; k < p.candidates.size(); ++k) {
+      const int v = p.candidates[k];
+      if (v < (k == 0 ? 0 : -1) || v >= vehicles_) {
+        refuse("pending with candidate vehicle " + std::to_string(v) + " (it has " +
+               std::to_string(vehicles_) + ")");
+      }
+    }
+  }
+  for (size_t size : {system_active_.size(), system_level_.size()}) {
+    if (size != 0 && size != channel_vehicle_.size()) {
+      refuse("step of " + std::to_string(size) + " channels (it has " + std::to_string(channels) +
+             ")");
+    }
   }
 }
 

@@ -100,25 +100,25 @@ FdiPipeline::FdiPipeline(const PipelineOptions& options)
     : o_(options),
       n_(options.platoon.vehicles()),
       model_(model::BuildMonitorModel(options.platoon)),
-      design_(DesignBank(model_, options)),
-      bank_(design_),
+      design_(std::make_shared<const geometric::ResidualBankDesign>(DesignBank(model_, options))),
+      bank_(*design_),
       isolator_(n_, {}, {}, {}) {
   if (!(o_.period_s > 0.0)) throw InvalidArgument("period_s must be positive");
-  const int channels = static_cast<int>(design_.channels.size());
+  const int channels = static_cast<int>(design_->channels.size());
   for (int j = 0; j < channels; ++j) {
-    const bool feasible = design_.channels[j].feasible();
+    const bool feasible = design_->channels[j].feasible();
     channel_vehicle_.push_back(
         feasible ? geometric::ChannelVehicle(geometric::ChannelSet::kFollowers, j) : -1);
-    channel_name_.push_back(feasible ? design_.channels[j].name : std::string());
+    channel_name_.push_back(feasible ? design_->channels[j].name : std::string());
   }
-  if (design_.feasible_channels() == 0) {
+  if (design_->feasible_channels() == 0) {
     throw InvalidArgument("the residual bank has no feasible channel: " +
-                          design_.channels[0].reason);
+                          design_->channels[0].reason);
   }
   const decision::DetectorOptions detector = DetectorFrom(o_);
   evaluators_.resize(channels);
   for (int j = 0; j < channels; ++j) {
-    if (channel_vehicle_[j] >= 0) evaluators_[j].emplace(design_.channels[j], detector);
+    if (channel_vehicle_[j] >= 0) evaluators_[j].emplace(design_->channels[j], detector);
   }
   const residual::ComponentResidualOptions component = ComponentOptions(o_);
   const int confirm =

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "fdi/common/state_archive.hpp"
+
 namespace fdi::decision {
 
 /// Options of BlockCusum (DESIGN §6, "Sequential component evidence"). Defaults: blocks of
@@ -45,6 +47,14 @@ class BlockCusum {
   int sign() const { return sign_; }
   double upper() const { return upper_; }
   double lower() const { return lower_; }
+
+  /// The mutable state for pipeline::SavePipelineState (σ_B and the options come from the
+  /// constructor).
+  template <class Archive>
+  void SerializeState(Archive& ar) {
+    ar(block_start_, sum_, state::Count(count_, "block CUSUM count"), upper_, lower_,
+       state::InRange(sign_, -1, 1, "block CUSUM sign"));
+  }
 
  private:
   double sigma_ = 1.0;

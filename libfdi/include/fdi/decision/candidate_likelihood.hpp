@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "fdi/common/state_archive.hpp"
 #include "fdi/residual/component_table.hpp"
 
 namespace fdi::decision {
@@ -92,6 +93,13 @@ class CandidateLikelihood {
   long BlockOf(double t_s) const;
   bool enabled() const { return !history_.empty(); }
 
+  /// The mutable state for pipeline::SavePipelineState: the block means held (the models, the
+  /// noise, α and the vehicle count come from the constructor).
+  template <class Archive>
+  void SerializeState(Archive& ar) {
+    ar(history_, last_t_s_, last_index_);
+  }
+
   static constexpr int kHistoryBlocks = 64;
   static_assert((kHistoryBlocks & (kHistoryBlocks - 1)) == 0, "a ring indexed by a mask");
 
@@ -100,6 +108,11 @@ class CandidateLikelihood {
     long index = -1;  // ⌊t/B⌋; −1: unused
     std::array<double, residual::kComponentResidualCount> sum{};
     std::array<int, residual::kComponentResidualCount> count{};
+    template <class Archive>
+    void SerializeState(Archive& ar) {
+      ar(index, sum);
+      for (int& c : count) ar(state::Count(c, "likelihood block count"));
+    }
   };
   /// The block of `vehicle` with this index, if it is still held and has samples of r.
   std::optional<double> MeanOf(int vehicle, long index, int r) const;

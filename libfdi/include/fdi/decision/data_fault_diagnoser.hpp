@@ -31,11 +31,22 @@ class DataFaultDiagnoser {
   void Step(int vehicle, double t_s, bool arrived, const SensorStatuses& status,
             std::vector<FdiEvent>* events);
 
+  /// The mutable state for pipeline::SavePipelineState (confirm_s and the vehicle count come
+  /// from the constructor).
+  template <class Archive>
+  void SerializeState(Archive& ar) {
+    ar(sensors_);
+  }
+
  private:
   struct Sensor {
     double refused_since = 0.0;
     bool refused = false;
     bool diagnosed = false;  // in this episode of refusals
+    template <class Archive>
+    void SerializeState(Archive& ar) {
+      ar(refused_since, refused, diagnosed);
+    }
   };
   double confirm_s_ = 1.0;
   std::vector<std::array<Sensor, residual::kMonitoredSensorTable.size()>> sensors_;

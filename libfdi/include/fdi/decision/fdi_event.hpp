@@ -31,8 +31,11 @@ enum class EventType {
   /// (RSU monitor; the platoon's ticks do not depend on it, its timestamps do).
   kClockFault,
   kClockRestored,
+  /// A record, never an active alarm: a platoon's monitoring moved from one roadside unit to
+  /// the next (RSU monitor, docs/MOTORWAY.md).
+  kHandover,
 };
-inline constexpr int kEventTypeCount = 14;
+inline constexpr int kEventTypeCount = 15;
 
 /// Who raised it: the spacing bank or the roadside sensor (system), a vehicle's component
 /// residuals (component), the network (communication), a refused reading (data).
@@ -42,7 +45,7 @@ inline constexpr int kEventLevelCount = 4;
 /// "alarm_raised", "alarm_cleared", "diagnosis", "diagnosis_corrected", "invalid_data",
 /// "data_restored", "communication_lost", "communication_restored", "duplicate_source",
 /// "duplicate_source_cleared", "unknown_vehicle", "monitor_restarted", "clock_fault",
-/// "clock_restored".
+/// "clock_restored", "handover".
 std::string_view ToString(EventType t);
 std::optional<EventType> ParseEventType(std::string_view name);
 /// "system", "component", "communication", "data".
@@ -51,7 +54,7 @@ std::optional<EventLevel> ParseEventLevel(std::string_view name);
 
 /// Whether an event of this kind raises (or latches) its alarm; false for the kinds that
 /// clear one (alarm_cleared, data_restored, communication_restored, duplicate_source_cleared,
-/// monitor_restarted, clock_restored).
+/// monitor_restarted, clock_restored, handover).
 bool Raises(EventType t);
 /// A diagnosis or a corrected diagnosis: a latched conclusion.
 inline bool IsDiagnosis(EventType t) {

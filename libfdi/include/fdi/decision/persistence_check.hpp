@@ -1,5 +1,7 @@
 #pragma once
 
+#include "fdi/common/state_archive.hpp"
+
 namespace fdi::decision {
 
 /// Raise after `raise_samples` consecutive samples above the threshold; clear after
@@ -35,6 +37,14 @@ class PersistenceCheck {
   /// Forgets the counts (not the state): used while the input is not trustworthy.
   void Hold() { above_count_ = below_count_ = 0; }
   bool active() const { return active_; }
+
+  /// The mutable state for pipeline::SavePipelineState (the sample counts to raise and clear
+  /// come from the constructor).
+  template <class Archive>
+  void SerializeState(Archive& ar) {
+    ar(state::Count(above_count_, "persistence count above"),
+       state::Count(below_count_, "persistence count below"), active_);
+  }
 
  private:
   int raise_samples_ = 1, clear_samples_ = 1;

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fdi/common/state_archive.hpp"
 #include "fdi/decision/persistence_check.hpp"
 #include "fdi/decision/sliding_max.hpp"
 #include "fdi/geometric/residual_generator_design.hpp"
@@ -69,6 +70,10 @@ class SystemResidualEvaluator {
     double threshold = 0.0;  ///< TA(k), θ, h or TC(k).
     bool alarm = false;
     PersistenceCheck::Transition transition = PersistenceCheck::Transition::kNone;
+    template <class Archive>
+    void SerializeState(Archive& ar) {
+      ar(filtered, statistic, threshold, alarm, transition);
+    }
   };
 
   /// @param channel a feasible channel of a discrete design (F, M, c, Q_Gamma_O are used).
@@ -84,6 +89,19 @@ class SystemResidualEvaluator {
   /// The inputs I_j whose uncertainty reaches this residual.
   const std::vector<int>& inputs() const { return inputs_; }
   const Output& output() const { return out_; }
+
+  /// The mutable state for pipeline::SavePipelineState: the filters, the thresholds' and the
+  /// detectors' statistics (the options, the inputs I_j, F, cM, the input columns, the engine
+  /// lags and every length come from the constructor).
+  template <class Archive>
+  void SerializeState(Archive& ar) {
+    const auto ring = static_cast<long long>(glr_ring_.size());
+    ar(out_, filter_, persistence_, xi_, xi_next_, y_filters_, window_max_, response_,
+       response_before_, lag_filters_, lag_window_max_, compensated_filter_, lag_bound_, g_plus_,
+       g_minus_, glr_ring_, state::InRange(glr_head_, 0, ring - 1, "GLR ring head"),
+       state::InRange(glr_filled_, 0, ring, "GLR ring fill"), noise_sum2_,
+       state::Count(noise_count_, "GLR noise count"));
+  }
 
  private:
   double AdaptiveThreshold(const Eigen::VectorXd& O);

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "fdi/common/state_archive.hpp"
+
 namespace fdi::decision {
 
 /// Maximum of the last `window` values pushed, in O(1) amortised per push with a monotonic
@@ -27,10 +29,24 @@ class SlidingMax {
   }
   double max() const { return size_ > 0 ? ring_[head_].value : 0.0; }
 
+  /// The mutable state for pipeline::SavePipelineState (the window comes from the constructor,
+  /// and with it the ring's length).
+  template <class Archive>
+  void SerializeState(Archive& ar) {
+    const auto last = static_cast<long long>(ring_.size()) - 1;
+    ar(ring_, state::InRange(head_, 0, last, "sliding max head"),
+       state::InRange(size_, 0, last, "sliding max size"),
+       state::Count(count_, "sliding max count"));
+  }
+
  private:
   struct Entry {
     std::int64_t index;
     double value;
+    template <class Archive>
+    void SerializeState(Archive& ar) {
+      ar(index, value);
+    }
   };
   size_t Back() const { return (head_ + size_ - 1) % ring_.size(); }
 

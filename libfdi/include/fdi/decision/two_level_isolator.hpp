@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "fdi/common/state_archive.hpp"
 #include "fdi/decision/candidate_likelihood.hpp"
 #include "fdi/decision/component_signature.hpp"
 #include "fdi/decision/fdi_event.hpp"
@@ -114,6 +115,22 @@ class TwoLevelIsolator {
 
   const IsolatorOptions& options() const { return o_; }
 
+  /// The mutable state for pipeline::SavePipelineState: the likelihood test's blocks, the
+  /// pendings, every vehicle's flags, the channels' last raises, the clocks and the diagnoses
+  /// given (the vehicle count, the channels, the options and the exclusion model come from the
+  /// constructor and the setters).
+  /// @throws fdi::InvalidArgument (loading) if a pending names a channel or vehicle out of range.
+  template <class Archive>
+  void SerializeState(Archive& ar) {
+    ar(likelihood_, state::ResizableLength(system_active_), state::ResizableLength(system_level_),
+       state::ResizableLength(pending_), flags_, raised_at_, raised_at_s_, evidence_from_,
+       withheld_at_, t_s_, tau_, unobserved_s_, state::ResizableLength(given_));
+    if constexpr (Archive::is_loading::value) {
+      CheckRestoredPendings();
+      pending_.reserve(channel_vehicle_.size() + 1);
+    }
+  }
+
  private:
   struct Pending {
     double t_alarm = 0.0;  // on the evidence clock: the decision wait counts from it
@@ -130,6 +147,10 @@ class TwoLevelIsolator {
     // Since when (evidence clock) the alarm has been raised without a break (NaN: not now):
     // a sensor's residual must have been watched and quiet over that time to be excluded.
     double raised_since = NAN;
+    template <class Archive>
+    void SerializeState(Archive& ar) {
+      ar(t_alarm, evidence_from, onset_s, channel, spacing, candidates, given, raised_since);
+    }
   };
   struct VehicleFlags {
     ResidualMask active = 0;
@@ -150,6 +171,12 @@ class TwoLevelIsolator {
     double last_named = -1e300;    // the last definite diagnosis of this vehicle (evidence clock)
     bool reported = false;         // a diagnosis (either level) named this vehicle in this episode
     std::string reported_component;  // what the component-level diagnosis of it said
+    template <class Archive>
+    void SerializeState(Archive& ar) {
+      ar(active, last_rise, last_rise_s, last_blind, rise_sign, seq_active, last_seq_rise,
+         last_seq_gap, seq_sign, last_ext_mask, last_ext_change, last_change, last_mask,
+         last_weighed_block, last_named, reported, reported_component);
+    }
   };
 
   /// Flags raised at or after `since` (the window of DESIGN §6), active or not.
@@ -202,6 +229,10 @@ class TwoLevelIsolator {
                       std::vector<std::string> candidates = {}) const;
   /// Appends `e` unless the same conclusion was given within the window.
   void Emit(FdiEvent e, std::vector<FdiEvent>* events);
+  /// After a restore: every pending's channel and candidates index this isolator's channels and
+  /// vehicles, and the step's vectors have its channel count (or are empty, before a step).
+  /// @throws fdi::InvalidArgument naming the first that does not.
+  void CheckRestoredPendings() const;
 
   int vehicles_;
   std::vector<int> channel_vehicle_;
@@ -224,6 +255,10 @@ class TwoLevelIsolator {
     int vehicle;
     std::string component;
     double tau;
+    template <class Archive>
+    void SerializeState(Archive& ar) {
+      ar(vehicle, component, tau);
+    }
   };
   std::vector<Given> given_;  // system diagnoses of the last window: not repeated
 };

@@ -39,6 +39,13 @@ class ResidualBank {
   /// Stacked filter state (Σ_j q_j over the feasible channels).
   const Eigen::VectorXd& state() const { return w_; }
 
+  /// The mutable state for pipeline::SavePipelineState: the filter state w, whether it has
+  /// started, and the work vectors of the last step (the matrices come from the design).
+  template <class Archive>
+  void SerializeState(Archive& ar) {
+    ar(y_, hy_, drive_, rho_, w_, w_next_, started_);
+  }
+
  private:
   struct Block {
     bool feasible = false;
@@ -70,6 +77,12 @@ class ResidualGenerator {
               const Eigen::Ref<const Eigen::VectorXd>& O,
               const Eigen::Ref<const Eigen::VectorXd>& e);
   const Eigen::VectorXd& state() const { return bank_.state(); }
+
+  /// The mutable state for pipeline::SavePipelineState (see ResidualBank::SerializeState).
+  template <class Archive>
+  void SerializeState(Archive& ar) {
+    ar(bank_, r_);
+  }
 
  private:
   static ResidualBankDesign OneChannel(const ResidualBankDesign& design, int channel);

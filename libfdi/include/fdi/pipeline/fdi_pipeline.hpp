@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "fdi/decision/data_fault_diagnoser.hpp"
@@ -36,6 +37,13 @@ struct PipelineSnapshot {
   /// Per vehicle and component residual, |R̄| / threshold (NaN if absent or not yet valid).
   std::vector<std::array<double, residual::kComponentResidualCount>> component_ratio;
   std::vector<decision::ResidualMask> component_flags;
+
+  /// Every field (pipeline::SavePipelineState keeps the snapshot with the state).
+  template <class Archive>
+  void SerializeState(Archive& ar) {
+    ar(t_s, first_t_s, warm, desired_gap_m, spacing_m, residual, statistic, threshold, system_alarm,
+       component_ratio, component_flags);
+  }
 };
 
 /// The whole two-level FDI of one platoon (DESIGN §4–§6), one frame per tick: the geometric
@@ -53,13 +61,27 @@ class FdiPipeline {
   void Step(const MonitorFrame& frame, std::vector<decision::FdiEvent>* events);
 
   const PipelineSnapshot& snapshot() const { return snapshot_; }
-  const geometric::ResidualBankDesign& design() const { return design_; }
+  const geometric::ResidualBankDesign& design() const { return *design_; }
   int vehicles() const { return n_; }
   /// The vehicle each channel isolates (−1: infeasible channel).
   const std::vector<int>& channel_vehicle() const { return channel_vehicle_; }
   /// The name of each channel's residual (r<vehicle>; "" for an infeasible channel).
   const std::vector<std::string>& channel_name() const { return channel_name_; }
   const decision::TwoLevelIsolator& isolator() const { return isolator_; }
+  const PipelineOptions& options() const { return o_; }
+
+  /// The whole mutable state after the last frame, every member a later Step reads, for
+  /// SavePipelineState / RestorePipelineState (pipeline_state.hpp): the bank's filters, the
+  /// evaluators, the component residuals, flags and sequential tests, the isolator, the data
+  /// diagnoser, the validators, the bank's inputs, the refusals and withheld decisions, the
+  /// first frame's time and the snapshot. The options and what the constructor derives from
+  /// them (the model, the design, the channels, the thresholds) are not in it.
+  template <class Archive>
+  void SerializeState(Archive& ar) {
+    ar(bank_, evaluators_, components_, flaggers_, sequential_, system_level_, isolator_,
+       data_faults_, roadside_validators_, reported_status_, reported_roadside_, z_, O_, e_, r_,
+       v_ref_, z_refused_, o_refused_, withheld_, first_t_s_, snapshot_);
+  }
 
  private:
   // The sub-steps of Step(), in their order.
@@ -84,7 +106,8 @@ class FdiPipeline {
   PipelineOptions o_;
   int n_;
   model::MonitorModel model_;
-  geometric::ResidualBankDesign design_;
+  // Immutable once designed: copies of the pipeline share it (a restore works on a copy).
+  std::shared_ptr<const geometric::ResidualBankDesign> design_;
   geometric::ResidualBank bank_;
   std::vector<int> channel_vehicle_;
   std::vector<std::string> channel_name_;
@@ -116,12 +139,20 @@ class FdiPipeline {
       at_s = t_s;
     }
     double HeldUntil(double hold_s) const { return at_s + hold_s + (at_s - from_s); }
+    template <class Archive>
+    void SerializeState(Archive& ar) {
+      ar(from_s, at_s);
+    }
   };
   std::vector<InputRefusals> z_refused_, o_refused_;
   /// Per channel, its last run of withheld decisions: the evidence clock when it began
   /// (TwoLevelIsolator::OnSystemRaised's withheld_from) and the frame time it last held.
   struct WithheldDecisions {
     double from_evidence = NAN, at_s = -1e300;
+    template <class Archive>
+    void SerializeState(Archive& ar) {
+      ar(from_evidence, at_s);
+    }
   };
   std::vector<WithheldDecisions> withheld_;
   /// The time of the first frame with sample data (HasSampleData) [s]: the warm-up and the

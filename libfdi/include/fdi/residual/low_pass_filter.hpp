@@ -29,6 +29,12 @@ class LowPassFilter {
   bool started() const { return started_; }
   void Reset() { started_ = false, y_ = 0.0; }
 
+  /// The mutable state for pipeline::SavePipelineState (τ and α come from the constructor).
+  template <class Archive>
+  void SerializeState(Archive& ar) {
+    ar(y_, started_);
+  }
+
  private:
   double tau_ = 1.0;
   double alpha_ = 1.0;

@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <string_view>
 
+#include "fdi/common/state_archive.hpp"
+
 namespace fdi::residual {
 
 /// Why a reading was refused. kValid readings feed the residual filters; any other status
@@ -28,6 +30,13 @@ class SensorValidator {
 
   DataStatus Check(double reading);
   DataStatus status() const { return status_; }
+
+  /// The mutable state for pipeline::SavePipelineState (the range and the stuck count come
+  /// from the constructor).
+  template <class Archive>
+  void SerializeState(Archive& ar) {
+    ar(last_, state::Count(repeats_, "validator repeats"), have_last_, status_);
+  }
 
  private:
   double min_ = -1e300, max_ = 1e300;

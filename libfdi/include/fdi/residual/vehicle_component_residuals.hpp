@@ -4,6 +4,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fdi/common/state_archive.hpp"
 #include "fdi/residual/component_table.hpp"
 #include "fdi/residual/low_pass_filter.hpp"
 #include "fdi/residual/sensor_validator.hpp"
@@ -46,6 +47,11 @@ class VehicleComponentResiduals {
     bool updated = false;  ///< A valid new value this sample.
     double value = 0.0;    ///< Filtered residual (meaningful once it has been updated).
     double raw = 0.0;      ///< Unfiltered value of this sample.
+    /// What changes sample by sample (`present` comes from the constructor).
+    template <class Archive>
+    void SerializeState(Archive& ar) {
+      ar(updated, value, raw);
+    }
   };
 
   VehicleComponentResiduals(const ComponentResidualOptions& options, bool has_front, bool has_rear);
@@ -57,6 +63,21 @@ class VehicleComponentResiduals {
   const std::array<Residual, kComponentResidualCount>& residuals() const { return residuals_; }
   /// The validity of the last reading of a monitored sensor (kValid for an absent one).
   DataStatus data_status(sim::Component c) const;
+
+  /// The mutable state for pipeline::SavePipelineState (the options, which residuals the
+  /// vehicle has, the validators' ranges, the local plane and the rings' lengths come from the
+  /// constructor).
+  template <class Archive>
+  void SerializeState(Archive& ar) {
+    const auto fixes = static_cast<long long>(fix_ring_.size());
+    ar(residuals_, filters_, validators_, gps_lat_validator_, gps_lon_validator_, gps_status_,
+       v_right_ring_, v_left_ring_, accel_ring_,
+       state::InRange(ring_head_, 0, window_samples_, "increment ring head"),
+       state::InRange(ring_filled_, 0, window_samples_ + 1, "increment ring fill"), accel_integral_,
+       fix_ring_, state::InRange(fix_head_, 0, fixes - 1, "fix ring head"),
+       state::InRange(fix_filled_, 0, fixes, "fix ring fill"), v_hat_sum_,
+       state::Count(v_hat_count_, "encoder speed count"), v_hat_clean_);
+  }
 
  private:
   void StepIncrements(double omega_left, double omega_right, double gyro, double accel,
@@ -82,6 +103,10 @@ class VehicleComponentResiduals {
   // previous fix.
   struct Fix {
     double east, north, t;
+    template <class Archive>
+    void SerializeState(Archive& ar) {
+      ar(east, north, t);
+    }
   };
   std::vector<Fix> fix_ring_;
   int fix_head_ = 0, fix_filled_ = 0;
