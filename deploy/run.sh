@@ -5,6 +5,9 @@
 #   deploy/run.sh [SCENARIO] [--time-scale X] [--duration S] [--profile NAME] [--domain N]
 #                 [--db FILE] [--build-dir DIR] [--lab] [--http-port P | --no-web] ...
 #       every process on this machine (--lab: each on an emulated host of its own)
+#   deploy/run.sh --motorway FILE [--time-scale X] [--db FILE] [--http-port P | --no-web] ...
+#       a road of roadside units (deploy/motorways/*.yaml): one rsu_monitor per RSU, each
+#       platoon handed from one to the next (deploy/launch_motorway.sh --help, docs/MOTORWAY.md)
 #   deploy/run.sh --site FILE --host NAME [--epoch UNIX_MS] [--db FILE] ...
 #       one machine of a site inventory (deploy/sites/*.yaml): exactly that host's roles, with
 #       the profile generated for it; run it on every host with the same --epoch (clocks in sync)
@@ -16,4 +19,7 @@ case ${1:-} in
   -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; echo
     exec "$(dirname "$0")/launch_platoon.sh" --help ;;
 esac
+for a in "$@"; do
+  if [ "$a" = --motorway ]; then exec "$(dirname "$0")/launch_motorway.sh" "$@"; fi
+done
 exec "$(dirname "$0")/launch_platoon.sh" "$@"

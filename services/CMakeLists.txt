@@ -81,9 +81,11 @@ add_library(fdi_rsu_monitor_lib STATIC
   rsu_monitor/roadside_source.cpp
   rsu_monitor/silence_cause.cpp
   rsu_monitor/vehicle_liveness.cpp
-  rsu_monitor/clock_watch.cpp)
+  rsu_monitor/clock_watch.cpp
+  rsu_monitor/handover_coordinator.cpp
+  rsu_monitor/handover_state.cpp)
 target_include_directories(fdi_rsu_monitor_lib PUBLIC rsu_monitor)
-target_link_libraries(fdi_rsu_monitor_lib PUBLIC fdi::services_common PRIVATE yaml-cpp fdi_warnings)
+target_link_libraries(fdi_rsu_monitor_lib PUBLIC fdi::services_common fdi_motorway_lib PRIVATE yaml-cpp fdi_warnings)
 fdi_add_service(rsu_monitor rsu_monitor/main.cpp rsu_monitor/rsu_monitor_app.cpp)
 target_link_libraries(rsu_monitor PRIVATE fdi_rsu_monitor_lib)
 # The console's store and JSON form are a library so that tests can use them.
@@ -138,11 +140,12 @@ else()
 endif()
 # The motorway file (deploy/motorways/*.yaml): a road, its roadside units and the platoons that
 # drive it; checks it and plans who monitors each platoon when (services/motorway/README.md).
-add_library(fdi_motorway_lib STATIC motorway/motorway_file.cpp motorway/motorway_plan.cpp)
+add_library(fdi_motorway_lib STATIC motorway/motorway_file.cpp motorway/motorway_plan.cpp
+  motorway/radio_range.cpp)
 target_include_directories(fdi_motorway_lib PUBLIC motorway)
 target_link_libraries(fdi_motorway_lib PUBLIC fdi::fdi PRIVATE yaml-cpp fdi_warnings)
 add_executable(fdi_motorway motorway/main.cpp)
-target_link_libraries(fdi_motorway PRIVATE fdi_motorway_lib CLI11::CLI11
+target_link_libraries(fdi_motorway PRIVATE fdi_motorway_lib CLI11::CLI11 yaml-cpp
                                            nlohmann_json::nlohmann_json fdi_warnings)
 set_target_properties(fdi_motorway PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 

@@ -157,6 +157,13 @@ const std::vector<AlarmChangeColumn> kColumns = {
        s.bind(i, JoinCandidates(a.candidates()));
      },
      [](const Column& c, StoredChange* o) { o->alarm.candidates(SplitCandidates(c.getString())); }},
+    // Added later: a motorway's RSU that published the change, and a handover's former RSU.
+    {"rsu", "TEXT NOT NULL", "''",
+     [](Statement& s, int i, const msg::Alarm& a, std::int64_t) { s.bind(i, a.rsu()); },
+     [](const Column& c, StoredChange* o) { o->alarm.rsu(c.getString()); }},
+    {"from_rsu", "TEXT NOT NULL", "''",
+     [](Statement& s, int i, const msg::Alarm& a, std::int64_t) { s.bind(i, a.from_rsu()); },
+     [](const Column& c, StoredChange* o) { o->alarm.from_rsu(c.getString()); }},
 };
 
 // "name type[ DEFAULT d]", as CREATE TABLE and ALTER TABLE ADD COLUMN take it.

@@ -55,6 +55,7 @@ std::string AlarmEntryJson(const BoardEntry& e) {
   j["changed_unix_ms"] = e.latest.received_unix_ms;
   j["seq"] = a.seq();
   j["monitor_run"] = a.monitor_run();
+  if (!a.rsu().empty()) j["rsu"] = a.rsu();
   j["row"] = e.latest.row;
   return Dump(j);
 }
@@ -131,6 +132,8 @@ std::string StatusPointJson(const msg::FleetStatus& s, std::int64_t received_uni
                           {"started_unix_ms", s.monitor_started_unix_ms()},
                           {"first_frame_t_s", Number(s.first_frame_t_s())},
                           {"warmed_up", s.warmed_up()}};
+  // A motorway's: the RSU responsible now ("" for a monitor of no motorway).
+  j["rsu"] = s.rsu();
   j["received_unix_ms"] = received_unix_ms;
   return Dump(j);
 }
@@ -160,6 +163,7 @@ std::string PlatoonSummaryJson(const msg::FleetStatus& s) {
   j["monitor_run"] = s.monitor_run();
   j["run_ended"] = s.run_ended();
   j["warmed_up"] = s.warmed_up();
+  j["rsu"] = s.rsu();
   j["vehicles"] = s.vehicles().size();
   j["states"] = std::move(states);
   j["worst_ratio"] = worst >= 0 ? PlotNumber(worst) : Json(nullptr);
@@ -183,6 +187,12 @@ std::string ChangeJsonLine(const StoredChange& c) {
   j["seq"] = a.seq();
   j["monitor_run"] = a.monitor_run();
   j["platoon"] = a.platoon_id();
+  // A motorway's: who published it; a handover's "from" and "to".
+  if (!a.rsu().empty()) j["rsu"] = a.rsu();
+  if (a.event() == msg::EVENT_HANDOVER) {
+    j["from"] = a.from_rsu();
+    j["to"] = a.rsu();
+  }
   j["id"] = c.row;
   j["received_unix_ms"] = c.received_unix_ms;
   j["acknowledged"] = c.acknowledged;

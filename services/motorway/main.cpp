@@ -1,13 +1,18 @@
 // fdi_motorway: reads a motorway file (deploy/motorways/*.yaml): checks it and prints, per
 // platoon, which RSU hears it and which is responsible for it, its handovers and its coverage
 // gaps. See README.md.
+#include <yaml-cpp/yaml.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "fdi/common/exit_status.hpp"
+#include "fdi/io/file_error.hpp"
 #include "motorway_file.hpp"
 #include "motorway_plan.hpp"
 
@@ -86,6 +91,39 @@ int Plan(const std::string& file, bool json, double step_s) {
   return fdi::kExitOk;
 }
 
+// Per platoon, its scenario with the motorway's faults instead of its own and the motorway's
+// duration (what its agents run), as DIR/platoon_P.yaml; one line per platoon and RSU for
+// launchers: "platoon P VEHICLES FILE" and "rsu NAME HOST".
+int Scenarios(const std::string& file, const std::string& out_dir) {
+  const Motorway m = fdi::motorway::LoadMotorway(file);
+  std::filesystem::create_directories(out_dir);
+  for (const auto& p : m.platoons) {
+    YAML::Node scenario = YAML::LoadFile(p.scenario);
+    scenario["duration_s"] = m.duration_s;
+    YAML::Node faults(YAML::NodeType::Sequence);
+    for (const auto& f : m.faults) {
+      if (f.platoon != p.platoon) continue;
+      YAML::Node n;
+      n["vehicle"] = f.vehicle;
+      n["component"] = f.component;
+      n["kind"] = f.kind;
+      if (f.value) n["value"] = *f.value;
+      n["start_s"] = f.start_s;
+      faults.push_back(n);
+    }
+    scenario["faults"] = faults;
+    const std::string path = out_dir + "/platoon_" + std::to_string(p.platoon) + ".yaml";
+    std::ofstream out(path);
+    out << "# " << p.scenario << " on motorway " << m.name << " (" << file
+        << "): its faults are the motorway's\n"
+        << YAML::Dump(scenario) << "\n";
+    if (!out) throw fdi::io::FileError(path, 0, "", "cannot be written");
+    std::cout << "platoon " << p.platoon << " " << p.vehicles << " " << path << "\n";
+  }
+  for (const auto& r : m.rsus) std::cout << "rsu " << r.name << " " << r.host << "\n";
+  return fdi::kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -115,6 +153,17 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   plan->callback(
       [&] { rc = fdi::RunReportingErrors([&] { return Plan(file, json, step_s); }, report); });
+
+  std::string out_dir;
+  CLI::App* scenarios = app.add_subcommand(
+      "scenarios",
+      "write each platoon's scenario with the motorway's faults (instead of its own) and\n"
+      "duration, DIR/platoon_P.yaml, and print for launchers one line per platoon\n"
+      "(platoon P VEHICLES FILE) and per RSU (rsu NAME HOST)");
+  scenarios->add_option("file", file, "motorway file")->required();
+  scenarios->add_option("--out", out_dir, "folder of the scenarios")->required();
+  scenarios->callback(
+      [&] { rc = fdi::RunReportingErrors([&] { return Scenarios(file, out_dir); }, report); });
 
   try {
     app.parse(argc, argv);

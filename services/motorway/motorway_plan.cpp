@@ -5,16 +5,13 @@
 #include <map>
 
 #include "fdi/common/error.hpp"
+#include "radio_range.hpp"
 
 namespace fdi::motorway {
 namespace {
 
-// Whether `rsu` hears every vehicle of `p` at t_s.
 bool Hears(const Rsu& rsu, const MotorwayPlatoon& p, double t_s) {
-  for (int i = 0; i < p.vehicles; ++i) {
-    if (std::abs(p.PositionAt(i, t_s) - rsu.position_m) > rsu.range_m) return false;
-  }
-  return true;
+  return RadioRange(p, rsu).ReachesAll(t_s);
 }
 
 PlatoonPlan PlanOne(const Motorway& m, const MotorwayPlatoon& p, double step_s) {

@@ -47,7 +47,30 @@ void AlarmPublisher::PublishDeferred(const std::function<bool(int)>& absent,
 
 void AlarmPublisher::PublishCommunication(const decision::FdiEvent& e) { Publish(e, 0); }
 
-void AlarmPublisher::Publish(const decision::FdiEvent& e, std::int64_t source_stamp_ns) {
+void AlarmPublisher::PublishHandover(const std::string& from_rsu, double t_s,
+                                     const std::string& message) {
+  decision::FdiEvent e;
+  e.t_s = t_s;
+  e.type = decision::EventType::kHandover;
+  e.level = decision::EventLevel::kCommunication;
+  e.reason = "handover";
+  e.message = message;
+  Publish(e, 0, from_rsu);
+}
+
+void AlarmPublisher::ImportState(State state, std::string monitor_run) {
+  seq_ = std::move(state.seq);
+  active_ = std::move(state.active);
+  deferred_ = std::move(state.deferred);
+  run_ = std::move(monitor_run);
+}
+
+void AlarmPublisher::Restart(std::string monitor_run) {
+  ImportState({}, std::move(monitor_run));
+}
+
+void AlarmPublisher::Publish(const decision::FdiEvent& e, std::int64_t source_stamp_ns,
+                             const std::string& from_rsu) {
   const std::string id = AlarmIdOf(platoon_, e);
   if (decision::IsDiagnosis(e.type)) {
     // Latched: nothing clears it.
@@ -61,6 +84,8 @@ void AlarmPublisher::Publish(const decision::FdiEvent& e, std::int64_t source_st
   alarm_.monitor_run(run_);
   alarm_.seq(++seq_[id]);
   alarm_.source_stamp_ns(source_stamp_ns);
+  alarm_.rsu(rsu_);
+  alarm_.from_rsu(from_rsu);
   sink_(alarm_);
   ++published_;
   spdlog::info("alarm {} #{} {} {}: {}", id, alarm_.seq(), EventName(alarm_.event()),

@@ -41,6 +41,26 @@ class AlarmPublisher {
   /// A communication change (VehicleLiveness): always published.
   void PublishCommunication(const decision::FdiEvent& e);
 
+  /// A motorway's handover (docs/MOTORWAY.md) records itself: the platoon's monitoring moved
+  /// from `from_rsu` to this RSU at t_s (EventType::kHandover, alarm id p<P>/handover).
+  void PublishHandover(const std::string& from_rsu, double t_s, const std::string& message);
+
+  /// What the next RSU of a motorway continues: each alarm's numbering, the active alarms and
+  /// the deferred diagnoses.
+  struct State {
+    std::map<std::string, std::uint64_t> seq;
+    std::set<std::string> active;
+    std::vector<decision::FdiEvent> deferred;
+  };
+  State ExportState() const { return {seq_, active_, deferred_}; }
+  /// Continues `monitor_run` from `state` (a handover adopted).
+  void ImportState(State state, std::string monitor_run);
+  /// A new monitoring run of the platoon from nothing (a claim): no alarm active.
+  void Restart(std::string monitor_run);
+  /// The roadside unit that publishes (Alarm.rsu; "" for a monitor of no motorway).
+  void SetRsu(std::string rsu) { rsu_ = std::move(rsu); }
+  const std::set<std::string>& active_ids() const { return active_; }
+
   /// Whether `alarm_id` is raised and published, not yet cleared.
   bool active(const std::string& alarm_id) const { return active_.count(alarm_id) != 0; }
   std::uint64_t published() const { return published_; }
@@ -48,10 +68,12 @@ class AlarmPublisher {
   const std::string& monitor_run() const { return run_; }
 
  private:
-  void Publish(const decision::FdiEvent& e, std::int64_t source_stamp_ns);
+  void Publish(const decision::FdiEvent& e, std::int64_t source_stamp_ns,
+               const std::string& from_rsu = "");
 
   int platoon_;
   std::string run_;
+  std::string rsu_;
   Sink sink_;
   std::map<std::string, std::uint64_t> seq_;
   std::set<std::string> active_;

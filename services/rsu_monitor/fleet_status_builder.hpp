@@ -35,6 +35,11 @@ class FleetStatusBuilder {
   /// offset and uncertainty, and each answering agent's (VehicleStatus.host_clock_offset_ms …,
   /// NaN and stratum −1 for a vehicle that did not answer).
   void SetClocks(const ClockView& clocks);
+  /// The monitoring run the statuses name from now on (a motorway's handover continues the
+  /// sender's, a claim starts one).
+  void SetRun(const std::string& monitor_run) { status_.monitor_run(monitor_run); }
+  /// The roadside unit responsible (FleetStatus.rsu).
+  void SetRsu(const std::string& rsu) { status_.rsu(rsu); }
 
  private:
   const pipeline::FdiPipeline& pipeline_;

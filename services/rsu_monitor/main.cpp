@@ -27,6 +27,20 @@ int main(int argc, char** argv) {
   for (const char* one : {"--scenario", "--platoon", "--seed", "--vehicles", "--duration"}) {
     fleet->excludes(one);
   }
+  // Or one RSU of a motorway: every platoon of its file, while it is responsible for it.
+  std::string motorway_file, rsu_name;
+  auto* motorway = app.add_option(
+      "--motorway", motorway_file,
+      "one roadside unit of this motorway (deploy/motorways/*.yaml, docs/MOTORWAY.md): every "
+      "platoon of the file, published while this RSU is the one responsible for it, handed over "
+      "to the next with its state (needs --rsu; instead of --scenario and --fleet)");
+  auto* rsu = app.add_option("--rsu", rsu_name, "with --motorway: the RSU this monitor is");
+  motorway->needs(rsu);
+  rsu->needs(motorway);
+  motorway->excludes(fleet);
+  for (const char* one : {"--scenario", "--platoon", "--seed", "--vehicles", "--duration"}) {
+    motorway->excludes(one);
+  }
   app.add_option("--frame-wait", config.options.frame_wait_s,
                  "least wall-clock wait for the rest of a frame [s] (default 0.1)")
       ->check(fdi::cli::PositiveSeconds());
@@ -52,6 +66,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"truth", "scan"}))
       ->excludes("--replay");
   app.get_option("--replay")->excludes(fleet);
+  app.get_option("--replay")->excludes(motorway);
   app.add_flag("--forever", run_forever, "keep running after the last tick of the scenario");
   app.add_option("--network-window", config.options.network_window_s,
                  "wall-clock window of each vehicle's loss and latency in FleetStatus [s] "
@@ -71,8 +86,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
-  if (fleet_file.empty() && config.run.scenario.empty()) {
-    std::fprintf(stderr, "rsu_monitor: --scenario or --fleet is required (--help)\n");
+  if (fleet_file.empty() && config.run.scenario.empty() && motorway_file.empty()) {
+    std::fprintf(stderr, "rsu_monitor: --scenario, --fleet or --motorway is required (--help)\n");
     return kExitBadInput;
   }
   config.options.exit_at_end = !run_forever;
@@ -82,6 +97,7 @@ int main(int argc, char** argv) {
   InstallShutdownHandlers();
   return RunLogged([&] {
     if (!fleet_file.empty()) config.fleet = LoadFleetFile(fleet_file);
+    if (!motorway_file.empty()) config.motorway = MotorwaySelection{motorway_file, rsu_name, true};
     RsuMonitorApp monitor(config);
     return monitor.Run();
   });

@@ -19,6 +19,8 @@ struct MonitorCounters {
   std::uint64_t suppressed_events = 0;  ///< Events of a silent vehicle not published.
   std::uint64_t bridged_samples = 0;    ///< Missing samples bridged by GapBridge.
   std::uint64_t alarms_published = 0;
+  /// Pieces of a vehicle its RSU's radio does not reach (a motorway's emulated range).
+  std::uint64_t out_of_range = 0;
 };
 
 }  // namespace fdi::services

@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "fdi/common/error.hpp"
+#include "fdi/pipeline/pipeline_state.hpp"
+#include "fdi/services/alarm_id.hpp"
 #include "fdi/services/conversions.hpp"
 #include "fdi/services/steady_seconds.hpp"
 #include "fdi/services/topics.hpp"
@@ -47,7 +49,8 @@ PlatoonMonitor::PlatoonMonitor(const PlatoonMonitorOptions& o, const RunSelectio
   }
   n_ = scenario_.sim.platoon.vehicles();
   period_s_ = scenario_.sim.period_s;
-  pipeline_ = std::make_unique<pipeline::FdiPipeline>(pipeline::OptionsFor(scenario_, o.detector));
+  pipeline_options_ = pipeline::OptionsFor(scenario_, o.detector);
+  pipeline_ = std::make_unique<pipeline::FdiPipeline>(pipeline_options_);
   roadside_ = std::make_unique<RoadsideSource>(scenario_, o.replay, o.roadside_scan);
   if (!(o.max_frame_wait_s >= o.frame_wait_s)) {
     throw InvalidArgument("--max-frame-wait must be ≥ --frame-wait");
@@ -132,6 +135,10 @@ void PlatoonMonitor::OnSample(const msg::SensorSample& m, const SampleInfo& info
     if (liveness_->ForeignWriter(static_cast<int>(id), now)) log_first();
   };
   const std::int64_t id = m.vehicle_id();
+  if (range_ && !range_->Reaches(static_cast<int>(id), static_cast<double>(m.tick()) * period_s_)) {
+    ++counters_.out_of_range;
+    return;
+  }
   if (id >= n_) {
     ++counters_.unknown;
     if (liveness_->UnknownVehicle(id, &changes_)) {
@@ -219,6 +226,10 @@ void PlatoonMonitor::OnTruth(const msg::VehicleTruth& t, const SampleInfo& info,
   if (roadside_->piece() != RoadsidePiece::kVehicleTruth) return;
   const std::int64_t id = t.vehicle_id();
   if (id >= n_ || t.tick() < 0 || t.tick() >= ticks_ + kTickSlack) return;
+  if (range_ && !range_->Reaches(static_cast<int>(id), static_cast<double>(t.tick()) * period_s_)) {
+    ++counters_.out_of_range;
+    return;
+  }
   // Another vehicle's writer, a second one, one ahead of the schedule: its samples are
   // reported by OnSample; only the disqualification is said here.
   PieceGate& gate = truth_gate_[static_cast<std::size_t>(id)];
@@ -238,6 +249,10 @@ void PlatoonMonitor::OnScan(const msg::RoadsideScan& m, const SampleInfo& info,
   if (roadside_->piece() != RoadsidePiece::kScan) return;
   const auto spacings = static_cast<std::size_t>(n_ - 1);
   if (m.tick() < 0 || m.tick() >= ticks_ + kTickSlack) return;
+  if (range_ && !range_->ReachesAll(static_cast<double>(m.tick()) * period_s_)) {
+    ++counters_.out_of_range;
+    return;
+  }
   const PieceGate::Verdict verdict =
       scan_gate_->Admit(info.publication_handle, m.tick(), now_unix_ms_, now);
   if (verdict == PieceGate::Verdict::kDisqualified) {
@@ -262,7 +277,7 @@ void PlatoonMonitor::PublishCommunication() {
   const double t = static_cast<double>(std::max<std::int64_t>(last_processed_tick_, 0)) * period_s_;
   for (decision::FdiEvent& e : changes_) {
     e.t_s = t;
-    publisher_->PublishCommunication(e);
+    if (publishing_) publisher_->PublishCommunication(e);
   }
   changes_.clear();
 }
@@ -289,24 +304,38 @@ void PlatoonMonitor::ProcessFrame(const PendingFrame& p, Clock::time_point now) 
       Log(spdlog::level::info, "frame {} assembled without vehicle(s){}", p.tick, p.MissingList());
     }
   }
-  events_.clear();
-  try {
-    pipeline_->Step(frame_, &events_);
-  } catch (const std::exception& e) {
-    Log(spdlog::level::err, "pipeline refused frame {}: {}", p.tick, e.what());
-    return;
-  }
-  last_processed_tick_ = p.tick;
   // A vehicle silent, or missing from this frame beyond what the bridge holds (its sample, or
   // in simulation its truth), has absent data: the alarms beside it are suppressed.
-  auto absent = [&](int v) {
-    if (v < 0 || v >= n_) return false;
-    return liveness_->stale(v) || bridge_->absent(v);
-  };
-  for (const decision::FdiEvent& e : events_) {
-    publisher_->PublishEvent(e, absent, p.newest_stamp_ns);
+  ready_.absent.resize(static_cast<std::size_t>(n_));
+  for (int v = 0; v < n_; ++v) {
+    ready_.absent[static_cast<std::size_t>(v)] = liveness_->stale(v) || bridge_->absent(v);
   }
-  publisher_->PublishDeferred(absent, p.newest_stamp_ns);
+  ready_.newest_stamp_ns = p.newest_stamp_ns;
+  std::swap(ready_.frame, frame_);
+  if (publishing_) {
+    StepPipeline(ready_);
+  } else {
+    kept_.push_back(ready_);
+    const auto keep = static_cast<std::size_t>(std::ceil(kKeptFramesS / period_s_));
+    while (kept_.size() > keep) kept_.pop_front();
+  }
+  std::swap(ready_.frame, frame_);
+}
+
+void PlatoonMonitor::StepPipeline(const ReadyFrame& f) {
+  events_.clear();
+  try {
+    pipeline_->Step(f.frame, &events_);
+  } catch (const std::exception& e) {
+    Log(spdlog::level::err, "pipeline refused frame {}: {}", f.frame.tick, e.what());
+    return;
+  }
+  last_processed_tick_ = f.frame.tick;
+  auto absent = [&](int v) { return v >= 0 && v < n_ && f.absent[static_cast<std::size_t>(v)]; };
+  for (const decision::FdiEvent& e : events_) {
+    publisher_->PublishEvent(e, absent, f.newest_stamp_ns);
+  }
+  publisher_->PublishDeferred(absent, f.newest_stamp_ns);
 }
 
 bool PlatoonMonitor::LastTicksLost() const {
@@ -322,6 +351,11 @@ bool PlatoonMonitor::LastTicksLost() const {
 void PlatoonMonitor::Step(Clock::time_point now) {
   liveness_->Check(now, &changes_);
   PublishCommunication();
+  if (!HearsAll()) {
+    hearing_since_t_s_ = std::nan("");
+  } else if (std::isnan(hearing_since_t_s_)) {
+    hearing_since_t_s_ = static_cast<double>(liveness_->max_tick_seen()) * period_s_;
+  }
   if (exit_at_end_ && !end_lost_ && assembler_->last_released() < ticks_ - 1) {
     if (!LastTicksLost()) {
       all_silent_since_.reset();
@@ -329,7 +363,7 @@ void PlatoonMonitor::Step(Clock::time_point now) {
       all_silent_since_ = now;
     } else if (now - *all_silent_since_ >= SteadySeconds(kEndGraceS)) {
       end_lost_ = true;
-      Log(spdlog::level::warn,
+      Log(publishing_ ? spdlog::level::warn : spdlog::level::info,
           "ticks {}..{} of the run never arrived: its last tick was due more than {:.0f} s ago "
           "and every vehicle has been silent since; the run ends without them",
           assembler_->last_released() + 1, ticks_ - 1, kEndGraceS);
@@ -372,13 +406,21 @@ void PlatoonMonitor::PublishStatus(Clock::time_point now, const MonitorMatches& 
                                    bool run_ended) {
   UpdateCounts(now, matches);
   // Before the first frame there is no status, but the metrics (DDS matches above all: is
-  // anyone heard?) are kept current.
-  if (last_processed_tick_ < 0) return;
+  // anyone heard?) are kept current. An RSU not responsible for the platoon publishes none.
+  if (last_processed_tick_ < 0 || !publishing_) return;
   msg::FleetStatus& s = status_->Build(
       last_processed_tick_, [&](int v) { return liveness_->stale(v); }, counters_, links_,
       network_->Frames(now), network_->window_s());
   s.run_ended(run_ended);
   sinks_.status(s);
+  last_status_unix_ns_ = clock_ != nullptr && clock_->synced() ? clock_->NowNs() : RealtimeNs();
+  if (handover_status_unix_ns_ != 0) {
+    Log(spdlog::level::info,
+        "monitoring gap at the handover from {}: {:.1f} ms between its last status and this "
+        "RSU's first (platoon clock)",
+        handover_from_, 1e-6 * static_cast<double>(last_status_unix_ns_ - handover_status_unix_ns_));
+    handover_status_unix_ns_ = 0;
+  }
 }
 
 void PlatoonMonitor::UpdateCounts(Clock::time_point now, const MonitorMatches& matches) {
@@ -435,6 +477,121 @@ void PlatoonMonitor::LogSummary(double cpu_s, std::uint64_t samples) const {
       "clocks: the monitor's host {:+.3f} ms (±{:.3f}) off the platoon clock;{} clock faults {}",
       1e-6 * clocks_.host_offset_ns, 1e-6 * clocks_.uncertainty_ns,
       hosts.empty() ? std::string(" no agent answered;") : hosts, clock_faults_);
+}
+
+void PlatoonMonitor::JoinMotorway(const std::string& rsu,
+                                  std::optional<motorway::RadioRange> range) {
+  rsu_ = rsu;
+  range_ = std::move(range);
+  publishing_ = false;
+  publisher_->SetRsu(rsu);
+  status_->SetRsu(rsu);
+}
+
+bool PlatoonMonitor::HearsAll() const {
+  for (int v = 0; v < n_; ++v) {
+    if (!liveness_->heard(v) || liveness_->stale(v)) return false;
+  }
+  return true;
+}
+
+std::size_t PlatoonMonitor::RunKeptFrames() {
+  std::size_t run = 0;
+  ReadyFrame missing;
+  for (const ReadyFrame& f : kept_) {
+    if (f.frame.tick <= last_processed_tick_) continue;
+    // The ticks no frame was kept of (a coverage gap since the state's tick): nothing arrived.
+    for (std::int64_t k = last_processed_tick_ + 1; last_processed_tick_ >= 0 && k < f.frame.tick;
+         ++k) {
+      PendingFrame nothing;
+      nothing.tick = k;
+      nothing.samples.resize(static_cast<std::size_t>(n_));
+      nothing.have.assign(static_cast<std::size_t>(n_), 0);
+      nothing.position_m.assign(static_cast<std::size_t>(n_), std::nan(""));
+      nothing.have_truth.assign(static_cast<std::size_t>(n_), 0);
+      nothing.nothing_arrived = true;
+      FillSamples(nothing, period_s_, &missing.frame);
+      missing.frame.roadside_gap_m.assign(static_cast<std::size_t>(n_ - 1), std::nan(""));
+      missing.absent.assign(static_cast<std::size_t>(n_), 1);
+      StepPipeline(missing);
+      ++run;
+    }
+    StepPipeline(f);
+    ++run;
+  }
+  kept_.clear();
+  return run;
+}
+
+void PlatoonMonitor::Claim(const std::string& monitor_run) {
+  *pipeline_ = pipeline::FdiPipeline(pipeline_options_);
+  publisher_->Restart(monitor_run);
+  status_->SetRun(monitor_run);
+  last_processed_tick_ = -1;
+  publishing_ = true;
+  const std::size_t run = RunKeptFrames();
+  Log(spdlog::level::info,
+      "{} is responsible for the platoon: monitoring run {} from its {} kept frame(s) on "
+      "(warm-up from the first)",
+      rsu_, monitor_run, run);
+}
+
+PlatoonHandoverState PlatoonMonitor::HandOver() {
+  PlatoonHandoverState s;
+  s.tick = last_processed_tick_;
+  s.vehicles = n_;
+  s.pipeline = pipeline::SavePipelineState(*pipeline_);
+  s.alarms = publisher_->ExportState();
+  publishing_ = false;
+  return s;
+}
+
+void PlatoonMonitor::Resume() {
+  publishing_ = true;
+  const std::size_t run = RunKeptFrames();
+  Log(spdlog::level::warn,
+      "the handover of the platoon was not taken up: {} continues its monitoring ({} kept "
+      "frame(s) run)",
+      rsu_, run);
+}
+
+void PlatoonMonitor::Yield() {
+  publishing_ = false;
+  Log(spdlog::level::warn, "another RSU is responsible for the platoon: {} stops publishing", rsu_);
+}
+
+void PlatoonMonitor::Adopt(const PlatoonHandoverState& state, const std::string& monitor_run,
+                           const std::string& from_rsu, std::int64_t sender_last_status_unix_ns) {
+  if (state.vehicles != n_) {
+    throw InvalidArgument("a handover state of " + std::to_string(state.vehicles) +
+                          " vehicles for a platoon of " + std::to_string(n_));
+  }
+  pipeline::RestorePipelineState(state.pipeline, pipeline_.get());
+  publisher_->ImportState(state.alarms, monitor_run);
+  status_->SetRun(monitor_run);
+  last_processed_tick_ = state.tick;
+  publishing_ = true;
+  const double t_s = static_cast<double>(state.tick + 1) * period_s_;
+  const std::int64_t first_kept = kept_.empty() ? -1 : kept_.front().frame.tick;
+  const std::size_t run = RunKeptFrames();
+  publisher_->PublishHandover(
+      from_rsu, t_s,
+      fmt::format("monitoring handed over from {} to {} after frame {} (t = {:.2f} s): its state "
+                  "of {} bytes restored, {} frame(s) run since (kept from tick {})",
+                  from_rsu, rsu_, state.tick, static_cast<double>(state.tick) * period_s_,
+                  state.pipeline.size(), run, first_kept));
+  // A coverage gap before: the vehicles lost under the former RSU are heard here.
+  for (int v = 0; v < n_; ++v) {
+    decision::FdiEvent e = decision::CommunicationChange(
+        static_cast<double>(std::max<std::int64_t>(last_processed_tick_, 0)) * period_s_,
+        decision::EventType::kCommunicationRestored, v,
+        "vehicle " + std::to_string(v) + " heard again, by " + rsu_ + " (after a coverage gap)");
+    if (!liveness_->stale(v) && publisher_->active(AlarmIdOf(platoon_, e))) {
+      publisher_->PublishCommunication(e);
+    }
+  }
+  handover_status_unix_ns_ = sender_last_status_unix_ns;
+  handover_from_ = from_rsu;
 }
 
 }  // namespace fdi::services

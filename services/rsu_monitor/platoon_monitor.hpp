@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <functional>
 #include <memory>
@@ -25,9 +26,11 @@
 #include "fleet_status_builder.hpp"
 #include "frame_assembler.hpp"
 #include "gap_bridge.hpp"
+#include "handover_state.hpp"
 #include "monitor_counters.hpp"
 #include "monitor_metrics.hpp"
 #include "network_stats.hpp"
+#include "radio_range.hpp"
 #include "roadside_source.hpp"
 #include "vehicle_liveness.hpp"
 
@@ -81,6 +84,7 @@ class PlatoonMonitor {
   int platoon() const { return platoon_; }
   int vehicles() const { return n_; }
   std::int64_t ticks() const { return ticks_; }
+  double period_s() const { return period_s_; }
   decision::DetectorKind detector() const { return detector_; }
   RoadsidePiece roadside() const { return roadside_->piece(); }
   const MonitorCounters& counters() const { return counters_; }
@@ -124,7 +128,55 @@ class PlatoonMonitor {
   /// process's CPU time, over `samples` (all its platoons') for the CPU per sample.
   void LogSummary(double cpu_s, std::uint64_t samples) const;
 
+  // A motorway (docs/MOTORWAY.md): several RSUs hear the platoon in turn; the one responsible
+  // publishes its alarms and status (HandoverCoordinator decides, RsuMonitorApp carries it out).
+
+  /// This monitor is RSU `rsu` of a motorway: it publishes nothing until it claims the platoon
+  /// or adopts a handover, and keeps the frames it assembles meanwhile (the last
+  /// kKeptFramesS) to run them then. With `range`, a vehicle's pieces are used only while the
+  /// RSU's radio reaches it (counted out_of_range otherwise): the radio range emulated where no
+  /// emulated radio is (one machine).
+  void JoinMotorway(const std::string& rsu, std::optional<motorway::RadioRange> range);
+  static constexpr double kKeptFramesS = 10.0;
+  /// It publishes the platoon's alarms and status (always, but on a motorway).
+  bool publishing() const { return publishing_; }
+  /// Every vehicle of the platoon heard and none silent, and since when (the platoon time of
+  /// the newest tick heard when it began; NaN while not).
+  bool HearsAll() const;
+  double hearing_since_t_s() const { return hearing_since_t_s_; }
+  std::int64_t last_processed_tick() const { return last_processed_tick_; }
+  const std::string& monitor_run() const { return publisher_->monitor_run(); }
+  /// When it last published the platoon's status (platoon clock, Unix ns; 0: never).
+  std::int64_t last_status_unix_ns() const { return last_status_unix_ns_; }
+  /// Takes the platoon on as a new monitoring run `monitor_run`: a fresh pipeline, warmed up
+  /// on the frames kept, no alarm active.
+  void Claim(const std::string& monitor_run);
+  /// Stops publishing and gives its state after its last frame (the frames after it are kept:
+  /// Resume).
+  PlatoonHandoverState HandOver();
+  /// Takes a handover back (not taken up): runs the frames kept since and publishes again.
+  void Resume();
+  /// Stops publishing (another RSU holds the platoon).
+  void Yield();
+  /// Continues `from_rsu`'s monitoring run `monitor_run` from its state: restores it, runs the
+  /// frames kept after its tick (the ticks before the first of them as frames of which nothing
+  /// arrived), records the handover, and clears the communication alarms of the vehicles it
+  /// hears. @throws fdi::InvalidArgument for a state of another platoon or pipeline.
+  void Adopt(const PlatoonHandoverState& state, const std::string& monitor_run,
+             const std::string& from_rsu, std::int64_t sender_last_status_unix_ns);
+
  private:
+  /// A frame ready for the pipeline, with which of its vehicles were absent.
+  struct ReadyFrame {
+    pipeline::MonitorFrame frame;
+    std::int64_t newest_stamp_ns = 0;
+    std::vector<char> absent;
+  };
+  /// Steps the pipeline on `f` and publishes what it says.
+  void StepPipeline(const ReadyFrame& f);
+  /// Runs the kept frames after last_processed_tick_ (filling missing ticks); returns how many.
+  std::size_t RunKeptFrames();
+
   /// Publishes communication changes, stamped with the time of the last frame processed.
   void PublishCommunication();
   void ProcessFrame(const PendingFrame& p, Clock::time_point now);
@@ -180,6 +232,17 @@ class PlatoonMonitor {
   double logged_frame_wait_s_ = 0.0;
   std::vector<decision::FdiEvent> events_, changes_;
   pipeline::MonitorFrame frame_;
+  ReadyFrame ready_;
+  // A motorway's.
+  pipeline::PipelineOptions pipeline_options_;
+  std::optional<motorway::RadioRange> range_;
+  std::string rsu_;
+  bool publishing_ = true;
+  std::deque<ReadyFrame> kept_;
+  double hearing_since_t_s_ = std::nan("");
+  std::int64_t last_status_unix_ns_ = 0;
+  std::int64_t handover_status_unix_ns_ = 0;  // the sender's last status, until ours
+  std::string handover_from_;
   PendingFrame released_;
   MonitorCounters counters_;
 };

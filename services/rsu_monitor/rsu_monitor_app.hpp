@@ -14,6 +14,7 @@
 #include "fdi/services/metrics.hpp"
 #include "fdi/services/runtime.hpp"
 #include "fdiPubSubTypes.h"
+#include "handover_coordinator.hpp"
 #include "monitor_metrics.hpp"
 #include "platoon_monitor.hpp"
 
@@ -35,10 +36,21 @@ namespace fdi::services {
 ///   each vehicle's loss and latency, NetworkStats);
 ///   status_period_s 0.1 (FleetStatus, ~10 Hz); linger_s 2 (time left to deliver the last
 ///   alarms); metrics: MetricsOptions (off; loopback when on).
+/// One RSU of a motorway file (`--motorway FILE --rsu NAME`, docs/MOTORWAY.md): its monitor
+/// serves every platoon of the file, each for as long as it is responsible for it.
+/// emulate_range: drop the pieces of vehicles its radio does not reach (no emulated radio: one
+/// machine); false under the lab's radio channel, which drops them itself.
+struct MotorwaySelection {
+  std::string file;
+  std::string rsu;
+  bool emulate_range = true;
+};
+
 struct RsuMonitorConfig {
   NodeConfig node;
   RunSelection run;
   std::vector<RunSelection> fleet;
+  std::optional<MotorwaySelection> motorway;
   PlatoonMonitorOptions options;
   double status_period_s = 0.1;
   double linger_s = 2.0;
@@ -85,6 +97,10 @@ class RsuMonitorApp {
     }
   }
   MonitorMatches Matches() const;
+  /// A motorway's coordination after the platoons' steps: what the peers say, the handovers
+  /// to this RSU, each platoon's decision (HandoverCoordinator), this RSU's coverage messages.
+  void StepMotorway(Clock::time_point now);
+  void PublishCoverage(PlatoonMonitor& p);
 
   RsuMonitorConfig config_;
   std::unique_ptr<MetricsEndpoint> metrics_endpoint_;
@@ -98,6 +114,8 @@ class RsuMonitorApp {
   DataWaker truth_events_{&waker_};
   DataWaker scan_events_{&waker_};
   DataWaker start_events_{&waker_};
+  DataWaker coverage_events_{&waker_};  // a motorway's
+  DataWaker handover_events_{&waker_};
   std::unique_ptr<DdsNode> node_;
   std::vector<std::unique_ptr<PlatoonMonitor>> platoons_;
   std::map<std::uint32_t, PlatoonMonitor*> by_id_;
@@ -110,6 +128,23 @@ class RsuMonitorApp {
   eprosima::fastdds::dds::DataReader* start_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* alarm_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
+
+  // A motorway's (config_.motorway).
+  std::map<int, std::unique_ptr<HandoverCoordinator>> coordinators_;
+  /// A handover to this RSU, until its sender's coverage confirms it is still handing the
+  /// platoon over with that term (the two topics arrive in either order).
+  struct PendingHandover {
+    msg::MonitorHandover message;
+    Clock::time_point received;
+  };
+  std::map<int, PendingHandover> pending_;
+  /// Adopts a confirmed handover (or refuses it); true if it changed who holds the platoon.
+  bool Adopt(const msg::MonitorHandover& m);
+  eprosima::fastdds::dds::DataReader* coverage_reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* handover_reader_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* coverage_writer_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* handover_writer_ = nullptr;
+  Clock::time_point next_coverage_{};
 };
 
 }  // namespace fdi::services

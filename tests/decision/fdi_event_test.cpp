@@ -28,8 +28,9 @@ TEST(FdiEvent, EveryKindAndLevelHasADistinctNameThatParsesBack) {
 TEST(FdiEvent, OnlyTheClearingKindsClear) {
   int clearing = 0;
   for (int k = 0; k < kEventTypeCount; ++k) clearing += Raises(static_cast<EventType>(k)) ? 0 : 1;
-  EXPECT_EQ(clearing, 6);
+  EXPECT_EQ(clearing, 7);
   EXPECT_FALSE(Raises(EventType::kMonitorRestarted));
+  EXPECT_FALSE(Raises(EventType::kHandover));
   EXPECT_FALSE(Raises(EventType::kClockRestored));
   EXPECT_TRUE(Raises(EventType::kClockFault));
   EXPECT_FALSE(Raises(EventType::kAlarmCleared));

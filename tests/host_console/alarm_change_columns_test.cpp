@@ -39,6 +39,8 @@ msg::Alarm EveryFieldSet() {
   a.candidates({"ir_front", "ir_rear", "actuator"});
   a.message("vehicle 2 gps, not vehicle 1 ir_front");
   a.source_stamp_ns(123456789012345);
+  a.rsu("rsu_b");
+  a.from_rsu("rsu_a");
   return a;
 }
 
@@ -91,6 +93,8 @@ TEST_F(AlarmChangeColumnsTest, TheSchemaIsTheHistorysFileFormat) {
       {"corrects_vehicle", "INTEGER", 1, "-1", 0},
       {"corrects_component", "TEXT", 1, "''", 0},
       {"candidates", "TEXT", 1, "''", 0},
+      {"rsu", "TEXT", 1, "''", 0},
+      {"from_rsu", "TEXT", 1, "''", 0},
   };
   SQLite::Statement info(db_,
                          "SELECT name, type, \"notnull\", dflt_value, pk "
@@ -115,8 +119,8 @@ TEST_F(AlarmChangeColumnsTest, TheInsertBindsEveryColumnButTheRow) {
             "INSERT OR IGNORE INTO alarm_change (monitor_run, alarm_id, seq, event, level, state, "
             "platoon, spacing, vehicle, component, residual, value, threshold, onset_s, t_s, "
             "reason, message, source_stamp_ns, received_unix_ms, corrects_vehicle, "
-            "corrects_component, candidates) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
-            "?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22)");
+            "corrects_component, candidates, rsu, from_rsu) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, "
+            "?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24)");
 }
 
 TEST_F(AlarmChangeColumnsTest, AChangeReadsBackFieldForField) {
@@ -153,7 +157,10 @@ TEST_F(AlarmChangeColumnsTest, MissingAddedColumnsReadAsTheirDefaults) {
   db_.exec("ALTER TABLE alarm_change DROP COLUMN corrects_component");
   db_.exec("ALTER TABLE alarm_change DROP COLUMN corrects_vehicle");
   db_.exec("ALTER TABLE alarm_change DROP COLUMN candidates");
-  const std::vector<std::string> missing{"corrects_vehicle", "corrects_component", "candidates"};
+  db_.exec("ALTER TABLE alarm_change DROP COLUMN rsu");
+  db_.exec("ALTER TABLE alarm_change DROP COLUMN from_rsu");
+  const std::vector<std::string> missing{"corrects_vehicle", "corrects_component", "candidates",
+                                         "rsu", "from_rsu"};
   EXPECT_NE(AlarmChangeSelectList(missing).find("-1 AS corrects_vehicle, '' AS corrects_component"),
             std::string::npos)
       << AlarmChangeSelectList(missing);
@@ -161,6 +168,8 @@ TEST_F(AlarmChangeColumnsTest, MissingAddedColumnsReadAsTheirDefaults) {
   EXPECT_EQ(c.alarm.corrects_vehicle(), -1);
   EXPECT_EQ(c.alarm.corrects_component(), "");
   EXPECT_TRUE(c.alarm.candidates().empty());
+  EXPECT_EQ(c.alarm.rsu(), "");
+  EXPECT_EQ(c.alarm.from_rsu(), "");
   EXPECT_EQ(c.alarm.message(), EveryFieldSet().message());
   // The console, writing, adds them back with their defaults.
   for (const AlarmChangeColumn& column : AlarmChangeColumns()) {

@@ -53,6 +53,8 @@ fdi_add_dds_test(roadside_scan roadside_scan_test.sh)
 fdi_add_dds_test(fleet_monitor fleet_monitor_test.sh)
 # Two monitors share three platoons; one is killed and reported for its platoon.
 fdi_add_dds_test(fleet_two_monitors fleet_two_monitors_test.sh)
+# A motorway of three RSUs (deploy/run.sh --motorway): two platoons handed over twice each.
+fdi_add_dds_test(motorway motorway_test.sh)
 fdi_add_dds_test(fault_command fault_command_test.sh)
 fdi_add_dds_test(tick_zero tick_zero_test.sh)
 # Hosts whose clocks disagree (libfaketime per process): the platoon clock corrects them.

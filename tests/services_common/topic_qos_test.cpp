@@ -17,7 +17,7 @@ using namespace eprosima::fastdds::dds;
 const char* const kTopics[] = {kSensorSampleTopic, kVehicleTruthTopic, kAlarmTopic,
                                kFleetStatusTopic,  kAlarmAckTopic,     kFaultCommandTopic,
                                kPlatoonStartTopic, kRoadsideScanTopic, kClockRequestTopic,
-                               kClockReplyTopic};
+                               kClockReplyTopic,   kRsuCoverageTopic,  kMonitorHandoverTopic};
 
 NodeConfig TestNode(const std::string& profiles_file = "", const std::string& variant = "") {
   NodeConfig c;

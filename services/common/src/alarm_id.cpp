@@ -33,6 +33,8 @@ std::string AlarmIdOf(int platoon, const decision::FdiEvent& e) {
     case EventType::kClockFault:
     case EventType::kClockRestored:
       return p + "/clock/" + vehicle;
+    case EventType::kHandover:
+      return p + "/handover";
   }
   return p + "/other";
 }

@@ -54,7 +54,7 @@ sim::SensorSample FromMessage(const msg::SensorSample& m) {
 }
 
 // The wire enums list libfdi's event kinds and levels in the same order (idl/fdi.idl).
-static_assert(static_cast<int>(msg::EVENT_CLOCK_RESTORED) + 1 == decision::kEventTypeCount);
+static_assert(static_cast<int>(msg::EVENT_HANDOVER) + 1 == decision::kEventTypeCount);
 static_assert(static_cast<int>(msg::EVENT_DIAGNOSIS_CORRECTED) ==
               static_cast<int>(decision::EventType::kDiagnosisCorrected));
 static_assert(static_cast<int>(msg::EVENT_COMMUNICATION_LOST) ==

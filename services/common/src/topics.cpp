@@ -73,6 +73,12 @@ const TopicSpec kPlatoonStartSpec{
 const TopicSpec kClockSpec{
     BEST_EFFORT_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 4, kMaxInstances, false, 100};
 
+// A motorway's RSUs (fdi/rsu_coverage, fdi/monitor_handover): reliable, the latest per key, a
+// loss repaired within 50 ms — a handover's state is one large message, and the monitoring gap
+// at a handover waits for it.
+const TopicSpec kMotorwaySpec{
+    RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 1, kMaxInstances, false, 50};
+
 template <class Qos>
 Qos Apply(Qos q, const TopicSpec& t) {
   q.reliability().kind = t.reliability;
@@ -123,6 +129,8 @@ DataWriterQos RoadsideScanWriterQos() { return Writer(kRoadsideScanSpec); }
 DataReaderQos RoadsideScanReaderQos() { return Reader(kRoadsideScanSpec); }
 DataWriterQos ClockWriterQos() { return Writer(kClockSpec); }
 DataReaderQos ClockReaderQos() { return Reader(kClockSpec); }
+DataWriterQos MotorwayWriterQos() { return Writer(kMotorwaySpec); }
+DataReaderQos MotorwayReaderQos() { return Reader(kMotorwaySpec); }
 
 std::optional<TopicQos> BuiltinTopicQos(const std::string& topic) {
   const std::pair<const char*, TopicQos (*)()> table[] = {
@@ -165,6 +173,14 @@ std::optional<TopicQos> BuiltinTopicQos(const std::string& topic) {
       {kClockReplyTopic,
        [] {
          return TopicQos{ClockWriterQos(), ClockReaderQos()};
+       }},
+      {kRsuCoverageTopic,
+       [] {
+         return TopicQos{MotorwayWriterQos(), MotorwayReaderQos()};
+       }},
+      {kMonitorHandoverTopic,
+       [] {
+         return TopicQos{MotorwayWriterQos(), MotorwayReaderQos()};
        }},
   };
   for (const auto& [name, make] : table) {

@@ -18,6 +18,8 @@ inline constexpr const char* kPlatoonStartTopic = "fdi/platoon_start";
 inline constexpr const char* kRoadsideScanTopic = "fdi/roadside_scan";
 inline constexpr const char* kClockRequestTopic = "fdi/clock_request";
 inline constexpr const char* kClockReplyTopic = "fdi/clock_reply";
+inline constexpr const char* kRsuCoverageTopic = "fdi/rsu_coverage";
+inline constexpr const char* kMonitorHandoverTopic = "fdi/monitor_handover";
 
 /// The partition of vehicle `vehicle`'s samples and truth in platoon `platoon`: "p<P>_veh_<V>".
 /// DDS Security grants it to that vehicle's identity alone (deploy/security/pki_lib.sh), and
@@ -64,6 +66,9 @@ eprosima::fastdds::dds::DataReaderQos RoadsideScanReaderQos();
 /// fdi/clock_request and fdi/clock_reply (the platoon clock): the same QoS.
 eprosima::fastdds::dds::DataWriterQos ClockWriterQos();
 eprosima::fastdds::dds::DataReaderQos ClockReaderQos();
+/// fdi/rsu_coverage and fdi/monitor_handover (a motorway's RSUs, docs/MOTORWAY.md): the same QoS.
+eprosima::fastdds::dds::DataWriterQos MotorwayWriterQos();
+eprosima::fastdds::dds::DataReaderQos MotorwayReaderQos();
 
 /// The writer and reader QoS of one topic.
 struct TopicQos {

@@ -58,7 +58,8 @@ export function renderFleet() {
     tr.append(
       el('td', { cls: 'sev', attrs: { title: c.worst ?? 'no alarm needing attention' } }),
       el('td', { text: `p${p.platoon}${p.platoon === state.shownPlatoon ? ' · shown' : ''}` }),
-      el('td', { cls: 'monitor-cell', text: monitorText, attrs: { title: st?.monitor_run ? `monitor run ${st.monitor_run}` : null } }),
+      el('td', { cls: 'monitor-cell', text: st?.rsu ? `${monitorText} · ${st.rsu}` : monitorText,
+        attrs: { title: st?.monitor_run ? `monitor run ${st.monitor_run}${st.rsu ? `, RSU ${st.rsu} responsible` : ''}` : null } }),
       el('td', { cls: 'num', text: fmt(st?.t_s, 1) }),
       el('td', { cls: 'vehicles', text: st ? `${st.vehicles}${bad.length ? ` · ${bad.join(' · ')}` : ' · all OK'}` : '—',
         attrs: { 'data-error': states.ERROR ?? 0 } }),

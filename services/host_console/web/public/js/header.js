@@ -30,9 +30,17 @@ function renderMonitorRun(run) {
   if (state.monitorLive) b.textContent = run.warmed_up ? 'monitor live' : 'monitor warming up';
 }
 
+// A motorway's: the RSU responsible for the shown platoon now.
+function renderRsu(rsu) {
+  const b = $('#rsu');
+  b.hidden = !rsu;
+  b.textContent = rsu ? `RSU ${rsu}` : '';
+}
+
 export function renderHeader() {
   const s = state.status;
   renderMonitorRun(s?.monitor_run);
+  renderRsu(s?.rsu);
   $('#platoon-id').textContent = isNum(state.shownPlatoon) ? String(state.shownPlatoon) : '—';
   $('#sim-time').textContent = s && isNum(s.t_s) ? `${s.t_s.toFixed(1)} s` : '—';
   $('#frames').textContent = s && isNum(s.frames)

@@ -29,6 +29,9 @@ export const buf = {
   vehicleIds: [],
   residualNames: [],
   ratioNames: [], // [k], "R1 front IR", ... (from the status)
+  // A motorway's: the RSU responsible at the newest point, and each handover seen, {t, from, to}
+  // (a status from another RSU than the one before), drawn on every plot.
+  rsu: '', handovers: [],
 };
 
 export const plots = {};  // name -> uPlot
@@ -77,6 +80,8 @@ export function appendPoint(s) {
     }
   }
   buf.lastReceived = s.received_unix_ms;
+  if (s.rsu && buf.rsu && s.rsu !== buf.rsu) buf.handovers.push({ t: s.t_s, from: buf.rsu, to: s.rsu });
+  if (s.rsu) buf.rsu = s.rsu;
   pushRow(s.t_s, s);
   trimBuffers();
   schedule('plots');
@@ -110,6 +115,7 @@ function trimBuffers() {
   const drop = a => a.splice(0, k);
   [buf.x, buf.dStar, buf.dHi, buf.dLo, buf.ones].forEach(drop);
   [buf.spacing, buf.res, buf.thr, buf.negThr].forEach(g => g.forEach(drop));
+  buf.handovers = buf.handovers.filter(h => h.t >= cut);
   buf.ratio.forEach(rows => rows.forEach(drop));
 }
 
@@ -124,9 +130,32 @@ function plotWidth(container) {
   return Math.max(200, Math.floor(container.clientWidth || container.parentElement?.clientWidth || 300));
 }
 
+// A handover: a dashed vertical line at its time (and, on the spacings plot, the next RSU's name).
+function drawHandovers(u, labelled) {
+  const { ctx, bbox } = u;
+  for (const h of buf.handovers) {
+    const x = u.valToPos(h.t, 'x', true);
+    if (!(x >= bbox.left && x <= bbox.left + bbox.width)) continue;
+    ctx.save();
+    ctx.strokeStyle = '#7c3aed';
+    ctx.setLineDash([4, 3]);
+    ctx.beginPath();
+    ctx.moveTo(x, bbox.top);
+    ctx.lineTo(x, bbox.top + bbox.height);
+    ctx.stroke();
+    if (labelled) {
+      ctx.fillStyle = '#7c3aed';
+      ctx.font = `${Math.round(11 * devicePixelRatio)}px sans-serif`;
+      ctx.fillText(`→ ${h.to}`, x + 3, bbox.top + 12 * devicePixelRatio);
+    }
+    ctx.restore();
+  }
+}
+
 function makePlot(name, container, title, series, height, yRange) {
   const opts = {
     title, width: plotWidth(container), height,
+    hooks: { draw: [u => drawHandovers(u, name === 'spacings')] },
     legend: { show: name === 'spacings' },
     cursor: { drag: { x: false, y: false } },
     scales: {

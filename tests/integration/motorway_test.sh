@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# A motorway of three RSUs and two platoons (tests/integration/motorways/handovers.yaml), run by
+# the main job's launcher (deploy/run.sh --motorway) at time-scale 4: one rsu_monitor per RSU,
+# each with its radio's range emulated, 7 agents, one console. Each platoon is handed over
+# twice — once where the coverages overlap, once after a coverage gap — with the pipeline's
+# state. Every fault (one 1 s before a handover) is diagnosed once, with the right vehicle and
+# component; nothing else is; the history has the handovers the plan says, one monitoring run per
+# platoon with every alarm's numbering unbroken, no communication alarm at an overlapping
+# handover, the gap's communication alarms cleared by the next RSU; the monitoring gap at each
+# handover (the former RSU's last status to the next one's first) is at most 0.2 s.
+source "$(dirname "$0")/lib.sh"
+
+road=$SRC/tests/integration/motorways/handovers.yaml
+"$BIN/fdi_motorway" plan "$road" --json >"$WORK/plan.json"
+timeout 120 "$SRC/deploy/run.sh" --motorway "$road" --time-scale 4 --no-build --no-web \
+  --db "$WORK/alarms.sqlite" --logs "$WORK/launch" --domain "$DOMAIN" >"$WORK/launch.log" 2>&1 ||
+  { tail -n 30 "$WORK/launch.log"; fail "the motorway's launcher failed"; }
+grep "launch_motorway: rsu" "$WORK/launch.log" | while read -r line; do log "$line"; done
+history_json >"$WORK/history.jsonl"
+
+diag() { jq -r "select(.event == \"diagnosis\" and .platoon == $1) | \"\(.vehicle) \(.component)\"" \
+  "$WORK/history.jsonl" | sort | tr '\n' ';'; }
+[ "$(diag 0)" = "1 ir_front;2 encoder_right;" ] || fail "platoon 0's diagnoses: '$(diag 0)'"
+[ "$(diag 1)" = "2 encoder_right;3 ir_front;" ] || fail "platoon 1's diagnoses: '$(diag 1)'"
+corrected=$(jq -c 'select(.event == "diagnosis_corrected")' "$WORK/history.jsonl")
+[ -z "$corrected" ] || fail "a diagnosis was corrected: $corrected"
+# Nothing false: every system and component alarm is of a faulty vehicle.
+false_alarms=$(jq -r 'select(.event == "alarm_raised") |
+  select((.platoon == 0 and ((.vehicle // -1) as $v | (.residual // "") as $r |
+            ($v == 0 or $r == "r0"))) or
+         (.platoon == 1 and ((.vehicle // -1) as $v | (.residual // "") as $r |
+            ($v == 0 or $v == 1 or $r == "r0" or $r == "r1")))) | .alarm_id' "$WORK/history.jsonl")
+[ -z "$false_alarms" ] || fail "alarms of fault-free vehicles: $false_alarms"
+
+# The handovers, as the plan says, each recorded once.
+for p in 0 1; do
+  planned=$(jq -r ".[] | select(.platoon == $p) | .handovers[] | \"\(.from)>\(.to)\"" "$WORK/plan.json" | tr '\n' ' ')
+  recorded=$(jq -r "select(.event == \"handover\" and .platoon == $p) | \"\(.from)>\(.to)\"" "$WORK/history.jsonl" | tr '\n' ' ')
+  log "platoon $p: handovers planned $planned, recorded $recorded"
+  [ "$recorded" = "$planned" ] || fail "platoon $p's handovers: '$recorded', planned '$planned'"
+  [ "$(echo "$recorded" | wc -w)" -ge 2 ] || fail "platoon $p: fewer than 2 handovers"
+  runs=$(jq -r "select(.platoon == $p) | .monitor_run" "$WORK/history.jsonl" | sort -u | wc -l)
+  [ "$runs" -eq 1 ] || fail "platoon $p's alarms are of $runs monitoring runs (a handover is not a restart)"
+  rsus=$(jq -r "select(.platoon == $p) | .rsu" "$WORK/history.jsonl" | sort -u | tr '\n' ' ')
+  log "platoon $p: alarms published by $rsus"
+  [ "$rsus" = "rsu_a rsu_b rsu_c " ] || fail "platoon $p's alarms were published by '$rsus'"
+  # No communication alarm within 3 s of the overlapping handover (its plan's first).
+  t_ab=$(jq -r ".[] | select(.platoon == $p) | .handovers[0].t_s" "$WORK/plan.json")
+  near=$(jq -r "select(.platoon == $p and .event == \"communication_lost\" and
+                      (.t_s - $t_ab | fabs) < 3) | .alarm_id" "$WORK/history.jsonl")
+  [ -z "$near" ] || fail "platoon $p: communication alarms at the overlapping handover ($t_ab s): $near"
+  # The gap before the second: its vehicles lost under the former RSU, heard again by the next
+  # one, and no communication alarm left active.
+  lost=$(jq -c "select(.platoon == $p and .event == \"communication_lost\")" "$WORK/history.jsonl" | wc -l)
+  by_c=$(jq -c "select(.platoon == $p and .event == \"communication_restored\" and
+                      .rsu == \"rsu_c\")" "$WORK/history.jsonl" | wc -l)
+  left=$(jq -rs "map(select(.platoon == $p and .level == \"communication\" and .event != \"handover\")) |
+    group_by(.alarm_id)[] | max_by(.seq) | select(.state == \"raised\") | .alarm_id" "$WORK/history.jsonl")
+  log "platoon $p: $lost communication alarm(s), $by_c cleared by rsu_c after the gap"
+  [ "$by_c" -ge 1 ] || fail "platoon $p: no vehicle lost in the gap was cleared by rsu_c"
+  [ -z "$left" ] || fail "platoon $p: communication alarms left active: $left"
+done
+# Every alarm's changes numbered 1, 2, … across the RSUs: none twice, none missing.
+broken=$(jq -rs 'group_by(.alarm_id)[] | select([.[].seq] | sort != [range(1; length + 1)]) |
+  .[0].alarm_id' "$WORK/history.jsonl")
+[ -z "$broken" ] || fail "alarms whose numbering is broken across the handovers: $broken"
+# The monitoring gap at each handover.
+gaps=$(grep -ho 'monitoring gap at the handover from [a-z_]*: [0-9.]* ms' "$WORK"/launch/rsu_monitor_*.log |
+  awk '{ print $(NF - 1) }' | sort -n | tr '\n' ' ')
+log "monitoring gaps at the handovers [ms]: $gaps"
+[ "$(echo "$gaps" | wc -w)" -eq 4 ] || fail "4 handovers, $(echo "$gaps" | wc -w) gaps measured"
+for g in $gaps; do
+  awk -v g="$g" 'BEGIN { exit !(g <= 200) }' || fail "a monitoring gap of $g ms at a handover (goal ≤ 200)"
+done
+log "ok"
