@@ -110,6 +110,15 @@ expect_refused "--detector: magic not in {adaptive,fixed,cusum,glr,lag_compensat
   "${MONITOR[@]}" --scenario "$SCENARIO" --detector magic
 expect_refused "--gap-hold: must be a finite number" \
   "${MONITOR[@]}" --scenario "$SCENARIO" --gap-hold -0.1
+# One RSU of a motorway: an RSU the file does not have, no --rsu, or a scenario beside it.
+road=$SRC/deploy/motorways/three_rsus.yaml
+expect_refused "$road has no RSU 'rsu_x' (its RSUs: rsu_a, rsu_b, rsu_c)" \
+  "${MONITOR[@]}" --motorway "$road" --rsu rsu_x
+expect_refused "--motorway requires --rsu" "${MONITOR[@]}" --motorway "$road"
+expect_refused "--scenario excludes --motorway" \
+  "${MONITOR[@]}" --motorway "$road" --rsu rsu_a --scenario "$SCENARIO"
+expect_refused "launch_motorway: no motorway file $WORK/none.yaml" \
+  "$SRC/deploy/run.sh" --motorway "$WORK/none.yaml" --no-build
 expect_refused "--startup-grace: must be a finite number" \
   "${MONITOR[@]}" --scenario "$SCENARIO" --startup-grace inf
 # A monitor of several platoons: the fleet file's mistakes name its line and key;
@@ -120,7 +129,7 @@ expect_refused "fleet_twice.yaml:3: platoons[1].platoon: platoon 0 is listed twi
   "${MONITOR[@]}" --fleet "$WORK/fleet_twice.yaml"
 printf 'platoons:\n  - {platoon: 0, scenario: nowhere.yaml}\n' >"$WORK/fleet_missing.yaml"
 expect_refused "platoons[0].scenario: no such file" "${MONITOR[@]}" --fleet "$WORK/fleet_missing.yaml"
-expect_refused "--scenario or --fleet is required" "${MONITOR[@]}"
+expect_refused "--scenario, --fleet or --motorway is required" "${MONITOR[@]}"
 expect_refused "excludes" "${MONITOR[@]}" --fleet "$WORK/fleet_twice.yaml" --scenario "$SCENARIO"
 expect_refused "--web-rate: must be a finite number in [0.1, 100], got 'nan'" \
   "${CONSOLE[@]}" --web-rate nan
