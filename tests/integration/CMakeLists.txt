@@ -66,6 +66,9 @@ fdi_add_dds_test(web_console_load web_console_load_test.sh)
 # The console of a fleet: 10 platoons × 20 vehicles from one monitor, the fleet list, the
 # drill-down to the faulty platoon, its heat map and compact view.
 fdi_add_dds_test(web_console_fleet web_console_fleet_test.sh)
+# The console of a motorway: the RSU responsible for a platoon named as it is handed over, each
+# handover marked on the plots.
+fdi_add_dds_test(web_console_motorway web_console_motorway_test.sh)
 # The web console over HTTPS with an operator login: accounts, refusals beyond
 # loopback, scenario C in chromium logged in, plain HTTP on the TLS port refused.
 fdi_add_dds_test(web_console_tls web_console_tls_test.sh)

@@ -80,7 +80,10 @@ export function appendPoint(s) {
     }
   }
   buf.lastReceived = s.received_unix_ms;
-  if (s.rsu && buf.rsu && s.rsu !== buf.rsu) buf.handovers.push({ t: s.t_s, from: buf.rsu, to: s.rsu });
+  if (s.rsu && buf.rsu && s.rsu !== buf.rsu) {
+    buf.handovers.push({ t: s.t_s, from: buf.rsu, to: s.rsu });
+    $('#plot-spacings').dataset.handovers = buf.handovers.map(h => `${h.from}>${h.to}@${h.t.toFixed(2)}`).join(' ');
+  }
   if (s.rsu) buf.rsu = s.rsu;
   pushRow(s.t_s, s);
   trimBuffers();
