@@ -60,6 +60,16 @@ for p in 0 1; do
   [ "$by_c" -ge 1 ] || fail "platoon $p: no vehicle lost in the gap was cleared by rsu_c"
   [ -z "$left" ] || fail "platoon $p: communication alarms left active: $left"
 done
+# An alarm raised under one RSU and cleared by the next (platoon 1's R3 transient of its encoder
+# fault, raised 0.3 s after the onset under rsu_a, cleared ≈ 3 s later under rsu_b).
+carried=$(jq -rs 'group_by(.alarm_id)[] | select(([.[].rsu] | unique | length) > 1 and
+  any(.[]; .state == "raised") and (max_by(.seq) | .state == "cleared")) |
+  "\(.[0].alarm_id) (\([.[] | "#\(.seq) \(.state) by \(.rsu)"] | join(", ")))"' "$WORK/history.jsonl")
+log "alarms carried across a handover: $(echo "${carried:-none}" | paste -sd\; -)"
+echo "$carried" | grep -q "p1/component/v2/R3" ||
+  fail "platoon 1's R3 alarm was not raised under one RSU and cleared by the next"
+who=$(jq -r 'select(.event == "diagnosis" and .platoon == 1 and .vehicle == 2) | .rsu' "$WORK/history.jsonl")
+log "platoon 1's encoder fault (0.4 s before its handover) diagnosed by $who"
 # Every alarm's changes numbered 1, 2, … across the RSUs: none twice, none missing.
 broken=$(jq -rs 'group_by(.alarm_id)[] | select([.[].seq] | sort != [range(1; length + 1)]) |
   .[0].alarm_id' "$WORK/history.jsonl")

@@ -23,7 +23,8 @@ faults:
   - {platoon: 0, vehicle: 1, component: ir_front, kind: bias, value: -0.08, at_m: 580}
   # far from any handover, under rsu_b
   - {platoon: 0, vehicle: 2, component: encoder_right, kind: gain, value: 0.5, start_s: 42}
-  # 1 s before platoon 1's handover rsu_a → rsu_b (34.0 s): its diagnosis (≈ 1.1 s) falls after it
-  - {platoon: 1, vehicle: 2, component: encoder_right, kind: gain, value: 0.5, start_s: 33}
+  # 0.4 s before platoon 1's handover rsu_a → rsu_b (34.0 s): its diagnosis (≈ 1 s) falls after it,
+  # by rsu_b, on the episode rsu_a began (its component alarms raised under rsu_a)
+  - {platoon: 1, vehicle: 2, component: encoder_right, kind: gain, value: 0.5, start_s: 33.6}
   # after platoon 1's second handover (after the gap), under rsu_c
   - {platoon: 1, vehicle: 3, component: ir_front, kind: bias, value: -0.08, start_s: 72}
