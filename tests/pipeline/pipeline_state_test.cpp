@@ -1,9 +1,10 @@
 // SavePipelineState / RestorePipelineState, the RSU handover: a pipeline restored from the state
 // of another one, cut anywhere (in the warm-up, right after it, with an isolation pending, after a
 // diagnosis, during refused data and an outage), steps on bit for bit as the one never cut — its
-// events, every field, and its snapshot after every frame. A state of other options, truncated,
-// random or corrupted bytes are refused with a message (or, for a corrupted value, restored) and
-// never crash; a refused state changes nothing.
+// events, every field, its snapshot after every frame and its own state at every later cut. A
+// state of other options, truncated, random or corrupted bytes are refused with a message and
+// change nothing; bytes of broken structure behind a matching checksum are refused or restored,
+// never a crash.
 #include "fdi/pipeline/pipeline_state.hpp"
 
 #include <gtest/gtest.h>
