@@ -447,6 +447,10 @@ void PlatoonMonitor::LogSummary(double cpu_s, std::uint64_t samples) const {
       c.samples, c.late, c.duplicate, c.unknown, c.foreign_writer, c.invalid, c.ahead,
       c.unscheduled, c.bridged_samples, c.suppressed_events, c.alarms_published, lost, restarts,
       cpu_s, samples ? 1e6 * cpu_s / static_cast<double>(samples) : 0.0);
+  if (range_) {
+    Log(spdlog::level::info, "motorway: {} pieces out of {}'s range (its radio's, emulated)",
+        c.out_of_range, rsu_);
+  }
   // What ended each silence (communication_restored's cause), when any ended.
   std::string silences;
   for (int c = 0; c < kSilenceCauses; ++c) {
