@@ -107,7 +107,7 @@ trap stop_all EXIT
 
 echo "launch_motorway: $(basename "$motorway"): ${#rsus[@]} RSUs (${rsus[*]}), ${#platoons[@]}" \
   "platoons, time-scale $time_scale, domain $domain; logs in $logs, history in $db"
-(supervise host_console "$bin/host_console" --db "$db" "${web_args[@]}" "${dds[@]}") &
+(supervise host_console "$bin/host_console" --db "$db" "${web_args[@]}" --motorway "$motorway" "${dds[@]}") &
 console=$!
 pids+=("$console")
 for _ in $(seq 20); do

@@ -117,7 +117,7 @@ target_link_libraries(fdi_host_console_lib PUBLIC fdi::services_common SQLiteCpp
                       PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB OpenSSL::SSL
                       fdi_warnings)
 fdi_add_service(host_console host_console/main.cpp)
-target_link_libraries(host_console PRIVATE fdi_host_console_lib)
+target_link_libraries(host_console PRIVATE fdi_host_console_lib fdi_motorway_lib)
 # The page and uPlot (npm, installed by deploy/setup.sh) are served from the source tree.
 target_compile_definitions(host_console PRIVATE
   FDI_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/host_console/web")
@@ -141,9 +141,10 @@ endif()
 # The motorway file (deploy/motorways/*.yaml): a road, its roadside units and the platoons that
 # drive it; checks it and plans who monitors each platoon when (services/motorway/README.md).
 add_library(fdi_motorway_lib STATIC motorway/motorway_file.cpp motorway/motorway_plan.cpp
-  motorway/radio_range.cpp)
+  motorway/radio_range.cpp motorway/road_json.cpp)
 target_include_directories(fdi_motorway_lib PUBLIC motorway)
-target_link_libraries(fdi_motorway_lib PUBLIC fdi::fdi PRIVATE yaml-cpp fdi_warnings)
+target_link_libraries(fdi_motorway_lib PUBLIC fdi::fdi nlohmann_json::nlohmann_json
+                      PRIVATE yaml-cpp fdi_warnings)
 add_executable(fdi_motorway motorway/main.cpp)
 target_link_libraries(fdi_motorway PRIVATE fdi_motorway_lib CLI11::CLI11 yaml-cpp
                                            nlohmann_json::nlohmann_json fdi_warnings)

@@ -2,15 +2,21 @@
 # Process and shared-memory clean-up shared by deploy/launch_platoon.sh and the integration
 # tests (tests/integration/lib.sh). Source it; it defines functions only.
 
-# stop_processes PID...: SIGINT (a clean shutdown: every service stops on it), up to 5 s for
-# them to end, then SIGKILL for whatever is left; reaps them.
+# stop_processes PID...: SIGINT (a clean shutdown: every service stops on it), up to 2 s for
+# them to end, then SIGTERM to those left, up to 3 s more, then SIGKILL; reaps them. The SIGTERM:
+# a script started in the background by a non-interactive shell (a test's launcher) ignores
+# SIGINT, and so do its subshells, which cannot trap a signal ignored at their start — a
+# supervisor (supervise.sh) would not pass SIGINT on, and its service would outlive it.
 stop_processes() {
-  local p alive
+  local p alive i
   for p in "$@"; do kill -INT "$p" 2>/dev/null || true; done
-  for _ in $(seq 50); do
+  for ((i = 0; i < 50; ++i)); do
     alive=0
     for p in "$@"; do kill -0 "$p" 2>/dev/null && alive=1; done
     [ $alive -eq 0 ] && break
+    if [ $i -eq 20 ]; then
+      for p in "$@"; do kill -TERM "$p" 2>/dev/null || true; done
+    fi
     sleep 0.1
   done
   for p in "$@"; do kill -KILL "$p" 2>/dev/null || true; done

@@ -9,6 +9,8 @@
 #include "fdi/cli/option_checks.hpp"
 #include "fdi/services/metrics.hpp"
 #include "fdi/services/runtime.hpp"
+#include "motorway_file.hpp"
+#include "road_json.hpp"
 #include "history_command.hpp"
 #include "host_console_app.hpp"
 #include "user_command.hpp"
@@ -50,6 +52,10 @@ int main(int argc, char** argv) {
                  "the platoon whose status the status line shows and the web page opens on "
                  "(default: the first heard; the page lists every platoon and drills down to "
                  "any); alarms of every platoon are stored and shown");
+  std::string motorway_file;
+  app.add_option("--motorway", motorway_file,
+                 "a motorway file (deploy/motorways/*.yaml): the web page draws its road, RSUs "
+                 "and platoons (GET /api/motorway)");
   AddMetricsOptions(app, &config.metrics);
   AddCommonOptions(app, &config.node, &log_level);
   app.fallthrough();
@@ -113,6 +119,10 @@ int main(int argc, char** argv) {
                                          : UserCommand::Verb::kList;
       user_command.users_file = config.http.users_file;
       return RunUserCommand(user_command);
+    }
+    if (!motorway_file.empty()) {
+      config.http.road_json = fdi::motorway::RoadJson(fdi::motorway::LoadMotorway(motorway_file))
+                                  .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     }
     InstallShutdownHandlers();
     HostConsoleApp console(config);

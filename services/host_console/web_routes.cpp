@@ -40,7 +40,8 @@ std::vector<WebRoutes::Route> WebRoutes::Table() {
                             {"POST", "/api/alarms/(.+)/ack", &WebRoutes::ServeAck, true, {}},
                             {"POST", "/api/login", &WebRoutes::ServeLogin, true, {}},
                             {"POST", "/api/logout", &WebRoutes::ServeLogout, true, {}},
-                            {"GET", "/api/session", &WebRoutes::ServeSession, false, {}}};
+                            {"GET", "/api/session", &WebRoutes::ServeSession, false, {}},
+                            {"GET", "/api/motorway", &WebRoutes::ServeMotorway, false, {}}};
   for (Route& r : routes) r.regex = std::regex(r.pattern);
   return routes;
 }
@@ -148,6 +149,14 @@ void WebRoutes::ServeFleet(const httplib::Request& req, httplib::Response& res) 
     return;
   }
   res.set_content(hub_->FleetJson(), kJsonType);
+}
+
+void WebRoutes::ServeMotorway(const httplib::Request&, httplib::Response& res) {
+  if (options_.road_json.empty()) {
+    SetError(res, 404, "this console shows no motorway (host_console --motorway FILE)");
+    return;
+  }
+  res.set_content(options_.road_json, kJsonType);
 }
 
 void WebRoutes::ServeEvents(const httplib::Request& req, httplib::Response& res) {

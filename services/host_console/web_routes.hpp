@@ -59,6 +59,7 @@ class WebRoutes {
 
   void ServeState(const httplib::Request& req, httplib::Response& res);
   void ServeFleet(const httplib::Request& req, httplib::Response& res);
+  void ServeMotorway(const httplib::Request& req, httplib::Response& res);
   void ServeEvents(const httplib::Request& req, httplib::Response& res);
   void ServeHistory(const httplib::Request& req, httplib::Response& res);
   void ServeAck(const httplib::Request& req, httplib::Response& res);

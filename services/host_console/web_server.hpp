@@ -32,6 +32,8 @@ struct WebServerOptions {
   std::string users_file;
   WebLoginOptions login;
   WebLimits limits;
+  /// A motorway's road for GET /api/motorway (motorway::RoadJson); "" for none.
+  std::string road_json;
 };
 
 /// Whether the console would listen on loopback only: `localhost`, 127.0.0.0/8 or ::1.

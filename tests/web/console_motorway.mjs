@@ -6,8 +6,9 @@
 //        --rsus rsu_a,rsu_b,rsu_c --artifacts out/web
 //
 // Checks that the RSU badge names each RSU in turn as the platoon is handed over, that the
-// plots mark each handover (from>to at its time), and that the fleet list names the RSU
-// responsible for every platoon. Exits 0 when all checks pass, 1 naming the failed one.
+// plots mark each handover (from>to at its time), that the fleet list names the RSU
+// responsible for every platoon, and that the road strip draws every RSU's coverage and every
+// platoon, the shown one's leader moving down the road in the colour of its RSU. Exits 0 when all checks pass, 1 naming the failed one.
 
 import fs from 'node:fs';
 import path from 'node:path';
@@ -27,6 +28,13 @@ let browser = null;
 let page = null;
 const { step } = makeSteps({ summary, pageErrors, artifacts: opts.artifacts, shot: 'web_console_motorway_failure.png', state: () => ({ browser, page }) });
 
+/** The road strip as drawn: the RSUs' coverages and, per platoon, its RSU and leader's position. */
+const roadStrip = () => page.evaluate(() => ({
+  coverages: Array.from(document.querySelectorAll('#road rect.coverage')).map(r => r.dataset.rsu),
+  platoons: Array.from(document.querySelectorAll('#road g.road-platoon')).map(g => ({
+    platoon: Number(g.dataset.platoon), rsu: g.dataset.rsu, leaderM: Number(g.dataset.leaderM),
+    vehicles: g.querySelectorAll('circle').length })),
+}));
 const badge = () => page.evaluate(() => { const b = document.querySelector('#rsu'); return b && !b.hidden ? b.textContent : ''; });
 
 async function main() {
@@ -46,6 +54,14 @@ async function main() {
       summary.seen.push(await badge());
     });
     if (k === 0) {
+      await step('the road strip draws the RSUs and the platoons', async () => {
+        await page.waitForFunction(() => document.querySelectorAll('#road g.road-platoon circle').length >= 2,
+          null, { timeout: 20000, polling: 200 });
+        const r = await roadStrip();
+        summary.road_at_start = r;
+        if (r.coverages.join(',') !== rsus.join(',')) fail(`coverages drawn: ${r.coverages.join(',')}`);
+        if (r.platoons.length < 2) fail(`${r.platoons.length} platoons on the road`);
+      });
       await step('the fleet list names each platoon\'s RSU', async () => {
         await page.waitForFunction(() => {
           const cells = Array.from(document.querySelectorAll('#fleet tr.fleet-row td.monitor-cell'));
@@ -54,6 +70,16 @@ async function main() {
       });
     }
   }
+  await step('the shown platoon moved down the road with its RSU', async () => {
+    const start = summary.road_at_start.platoons.find(p => p.platoon === summary.platoon);
+    // The fleet's summaries (which the strip draws) follow the shown status within a second or so.
+    await page.waitForFunction(([p, rsu]) => document.querySelector(`#road g.road-platoon[data-platoon="${p}"]`)?.dataset.rsu === rsu,
+      [summary.platoon, rsus[rsus.length - 1]], { timeout: 10000, polling: 200 }).catch(() => {});
+    const now = (await roadStrip()).platoons.find(p => p.platoon === summary.platoon);
+    summary.road_at_end = now;
+    if (!(now && start && now.leaderM > start.leaderM + 500)) fail(`its leader from ${start?.leaderM} m to ${now?.leaderM} m`);
+    if (now.rsu !== rsus[rsus.length - 1]) fail(`drawn as ${now.rsu}'s, expected ${rsus[rsus.length - 1]}'s`);
+  });
   await step(`${rsus.length + 1} the plots mark the ${rsus.length - 1} handovers`, async () => {
     const marks = await page.evaluate(() => document.querySelector('#plot-spacings')?.dataset.handovers ?? '');
     summary.handovers = marks;

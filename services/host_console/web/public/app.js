@@ -10,6 +10,7 @@ import { $, $$ } from './js/helpers.js';
 import { loadHistory } from './js/history.js';
 import { connect } from './js/live.js';
 import { renderNetwork } from './js/network.js';
+import { loadRoad } from './js/road.js';
 import { buildPlots, hasUPlot, isCompact, plots, renderPlots, resizePlots } from './js/plots.js';
 import { onRender, schedule } from './js/scheduler.js';
 import { checkSession, logout } from './js/session.js';
@@ -93,6 +94,7 @@ async function main() {
   setConnection('connecting');
   if (!(await checkSession())) return;
   connect();
+  loadRoad();
 }
 
 main();

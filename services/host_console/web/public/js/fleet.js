@@ -5,6 +5,7 @@ import { notAcked } from './alarms.js';
 import { $, el, fmt, isNum } from './helpers.js';
 import { connect } from './live.js';
 import { buildPlots, resetBuffers } from './plots.js';
+import { renderRoad } from './road.js';
 import { schedule } from './scheduler.js';
 import { state } from './state.js';
 
@@ -71,6 +72,7 @@ export function renderFleet() {
     return tr;
   });
   $('#fleet tbody').replaceChildren(...rows);
+  renderRoad();
 }
 
 /** Drill-down: the rest of the page follows platoon `p` (the URL says which: ?platoon=p). */
