@@ -93,13 +93,7 @@ dds=(--domain "$domain" --profile "$profile")
 pids=()
 stop_all() {
   trap - INT TERM EXIT
-  stop_processes "${pids[@]+"${pids[@]}"}"
-  local f
-  for f in "$logs"/*.pid; do
-    if [ -f "$f" ]; then kill -KILL "$(cat "$f")" 2>/dev/null || true; fi
-  done
-  rm -f "$logs"/*.pid
-  clean_dds_shm "$domain" unmapped
+  stop_launched "$logs" "$domain" "${pids[@]+"${pids[@]}"}"
   return 0
 }
 trap 'echo; echo "launch_motorway: stopping"; stop_all; exit 130' INT TERM

@@ -366,15 +366,7 @@ export SUPERVISE_LOG=$logs/restarts.log SUPERVISE_PID_DIR=$logs
 pids=()
 stop_all() {
   trap - INT TERM EXIT
-  stop_processes "${pids[@]+"${pids[@]}"}"
-  # A service whose supervisor had to be killed: the service itself.
-  local f
-  for f in "$logs"/*.pid; do
-    if [ -f "$f" ]; then kill -KILL "$(cat "$f")" 2>/dev/null || true; fi
-  done
-  rm -f "$logs"/*.pid
-  # What a killed process left; the domain may be shared, so live participants' files stay.
-  clean_dds_shm "$domain" unmapped
+  stop_launched "$logs" "$domain" "${pids[@]+"${pids[@]}"}"
   if [ -n "$lab" ]; then
     # What the shared medium carried and dropped (its line of the lab's event log).
     if [ -f "/run/fdi-netlab/$lab/medium" ]; then

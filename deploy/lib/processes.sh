@@ -23,6 +23,21 @@ stop_processes() {
   wait 2>/dev/null || true
 }
 
+# stop_launched PID_DIR DOMAIN PID...: a launcher's end: stop_processes PID..., then SIGKILL for
+# each service whose supervisor had to be killed (its PID_DIR/*.pid, supervise.sh), and the
+# shared-memory files the killed ones left (clean_dds_shm DOMAIN unmapped: the domain may be
+# shared, so live participants' files stay).
+stop_launched() {
+  local dir=$1 domain=$2 f
+  shift 2
+  stop_processes "$@"
+  for f in "$dir"/*.pid; do
+    if [ -f "$f" ]; then kill -KILL "$(cat "$f")" 2>/dev/null || true; fi
+  done
+  rm -f "$dir"/*.pid
+  clean_dds_shm "$domain" unmapped
+}
+
 # clean_dds_shm DOMAIN [unmapped|all]: removes the Fast DDS shared-memory files a killed
 # participant left. The port files of the domain's range (7400 + 250·DOMAIN + 0..249): only those
 # no process maps any more (unmapped, the default: the domain may be shared), or every one (all:
