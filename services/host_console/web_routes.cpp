@@ -152,11 +152,8 @@ void WebRoutes::ServeFleet(const httplib::Request& req, httplib::Response& res) 
 }
 
 void WebRoutes::ServeMotorway(const httplib::Request&, httplib::Response& res) {
-  if (options_.road_json.empty()) {
-    SetError(res, 404, "this console shows no motorway (host_console --motorway FILE)");
-    return;
-  }
-  res.set_content(options_.road_json, kJsonType);
+  // null without one: a page asks on every console, and a 404 would be an error in its log.
+  res.set_content(options_.road_json.empty() ? "null" : options_.road_json, kJsonType);
 }
 
 void WebRoutes::ServeEvents(const httplib::Request& req, httplib::Response& res) {

@@ -387,6 +387,26 @@ msg::FleetStatus StatusOf(std::uint32_t platoon, double t_s, int vehicles) {
   return s;
 }
 
+// A console of no motorway answers null (a page asks every console; a 404 would be an error in
+// its log); one started with --motorway, the road it was given.
+TEST_F(WebServerTest, TheMotorwayIsNullWithoutOneAndTheRoadWithOne) {
+  const auto none = Client().Get("/api/motorway");
+  ASSERT_TRUE(none);
+  EXPECT_EQ(none->status, 200);
+  EXPECT_TRUE(Json::parse(none->body).is_null());
+  WebServerOptions w;
+  w.port = 0;
+  w.web_root = FDI_WEB_ROOT;
+  w.db = db_;
+  w.road_json = R"({"name":"three_rsus","rsus":[{"name":"rsu_a"}]})";
+  WebServer road(w, hub_.get());
+  httplib::Client c("127.0.0.1", road.port());
+  const auto got = c.Get("/api/motorway");
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->status, 200);
+  EXPECT_EQ(Json::parse(got->body)["rsus"][0]["name"], "rsu_a");
+}
+
 // One console for a fleet. /api/fleet lists every platoon heard, by status or by
 // alarm, each with its monitor's liveness, vehicle states and alarm counts; a platoon's monitor
 // that falls silent is silent there, the others live.

@@ -9,12 +9,13 @@ const SVG = 'http://www.w3.org/2000/svg';
 const RSU_COLORS = ['#2563eb', '#d97706', '#059669', '#7c3aed', '#db2777', '#0891b2'];
 let road = null;
 
-/** Fetches the road once; a console without one (404) shows no strip. */
+/** Fetches the road once; a console without one (null) shows no strip. */
 export async function loadRoad() {
   try {
     const r = await fetch('/api/motorway', { credentials: 'same-origin' });
     if (!r.ok) return;
     road = await r.json();
+    if (!road) return;
     $('#road-card').hidden = false;
     renderRoad();
   } catch { /* no road: nothing to draw */ }
