@@ -10,10 +10,6 @@
 namespace fdi::motorway {
 namespace {
 
-bool Hears(const Rsu& rsu, const MotorwayPlatoon& p, double t_s) {
-  return RadioRange(p, rsu).ReachesAll(t_s);
-}
-
 PlatoonPlan PlanOne(const Motorway& m, const MotorwayPlatoon& p, double step_s) {
   PlatoonPlan plan;
   plan.platoon = p.platoon;
@@ -21,7 +17,9 @@ PlatoonPlan PlanOne(const Motorway& m, const MotorwayPlatoon& p, double step_s) 
   std::map<std::string, double> heard_since;  // RSUs hearing the platoon now → since when
   std::string responsible;
   double responsible_since = 0.0;
-  std::string last_responsible;  // before a gap
+  std::string last_responsible;    // before a gap
+  std::vector<RadioRange> ranges;  // of each RSU, in m.rsus' order
+  for (const Rsu& r : m.rsus) ranges.emplace_back(p, r);
   auto close = [&](double t) {
     if (t > responsible_since) plan.timeline.push_back({responsible, {responsible_since, t}});
     if (responsible.empty() && t > responsible_since) {
@@ -32,8 +30,9 @@ PlatoonPlan PlanOne(const Motorway& m, const MotorwayPlatoon& p, double step_s) 
     const double t = std::min(k * step_s, m.duration_s);
     const bool end = k == steps;
     // Who hears it now: coverage intervals open and close.
-    for (const Rsu& r : m.rsus) {
-      const bool hears = !end && Hears(r, p, t);
+    for (std::size_t j = 0; j < m.rsus.size(); ++j) {
+      const Rsu& r = m.rsus[j];
+      const bool hears = !end && ranges[j].ReachesAll(t);
       const auto it = heard_since.find(r.name);
       if (hears && it == heard_since.end()) heard_since[r.name] = t;
       if (!hears && it != heard_since.end()) {

@@ -13,10 +13,9 @@ struct CoverageClaim {
   std::string rsu;
   bool hears_all = false;
   double hearing_since_t_s = 0;  ///< Platoon time; meaningful while hears_all.
-  bool responsible = false;  ///< It holds the platoon (publishing, or handing it over).
+  bool responsible = false;      ///< It holds the platoon (publishing, or handing it over).
   std::uint64_t term = 0;
-  std::string monitor_run;
-  std::string handing_over_to;  ///< The RSU it hands the platoon to, "" if none …
+  std::string handing_over_to;      ///< The RSU it hands the platoon to, "" if none …
   std::uint64_t handover_term = 0;  ///< … with this term.
   std::uint64_t refused_term = 0;   ///< The last handover to it it could not adopt.
 };

@@ -30,6 +30,11 @@ std::int64_t RealtimeNs() {
       .count();
 }
 
+// The platoon clock now [Unix ns], or this host's realtime clock until it is known.
+std::int64_t PlatoonNowNs(const PlatoonClock* clock) {
+  return clock != nullptr && clock->synced() ? clock->NowNs() : RealtimeNs();
+}
+
 }  // namespace
 
 PlatoonMonitor::PlatoonMonitor(const PlatoonMonitorOptions& o, const RunSelection& run,
@@ -135,16 +140,17 @@ void PlatoonMonitor::OnSample(const msg::SensorSample& m, const SampleInfo& info
     if (liveness_->ForeignWriter(static_cast<int>(id), now)) log_first();
   };
   const std::int64_t id = m.vehicle_id();
-  if (range_ && !range_->Reaches(static_cast<int>(id), static_cast<double>(m.tick()) * period_s_)) {
-    ++counters_.out_of_range;
-    return;
-  }
   if (id >= n_) {
     ++counters_.unknown;
     if (liveness_->UnknownVehicle(id, &changes_)) {
       Log(spdlog::level::warn,
           "sample of vehicle {} which is not in the roster of {} vehicles: ignored", id, n_);
     }
+    return;
+  }
+  // A motorway's: a vehicle of the roster beyond this RSU's range (an unknown id is told above).
+  if (range_ && !range_->Reaches(static_cast<int>(id), static_cast<double>(m.tick()) * period_s_)) {
+    ++counters_.out_of_range;
     return;
   }
   const auto v = static_cast<std::size_t>(id);
@@ -182,11 +188,7 @@ void PlatoonMonitor::OnSample(const msg::SensorSample& m, const SampleInfo& info
   // invalid ones too (their numbers are not lost).
   const std::int64_t written_ns = UnixNs(info.source_timestamp);
   const double latency_s =
-      written_ns > 0
-          ? 1e-9 * static_cast<double>(
-                       (clock_ != nullptr && clock_->synced() ? clock_->NowNs() : RealtimeNs()) -
-                       written_ns)
-          : std::nan("");
+      written_ns > 0 ? 1e-9 * static_cast<double>(PlatoonNowNs(clock_) - written_ns) : std::nan("");
   SampleDelivery delivery;
   delivery.new_writer = verdict == PieceGate::Verdict::kTakenOver;
   delivery.lost =
@@ -413,12 +415,13 @@ void PlatoonMonitor::PublishStatus(Clock::time_point now, const MonitorMatches& 
       network_->Frames(now), network_->window_s());
   s.run_ended(run_ended);
   sinks_.status(s);
-  last_status_unix_ns_ = clock_ != nullptr && clock_->synced() ? clock_->NowNs() : RealtimeNs();
+  last_status_unix_ns_ = PlatoonNowNs(clock_);
   if (handover_status_unix_ns_ != 0) {
     Log(spdlog::level::info,
         "monitoring gap at the handover from {}: {:.1f} ms between its last status and this "
         "RSU's first (platoon clock)",
-        handover_from_, 1e-6 * static_cast<double>(last_status_unix_ns_ - handover_status_unix_ns_));
+        handover_from_,
+        1e-6 * static_cast<double>(last_status_unix_ns_ - handover_status_unix_ns_));
     handover_status_unix_ns_ = 0;
   }
 }
@@ -501,22 +504,23 @@ bool PlatoonMonitor::HearsAll() const {
 
 std::size_t PlatoonMonitor::RunKeptFrames() {
   std::size_t run = 0;
+  // A tick no frame was kept of (a coverage gap since the state's tick): nothing arrived.
+  const auto n = static_cast<std::size_t>(n_);
+  PendingFrame nothing;
+  nothing.samples.resize(n);
+  nothing.have.assign(n, 0);
+  nothing.position_m.assign(n, std::nan(""));
+  nothing.have_truth.assign(n, 0);
+  nothing.nothing_arrived = true;
   ReadyFrame missing;
+  missing.absent.assign(n, 1);
   for (const ReadyFrame& f : kept_) {
     if (f.frame.tick <= last_processed_tick_) continue;
-    // The ticks no frame was kept of (a coverage gap since the state's tick): nothing arrived.
     for (std::int64_t k = last_processed_tick_ + 1; last_processed_tick_ >= 0 && k < f.frame.tick;
          ++k) {
-      PendingFrame nothing;
       nothing.tick = k;
-      nothing.samples.resize(static_cast<std::size_t>(n_));
-      nothing.have.assign(static_cast<std::size_t>(n_), 0);
-      nothing.position_m.assign(static_cast<std::size_t>(n_), std::nan(""));
-      nothing.have_truth.assign(static_cast<std::size_t>(n_), 0);
-      nothing.nothing_arrived = true;
       FillSamples(nothing, period_s_, &missing.frame);
-      missing.frame.roadside_gap_m.assign(static_cast<std::size_t>(n_ - 1), std::nan(""));
-      missing.absent.assign(static_cast<std::size_t>(n_), 1);
+      missing.frame.roadside_gap_m.assign(n - 1, std::nan(""));
       StepPipeline(missing);
       ++run;
     }

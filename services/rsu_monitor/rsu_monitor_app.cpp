@@ -10,10 +10,10 @@
 
 #include "fdi/common/error.hpp"
 #include "fdi/services/runtime.hpp"
-#include "handover_state.hpp"
-#include "motorway_file.hpp"
 #include "fdi/services/steady_seconds.hpp"
 #include "fdi/services/topics.hpp"
+#include "handover_state.hpp"
+#include "motorway_file.hpp"
 
 namespace fdi::services {
 
@@ -76,8 +76,8 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
   if (metrics_endpoint_->serving()) spdlog::info("metrics: {}", metrics_endpoint_->url());
   const int first = config_.fleet.front().platoon;
   config_.node.name = rsu != nullptr ? "rsu_monitor_" + rsu->name
-                     : fleet      ? "rsu_monitor_fleet"
-                                  : "rsu_monitor_" + std::to_string(first);
+                      : fleet        ? "rsu_monitor_fleet"
+                                     : "rsu_monitor_" + std::to_string(first);
   if (config_.node.identity.empty())
     config_.node.identity = "p" + std::to_string(first) + "_monitor";
   // The node before the platoons (they check writers against its discovery), its readers
@@ -144,11 +144,11 @@ RsuMonitorApp::RsuMonitorApp(RsuMonitorConfig config) : config_(std::move(config
     handover_reader_ = node_->CreateReader(handover, MotorwayReaderQos(), &handover_events_);
     coverage_writer_ = node_->CreateWriter(coverage, MotorwayWriterQos());
     handover_writer_ = node_->CreateWriter(handover, MotorwayWriterQos());
-    spdlog::info("{} of motorway {} ({} m to {} m{}): responsible for a platoon only while it "
-                 "is the one that began to hear it last",
-                 rsu->name, road->name, rsu->position_m - rsu->range_m,
-                 rsu->position_m + rsu->range_m,
-                 config_.motorway->emulate_range ? ", its radio's range emulated" : "");
+    spdlog::info(
+        "{} of motorway {} ({} m to {} m{}): responsible for a platoon only while it "
+        "is the one that began to hear it last",
+        rsu->name, road->name, rsu->position_m - rsu->range_m, rsu->position_m + rsu->range_m,
+        config_.motorway->emulate_range ? ", its radio's range emulated" : "");
   }
 }
 
@@ -215,7 +215,6 @@ void RsuMonitorApp::StepMotorway(Clock::time_point now) {
       claim.hearing_since_t_s = m.hearing_since_t_s();
       claim.responsible = m.responsible();
       claim.term = m.term();
-      claim.monitor_run = m.monitor_run();
       claim.handing_over_to = m.handing_over_to().to_string();
       claim.handover_term = m.handover_term();
       claim.refused_term = m.refused_term();
@@ -245,9 +244,10 @@ void RsuMonitorApp::StepMotorway(Clock::time_point now) {
       ++it;
       continue;
     } else {
-      spdlog::warn("platoon {}: a handover of term {} from {} dropped: its sender no longer "
-                   "hands the platoon over with it",
-                   it->first, m.term(), m.from_rsu());
+      spdlog::warn(
+          "platoon {}: a handover of term {} from {} dropped: its sender no longer "
+          "hands the platoon over with it",
+          it->first, m.term(), m.from_rsu());
     }
     it = pending_.erase(it);
   }

@@ -12,8 +12,8 @@ using Action = HandoverCoordinator::Action;
 using Clock = HandoverCoordinator::Clock;
 
 Clock::time_point At(double s) {
-  return Clock::time_point{} + std::chrono::duration_cast<Clock::duration>(
-                                   std::chrono::duration<double>(1000.0 + s));
+  return Clock::time_point{} +
+         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1000.0 + s));
 }
 
 CoverageClaim Peer(const std::string& rsu, bool hears_all, double since, bool responsible = false,
@@ -24,7 +24,6 @@ CoverageClaim Peer(const std::string& rsu, bool hears_all, double since, bool re
   c.hearing_since_t_s = since;
   c.responsible = responsible;
   c.term = term;
-  c.monitor_run = responsible ? "run" : "";
   return c;
 }
 

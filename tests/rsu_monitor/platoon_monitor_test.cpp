@@ -356,6 +356,34 @@ TEST_F(PlatoonMonitorTest, VehiclesOutsideTheRosterRaiseTheUnknownVehicleAlarmOn
   EXPECT_EQ(alarms_.size(), 1u);
 }
 
+// On a motorway, a roster vehicle beyond the RSU's range is out of range, not unknown; an id
+// outside the roster is unknown wherever it is.
+TEST_F(PlatoonMonitorTest, OnAMotorwayAVehicleBeyondTheRangeIsOutOfRangeAnUnknownIdUnknown) {
+  motorway::MotorwayPlatoon road;
+  road.vehicles = kVehicles;
+  road.start_m = 0;
+  road.gap_m = 25;  // vehicle i at −25·i m
+  road.speed = {{INFINITY, 0.0}};
+  motorway::Rsu rsu;
+  rsu.name = "rsu_a";
+  rsu.range_m = 30;  // reaches vehicles 0 and 1
+  Monitor().JoinMotorway("rsu_a", motorway::RadioRange(road, rsu));
+  AnnounceTickZero();
+  Tick();
+  msg::SensorSample s = SampleAt(0, 1);
+  for (std::uint32_t id : {7u, 8u}) {
+    s.vehicle_id(id);
+    Monitor().OnSample(s, From(AgentOf(0)), At(1));
+  }
+  Tick();
+  EXPECT_EQ(Monitor().counters().unknown, 2u);
+  // Vehicle 2's sample and truth of both ticks.
+  EXPECT_EQ(Monitor().counters().out_of_range, 4u);
+  EXPECT_EQ(Monitor().counters().samples, 2u * (kVehicles - 1));
+  EXPECT_FALSE(Monitor().HearsAll());
+  EXPECT_FALSE(Monitor().publishing());
+}
+
 TEST_F(PlatoonMonitorTest, ImpossibleTicksAndTimesAreInvalid) {
   AnnounceTickZero();
   Tick();
