@@ -9,10 +9,10 @@
 #include "fdi/cli/option_checks.hpp"
 #include "fdi/services/metrics.hpp"
 #include "fdi/services/runtime.hpp"
-#include "motorway_file.hpp"
-#include "road_json.hpp"
 #include "history_command.hpp"
 #include "host_console_app.hpp"
+#include "motorway_file.hpp"
+#include "road_json.hpp"
 #include "user_command.hpp"
 
 int main(int argc, char** argv) {

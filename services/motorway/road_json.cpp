@@ -5,8 +5,8 @@
 namespace fdi::motorway {
 
 nlohmann::json RoadJson(const Motorway& m) {
-  nlohmann::json j{{"name", m.name}, {"road_length_m", m.road_length_m},
-                   {"duration_s", m.duration_s}};
+  nlohmann::json j{
+      {"name", m.name}, {"road_length_m", m.road_length_m}, {"duration_s", m.duration_s}};
   j["rsus"] = nlohmann::json::array();
   for (const Rsu& r : m.rsus) {
     j["rsus"].push_back({{"name", r.name}, {"position_m", r.position_m}, {"range_m", r.range_m}});

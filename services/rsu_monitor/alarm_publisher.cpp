@@ -65,9 +65,7 @@ void AlarmPublisher::ImportState(State state, std::string monitor_run) {
   run_ = std::move(monitor_run);
 }
 
-void AlarmPublisher::Restart(std::string monitor_run) {
-  ImportState({}, std::move(monitor_run));
-}
+void AlarmPublisher::Restart(std::string monitor_run) { ImportState({}, std::move(monitor_run)); }
 
 void AlarmPublisher::Publish(const decision::FdiEvent& e, std::int64_t source_stamp_ns,
                              const std::string& from_rsu) {

@@ -39,8 +39,8 @@ void Visit(Archive& ar, std::uint32_t& version, PlatoonHandoverState& s) {
   ar(s.tick, s.vehicles, s.pipeline, s.alarms.seq, s.alarms.active);
   std::uint64_t deferred = s.alarms.deferred.size();
   ar(deferred);
-  if (deferred > 10000) throw InvalidArgument("a state of " + std::to_string(deferred) +
-                                              " deferred diagnoses");
+  if (deferred > 10000)
+    throw InvalidArgument("a state of " + std::to_string(deferred) + " deferred diagnoses");
   s.alarms.deferred.resize(deferred);
   for (decision::FdiEvent& e : s.alarms.deferred) ar(EventFields{&e});
 }

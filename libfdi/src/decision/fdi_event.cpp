@@ -6,15 +6,21 @@
 namespace fdi::decision {
 namespace {
 
-constexpr std::array<std::string_view, kEventTypeCount> kEventNames = {
-    "alarm_raised",       "alarm_cleared",
-    "diagnosis",          "diagnosis_corrected",
-    "invalid_data",       "data_restored",
-    "communication_lost", "communication_restored",
-    "duplicate_source",   "duplicate_source_cleared",
-    "unknown_vehicle",    "monitor_restarted",
-    "clock_fault",        "clock_restored",
-    "handover"};
+constexpr std::array<std::string_view, kEventTypeCount> kEventNames = {"alarm_raised",
+                                                                       "alarm_cleared",
+                                                                       "diagnosis",
+                                                                       "diagnosis_corrected",
+                                                                       "invalid_data",
+                                                                       "data_restored",
+                                                                       "communication_lost",
+                                                                       "communication_restored",
+                                                                       "duplicate_source",
+                                                                       "duplicate_source_cleared",
+                                                                       "unknown_vehicle",
+                                                                       "monitor_restarted",
+                                                                       "clock_fault",
+                                                                       "clock_restored",
+                                                                       "handover"};
 constexpr std::array<std::string_view, kEventLevelCount> kLevelNames = {"system", "component",
                                                                         "communication", "data"};
 
