@@ -3,9 +3,11 @@
 # ("host") per process role, so that the services talk over a real (virtual) network that can
 # be impaired while they run. Needs root, iproute2 and iptables (deploy/setup.sh installs them).
 #
-#   deploy/netlab.sh up [--name NAME] [--agents N | --site FILE] [--drop-multicast] [--owner PID]
+#   deploy/netlab.sh up [--name NAME] [--agents N | --hosts H,H,... | --site FILE] [--drop-multicast] [--owner PID]
 #       hosts agent0..agent{N-1} (default 3), monitor, console; each namespace NAME-HOST joined
 #       to the bridge of namespace NAME-sw (multicast snooping off, so DDS discovery crosses it).
+#       --hosts: instead, these hosts (2..90 names [a-z][a-z0-9_-]*, at most 31 characters; a
+#       motorway's: deploy/run.sh --motorway FILE --lab).
 #       --site FILE: instead, one host per host of a site inventory (deploy/sites/*.yaml, read by
 #       fdi_site of $FDI_BIN or build/bin), with the inventory's name and address (as a /32 on
 #       eth0, every other address on-link through the bridge, so any addressing plan works), so
@@ -36,8 +38,8 @@
 #                `loss gemodel p r 1-h 1-k` (BADLOSS is netem's 1-h, GOODLOSS its 1-k)
 #         --seed N    the model's seed (default: the stage's queue number + 1)
 #       A plain --loss PCT replaces a bursty loss of HOST (or the pair) and the other way round.
-#   deploy/netlab.sh radio [--name NAME] --scenario FILE [--if-any] [--rsu HOST] [--vehicles H0,H1,...]
-#           [--traces DIR] | --off
+#   deploy/netlab.sh radio [--name NAME] (--scenario FILE [--if-any] | --motorway FILE --rsu-name RSU --platoon P)
+#           [--rsu HOST] [--vehicles H0,H1,...] [--traces DIR] | --off
 #       the scenario's radio section (preset, RSU position, range; docs/FORMATS.md) between each
 #       vehicle's host and the RSU's (default monitor), both ways: a vehicle loses packets (and
 #       its retries delay them) at its distance to the RSU. Vehicle i is on agent<i> (or the
@@ -47,6 +49,10 @@
 #       deploy/lib/radio_figure.sh draws them). --off removes the radio (heal HOST the stages
 #       into HOST).
 #       --if-any: a scenario without a radio section is no error (nothing is done).
+#       --motorway FILE --rsu-name RSU --platoon P: instead of a scenario's radio, the motorway
+#       channel between RSU (its monitor on host --rsu) and the vehicles of platoon P (on
+#       --vehicles, the leader first), each where the motorway file puts it at the time its
+#       agent writes (services/motorway/motorway_radio.hpp); once per RSU and platoon.
 #   deploy/netlab.sh medium [--name NAME] --preset 802.15.4|802.11p | --rate KBIT [--overhead BYTES] | --off
 #       every host shares one channel's airtime: each frame any host sends waits in one token
 #       bucket of RATE kbit/s (802.15.4: 250, 802.11p: 6000), costing its length plus OVERHEAD
@@ -76,6 +82,7 @@ set -euo pipefail
 STATE_ROOT=/run/fdi-netlab
 name=fdilab
 agents=""
+host_list=""
 owner=""
 site=""
 drop_multicast=0
@@ -179,7 +186,18 @@ cmd_up() {
   gc_labs
   lab_exists && die "lab '$name' is up already (deploy/netlab.sh down --name $name)"
   local hosts=() addresses=() h a site_clocks=""
-  if [ -n "$site" ]; then
+  if [ -n "$host_list" ]; then
+    { [ -z "$agents" ] && [ -z "$site" ]; } || bad_usage "up: one of --agents N, --hosts H,H,... and --site FILE"
+    IFS=, read -ra hosts <<<"$host_list"
+    { [ ${#hosts[@]} -ge 2 ] && [ ${#hosts[@]} -le 90 ]; } || bad_usage "up: --hosts takes 2..90 hosts, got ${#hosts[@]}"
+    local seen=" "
+    for h in "${hosts[@]}"; do
+      [[ $h =~ ^[a-z][a-z0-9_-]{0,30}$ ]] || bad_usage "up: a host name is [a-z][a-z0-9_-]*, at most 31 characters (got '$h')"
+      [ "$h" != sw ] || bad_usage "up: 'sw' is the lab's switch, not a host name"
+      [[ $seen != *" $h "* ]] || bad_usage "up: host '$h' is given twice"
+      seen+="$h "
+    done
+  elif [ -n "$site" ]; then
     [ -z "$agents" ] || bad_usage "up: --agents N or --site FILE, not both"
     [ -f "$site" ] || bad_usage "up: no inventory file $site"
     site=$(realpath "$site")
@@ -624,17 +642,20 @@ cmd_impair() {
 position_file() { echo "$(state)/positions/$1"; }
 
 cmd_radio() {
-  local scenario="" rsu=monitor vehicles="" off=0 if_any=0 traces
+  local scenario="" rsu=monitor vehicles="" off=0 if_any=0 traces motorway="" rsu_name="" platoon=""
   traces=$(state)
   while [ $# -gt 0 ]; do
     case $1 in
       --scenario) need "$@"; scenario=$2; shift 2 ;;
+      --motorway) need "$@"; motorway=$2; shift 2 ;;
+      --rsu-name) need "$@"; rsu_name=$2; shift 2 ;;
+      --platoon) need "$@"; platoon=$2; shift 2 ;;
       --traces) need "$@"; traces=$2; shift 2 ;;
       --if-any) if_any=1; shift ;;
       --rsu) need "$@"; rsu=$2; shift 2 ;;
       --vehicles) need "$@"; vehicles=$2; shift 2 ;;
       --off) off=1; shift ;;
-      *) bad_usage "radio: unknown option '$1' (--scenario FILE [--if-any], --rsu HOST, --vehicles HOST,HOST,..., --traces DIR, --off)" ;;
+      *) bad_usage "radio: unknown option '$1' (--scenario FILE [--if-any] | --motorway FILE --rsu-name RSU --platoon P, --rsu HOST, --vehicles HOST,HOST,..., --traces DIR, --off)" ;;
     esac
   done
   lab_exists || die "no lab '$name' (deploy/netlab.sh up --name $name)"
@@ -650,7 +671,7 @@ cmd_radio() {
     [ ${#hosts[@]} -gt 0 ] || bad_usage "radio: lab '$name' has no host agent0: give --vehicles HOST,HOST,... (vehicle 0 first)"
   fi
   if [ $off -eq 1 ]; then
-    [ -z "$scenario" ] || bad_usage "radio: --off takes no --scenario"
+    { [ -z "$scenario" ] && [ -z "$motorway" ]; } || bad_usage "radio: --off takes no --scenario or --motorway"
     for h in "${hosts[@]}"; do
       rm -f "$(state)/loss_${rsu}_from_$h.conf" "$(state)/loss_${h}_from_$rsu.conf"
       run_stage "$rsu" "$h"
@@ -659,23 +680,41 @@ cmd_radio() {
     log_event "radio: off between $rsu and ${hosts[*]}"
     return 0
   fi
-  [ -n "$scenario" ] || bad_usage "radio: give --scenario FILE (its radio section: preset, RSU, range)"
-  [ -f "$scenario" ] || bad_usage "radio: no scenario file $scenario"
-  scenario=$(realpath "$scenario")
-  local desc
-  desc=$("$(delay_bin)" --radio-of "$scenario" 2>&1) || bad_usage "radio: ${desc#netlab_delay: }"
-  if [ "$desc" = none ]; then
-    [ $if_any -eq 1 ] && return 0
-    bad_usage "radio: $scenario has no radio section (docs/FORMATS.md)"
+  local desc model=()
+  if [ -n "$motorway" ]; then
+    [ -z "$scenario" ] || bad_usage "radio: --scenario FILE or --motorway FILE, not both"
+    { [ -n "$rsu_name" ] && [ -n "$platoon" ]; } || bad_usage "radio: --motorway FILE needs --rsu-name RSU and --platoon P"
+    [ -f "$motorway" ] || bad_usage "radio: no motorway file $motorway"
+    motorway=$(realpath "$motorway")
+    # The stage's own check of the file, the RSU and the platoon (FILE:LINE: key: problem).
+    desc=$("$(delay_bin)" --check --loss-model radio --motorway "$motorway" --rsu "$rsu_name" \
+      --platoon "$platoon" --vehicle $((${#hosts[@]} - 1)) --position-file /dev/null 2>&1) ||
+      bad_usage "radio: ${desc#netlab_delay: }"
+    desc=${desc#*ms, }
+    desc=${desc% (shadowing seed*}
+    desc=${desc%, platoon *}
+    model=(--loss-model radio --motorway "$motorway" --rsu "$rsu_name" --platoon "$platoon")
+  else
+    [ -z "$rsu_name$platoon" ] || bad_usage "radio: --rsu-name and --platoon go with --motorway"
+    [ -n "$scenario" ] || bad_usage "radio: give --scenario FILE (its radio section: preset, RSU, range) or --motorway FILE"
+    [ -f "$scenario" ] || bad_usage "radio: no scenario file $scenario"
+    scenario=$(realpath "$scenario")
+    desc=$("$(delay_bin)" --radio-of "$scenario" 2>&1) || bad_usage "radio: ${desc#netlab_delay: }"
+    if [ "$desc" = none ]; then
+      [ $if_any -eq 1 ] && return 0
+      bad_usage "radio: $scenario has no radio section (docs/FORMATS.md)"
+    fi
+    model=(--loss-model radio --radio-scenario "$scenario")
   fi
   mkdir -p "$(state)/positions"
   mkdir -p "$traces" || bad_usage "radio: cannot make the traces' folder $traces"
   traces=$(realpath "$traces")
-  local i=0 pos stage
+  local i=0 pos stage vehicle=()
   for h in "${hosts[@]}"; do
     pos=$(position_file "$h")
+    [ -z "$motorway" ] || vehicle=(--vehicle "$i")
     for stage in "${rsu}_from_$h" "${h}_from_$rsu"; do
-      printf '%s\n%s\n' "--loss-model radio --radio-scenario $scenario --position-file $pos --trace $traces/radio_$stage.tsv" \
+      printf '%s\n%s\n' "${model[*]} ${vehicle[*]+"${vehicle[*]}"} --position-file $pos --trace $traces/radio_$stage.tsv" \
         "$desc, vehicle $i" >"$(state)/loss_$stage.conf"
     done
     run_stage "$rsu" "$h"
@@ -1007,6 +1046,7 @@ while [ $# -gt 0 ]; do
   case $1 in
     --name) name=$2; shift 2 ;;
     --agents) agents=$2; shift 2 ;;
+    --hosts) [ "$verb" = up ] || bad_usage "--hosts is up's"; host_list=$2; shift 2 ;;
     --site) site=$2; shift 2 ;;
     --drop-multicast) drop_multicast=1; shift ;;
     --owner) owner=$2; shift 2 ;;

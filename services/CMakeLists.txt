@@ -78,6 +78,7 @@ add_library(fdi_rsu_monitor_lib STATIC
   rsu_monitor/monitor_metrics.cpp
   rsu_monitor/network_stats.cpp
   rsu_monitor/platoon_monitor.cpp
+  rsu_monitor/reception_window.cpp
   rsu_monitor/roadside_source.cpp
   rsu_monitor/silence_cause.cpp
   rsu_monitor/vehicle_liveness.cpp
@@ -134,7 +135,8 @@ fdi_add_service(netlab_probe tools/netlab_probe.cpp)
 pkg_check_modules(NFQUEUE IMPORTED_TARGET libnetfilter_queue)
 if(NFQUEUE_FOUND)
   fdi_add_service(netlab_delay tools/netlab_delay.cpp)
-  target_link_libraries(netlab_delay PRIVATE PkgConfig::NFQUEUE fdi_gilbert_elliott fdi_radio_channel)
+  target_link_libraries(netlab_delay PRIVATE PkgConfig::NFQUEUE fdi_gilbert_elliott fdi_radio_channel
+                        fdi_motorway_radio)
 else()
   message(WARNING "libnetfilter-queue not found: no netlab_delay (deploy/setup.sh installs it)")
 endif()
@@ -149,6 +151,9 @@ add_executable(fdi_motorway motorway/main.cpp)
 target_link_libraries(fdi_motorway PRIVATE fdi_motorway_lib CLI11::CLI11 yaml-cpp
                                            nlohmann_json::nlohmann_json fdi_warnings)
 set_target_properties(fdi_motorway PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# The lab's radio between a motorway's RSUs and its vehicles (netlab_delay --motorway).
+add_library(fdi_motorway_radio STATIC motorway/motorway_radio.cpp)
+target_link_libraries(fdi_motorway_radio PUBLIC fdi_motorway_lib fdi_radio_channel PRIVATE fdi_warnings)
 
 # The site inventory (deploy/sites/*.yaml) for deploy/run.sh --site and netlab.sh up --site:
 # checks it, lists hosts and roles, writes each host's Fast DDS profile (services/site/README.md).

@@ -118,7 +118,11 @@ LinkQuality Datagram(const RadioParams& p, const LinkQuality& frame, int bytes) 
   return q;
 }
 
-void SetRange(RadioParams* p, double range_m) {
+void SetRange(RadioParams* p, double range_m, double loss) {
+  if (!(loss > 0.0 && loss < 1.0)) {
+    throw InvalidArgument("the loss at a radio's range must be in (0, 1), got " +
+                          std::to_string(loss));
+  }
   if (!(range_m > 0.0 && range_m <= 1e5)) {
     throw InvalidArgument("a radio range must be in (0, 100000] m, got " + std::to_string(range_m));
   }
@@ -127,23 +131,23 @@ void SetRange(RadioParams* p, double range_m) {
                           "'s near field (its path loss holds beyond " +
                           std::to_string(p->min_distance_m) + " m)");
   }
-  // The loss falls monotonically with the SNR: bisect for the SNR of loss ½, then put it at
+  // The loss falls monotonically with the SNR: bisect for the SNR of `loss`, then put it at
   // range_m.
   RadioParams at = *p;
   double lo = -60.0, hi = 100.0;
   for (int i = 0; i < 100; ++i) {
     const double mid = 0.5 * (lo + hi);
     at.tx_power_dbm = mid + PathLossDb(at, range_m) + at.noise_dbm;
-    (Link(at, range_m, 0.0).loss > 0.5 ? lo : hi) = mid;
+    (Link(at, range_m, 0.0).loss > loss ? lo : hi) = mid;
   }
   p->tx_power_dbm = 0.5 * (lo + hi) + PathLossDb(*p, range_m) + p->noise_dbm;
 }
 
-double RangeOf(const RadioParams& p) {
+double RangeOf(const RadioParams& p, double loss) {
   double lo = 0.0, hi = 1e5;
   while (hi - lo > 1e-3) {
     const double mid = 0.5 * (lo + hi);
-    (Link(p, mid, 0.0).loss < 0.5 ? lo : hi) = mid;
+    (Link(p, mid, 0.0).loss < loss ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
 }

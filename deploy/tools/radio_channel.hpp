@@ -15,7 +15,8 @@
 //   fragments       a datagram of L bytes travels in F = ⌈L / payload⌉ frames, each of which
 //                   must arrive: its loss is 1 − (1 − PER^{1+R})^F, its delay F times a frame's.
 //   range           a preset's transmit power may be moved so that a frame is lost with
-//                   probability ½ at a given distance without shadowing (SetRange).
+//                   probability ½ (or another) at a given distance without shadowing
+//                   (SetRange).
 //
 // Presets:
 //  - "802.11p-highway": 5.9 GHz, P_tx 23 dBm, B 10 MHz, NF 9 dB; PL = 32.4 + 20·log10(d) +
@@ -82,11 +83,11 @@ LinkQuality Link(const RadioParams& p, double distance_m, double shadowing_db);
 /// arrive (loss), each costs its retries (delay).
 LinkQuality Datagram(const RadioParams& p, const LinkQuality& frame, int bytes);
 
-/// Moves p.tx_power_dbm so that Link(p, range_m, 0).loss is ½.
-/// @throws fdi::InvalidArgument unless p.min_distance_m < range_m ≤ 1e5.
-void SetRange(RadioParams* p, double range_m);
-/// The distance at which Link(p, d, 0).loss is ½ [m] (within 1 mm up to 1e5 m; 1e5 beyond).
-double RangeOf(const RadioParams& p);
+/// Moves p.tx_power_dbm so that Link(p, range_m, 0).loss is `loss` (½ by default).
+/// @throws fdi::InvalidArgument unless p.min_distance_m < range_m ≤ 1e5 and 0 < loss < 1.
+void SetRange(RadioParams* p, double range_m, double loss = 0.5);
+/// The distance at which Link(p, d, 0).loss is `loss` [m] (within 1 mm up to 1e5 m; 1e5 beyond).
+double RangeOf(const RadioParams& p, double loss = 0.5);
 
 /// The shadowing along the road of one link: a Gauss–Markov process in the position
 /// (Gudmundson), seeded, so that a vehicle passing the same place twice sees it again only

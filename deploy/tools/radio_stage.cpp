@@ -9,8 +9,8 @@
 namespace fdi::lab {
 
 RadioStage::RadioStage(RadioLink link, std::string position_file,
-                       const std::optional<std::string>& trace_file)
-    : link_(std::move(link)), position_file_(std::move(position_file)) {
+                       const std::optional<std::string>& trace_file, Placement place)
+    : link_(std::move(link)), position_file_(std::move(position_file)), place_(std::move(place)) {
   if (trace_file) {
     // Appended to: a stage restarted (its pair's settings changed) goes on with its trace.
     trace_ = std::fopen(trace_file->c_str(), "a");
@@ -38,10 +38,10 @@ RadioLink::Verdict RadioStage::Packet(double now_s, int bytes) {
   if (now_s >= next_read_s_) {
     next_read_s_ = now_s + kRereadS;
     if (const auto at = io::ReadPositionFile(position_file_)) {
-      if (!link_.position() || link_.position()->t_s != at->t_s ||
-          link_.position()->s_m != at->s_m) {
+      if (!written_ || written_->t_s != at->t_s || written_->s_m != at->s_m) {
         if (trace_ != nullptr) Flush(now_s);  // the line of the position it leaves
-        link_.MoveTo(*at);
+        written_ = *at;
+        link_.MoveTo(place_ ? place_(*at) : *at);
       }
     }
   }

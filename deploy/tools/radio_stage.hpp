@@ -8,9 +8,11 @@
 //   unix_s t_s s_m distance_m shadowing_db snr_db set_loss packets dropped
 // unix_s when the vehicle left that position; t_s, s_m its scenario time and arc length there;
 // set_loss the mean over those datagrams of the loss the model gave each (so dropped/packets
-// measures it).
+// measures it). A placement turns what the agent wrote into where the link puts the vehicle
+// (a motorway's road position at its time, MotorwayPlacement); the trace has the placed one.
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -21,10 +23,12 @@ namespace fdi::lab {
 class RadioStage {
  public:
   static constexpr double kRereadS = 0.02;
+  /// Where the link puts a vehicle whose agent wrote `written`.
+  using Placement = std::function<io::VehiclePosition(const io::VehiclePosition& written)>;
 
   /// @throws fdi::InvalidArgument when the trace cannot be written.
   RadioStage(RadioLink link, std::string position_file,
-             const std::optional<std::string>& trace_file);
+             const std::optional<std::string>& trace_file, Placement place = {});
   ~RadioStage();
   RadioStage(const RadioStage&) = delete;
   RadioStage& operator=(const RadioStage&) = delete;
@@ -43,6 +47,8 @@ class RadioStage {
 
   RadioLink link_;
   std::string position_file_;
+  Placement place_;
+  std::optional<io::VehiclePosition> written_;  // the last position read
   std::FILE* trace_ = nullptr;
   double next_read_s_ = 0.0, last_packet_s_ = 0.0;
   std::uint64_t packets_ = 0, dropped_ = 0;

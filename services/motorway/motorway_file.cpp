@@ -185,7 +185,8 @@ MotorwayFault MotorwayReader::ReadFault(const YAML::Node& node, const std::strin
 
 Motorway MotorwayReader::Read(const YAML::Node& root) {
   CheckMap(root, "",
-           {"name", "road_length_m", "channel", "duration_s", "rsus", "platoons", "faults"},
+           {"name", "road_length_m", "channel", "shadowing_db", "channel_seed", "duration_s", "rsus",
+            "platoons", "faults"},
            {"name", "road_length_m", "channel", "rsus", "platoons"});
   Motorway m;
   m.source = file();
@@ -196,6 +197,18 @@ Motorway MotorwayReader::Read(const YAML::Node& root) {
   if (std::find(presets.begin(), presets.end(), m.channel) == presets.end()) {
     Fail(root["channel"], "channel",
          "unknown radio preset '" + m.channel + "' (expected one of: " + JoinNames(presets) + ")");
+  }
+  if (const YAML::Node sigma = root["shadowing_db"]) {
+    const double v = Number(sigma, "shadowing_db");
+    if (!(v >= 0.0 && v <= 20.0)) Fail(sigma, "shadowing_db", "must be in 0..20 dB, got " + sigma.Scalar());
+    m.shadowing_db = v;
+  }
+  if (const YAML::Node seed = root["channel_seed"]) {
+    const double v = Number(seed, "channel_seed");
+    if (!(v >= 0.0 && v <= 4294967295.0) || v != std::floor(v)) {
+      Fail(seed, "channel_seed", "must be a whole number in 0..4294967295, got " + seed.Scalar());
+    }
+    m.channel_seed = static_cast<std::uint64_t>(v);
   }
   const YAML::Node rsus = root["rsus"];
   if (!rsus.IsSequence() || rsus.size() == 0) Fail(rsus, "rsus", "expected a list of RSUs");

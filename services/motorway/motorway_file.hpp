@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,6 +59,9 @@ struct Motorway {
   std::string source;  ///< The file it came from.
   double road_length_m = 0;
   std::string channel;    ///< A radio preset of the lab's distance-driven channel.
+  /// The lab channel's σ of log-normal shadowing [dB] (none: the preset's) and its seed.
+  std::optional<double> shadowing_db;
+  std::uint64_t channel_seed = 1;
   double duration_s = 0;  ///< The run's (given, or the longest scenario's).
   std::vector<Rsu> rsus;  ///< In order along the road.
   std::vector<MotorwayPlatoon> platoons;

@@ -35,6 +35,12 @@ int main(int argc, char** argv) {
       "platoon of the file, published while this RSU is the one responsible for it, handed over "
       "to the next with its state (needs --rsu; instead of --scenario and --fleet)");
   auto* rsu = app.add_option("--rsu", rsu_name, "with --motorway: the RSU this monitor is");
+  bool lab_radio = false;
+  app.add_flag("--lab-radio", lab_radio,
+               "with --motorway: the lab's radio (deploy/netlab.sh radio --motorway) decides which "
+               "vehicles this RSU hears; without it the RSU's range is emulated here (a vehicle's "
+               "pieces used only while it is within range_m)")
+      ->needs(motorway);
   motorway->needs(rsu);
   rsu->needs(motorway);
   motorway->excludes(fleet);
@@ -97,7 +103,7 @@ int main(int argc, char** argv) {
   InstallShutdownHandlers();
   return RunLogged([&] {
     if (!fleet_file.empty()) config.fleet = LoadFleetFile(fleet_file);
-    if (!motorway_file.empty()) config.motorway = MotorwaySelection{motorway_file, rsu_name, true};
+    if (!motorway_file.empty()) config.motorway = MotorwaySelection{motorway_file, rsu_name, !lab_radio};
     RsuMonitorApp monitor(config);
     return monitor.Run();
   });

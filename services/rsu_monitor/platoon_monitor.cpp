@@ -287,6 +287,7 @@ void PlatoonMonitor::PublishCommunication() {
 void PlatoonMonitor::ProcessFrame(const PendingFrame& p, Clock::time_point now) {
   const bool complete = FillSamples(p, period_s_, &frame_);
   network_->Frame(complete, now);
+  if (reception_) reception_->Add(p.have);
   roadside_->Measure(p, &frame_);
   bridge_->Bridge(p, assembler_->roadside(), &frame_);
   ++counters_.frames;
@@ -490,6 +491,8 @@ void PlatoonMonitor::JoinMotorway(const std::string& rsu,
                                   std::optional<motorway::RadioRange> range) {
   rsu_ = rsu;
   range_ = std::move(range);
+  reception_.emplace(n_, std::max<std::size_t>(1, std::lround(kHearingWindowS / period_s_)),
+                     kHearingFraction);
   publishing_ = false;
   publisher_->SetRsu(rsu);
   status_->SetRsu(rsu);
@@ -499,7 +502,7 @@ bool PlatoonMonitor::HearsAll() const {
   for (int v = 0; v < n_; ++v) {
     if (!liveness_->heard(v) || liveness_->stale(v)) return false;
   }
-  return true;
+  return !reception_ || reception_->AllGood();
 }
 
 std::size_t PlatoonMonitor::RunKeptFrames() {

@@ -38,6 +38,7 @@
 #include "fdi/common/exit_status.hpp"
 #include "fdi/scenario/scenario.hpp"
 #include "gilbert_elliott.hpp"
+#include "motorway_radio.hpp"
 #include "radio_stage.hpp"
 
 namespace {
@@ -98,55 +99,97 @@ int OnPacket(nfq_q_handle*, nfgenmsg*, nfq_data* nfa, void* data) {
 }
 
 // The loss model's options (--loss-model ge and its parameterisation, --loss-model radio and
-// its scenario).
+// its scenario or motorway).
 struct LossOptions {
   std::string model = "none";
   std::optional<double> loss_pct, burst_ms, burst_packets, ge_p, ge_r, ge_bad_loss, ge_good_loss;
   std::optional<std::string> radio_scenario, position_file, trace;
+  std::optional<std::string> motorway, rsu;
+  std::optional<int> platoon, vehicle;
 };
 
-// A scenario's radio: its section, the preset set up from it, the road's shadowing seed.
+// A link's radio: the preset set up from a scenario's radio section or a motorway's RSU, where
+// the RSU stands, the road's shadowing seed, where the vehicle is put, and its description.
 struct Radio {
-  fdi::scenario::RadioSetting setting;
   fdi::lab::RadioParams params;
-  std::uint64_t seed = 0;  ///< The road's shadowing: the section's, else the scenario's.
+  double rsu_x_m = 0, rsu_y_m = 0;
+  std::uint64_t seed = 0;  ///< The road's shadowing.
+  fdi::lab::RadioStage::Placement place;
+  std::string description;
 };
-// The radio of a scenario's `radio` section, or none if it has none.
+
+std::string Describe(const fdi::scenario::RadioSetting& setting,
+                     const fdi::lab::RadioParams& params) {
+  char buffer[200];
+  std::snprintf(buffer, sizeof buffer,
+                "radio %s, RSU at (%.1f, %.1f) m, P_tx %.1f dBm, 50 %% frame loss at %.1f m, "
+                "shadowing %.1f dB",
+                params.name.c_str(), setting.rsu_x_m, setting.rsu_y_m, params.tx_power_dbm,
+                fdi::lab::RangeOf(params), params.shadowing_db);
+  return buffer;
+}
+
+// The radio of a scenario's `radio` section (the seed: the section's, else the scenario's), or
+// none if it has none.
 std::optional<Radio> RadioOfScenario(const std::string& path) {
   const fdi::scenario::Scenario sc = fdi::scenario::LoadScenarioFile(path);
   if (!sc.radio) return std::nullopt;
-  return Radio{*sc.radio, fdi::lab::RadioOf(*sc.radio), sc.radio->seed.value_or(sc.sim.seed)};
+  Radio r;
+  r.params = fdi::lab::RadioOf(*sc.radio);
+  r.rsu_x_m = sc.radio->rsu_x_m;
+  r.rsu_y_m = sc.radio->rsu_y_m;
+  r.seed = sc.radio->seed.value_or(sc.sim.seed);
+  r.description = Describe(*sc.radio, r.params);
+  return r;
 }
 
-// The radio of --radio-scenario, if the loss model is radio; fdi::InvalidArgument (or a
-// ScenarioError, FILE:LINE) names what is wrong.
+// The radio between RSU `rsu` of a motorway file and vehicle `vehicle` of its platoon `platoon`.
+Radio RadioOfMotorway(const std::string& path, const std::string& rsu, int platoon, int vehicle) {
+  const fdi::motorway::Motorway road = fdi::motorway::LoadMotorway(path);
+  fdi::motorway::MotorwayRadio m = fdi::motorway::MotorwayRadioOf(road, rsu, platoon, vehicle);
+  Radio r;
+  r.params = m.params;
+  r.rsu_x_m = m.setting.rsu_x_m;
+  r.rsu_y_m = m.setting.rsu_y_m;
+  r.seed = m.shadowing_seed;
+  r.place = std::move(m.place);
+  r.description = fdi::motorway::Describe(m, rsu) + ", platoon " + std::to_string(platoon) +
+                  " vehicle " + std::to_string(vehicle);
+  return r;
+}
+
+// The radio of --radio-scenario or --motorway, if the loss model is radio; fdi::InvalidArgument
+// (or a ScenarioError, a FileError: FILE:LINE) names what is wrong.
 std::optional<Radio> RadioModel(const LossOptions& o) {
-  const bool any = o.radio_scenario || o.position_file || o.trace;
+  const bool of_motorway = o.motorway || o.rsu || o.platoon || o.vehicle;
+  const bool any = o.radio_scenario || o.position_file || o.trace || of_motorway;
   if (o.model != "radio") {
     if (any) {
       throw fdi::InvalidArgument(
-          "--radio-scenario, --position-file and --trace need --loss-model radio");
+          "--radio-scenario, --motorway, --position-file and --trace need --loss-model radio");
     }
     return std::nullopt;
   }
-  if (!o.radio_scenario)
-    throw fdi::InvalidArgument("--loss-model radio needs --radio-scenario FILE");
+  if (o.radio_scenario && of_motorway) {
+    throw fdi::InvalidArgument("--loss-model radio takes --radio-scenario or --motorway, not both");
+  }
+  if (!o.radio_scenario && !of_motorway) {
+    throw fdi::InvalidArgument(
+        "--loss-model radio needs --radio-scenario FILE or --motorway FILE --rsu NAME --platoon P "
+        "--vehicle I");
+  }
   if (!o.position_file) throw fdi::InvalidArgument("--loss-model radio needs --position-file FILE");
+  if (of_motorway) {
+    if (!o.motorway || !o.rsu || !o.platoon || !o.vehicle) {
+      throw fdi::InvalidArgument("--motorway FILE goes with --rsu NAME, --platoon P and --vehicle I");
+    }
+    return RadioOfMotorway(*o.motorway, *o.rsu, *o.platoon, *o.vehicle);
+  }
   std::optional<Radio> radio = RadioOfScenario(*o.radio_scenario);
   if (!radio) {
     throw fdi::InvalidArgument(*o.radio_scenario + " has no radio section (docs/FORMATS.md)");
   }
   return radio;
-}
-
-std::string Describe(const Radio& r) {
-  char buffer[200];
-  std::snprintf(buffer, sizeof buffer,
-                "radio %s, RSU at (%.1f, %.1f) m, P_tx %.1f dBm, 50 %% frame loss at %.1f m, "
-                "shadowing %.1f dB",
-                r.params.name.c_str(), r.setting.rsu_x_m, r.setting.rsu_y_m, r.params.tx_power_dbm,
-                fdi::lab::RangeOf(r.params), r.params.shadowing_db);
-  return buffer;
 }
 
 // The channel of `o`, or none; fdi::InvalidArgument names a bad or missing option.
@@ -189,7 +232,7 @@ std::string Settings(int queue_num, double delay_ms, double jitter_ms,
         ", " + fdi::lab::Describe(*loss) + " (Gilbert-Elliott, seed " + std::to_string(seed) + ")";
   }
   if (radio) {
-    line += ", " + Describe(*radio) + " (shadowing seed " + std::to_string(radio->seed) +
+    line += ", " + radio->description + " (shadowing seed " + std::to_string(radio->seed) +
             ", losses seed " + std::to_string(seed) + ")";
   }
   return line;
@@ -221,9 +264,8 @@ int Run(int queue_num, double delay_ms, double jitter_ms, std::uint64_t seed,
   s.jitter = std::uniform_real_distribution<double>(-jitter_ms, jitter_ms);
   if (radio) {
     s.radio = std::make_unique<fdi::lab::RadioStage>(
-        fdi::lab::RadioLink(radio->params, radio->setting.rsu_x_m, radio->setting.rsu_y_m,
-                            radio->seed, seed),
-        *loss_options.position_file, loss_options.trace);
+        fdi::lab::RadioLink(radio->params, radio->rsu_x_m, radio->rsu_y_m, radio->seed, seed),
+        *loss_options.position_file, loss_options.trace, radio->place);
   }
   nfq_handle* h = nfq_open();
   if (h == nullptr) throw std::runtime_error("nfq_open failed (needs root: CAP_NET_ADMIN)");
@@ -332,6 +374,15 @@ int main(int argc, char** argv) {
                  "ge per packet: loss in the good state [%] (default 0; netem's 1-k)");
   app.add_option("--radio-scenario", lo.radio_scenario,
                  "radio: the scenario whose radio section (preset, RSU, range) is the channel");
+  app.add_option("--motorway", lo.motorway,
+                 "radio: instead of --radio-scenario, the link between an RSU of this motorway "
+                 "file and a vehicle on its road (deploy/motorways/*.yaml; with --rsu, --platoon, "
+                 "--vehicle)");
+  app.add_option("--rsu", lo.rsu, "radio --motorway: the RSU's name");
+  app.add_option("--platoon", lo.platoon, "radio --motorway: the vehicle's platoon")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--vehicle", lo.vehicle, "radio --motorway: the vehicle, 0 the leader")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--position-file", lo.position_file,
                  "radio: the vehicle's position, as its agent writes it (--position-file)");
   app.add_option("--trace", lo.trace, "radio: write what the link set and did, every 0.5 s");
@@ -349,7 +400,7 @@ int main(int argc, char** argv) {
       [&] {
         if (radio_of) {
           const std::optional<Radio> radio = RadioOfScenario(*radio_of);
-          std::printf("%s\n", radio ? Describe(*radio).c_str() : "none");
+          std::printf("%s\n", radio ? radio->description.c_str() : "none");
           return fdi::kExitOk;
         }
         return Run(queue_num, delay_ms, jitter_ms, seed, lo, check_only);

@@ -117,6 +117,11 @@ fdi_add_dds_test(lab_fades lab_fades_test.sh)
 # 802.15.4 range and back: each vehicle's communication alarm raised and cleared, no
 # diagnosis, the losses those of the model at each distance.
 fdi_add_dds_test(lab_radio lab_radio_test.sh)
+# A motorway in the lab (deploy/run.sh --motorway FILE --lab): three RSU hosts, seven vehicle
+# hosts, the motorway channel between them deciding who hears whom; two handovers per platoon,
+# every fault diagnosed once, nothing false.
+fdi_add_dds_test(motorway_lab motorway_lab_test.sh)
+set_tests_properties(integration.motorway_lab PROPERTIES TIMEOUT 240)
 # The shared medium: a platoon that does not fit 802.15.4 refused with its figures, two hosts
 # sharing one 1000 kbit/s medium, paper C through a medium it fits at the model's frame rate.
 fdi_add_dds_test(lab_medium lab_medium_test.sh)

@@ -156,22 +156,48 @@ short_run_start() {
   SHORT_PID[$name]=$!
   PIDS+=("$!")
 }
-# short_run_act NAME ACTION: once the soak samples, ACTION on a service's pid (from then on it
-# has 40 s to fail, SHORT_DEADLINE[NAME]).
-declare -A SHORT_DEADLINE=()
+# short_run_act NAME ACTION: once the soak samples, ACTION on a service's pid (SHORT_ACTED[NAME]:
+# when).
+declare -A SHORT_ACTED=()
 short_run_act() {
   wait_until 120 "the $1 soak sampling" grep -q "^soak:    0 s" "$WORK/$1.log"
   $2 "$WORK/$1"
-  SHORT_DEADLINE[$1]=$((SECONDS + 40))
+  SHORT_ACTED[$1]=$SECONDS
 }
-# short_run_check NAME PATTERN: the soak failed (status 1) within 40 s of the action naming the
-# process (PATTERN), and left no process behind.
+# short_runs_wait NAME...: until each soak NAME has said FAIL and exited, polled together: it
+# must say FAIL within 30 s of its action (a sample every 10 s, a stall judged after 10 s, a
+# metrics request of up to 3 s) and exit within 75 s of it (its shutdown waits up to 10 s for the
+# services and 15 s for the launcher, longer on a loaded machine).
+declare -A SHORT_FAILED=() SHORT_EXITED=()
+short_runs_wait() {
+  local name pending=1 after
+  while [ $pending -eq 1 ]; do
+    pending=0
+    for name in "$@"; do
+      after=$((SECONDS - ${SHORT_ACTED[$name]}))
+      if [ -z "${SHORT_FAILED[$name]:-}" ]; then
+        if grep -q "^soak: FAIL" "$WORK/$name.log"; then SHORT_FAILED[$name]=$after; else
+          [ $after -le 30 ] || fail "the $name soak said no FAIL within 30 s: $(tail -n 5 "$WORK/$name.log")"
+          pending=1
+        fi
+      fi
+      if [ -z "${SHORT_EXITED[$name]:-}" ]; then
+        if ! kill -0 "${SHORT_PID[$name]}" 2>/dev/null; then SHORT_EXITED[$name]=$after; else
+          [ $after -le 75 ] || fail "the $name soak did not exit within 75 s of the action"
+          pending=1
+        fi
+      fi
+    done
+    [ $pending -eq 0 ] || sleep 0.5
+  done
+  for name in "$@"; do
+    log "the $name soak said FAIL ${SHORT_FAILED[$name]} s after the action, exited after ${SHORT_EXITED[$name]} s"
+  done
+}
+# short_run_check NAME PATTERN: the soak exited with status 1 naming the process (PATTERN), and
+# left no process behind.
 short_run_check() {
   local name=$1 pattern=$2 dir=$WORK/$1 pid=${SHORT_PID[$1]} rc=0
-  while kill -0 "$pid" 2>/dev/null; do
-    [ $SECONDS -lt "${SHORT_DEADLINE[$name]}" ] || fail "the $name soak did not fail within 40 s"
-    sleep 0.5
-  done
   wait "$pid" || rc=$?
   cat "$WORK/$name.log"
   [ $rc -eq 1 ] || fail "the $name soak exited with status $rc, expected 1"
@@ -191,6 +217,7 @@ short_run_start killed --domain "$DOMAIN"
 short_run_start stalled
 short_run_act killed kill_agent
 short_run_act stalled stop_monitor
+short_runs_wait killed stalled
 short_run_check killed "^soak: FAIL vehicle_agent_1 \(pid [0-9]+\) is gone at [0-9]+ s"
 short_run_check stalled "^soak: FAIL rsu_monitor: no new frame for [0-9]+ s"
 # shellcheck disable=SC2034  # lib.sh's

@@ -132,6 +132,22 @@ TEST(RadioChannel, SetRangePutsHalfTheFramesLostAtThatDistance) {
   EXPECT_THROW(SetRange(&v2x, 3), InvalidArgument) << "within the model's near field (3 m)";
 }
 
+TEST(RadioChannel, SetRangePutsAnyLossAtThatDistance) {
+  for (const std::string& name : RadioPresetNames()) {
+    for (double loss : {0.01, 0.1, 0.9}) {
+      RadioParams p = RadioPreset(name);
+      SetRange(&p, 300.0, loss);
+      EXPECT_NEAR(Link(p, 300.0, 0).loss, loss, 1e-6) << name << " " << loss;
+      EXPECT_NEAR(RangeOf(p, loss), 300.0, 2e-3) << name << " " << loss;
+      // Less lost nearer, more further: the loss at ½ lies beyond for a loss below ½.
+      EXPECT_EQ(RangeOf(p) > 300.0, loss < 0.5) << name << " " << loss;
+    }
+  }
+  RadioParams p = RadioPreset("802.15.4");
+  EXPECT_THROW(SetRange(&p, 100, 0.0), InvalidArgument);
+  EXPECT_THROW(SetRange(&p, 100, 1.0), InvalidArgument);
+}
+
 TEST(RadioChannel, ADatagramNeedsEveryOneOfItsFrames) {
   const RadioParams zigbee = RadioPreset("802.15.4");
   LinkQuality frame;

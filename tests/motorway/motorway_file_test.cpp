@@ -86,6 +86,16 @@ TEST(MotorwayFile, AGoodFileGivesItsRoadRsusPlatoonsAndFaults) {
   EXPECT_DOUBLE_EQ(m.faults[1].start_s, 50.0);
   EXPECT_FALSE(m.faults[2].value.has_value()) << "a dropout needs none";
   EXPECT_THROW(m.platoon(1), InvalidArgument);
+  EXPECT_FALSE(m.shadowing_db.has_value()) << "the preset's";
+  EXPECT_EQ(m.channel_seed, 1u);
+}
+
+TEST(MotorwayFile, TheLabChannelsShadowingAndSeedAreRead) {
+  const Motorway m =
+      Parse(With("channel: 802.11p-highway",
+                 "channel: 802.11p-highway\nshadowing_db: 1.5\nchannel_seed: 42"));
+  EXPECT_DOUBLE_EQ(m.shadowing_db.value_or(-1), 1.5);
+  EXPECT_EQ(m.channel_seed, 42u);
 }
 
 TEST(MotorwayFile, ALeaderReachesAPositionOnceItsSpeedTakesItThere) {
@@ -108,6 +118,10 @@ TEST(MotorwayFile, EachMistakeIsNamedWithItsLineAndKey) {
       {{"road.yaml:3: channel: unknown radio preset 'wifi' (expected one of: 802.11p-highway, "
         "802.15.4)",
         With("channel: 802.11p-highway", "channel: wifi")}},
+      {{"road.yaml:4: shadowing_db: must be in 0..20 dB, got -1",
+        With("channel: 802.11p-highway", "channel: 802.11p-highway\nshadowing_db: -1")}},
+      {{"road.yaml:4: channel_seed: must be a whole number in 0..4294967295, got 1.5",
+        With("channel: 802.11p-highway", "channel: 802.11p-highway\nchannel_seed: 1.5")}},
       {{"road.yaml:5: rsus[0].position_m: must be on the road (0..2000 m), got 2500",
         With("position_m: 900", "position_m: 2500")}},
       {{"road.yaml:5: rsus[0].range_m: must be > 0, got -1",

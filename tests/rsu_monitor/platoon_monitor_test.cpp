@@ -384,6 +384,28 @@ TEST_F(PlatoonMonitorTest, OnAMotorwayAVehicleBeyondTheRangeIsOutOfRangeAnUnknow
   EXPECT_FALSE(Monitor().publishing());
 }
 
+// On a motorway an RSU hears the platoon only while each vehicle's samples arrive in 90 % of
+// the last 0.5 s of frames: a vehicle a quarter of whose samples are lost (a radio fading out)
+// is never silent, yet not heard well enough to take the platoon.
+TEST_F(PlatoonMonitorTest, OnAMotorwayAVehicleHeardOnlyNowAndThenIsNotHeard) {
+  Monitor().JoinMotorway("rsu_a", std::nullopt);
+  AnnounceTickZero();
+  for (int i = 0; i < 100; ++i) Tick();
+  EXPECT_TRUE(Monitor().HearsAll());
+  for (int i = 0; i < 100; ++i) Tick(i % 4 == 0 ? std::vector<int>{1} : std::vector<int>{});
+  EXPECT_FALSE(Monitor().HearsAll());
+  EXPECT_EQ(AlarmsOf(msg::EVENT_COMMUNICATION_LOST, 1), 0);
+  for (int i = 0; i < 100; ++i) Tick();
+  EXPECT_TRUE(Monitor().HearsAll());
+}
+
+// Off a motorway nothing is handed over: the same losses leave every vehicle heard.
+TEST_F(PlatoonMonitorTest, OffAMotorwayAVehicleHeardNowAndThenIsHeard) {
+  AnnounceTickZero();
+  for (int i = 0; i < 200; ++i) Tick(i % 4 == 0 ? std::vector<int>{1} : std::vector<int>{});
+  EXPECT_TRUE(Monitor().HearsAll());
+}
+
 TEST_F(PlatoonMonitorTest, ImpossibleTicksAndTimesAreInvalid) {
   AnnounceTickZero();
   Tick();
