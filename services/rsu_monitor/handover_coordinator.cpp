@@ -16,7 +16,10 @@ bool HandoverCoordinator::Live(const Peer& p, Clock::time_point now) const {
 
 void HandoverCoordinator::OnPeer(const CoverageClaim& claim, Clock::time_point now) {
   if (claim.rsu == self_) return;
-  peers_[claim.rsu] = Peer{claim, now};
+  const auto it = peers_.find(claim.rsu);
+  const bool same_hearing = it != peers_.end() && it->second.claim.hears_all && claim.hears_all &&
+                            it->second.claim.hearing_since_t_s == claim.hearing_since_t_s;
+  peers_[claim.rsu] = Peer{claim, now, same_hearing ? it->second.hearing_seen : now};
   if (claim.responsible) max_term_seen_ = std::max(max_term_seen_, claim.term);
 }
 
@@ -33,6 +36,7 @@ HandoverCoordinator::Decision HandoverCoordinator::Decide(bool hears_all, double
     const Peer* best = nullptr;
     for (const auto& [name, p] : peers_) {
       if (!Live(p, now) || !p.claim.hears_all || !(p.claim.hearing_since_t_s > after_t_s)) continue;
+      if (name == taken_from_ && now - p.hearing_seen < SteadySeconds(o_.hand_back_wait_s)) continue;
       if (best == nullptr || p.claim.hearing_since_t_s > best->claim.hearing_since_t_s) best = &p;
     }
     return best;
@@ -110,6 +114,9 @@ void HandoverCoordinator::Resumed() {
 
 void HandoverCoordinator::Yielded() { state_ = State::kIdle; }
 
-void HandoverCoordinator::Adopted(std::uint64_t term) { Claimed(term); }
+void HandoverCoordinator::Adopted(std::uint64_t term, const std::string& from) {
+  Claimed(term);
+  taken_from_ = from;
+}
 
 }  // namespace fdi::services

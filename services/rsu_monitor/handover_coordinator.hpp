@@ -28,7 +28,10 @@ struct CoverageClaim {
 /// it holds the state, and its monitor raises the communication alarms.
 ///  - The responsible RSU hands over (HandOver) to a live peer that hears every vehicle and
 ///    began to later than itself — or began at all, when it does not hear them itself; the
-///    receiver adopts the state and claims the next term. The sender holds the platoon until
+///    receiver adopts the state and claims the next term. Not back to the RSU it took the
+///    platoon from until that one has heard every vehicle for hand_back_wait_s without a break:
+///    where a radio fades out (the lab's), the RSU the platoon leaves hears it again now and
+///    then, each time "beginning to hear it" anew, and would take it back and lose it again. The sender holds the platoon until
 ///    then (no other RSU claims it), and takes it back (Resume: it still has its state and
 ///    frames) only if the receiver refuses the state or its messages stop for lease_s — never
 ///    on a timeout while the receiver lives, which could have both publish the same frames.
@@ -45,6 +48,7 @@ class HandoverCoordinator {
   struct Options {
     double lease_s = 2.0;  ///< A peer not heard for this long is gone [s of wall clock].
     double startup_wait_s = 1.0;
+    double hand_back_wait_s = 2.0;  ///< [s of wall clock]
   };
   enum class Action { kNone, kClaim, kHandOver, kResume, kYield };
   struct Decision {
@@ -85,7 +89,8 @@ class HandoverCoordinator {
   void Yielded();
   /// A handover of `term` to this RSU: whether to adopt it (a term above every one it knows).
   bool ShouldAdopt(std::uint64_t term) const { return term > max_term_seen_; }
-  void Adopted(std::uint64_t term);
+  /// It adopted the handover of `term` from RSU `from`.
+  void Adopted(std::uint64_t term, const std::string& from);
   void Refused(std::uint64_t term) { refused_term_ = term; }
 
  private:
@@ -93,6 +98,7 @@ class HandoverCoordinator {
   struct Peer {
     CoverageClaim claim;
     Clock::time_point heard;
+    Clock::time_point hearing_seen;  ///< When its current hearing (hearing_since) was first said.
   };
   bool Live(const Peer& p, Clock::time_point now) const;
 
@@ -105,6 +111,7 @@ class HandoverCoordinator {
   std::optional<Clock::time_point> hearing_all_since_;  // wall clock, while hears_all
   std::string handed_to_;
   std::uint64_t handed_term_ = 0;
+  std::string taken_from_;  ///< The RSU it adopted the platoon from last.
   std::uint64_t refused_term_ = 0;
 };
 

@@ -492,7 +492,7 @@ void PlatoonMonitor::JoinMotorway(const std::string& rsu,
   rsu_ = rsu;
   range_ = std::move(range);
   reception_.emplace(n_, std::max<std::size_t>(1, std::lround(kHearingWindowS / period_s_)),
-                     kHearingFraction);
+                     kHearingFraction, kHearingLostFraction);
   publishing_ = false;
   publisher_->SetRsu(rsu);
   status_->SetRsu(rsu);

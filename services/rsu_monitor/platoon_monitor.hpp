@@ -139,16 +139,18 @@ class PlatoonMonitor {
   /// emulated radio is (one machine).
   void JoinMotorway(const std::string& rsu, std::optional<motorway::RadioRange> range);
   static constexpr double kKeptFramesS = 10.0;
-  /// On a motorway the RSU hears every vehicle only while each one's sample arrived in at least
-  /// kHearingFraction of the frames of the last kHearingWindowS (ReceptionWindow): where a radio
-  /// fades out, a vehicle is still heard now and then, and an RSU must not take the platoon there.
+  /// On a motorway the RSU hears a vehicle once its sample arrived in kHearingFraction of the
+  /// frames of the last kHearingWindowS, until it arrives in fewer than kHearingLostFraction of
+  /// them (ReceptionWindow): where a radio fades out, a vehicle is still heard now and then, and
+  /// an RSU must neither take the platoon there nor lose and regain it with every fade.
   static constexpr double kHearingWindowS = 0.5;
   static constexpr double kHearingFraction = 0.9;
+  static constexpr double kHearingLostFraction = 0.5;
   /// It publishes the platoon's alarms and status (always, but on a motorway).
   bool publishing() const { return publishing_; }
-  /// Every vehicle of the platoon heard and none silent — on a motorway, each one's samples in
-  /// kHearingFraction of the last kHearingWindowS of frames too — and since when (the platoon
-  /// time of the newest tick heard when it began; NaN while not).
+  /// Every vehicle of the platoon heard and none silent — on a motorway, each one received well
+  /// too (kHearingFraction) — and since when (the platoon time of the newest tick heard when it
+  /// began; NaN while not).
   bool HearsAll() const;
   double hearing_since_t_s() const { return hearing_since_t_s_; }
   std::int64_t last_processed_tick() const { return last_processed_tick_; }

@@ -7,13 +7,20 @@
 
 namespace fdi::services {
 
-ReceptionWindow::ReceptionWindow(int vehicles, std::size_t window_ticks, double min_fraction)
+ReceptionWindow::ReceptionWindow(int vehicles, std::size_t window_ticks, double enter_fraction,
+                                 double leave_fraction)
     : window_(window_ticks), arrived_(static_cast<std::size_t>(std::max(vehicles, 0)), 0) {
-  if (vehicles < 1 || window_ticks < 1 || !(min_fraction > 0.0 && min_fraction <= 1.0)) {
-    throw InvalidArgument("ReceptionWindow: needs ≥ 1 vehicle, ≥ 1 tick and a fraction in (0, 1]");
+  if (vehicles < 1 || window_ticks < 1 || !(enter_fraction > 0.0 && enter_fraction <= 1.0) ||
+      !(leave_fraction >= 0.0 && leave_fraction <= enter_fraction)) {
+    throw InvalidArgument(
+        "ReceptionWindow: needs ≥ 1 vehicle, ≥ 1 tick and fractions 0 ≤ leave ≤ enter ≤ 1, "
+        "enter > 0");
   }
-  min_arrived_ = static_cast<std::size_t>(std::ceil(min_fraction * static_cast<double>(window_)));
+  const auto w = static_cast<double>(window_);
+  enter_arrived_ = static_cast<std::size_t>(std::ceil(enter_fraction * w));
+  leave_arrived_ = static_cast<std::size_t>(std::ceil(leave_fraction * w));
   ring_.assign(window_, std::vector<char>(arrived_.size(), 0));
+  good_.assign(arrived_.size(), 0);
 }
 
 void ReceptionWindow::Add(const std::vector<char>& have) {
@@ -25,17 +32,22 @@ void ReceptionWindow::Add(const std::vector<char>& have) {
   }
   next_ = (next_ + 1) % window_;
   if (size_ < window_) ++size_;
+  for (std::size_t v = 0; v < arrived_.size(); ++v) {
+    if (!good_[v] && size_ == window_ && arrived_[v] >= enter_arrived_) good_[v] = 1;
+    if (good_[v] && arrived_[v] < leave_arrived_) good_[v] = 0;
+  }
 }
 
 void ReceptionWindow::Clear() {
   for (std::vector<char>& slot : ring_) slot.assign(slot.size(), 0);
   arrived_.assign(arrived_.size(), 0);
+  good_.assign(good_.size(), 0);
   next_ = size_ = 0;
 }
 
 bool ReceptionWindow::Good(int v) const {
   if (v < 0 || static_cast<std::size_t>(v) >= arrived_.size()) return false;
-  return size_ == window_ && arrived_[static_cast<std::size_t>(v)] >= min_arrived_;
+  return good_[static_cast<std::size_t>(v)] != 0;
 }
 
 bool ReceptionWindow::AllGood() const {

@@ -188,7 +188,7 @@ bool RsuMonitorApp::Adopt(const msg::MonitorHandover& m) {
     c.Refused(m.term());
     return true;
   }
-  c.Adopted(m.term());
+  c.Adopted(m.term(), m.from_rsu().to_string());
   // Its first status at once: the monitoring gap is the handover's delivery.
   Of(m.platoon_id())->PublishStatus(Clock::now(), Matches());
   spdlog::info(

@@ -68,6 +68,36 @@ TEST(HandoverCoordinator, TwoHearingAtTheStartTheOneThatBeganLastOrTheLowerNameC
   EXPECT_EQ(a.Decide(true, 0.0, At(1.3)).action, Action::kNone);
 }
 
+// Where a radio fades out, the RSU the platoon left hears it again now and then, each time
+// "beginning to hear it" anew: it gets the platoon back only once it has heard every vehicle for
+// hand_back_wait_s (2 s) without a break; another RSU that begins to hear it gets it at once.
+TEST(HandoverCoordinator, TheRsuThePlatoonWasTakenFromGetsItBackOnlyAfterHearingItFor2s) {
+  HandoverCoordinator b("rsu_b", {});
+  b.Adopted(2, "rsu_a");
+  EXPECT_TRUE(b.responsible());
+  // rsu_a fades in and out: each time it hears the platoon again, later than rsu_b began.
+  for (double t : {30.0, 31.0, 32.5}) {
+    b.OnPeer(Peer("rsu_a", true, t), At(t));
+    EXPECT_EQ(b.Decide(true, 20.0, At(t)).action, Action::kNone) << t;
+    b.OnPeer(Peer("rsu_a", true, t), At(t + 0.9));
+    EXPECT_EQ(b.Decide(true, 20.0, At(t + 0.9)).action, Action::kNone) << t;
+    b.OnPeer(Peer("rsu_a", false, NAN), At(t + 1.0));
+  }
+  // Heard without a break for 2 s (the platoon turned back): handed back.
+  b.OnPeer(Peer("rsu_a", true, 40.0), At(40.0));
+  b.OnPeer(Peer("rsu_a", true, 40.0), At(41.5));
+  EXPECT_EQ(b.Decide(true, 20.0, At(41.5)).action, Action::kNone);
+  b.OnPeer(Peer("rsu_a", true, 40.0), At(42.0));
+  const auto d = b.Decide(true, 20.0, At(42.0));
+  EXPECT_EQ(d.action, Action::kHandOver);
+  EXPECT_EQ(d.to, "rsu_a");
+  // rsu_c, which it was not taken from, would have had it at once.
+  HandoverCoordinator b2("rsu_b", {});
+  b2.Adopted(2, "rsu_a");
+  b2.OnPeer(Peer("rsu_c", true, 30.0), At(30.0));
+  EXPECT_EQ(b2.Decide(true, 20.0, At(30.0)).to, "rsu_c");
+}
+
 TEST(HandoverCoordinator, TheHolderHandsOverToTheRsuThatBeganToHearTheWholePlatoonLater) {
   HandoverCoordinator a("rsu_a", {});
   a.Claimed(1);
@@ -158,7 +188,7 @@ TEST(HandoverCoordinator, AHandoverIsAdoptedOnlyForATermAboveEveryOneKnown) {
   b.OnPeer(Peer("rsu_a", true, 0.0, true, 2), At(1.0));
   EXPECT_FALSE(b.ShouldAdopt(2));
   EXPECT_TRUE(b.ShouldAdopt(3));
-  b.Adopted(3);
+  b.Adopted(3, "rsu_a");
   EXPECT_TRUE(b.responsible());
   EXPECT_EQ(b.term(), 3u);
   EXPECT_FALSE(b.ShouldAdopt(3));

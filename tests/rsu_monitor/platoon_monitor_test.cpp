@@ -384,19 +384,24 @@ TEST_F(PlatoonMonitorTest, OnAMotorwayAVehicleBeyondTheRangeIsOutOfRangeAnUnknow
   EXPECT_FALSE(Monitor().publishing());
 }
 
-// On a motorway an RSU hears the platoon only while each vehicle's samples arrive in 90 % of
-// the last 0.5 s of frames: a vehicle a quarter of whose samples are lost (a radio fading out)
-// is never silent, yet not heard well enough to take the platoon.
+// On a motorway an RSU hears the platoon once each vehicle's samples arrive in 90 % of the last
+// 0.5 s of frames: a vehicle a quarter of whose samples are lost (a radio fading out) is never
+// silent, yet not heard well enough to take the platoon; once heard, it stays heard until fewer
+// than half arrive.
 TEST_F(PlatoonMonitorTest, OnAMotorwayAVehicleHeardOnlyNowAndThenIsNotHeard) {
   Monitor().JoinMotorway("rsu_a", std::nullopt);
   AnnounceTickZero();
-  for (int i = 0; i < 100; ++i) Tick();
-  EXPECT_TRUE(Monitor().HearsAll());
   for (int i = 0; i < 100; ++i) Tick(i % 4 == 0 ? std::vector<int>{1} : std::vector<int>{});
   EXPECT_FALSE(Monitor().HearsAll());
   EXPECT_EQ(AlarmsOf(msg::EVENT_COMMUNICATION_LOST, 1), 0);
   for (int i = 0; i < 100; ++i) Tick();
   EXPECT_TRUE(Monitor().HearsAll());
+  const double since = Monitor().hearing_since_t_s();
+  for (int i = 0; i < 100; ++i) Tick(i % 4 == 0 ? std::vector<int>{1} : std::vector<int>{});
+  EXPECT_TRUE(Monitor().HearsAll()) << "3 of 4 samples: still heard";
+  EXPECT_EQ(Monitor().hearing_since_t_s(), since);
+  for (int i = 0; i < 100; ++i) Tick(i % 4 != 0 ? std::vector<int>{1} : std::vector<int>{});
+  EXPECT_FALSE(Monitor().HearsAll()) << "1 of 4";
 }
 
 // Off a motorway nothing is handed over: the same losses leave every vehicle heard.
