@@ -119,6 +119,26 @@ expect_refused "--scenario excludes --motorway" \
   "${MONITOR[@]}" --motorway "$road" --rsu rsu_a --scenario "$SCENARIO"
 expect_refused "launch_motorway: no motorway file $WORK/none.yaml" \
   "$SRC/deploy/run.sh" --motorway "$WORK/none.yaml" --no-build
+expect_refused "--lab-radio requires --motorway" "${MONITOR[@]}" --scenario "$SCENARIO" --lab-radio
+# The lab's motorway: two RSUs on one host, a bad host name, the channel stage without its RSU.
+sed -e "s#\.\./scenarios/#$SRC/deploy/scenarios/#" \
+  -e 's/{name: rsu_b, position_m: 900, range_m: 350}/{name: rsu_b, position_m: 900, range_m: 350, host: rsu_a}/' \
+  "$road" >"$WORK/shared_host.yaml"
+if [ "$(id -u)" -eq 0 ]; then
+  expect_refused "RSUs rsu_a and rsu_b share the host rsu_a: in the lab each RSU needs a host of its own" \
+    "$SRC/deploy/run.sh" --motorway "$WORK/shared_host.yaml" --lab --no-build --build-dir "$(dirname "$BIN")" --no-web
+  expect_refused "up: a host name is [a-z][a-z0-9_-]*, at most 31 characters (got 'Rsu')" \
+    "$SRC/deploy/netlab.sh" up --name bad$DOMAIN --hosts console,Rsu
+  expect_refused "up: host 'a' is given twice" "$SRC/deploy/netlab.sh" up --name bad$DOMAIN --hosts a,b,a
+fi
+expect_refused "--motorway FILE goes with --rsu NAME, --platoon P and --vehicle I" \
+  "$BIN/netlab_delay" --check --loss-model radio --motorway "$road" --position-file /dev/null
+expect_refused "no RSU 'rsu_x' in the motorway" \
+  "$BIN/netlab_delay" --check --loss-model radio --motorway "$road" --rsu rsu_x --platoon 0 \
+  --vehicle 0 --position-file /dev/null
+expect_refused "platoon 0 of $road has 3 vehicles: no vehicle 5" \
+  "$BIN/netlab_delay" --check --loss-model radio --motorway "$road" --rsu rsu_a --platoon 0 \
+  --vehicle 5 --position-file /dev/null
 expect_refused "--startup-grace: must be a finite number" \
   "${MONITOR[@]}" --scenario "$SCENARIO" --startup-grace inf
 # A monitor of several platoons: the fleet file's mistakes name its line and key;
