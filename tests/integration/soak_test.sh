@@ -165,9 +165,11 @@ short_run_act() {
   SHORT_ACTED[$1]=$SECONDS
 }
 # short_runs_wait NAME...: until each soak NAME has said FAIL and exited, polled together: it
-# must say FAIL within 30 s of its action (a sample every 10 s, a stall judged after 10 s, a
-# metrics request of up to 3 s) and exit within 75 s of it (its shutdown waits up to 10 s for the
-# services and 15 s for the launcher, longer on a loaded machine).
+# must say FAIL within 50 s of its action (a stall is judged at a sample, every 10 s, once no
+# frame came for more than 10 s: up to 30 s after the last sample before it; each sample then
+# waits 2 × 3 s for the stopped monitor's metrics; an idle run: 26 s) and exit within 90 s of it
+# (its shutdown waits up to 10 s for the services and 15 s for the launcher, longer on a loaded
+# machine).
 declare -A SHORT_FAILED=() SHORT_EXITED=()
 short_runs_wait() {
   local name pending=1 after
@@ -177,13 +179,13 @@ short_runs_wait() {
       after=$((SECONDS - ${SHORT_ACTED[$name]}))
       if [ -z "${SHORT_FAILED[$name]:-}" ]; then
         if grep -q "^soak: FAIL" "$WORK/$name.log"; then SHORT_FAILED[$name]=$after; else
-          [ $after -le 30 ] || fail "the $name soak said no FAIL within 30 s: $(tail -n 5 "$WORK/$name.log")"
+          [ $after -le 50 ] || fail "the $name soak said no FAIL within 50 s: $(tail -n 5 "$WORK/$name.log")"
           pending=1
         fi
       fi
       if [ -z "${SHORT_EXITED[$name]:-}" ]; then
         if ! kill -0 "${SHORT_PID[$name]}" 2>/dev/null; then SHORT_EXITED[$name]=$after; else
-          [ $after -le 75 ] || fail "the $name soak did not exit within 75 s of the action"
+          [ $after -le 90 ] || fail "the $name soak did not exit within 90 s of the action"
           pending=1
         fi
       fi
