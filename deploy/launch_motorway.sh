@@ -16,7 +16,11 @@
 # pPvI; between every RSU's host and every vehicle's the motorway channel (netlab.sh radio
 # --motorway: the file's preset, half the frames lost at the RSU's range_m, at the vehicle's road
 # position), so the radio — not the monitor — decides which RSU hears which vehicle; the RSUs and
-# the console talk unimpaired (a wired backhaul). The UDP-only profile; the web console forwarded
+# the console talk unimpaired (a wired backhaul). The profile udp_roaming (UDP only, a
+# participant dropped after 5 min of silence: deploy/profiles/fdi_profiles.xml) and BEST_EFFORT
+# samples (--qos-variant best_effort: 802.11p broadcasts are not repeated; with RELIABLE samples
+# DDS's repairs let an RSU receive a platoon as well far beyond its range as within it, and take
+# it there too early); the web console forwarded
 # to 127.0.0.1:P here (a fixed --http-port); the radio's traces in LOGS/radio_*.tsv; the lab
 # removed when the run ends.
 #
@@ -70,9 +74,11 @@ if [ -n "$lab" ]; then
   [ "$(id -u)" -eq 0 ] || { echo "launch_motorway: --lab needs root (network namespaces)" >&2; exit 2; }
   [ "${web_args[0]}" = --no-web ] || [ "${web_args[1]}" != 0 ] ||
     bad_usage "--lab forwards a fixed web port: give --http-port P (not 0)"
-  [ "$profile" = default ] || [ "$profile" = udp_only ] ||
-    bad_usage "--lab runs the UDP-only profile (shared memory would bypass the emulated radio), not $profile"
-  profile=udp_only
+  case $profile in
+    default) profile=udp_roaming ;;
+    udp_only|udp_roaming) ;;
+    *) bad_usage "--lab runs a UDP-only profile, udp_roaming (default) or udp_only (shared memory would bypass the emulated radio), not $profile" ;;
+  esac
 fi
 motorway=$(cd "$(dirname "$motorway")" && pwd)/$(basename "$motorway")
 [ -n "$logs" ] || logs=$root/out/launch/motorway
@@ -159,6 +165,8 @@ if [ -n "$lab" ]; then
   done
   echo "launch_motorway: lab $lab: ${#lab_hosts[@]} hosts; the motorway channel between each RSU's host and each vehicle's"
   monitor_radio=(--lab-radio)
+  # What an RSU receives is what the radio carried: no DDS repairs of the samples.
+  dds+=(--qos-variant best_effort)
 fi
 
 echo "launch_motorway: $(basename "$motorway"): ${#rsus[@]} RSUs (${rsus[*]}), ${#platoons[@]}" \

@@ -66,6 +66,33 @@
       </rtps>
     </participant>
 
+    <!-- UDPv4 only, for hosts that leave each other's radio range and come back (a motorway in
+         the lab, deploy/launch_motorway.sh lab): a participant is dropped only after 5 min of
+         silence, so that a vehicle coming into an RSU's range is not discovered anew at the
+         lossy edge of its coverage. Observed with udp_only's 10 s: a vehicle dropped while out
+         of range was announced again once in range, and its endpoints never matched that RSU's
+         (one pair of 21, in one run of four; docs/MOTORWAY.md). Liveness is the services' own
+         (silence timeouts, the RSUs' 2 s coverage lease), not the participant's lease. -->
+    <participant profile_name="udp_roaming">
+      <rtps>
+        <name>fdi</name>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>300</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>20</count>
+              <period><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+        <userTransports>
+          <transport_id>fdi_udp_any</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
     <!-- UDPv4 on 127.0.0.1 only, unicast discovery of up to 64 participants of this host. -->
     <participant profile_name="udp_loopback">
       <rtps>

@@ -1,6 +1,7 @@
 #include "handover_coordinator.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "fdi/services/steady_seconds.hpp"
@@ -24,11 +25,14 @@ void HandoverCoordinator::OnPeer(const CoverageClaim& claim, Clock::time_point n
 }
 
 HandoverCoordinator::Decision HandoverCoordinator::Decide(bool hears_all, double since_t_s,
+                                                          double platoon_t_s,
                                                           Clock::time_point now) {
   if (!hears_all) {
     hearing_all_since_.reset();
-  } else if (!hearing_all_since_) {
-    hearing_all_since_ = now;
+    if (std::isnan(not_hearing_since_t_s_)) not_hearing_since_t_s_ = platoon_t_s;
+  } else {
+    if (!hearing_all_since_) hearing_all_since_ = now;
+    not_hearing_since_t_s_ = std::nan("");
   }
   // The live peer that began to hear every vehicle last (ties: the lowest name), among those
   // that began after `after_t_s`.
@@ -36,6 +40,7 @@ HandoverCoordinator::Decision HandoverCoordinator::Decide(bool hears_all, double
     const Peer* best = nullptr;
     for (const auto& [name, p] : peers_) {
       if (!Live(p, now) || !p.claim.hears_all || !(p.claim.hearing_since_t_s > after_t_s)) continue;
+      if (!(platoon_t_s - p.claim.hearing_since_t_s >= o_.trigger_s)) continue;
       if (name == taken_from_ && now - p.hearing_seen < SteadySeconds(o_.hand_back_wait_s)) continue;
       if (best == nullptr || p.claim.hearing_since_t_s > best->claim.hearing_since_t_s) best = &p;
     }
@@ -51,6 +56,9 @@ HandoverCoordinator::Decision HandoverCoordinator::Decide(bool hears_all, double
           return d;
         }
       }
+      // A holder that stopped hearing the platoon hands it over once that has lasted trigger_s:
+      // not at a moment's silence.
+      if (!hears_all && !(platoon_t_s - not_hearing_since_t_s_ >= o_.trigger_s)) return d;
       const Peer* next = latest_hearer(hears_all ? since_t_s : -1e300);
       if (next != nullptr) {
         d.action = Action::kHandOver;

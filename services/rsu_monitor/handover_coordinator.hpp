@@ -1,6 +1,7 @@
 #pragma once
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -28,7 +29,10 @@ struct CoverageClaim {
 /// it holds the state, and its monitor raises the communication alarms.
 ///  - The responsible RSU hands over (HandOver) to a live peer that hears every vehicle and
 ///    began to later than itself — or began at all, when it does not hear them itself; the
-///    receiver adopts the state and claims the next term. Not back to the RSU it took the
+///    receiver adopts the state and claims the next term — once the peer has heard them for
+///    trigger_s of platoon time, and, when the holder does not hear them, once that has lasted
+///    trigger_s too (a reception that comes and goes at the edge of a radio's coverage is not a
+///    platoon entering or leaving it). Not back to the RSU it took the
 ///    platoon from until that one has heard every vehicle for hand_back_wait_s without a break:
 ///    where a radio fades out (the lab's), the RSU the platoon leaves hears it again now and
 ///    then, each time "beginning to hear it" anew, and would take it back and lose it again. The sender holds the platoon until
@@ -49,6 +53,7 @@ class HandoverCoordinator {
     double lease_s = 2.0;  ///< A peer not heard for this long is gone [s of wall clock].
     double startup_wait_s = 1.0;
     double hand_back_wait_s = 2.0;  ///< [s of wall clock]
+    double trigger_s = 0.5;         ///< [s of platoon time]
   };
   enum class Action { kNone, kClaim, kHandOver, kResume, kYield };
   struct Decision {
@@ -79,8 +84,10 @@ class HandoverCoordinator {
     return it == peers_.end() ? nullptr : &it->second.claim;
   }
   const Options& options() const { return o_; }
-  /// What to do now, given whether this RSU hears every vehicle of the platoon and since when.
-  Decision Decide(bool hears_all, double hearing_since_t_s, Clock::time_point now);
+  /// What to do now, given whether this RSU hears every vehicle of the platoon and since when,
+  /// and the platoon time now (`platoon_t_s`, NaN: not known yet).
+  Decision Decide(bool hears_all, double hearing_since_t_s, double platoon_t_s,
+                  Clock::time_point now);
 
   // What the monitor did of a decision (or of a handover it received).
   void Claimed(std::uint64_t term);
@@ -109,6 +116,7 @@ class HandoverCoordinator {
   std::uint64_t max_term_seen_ = 0;
   std::map<std::string, Peer> peers_;
   std::optional<Clock::time_point> hearing_all_since_;  // wall clock, while hears_all
+  double not_hearing_since_t_s_ = std::nan("");        // platoon time, while not
   std::string handed_to_;
   std::uint64_t handed_term_ = 0;
   std::string taken_from_;  ///< The RSU it adopted the platoon from last.

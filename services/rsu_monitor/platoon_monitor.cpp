@@ -498,6 +498,11 @@ void PlatoonMonitor::JoinMotorway(const std::string& rsu,
   status_->SetRsu(rsu);
 }
 
+double PlatoonMonitor::platoon_t_s() const {
+  if (!schedule_->known()) return std::nan("");
+  return static_cast<double>(schedule_->DueTick(now_unix_ms_)) * period_s_;
+}
+
 bool PlatoonMonitor::HearsAll() const {
   for (int v = 0; v < n_; ++v) {
     if (!liveness_->heard(v) || liveness_->stale(v)) return false;

@@ -153,6 +153,9 @@ class PlatoonMonitor {
   /// began; NaN while not).
   bool HearsAll() const;
   double hearing_since_t_s() const { return hearing_since_t_s_; }
+  /// The platoon time now, by the platoon's schedule and the monitor's wall clock (the tick due
+  /// now; NaN before tick 0 is known).
+  double platoon_t_s() const;
   std::int64_t last_processed_tick() const { return last_processed_tick_; }
   const std::string& monitor_run() const { return publisher_->monitor_run(); }
   /// When it last published the platoon's status (platoon clock, Unix ns; 0: never).

@@ -253,7 +253,8 @@ void RsuMonitorApp::StepMotorway(Clock::time_point now) {
   }
   for (const auto& p : platoons_) {
     HandoverCoordinator& c = *coordinators_.at(p->platoon());
-    const HandoverCoordinator::Decision d = c.Decide(p->HearsAll(), p->hearing_since_t_s(), now);
+    const HandoverCoordinator::Decision d =
+        c.Decide(p->HearsAll(), p->hearing_since_t_s(), p->platoon_t_s(), now);
     switch (d.action) {
       case HandoverCoordinator::Action::kNone:
         continue;

@@ -106,8 +106,8 @@ void SetupLogging(const std::string& service, const std::string& level) {
 void AddCommonOptions(CLI::App& app, NodeConfig* node, std::string* log_level) {
   app.add_option("--domain", node->domain, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
   app.add_option("--profile", node->profile,
-                 "participant profile: default, udp_only, udp_loopback, discovery_client "
-                 "(default: default)");
+                 "participant profile: default, udp_only, udp_roaming, udp_loopback, "
+                 "discovery_client (default: default)");
   app.add_flag("--shared-memory", node->shared_memory,
                "keep the shared-memory transport of a profile with Fast DDS's built-in ones "
                "(default: UDPv4 alone; with it, UDPv4 alone too while ports of processes "

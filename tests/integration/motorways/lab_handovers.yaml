@@ -21,9 +21,10 @@ platoons:
 faults:
   # before any handover, under rsu_a
   - {platoon: 0, vehicle: 1, component: ir_front, kind: bias, value: -0.08, start_s: 10}
-  # 1 s before platoon 1's first handover (19.5 s in the plan): its diagnosis (≈ 1 s) by
-  # whichever RSU holds the platoon then
-  - {platoon: 1, vehicle: 2, component: encoder_right, kind: gain, value: 0.5, at_m: 488}
+  # about 1 s before platoon 1's first handover (19.55 s in the plan; in the lab, where rsu_b
+  # receives the platoon well, 18.7-18.9 s): its diagnosis (≈ 1 s) by whichever RSU holds the
+  # platoon then
+  - {platoon: 1, vehicle: 2, component: encoder_right, kind: gain, value: 0.5, start_s: 17.7}
   # after both platoons' second handovers (42.3 s and 45 s), under rsu_c
   - {platoon: 0, vehicle: 2, component: encoder_right, kind: gain, value: 0.5, start_s: 50}
   - {platoon: 1, vehicle: 3, component: ir_front, kind: bias, value: -0.08, start_s: 50}

@@ -74,6 +74,8 @@ EndpointProfiles ReadEndpointProfiles(const std::string& file);
 /// Names of the participant profiles the shipped XML defines.
 /// "default" (Fast DDS's built-ins: UDPv4, and shared memory with NodeConfig::shared_memory),
 /// "udp_only" (UDPv4 only, every interface),
+/// "udp_roaming" (udp_only, a participant dropped after 5 min of silence: hosts that leave each
+/// other's radio range and come back),
 /// "udp_loopback" (UDPv4 on 127.0.0.1 only: network tests on one host),
 /// "discovery_client" (client of a Discovery Server at 127.0.0.1:11811).
 
