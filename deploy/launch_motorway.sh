@@ -114,8 +114,9 @@ if [ -n "$lab" ]; then
   for r in "${rsus[@]}"; do
     h=${host_of[$r]}
     [ -z "${rsu_on[$h]:-}" ] || bad_usage "RSUs ${rsu_on[$h]} and $r share the host $h: in the lab each RSU needs a host of its own"
-    [ "$h" != console ] && [[ ! $h =~ ^p[0-9]+v[0-9]+$ ]] ||
+    if [ "$h" = console ] || [[ $h =~ ^p[0-9]+v[0-9]+$ ]]; then
       bad_usage "RSU $r's host '$h' is a name the lab gives the console or a vehicle"
+    fi
     rsu_on[$h]=$r
     lab_hosts+=("$h")
   done

@@ -185,8 +185,8 @@ MotorwayFault MotorwayReader::ReadFault(const YAML::Node& node, const std::strin
 
 Motorway MotorwayReader::Read(const YAML::Node& root) {
   CheckMap(root, "",
-           {"name", "road_length_m", "channel", "shadowing_db", "channel_seed", "duration_s", "rsus",
-            "platoons", "faults"},
+           {"name", "road_length_m", "channel", "shadowing_db", "channel_seed", "duration_s",
+            "rsus", "platoons", "faults"},
            {"name", "road_length_m", "channel", "rsus", "platoons"});
   Motorway m;
   m.source = file();
@@ -200,7 +200,8 @@ Motorway MotorwayReader::Read(const YAML::Node& root) {
   }
   if (const YAML::Node sigma = root["shadowing_db"]) {
     const double v = Number(sigma, "shadowing_db");
-    if (!(v >= 0.0 && v <= 20.0)) Fail(sigma, "shadowing_db", "must be in 0..20 dB, got " + sigma.Scalar());
+    if (!(v >= 0.0 && v <= 20.0))
+      Fail(sigma, "shadowing_db", "must be in 0..20 dB, got " + sigma.Scalar());
     m.shadowing_db = v;
   }
   if (const YAML::Node seed = root["channel_seed"]) {

@@ -58,7 +58,7 @@ struct Motorway {
   std::string name;
   std::string source;  ///< The file it came from.
   double road_length_m = 0;
-  std::string channel;    ///< A radio preset of the lab's distance-driven channel.
+  std::string channel;  ///< A radio preset of the lab's distance-driven channel.
   /// The lab channel's σ of log-normal shadowing [dB] (none: the preset's) and its seed.
   std::optional<double> shadowing_db;
   std::uint64_t channel_seed = 1;

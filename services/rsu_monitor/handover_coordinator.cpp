@@ -41,7 +41,8 @@ HandoverCoordinator::Decision HandoverCoordinator::Decide(bool hears_all, double
     for (const auto& [name, p] : peers_) {
       if (!Live(p, now) || !p.claim.hears_all || !(p.claim.hearing_since_t_s > after_t_s)) continue;
       if (!(platoon_t_s - p.claim.hearing_since_t_s >= o_.trigger_s)) continue;
-      if (name == taken_from_ && now - p.hearing_seen < SteadySeconds(o_.hand_back_wait_s)) continue;
+      if (name == taken_from_ && now - p.hearing_seen < SteadySeconds(o_.hand_back_wait_s))
+        continue;
       if (best == nullptr || p.claim.hearing_since_t_s > best->claim.hearing_since_t_s) best = &p;
     }
     return best;

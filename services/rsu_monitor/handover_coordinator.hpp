@@ -35,10 +35,11 @@ struct CoverageClaim {
 ///    platoon entering or leaving it). Not back to the RSU it took the
 ///    platoon from until that one has heard every vehicle for hand_back_wait_s without a break:
 ///    where a radio fades out (the lab's), the RSU the platoon leaves hears it again now and
-///    then, each time "beginning to hear it" anew, and would take it back and lose it again. The sender holds the platoon until
-///    then (no other RSU claims it), and takes it back (Resume: it still has its state and
-///    frames) only if the receiver refuses the state or its messages stop for lease_s — never
-///    on a timeout while the receiver lives, which could have both publish the same frames.
+///    then, each time "beginning to hear it" anew, and would take it back and lose it again. The
+///    sender holds the platoon until then (no other RSU claims it), and takes it back (Resume: it
+///    still has its state and frames) only if the receiver refuses the state or its messages stop
+///    for lease_s — never on a timeout while the receiver lives, which could have both publish the
+///    same frames.
 ///  - With no live responsible peer (at the start, or one whose messages stopped for lease_s:
 ///    its monitor died and its state with it), the RSU that hears every vehicle and began to
 ///    last (ties: the lowest name) claims a new term once it has heard them for startup_wait_s
@@ -116,7 +117,7 @@ class HandoverCoordinator {
   std::uint64_t max_term_seen_ = 0;
   std::map<std::string, Peer> peers_;
   std::optional<Clock::time_point> hearing_all_since_;  // wall clock, while hears_all
-  double not_hearing_since_t_s_ = std::nan("");        // platoon time, while not
+  double not_hearing_since_t_s_ = std::nan("");         // platoon time, while not
   std::string handed_to_;
   std::uint64_t handed_term_ = 0;
   std::string taken_from_;  ///< The RSU it adopted the platoon from last.

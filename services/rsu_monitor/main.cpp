@@ -103,7 +103,8 @@ int main(int argc, char** argv) {
   InstallShutdownHandlers();
   return RunLogged([&] {
     if (!fleet_file.empty()) config.fleet = LoadFleetFile(fleet_file);
-    if (!motorway_file.empty()) config.motorway = MotorwaySelection{motorway_file, rsu_name, !lab_radio};
+    if (!motorway_file.empty())
+      config.motorway = MotorwaySelection{motorway_file, rsu_name, !lab_radio};
     RsuMonitorApp monitor(config);
     return monitor.Run();
   });

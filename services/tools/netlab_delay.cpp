@@ -181,7 +181,8 @@ std::optional<Radio> RadioModel(const LossOptions& o) {
   if (!o.position_file) throw fdi::InvalidArgument("--loss-model radio needs --position-file FILE");
   if (of_motorway) {
     if (!o.motorway || !o.rsu || !o.platoon || !o.vehicle) {
-      throw fdi::InvalidArgument("--motorway FILE goes with --rsu NAME, --platoon P and --vehicle I");
+      throw fdi::InvalidArgument(
+          "--motorway FILE goes with --rsu NAME, --platoon P and --vehicle I");
     }
     return RadioOfMotorway(*o.motorway, *o.rsu, *o.platoon, *o.vehicle);
   }

@@ -128,8 +128,8 @@ if [ "$(id -u)" -eq 0 ]; then
   expect_refused "RSUs rsu_a and rsu_b share the host rsu_a: in the lab each RSU needs a host of its own" \
     "$SRC/deploy/run.sh" --motorway "$WORK/shared_host.yaml" --lab --no-build --build-dir "$(dirname "$BIN")" --no-web
   expect_refused "up: a host name is [a-z][a-z0-9_-]*, at most 31 characters (got 'Rsu')" \
-    "$SRC/deploy/netlab.sh" up --name bad$DOMAIN --hosts console,Rsu
-  expect_refused "up: host 'a' is given twice" "$SRC/deploy/netlab.sh" up --name bad$DOMAIN --hosts a,b,a
+    "$SRC/deploy/netlab.sh" up --name "bad$DOMAIN" --hosts console,Rsu
+  expect_refused "up: host 'a' is given twice" "$SRC/deploy/netlab.sh" up --name "bad$DOMAIN" --hosts a,b,a
 fi
 expect_refused "--motorway FILE goes with --rsu NAME, --platoon P and --vehicle I" \
   "$BIN/netlab_delay" --check --loss-model radio --motorway "$road" --position-file /dev/null

@@ -91,9 +91,8 @@ TEST(MotorwayFile, AGoodFileGivesItsRoadRsusPlatoonsAndFaults) {
 }
 
 TEST(MotorwayFile, TheLabChannelsShadowingAndSeedAreRead) {
-  const Motorway m =
-      Parse(With("channel: 802.11p-highway",
-                 "channel: 802.11p-highway\nshadowing_db: 1.5\nchannel_seed: 42"));
+  const Motorway m = Parse(With("channel: 802.11p-highway",
+                                "channel: 802.11p-highway\nshadowing_db: 1.5\nchannel_seed: 42"));
   EXPECT_DOUBLE_EQ(m.shadowing_db.value_or(-1), 1.5);
   EXPECT_EQ(m.channel_seed, 42u);
 }

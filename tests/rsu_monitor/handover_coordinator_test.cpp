@@ -160,7 +160,8 @@ TEST(HandoverCoordinator, TheHolderHandsOverToTheRsuThatBeganToHearTheWholePlato
 TEST(HandoverCoordinator, AfterACoverageGapTheHolderHandsOverToTheFirstThatHearsThePlatoon) {
   HandoverCoordinator b("rsu_b", {});
   b.Claimed(2);
-  EXPECT_EQ(b.Decide(false, NAN, 60.0, At(60.0)).action, Action::kNone);  // nobody hears it: keeps it
+  EXPECT_EQ(b.Decide(false, NAN, 60.0, At(60.0)).action,
+            Action::kNone);  // nobody hears it: keeps it
   b.OnPeer(Peer("rsu_c", true, 61.0), At(64.0));
   const auto d = b.Decide(false, NAN, 64.0, At(64.0));
   ASSERT_EQ(d.action, Action::kHandOver);
