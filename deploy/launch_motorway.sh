@@ -144,13 +144,6 @@ stop_all() {
 trap 'echo; echo "launch_motorway: stopping"; stop_all; exit 130' INT TERM
 trap stop_all EXIT
 
-# on HOST CMD...: runs CMD on HOST of the lab (as it is without --lab).
-on() {
-  local host=$1
-  shift
-  if [ -n "$lab" ]; then exec "$root/deploy/netlab.sh" exec --name "$lab" "$host" "$@"; fi
-  exec "$@"
-}
 monitor_radio=()
 if [ -n "$lab" ]; then
   "$root/deploy/netlab.sh" up --name "$lab" --hosts "$(IFS=,; echo "${lab_hosts[*]}")" --owner $$ |
@@ -178,8 +171,7 @@ pids+=("$console")
 if [ -n "$lab" ] && [ "${web_args[0]}" = --http-port ]; then
   # The page, from this machine: 127.0.0.1:P here → 127.0.0.1:P on the console's host.
   port=${web_args[1]}
-  socat "TCP-LISTEN:$port,bind=127.0.0.1,reuseaddr,fork" \
-    "EXEC:$root/deploy/netlab.sh exec --name $lab console socat STDIO TCP\:127.0.0.1\:$port" &
+  forward_lab_port "$lab" console "$port"
   pids+=($!)
   echo "launch_motorway: the web console of the lab's console host at http://127.0.0.1:$port/"
 fi

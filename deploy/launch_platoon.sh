@@ -250,8 +250,7 @@ if [ -n "$site" ] && [ -n "$lab" ]; then
       on_host "$h" --db "$db" "${web_args[@]}" "${console_web[@]+"${console_web[@]}"}" &
       if [ "${web_args[0]}" = --http-port ]; then
         port=${web_args[1]}
-        socat "TCP-LISTEN:$port,bind=127.0.0.1,reuseaddr,fork" \
-          "EXEC:$root/deploy/netlab.sh exec --name $lab $h socat STDIO TCP\:127.0.0.1\:$port" &
+        forward_lab_port "$lab" "$h" "$port"
         lab_pids+=($!)
         echo "launch_platoon: the web console of host $h at http://127.0.0.1:$port/"
       fi
@@ -381,13 +380,6 @@ serving=0
 trap 'echo; echo "launch_platoon: stopping"; stop_all; [ $serving -eq 1 ] && exit 0; exit 130' INT TERM
 trap stop_all EXIT
 
-# on HOST CMD...: runs CMD on HOST of the lab (as it is without --lab).
-on() {
-  local host=$1
-  shift
-  if [ -n "$lab" ]; then exec "$root/deploy/netlab.sh" exec --name "$lab" "$host" "$@"; fi
-  exec "$@"
-}
 # --medium SPEC: the lab's hosts share one channel (netlab.sh medium), and a platoon whose
 # airtime does not fit it is refused before anything starts (--medium-force: run it anyway).
 medium_args=()
@@ -474,8 +466,7 @@ if [ $run_console -eq 1 ]; then
   if [ -n "$lab" ] && [ "${web_args[0]}" = --http-port ]; then
     # The page, from this machine: 127.0.0.1:P here → 127.0.0.1:P on the console's host.
     port=${web_args[1]}
-    socat "TCP-LISTEN:$port,bind=127.0.0.1,reuseaddr,fork" \
-      "EXEC:$root/deploy/netlab.sh exec --name $lab console socat STDIO TCP\:127.0.0.1\:$port" &
+    forward_lab_port "$lab" console "$port"
     pids+=($!)
     echo "launch_platoon: the web console of the lab's console host at http://127.0.0.1:$port/"
   fi

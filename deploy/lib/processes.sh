@@ -74,3 +74,19 @@ remove_dead_shm_segments() {
     rm -f "${lock%_el}" "$lock"
   done
 }
+
+# on HOST CMD...: execs CMD on HOST of the lab named by $lab (deploy/netlab.sh exec under $root),
+# or here when $lab is empty: how a launcher's supervised services start.
+on() {
+  local host=$1
+  shift
+  if [ -n "${lab:-}" ]; then exec "${root:?}/deploy/netlab.sh" exec --name "$lab" "$host" "$@"; fi
+  exec "$@"
+}
+
+# forward_lab_port LAB HOST PORT: 127.0.0.1:PORT of this machine forwarded to 127.0.0.1:PORT on
+# HOST of the lab (socat, in the background: its pid in $!), for a web console in the lab.
+forward_lab_port() {
+  socat "TCP-LISTEN:$3,bind=127.0.0.1,reuseaddr,fork" \
+    "EXEC:${root:?}/deploy/netlab.sh exec --name $1 $2 socat STDIO TCP\:127.0.0.1\:$3" &
+}

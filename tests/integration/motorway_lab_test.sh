@@ -10,6 +10,8 @@
 # gap at each handover is at most 0.2 s; the radio's traces show a far RSU losing what a near one
 # receives; no namespace of the lab is left.
 source "$(dirname "$0")/lib.sh"
+# shellcheck source=motorway_checks.sh
+source "$(dirname "$0")/motorway_checks.sh"
 lab_require
 
 road=$SRC/tests/integration/motorways/lab_handovers.yaml
@@ -39,18 +41,7 @@ log "platoon 0's leader, 0-10 s: rsu_a's host loses $near of its datagrams, rsu_
 awk -v n="$near" -v f="$far" 'BEGIN { exit !(n != "none" && f != "none" && n < 0.05 && f > 0.95) }' ||
   fail "the radio did not decide who hears the leader (rsu_a lost $near, rsu_c $far)"
 
-diag() { jq -r "select(.event == \"diagnosis\" and .platoon == $1) | \"\(.vehicle) \(.component)\"" \
-  "$WORK/history.jsonl" | sort | tr '\n' ';'; }
-[ "$(diag 0)" = "1 ir_front;2 encoder_right;" ] || fail "platoon 0's diagnoses: '$(diag 0)'"
-[ "$(diag 1)" = "2 encoder_right;3 ir_front;" ] || fail "platoon 1's diagnoses: '$(diag 1)'"
-corrected=$(jq -c 'select(.event == "diagnosis_corrected")' "$WORK/history.jsonl")
-[ -z "$corrected" ] || fail "a diagnosis was corrected: $corrected"
-false_alarms=$(jq -r 'select(.event == "alarm_raised") |
-  select((.platoon == 0 and ((.vehicle // -1) as $v | (.residual // "") as $r |
-            ($v == 0 or $r == "r0"))) or
-         (.platoon == 1 and ((.vehicle // -1) as $v | (.residual // "") as $r |
-            ($v == 0 or $v == 1 or $r == "r0" or $r == "r1")))) | .alarm_id' "$WORK/history.jsonl")
-[ -z "$false_alarms" ] || fail "alarms of fault-free vehicles: $false_alarms"
+expect_motorway_diagnoses
 jq -r 'select(.event == "diagnosis") | "diagnosis: platoon \(.platoon) vehicle \(.vehicle) \(.component) at \(.t_s) s by \(.rsu)"' \
   "$WORK/history.jsonl" | while read -r line; do log "$line"; done
 
@@ -73,14 +64,6 @@ for p in 0 1; do
     group_by(.alarm_id)[] | max_by(.seq) | select(.state == \"raised\") | .alarm_id" "$WORK/history.jsonl")
   [ -z "$active" ] || fail "platoon $p: communication alarms left active: $active"
 done
-broken=$(jq -rs 'group_by(.alarm_id)[] | select([.[].seq] | sort != [range(1; length + 1)]) |
-  .[0].alarm_id' "$WORK/history.jsonl")
-[ -z "$broken" ] || fail "alarms whose numbering is broken across the handovers: $broken"
-gaps=$(grep -ho 'monitoring gap at the handover from [a-z_]*: [0-9.]* ms' "$WORK"/launch/rsu_monitor_*.log |
-  awk '{ print $(NF - 1) }' | sort -n | tr '\n' ' ')
-log "monitoring gaps at the handovers [ms]: $gaps"
-[ "$(echo "$gaps" | wc -w)" -eq 4 ] || fail "4 handovers, $(echo "$gaps" | wc -w) gaps measured"
-for g in $gaps; do
-  awk -v g="$g" 'BEGIN { exit !(g <= 200) }' || fail "a monitoring gap of $g ms at a handover (goal ≤ 200)"
-done
+expect_numbering_unbroken
+expect_monitoring_gaps 4
 log "ok"

@@ -9,6 +9,8 @@
 # handover, the gap's communication alarms cleared by the next RSU; the monitoring gap at each
 # handover (the former RSU's last status to the next one's first) is at most 0.2 s.
 source "$(dirname "$0")/lib.sh"
+# shellcheck source=motorway_checks.sh
+source "$(dirname "$0")/motorway_checks.sh"
 
 road=$SRC/tests/integration/motorways/handovers.yaml
 "$BIN/fdi_motorway" plan "$road" --json >"$WORK/plan.json"
@@ -18,19 +20,7 @@ timeout 120 "$SRC/deploy/run.sh" --motorway "$road" --time-scale 4 --no-build --
 grep "launch_motorway: rsu" "$WORK/launch.log" | while read -r line; do log "$line"; done
 history_json >"$WORK/history.jsonl"
 
-diag() { jq -r "select(.event == \"diagnosis\" and .platoon == $1) | \"\(.vehicle) \(.component)\"" \
-  "$WORK/history.jsonl" | sort | tr '\n' ';'; }
-[ "$(diag 0)" = "1 ir_front;2 encoder_right;" ] || fail "platoon 0's diagnoses: '$(diag 0)'"
-[ "$(diag 1)" = "2 encoder_right;3 ir_front;" ] || fail "platoon 1's diagnoses: '$(diag 1)'"
-corrected=$(jq -c 'select(.event == "diagnosis_corrected")' "$WORK/history.jsonl")
-[ -z "$corrected" ] || fail "a diagnosis was corrected: $corrected"
-# Nothing false: every system and component alarm is of a faulty vehicle.
-false_alarms=$(jq -r 'select(.event == "alarm_raised") |
-  select((.platoon == 0 and ((.vehicle // -1) as $v | (.residual // "") as $r |
-            ($v == 0 or $r == "r0"))) or
-         (.platoon == 1 and ((.vehicle // -1) as $v | (.residual // "") as $r |
-            ($v == 0 or $v == 1 or $r == "r0" or $r == "r1")))) | .alarm_id' "$WORK/history.jsonl")
-[ -z "$false_alarms" ] || fail "alarms of fault-free vehicles: $false_alarms"
+expect_motorway_diagnoses
 
 # The handovers, as the plan says, each recorded once.
 for p in 0 1; do
@@ -71,15 +61,7 @@ echo "$carried" | grep -q "p1/component/v2/R3" ||
 who=$(jq -r 'select(.event == "diagnosis" and .platoon == 1 and .vehicle == 2) | .rsu' "$WORK/history.jsonl")
 log "platoon 1's encoder fault (0.4 s before its handover) diagnosed by $who"
 # Every alarm's changes numbered 1, 2, … across the RSUs: none twice, none missing.
-broken=$(jq -rs 'group_by(.alarm_id)[] | select([.[].seq] | sort != [range(1; length + 1)]) |
-  .[0].alarm_id' "$WORK/history.jsonl")
-[ -z "$broken" ] || fail "alarms whose numbering is broken across the handovers: $broken"
+expect_numbering_unbroken
 # The monitoring gap at each handover.
-gaps=$(grep -ho 'monitoring gap at the handover from [a-z_]*: [0-9.]* ms' "$WORK"/launch/rsu_monitor_*.log |
-  awk '{ print $(NF - 1) }' | sort -n | tr '\n' ' ')
-log "monitoring gaps at the handovers [ms]: $gaps"
-[ "$(echo "$gaps" | wc -w)" -eq 4 ] || fail "4 handovers, $(echo "$gaps" | wc -w) gaps measured"
-for g in $gaps; do
-  awk -v g="$g" 'BEGIN { exit !(g <= 200) }' || fail "a monitoring gap of $g ms at a handover (goal ≤ 200)"
-done
+expect_monitoring_gaps 4
 log "ok"
