@@ -14,15 +14,15 @@
 # --lab (root): every process on an emulated host of its own (deploy/netlab.sh up --hosts): the
 # console on host console, each RSU's monitor on the RSU's host, vehicle i of platoon P on host
 # pPvI; between every RSU's host and every vehicle's the motorway channel (netlab.sh radio
-# --motorway: the file's preset, half the frames lost at the RSU's range_m, at the vehicle's road
-# position), so the radio — not the monitor — decides which RSU hears which vehicle; the RSUs and
-# the console talk unimpaired (a wired backhaul). The profile udp_roaming (UDP only, a
-# participant dropped after 5 min of silence: deploy/profiles/fdi_profiles.xml) and BEST_EFFORT
-# samples (--qos-variant best_effort: 802.11p broadcasts are not repeated; with RELIABLE samples
-# DDS's repairs let an RSU receive a platoon as well far beyond its range as within it, and take
-# it there too early); the web console forwarded
-# to 127.0.0.1:P here (a fixed --http-port); the radio's traces in LOGS/radio_*.tsv; the lab
-# removed when the run ends.
+# --motorway: the file's preset, a tenth of the frames lost at the RSU's range_m, more beyond,
+# at the vehicle's road position), so the radio — not the monitor — decides which RSU hears
+# which vehicle; the RSUs and the console talk unimpaired (a wired backhaul). The profile
+# udp_roaming (UDP only, a participant dropped after 5 min of silence:
+# deploy/profiles/fdi_profiles.xml) and BEST_EFFORT samples (--qos-variant best_effort: 802.11p
+# broadcasts are not repeated; with RELIABLE samples DDS's repairs let an RSU receive a platoon
+# as well far beyond its range as within it, and take it there too early); the web console
+# forwarded to 127.0.0.1:P here (a fixed --http-port); the radio's traces in LOGS/radio_*.tsv;
+# the lab removed when the run ends.
 #
 # FILE: a motorway file (deploy/motorways/*.yaml, checked by build/bin/fdi_motorway check); its
 # platoons run their scenarios with the motorway's faults instead of their own, for the
