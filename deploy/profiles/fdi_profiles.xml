@@ -71,7 +71,7 @@
          silence, so that a vehicle coming into an RSU's range is not discovered anew at the
          lossy edge of its coverage. Observed with udp_only's 10 s: a vehicle dropped while out
          of range was announced again once in range, and its endpoints never matched that RSU's
-         (one pair of 21, in one run of four; docs/MOTORWAY.md). Liveness is the services' own
+         (one pair of 21, in one run of eight; docs/MOTORWAY.md). Liveness is the services' own
          (silence timeouts, the RSUs' 2 s coverage lease), not the participant's lease. -->
     <participant profile_name="udp_roaming">
       <rtps>

@@ -30,7 +30,6 @@ MotorwayRadio MotorwayRadioOf(const Motorway& road, const std::string& rsu, int 
   out.params = lab::RadioOf(out.setting);
   lab::SetRange(&out.params, r.range_m, kLossAtRange);
   out.shadowing_seed = road.channel_seed * 1000003u + index;
-  out.setting.seed = out.shadowing_seed;
   out.place = [p, vehicle](const io::VehiclePosition& written) {
     const double s = p.PositionAt(vehicle, written.t_s);
     return io::VehiclePosition{written.t_s, s, s, 0.0};

@@ -19,7 +19,9 @@ namespace fdi::motorway {
 inline constexpr double kLossAtRange = 0.1;
 
 struct MotorwayRadio {
-  scenario::RadioSetting setting;  ///< The RSU at (position_m, 0); the vehicles on the x axis.
+  /// The preset, its shadowing and the RSU at (position_m, 0), the vehicles on the x axis (its
+  /// range and seed unused: the range is set on `params`, the seed is shadowing_seed).
+  scenario::RadioSetting setting;
   lab::RadioParams params;
   /// The road's shadowing as this RSU's links see it: the file's channel_seed and the RSU.
   std::uint64_t shadowing_seed = 0;
